@@ -1,0 +1,1 @@
+"""Evaluation, integration, simulation, C code generation, compilation, loading and plots."""

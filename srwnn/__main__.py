@@ -1,0 +1,3 @@
+from srwnn.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,89 @@
+"""The ``srwnn`` command line.
+
+Each subcommand lives in :mod:`srwnn.commands` as a module with ``HELP`` (one line),
+``DESCRIPTION`` (the ``--help`` text), ``add_arguments(parser)`` and ``run(args) -> int``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from srwnn import __version__
+from srwnn.symbolic.errors import SrwnnError
+
+#: Subcommands in the order ``--help`` lists them.
+SUBCOMMANDS = ("derive", "verify", "simulate", "codegen", "bench", "reproduce")
+
+EPILOG = """\
+typical session:
+  srwnn derive             print dOmega_hat/dA_hat, V3_dot and the derived adaptation laws
+  srwnn verify             run every check (exact proofs, certificates, oracles)
+  srwnn simulate --json    run the paper scenario and print its figures as JSON
+  srwnn codegen --out c/   write the C controller package
+  srwnn reproduce --out results/   the main job: everything above plus report.md
+
+Bad input exits with status 2 and a one-line message; `srwnn COMMAND --help` for details.
+"""
+
+
+class CLIError(Exception):
+    """A user error found by a subcommand: printed as one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2, as argparse does, no usage dump
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the ``srwnn`` argument parser with all subcommands."""
+    parser = _Parser(
+        prog="srwnn",
+        description="Design, verify and export SRWNN adaptive backstepping controllers "
+        "(the AUV steering controller of the ICROS 2007 paper is the reference design).",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"srwnn {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in SUBCOMMANDS:
+        mod = importlib.import_module(f"srwnn.commands.{name}")
+        p = sub.add_parser(
+            name, help=mod.HELP, description=mod.DESCRIPTION,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; return the exit status.
+
+    Bad input (``ValueError``, :class:`CLIError`, an existing output) and run-time failures
+    (:class:`~srwnn.symbolic.errors.SrwnnError`) print one line on stderr; bad input exits 2,
+    run-time failures 1.
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args))
+    except (ValueError, CLIError, FileExistsError) as exc:
+        print(f"srwnn {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except SrwnnError as exc:
+        print(f"srwnn {args.command}: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"srwnn {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

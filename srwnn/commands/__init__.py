@@ -1,0 +1,1 @@
+"""One module per ``srwnn`` subcommand (see :mod:`srwnn.cli`)."""

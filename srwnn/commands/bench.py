@@ -1,0 +1,19 @@
+"""`srwnn bench`: benchmark the compiled controller."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+HELP = "benchmark the compiled controller"
+DESCRIPTION = HELP + " (not built yet)."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add this subcommand's options to ``parser``."""
+
+
+def run(args: argparse.Namespace) -> int:
+    """Not built yet: say so in one line and exit 2."""
+    print("srwnn bench: not built yet", file=sys.stderr)
+    return 2

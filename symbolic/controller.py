@@ -1,0 +1,175 @@
+"""The whole SRWNN adaptive backstepping controller: sampled step and continuous rates."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from srwnn.symbolic.adaptation import adaptation_rates, sampled_update
+from srwnn.symbolic.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plant import split_plant
+from srwnn.symbolic.wavelet_network import (
+    ParameterLayout,
+    recurrent_sensitivity,
+    srwnn_expressions,
+)
+
+#: Number of SRWNN inputs of the yaw controller: x = (x1, x2) = (psi, r), Section III.
+N_INPUTS = 2
+
+
+@dataclass(frozen=True)
+class ControllerSymbols:
+    """Free symbols of one controller evaluation (the Function inputs).
+
+    ``dmem_dA`` is ``None`` in the truncated gradient mode.
+    """
+
+    x: ca.SX
+    ref: ca.SX
+    A: ca.SX
+    mem: ca.SX
+    theta_u: ca.SX
+    dmem_dA: ca.SX | None
+
+
+@dataclass(frozen=True)
+class ControllerGraph:
+    """Every signal of one controller evaluation, as CasADi expressions of the symbols."""
+
+    symbols: ControllerSymbols
+    law: ControlLaw
+    omega_hat: ca.SX
+    domega_dA: ca.SX
+    mem_next: ca.SX
+    dmem_dA_next: ca.SX | None
+    A_dot: ca.SX
+    theta_u_dot: ca.SX
+    A_next: ca.SX
+    theta_u_next: ca.SX
+
+
+def controller_layout(params: ControllerParams) -> ParameterLayout:
+    """The SRWNN parameter layout of the yaw controller (2 inputs, ``params.n_wavelets``)."""
+    return ParameterLayout(N_INPUTS, params.n_wavelets)
+
+
+def controller_symbols(params: ControllerParams) -> ControllerSymbols:
+    """Fresh input symbols for the controller of ``params``."""
+    layout = controller_layout(params)
+    recurrent = params.gradient == "recurrent"
+    return ControllerSymbols(
+        x=ca.SX.sym("x", N_INPUTS),
+        ref=ca.SX.sym("ref", 3),
+        A=ca.SX.sym("A", layout.size),
+        mem=ca.SX.sym("mem", layout.n_pairs),
+        theta_u=ca.SX.sym("theta_u", 3),
+        dmem_dA=ca.SX.sym("dmem_dA", layout.n_pairs, layout.size) if recurrent else None,
+    )
+
+
+def controller_graph(
+    params: ControllerParams, symbols: ControllerSymbols | None = None
+) -> ControllerGraph:
+    """Build the controller's signals: SRWNN observer, eq. (24), eqs. (25)-(26).
+
+    Parameters
+    ----------
+    params : ControllerParams
+    symbols : ControllerSymbols, optional
+        Input symbols; fresh ones by default.
+
+    Returns
+    -------
+    ControllerGraph
+    """
+    sym = controller_symbols(params) if symbols is None else symbols
+    layout = controller_layout(params)
+    nominal = split_plant(params.plant_split).nominal
+    omega_hat, mem_next = srwnn_expressions(sym.x, sym.mem, sym.A, layout)
+    if sym.dmem_dA is None:
+        domega_dA = ca.jacobian(omega_hat, sym.A).T
+        dmem_dA_next = None
+    else:
+        domega_dA, dmem_dA_next = recurrent_sensitivity(
+            omega_hat, mem_next, sym.mem, sym.A, sym.dmem_dA
+        )
+    law = backstepping_law(
+        sym.x, sym.ref, omega_hat, sym.theta_u,
+        k1=params.k1, k2=params.k2, beta=params.beta, nominal=nominal,
+        delta_max=params.delta_max,
+    )
+    A_dot, theta_u_dot = adaptation_rates(
+        domega_dA, law.E2, law.Lambda_u, lambda1=params.lambda1, lambda2=params.lambda2
+    )
+    return ControllerGraph(
+        symbols=sym, law=law, omega_hat=omega_hat, domega_dA=domega_dA, mem_next=mem_next,
+        dmem_dA_next=dmem_dA_next, A_dot=A_dot, theta_u_dot=theta_u_dot,
+        A_next=sampled_update(sym.A, A_dot, params.T),
+        theta_u_next=sampled_update(sym.theta_u, theta_u_dot, params.T),
+    )
+
+
+def _inputs(g: ControllerGraph) -> tuple[list[ca.SX], list[str]]:
+    s = g.symbols
+    syms = [s.x, s.ref, s.A, s.mem, s.theta_u]
+    names = ["x", "ref", "A", "mem", "theta_u"]
+    if s.dmem_dA is not None:
+        syms.append(s.dmem_dA)
+        names.append("dmem_dA")
+    return syms, names
+
+
+def controller_step_function(params: ControllerParams | None = None) -> ca.Function:
+    """Return one sample of the discrete controller as a CasADi Function.
+
+    At sample ``n`` the controller reads ``x``, evaluates the SRWNN with the stored memory,
+    applies eq. (24) with the current weights, then advances the weights by one Euler step of
+    eqs. (25)-(26) over ``params.T``.
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Defaults to Section IV / Table 1.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x, ref, A, mem, theta_u) -> (delta, A_next, mem_next, theta_u_next)`` with
+        ``x = [psi, r]``, ``ref = [psi_d, psi_d_dot, psi_d_ddot]``. In the ``"recurrent"``
+        gradient mode the memory sensitivity ``dmem_dA`` is a sixth input and
+        ``dmem_dA_next`` a fifth output.
+    """
+    params = ControllerParams() if params is None else params
+    g = controller_graph(params)
+    syms, names = _inputs(g)
+    outs = [g.law.delta, g.A_next, g.mem_next, g.theta_u_next]
+    out_names = ["delta", "A_next", "mem_next", "theta_u_next"]
+    if g.dmem_dA_next is not None:
+        outs.append(g.dmem_dA_next)
+        out_names.append("dmem_dA_next")
+    return ca.Function("srwnn_controller_step", syms, outs, names, out_names)
+
+
+def controller_rates_function(params: ControllerParams | None = None) -> ca.Function:
+    """Return the continuous-time controller (for verification) as a CasADi Function.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x, ref, A, mem, theta_u) -> (delta, A_dot, theta_u_dot, mem_next)``: the command
+        of eq. (24) and the right-hand sides of eqs. (25)-(26). The SRWNN memory is a
+        discrete delay by construction; a continuous-time integrator feeds ``mem_next`` back
+        at its own step. The recurrent mode adds ``dmem_dA`` / ``dmem_dA_next``.
+    """
+    params = ControllerParams() if params is None else params
+    g = controller_graph(params)
+    syms, names = _inputs(g)
+    outs = [g.law.delta, g.A_dot, g.theta_u_dot, g.mem_next]
+    out_names = ["delta", "A_dot", "theta_u_dot", "mem_next"]
+    if g.dmem_dA_next is not None:
+        outs.append(g.dmem_dA_next)
+        out_names.append("dmem_dA_next")
+    return ca.Function("srwnn_controller_rates", syms, outs, names, out_names)

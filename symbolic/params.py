@@ -1,0 +1,135 @@
+"""The controller's design parameters: one frozen, validated object.
+
+Defaults are Section IV and Table 1 of the paper: K1 = 0.5, K2 = 0.3, lambda1 = 0.001,
+lambda2 = 0.01, one wavelet, sampling time T = 0.1 s, boundary layer beta = 0.7. The rudder
+limit defaults to 0.5 rad (the paper prints "0.5 deg"; see docs/paper-notes.md).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+GRADIENT_MODES = ("truncated", "recurrent")
+PLANT_SPLITS = ("linear", "exact", "zero")
+
+
+def _require_finite(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def require_positive(name: str, value: object) -> float:
+    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Field name used in the error message.
+    value : object
+        Candidate value; must be a finite real number > 0.
+
+    Returns
+    -------
+    float
+    """
+    value = _require_finite(name, value)
+    if value <= 0.0:
+        raise ValueError(f"{name} must be positive, got {value!r}")
+    return value
+
+
+def require_count(name: str, value: object) -> int:
+    """Return ``value`` as an int >= 1, or raise ``ValueError`` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Gains and settings of the SRWNN adaptive backstepping controller.
+
+    Parameters
+    ----------
+    k1, k2 : float
+        Backstepping gains K1 (eq. 14) and K2 (eq. 24), > 0.
+    lambda1 : float
+        Adaptation gain of the SRWNN weights (eq. 25), > 0.
+    lambda2 : float
+        Adaptation gain of the error-bound estimate (eq. 26), > 0.
+    beta : float
+        Boundary-layer width of the robust term (eq. 24, Remark 1), >= 0. ``beta = 0`` turns
+        the term into ``delta_u_hat * sign(E2)``.
+    T : float
+        Sampling period of the discrete controller, seconds, > 0.
+    delta_max : float
+        Rudder limit, radians, > 0; ``math.inf`` disables saturation.
+    n_wavelets : int
+        Number of wavelets N_w of the SRWNN, >= 1 (Table 1: 1).
+    gradient : {"truncated", "recurrent"}
+        How dOmega_hat/dA_hat is formed: ``"truncated"`` holds the self-feedback memory
+        constant (the paper's), ``"recurrent"`` carries d(mem)/dA (real-time recurrent
+        learning).
+    plant_split : {"linear", "exact", "zero"}
+        Which part of the yaw dynamics the controller knows as F_bar, B_bar; see
+        :func:`srwnn.symbolic.plant.split_plant`.
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or not finite; the message names the field and value.
+    """
+
+    k1: float = 0.5
+    k2: float = 0.3
+    lambda1: float = 0.001
+    lambda2: float = 0.01
+    beta: float = 0.7
+    T: float = 0.1
+    delta_max: float = 0.5
+    n_wavelets: int = 1
+    gradient: str = "truncated"
+    plant_split: str = "linear"
+
+    def __post_init__(self) -> None:
+        for name in ("k1", "k2", "lambda1", "lambda2", "T"):
+            object.__setattr__(self, name, require_positive(name, getattr(self, name)))
+        beta = _require_finite("beta", self.beta)
+        if beta < 0.0:
+            raise ValueError(f"beta must be >= 0, got {beta!r}")
+        object.__setattr__(self, "beta", beta)
+        dmax = self.delta_max
+        if isinstance(dmax, bool) or not isinstance(dmax, (int, float)) or math.isnan(dmax):
+            raise ValueError(f"delta_max must be a positive number or inf, got {dmax!r}")
+        if dmax <= 0.0:
+            raise ValueError(f"delta_max must be positive, got {dmax!r}")
+        object.__setattr__(self, "delta_max", float(dmax))
+        object.__setattr__(self, "n_wavelets", require_count("n_wavelets", self.n_wavelets))
+        if self.gradient not in GRADIENT_MODES:
+            raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {self.gradient!r}")
+        if self.plant_split not in PLANT_SPLITS:
+            raise ValueError(
+                f"plant_split must be one of {PLANT_SPLITS}, got {self.plant_split!r}"
+            )
+
+    @property
+    def saturated(self) -> bool:
+        """Whether the rudder command is clipped (``delta_max`` finite)."""
+        return math.isfinite(self.delta_max)
+
+    def replace(self, **changes: object) -> ControllerParams:
+        """Return a copy with ``changes`` applied (and validated)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, object]:
+        """Return the fields as a JSON-friendly dict (``inf`` kept as ``"inf"``)."""
+        out = dataclasses.asdict(self)
+        if not math.isfinite(out["delta_max"]):
+            out["delta_max"] = "inf"
+        return out
