@@ -23,7 +23,6 @@ import numpy as np
 from srwnn.symbolic.params import GRADIENT_MODES, require_count
 
 
-
 @dataclass(frozen=True)
 class ParameterLayout:
     """Where each named group of the SRWNN parameter vector ``A`` sits (eq. 9).
