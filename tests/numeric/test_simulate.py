@@ -1,0 +1,188 @@
+"""Tests of srwnn.numeric.simulate against an independent Python-loop oracle."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from srwnn.numeric.initial import initial_weights
+from srwnn.numeric.simulate import (
+    SIGNALS,
+    first_divergence,
+    monte_carlo,
+    simulate,
+)
+from srwnn.symbolic.controller import controller_layout, controller_step_function
+from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.scenarios import paper_scenario
+
+SHORT = 6.0  # s: long enough to saturate the rudder, short enough to be fast
+
+
+def _oracle(params: ControllerParams, scenario, A0: np.ndarray) -> dict[str, np.ndarray]:
+    """A plain Python loop: the controller step Function, a NumPy RK4 of the REMUS plant
+    (coefficients typed from the reference sheet), the reference by hand."""
+    step = controller_step_function(params)
+    f_lin, f_quad, b = -2.0 * 1.54 / 8.33, -94.0 / 8.33, 6.15 * 1.54**2 / 8.33
+
+    def rhs(t: float, x: np.ndarray, delta: float) -> np.ndarray:
+        r = x[1]
+        d_r = r * math.sin(5 * t) if scenario.disturbance else 0.0
+        return np.array([r, f_lin * r + f_quad * r * abs(r) + b * delta + d_r])
+
+    x = np.array([scenario.psi0, scenario.r0])
+    A, mem, th = A0.copy(), np.zeros(2), np.zeros(3)
+    n = scenario.n_samples(params.T)
+    out = {"E1": [], "delta": [], "psi": []}
+    for i in range(n):
+        t = i * params.T
+        ref = [math.sin(0.7 * t) + 2 * math.cos(0.3 * t),
+               0.7 * math.cos(0.7 * t) - 0.6 * math.sin(0.3 * t),
+               -0.49 * math.sin(0.7 * t) - 0.18 * math.cos(0.3 * t)]
+        delta, A, mem, th = (np.asarray(v).reshape(-1) for v in step(x, ref, A, mem, th))
+        out["E1"].append(x[0] - ref[0])
+        out["psi"].append(x[0])
+        out["delta"].append(float(delta[0]))
+        h = params.T / scenario.substeps
+        for k in range(scenario.substeps):
+            s = t + k * h
+            k1 = rhs(s, x, delta[0])
+            k2 = rhs(s + h / 2, x + h / 2 * k1, delta[0])
+            k3 = rhs(s + h / 2, x + h / 2 * k2, delta[0])
+            k4 = rhs(s + h, x + h * k3, delta[0])
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+@pytest.mark.parametrize("disturbance", [False, True])
+def test_simulate_matches_python_loop_oracle(disturbance: bool) -> None:
+    params = ControllerParams()
+    sc = replace(paper_scenario(disturbance), horizon=SHORT)
+    res = simulate(params, sc, seed=3)
+    ref = _oracle(params, sc, initial_weights(controller_layout(params), 3))
+    np.testing.assert_allclose(res.E1, ref["E1"], rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(res.psi, ref["psi"], rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(res.delta, ref["delta"], rtol=1e-9, atol=1e-11)
+    assert res.mse == pytest.approx(np.mean(ref["E1"] ** 2), rel=1e-9)
+    assert res.saturated.dtype == bool
+    # saturation flag agrees with the clipped command
+    np.testing.assert_array_equal(res.saturated, np.abs(res.delta_unsat) > params.delta_max)
+    assert res.max_abs_delta <= params.delta_max + 1e-15
+
+
+def test_result_signals_are_consistent() -> None:
+    sc = replace(paper_scenario(True), horizon=SHORT)
+    res = simulate(None, sc, seed=1)
+    t = res.t
+    np.testing.assert_allclose(t, np.arange(60) * 0.1)
+    np.testing.assert_allclose(res.psi_d, np.sin(0.7 * t) + 2 * np.cos(0.3 * t), atol=1e-12)
+    np.testing.assert_allclose(res.E1, res.psi - res.psi_d, atol=1e-12)
+    # E2 = r - s with s = -K1 E1 + psi_d_dot (eq. 14)
+    dpsi = 0.7 * np.cos(0.7 * t) - 0.6 * np.sin(0.3 * t)
+    np.testing.assert_allclose(res.E2, res.r + 0.5 * res.E1 - dpsi, atol=1e-12)
+    # Omega of the linear split is the cross-flow drag plus d_r
+    omega = -94.0 / 8.33 * res.r * np.abs(res.r) + res.r * np.sin(5 * t)
+    np.testing.assert_allclose(res.Omega, omega, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(res.A_hat[0], res.A0)
+    lam = np.column_stack([np.ones_like(t), np.abs(res.psi), np.abs(res.r)])
+    np.testing.assert_allclose(res.delta_u_hat, np.sum(res.theta_u_hat * lam, axis=1),
+                               atol=1e-12)
+
+
+def test_monte_carlo_matches_single_runs() -> None:
+    sc = replace(paper_scenario(False), horizon=SHORT)
+    mc = monte_carlo(None, sc, [0, 4, 7, 30], progress=False)
+    singles = [simulate(None, sc, seed=s) for s in (0, 4, 7, 30)]
+    np.testing.assert_allclose(mc.mse, [r.mse for r in singles], rtol=1e-12)
+    np.testing.assert_allclose(mc.max_abs_delta, [r.max_abs_delta for r in singles])
+    np.testing.assert_allclose(mc.saturated_fraction, [r.saturated_fraction for r in singles])
+    assert mc.mse_p05 <= mc.mse_median <= mc.mse_p95
+    d = mc.to_dict()
+    assert d["n_seeds"] == 4 and d["seeds"] == [0, 4, 7, 30]
+
+
+def test_monte_carlo_spans_chunks() -> None:
+    # more seeds than one map call holds: chunk boundaries must not shuffle seeds
+    sc = replace(paper_scenario(True), horizon=1.0)
+    mc = monte_carlo(None, sc, 27)
+    assert mc.mse[26] == pytest.approx(simulate(None, sc, seed=26).mse, rel=1e-12)
+    assert mc.mse[0] == pytest.approx(simulate(None, sc, seed=0).mse, rel=1e-12)
+
+
+def test_a0_overrides_seed() -> None:
+    sc = replace(paper_scenario(True), horizon=1.0)
+    A0 = initial_weights(controller_layout(ControllerParams()), 5)
+    res = simulate(None, sc, seed=0, A0=A0)
+    assert res.seed is None
+    assert res.mse == pytest.approx(simulate(None, sc, seed=5).mse, rel=1e-12)
+
+
+def test_divergence_names_signal_and_time() -> None:
+    params = ControllerParams(k1=50.0, k2=50.0, delta_max=math.inf)  # k T >> 2: unstable
+    sc = paper_scenario(True)
+    with pytest.raises(DivergenceError) as info:
+        simulate(params, sc, seed=0)
+    err = info.value
+    assert err.time > 0 and not (math.isfinite(err.value) and abs(err.value) < 1e8)
+    assert err.signal in str(err) and "seed 0" in str(err)
+    # everything before the reported time is fine
+    ok = simulate(params, replace(sc, horizon=err.time - params.T), seed=0)
+    assert np.all(np.isfinite(ok.E1))
+    with pytest.raises(DivergenceError):
+        monte_carlo(params, sc, [0])
+
+
+def test_first_divergence_picks_earliest_sample() -> None:
+    rows = np.array([[0.0, 1.0, np.inf, 1.0], [0.0, np.nan, 0.0, 0.0]])
+    assert first_divergence(["a", "b"], rows, np.arange(4.0)) == ("b", 1.0, pytest.approx(
+        np.nan, nan_ok=True))
+    assert first_divergence(["a", "b"], np.zeros((2, 3)), np.arange(3.0)) is None
+    assert first_divergence(["a"], np.array([[0.0, 2e8]]), np.arange(2.0))[:2] == ("a", 1.0)
+
+
+def test_exports_refuse_overwrite(tmp_path) -> None:
+    res = simulate(None, replace(paper_scenario(True), horizon=1.0), seed=2)
+    j = res.to_json(tmp_path / "run.json")
+    data = json.loads(j.read_text())
+    assert data["seed"] == 2 and len(data["signals"]["E1"]) == 10
+    np.testing.assert_allclose(data["signals"]["E1"], res.E1)
+    c = res.to_csv(tmp_path / "run.csv")
+    header = c.read_text().splitlines()[0].split(",")
+    assert header[: len(SIGNALS)] == list(SIGNALS)
+    table = np.genfromtxt(c, delimiter=",", skip_header=1)
+    np.testing.assert_allclose(table[:, SIGNALS.index("E1")], res.E1)
+    with pytest.raises(FileExistsError):
+        res.to_json(j)
+    with pytest.raises(FileExistsError):
+        res.to_csv(c)
+    res.to_csv(c, overwrite=True)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [({"seed": -1}, "seed"), ({"seed": 1.5}, "seed"), ({"backend": "gpu"}, "backend"),
+     ({"A0": [0.0, 1.0]}, "A0")],
+)
+def test_bad_input_names_field(kwargs: dict, field: str) -> None:
+    with pytest.raises(ValueError, match=field):
+        simulate(None, replace(paper_scenario(), horizon=0.5), **kwargs)
+
+
+def test_bad_seeds_for_monte_carlo() -> None:
+    with pytest.raises(ValueError, match="seeds"):
+        monte_carlo(None, None, 0)
+    with pytest.raises(ValueError, match="seeds"):
+        monte_carlo(None, None, [-1, 2])
+
+
+def test_c_backend_when_available() -> None:
+    pytest.importorskip("srwnn.numeric.compiled")
+    sc = replace(paper_scenario(True), horizon=2.0)
+    a = simulate(None, sc, seed=1)
+    b = simulate(None, sc, seed=1, backend="c")
+    np.testing.assert_allclose(b.E1, a.E1, rtol=1e-9, atol=1e-12)
