@@ -58,6 +58,6 @@ def test_controller_nlsys_driven_by_measurements_reproduces_rudder() -> None:
     assert ctrl.ninputs == 5 and ctrl.noutputs == 1
     x0 = np.concatenate([own.A0, np.zeros(2), np.zeros(3)])
     resp = control.input_output_response(ctrl, t, u, x0)
-    np.testing.assert_allclose(resp.outputs, own.delta, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(np.ravel(resp.outputs), own.delta, rtol=1e-9, atol=1e-12)
     # the controller's weight states follow the simulated adaptation
     np.testing.assert_allclose(resp.states[:9].T, own.A_hat, rtol=1e-9, atol=1e-12)
