@@ -1,0 +1,357 @@
+"""Closed-loop error dynamics of the SRWNN backstepping design and V3_dot by AD.
+
+The closed loop of the proof of Theorem 1 runs in continuous time with the unsaturated law of
+eq. (24). The uncertainty is replaced by its error model, eq. (22),
+
+    Omega = Omega_hat(x | A_hat) + A_tilde^T dOmega_hat/dA_hat + alpha,
+
+with ``alpha`` a free symbol (reconstruction error plus higher-order terms), so that
+``x2_dot = F_bar + B_bar delta + Omega`` (eq. 11). The error states are E1 (eq. 12),
+E2 = x2 - s (eq. 14), A_tilde = A* - A_hat and theta_u_tilde = theta_u_hat - theta_u*, with A*
+and theta_u* constant. Their rates, and V3_dot, are chain-rule products of CasADi Jacobians
+with the closed-loop state rates; no derivative is typed here.
+
+The builder has hooks for the wrong designs a verification must reject (a flipped adaptation
+sign, a mismatched gain, a dropped gradient component), for a user's own approximator, and for
+the effects a real run adds (rudder saturation, a held rudder command).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import casadi as ca
+
+from srwnn.symbolic.adaptation import adaptation_rates
+from srwnn.symbolic.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.controller import N_INPUTS
+from srwnn.symbolic.lyapunov import v1, v2, v3
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plant import YawModel, split_plant
+from srwnn.symbolic.wavelet_network import (
+    ParameterLayout,
+    recurrent_sensitivity,
+    srwnn_expressions,
+)
+
+#: Names of the gains that may be given as CasADi symbols.
+GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
+
+#: Signature of an adaptation hook: ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=)`` ->
+#: ``(A_hat_dot, theta_u_hat_dot)``; the default is eqs. (25)-(26).
+AdaptationHook = Callable[..., tuple[ca.SX, ca.SX]]
+
+
+@dataclass(frozen=True)
+class ClosedLoopSymbols:
+    """Free symbols of the closed loop (``dmem_dA`` only in the recurrent gradient mode)."""
+
+    x: ca.SX
+    ref: ca.SX
+    A_hat: ca.SX
+    mem: ca.SX
+    theta_u_hat: ca.SX
+    A_star: ca.SX
+    theta_u_star: ca.SX
+    alpha: ca.SX
+    dmem_dA: ca.SX | None = None
+
+    def inputs(self) -> tuple[list[ca.SX], list[str]]:
+        """The symbols in the order of :func:`vdot3_function`, with their names."""
+        syms = [self.x, self.ref, self.A_hat, self.mem, self.theta_u_hat, self.A_star,
+                self.theta_u_star, self.alpha]
+        names = ["x", "ref", "A_hat", "mem", "theta_u_hat", "A_star", "theta_u_star", "alpha"]
+        if self.dmem_dA is not None:
+            syms.append(self.dmem_dA)
+            names.append("dmem_dA")
+        return syms, names
+
+
+@dataclass(frozen=True)
+class ClosedLoop:
+    """Every signal of the continuous closed loop, as CasADi expressions of its symbols.
+
+    Attributes
+    ----------
+    symbols : ClosedLoopSymbols
+    gains : dict
+        ``k1, k2, lambda1, lambda2, beta`` as used (floats or SX symbols).
+    nominal : YawModel
+        F_bar, B_bar of the control law.
+    law : ControlLaw
+        Eq. (24) and its signals (E1, E2, Lambda_u, delta_u_hat, ...).
+    omega_hat, domega_dA : casadi.SX
+        The approximator's output and gradient dOmega_hat/dA_hat.
+    omega : casadi.SX
+        The error model of Omega, eq. (22).
+    delta : casadi.SX
+        The rudder command that enters the plant.
+    x_dot : casadi.SX
+        ``[x2, F_bar + B_bar delta + Omega]``, eqs. (10)-(11).
+    A_hat_dot, theta_u_hat_dot : casadi.SX
+        The adaptation laws in use (eqs. 25-26 by default).
+    E1, E2, A_tilde, theta_u_tilde : casadi.SX
+        The error states.
+    E1_dot, E2_dot, A_tilde_dot, theta_u_tilde_dot : casadi.SX
+        Their rates along the closed loop, by the chain rule on CasADi Jacobians.
+    delta_u : casadi.SX
+        The bound ``theta_u*^T Lambda_u`` of Assumption 4 (eq. 23).
+    v1, v2, v3 : casadi.SX
+        Eqs. (15), (18), (27).
+    vdot1, vdot2, vdot3 : casadi.SX
+        Their time derivatives along the closed loop, by AD.
+    """
+
+    symbols: ClosedLoopSymbols
+    gains: dict[str, object]
+    nominal: YawModel
+    law: ControlLaw
+    omega_hat: ca.SX
+    domega_dA: ca.SX
+    omega: ca.SX
+    delta: ca.SX
+    x_dot: ca.SX
+    A_hat_dot: ca.SX
+    theta_u_hat_dot: ca.SX
+    E1: ca.SX
+    E2: ca.SX
+    A_tilde: ca.SX
+    theta_u_tilde: ca.SX
+    E1_dot: ca.SX
+    E2_dot: ca.SX
+    A_tilde_dot: ca.SX
+    theta_u_tilde_dot: ca.SX
+    delta_u: ca.SX
+    v1: ca.SX
+    v2: ca.SX
+    v3: ca.SX
+    vdot1: ca.SX
+    vdot2: ca.SX
+    vdot3: ca.SX
+
+    def function(self, outputs: tuple[str, ...] = ("v3", "vdot3")) -> ca.Function:
+        """Wrap the named attributes as a CasADi Function of the closed-loop symbols."""
+        syms, names = self.symbols.inputs()
+        return ca.Function(
+            "closed_loop", syms, [getattr(self, name) for name in outputs], names,
+            list(outputs),
+        )
+
+
+def symbolic_gains(names: tuple[str, ...] = GAIN_NAMES) -> dict[str, ca.SX]:
+    """Fresh scalar SX symbols for the named gains (for proofs that cover every value)."""
+    for name in names:
+        if name not in GAIN_NAMES:
+            raise ValueError(f"gain name must be one of {GAIN_NAMES}, got {name!r}")
+    return {name: ca.SX.sym(name) for name in names}
+
+
+def _resolve_gains(params: ControllerParams, gains: Mapping[str, object] | None) -> dict:
+    out: dict[str, object] = {name: getattr(params, name) for name in GAIN_NAMES}
+    for name, value in (gains or {}).items():
+        if name not in GAIN_NAMES:
+            raise ValueError(f"gain name must be one of {GAIN_NAMES}, got {name!r}")
+        out[name] = value
+    return out
+
+
+def approximator_layout_sizes(approximator: ca.Function) -> tuple[int, int, int]:
+    """Check the ``(x, mem, A) -> (y, mem_next, dy_dA)`` signature; return the sizes.
+
+    Returns
+    -------
+    n_x, n_mem, n_A : int
+
+    Raises
+    ------
+    ValueError
+        If the Function does not have that signature, or ``x`` is not the 2-vector (psi, r).
+    """
+    if approximator.n_in() != 3 or approximator.n_out() != 3:
+        raise ValueError(
+            "approximator must map (x, mem, A) -> (y, mem_next, dy_dA), got "
+            f"{approximator.n_in()} inputs and {approximator.n_out()} outputs"
+        )
+    n_x, n_mem, n_A = (approximator.numel_in(i) for i in range(3))
+    if n_x != N_INPUTS:
+        raise ValueError(f"approximator input x must have {N_INPUTS} entries, got {n_x}")
+    if approximator.numel_out(0) != 1:
+        raise ValueError(f"approximator output y must be scalar, got {approximator.numel_out(0)}")
+    if approximator.numel_out(2) != n_A:
+        raise ValueError(
+            f"approximator output dy_dA must have {n_A} entries, got {approximator.numel_out(2)}"
+        )
+    return n_x, n_mem, n_A
+
+
+def closed_loop(
+    params: ControllerParams | None = None,
+    *,
+    gains: Mapping[str, object] | None = None,
+    approximator: ca.Function | None = None,
+    adaptation: AdaptationHook | None = None,
+    saturated: bool = False,
+    held_delta: ca.SX | None = None,
+) -> ClosedLoop:
+    """Build the continuous closed-loop error dynamics and V1, V2, V3 with their rates.
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Design (Table 1 by default): gains, N_w, gradient mode, plant split.
+    gains : mapping, optional
+        Overrides for ``k1, k2, lambda1, lambda2, beta``; values may be SX symbols
+        (:func:`symbolic_gains`) so that a proof covers every value. ``beta`` as the number
+        0 gives the ``sign(E2)`` robust term.
+    approximator : casadi.Function, optional
+        Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network observing Omega; the SRWNN of
+        ``params`` by default (in the recurrent mode the memory sensitivity ``dmem_dA`` is
+        an extra free symbol, held like the memory).
+    adaptation : callable, optional
+        ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=) -> (A_hat_dot, theta_u_hat_dot)``;
+        eqs. (25)-(26) by default. A wrong law here is how the checks are made to fail.
+    saturated : bool
+        Feed the plant the clipped command (``params.delta_max``) instead of eq. (24)
+        unsaturated (the proof's assumption).
+    held_delta : casadi.SX, optional
+        Feed the plant this command instead (a zero-order-held sample); ``saturated`` is
+        then ignored.
+
+    Returns
+    -------
+    ClosedLoop
+
+    Notes
+    -----
+    The SRWNN memory ``phi_jk(n-1)`` is a discrete delay; over the continuous flow between
+    samples it is held, so its rate is zero here (as is ``dmem_dA``'s). The reference's third
+    derivative never enters: E1, E2 depend on ``psi_d`` and ``psi_d_dot`` only.
+    """
+    params = ControllerParams() if params is None else params
+    g = _resolve_gains(params, gains)
+    nominal = split_plant(params.plant_split).nominal
+    recurrent = approximator is None and params.gradient == "recurrent"
+    if approximator is None:
+        layout = ParameterLayout(N_INPUTS, params.n_wavelets)
+        n_mem, n_A = layout.n_pairs, layout.size
+    else:
+        _, n_mem, n_A = approximator_layout_sizes(approximator)
+    sym = ClosedLoopSymbols(
+        x=ca.SX.sym("x", N_INPUTS),
+        ref=ca.SX.sym("ref", 3),
+        A_hat=ca.SX.sym("A_hat", n_A),
+        mem=ca.SX.sym("mem", n_mem),
+        theta_u_hat=ca.SX.sym("theta_u_hat", 3),
+        A_star=ca.SX.sym("A_star", n_A),
+        theta_u_star=ca.SX.sym("theta_u_star", 3),
+        alpha=ca.SX.sym("alpha"),
+        dmem_dA=ca.SX.sym("dmem_dA", n_mem, n_A) if recurrent else None,
+    )
+    if approximator is None:
+        omega_hat, mem_next = srwnn_expressions(sym.x, sym.mem, sym.A_hat, layout)
+        if recurrent:
+            domega_dA, _ = recurrent_sensitivity(
+                omega_hat, mem_next, sym.mem, sym.A_hat, sym.dmem_dA
+            )
+        else:
+            domega_dA = ca.jacobian(omega_hat, sym.A_hat).T
+    else:
+        omega_hat, _, domega_dA = approximator(sym.x, sym.mem, sym.A_hat)
+        domega_dA = ca.reshape(domega_dA, n_A, 1)
+
+    law = backstepping_law(
+        sym.x, sym.ref, omega_hat, sym.theta_u_hat, k1=g["k1"], k2=g["k2"], beta=g["beta"],
+        nominal=nominal, delta_max=params.delta_max if saturated else math.inf,
+    )
+    if held_delta is not None:
+        delta = held_delta
+    else:
+        delta = law.delta
+    A_tilde = sym.A_star - sym.A_hat
+    theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
+    omega = omega_hat + ca.dot(A_tilde, domega_dA) + sym.alpha  # eq. (22)
+    x_dot = ca.vertcat(sym.x[1], nominal.F(sym.x[1]) + nominal.b * delta + omega)  # eq. (11)
+    rates = adaptation or adaptation_rates
+    A_hat_dot, theta_u_hat_dot = rates(
+        domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"], lambda2=g["lambda2"]
+    )
+    # The held reference's third derivative is not needed: no error depends on ref[2].
+    ref_dot = ca.vertcat(sym.ref[1], sym.ref[2], 0)
+    z = ca.vertcat(sym.x, sym.ref, sym.A_hat, sym.theta_u_hat)
+    z_dot = ca.vertcat(x_dot, ref_dot, A_hat_dot, theta_u_hat_dot)
+
+    def rate(expr: ca.SX) -> ca.SX:
+        # d/dt along the closed loop; A*, theta_u*, mem (held) have zero rate.
+        return ca.mtimes(ca.jacobian(expr, z), z_dot)
+
+    V1 = v1(law.E1)
+    V2 = v2(law.E1, law.E2)
+    V3 = v3(law.E1, law.E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"])
+    return ClosedLoop(
+        symbols=sym, gains=g, nominal=nominal, law=law, omega_hat=omega_hat,
+        domega_dA=domega_dA, omega=omega, delta=delta, x_dot=x_dot, A_hat_dot=A_hat_dot,
+        theta_u_hat_dot=theta_u_hat_dot, E1=law.E1, E2=law.E2, A_tilde=A_tilde,
+        theta_u_tilde=theta_u_tilde, E1_dot=rate(law.E1), E2_dot=rate(law.E2),
+        A_tilde_dot=rate(A_tilde), theta_u_tilde_dot=rate(theta_u_tilde),
+        delta_u=ca.dot(sym.theta_u_star, law.Lambda_u), v1=V1, v2=V2, v3=V3,
+        vdot1=rate(V1), vdot2=rate(V2), vdot3=rate(V3),
+    )
+
+
+def vdot3_function(params: ControllerParams | None = None) -> ca.Function:
+    """V3 (eq. 27) and V3_dot along the continuous closed loop, derived by AD.
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Table 1 by default.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star, alpha) -> (v3, vdot3)``,
+        with ``x = [psi, r]``, ``ref = [psi_d, psi_d_dot, psi_d_ddot]``, A_tilde =
+        A_star - A_hat, theta_u_tilde = theta_u_hat - theta_u_star, the law (24)
+        unsaturated and Omega given by its error model (22) with ``alpha`` free. In the
+        recurrent gradient mode ``dmem_dA`` is a ninth input.
+    """
+    return closed_loop(params).function(("v3", "vdot3"))
+
+
+def vdot3_bound_expression(
+    E1: object, E2: object, delta_u_hat: object, *, k1: object, k2: object, beta: object
+) -> object:
+    """``-K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2| / (|E2| + beta)``.
+
+    This is the bound that :mod:`srwnn.verification.proofs` proves for V3_dot under
+    Assumption 4. For the number ``beta = 0`` the last term is identically zero (the
+    ``sign(E2)`` controller), which avoids the 0/0 of the quotient at ``E2 = 0``.
+    """
+    base = -k1 * E1**2 - k2 * E2**2
+    if isinstance(beta, (int, float)) and beta == 0:
+        return base
+    return base + delta_u_hat * beta * ca.fabs(E2) / (ca.fabs(E2) + beta)
+
+
+def vdot3_bound_function(
+    params: ControllerParams | None = None, *, gains: Mapping[str, object] | None = None
+) -> ca.Function:
+    """The proved upper bound of V3_dot as a CasADi Function.
+
+    Returns
+    -------
+    casadi.Function
+        ``(E1, E2, delta_u_hat) -> bound`` with
+        ``bound = -K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2| / (|E2| + beta)``.
+    """
+    params = ControllerParams() if params is None else params
+    g = _resolve_gains(params, gains)
+    E1, E2, dh = ca.SX.sym("E1"), ca.SX.sym("E2"), ca.SX.sym("delta_u_hat")
+    bound = vdot3_bound_expression(E1, E2, dh, k1=g["k1"], k2=g["k2"], beta=g["beta"])
+    free = [v for v in (g[n] for n in ("k1", "k2", "beta")) if isinstance(v, ca.SX)]
+    return ca.Function(
+        "vdot3_bound", [E1, E2, dh, *free], [bound],
+        ["E1", "E2", "delta_u_hat", *[str(v) for v in free]], ["bound"],
+    )
