@@ -1,0 +1,314 @@
+"""Generate the self-contained C controller package with CasADi's code generator.
+
+The package (``srwnn_controller.c/.h``, ``example_main.c``, ``Makefile``, ``README.md``) holds
+
+* the controller step of :func:`srwnn.symbolic.controller.controller_step_function`
+  (eqs. (6)-(9), (24), one Euler step of (25)-(26)),
+* one closed-loop sample of :func:`srwnn.numeric.rollout.sampled_step_function` (controller
+  plus ``substeps`` RK4 plant steps with the rudder held),
+* typed wrappers around both, and an N-sample rollout (single and batched) that loops the
+  sample in C with caller-provided buffers.
+
+The CasADi part is generated from the same graphs the Python side evaluates (common
+subexpressions eliminated, double precision); nothing here restates an equation. There is no
+``malloc`` and no CasADi runtime: the work vectors are fixed-size locals whose sizes are known
+at generation time.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import tempfile
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from string import Template
+
+import casadi as ca
+import numpy as np
+
+from srwnn.numeric.initial import initial_weights
+from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function, state_layout
+from srwnn.symbolic.controller import N_INPUTS, controller_layout, controller_step_function
+from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.scenarios import Scenario, paper_scenario
+
+#: Base name of the generated controller source and header.
+BASENAME = "srwnn_controller"
+
+#: Marker written into every package directory; its presence means "srwnn wrote this".
+MANIFEST = "srwnn_manifest.json"
+
+#: Files of a package, in the order they are written.
+PACKAGE_FILES = (f"{BASENAME}.c", f"{BASENAME}.h", "example_main.c", "Makefile", "README.md")
+
+#: CasADi code-generator options: plain C99, double, no memory objects, no main, no mex.
+CODEGEN_OPTIONS: dict[str, object] = {
+    "with_header": True,
+    "casadi_real": "double",
+    "casadi_int": "int",
+    "with_mem": False,
+    "main": False,
+    "mex": False,
+    "cpp": False,
+    "verbose": False,
+    "indent": 2,
+}
+
+# A C function definition whose parameters may go unused (CasADi's checkout/release, the
+# ``iw``/``w``/``mem`` arguments of SX bodies): -Wextra warns about those.
+_DEF_RE = re.compile(
+    r"^(?P<head>(?:static |CASADI_SYMBOL_EXPORT )?[A-Za-z_][\w \*]*?\b(?P<name>\w+))"
+    r"\((?P<params>[^()]*)\)\s*\{\s*$"
+)
+
+
+@dataclass(frozen=True)
+class CPackage:
+    """What :func:`generate_c_package` wrote.
+
+    Attributes
+    ----------
+    directory : pathlib.Path
+    files : tuple of pathlib.Path
+        Every written file (the manifest included).
+    source_hash : str
+        SHA-256 of the controller source and header (the compile cache key's core).
+    sizes : dict
+        ``N_X``, ``N_REF``, ``N_A``, ``N_MEM``, ``N_THETA_U``, ``N_SENS``, ``N_Z``, ``N_LOG``.
+    sample_graph : str
+        ``"SX"`` or ``"MX"``: how the closed-loop sample was generated.
+    """
+
+    directory: Path
+    files: tuple[Path, ...]
+    source_hash: str
+    sizes: dict[str, int]
+    sample_graph: str
+
+
+def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
+    """Rebuild an SX Function with CasADi's common-subexpression elimination switched on."""
+    syms = f.sx_in()
+    outs = f.call(syms)
+    return ca.Function(
+        name or f.name(), syms, outs, f.name_in(), f.name_out(), {"cse": True}
+    )
+
+
+def _sample_function(params: ControllerParams, scenario: Scenario) -> tuple[ca.Function, str]:
+    sample = cse_function(sampled_step_function(params, scenario), "srwnn_casadi_sample")
+    return sample, "SX"
+
+
+def _silence_unused_parameters(source: str) -> str:
+    """Reference every parameter of every multi-line function definition once.
+
+    CasADi's generated bodies ignore some of their standard arguments (``iw``, ``w``,
+    ``mem``); ``-Wextra`` reports each. A ``(void)`` use is the portable C fix.
+    """
+    out = []
+    for line in source.splitlines():
+        out.append(line)
+        m = _DEF_RE.match(line)
+        if m is None or m.group("params").strip() in ("", "void"):
+            continue
+        names = []
+        for param in m.group("params").split(","):
+            tok = re.findall(r"\w+", param)
+            if tok:
+                names.append(tok[-1])
+        if names:
+            out.append("  " + " ".join(f"(void){n};" for n in names))
+    return "\n".join(out) + "\n"
+
+
+def _hex_array(values: np.ndarray) -> str:
+    # Hex floats (C99) are exact, so example_main starts from bit-identical weights.
+    return ",\n  ".join(float(v).hex() for v in np.asarray(values, dtype=float).reshape(-1))
+
+
+def _template(name: str) -> Template:
+    text = resources.files("srwnn.numeric").joinpath("templates", name).read_text()
+    return Template(text)
+
+
+def _check_target(out: Path, force: bool) -> None:
+    if out.exists() and not out.is_dir():
+        raise FileExistsError(f"out {str(out)!r} exists and is not a directory")
+    if out.is_dir() and any(out.iterdir()) and not (out / MANIFEST).is_file() and not force:
+        raise FileExistsError(
+            f"out {str(out)!r} is a non-empty directory srwnn did not write; "
+            "choose an empty one or pass --force"
+        )
+
+
+def generate_sources(
+    params: ControllerParams | None = None, scenario: Scenario | None = None
+) -> tuple[str, str, dict[str, int], str]:
+    """Generate the controller C source and header as strings (no files are left behind).
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Defaults to Section IV / Table 1.
+    scenario : Scenario, optional
+        The closed loop the sample and rollout integrate; the paper scenario by default.
+
+    Returns
+    -------
+    source, header : str
+    sizes : dict
+        The array sizes the header defines (see :class:`CPackage`).
+    sample_graph : {"SX", "MX"}
+    """
+    params = ControllerParams() if params is None else params
+    scenario = paper_scenario() if scenario is None else scenario
+    step = cse_function(controller_step_function(params), "srwnn_casadi_step")
+    sample, graph = _sample_function(params, scenario)
+    lay = controller_layout(params)
+    sl = state_layout(params)
+    recurrent = sl.recurrent
+    sizes = {
+        "N_X": N_INPUTS, "N_REF": 3, "N_A": lay.size, "N_MEM": lay.n_pairs, "N_THETA_U": 3,
+        "N_SENS": lay.n_pairs * lay.size if recurrent else 0, "N_Z": sl.size,
+        "N_LOG": len(LOG_FIELDS),
+    }
+    with tempfile.TemporaryDirectory(prefix="srwnn-cg-") as tmp:
+        gen = ca.CodeGenerator(f"{BASENAME}.c", dict(CODEGEN_OPTIONS))
+        gen.add(step)
+        gen.add(sample)
+        # CasADi writes into the current directory only when given a bare name.
+        gen.generate(str(tmp) + "/")
+        casadi_c = (Path(tmp) / f"{BASENAME}.c").read_text()
+        casadi_h = (Path(tmp) / f"{BASENAME}.h").read_text()
+    work = {
+        "STEP_SZ_IW": max(step.sz_iw(), 1), "STEP_SZ_W": max(step.sz_w(), 1),
+        "SAMPLE_SZ_IW": max(sample.sz_iw(), 1), "SAMPLE_SZ_W": max(sample.sz_w(), 1),
+    }
+    fields = dict(sizes)
+    fields.update(work)
+    fields["N_W"] = params.n_wavelets
+    fields["RECURRENT"] = int(recurrent)
+    fields["LOG_DEFINES"] = "\n".join(
+        f"#define SRWNN_LOG_{name.upper()} {i}" for i, name in enumerate(LOG_FIELDS)
+    )
+    fields["LOG_FIELDS"] = ", ".join(LOG_FIELDS)
+    fields["PARAMS"] = json.dumps(params.to_dict())
+    fields["SCENARIO"] = json.dumps(_scenario_dict(scenario))
+    if recurrent:
+        fields["SENS_IN"] = "\n    const double dmem_dA[SRWNN_N_SENS],"
+        fields["SENS_OUT"] = ",\n    double dmem_dA_next[SRWNN_N_SENS]"
+        fields["SENS_ARG"] = "\n  arg[5] = dmem_dA;"
+        fields["SENS_RES"] = "\n  res[4] = dmem_dA_next;"
+    else:
+        fields["SENS_IN"] = fields["SENS_OUT"] = fields["SENS_ARG"] = fields["SENS_RES"] = ""
+    api_h = _template("api.h.tmpl").substitute(fields)
+    api_c = _template("api.c.tmpl").substitute(fields)
+    header = api_h.replace("/*@CASADI_HEADER@*/", casadi_h)
+    source = (
+        _silence_unused_parameters(casadi_c)
+        + f'\n#include "{BASENAME}.h"\n'
+        + api_c
+    )
+    return source, header, sizes, graph
+
+
+def _scenario_dict(scenario: Scenario) -> dict[str, object]:
+    heading = getattr(scenario.heading, "__qualname__", repr(scenario.heading))
+    return {
+        "name": scenario.name, "disturbance": scenario.disturbance,
+        "horizon": scenario.horizon, "psi0": scenario.psi0, "r0": scenario.r0,
+        "substeps": scenario.substeps, "heading": f"{scenario.heading.__module__}.{heading}",
+    }
+
+
+def source_hash(source: str, header: str) -> str:
+    """SHA-256 (hex) of a controller source and header."""
+    h = hashlib.sha256()
+    h.update(source.encode())
+    h.update(b"\0")
+    h.update(header.encode())
+    return h.hexdigest()
+
+
+def generate_c_package(
+    out: str | Path,
+    params: ControllerParams | None = None,
+    scenario: Scenario | None = None,
+    *,
+    seed: int = 0,
+    force: bool = False,
+) -> CPackage:
+    """Write the C controller package into ``out``.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        Target directory; created if missing. A non-empty directory is refused unless it
+        holds the marker :data:`MANIFEST` of an earlier run (then it is regenerated) or
+        ``force`` is set.
+    params : ControllerParams, optional
+        Defaults to Section IV / Table 1.
+    scenario : Scenario, optional
+        Closed loop of the sample, rollout and example; the paper scenario by default.
+    seed : int
+        Seed of the initial weights that ``example_main.c`` starts from
+        (:func:`srwnn.numeric.initial.initial_weights`), the same draw as
+        ``srwnn simulate --seed``.
+    force : bool
+        Write into a non-empty directory srwnn did not write.
+
+    Returns
+    -------
+    CPackage
+
+    Raises
+    ------
+    FileExistsError
+        ``out`` is a file, or a non-empty foreign directory without ``force``.
+    ValueError
+        ``seed`` is not an integer >= 0.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    params = ControllerParams() if params is None else params
+    scenario = paper_scenario() if scenario is None else scenario
+    out = Path(out)
+    _check_target(out, force)
+    source, header, sizes, graph = generate_sources(params, scenario)
+    n_steps = require_count("n_steps", scenario.n_samples(params.T))
+    A0 = initial_weights(controller_layout(params), int(seed))
+    z0 = state_layout(params).pack([scenario.psi0, scenario.r0], A0)
+    fields = {
+        "Z0": _hex_array(z0), "N_STEPS": n_steps, "T_HEX": float(params.T).hex(),
+        "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
+        "BASENAME": BASENAME, "PARAMS": json.dumps(params.to_dict()),
+        "SCENARIO": json.dumps(_scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
+        "CASADI_VERSION": ca.__version__, "SAMPLE_GRAPH": graph,
+        **{k: v for k, v in sizes.items()},
+    }
+    texts = {
+        f"{BASENAME}.c": source,
+        f"{BASENAME}.h": header,
+        "example_main.c": _template("example_main.c.tmpl").substitute(fields),
+        "Makefile": _template("Makefile.tmpl").substitute(fields),
+        "README.md": _template("README.md.tmpl").substitute(fields),
+    }
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in PACKAGE_FILES:
+        path = out / name
+        path.write_text(texts[name])
+        written.append(path)
+    digest = source_hash(source, header)
+    manifest = {
+        "generator": "srwnn codegen", "casadi": ca.__version__, "files": list(PACKAGE_FILES),
+        "source_sha256": digest, "seed": int(seed), "sizes": sizes, "sample_graph": graph,
+        "params": params.to_dict(), "scenario": _scenario_dict(scenario),
+    }
+    (out / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n")
+    written.append(out / MANIFEST)
+    return CPackage(out, tuple(written), digest, sizes, graph)

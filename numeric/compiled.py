@@ -1,0 +1,337 @@
+"""Load the compiled C controller and call it from Python with typed, checked wrappers.
+
+:func:`build_controller` generates the package sources (:mod:`srwnn.numeric.codegen`),
+compiles them once per source hash (:mod:`srwnn.numeric.compile`) and loads the shared
+library with :mod:`ctypes`. :func:`compiled_rollout` is the drop-in replacement of
+``rollout_function(params, scenario, n_steps)(z0, t)`` that ``simulate(..., backend="c")``
+uses; :func:`compiled_rollout_batch` runs many initial states (a Monte Carlo) on several
+threads (ctypes releases the GIL during the call and the C functions are reentrant).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from srwnn.numeric.codegen import BASENAME, generate_sources, source_hash
+from srwnn.numeric.compile import OPT_FLAGS, cache_dir, compile_cached
+from srwnn.numeric.rollout import LOG_FIELDS
+from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.scenarios import Scenario, paper_scenario
+
+_DP = ctypes.POINTER(ctypes.c_double)
+_IP = ctypes.POINTER(ctypes.c_int)
+
+
+def _ptr(arr: np.ndarray | None) -> object:
+    return None if arr is None else arr.ctypes.data_as(_DP)
+
+
+def _vector(name: str, value: object, size: int) -> np.ndarray:
+    arr = np.ascontiguousarray(np.asarray(value, dtype=float).reshape(-1))
+    if arr.size != size:
+        raise ValueError(f"{name} must have {size} entries, got {arr.size}")
+    return arr
+
+
+@dataclass(frozen=True)
+class BatchRollout:
+    """Result of :meth:`CompiledController.rollout_batch` for ``n_batch`` initial states.
+
+    Attributes
+    ----------
+    z_final : numpy.ndarray
+        ``n_batch x n_z`` state after the last sample.
+    log_ms : numpy.ndarray
+        ``n_batch x len(LOG_FIELDS)`` mean over the samples of each log row squared;
+        ``log_ms[:, LOG_FIELDS.index("E1")]`` is each run's MSE(E1).
+    n_finite : numpy.ndarray of int
+        Samples before the first non-finite state (``n_steps`` for a run that stayed finite).
+    Z, LOG : numpy.ndarray or None
+        ``n_batch x n_z x n_steps`` and ``n_batch x len(LOG_FIELDS) x n_steps`` when asked
+        for (``full=True``).
+    """
+
+    z_final: np.ndarray
+    log_ms: np.ndarray
+    n_finite: np.ndarray
+    Z: np.ndarray | None = None
+    LOG: np.ndarray | None = None
+
+    @property
+    def mse(self) -> np.ndarray:
+        """Per-run mean squared tracking error ``mean(E1^2)``."""
+        return self.log_ms[:, LOG_FIELDS.index("E1")]
+
+
+class CompiledController:
+    """The compiled controller package, loaded with ctypes.
+
+    Parameters
+    ----------
+    library : pathlib.Path
+        Shared library built from :func:`srwnn.numeric.codegen.generate_sources` output.
+    sizes : dict
+        The array sizes of its header (``N_A``, ``N_Z``, ...).
+    params : ControllerParams
+    scenario : Scenario
+    digest : str
+        Source hash the library was built from.
+    """
+
+    def __init__(self, library: Path, sizes: dict[str, int], params: ControllerParams,
+                 scenario: Scenario, digest: str) -> None:
+        self.library = Path(library)
+        self.sizes = dict(sizes)
+        self.params = params
+        self.scenario = scenario
+        self.digest = digest
+        self.recurrent = sizes["N_SENS"] > 0
+        lib = ctypes.CDLL(str(self.library))
+        self._lib = lib
+        n_step_args = 9 + (2 if self.recurrent else 0)
+        lib.srwnn_step.argtypes = [_DP] * n_step_args
+        lib.srwnn_step.restype = ctypes.c_int
+        lib.srwnn_sample.argtypes = [_DP, ctypes.c_double, _DP, _DP]
+        lib.srwnn_sample.restype = ctypes.c_int
+        lib.srwnn_rollout.argtypes = [_DP, _DP, ctypes.c_int, _DP, _DP]
+        lib.srwnn_rollout.restype = ctypes.c_int
+        lib.srwnn_rollout_batch.argtypes = [
+            ctypes.c_int, _DP, _DP, ctypes.c_int, _DP, _DP, _DP, _DP, _IP,
+        ]
+        lib.srwnn_rollout_batch.restype = ctypes.c_int
+
+    @property
+    def n_z(self) -> int:
+        """Length of the closed-loop state."""
+        return self.sizes["N_Z"]
+
+    def step(self, x: object, ref: object, A: object, mem: object, theta_u: object,
+             dmem_dA: object | None = None) -> tuple[object, ...]:
+        """One controller sample, as ``controller_step_function(params)``.
+
+        Returns
+        -------
+        tuple
+            ``(delta, A_next, mem_next, theta_u_next)`` (floats / 1-D arrays); the recurrent
+            mode takes ``dmem_dA`` (``N_mem x N_A``) and adds ``dmem_dA_next``.
+        """
+        s = self.sizes
+        ins = [_vector("x", x, s["N_X"]), _vector("ref", ref, s["N_REF"]),
+               _vector("A", A, s["N_A"]), _vector("mem", mem, s["N_MEM"]),
+               _vector("theta_u", theta_u, s["N_THETA_U"])]
+        if self.recurrent:
+            if dmem_dA is None:
+                raise ValueError("dmem_dA is required in the recurrent gradient mode")
+            sens = np.asarray(dmem_dA, dtype=float)
+            # CasADi's column-major vec of the N_mem x N_A matrix.
+            ins.append(_vector("dmem_dA", sens.reshape(s["N_MEM"], s["N_A"]).T, s["N_SENS"])
+                       if sens.ndim == 2 else _vector("dmem_dA", sens, s["N_SENS"]))
+        outs = [np.zeros(1), np.zeros(s["N_A"]), np.zeros(s["N_MEM"]),
+                np.zeros(s["N_THETA_U"])]
+        if self.recurrent:
+            outs.append(np.zeros(s["N_SENS"]))
+        self._lib.srwnn_step(*map(_ptr, ins), *map(_ptr, outs))
+        result: list[object] = [float(outs[0][0]), *outs[1:4]]
+        if self.recurrent:
+            result.append(outs[4].reshape(s["N_A"], s["N_MEM"]).T.copy())
+        return tuple(result)
+
+    def sample(self, z: object, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """One closed-loop sample, as ``sampled_step_function(params, scenario)``."""
+        zv = _vector("z", z, self.n_z)
+        z_next, log = np.zeros(self.n_z), np.zeros(self.sizes["N_LOG"])
+        self._lib.srwnn_sample(_ptr(zv), float(t), _ptr(z_next), _ptr(log))
+        return z_next, log
+
+    def _times(self, t: object) -> np.ndarray:
+        tv = np.ascontiguousarray(np.asarray(t, dtype=float).reshape(-1))
+        if not np.all(np.isfinite(tv)):
+            raise ValueError(f"t must be finite, got {tv[~np.isfinite(tv)][:3].tolist()!r}")
+        return tv
+
+    def rollout(self, z0: object, t: object) -> tuple[np.ndarray, np.ndarray]:
+        """``len(t)`` samples from ``z0``; returns ``(Z, LOG)`` as ``rollout_function``."""
+        zv = _vector("z0", z0, self.n_z)
+        tv = self._times(t)
+        n = tv.size
+        Z = np.zeros((n, self.n_z))
+        LOG = np.zeros((n, self.sizes["N_LOG"]))
+        self._lib.srwnn_rollout(_ptr(zv), _ptr(tv), n, _ptr(Z), _ptr(LOG))
+        return np.ascontiguousarray(Z.T), np.ascontiguousarray(LOG.T)
+
+    def rollout_batch(self, z0: object, t: object, *, full: bool = False,
+                      threads: int | None = None) -> BatchRollout:
+        """Roll out every row of ``z0`` (``n_batch x n_z``) over the times ``t``.
+
+        Parameters
+        ----------
+        z0 : array_like
+            Initial states, one per row.
+        t : array_like
+            Sample times (shared by all runs).
+        full : bool
+            Also return every trajectory and log (memory: ``8 n_batch n_steps (n_z + 10)``
+            bytes).
+        threads : int, optional
+            Worker threads; ``os.cpu_count()`` by default.
+
+        Returns
+        -------
+        BatchRollout
+        """
+        Z0 = np.ascontiguousarray(np.asarray(z0, dtype=float))
+        if Z0.ndim != 2 or Z0.shape[1] != self.n_z:
+            raise ValueError(f"z0 must be n_batch x {self.n_z}, got shape {Z0.shape}")
+        tv = self._times(t)
+        n, b, n_log = tv.size, Z0.shape[0], self.sizes["N_LOG"]
+        threads = (os.cpu_count() or 1) if threads is None else require_count("threads", threads)
+        z_final = np.zeros((b, self.n_z))
+        sumsq = np.zeros((b, n_log))
+        n_fin = np.zeros(b, dtype=np.intc)
+        Z = np.zeros((b, n, self.n_z)) if full else None
+        LOG = np.zeros((b, n, n_log)) if full else None
+
+        def run(lo: int, hi: int) -> None:
+            self._lib.srwnn_rollout_batch(
+                hi - lo, _ptr(Z0[lo:hi]), _ptr(tv), n,
+                None if Z is None else _ptr(Z[lo:hi]),
+                None if LOG is None else _ptr(LOG[lo:hi]),
+                _ptr(z_final[lo:hi]), _ptr(sumsq[lo:hi]), n_fin[lo:hi].ctypes.data_as(_IP),
+            )
+
+        bounds = np.linspace(0, b, min(threads, max(b, 1)) + 1).astype(int)
+        chunks = [(int(lo), int(hi)) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)
+                  if hi > lo]
+        if len(chunks) <= 1:
+            for lo, hi in chunks:
+                run(lo, hi)
+        else:
+            with ThreadPoolExecutor(len(chunks)) as pool:
+                list(pool.map(lambda c: run(*c), chunks))
+        return BatchRollout(
+            z_final=z_final, log_ms=sumsq / max(n, 1), n_finite=n_fin.astype(int),
+            Z=None if Z is None else Z.transpose(0, 2, 1).copy(),
+            LOG=None if LOG is None else LOG.transpose(0, 2, 1).copy(),
+        )
+
+    def external(self, name: str = "srwnn_casadi_step") -> ca.Function:
+        """The generated CasADi function ``name`` loaded back with ``casadi.external``."""
+        if name not in ("srwnn_casadi_step", "srwnn_casadi_sample"):
+            raise ValueError(
+                f"name must be 'srwnn_casadi_step' or 'srwnn_casadi_sample', got {name!r}"
+            )
+        return ca.external(name, str(self.library))
+
+
+def write_sources(params: ControllerParams, scenario: Scenario) -> tuple[Path, dict, str]:
+    """Write the controller source and header under the cache, keyed by their hash.
+
+    Returns
+    -------
+    (directory, sizes, digest)
+    """
+    source, header, sizes, _ = generate_sources(params, scenario)
+    digest = source_hash(source, header)
+    src_dir = cache_dir() / f"src-{digest[:16]}"
+    src_dir.mkdir(parents=True, exist_ok=True)
+    for name, text in ((f"{BASENAME}.c", source), (f"{BASENAME}.h", header)):
+        path = src_dir / name
+        if not path.is_file() or path.read_text() != text:
+            tmp = path.with_suffix(path.suffix + f".{os.getpid()}.tmp")
+            tmp.write_text(text)
+            os.replace(tmp, path)
+    return src_dir, sizes, digest
+
+
+# The scenario's heading callable is not part of its equality; its id joins the key.
+@functools.lru_cache(maxsize=32)
+def _build_cached(params: ControllerParams, scenario: Scenario, heading_id: int,
+                  opt: tuple[str, ...]) -> CompiledController:
+    src_dir, sizes, digest = write_sources(params, scenario)
+    lib = compile_cached(
+        [src_dir / f"{BASENAME}.c", src_dir / f"{BASENAME}.h"], opt=opt,
+        name=f"{BASENAME}-nw{params.n_wavelets}",
+    )
+    return CompiledController(lib, sizes, params, scenario, digest)
+
+
+def build_controller(params: ControllerParams | None = None, scenario: Scenario | None = None,
+                     *, opt: Sequence[str] = OPT_FLAGS) -> CompiledController:
+    """Generate, compile (cached) and load the C controller of ``params`` and ``scenario``.
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Defaults to Section IV / Table 1.
+    scenario : Scenario, optional
+        The closed loop of the sample and rollout; the paper scenario by default.
+    opt : sequence of str
+        Optimisation flags (:data:`srwnn.numeric.compile.OPT_FLAGS` by default).
+
+    Returns
+    -------
+    CompiledController
+
+    Raises
+    ------
+    srwnn.symbolic.errors.CompilationError
+        If the compiler is missing or fails.
+    """
+    params = ControllerParams() if params is None else params
+    scenario = paper_scenario() if scenario is None else scenario
+    return _build_cached(params, scenario, id(scenario.heading), tuple(opt))
+
+
+def compiled_rollout(
+    params: ControllerParams, scenario: Scenario, n_steps: int
+) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """The compiled counterpart of ``rollout_function(params, scenario, n_steps)``.
+
+    Returns
+    -------
+    callable
+        ``(z0[n_z], t[n_steps]) -> (Z[n_z, n_steps], LOG[len(LOG_FIELDS), n_steps])``;
+        ``t`` may also be ``1 x n_steps``.
+    """
+    n_steps = require_count("n_steps", n_steps)
+    ctrl = build_controller(params, scenario)
+
+    def rollout(z0: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        tv = np.asarray(t, dtype=float).reshape(-1)
+        if tv.size != n_steps:
+            raise ValueError(f"t must have {n_steps} entries, got {tv.size}")
+        return ctrl.rollout(z0, tv)
+
+    return rollout
+
+
+def compiled_rollout_batch(
+    params: ControllerParams, scenario: Scenario, n_steps: int
+) -> Callable[..., BatchRollout]:
+    """Batched compiled rollouts for a Monte Carlo over initial states.
+
+    Returns
+    -------
+    callable
+        ``(z0[n_batch, n_z], t[n_steps], *, full=False, threads=None) -> BatchRollout``.
+    """
+    n_steps = require_count("n_steps", n_steps)
+    ctrl = build_controller(params, scenario)
+
+    def rollout_batch(z0: np.ndarray, t: np.ndarray, *, full: bool = False,
+                      threads: int | None = None) -> BatchRollout:
+        tv = np.asarray(t, dtype=float).reshape(-1)
+        if tv.size != n_steps:
+            raise ValueError(f"t must have {n_steps} entries, got {tv.size}")
+        return ctrl.rollout_batch(z0, tv, full=full, threads=threads)
+
+    return rollout_batch
