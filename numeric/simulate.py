@@ -309,10 +309,10 @@ def _z_names(params: ControllerParams) -> list[str]:
 
 
 def _check(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: np.ndarray,
-           t: np.ndarray, seed: int | None) -> None:
+           t: np.ndarray, seed: int | None, dt: float | None = None) -> None:
     # The state after sample n belongs to t_{n+1}; check it beside the log of t_n.
     hit_log = first_divergence(LOG_FIELDS, LOG, t)
-    hit_z = first_divergence(_z_names(params), Z, t + params.T)
+    hit_z = first_divergence(_z_names(params), Z, t + (params.T if dt is None else dt))
     hits = [h for h in (hit_log, hit_z) if h is not None]
     if hits:
         signal, time, value = min(hits, key=lambda h: h[1])

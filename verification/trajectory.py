@@ -1,0 +1,483 @@
+"""Lyapunov's V3 (eq. 27) along real trajectories of the matched case: checks that can fail.
+
+In the matched case (:mod:`srwnn.symbolic.teacher`) the plant's uncertainty is a static
+teacher network ``Omega = Omega_hat(x | A*)``, so ``A~ = A* - A_hat``, the remainder
+``alpha`` of eq. (22) and ``V3`` are computable at every instant. Three experiments:
+
+(a) :func:`check_continuous_decrease`: continuous mode, ``beta = 0``, no saturation. V3 must
+    not increase beyond the integrator's error (estimated by halving the step), and the
+    measured ``dV3/dt`` (central differences) must match the derived one (CasADi AD of
+    eq. 27 along the closed loop, eq. 22 for Omega).
+(b) :func:`check_boundary_layer_bound`: continuous, ``beta > 0``: the increase of V3 over
+    every step stays below the derived bound
+    ``V3_dot <= -K1 E1^2 - K2 E2^2 + delta_u_hat |E2| beta / (|E2| + beta)``, itself obtained
+    by AD as the derived ``V3_dot`` at the worst admissible ``alpha = delta_u sign(E2)``.
+(c) :func:`sampled_attribution`: the paper's sampled controller with saturation: every sample
+    interval over which V3 rises is attributed to its largest cause (boundary layer,
+    ``|alpha| > delta_u``, saturation, sampling).
+
+``theta_u*`` (the unknown bound weights of Assumption 4) is part of V3; by default the checks
+take the smallest constant bound along the trajectory, ``theta_u* = [max |alpha|, 0, 0]``,
+which satisfies Assumption 4 there (docs/paper-notes.md, "Lyapunov along trajectories").
+
+The derived expressions always come from the *correct* design of ``params``; the trajectory
+may come from another graph (a deliberately wrong design), which is how the tests make the
+checks fail.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import casadi as ca
+import numpy as np
+
+from srwnn.numeric.continuous import Trajectory, rollout
+from srwnn.numeric.initial import initial_weights
+from srwnn.numeric.rollout import state_layout
+from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
+from srwnn.symbolic.lyapunov import v3
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plant import paper_disturbance, split_plant
+from srwnn.symbolic.reference import reference_triple
+from srwnn.symbolic.scenarios import Scenario, paper_scenario
+from srwnn.symbolic.teacher import TeacherPlant, taylor_remainder, teacher_plant
+
+#: Seed of the default teacher weights A* (the estimator's A_hat(0) uses ``seed``).
+TEACHER_SEED = 12345
+
+#: Causes a V3 increase of the sampled loop is attributed to, in report order.
+CAUSES = ("boundary layer", "|alpha| > delta_u", "saturation", "sampling")
+
+#: A controller design: builds the graph that runs from the parameters.
+Design = Callable[[ControllerParams], ControllerGraph]
+
+
+@dataclass(frozen=True)
+class TrajectoryCheck:
+    """Outcome of one check along a trajectory (same fields as the other checks).
+
+    Attributes
+    ----------
+    name : str
+    passed : bool
+    figure : float
+        The headline number (e.g. the largest V3 increase).
+    detail : dict
+        Everything else measured, JSON-friendly.
+    """
+
+    name: str
+    passed: bool
+    figure: float
+    detail: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-friendly form."""
+        return {"name": self.name, "passed": bool(self.passed), "figure": float(self.figure),
+                "detail": self.detail}
+
+
+def vdot3_ad_function(params: ControllerParams) -> ca.Function:
+    """V3 (eq. 27) and its time derivative along the closed loop, by CasADi AD.
+
+    The plant enters through eq. (22): ``x2_dot = F_bar + B_bar delta + Omega_hat + A~^T
+    dOmega_hat/dA_hat + alpha``, with ``delta`` the unsaturated eq. (24) and the adaptation
+    laws (25)-(26) of ``params``' design; ``alpha`` is free.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star, alpha) -> (v3, vdot3)``,
+        the interface of ``srwnn.symbolic.error_dynamics.vdot3_function``.
+    """
+    g = controller_graph(replace(params, delta_max=math.inf))
+    s = g.symbols
+    lay = controller_layout(params)
+    A_star = ca.SX.sym("A_star", lay.size)
+    th_star = ca.SX.sym("theta_u_star", 3)
+    alpha = ca.SX.sym("alpha")
+    nominal = split_plant(params.plant_split).nominal
+    omega = g.omega_hat + ca.dot(A_star - s.A, g.domega_dA) + alpha  # eq. (22)
+    x_dot = ca.vertcat(s.x[1], nominal.F(s.x[1]) + nominal.b * g.law.delta_unsat + omega)
+    ref_dot = ca.vertcat(s.ref[1], s.ref[2], 0)  # E1, E2 never read psi_d_ddot
+    V = v3(g.law.E1, g.law.E2, A_star - s.A, s.theta_u - th_star,
+           lambda1=params.lambda1, lambda2=params.lambda2)
+    state = ca.vertcat(s.x, s.ref, s.A, s.theta_u)
+    rate = ca.vertcat(x_dot, ref_dot, g.A_dot, g.theta_u_dot)
+    Vdot = ca.mtimes(ca.jacobian(V, state), rate)
+    ins = [s.x, s.ref, s.A, s.mem, s.theta_u, A_star, th_star, alpha]
+    names = ["x", "ref", "A_hat", "mem", "theta_u_hat", "A_star", "theta_u_star", "alpha"]
+    if s.dmem_dA is not None:
+        raise ValueError("gradient must be 'truncated' for the V3 checks, got 'recurrent'")
+    return ca.Function("vdot3_ad", ins, [V, Vdot], names, ["v3", "vdot3"])
+
+
+def _signals_function(params: ControllerParams, scenario: Scenario, plant: object
+                      ) -> ca.Function:
+    """``(z, t, A*, theta*) -> [V3, Vdot3, alpha, E1, E2, delta_u_hat, Lambda_u]`` per point."""
+    g = controller_graph(replace(params, delta_max=math.inf))
+    s = g.symbols
+    sl = state_layout(params).slices
+    lay = controller_layout(params)
+    z = ca.SX.sym("z", state_layout(params).size)
+    t = ca.SX.sym("t")
+    A_star = ca.SX.sym("A_star", lay.size)
+    th_star = ca.SX.sym("theta_u_star", 3)
+    x, A, mem, th = z[sl["x"]], z[sl["A"]], z[sl["mem"]], z[sl["theta_u"]]
+    ref = reference_triple(t, scenario.heading)
+    inner = ca.Function("inner", [s.x, s.ref, s.A, s.mem, s.theta_u],
+                        [g.omega_hat, g.domega_dA, g.law.E1, g.law.E2, g.law.delta_u_hat,
+                         g.law.Lambda_u])
+    omega_hat, dOdA, E1, E2, du_hat, lam = inner(x, ref, A, mem, th)
+    d_r = paper_disturbance(t, x[1]) if scenario.disturbance else 0
+    alpha = taylor_remainder(plant.uncertainty(x, 0, d_r), omega_hat, dOdA, A, A_star)
+    V, Vdot = vdot3_ad_function(params)(x, ref, A, mem, th, A_star, th_star, alpha)
+    out = ca.vertcat(V, Vdot, alpha, E1, E2, du_hat, lam)
+    return ca.Function("v3_signals", [z, t, A_star, th_star], [out])
+
+
+@dataclass(frozen=True)
+class LyapunovTrace:
+    """V3 and the quantities around it at every grid point of a trajectory.
+
+    Attributes
+    ----------
+    t, V3, Vdot3, alpha, E1, E2, delta_u_hat, delta_u_star : numpy.ndarray
+        ``Vdot3`` is the derived derivative at the true ``alpha``; ``delta_u_star`` is
+        ``theta_u*^T Lambda_u``.
+    theta_u_star : numpy.ndarray
+    A_star : numpy.ndarray
+    trajectory : Trajectory
+    """
+
+    t: np.ndarray
+    V3: np.ndarray
+    Vdot3: np.ndarray
+    alpha: np.ndarray
+    E1: np.ndarray
+    E2: np.ndarray
+    delta_u_hat: np.ndarray
+    delta_u_star: np.ndarray
+    theta_u_star: np.ndarray
+    A_star: np.ndarray
+    trajectory: Trajectory = field(repr=False)
+
+    @property
+    def largest_increase(self) -> float:
+        """Largest rise of V3 between consecutive grid points (<= 0 if it never rises)."""
+        return float(np.max(np.diff(self.V3)))
+
+
+def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
+                   theta_u_star: object | None = None) -> LyapunovTrace:
+    """Evaluate V3, its derived derivative and alpha along ``traj``.
+
+    Parameters
+    ----------
+    traj : Trajectory
+    plant : TeacherPlant
+        The plant the trajectory ran on (gives the true Omega, hence alpha).
+    A_star : array_like
+        Optimal weights of eq. (21) (the teacher's).
+    theta_u_star : array_like, optional
+        Bound weights of Assumption 4; default ``[max |alpha|, 0, 0]`` along ``traj``.
+    """
+    params, sc = traj.params, traj.scenario
+    f = _signals_function(params, sc, plant)
+    n = traj.t.size
+    A_star = np.asarray(A_star, dtype=float).reshape(-1)
+    fm = f.map(n)
+    probe = np.asarray(fm(traj.Z, traj.t[None, :], A_star, np.zeros(3)))
+    alpha = probe[2]
+    if theta_u_star is None:
+        theta_u_star = np.array([np.max(np.abs(alpha)), 0.0, 0.0])
+    theta_u_star = np.asarray(theta_u_star, dtype=float).reshape(3)
+    out = np.asarray(fm(traj.Z, traj.t[None, :], A_star, theta_u_star))
+    lam = out[6:9]
+    return LyapunovTrace(
+        t=traj.t, V3=out[0], Vdot3=out[1], alpha=out[2], E1=out[3], E2=out[4],
+        delta_u_hat=out[5], delta_u_star=theta_u_star @ lam, theta_u_star=theta_u_star,
+        A_star=A_star, trajectory=traj,
+    )
+
+
+def _matched(params: ControllerParams, scenario: Scenario | None, seed: int,
+             A_star: object | None) -> tuple[Scenario, TeacherPlant, np.ndarray]:
+    sc = paper_scenario(False) if scenario is None else scenario
+    lay = controller_layout(params)
+    A_star = initial_weights(lay, TEACHER_SEED) if A_star is None else np.asarray(A_star)
+    return sc, teacher_plant(params, A_star), np.asarray(A_star, dtype=float).reshape(-1)
+
+
+def continuous_matched_run(
+    params: ControllerParams, *, seed: int = 0, A_star: object | None = None,
+    scenario: Scenario | None = None, graph: ControllerGraph | None = None,
+    h: float = 2e-3, horizon: float | None = None, theta_u_star: object | None = None,
+) -> LyapunovTrace:
+    """Run the matched case in the continuous mode and trace V3 along it."""
+    sc, plant, A_star = _matched(params, scenario, seed, A_star)
+    if horizon is not None:
+        sc = replace(sc, horizon=horizon)
+    traj = rollout(params, sc, mode="continuous", seed=seed, plant=plant, graph=graph, h=h)
+    return lyapunov_trace(traj, plant, A_star, theta_u_star)
+
+
+def check_continuous_decrease(
+    params: ControllerParams | None = None, *, seed: int = 0, A_star: object | None = None,
+    scenario: Scenario | None = None, design: Design | None = None,
+    h: float = 2e-3, horizon: float = 20.0, safety: float = 10.0,
+    vdot_rtol: float = 0.02,
+) -> TrajectoryCheck:
+    """Case (a): continuous mode, ``beta = 0``, no saturation: V3 never increases.
+
+    The integrator's error is estimated by running again at ``h / 2`` and comparing V3 on the
+    common grid; the check passes when (i) the largest increase of V3 between grid points is
+    at most ``safety`` times that error estimate, and (ii) the central-difference dV3/dt
+    matches the derived V3_dot within ``vdot_rtol`` of ``max |V3_dot|`` (median over the
+    grid, so isolated switching instants of ``sign(E2)`` do not decide it).
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        ``beta`` and ``delta_max`` are overridden (0 and inf).
+    design : callable, optional
+        ``design(params) -> ControllerGraph``: the design that runs (default: the correct
+        one), called with the overridden params.
+    """
+    params = replace(ControllerParams() if params is None else params, beta=0.0,
+                     delta_max=math.inf)
+    graph = None if design is None else design(params)
+    kw = dict(seed=seed, A_star=A_star, scenario=scenario, graph=graph, horizon=horizon)
+    tr = continuous_matched_run(params, h=h, **kw)
+    fine = continuous_matched_run(params, h=h / 2, theta_u_star=tr.theta_u_star, **kw)
+    int_err = float(np.max(np.abs(fine.V3[::2] - tr.V3)))
+    floor = 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))
+    allowed = safety * int_err + floor
+    inc = tr.largest_increase
+    measured = (tr.V3[2:] - tr.V3[:-2]) / (2 * tr.trajectory.dt)
+    derived = tr.Vdot3[1:-1]
+    scale = float(np.max(np.abs(derived))) or 1.0
+    mismatch = np.abs(measured - derived) / scale
+    med, worst = float(np.median(mismatch)), float(np.max(mismatch))
+    passed = inc <= allowed and med <= vdot_rtol
+    other = _crosscheck_issue3_vdot(params, tr)
+    return TrajectoryCheck(
+        name="V3 non-increasing, continuous, beta = 0 (case a)",
+        passed=bool(passed), figure=inc,
+        detail={"largest_increase": inc, "integrator_error": int_err, "allowed": allowed,
+                "V3_start": float(tr.V3[0]), "V3_end": float(tr.V3[-1]),
+                "vdot_mismatch_median": med, "vdot_mismatch_max": worst,
+                "theta_u_star": [float(v) for v in tr.theta_u_star], "h": h,
+                "horizon": horizon, "seed": seed, "issue3_vdot3_max_difference": other},
+    )
+
+
+def check_boundary_layer_bound(
+    params: ControllerParams | None = None, *, seed: int = 0, A_star: object | None = None,
+    scenario: Scenario | None = None, design: Design | None = None,
+    h: float = 2e-3, horizon: float = 20.0, safety: float = 10.0,
+) -> TrajectoryCheck:
+    """Case (b): continuous, ``beta > 0`` (default Table 1's 0.7), no saturation.
+
+    Over every grid step, ``V3(t+h) - V3(t) <= h max(bound(t), bound(t+h)) + tol`` where
+    ``bound`` is the derived V3_dot at the worst admissible ``alpha = delta_u* sign(E2)``
+    and ``tol`` is ``safety`` times the integrator's error (step halving).
+    """
+    params = replace(ControllerParams() if params is None else params, delta_max=math.inf)
+    if params.beta <= 0:
+        raise ValueError(f"beta must be > 0 for the boundary-layer check, got {params.beta!r}")
+    graph = None if design is None else design(params)
+    kw = dict(seed=seed, A_star=A_star, scenario=scenario, graph=graph, horizon=horizon)
+    tr = continuous_matched_run(params, h=h, **kw)
+    fine = continuous_matched_run(params, h=h / 2, theta_u_star=tr.theta_u_star, **kw)
+    int_err = float(np.max(np.abs(fine.V3[::2] - tr.V3)))
+    bound = _worst_case_bound(tr)
+    dt = tr.trajectory.dt
+    slack = dt * np.maximum(bound[:-1], bound[1:]) - np.diff(tr.V3)
+    tol = safety * int_err + 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))
+    worst = float(-np.min(slack))
+    crosscheck = _crosscheck_issue3_bound(params, tr, bound)
+    return TrajectoryCheck(
+        name="V3 increase within the boundary-layer bound, beta > 0 (case b)",
+        passed=bool(worst <= tol), figure=worst,
+        detail={"largest_violation": worst, "tolerance": tol, "integrator_error": int_err,
+                "largest_increase": tr.largest_increase, "beta": params.beta,
+                "bound_max": float(np.max(bound)), "issue3_bound_max_difference": crosscheck,
+                "theta_u_star": [float(v) for v in tr.theta_u_star], "horizon": horizon,
+                "seed": seed},
+    )
+
+
+def _worst_case_bound(tr: LyapunovTrace) -> np.ndarray:
+    """Derived V3_dot at ``alpha = delta_u* sign(E2)`` (the worst case of Assumption 4)."""
+    traj = tr.trajectory
+    params, sc = traj.params, traj.scenario
+    sl = state_layout(params).slices
+    f = vdot3_ad_function(params)
+    t = ca.SX.sym("t")
+    ref = ca.Function("r", [t], [reference_triple(t, sc.heading)]).map(traj.t.size)
+    refs = np.asarray(ref(traj.t[None, :]))
+    worst = tr.delta_u_star * np.sign(tr.E2)
+    _, vd = f.map(traj.t.size)(traj.Z[sl["x"]], refs, traj.Z[sl["A"]], traj.Z[sl["mem"]],
+                               traj.Z[sl["theta_u"]], tr.A_star, tr.theta_u_star,
+                               worst[None, :])
+    return np.asarray(vd).ravel()
+
+
+def _crosscheck_issue3_vdot(params: ControllerParams, tr: LyapunovTrace) -> float | None:
+    """Largest difference between :func:`vdot3_ad_function` and
+    ``error_dynamics.vdot3_function`` (derived independently) along ``tr``, if it exists."""
+    try:
+        from srwnn.symbolic.error_dynamics import vdot3_function
+    except ImportError:
+        return None
+    traj = tr.trajectory
+    sl = state_layout(traj.params).slices
+    t = ca.SX.sym("t")
+    refs = np.asarray(ca.Function("r", [t], [reference_triple(t, traj.scenario.heading)])
+                      .map(traj.t.size)(traj.t[None, :]))
+    try:
+        _, vd = vdot3_function(traj.params).map(traj.t.size)(
+            traj.Z[sl["x"]], refs, traj.Z[sl["A"]], traj.Z[sl["mem"]], traj.Z[sl["theta_u"]],
+            tr.A_star, tr.theta_u_star, tr.alpha[None, :])
+    except Exception:  # a changed interface must not break the check itself
+        return None
+    return float(np.max(np.abs(np.asarray(vd).ravel() - tr.Vdot3)))
+
+
+def _crosscheck_issue3_bound(params: ControllerParams, tr: LyapunovTrace,
+                             bound: np.ndarray) -> float | None:
+    """Largest difference to ``error_dynamics.vdot3_bound_function`` if it exists."""
+    try:
+        from srwnn.symbolic.error_dynamics import vdot3_bound_function
+    except ImportError:
+        return None
+    try:
+        fb = vdot3_bound_function(params).map(tr.t.size)
+        other = np.asarray(fb(tr.E1[None, :], tr.E2[None, :], tr.delta_u_hat[None, :])).ravel()
+    except Exception:  # a changed interface must not break the check itself
+        return None
+    return float(np.max(np.abs(other - bound)))
+
+
+@dataclass(frozen=True)
+class RiseInterval:
+    """A run of consecutive sample intervals over which V3 rose."""
+
+    start: float
+    end: float
+    increase: float
+    cause: str
+    samples: int
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-friendly form."""
+        return {"start": self.start, "end": self.end, "increase": self.increase,
+                "cause": self.cause, "samples": self.samples}
+
+
+@dataclass(frozen=True)
+class Attribution:
+    """Case (c): where and why V3 rises in the sampled, saturated loop.
+
+    Attributes
+    ----------
+    intervals : list of RiseInterval
+    rise_by_cause : dict
+        Total rise of V3 attributed to each of :data:`CAUSES`.
+    samples_by_cause : dict
+        Number of rising sample intervals per cause.
+    trace : LyapunovTrace
+    """
+
+    intervals: list[RiseInterval]
+    rise_by_cause: dict[str, float]
+    samples_by_cause: dict[str, int]
+    trace: LyapunovTrace = field(repr=False)
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-friendly form (intervals capped at 50)."""
+        return {"n_intervals": len(self.intervals),
+                "rise_by_cause": self.rise_by_cause,
+                "samples_by_cause": self.samples_by_cause,
+                "V3_start": float(self.trace.V3[0]), "V3_end": float(self.trace.V3[-1]),
+                "intervals": [iv.to_dict() for iv in self.intervals[:50]]}
+
+
+def sampled_attribution(
+    params: ControllerParams | None = None, *, seed: int = 0, A_star: object | None = None,
+    scenario: Scenario | None = None, design: Design | None = None,
+    theta_u_star: object | None = None,
+) -> Attribution:
+    """Case (c): sampled mode with saturation; attribute every rise of V3 to a cause.
+
+    Over the sample interval ``[t_k, t_k + T)`` the rise ``dV = V3(t_{k+1}) - V3(t_k)`` is
+    split, with the derived expressions at ``t_k``, into
+    ``T * delta_u_hat |E2| beta/(|E2|+beta)`` (boundary layer),
+    ``T * (E2 alpha - delta_u* |E2|)`` (``|alpha| > delta_u``),
+    ``T * E2 B_bar (delta - delta_unsat)`` (saturation) and the rest of ``dV`` beyond the
+    continuous-time rate (sampling: the zero-order hold, the Euler step of eqs. 25-26 and the
+    memory's delay). The cause is the largest positive part.
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Default Table 1 (``beta = 0.7``, ``delta_max = 0.5``).
+    scenario : Scenario, optional
+        Default the paper scenario without disturbance (the matched case).
+    """
+    params = ControllerParams() if params is None else params
+    sc, plant, A_star = _matched(params, scenario, seed, A_star)
+    graph = None if design is None else design(params)
+    traj = rollout(params, sc, mode="sampled", seed=seed, plant=plant, graph=graph)
+    tr = lyapunov_trace(traj, plant, A_star, theta_u_star)
+    T = params.T
+    E2 = tr.E2[:-1]
+    dV = np.diff(tr.V3)
+    b = params.beta
+    bl = T * tr.delta_u_hat[:-1] * np.abs(E2) * (b / (np.abs(E2) + b) if b > 0 else 0.0)
+    ex = T * (E2 * tr.alpha[:-1] - tr.delta_u_star[:-1] * np.abs(E2))
+    B = split_plant(params.plant_split).nominal.b
+    sat = T * E2 * B * (traj.log("delta") - traj.log("delta_unsat"))
+    samp = dV - T * tr.Vdot3[:-1] - sat
+    parts = np.vstack([bl, ex, sat, samp])
+    tol = 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))
+    rising = dV > tol
+    cause_idx = np.argmax(parts, axis=0)
+    rise_by = {c: 0.0 for c in CAUSES}
+    count_by = {c: 0 for c in CAUSES}
+    intervals: list[RiseInterval] = []
+    k = 0
+    n = dV.size
+    while k < n:
+        if not rising[k]:
+            k += 1
+            continue
+        j = k
+        while j < n and rising[j]:
+            rise_by[CAUSES[cause_idx[j]]] += float(dV[j])
+            count_by[CAUSES[cause_idx[j]]] += 1
+            j += 1
+        seg = parts[:, k:j].clip(min=0).sum(axis=1)
+        intervals.append(RiseInterval(start=float(tr.t[k]), end=float(tr.t[j]),
+                                      increase=float(dV[k:j].sum()),
+                                      cause=CAUSES[int(np.argmax(seg))], samples=j - k))
+        k = j
+    return Attribution(intervals, rise_by, count_by, tr)
+
+
+def run_trajectory_checks(params: ControllerParams | None = None, *, quick: bool = False
+                          ) -> list[TrajectoryCheck]:
+    """Cases (a) and (b) at ``params`` (Table 1 by default); ``quick`` shortens the horizon."""
+    horizon = 5.0 if quick else 20.0
+    return [check_continuous_decrease(params, horizon=horizon),
+            check_boundary_layer_bound(params, horizon=horizon)]
+
+
+def flipped_adaptation_graph(params: ControllerParams) -> ControllerGraph:
+    """The design with the sign of eq. (25) flipped: a deliberately wrong design."""
+    g = controller_graph(params)
+    return replace(g, A_dot=-g.A_dot, A_next=g.symbols.A - params.T * g.A_dot)
