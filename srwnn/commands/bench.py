@@ -3,17 +3,80 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 
 HELP = "benchmark the compiled controller"
-DESCRIPTION = HELP + " (not built yet)."
+DESCRIPTION = """\
+Time the generated C controller against its alternatives, all in the same run (ratios are
+meaningful within one run only; the figures are medians of --repeats timings):
+
+  step_ns           ns per compiled srwnn_step, by N_w (a C loop times it, no Python)
+  floor_ns          the same loop over benchmarks/floor_step_nw1.c, a hand-fused N_w = 1 step
+  casadi_call_ns    the CasADi step Function called from Python, f(x, ref, A, mem, theta_u)
+  casadi_buffer_ns  the same Function through Function.buffer() (CasADi VM, preset buffers)
+  rollout_s         the compiled rollout of the paper scenario (600 samples, 10 RK4 substeps)
+  python_control_s  control.input_output_response on the same closed loop (a discrete nlsys)
+  compile_s         seconds of gcc -O3 on the generated source, by N_w (uncached)
+
+Also: codegen_s (CasADi generation, by N_w), monte_carlo_s for monte_carlo_n rollouts on all
+cores, step_exponent (log-log slope of step_ns over N_w; step_exponent_large over N_w >= 8),
+floor_rel_error (the floor against CasADi's VM), ratios and targets (issue 5's targets,
+true/false, null when not measured).
+
+example:
+  srwnn bench --json            full run, N_w = 1..64, about a minute
+  srwnn bench --quick --json    smoke run, N_w = 1, 2, 4, a few seconds
+"""
+
+
+def _wavelet_list(text: str) -> list[int]:
+    try:
+        values = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"wavelets must be integers, got {text!r}") from None
+    if not values or min(values) < 1:
+        raise argparse.ArgumentTypeError(f"wavelets must be integers >= 1, got {text!r}")
+    return values
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    parser.add_argument("--quick", action="store_true",
+                        help="smoke run: N_w = 1, 2, 4, 3 repeats, 200 Monte Carlo rollouts")
+    parser.add_argument("--wavelets", type=_wavelet_list, default=None, metavar="LIST",
+                        help="comma-separated N_w values (default 1,2,4,8,16,32,64)")
+    parser.add_argument("--repeats", type=int, default=None,
+                        help="timings per figure (default 5; 3 with --quick)")
+    parser.add_argument("--monte-carlo", type=int, default=None, metavar="N",
+                        help="rollouts of the Monte Carlo timing (default 10000; 0 skips)")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Not built yet: say so in one line and exit 2."""
-    print("srwnn bench: not built yet", file=sys.stderr)
-    return 2
+    """Run the benchmarks; print JSON or a table."""
+    from srwnn.numeric.benchmarking import WAVELETS, run_benchmarks
+
+    wavelets = args.wavelets or ([1, 2, 4] if args.quick else list(WAVELETS))
+    repeats = args.repeats if args.repeats is not None else (3 if args.quick else 5)
+    if repeats < 1:
+        raise ValueError(f"repeats must be >= 1, got {repeats!r}")
+    mc = args.monte_carlo if args.monte_carlo is not None else (200 if args.quick else 10_000)
+    if mc < 0:
+        raise ValueError(f"monte-carlo must be >= 0, got {mc!r}")
+    res = run_benchmarks(
+        wavelets, repeats=repeats, step_iters=50_000 if args.quick else 200_000,
+        monte_carlo=mc, log=lambda msg: print(f"srwnn bench: {msg}", file=sys.stderr),
+    )
+    if args.json:
+        print(json.dumps(res, indent=1))
+        return 0
+    print("N_w   step_ns   compile_s")
+    for key, ns in res["step_ns"].items():
+        print(f"{key:>3} {ns:9.1f} {res['compile_s'][key]:11.2f}")
+    for key in ("floor_ns", "casadi_call_ns", "casadi_buffer_ns", "rollout_s",
+                "python_control_s", "monte_carlo_s", "step_exponent", "step_exponent_large"):
+        print(f"{key}: {res[key]}")
+    for key, ok in res["targets"].items():
+        print(f"target {key}: {'met' if ok else ('not measured' if ok is None else 'MISSED')}")
+    return 0
