@@ -1,0 +1,156 @@
+"""Lyapunov checks along trajectories: they pass on the design and FAIL on wrong designs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from srwnn.numeric.initial import initial_weights
+from srwnn.symbolic.controller import controller_graph, controller_layout
+from srwnn.symbolic.params import ControllerParams
+from srwnn.verification.trajectory import (
+    CAUSES,
+    check_boundary_layer_bound,
+    check_continuous_decrease,
+    continuous_matched_run,
+    flipped_adaptation_graph,
+    run_trajectory_checks,
+    sampled_attribution,
+    vdot3_ad_function,
+)
+
+H = 5.0  # s of simulated time per check in the tests
+
+
+def _no_theta_u_adaptation(params: ControllerParams):
+    """Wrong design: eq. (26) dropped (the error-bound estimate never grows)."""
+    g = controller_graph(params)
+    zero = 0 * g.theta_u_dot
+    return replace(g, theta_u_dot=zero, theta_u_next=g.symbols.theta_u + zero)
+
+
+def _wrong_gradient(params: ControllerParams):
+    """Wrong design: eq. (25) with the gradient of the weights reversed in order."""
+    g = controller_graph(params)
+    wrong = g.domega_dA[::-1]
+    A_dot = params.lambda1 * wrong * g.law.E2
+    return replace(g, A_dot=A_dot, A_next=g.symbols.A + params.T * A_dot)
+
+
+def test_case_a_passes_on_the_design() -> None:
+    res = check_continuous_decrease(horizon=H)
+    assert res.passed, res.detail
+    assert res.figure <= res.detail["allowed"]
+    assert res.detail["V3_end"] < res.detail["V3_start"]
+    assert res.detail["vdot_mismatch_median"] < 1e-3
+
+
+@pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient])
+def test_case_a_fails_on_a_wrong_adaptation_law(design) -> None:
+    res = check_continuous_decrease(horizon=H, design=design)
+    assert not res.passed
+    assert res.figure > res.detail["allowed"]
+
+
+@pytest.mark.parametrize("design", [None, flipped_adaptation_graph])
+def test_case_b_bound(design) -> None:
+    res = check_boundary_layer_bound(horizon=H, design=design)
+    assert res.passed is (design is None), res.detail
+
+
+def test_case_b_rejects_beta_zero() -> None:
+    with pytest.raises(ValueError, match="beta"):
+        check_boundary_layer_bound(ControllerParams(beta=0.0), horizon=1.0)
+
+
+def test_v3_at_start_matches_eq_27_by_hand() -> None:
+    params = ControllerParams(beta=0.0, delta_max=math.inf)
+    tr = continuous_matched_run(params, seed=4, horizon=0.1)
+    A0 = initial_weights(controller_layout(params), 4)
+    E1 = 2.0 - 2.0  # psi(0) = psi_d(0) = 2
+    E2 = 0.0 + 0.5 * E1 - 0.7  # r(0) + K1 E1 - psi_d_dot(0)
+    expected = (0.5 * E1**2 + 0.5 * E2**2 + np.sum((tr.A_star - A0) ** 2) / (2 * 0.001)
+                + np.sum(tr.theta_u_star**2) / (2 * 0.01))
+    assert tr.V3[0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_vdot3_ad_matches_the_papers_algebra() -> None:
+    """Oracle: eqs. (28)-(30) with the laws (25)-(26) substituted, typed by hand:
+    V3_dot = -K1 E1^2 - K2 E2^2 + E2 alpha - du_hat E2^2/(|E2|+beta) + th~^T Lambda |E2|."""
+    params = ControllerParams()
+    f = vdot3_ad_function(params)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        x = rng.uniform(-2, 2, 2)
+        ref = rng.uniform(-2, 2, 3)
+        A = rng.uniform(-1, 1, 9)
+        A[4:6] = rng.uniform(0.2, 1, 2)
+        A_star = rng.uniform(-1, 1, 9)
+        mem, th, th_star = rng.uniform(-1, 1, 2), rng.uniform(0, 1, 3), rng.uniform(0, 1, 3)
+        alpha = rng.uniform(-1, 1)
+        _, vd = f(x, ref, A, mem, th, A_star, th_star, alpha)
+        E1 = x[0] - ref[0]
+        E2 = x[1] + 0.5 * E1 - ref[1]
+        lam = np.array([1.0, abs(x[0]), abs(x[1])])
+        du = th @ lam
+        oracle = (-0.5 * E1**2 - 0.3 * E2**2 + E2 * alpha - du * E2**2 / (abs(E2) + 0.7)
+                  + (th - th_star) @ lam * abs(E2))
+        assert float(vd) == pytest.approx(oracle, rel=1e-9, abs=1e-12)
+
+
+def test_vdot3_ad_sees_a_flipped_law() -> None:
+    """The derived V3_dot of a flipped design keeps the uncancelled cross term."""
+    params = ControllerParams(beta=0.0)
+    g = controller_graph(params)
+    s = g.symbols
+    f = vdot3_ad_function(params)
+    x, ref, A = [2.1, 0.1], [2.0, 0.7, -0.2], initial_weights(controller_layout(params), 0)
+    A_star = initial_weights(controller_layout(params), 1)
+    grad = np.asarray(ca.Function("g", [s.x, s.mem, s.A], [g.domega_dA])(x, [0, 0], A)).ravel()
+    _, vd = f(x, ref, A, [0, 0], [0, 0, 0], A_star, [0, 0, 0], 0.0)
+    E1 = 0.1
+    E2 = 0.1 + 0.5 * E1 - 0.7
+    # correct design: no A~ term survives
+    assert float(vd) == pytest.approx(-0.5 * E1**2 - 0.3 * E2**2, rel=1e-9)
+    assert abs(E2 * (A_star - A) @ grad) > 1e-3  # the term a flipped law would double
+
+
+def test_case_c_attributes_rises_to_saturation_when_the_rudder_is_tiny() -> None:
+    att = sampled_attribution(ControllerParams(delta_max=math.radians(0.5)),
+                              scenario=None)
+    assert att.samples_by_cause["saturation"] > 0
+    assert att.rise_by_cause["saturation"] == max(att.rise_by_cause.values())
+    assert set(att.rise_by_cause) == set(CAUSES)
+    total = sum(iv.increase for iv in att.intervals)
+    assert total == pytest.approx(sum(att.rise_by_cause.values()), rel=1e-9)
+
+
+def test_case_c_boundary_layer_only_with_beta() -> None:
+    att0 = sampled_attribution(ControllerParams(beta=0.0, delta_max=math.inf))
+    assert att0.rise_by_cause["boundary layer"] == 0.0
+    assert att0.rise_by_cause["saturation"] == 0.0
+    att = sampled_attribution(ControllerParams(delta_max=math.inf))
+    assert att.rise_by_cause["boundary layer"] > 0.0
+
+
+def test_case_c_alpha_cause_when_the_bound_is_too_small() -> None:
+    att = sampled_attribution(ControllerParams(beta=0.0, delta_max=math.inf),
+                              theta_u_star=[0.0, 0.0, 0.0])
+    assert att.samples_by_cause["|alpha| > delta_u"] > 0
+
+
+def test_case_c_flipped_design_rises_far_more() -> None:
+    good = sampled_attribution()
+    bad = sampled_attribution(design=flipped_adaptation_graph)
+    assert sum(bad.rise_by_cause.values()) > 100 * sum(good.rise_by_cause.values())
+    assert bad.trace.V3[-1] > bad.trace.V3[0] > good.trace.V3[-1]
+
+
+def test_run_trajectory_checks_quick() -> None:
+    res = run_trajectory_checks(quick=True)
+    assert [r.passed for r in res] == [True, True]
+    assert all(set(r.to_dict()) == {"name", "passed", "figure", "detail"} for r in res)
