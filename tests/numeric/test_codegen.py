@@ -1,0 +1,169 @@
+"""The generated C package: files, no-warning build, no malloc / no runtime, example MSE."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from srwnn.numeric import codegen
+from srwnn.numeric.codegen import BASENAME, MANIFEST, PACKAGE_FILES, generate_c_package
+from srwnn.numeric.compile import build_flags, compiler, run_compiler
+from srwnn.symbolic.errors import CompilationError
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.scenarios import paper_scenario
+
+#: The issue's warning contract, plus -Werror so any warning fails the build.
+ISSUE_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-O3", "-Werror"]
+
+#: External symbols generated code may need: libm and nothing else.
+ALLOWED_UNDEFINED = {
+    "exp", "sin", "cos", "tan", "log", "sqrt", "pow", "fabs", "fmin", "fmax", "tanh",
+    "atan2", "asin", "acos", "atan", "sinh", "cosh", "floor", "ceil", "fmod", "erf", "log1p",
+    "expm1", "copysign", "hypot", "sincos",
+}
+
+
+@pytest.fixture(scope="module")
+def package(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("pkg") / "c"
+    generate_c_package(out, ControllerParams(), paper_scenario(), seed=0)
+    return out
+
+
+@pytest.fixture(scope="module")
+def built_example(package: Path) -> Path:
+    """example_main built by the package's own Makefile with the issue's flags."""
+    if shutil.which("make") is None:
+        pytest.skip("make is not installed")
+    proc = subprocess.run(
+        ["make", "-C", str(package), "example_main", f"CC={compiler()}",
+         "CFLAGS=" + " ".join(ISSUE_FLAGS)],
+        capture_output=True, text=True, check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    return package / "example_main"
+
+
+def test_package_files_and_manifest(package: Path) -> None:
+    names = {p.name for p in package.iterdir()}
+    assert set(PACKAGE_FILES) | {MANIFEST} <= names
+    man = json.loads((package / MANIFEST).read_text())
+    assert man["sizes"]["N_A"] == 9 and man["sizes"]["N_Z"] == 16
+    readme = (package / "README.md").read_text()
+    for needle in ("delta = -dr", "rad/s", "SRWNN_N_A", "srwnn_step(", "srwnn_rollout("):
+        assert needle in readme
+
+
+def test_header_sizes_match_the_design() -> None:
+    params = ControllerParams(n_wavelets=3, gradient="recurrent")
+    _, header, sizes, _ = codegen.generate_sources(params, paper_scenario())
+    lay_size = 3 * 3 * 2 + 3 + 2
+    assert re.search(rf"#define SRWNN_N_A {lay_size}\b", header)
+    assert re.search(rf"#define SRWNN_N_SENS {6 * lay_size}\b", header)
+    assert sizes["N_Z"] == 2 + lay_size + 6 + 3 + 6 * lay_size
+
+
+def test_compiles_without_warning_under_issue_flags(package: Path, built_example: Path,
+                                                    tmp_path: Path) -> None:
+    # The Makefile build above used -Werror; build the library too and keep stderr.
+    err = run_compiler([package / f"{BASENAME}.c"], tmp_path / "lib.so",
+                       [*ISSUE_FLAGS, "-fPIC", "-shared"])
+    assert err.strip() == ""
+    assert built_example.is_file()
+
+
+def test_recurrent_package_compiles_without_warning(tmp_path: Path) -> None:
+    out = tmp_path / "rec"
+    generate_c_package(out, ControllerParams(n_wavelets=2, gradient="recurrent"))
+    err = run_compiler([out / "example_main.c", out / f"{BASENAME}.c"], tmp_path / "ex",
+                       ["-std=c99", "-Wall", "-Wextra", "-O1", "-Werror"], [out])
+    assert err.strip() == ""
+
+
+def test_warning_check_fails_on_raw_casadi_output(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without the wrapper's fix CasADi's code warns (unused parameters): the check bites."""
+    monkeypatch.setattr(codegen, "_silence_unused_parameters", lambda s: s)
+    source, header, _, _ = codegen.generate_sources(ControllerParams(), paper_scenario())
+    (tmp_path / f"{BASENAME}.c").write_text(source)
+    (tmp_path / f"{BASENAME}.h").write_text(header)
+    with pytest.raises(CompilationError, match="unused"):
+        run_compiler([tmp_path / f"{BASENAME}.c"], tmp_path / "lib.so",
+                     [*ISSUE_FLAGS[:3], "-O1", "-Werror", "-fPIC", "-shared"])
+
+
+def _undefined_symbols(obj: Path) -> set[str]:
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("nm is not installed")
+    out = subprocess.run([nm, "-u", str(obj)], capture_output=True, text=True, check=True)
+    return {line.split()[-1].split("@")[0] for line in out.stdout.splitlines() if line.strip()}
+
+
+def _object(source: Path, tmp_path: Path) -> Path:
+    obj = tmp_path / (source.stem + ".o")
+    run_compiler([source], obj, build_flags(shared=False, opt=("-O1",), extra=("-c",)),
+                 [source.parent])
+    return obj
+
+
+def test_no_malloc_and_no_casadi_runtime(package: Path, tmp_path: Path) -> None:
+    text = (package / f"{BASENAME}.c").read_text()
+    includes = set(re.findall(r'#include\s+[<"]([^>"]+)[>"]', text))
+    assert includes == {"math.h", f"{BASENAME}.h"}
+    undefined = _undefined_symbols(_object(package / f"{BASENAME}.c", tmp_path))
+    assert undefined <= ALLOWED_UNDEFINED, undefined - ALLOWED_UNDEFINED
+
+
+def test_symbol_check_sees_malloc(tmp_path: Path) -> None:
+    """The undefined-symbol check fails on code that allocates (the test of the test)."""
+    src = tmp_path / "bad.c"
+    src.write_text("#include <stdlib.h>\ndouble *f(int n) { return malloc(n * 8); }\n")
+    assert "malloc" in _undefined_symbols(_object(src, tmp_path)) - ALLOWED_UNDEFINED
+
+
+def _example_mse(exe: Path) -> dict:
+    proc = subprocess.run([str(exe)], capture_output=True, text=True, check=True)
+    return json.loads(proc.stdout)
+
+
+def test_example_main_mse_equals_simulate(built_example: Path) -> None:
+    sim = pytest.importorskip("srwnn.numeric.simulate")
+    out = _example_mse(built_example)
+    assert out["n_steps"] == 600 and out["seed"] == 0
+    want = sim.simulate(ControllerParams(), paper_scenario(), seed=0).mse
+    assert out["mse"] == pytest.approx(want, rel=1e-12, abs=0)
+    # A different seed gives a different figure: the comparison is not vacuous.
+    other = sim.simulate(ControllerParams(), paper_scenario(), seed=1).mse
+    assert out["mse"] != pytest.approx(other, rel=1e-6)
+
+
+def test_refuses_foreign_nonempty_dir(tmp_path: Path) -> None:
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(FileExistsError, match="did not write"):
+        generate_c_package(tmp_path)
+    assert (tmp_path / "notes.txt").read_text() == "mine"
+    assert not (tmp_path / f"{BASENAME}.c").exists()
+    pkg = generate_c_package(tmp_path, force=True)
+    assert (tmp_path / f"{BASENAME}.c").is_file() and pkg.directory == tmp_path
+
+
+def test_regenerates_its_own_dir_and_refuses_a_file(tmp_path: Path) -> None:
+    out = tmp_path / "c"
+    first = generate_c_package(out)
+    second = generate_c_package(out)  # srwnn wrote it: allowed
+    assert first.source_hash == second.source_hash
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(FileExistsError, match="not a directory"):
+        generate_c_package(f)
+
+
+def test_bad_seed_names_the_field(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="seed"):
+        generate_c_package(tmp_path / "c", seed=-1)
