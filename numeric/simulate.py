@@ -175,10 +175,13 @@ class MonteCarloResult:
     Attributes
     ----------
     seeds : numpy.ndarray of int
+        Seeds whose run completed.
     mse, max_abs_delta, saturated_fraction : numpy.ndarray
-        Per-seed figures (see :class:`SimulationResult`).
+        Per-seed figures (see :class:`SimulationResult`), aligned with ``seeds``.
     params, scenario
         What was run.
+    diverged : tuple
+        ``(seed, signal, time)`` of each run that diverged (only with ``skip_diverged``).
     """
 
     seeds: np.ndarray
@@ -187,21 +190,22 @@ class MonteCarloResult:
     saturated_fraction: np.ndarray
     params: ControllerParams = field(repr=False)
     scenario: Scenario = field(repr=False)
+    diverged: tuple = ()
 
     @property
     def mse_median(self) -> float:
-        """Median MSE(E1) over the seeds."""
-        return float(np.median(self.mse))
+        """Median MSE(E1) over the completed seeds (NaN if none completed)."""
+        return percentile_band(self.mse)[1]
 
     @property
     def mse_p05(self) -> float:
         """5th percentile of MSE(E1)."""
-        return float(np.percentile(self.mse, 5))
+        return percentile_band(self.mse)[0]
 
     @property
     def mse_p95(self) -> float:
         """95th percentile of MSE(E1)."""
-        return float(np.percentile(self.mse, 95))
+        return percentile_band(self.mse)[2]
 
     def to_dict(self) -> dict[str, object]:
         """Spread and per-seed figures (JSON-friendly)."""
@@ -216,6 +220,8 @@ class MonteCarloResult:
             "mse": [float(v) for v in self.mse],
             "max_abs_delta": [float(v) for v in self.max_abs_delta],
             "saturated_fraction": [float(v) for v in self.saturated_fraction],
+            "diverged": [{"seed": int(s), "signal": sig, "time": float(t)}
+                         for s, sig, t in self.diverged],
             "params": self.params.to_dict(),
         }
 
@@ -408,6 +414,7 @@ def monte_carlo(
     *,
     backend: str = "casadi",
     progress: bool = False,
+    skip_diverged: bool = False,
 ) -> MonteCarloResult:
     """Run the closed loop for many seeds of the initial weights.
 
@@ -422,6 +429,9 @@ def monte_carlo(
         ``"c"`` calls the compiled rollout once per seed.
     progress : bool
         Show a tqdm progress bar on stderr.
+    skip_diverged : bool
+        Record diverged seeds in ``MonteCarloResult.diverged`` instead of raising (for
+        sensitivity sweeps into unstable regions).
 
     Returns
     -------
@@ -430,7 +440,8 @@ def monte_carlo(
     Raises
     ------
     DivergenceError
-        For the first seed (in order) whose run diverged; the message names the seed.
+        For the first seed (in order) whose run diverged, unless ``skip_diverged``; the
+        message names the seed.
     """
     from tqdm import tqdm
 
@@ -443,6 +454,8 @@ def monte_carlo(
     nz = state_layout(params).size
     nl = len(LOG_FIELDS)
     rows = {"mse": [], "max_abs_delta": [], "saturated_fraction": []}
+    done: list[int] = []
+    diverged: list[tuple[int, str, float]] = []
     bar = tqdm(total=seed_arr.size, disable=not progress, unit="seed", desc="monte carlo",
                leave=False)
     try:
@@ -461,7 +474,14 @@ def monte_carlo(
             for s, z0, (Z, LOG) in zip(chunk, z0s, runs, strict=True):
                 Z = Z.reshape(nz, n)
                 LOG = LOG.reshape(nl, n)
-                _check(params, z0, Z, LOG, t, int(s))
+                try:
+                    _check(params, z0, Z, LOG, t, int(s))
+                except DivergenceError as exc:
+                    if not skip_diverged:
+                        raise
+                    diverged.append((int(s), exc.signal, exc.time))
+                    continue
+                done.append(int(s))
                 log = dict(zip(LOG_FIELDS, LOG, strict=True))
                 rows["mse"].append(float(np.mean(log["E1"] ** 2)))
                 rows["max_abs_delta"].append(float(np.max(np.abs(log["delta"]))))
@@ -470,8 +490,8 @@ def monte_carlo(
     finally:
         bar.close()
     return MonteCarloResult(
-        seeds=seed_arr, params=params, scenario=scenario,
-        **{k: np.asarray(v) for k, v in rows.items()},
+        seeds=np.asarray(done, dtype=int), params=params, scenario=scenario,
+        diverged=tuple(diverged), **{k: np.asarray(v, dtype=float) for k, v in rows.items()},
     )
 
 

@@ -186,3 +186,11 @@ def test_c_backend_when_available() -> None:
     a = simulate(None, sc, seed=1)
     b = simulate(None, sc, seed=1, backend="c")
     np.testing.assert_allclose(b.E1, a.E1, rtol=1e-9, atol=1e-12)
+
+
+def test_monte_carlo_can_skip_diverged_seeds() -> None:
+    params = ControllerParams(k1=50.0, k2=50.0, delta_max=math.inf)
+    mc = monte_carlo(params, paper_scenario(True), [0, 1], skip_diverged=True)
+    assert [d[0] for d in mc.diverged] == [0, 1]
+    assert mc.seeds.size == 0 and math.isnan(mc.mse_median)
+    assert mc.to_dict()["diverged"][0]["seed"] == 0
