@@ -1,0 +1,204 @@
+"""Translate CasADi SX graphs into sympy, instruction by instruction.
+
+The translator walks the algorithm of an ``SXFunction`` (``n_instructions``,
+``instruction_id``, ``instruction_input``, ``instruction_output``, ``instruction_constant``)
+and replays each ``casadi.OP_*`` operation on sympy objects; nothing is printed and
+re-parsed, so what sympy proves is a statement about the very graph CasADi evaluates.
+Floating-point constants become the exact rationals of their binary values.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+
+import casadi as ca
+import sympy as sp
+
+from srwnn.symbolic.errors import SrwnnError
+
+
+class TranslationError(SrwnnError):
+    """The CasADi graph uses an operation the sympy translator does not know."""
+
+
+def _exact(value: float) -> sp.Expr:
+    if math.isnan(value):
+        return sp.nan
+    if math.isinf(value):
+        return sp.oo if value > 0 else -sp.oo
+    return sp.Rational(value)  # the exact binary value, no decimal rounding
+
+
+def _piecewise_bool(cond: sp.Basic) -> sp.Expr:
+    return sp.Piecewise((sp.Integer(1), cond), (sp.Integer(0), True))
+
+
+_UNARY: dict[int, Callable[[sp.Expr], sp.Expr]] = {
+    ca.OP_ASSIGN: lambda a: a,
+    ca.OP_NEG: lambda a: -a,
+    ca.OP_EXP: sp.exp,
+    ca.OP_LOG: sp.log,
+    ca.OP_SQRT: sp.sqrt,
+    ca.OP_SQ: lambda a: a**2,
+    ca.OP_TWICE: lambda a: 2 * a,
+    ca.OP_INV: lambda a: 1 / a,
+    ca.OP_SIN: sp.sin,
+    ca.OP_COS: sp.cos,
+    ca.OP_TAN: sp.tan,
+    ca.OP_ASIN: sp.asin,
+    ca.OP_ACOS: sp.acos,
+    ca.OP_ATAN: sp.atan,
+    ca.OP_SINH: sp.sinh,
+    ca.OP_COSH: sp.cosh,
+    ca.OP_TANH: sp.tanh,
+    ca.OP_ASINH: sp.asinh,
+    ca.OP_ACOSH: sp.acosh,
+    ca.OP_ATANH: sp.atanh,
+    ca.OP_FABS: sp.Abs,
+    ca.OP_SIGN: sp.sign,
+    ca.OP_FLOOR: sp.floor,
+    ca.OP_CEIL: sp.ceiling,
+    ca.OP_ERF: sp.erf,
+    ca.OP_LOG1P: lambda a: sp.log(1 + a),
+    ca.OP_EXPM1: lambda a: sp.exp(a) - 1,
+    ca.OP_NOT: lambda a: _piecewise_bool(sp.Eq(a, 0)),
+}
+
+_BINARY: dict[int, Callable[[sp.Expr, sp.Expr], sp.Expr]] = {
+    ca.OP_ADD: lambda a, b: a + b,
+    ca.OP_SUB: lambda a, b: a - b,
+    ca.OP_MUL: lambda a, b: a * b,
+    ca.OP_DIV: lambda a, b: a / b,
+    ca.OP_POW: lambda a, b: a**b,
+    ca.OP_CONSTPOW: lambda a, b: a**b,
+    ca.OP_FMIN: sp.Min,
+    ca.OP_FMAX: sp.Max,
+    ca.OP_ATAN2: sp.atan2,
+    ca.OP_HYPOT: lambda a, b: sp.sqrt(a**2 + b**2),
+    ca.OP_COPYSIGN: lambda a, b: sp.Abs(a) * sp.Piecewise((-1, b < 0), (1, True)),
+    ca.OP_LT: lambda a, b: _piecewise_bool(sp.StrictLessThan(a, b)),
+    ca.OP_LE: lambda a, b: _piecewise_bool(sp.LessThan(a, b)),
+    ca.OP_EQ: lambda a, b: _piecewise_bool(sp.Eq(a, b)),
+    ca.OP_NE: lambda a, b: _piecewise_bool(sp.Ne(a, b)),
+    ca.OP_AND: lambda a, b: _piecewise_bool(sp.And(sp.Ne(a, 0), sp.Ne(b, 0))),
+    ca.OP_OR: lambda a, b: _piecewise_bool(sp.Or(sp.Ne(a, 0), sp.Ne(b, 0))),
+    ca.OP_IF_ELSE_ZERO: lambda c, a: sp.Piecewise((a, sp.Ne(c, 0)), (0, True)),
+}
+
+
+def input_symbols(f: ca.Function, **assumptions: bool) -> list[list[sp.Symbol]]:
+    """One sympy symbol per structural nonzero of each input of ``f``.
+
+    Names follow the Function's input names: a scalar input ``alpha`` gives ``alpha``, a
+    vector input ``x`` gives ``x_0, x_1, ...`` (the nonzero index). Symbols are real unless
+    ``assumptions`` say otherwise.
+    """
+    assumptions = {"real": True, **assumptions}
+    out = []
+    for i in range(f.n_in()):
+        name, nnz = f.name_in(i), f.nnz_in(i)
+        if nnz == 1 and f.numel_in(i) == 1:
+            out.append([sp.Symbol(name, **assumptions)])
+        else:
+            out.append([sp.Symbol(f"{name}_{k}", **assumptions) for k in range(nnz)])
+    return out
+
+
+def function_to_sympy(
+    f: ca.Function, inputs: Sequence[Sequence[sp.Expr]] | None = None
+) -> list[sp.Matrix]:
+    """Replay an ``SXFunction`` on sympy expressions.
+
+    Parameters
+    ----------
+    f : casadi.Function
+        An SX Function (MX Functions are expanded first).
+    inputs : sequence of sequences of sympy expressions, optional
+        The value of each structural nonzero of each input; :func:`input_symbols` by default.
+
+    Returns
+    -------
+    list of sympy.Matrix
+        One matrix per output, with the output's shape; structural zeros are 0.
+
+    Raises
+    ------
+    ValueError
+        If ``inputs`` does not match the Function's inputs.
+    TranslationError
+        If the graph contains an operation with no sympy counterpart here.
+    """
+    if not f.is_a("SXFunction"):
+        f = f.expand()
+    if inputs is None:
+        inputs = input_symbols(f)
+    if len(inputs) != f.n_in():
+        raise ValueError(f"inputs must have {f.n_in()} entries, got {len(inputs)}")
+    for i, vals in enumerate(inputs):
+        if len(vals) != f.nnz_in(i):
+            raise ValueError(
+                f"inputs[{i}] ({f.name_in(i)}) must have {f.nnz_in(i)} values, got {len(vals)}"
+            )
+    work: dict[int, sp.Expr] = {}
+    nz_out: list[list[sp.Expr]] = [[sp.Integer(0)] * f.nnz_out(i) for i in range(f.n_out())]
+    for k in range(f.n_instructions()):
+        op = f.instruction_id(k)
+        ins = f.instruction_input(k)
+        outs = f.instruction_output(k)
+        if op == ca.OP_INPUT:
+            work[outs[0]] = sp.sympify(inputs[ins[0]][ins[1]])
+        elif op == ca.OP_OUTPUT:
+            nz_out[outs[0]][outs[1]] = work[ins[0]]
+        elif op == ca.OP_CONST:
+            work[outs[0]] = _exact(f.instruction_constant(k))
+        elif op in _UNARY:
+            work[outs[0]] = _UNARY[op](work[ins[0]])
+        elif op in _BINARY:
+            work[outs[0]] = _BINARY[op](work[ins[0]], work[ins[1]])
+        else:
+            raise TranslationError(
+                f"sympy translation: CasADi operation code {op} is not supported"
+            )
+    result = []
+    for i in range(f.n_out()):
+        sparsity = f.sparsity_out(i)
+        mat = sp.zeros(sparsity.size1(), sparsity.size2())
+        rows, cols = sparsity.get_triplet()
+        for r, c, val in zip(rows, cols, nz_out[i], strict=True):
+            mat[r, c] = val
+        result.append(mat)
+    return result
+
+
+def sx_to_sympy(
+    exprs: Sequence[ca.SX],
+    symbols: Sequence[ca.SX],
+    values: Sequence[Sequence[sp.Expr]] | Mapping[int, Sequence[sp.Expr]] | None = None,
+) -> list[sp.Matrix]:
+    """Translate SX expressions of the given symbols into sympy.
+
+    Parameters
+    ----------
+    exprs : sequence of casadi.SX
+        Expressions to translate.
+    symbols : sequence of casadi.SX
+        Every free symbol the expressions use (purely symbolic SX, each a vector).
+    values : sequence, optional
+        The sympy value of each nonzero of each symbol; fresh real symbols named after the
+        CasADi ones by default.
+
+    Returns
+    -------
+    list of sympy.Matrix
+    """
+    names = [f"s{i}" for i in range(len(symbols))]
+    f = ca.Function("sx_to_sympy", list(symbols), list(exprs), names,
+                    [f"o{i}" for i in range(len(exprs))])
+    if values is None:
+        values = [
+            [sp.Symbol(str(s.nz[k]) if s.numel() > 1 else str(s), real=True)
+             for k in range(s.nnz())]
+            for s in symbols
+        ]
+    return function_to_sympy(f, list(values))
