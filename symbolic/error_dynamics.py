@@ -43,6 +43,10 @@ GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
 #: ``(A_hat_dot, theta_u_hat_dot)``; the default is eqs. (25)-(26).
 AdaptationHook = Callable[..., tuple[ca.SX, ca.SX]]
 
+#: Signature of a Lyapunov candidate: ``(E1, E2, A_tilde, theta_u_tilde, lambda1=,
+#: lambda2=) -> V``; the default is V3 of eq. (27).
+LyapunovCandidate = Callable[..., ca.SX]
+
 
 @dataclass(frozen=True)
 class ClosedLoopSymbols:
@@ -194,6 +198,7 @@ def closed_loop(
     adaptation: AdaptationHook | None = None,
     saturated: bool = False,
     held_delta: ca.SX | None = None,
+    lyapunov: LyapunovCandidate | None = None,
 ) -> ClosedLoop:
     """Build the continuous closed-loop error dynamics and V1, V2, V3 with their rates.
 
@@ -218,6 +223,9 @@ def closed_loop(
     held_delta : casadi.SX, optional
         Feed the plant this command instead (a zero-order-held sample); ``saturated`` is
         then ignored.
+    lyapunov : callable, optional
+        ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V`` used as ``v3`` (and
+        differentiated into ``vdot3``); eq. (27) by default.
 
     Returns
     -------
@@ -288,7 +296,9 @@ def closed_loop(
 
     V1 = v1(law.E1)
     V2 = v2(law.E1, law.E2)
-    V3 = v3(law.E1, law.E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"])
+    V3 = (lyapunov or v3)(
+        law.E1, law.E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"]
+    )
     return ClosedLoop(
         symbols=sym, gains=g, nominal=nominal, law=law, omega_hat=omega_hat,
         domega_dA=domega_dA, omega=omega, delta=delta, x_dot=x_dot, A_hat_dot=A_hat_dot,

@@ -1,0 +1,158 @@
+"""Derive adaptation laws from a Lyapunov candidate and any approximator (issue 3, item 4).
+
+With the weight rates ``A_hat_dot`` and ``theta_u_hat_dot`` left as unknown symbols, V3_dot
+along the closed loop (:func:`srwnn.symbolic.error_dynamics.closed_loop`) is affine in them.
+Assumption 4 (``|alpha| <= delta_u = theta_u*^T Lambda_u``, eq. 23) is applied by its worst
+case: V3_dot is affine in alpha, so over the admissible alphas
+
+    max V3_dot = V3_dot|_{alpha=0} + |dV3_dot/dalpha| delta_u.
+
+The laws are the rates that make the coefficients of A_tilde (``d/dA*``) and of
+theta_u_tilde (``-d/dtheta_u*``, since theta_u_tilde = theta_u_hat - theta_u*) vanish; both
+coefficients are affine in the unknown rates, so one linear solve each gives them. For the
+paper's V3 (eq. 27) and SRWNN this recovers eqs. (25)-(26); for another network or another
+candidate it gives that design's laws, or says why there are none.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import casadi as ca
+
+from srwnn.symbolic.error_dynamics import ClosedLoop, LyapunovCandidate, closed_loop
+from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.params import ControllerParams
+
+
+class DerivationError(SrwnnError):
+    """No implementable adaptation law cancels the parameter-error terms."""
+
+
+@dataclass(frozen=True)
+class DerivedLaws:
+    """Adaptation laws derived from a Lyapunov candidate.
+
+    Attributes
+    ----------
+    closed : ClosedLoop
+        The closed loop with the rates as free symbols ``rate_A``, ``rate_theta``.
+    rate_A, rate_theta : casadi.SX
+        The unknown-rate symbols that were solved for.
+    A_hat_dot, theta_u_hat_dot : casadi.SX
+        The derived laws, expressions of the closed-loop symbols (no unknowns left).
+    worst_case_vdot : casadi.SX
+        V3_dot at the worst admissible alpha, with the rates still free.
+    coef_A_tilde, coef_theta_tilde : casadi.SX
+        The coefficients that the laws make vanish.
+    residual : casadi.SX
+        ``worst_case_vdot`` with the derived laws inserted: what V3_dot is bounded by.
+    """
+
+    closed: ClosedLoop
+    rate_A: ca.SX
+    rate_theta: ca.SX
+    A_hat_dot: ca.SX
+    theta_u_hat_dot: ca.SX
+    worst_case_vdot: ca.SX
+    coef_A_tilde: ca.SX
+    coef_theta_tilde: ca.SX
+    residual: ca.SX
+
+    def function(self) -> ca.Function:
+        """The laws as a Function of ``(x, ref, A_hat, mem, theta_u_hat[, dmem_dA])``."""
+        s = self.closed.symbols
+        syms = [s.x, s.ref, s.A_hat, s.mem, s.theta_u_hat]
+        names = ["x", "ref", "A_hat", "mem", "theta_u_hat"]
+        if s.dmem_dA is not None:
+            syms.append(s.dmem_dA)
+            names.append("dmem_dA")
+        free = [v for v in self.closed.gains.values() if isinstance(v, ca.SX)]
+        return ca.Function(
+            "derived_laws", syms + free, [self.A_hat_dot, self.theta_u_hat_dot],
+            names + [str(v) for v in free], ["A_hat_dot", "theta_u_hat_dot"],
+        )
+
+
+def _solve_affine(coef: ca.SX, unknown: ca.SX, what: str) -> ca.SX:
+    """Solve ``coef(unknown) = 0`` for an affine ``coef``; raise if it has no unique root."""
+    J = ca.jacobian(coef, unknown)
+    if ca.depends_on(J, unknown):
+        raise DerivationError(f"the {what} coefficient is not affine in the unknown rate")
+    c0 = ca.substitute(coef, unknown, ca.DM.zeros(unknown.shape))
+    sp = J.sparsity()
+    if sp.is_diag() and J.nnz() == unknown.numel():
+        # a diagonal system (the usual case, e.g. -I/lambda1): divide, keep the law readable
+        return -c0 / ca.diag(J)
+    if J.nnz() == 0 or sp.sprank() < unknown.numel():
+        raise DerivationError(
+            f"no {what} rate cancels the {what} terms: their coefficient does not depend on it "
+            "(the Lyapunov candidate needs a term in that parameter error)"
+        )
+    return ca.solve(J, -c0)
+
+
+def derive_adaptation_laws(
+    params: ControllerParams | None = None,
+    *,
+    lyapunov: LyapunovCandidate | None = None,
+    approximator: ca.Function | None = None,
+    gains: Mapping[str, object] | None = None,
+) -> DerivedLaws:
+    """Derive the adaptation laws that cancel the parameter-error terms of V_dot.
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Design (Table 1 by default).
+    lyapunov : callable, optional
+        ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; eq. (27) by default.
+    approximator : casadi.Function, optional
+        Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network; the SRWNN of ``params`` by
+        default.
+    gains : mapping, optional
+        Gain overrides, possibly SX symbols (see :func:`closed_loop`).
+
+    Returns
+    -------
+    DerivedLaws
+
+    Raises
+    ------
+    DerivationError
+        If the candidate leaves no unique rate (e.g. it has no A_tilde term), if the law
+        would need the unknown A* or theta_u*, or if V_dot is not affine in alpha.
+    """
+    params = ControllerParams() if params is None else params
+    holder: dict[str, ca.SX] = {}
+
+    def unknown_rates(grad, E2, lam, *, lambda1, lambda2):
+        holder["A"] = ca.SX.sym("A_hat_dot", grad.numel())
+        holder["theta"] = ca.SX.sym("theta_u_hat_dot", lam.numel())
+        return holder["A"], holder["theta"]
+
+    cl = closed_loop(params, gains=gains, approximator=approximator,
+                     adaptation=unknown_rates, lyapunov=lyapunov)
+    U, W = holder["A"], holder["theta"]
+    s = cl.symbols
+    c_alpha = ca.jacobian(cl.vdot3, s.alpha)
+    if ca.depends_on(c_alpha, s.alpha):
+        raise DerivationError("V_dot is not affine in alpha; Assumption 4 cannot be applied")
+    # worst case of |alpha| <= delta_u (eq. 23) for an affine dependence
+    worst = ca.substitute(cl.vdot3, s.alpha, 0) + ca.fabs(c_alpha) * cl.delta_u
+    coef_A = ca.jacobian(worst, s.A_star).T  # d/dA_tilde at fixed A_hat
+    coef_theta = -ca.jacobian(worst, s.theta_u_star).T  # d/dtheta_tilde at fixed theta_hat
+    A_dot = _solve_affine(coef_A, U, "A_tilde")
+    th_dot = _solve_affine(coef_theta, W, "theta_u_tilde")
+    for name, law in (("A_hat_dot", A_dot), ("theta_u_hat_dot", th_dot)):
+        if ca.depends_on(law, ca.vertcat(s.A_star, s.theta_u_star)):
+            raise DerivationError(f"the derived {name} needs the unknown A* or theta_u*")
+        if ca.depends_on(law, ca.vertcat(U, W)):
+            raise DerivationError(f"the derived {name} couples the two laws")
+    residual = ca.substitute(worst, ca.vertcat(U, W), ca.vertcat(A_dot, th_dot))
+    return DerivedLaws(
+        closed=cl, rate_A=U, rate_theta=W, A_hat_dot=A_dot, theta_u_hat_dot=th_dot,
+        worst_case_vdot=worst, coef_A_tilde=coef_A, coef_theta_tilde=coef_theta,
+        residual=residual,
+    )
