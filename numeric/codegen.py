@@ -48,7 +48,6 @@ PACKAGE_FILES = (f"{BASENAME}.c", f"{BASENAME}.h", "example_main.c", "Makefile",
 CODEGEN_OPTIONS: dict[str, object] = {
     "with_header": True,
     "casadi_real": "double",
-    "casadi_int": "int",
     "with_mem": False,
     "main": False,
     "mex": False,
