@@ -1,0 +1,72 @@
+"""`srwnn codegen` and `srwnn bench` from the command line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from srwnn import cli
+
+BENCH_KEYS = ("step_ns", "floor_ns", "casadi_call_ns", "casadi_buffer_ns", "rollout_s",
+              "python_control_s", "compile_s")
+
+
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path_factory: pytest.TempPathFactory,
+                   monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("SRWNN_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "cli-cache"))
+
+
+def test_codegen_writes_the_package(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "c"
+    assert cli.main(["codegen", "--out", str(out), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert set(info["files"]) >= {"srwnn_controller.c", "srwnn_controller.h", "example_main.c",
+                                  "Makefile", "README.md"}
+    assert all((out / name).is_file() for name in info["files"])
+    assert info["sizes"]["N_A"] == 9
+    # Its own directory may be regenerated; two wavelets give a bigger network.
+    assert cli.main(["codegen", "--out", str(out), "--wavelets", "2", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["sizes"]["N_A"] == 16
+
+
+def test_codegen_refuses_a_foreign_directory(tmp_path: Path,
+                                             capsys: pytest.CaptureFixture) -> None:
+    (tmp_path / "keep.txt").write_text("user data")
+    assert cli.main(["codegen", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--force" in err
+    assert not (tmp_path / "srwnn_controller.c").exists()
+    assert cli.main(["codegen", "--out", str(tmp_path), "--force"]) == 0
+    assert (tmp_path / "keep.txt").read_text() == "user data"
+
+
+def test_codegen_bad_wavelets_is_one_line_exit_2(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture) -> None:
+    assert cli.main(["codegen", "--out", str(tmp_path / "c"), "--wavelets", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "n_wavelets" in err and "0" in err
+
+
+def test_bench_quick_json_has_the_issue_keys(capsys: pytest.CaptureFixture) -> None:
+    assert cli.main(["bench", "--quick", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    for key in BENCH_KEYS:
+        assert key in res
+    assert set(res["step_ns"]) == {"1", "2", "4"} == set(res["compile_s"])
+    assert all(v > 0 for v in res["step_ns"].values())
+    assert res["floor_ns"] > 0 and res["rollout_s"] > 0 and res["python_control_s"] > 0
+    assert res["floor_rel_error"] < 1e-12  # the hand-fused floor computes the same step
+    assert set(res["targets"]) >= {"step_within_1.5x_floor", "compile_nw64_within_10s"}
+    assert res["targets"]["compile_nw64_within_10s"] is None  # N_w = 64 not run
+
+
+def test_bench_bad_options_exit_2(capsys: pytest.CaptureFixture) -> None:
+    assert cli.main(["bench", "--repeats", "0"]) == 2
+    assert "repeats" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as ex:
+        cli.main(["bench", "--wavelets", "1,x"])
+    assert ex.value.code == 2
+    assert "wavelets" in capsys.readouterr().err
