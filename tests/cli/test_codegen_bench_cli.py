@@ -70,3 +70,22 @@ def test_bench_bad_options_exit_2(capsys: pytest.CaptureFixture) -> None:
         cli.main(["bench", "--wavelets", "1,x"])
     assert ex.value.code == 2
     assert "wavelets" in capsys.readouterr().err
+
+
+def test_example_main_mse_equals_srwnn_simulate(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture) -> None:
+    import subprocess
+
+    from srwnn.numeric.compile import build_flags, run_compiler
+
+    out = tmp_path / "c"
+    assert cli.main(["codegen", "--out", str(out), "--seed", "3"]) == 0
+    exe = tmp_path / "example_main"
+    run_compiler([out / "example_main.c", out / "srwnn_controller.c"], exe,
+                 build_flags(shared=False), [out])
+    c_mse = json.loads(subprocess.run([str(exe)], capture_output=True, text=True,
+                                      check=True).stdout)["mse"]
+    capsys.readouterr()
+    assert cli.main(["simulate", "--json", "--seed", "3", "--no-progress"]) == 0
+    sim_mse = json.loads(capsys.readouterr().out)["mse"]
+    assert c_mse == pytest.approx(sim_mse, rel=1e-12, abs=0)
