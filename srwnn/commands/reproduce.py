@@ -4,36 +4,68 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 HELP = "the main job: derive, verify, simulate both scenarios, Monte Carlo, figures, report"
-DESCRIPTION = HELP + ". Until every part is built it runs the parts that exist."
+DESCRIPTION = """\
+Reproduce Section IV of the paper and write DIR/report.md: build the controller (derive),
+run the exact proofs and checks (verify), simulate the paper scenario with and without the
+disturbance d_r = r sin(5 t), run Table 1 as a Monte Carlo over seeds of the initial weights
+(median and 5-95 % band beside the paper's 0.0071 / 0.0079), sweep lambda1, the rudder
+limit's unit (0.5 rad, 0.5 deg, none) and the plant split, check Lyapunov's V3 along
+trajectories of the matched case, and draw Figs. 4-7 (eight panels), delta_u_hat(t) and
+V3(t). About a minute on two cores.
+
+example:
+  srwnn reproduce --out results/
+
+DIR also gets summary.json (every figure of the report; keys: table1 {with, without}:
+median, p05, p95, n, diverged, seed0, paper; sweep; theorem1; trajectory {case_a, case_b,
+case_c}; verification (name, passed, figure, source); failed; timings), run_with.csv,
+run_without.csv, montecarlo_with.json, montecarlo_without.json and the PNG files.
+
+A non-empty DIR that srwnn reproduce did not write is refused (exit 2) unless --force; its own
+output (marked by .srwnn-reproduce) is refreshed. Exit status 1 if a check ran and failed
+(the report is written first and says which).
+"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
     parser.add_argument("--out", type=Path, default=Path("results"), help="output folder")
+    parser.add_argument("--force", action="store_true",
+                        help="write into a non-empty folder not written by srwnn reproduce")
+    parser.add_argument("--seeds", type=int, default=100,
+                        help="seeds of the Table 1 Monte Carlo (default 100)")
+    parser.add_argument("--sweep-seeds", type=int, default=50,
+                        help="seeds per point of the sensitivity sweep (default 50)")
+    parser.add_argument("--quick", action="store_true",
+                        help="short verification horizons (a smoke run, not the report)")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the parts of the main job that exist (for now: one run of each scenario)."""
-    import numpy as np
+    """Run the reproduction; exit 1 if any check that ran failed."""
+    from srwnn.report import reproduce
 
-    from srwnn.numeric.initial import initial_weights
-    from srwnn.numeric.rollout import rollout_function, state_layout
-    from srwnn.symbolic.controller import controller_layout
-    from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.scenarios import paper_scenario
-
-    params = ControllerParams()
-    out = {}
-    for dist in (False, True):
-        sc = paper_scenario(dist)
-        n = sc.n_samples(params.T)
-        z0 = state_layout(params).pack(
-            [sc.psi0, sc.r0], initial_weights(controller_layout(params), 0)
-        )
-        _, log = rollout_function(params, sc, n)(z0, np.arange(n) * params.T)
-        out["with" if dist else "without"] = float(np.mean(np.asarray(log)[4] ** 2))
-    print(json.dumps({"mse_E1": out}))
+    summary = reproduce(
+        args.out, seeds=args.seeds, sweep_seeds=args.sweep_seeds, quick=args.quick,
+        force=args.force, progress=sys.stderr.isatty(),
+        log=lambda msg: print(f"srwnn reproduce: {msg}", file=sys.stderr),
+    )
+    t1 = summary["table1"]
+    if args.json:
+        print(json.dumps({"table1": t1, "failed": summary["failed"],
+                          "report": str(Path(args.out) / "report.md")}, default=str))
+    else:
+        for key in ("with", "without"):
+            r = t1[key]
+            print(f"MSE(E1) {key} disturbance: median {r['median']:.4g} "
+                  f"[{r['p05']:.4g}, {r['p95']:.4g}] over {r['n']} seeds (paper {r['paper']})")
+        print(f"report: {Path(args.out) / 'report.md'}")
+    if summary["failed"]:
+        print("srwnn reproduce: failed checks: " + "; ".join(summary["failed"]),
+              file=sys.stderr)
+        return 1
     return 0
