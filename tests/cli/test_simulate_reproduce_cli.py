@@ -1,0 +1,134 @@
+"""`srwnn simulate` and `srwnn reproduce` end to end (in-process, small seed counts)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from srwnn import report
+from srwnn.cli import main
+from srwnn.numeric.simulate import monte_carlo, simulate
+from srwnn.symbolic.scenarios import paper_scenario
+
+
+def test_simulate_json_has_the_issue_keys(capsys) -> None:
+    assert main(["simulate", "--scenario", "paper", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("mse", "max_abs_delta", "saturated_fraction", "seed", "disturbance", "A0"):
+        assert key in data
+    assert data["disturbance"] is True and data["seed"] == 0 and len(data["A0"]) == 9
+    assert data["mse"] == pytest.approx(simulate(seed=0).mse, rel=1e-12)
+
+
+def test_simulate_seeds_json_band(capsys) -> None:
+    assert main(["simulate", "--seeds", "6", "--no-disturbance", "--json",
+                 "--no-progress"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    mc = monte_carlo(None, paper_scenario(False), 6)
+    assert data["disturbance"] is False
+    assert data["seed"] == list(range(6)) and len(data["A0"]) == 6
+    assert data["mse_median"] == pytest.approx(mc.mse_median, rel=1e-12)
+    assert data["mse_p05"] <= data["mse_median"] <= data["mse_p95"]
+
+
+def test_simulate_progress_bar_on_stderr(capsys) -> None:
+    assert main(["simulate", "--seeds", "3"]) == 0
+    cap = capsys.readouterr()
+    assert "median" in cap.out
+    assert "monte carlo" in cap.err
+
+
+def test_simulate_out_refuses_overwrite(tmp_path, capsys) -> None:
+    out = tmp_path / "s"
+    assert main(["simulate", "--seed", "2", "--out", str(out)]) == 0
+    assert (out / "run.csv").exists() and json.loads((out / "run.json").read_text())["seed"] == 2
+    assert main(["simulate", "--seed", "2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "exists" in err[0]
+    assert main(["simulate", "--seed", "2", "--out", str(out), "--force"]) == 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "word"),
+    [(["simulate", "--seed", "-3"], "seed"), (["simulate", "--scenario", "moon"], "scenario"),
+     (["simulate", "--seeds", "0"], "seeds")],
+)
+def test_simulate_bad_input_exits_2(argv, word, capsys) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and word in err[0]
+
+
+def test_simulate_seed_and_seeds_are_exclusive(capsys) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["simulate", "--seed", "1", "--seeds", "3"])
+    assert info.value.code == 2
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "results"
+    code = main(["reproduce", "--out", str(out), "--seeds", "8", "--sweep-seeds", "2",
+                 "--quick"])
+    return code, out
+
+
+def test_reproduce_writes_report_with_table1_and_eight_panels(reproduced) -> None:
+    code, out = reproduced
+    assert code == 0
+    text = (out / "report.md").read_text()
+    assert "0.0071" in text and "0.0079" in text
+    for n in (4, 5, 6, 7):
+        for p in "ab":
+            assert f"](fig{n}{p}.png)" in text
+            assert (out / f"fig{n}{p}.png").read_bytes()[:4] == b"\x89PNG"
+    for name in re.findall(r"\]\(([^)]+\.png)\)", text):
+        assert (out / name).exists(), name
+    summary = json.loads((out / "summary.json").read_text())
+    mc = monte_carlo(None, paper_scenario(True), 8)
+    assert summary["table1"]["with"]["median"] == pytest.approx(mc.mse_median, rel=1e-12)
+    assert "Theorem 1" in text and summary["failed"] == []
+
+
+def test_reproduce_refuses_a_foreign_folder(tmp_path, capsys) -> None:
+    (tmp_path / "mine.txt").write_text("do not touch")
+    assert main(["reproduce", "--out", str(tmp_path)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert (tmp_path / "mine.txt").read_text() == "do not touch"
+    assert not (tmp_path / "report.md").exists()
+
+
+def test_prepare_output_accepts_own_or_forced(tmp_path, reproduced) -> None:
+    _, out = reproduced
+    assert report.prepare_output(out, force=False) == out  # marker present
+    foreign = tmp_path / "f"
+    foreign.mkdir()
+    (foreign / "x").write_text("x")
+    with pytest.raises(FileExistsError):
+        report.prepare_output(foreign, force=False)
+    assert report.prepare_output(foreign, force=True) == foreign
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(FileExistsError):
+        report.prepare_output(tmp_path / "file", force=True)
+
+
+def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, capsys) -> None:
+    from srwnn.verification import trajectory
+
+    real = trajectory.check_boundary_layer_bound
+
+    def broken(params=None, **kw):  # the design under test is wrong: flipped eq. (25)
+        kw.setdefault("design", trajectory.flipped_adaptation_graph)
+        return real(params, **kw)
+
+    monkeypatch.setattr(trajectory, "check_boundary_layer_bound", broken)
+    monkeypatch.setattr(report, "SWEEP_LAMBDA1", (1e-3,))
+    monkeypatch.setattr(report, "SWEEP_SPLITS", ("linear",))
+    out = tmp_path / "r"
+    assert main(["reproduce", "--out", str(out), "--seeds", "2", "--sweep-seeds", "1",
+                 "--quick"]) == 1
+    text = (out / "report.md").read_text()
+    assert "FAILED" in text and "boundary-layer bound" in text
+    assert "failed checks" in capsys.readouterr().err
