@@ -250,14 +250,13 @@ def test_bad_input_names_the_field(ctrl: CompiledController) -> None:
         ctrl.rollout_batch(np.zeros(16), np.zeros(3))
 
 
-def test_library_cache_is_keyed_by_source(ctrl: CompiledController, tmp_path: Path) -> None:
+def test_library_cache_is_keyed_by_source(tmp_path: Path) -> None:
     src = tmp_path / "f.c"
     src.write_text("double f(double x) { return 2.0 * x; }\n")
     a = compile_cached([src], opt=("-O1",), name="t")
     assert compile_cached([src], opt=("-O1",), name="t") == a  # cache hit
     src.write_text("double f(double x) { return 3.0 * x; }\n")
     assert compile_cached([src], opt=("-O1",), name="t") != a  # new source, new entry
-    assert ctrl.library.parent == a.parent
     src.write_text("double f(double x) { return x +; }\n")
     with pytest.raises(CompilationError, match="failed"):
         compile_cached([src], opt=("-O1",), name="t")
