@@ -48,7 +48,7 @@ def packages(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
 @pytest.mark.parametrize("key", ["paper", "recurrent"])
 def test_step_sample_rollout_clean_over_random_inputs(packages: dict[str, Path], key: str,
                                                       tmp_path: Path) -> None:
-    n = N_INPUTS if key == "paper" else N_INPUTS // 10
+    n = N_INPUTS
     exe = _build(packages[key], FUZZ, tmp_path / "fuzz")
     proc = _run(exe, str(n), "1")
     assert proc.returncode == 0, proc.stderr[-2000:]
