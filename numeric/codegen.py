@@ -78,7 +78,9 @@ class CPackage:
     sizes : dict
         ``N_X``, ``N_REF``, ``N_A``, ``N_MEM``, ``N_THETA_U``, ``N_SENS``, ``N_Z``, ``N_LOG``.
     sample_graph : str
-        ``"SX"`` or ``"MX"``: how the closed-loop sample was generated.
+        How the closed-loop sample was generated: ``"SX"``. Flat SX compiles in about 4 s at
+        N_w = 64 (gcc 12, -O3), inside the 10 s target, so no size needs an MX graph
+        (docs/c-controller.md).
     """
 
     directory: Path
@@ -98,6 +100,8 @@ def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
 
 
 def _sample_function(params: ControllerParams, scenario: Scenario) -> tuple[ca.Function, str]:
+    # The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
+    # is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
     sample = cse_function(sampled_step_function(params, scenario), "srwnn_casadi_sample")
     return sample, "SX"
 
