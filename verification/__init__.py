@@ -1,2 +1,17 @@
 """Checks that can fail: exact proofs, interval certificates, Lyapunov checks along
 trajectories and hypothesis strategies for property tests."""
+
+# Hypothesis strategies (issue 4): loaded on first use, so that importing
+# srwnn.verification never needs hypothesis, which is only a test dependency.
+_STRATEGIES = (
+    "controller_params", "estimator_weights", "gains", "lambdas", "references", "seeds",
+    "teacher_weights", "theta_u_estimates", "yaw_states",
+)
+
+
+def __getattr__(name: str) -> object:
+    if name in _STRATEGIES:
+        from srwnn.verification import strategies
+
+        return getattr(strategies, name)
+    raise AttributeError(f"module 'srwnn.verification' has no attribute {name!r}")

@@ -1,0 +1,104 @@
+"""Property tests (hypothesis): the ideal-case Lyapunov decrease of Theorem 1.
+
+Ideal case: matched teacher plant (theta* = 0, exact nominal), beta = 0, no saturation,
+theta_u* chosen so that delta_u* = |alpha| (Assumption 4 with equality). Then along the
+*actual* plant V3_dot <= -K1 E1^2 - K2 E2^2 at every state, for all gains, lambdas, teacher
+weights and estimates; and along short continuous trajectories V3 never increases.
+260 examples in total, plus a search that must find a counterexample for a flipped law.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+from srwnn.symbolic.teacher import teacher_plant
+from srwnn.verification import (
+    controller_params,
+    estimator_weights,
+    references,
+    seeds,
+    teacher_weights,
+    theta_u_estimates,
+    yaw_states,
+)
+from srwnn.verification.trajectory import (
+    check_continuous_decrease,
+    flipped_adaptation_graph,
+    vdot3_ad_function,
+    vdot3_plant_function,
+)
+
+FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None)
+
+
+def _point(params, x, ref, A_star, A_hat, th_hat, mem, design=None):
+    plant = teacher_plant(params, A_star)
+    f = vdot3_plant_function(params, plant, design)
+    _, _, alpha = f(x, ref, A_hat, mem, th_hat, A_star, np.zeros(3))
+    th_star = np.array([abs(float(alpha)), 0.0, 0.0])  # delta_u* = |alpha|
+    v, vd, alpha = (float(q) for q in f(x, ref, A_hat, mem, th_hat, A_star, th_star))
+    E1 = x[0] - ref[0]
+    E2 = x[1] + params.k1 * E1 - ref[1]
+    return v, vd, alpha, E1, E2, th_star
+
+
+mems = st.tuples(st.floats(-1, 1), st.floats(-1, 1)).map(np.array)
+
+
+@settings(FAST, max_examples=150)
+@given(controller_params(), yaw_states(), references(), teacher_weights(),
+       estimator_weights(), theta_u_estimates(), mems)
+def test_ideal_case_vdot3_is_negative_semidefinite(params, x, ref, A_star, A_hat, th_hat,
+                                                   mem) -> None:
+    v, vd, _, E1, E2, _ = _point(params, x, ref, A_star, A_hat, th_hat, mem)
+    assert v >= 0
+    rhs = -params.k1 * E1**2 - params.k2 * E2**2
+    assert vd <= rhs + 1e-9 * (1 + abs(v) + abs(vd))
+
+
+@settings(FAST, max_examples=80)
+@given(controller_params(beta=None), yaw_states(), references(), teacher_weights(),
+       estimator_weights(), theta_u_estimates(), mems)
+def test_eq22_model_matches_the_actual_plant(params, x, ref, A_star, A_hat, th_hat,
+                                             mem) -> None:
+    """The derived V3_dot (plant written as eq. 22 with alpha) equals V3_dot along the
+    actual teacher plant, with or without a boundary layer."""
+    v, vd, alpha, *_ , th_star = _point(params, x, ref, A_star, A_hat, th_hat, mem)
+    v2, vd2 = (float(q) for q in vdot3_ad_function(params)(
+        x, ref, A_hat, mem, th_hat, A_star, th_star, alpha))
+    assert v2 == v
+    assert abs(vd2 - vd) <= 1e-8 * (1 + abs(vd) + abs(v))
+
+
+@settings(FAST, max_examples=30)
+@given(controller_params(), st.floats(-1.0, 1.0), st.floats(-0.5, 0.5), seeds(),
+       teacher_weights())
+def test_ideal_case_v3_never_increases_along_trajectories(params, dpsi, r0, seed,
+                                                          A_star) -> None:
+    from dataclasses import replace
+
+    from srwnn.symbolic.scenarios import paper_scenario
+
+    sc = replace(paper_scenario(False), psi0=2.0 + dpsi, r0=r0)
+    res = check_continuous_decrease(params, seed=seed % 10_000, A_star=A_star, scenario=sc,
+                                    horizon=1.0, h=2e-3)
+    assert res.figure <= res.detail["allowed"], res.detail
+
+
+def test_the_property_fails_for_a_flipped_law() -> None:
+    """The property above is not vacuous: for the flipped eq. (25) hypothesis finds states
+    where V3_dot > -K1 E1^2 - K2 E2^2 (no shrinking, to stay fast)."""
+
+    @settings(FAST, max_examples=200, phases=(Phase.generate,))
+    @given(controller_params(), yaw_states(), references(), teacher_weights(),
+           estimator_weights(), theta_u_estimates(), mems)
+    def flipped(params, x, ref, A_star, A_hat, th_hat, mem) -> None:
+        v, vd, _, E1, E2, _ = _point(params, x, ref, A_star, A_hat, th_hat, mem,
+                                      design=flipped_adaptation_graph)
+        assert vd <= -params.k1 * E1**2 - params.k2 * E2**2 + 1e-9 * (1 + abs(v) + abs(vd))
+
+    with pytest.raises(AssertionError):
+        flipped()
