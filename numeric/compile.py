@@ -23,8 +23,9 @@ from srwnn.symbolic.errors import CompilationError
 STD_FLAGS = ("-std=c99", "-Wall", "-Wextra")
 #: Optimisation of product builds.
 OPT_FLAGS = ("-O3",)
-#: Extra flags of a shared library.
-SHARED_FLAGS = ("-fPIC", "-shared")
+#: Extra flags of a shared library. Without -fno-semantic-interposition every call between
+#: the generated functions (even CasADi's tiny casadi_sq) would go through the PLT, uninlined.
+SHARED_FLAGS = ("-fPIC", "-shared", "-fno-semantic-interposition")
 #: Sanitizer builds: abort at the first report so a test sees a non-zero exit.
 SANITIZE_FLAGS = (
     "-O1", "-g", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",

@@ -27,12 +27,14 @@ from srwnn.numeric.rollout import LOG_FIELDS
 from srwnn.symbolic.params import ControllerParams, require_count
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
-_DP = ctypes.POINTER(ctypes.c_double)
-_IP = ctypes.POINTER(ctypes.c_int)
+# Buffers travel as plain addresses: ``c_void_p`` from ``ndarray.ctypes.data`` costs a
+# fraction of ``data_as(POINTER(c_double))``, which matters for the per-call overhead.
+_DP = ctypes.c_void_p
+_IP = ctypes.c_void_p
 
 
-def _ptr(arr: np.ndarray | None) -> object:
-    return None if arr is None else arr.ctypes.data_as(_DP)
+def _ptr(arr: np.ndarray | None) -> int | None:
+    return None if arr is None else arr.ctypes.data
 
 
 def _vector(name: str, value: object, size: int) -> np.ndarray:
@@ -154,7 +156,7 @@ class CompiledController:
 
     def _times(self, t: object) -> np.ndarray:
         tv = np.ascontiguousarray(np.asarray(t, dtype=float).reshape(-1))
-        if not np.all(np.isfinite(tv)):
+        if not np.isfinite(tv.sum()):  # one pass; a NaN or inf anywhere makes the sum so
             raise ValueError(f"t must be finite, got {tv[~np.isfinite(tv)][:3].tolist()!r}")
         return tv
 
@@ -166,7 +168,8 @@ class CompiledController:
         Z = np.zeros((n, self.n_z))
         LOG = np.zeros((n, self.sizes["N_LOG"]))
         self._lib.srwnn_rollout(_ptr(zv), _ptr(tv), n, _ptr(Z), _ptr(LOG))
-        return np.ascontiguousarray(Z.T), np.ascontiguousarray(LOG.T)
+        # C writes column n contiguously; the transposes are views (Fortran-ordered).
+        return Z.T, LOG.T
 
     def rollout_batch(self, z0: object, t: object, *, full: bool = False,
                       threads: int | None = None) -> BatchRollout:
@@ -205,7 +208,7 @@ class CompiledController:
                 hi - lo, _ptr(Z0[lo:hi]), _ptr(tv), n,
                 None if Z is None else _ptr(Z[lo:hi]),
                 None if LOG is None else _ptr(LOG[lo:hi]),
-                _ptr(z_final[lo:hi]), _ptr(sumsq[lo:hi]), n_fin[lo:hi].ctypes.data_as(_IP),
+                _ptr(z_final[lo:hi]), _ptr(sumsq[lo:hi]), _ptr(n_fin[lo:hi]),
             )
 
         bounds = np.linspace(0, b, min(threads, max(b, 1)) + 1).astype(int)
