@@ -259,8 +259,17 @@ def run_benchmarks(
         floor_err = floor_agreement(floor, p1)
         inputs = typical_inputs(p1)
         floor.ns_per_step(inputs, step_iters // 10)
-        floor_ns = statistics.median(floor.ns_per_step(inputs, step_iters)
-                                     for _ in range(repeats))
+        if 1 in wavelets:
+            # Interleaved with the generated N_w = 1 step, so that load from other processes
+            # hits both alike and their ratio stays fair; this replaces step_ns["1"].
+            gen = step_timer(p1)
+            pairs = [(gen.ns_per_step(inputs, step_iters), floor.ns_per_step(inputs, step_iters))
+                     for _ in range(repeats)]
+            step_ns["1"] = statistics.median(a for a, _ in pairs)
+            floor_ns = statistics.median(b for _, b in pairs)
+        else:
+            floor_ns = statistics.median(floor.ns_per_step(inputs, step_iters)
+                                         for _ in range(repeats))
     say("CasADi call and buffer")
     call_s, buffer_s = casadi_call_seconds(p1, repeats)
     scenario = paper_scenario()
@@ -270,12 +279,19 @@ def run_benchmarks(
     z0 = state_layout(p1).pack([scenario.psi0, scenario.r0],
                                initial_weights(controller_layout(p1), 0))
     say("compiled rollout")
-    rollout_s = median_seconds(lambda: ctrl.rollout(z0, t), number=autorange(
-        lambda: ctrl.rollout(z0, t)), repeats=repeats)
+    n_roll = autorange(lambda: ctrl.rollout(z0, t))
     python_control_s = None
     if python_control:
         say("python-control input_output_response")
-        python_control_s = _python_control_seconds(p1, scenario, t, z0, max(1, repeats // 2))
+        pc = _python_control_runner(p1, scenario, t, z0)
+        # Interleaved, as the floor: one python-control run, then one batch of rollouts.
+        pairs = [(median_seconds(pc, number=1, repeats=1),
+                  median_seconds(lambda: ctrl.rollout(z0, t), number=n_roll, repeats=1))
+                 for _ in range(repeats)]
+        python_control_s = statistics.median(a for a, _ in pairs)
+        rollout_s = statistics.median(b for _, b in pairs)
+    else:
+        rollout_s = median_seconds(lambda: ctrl.rollout(z0, t), number=n_roll, repeats=repeats)
     mc_s = None
     if monte_carlo:
         say(f"Monte Carlo of {monte_carlo} rollouts")
@@ -311,8 +327,9 @@ def _exponent(step_ns: dict[str, float], n_min: int) -> float | None:
     return fit_exponent([int(k) for k in keys], [step_ns[k] for k in keys])
 
 
-def _python_control_seconds(params: ControllerParams, scenario: Scenario, t: np.ndarray,
-                            z0: np.ndarray, repeats: int) -> float:
+def _python_control_runner(params: ControllerParams, scenario: Scenario, t: np.ndarray,
+                           z0: np.ndarray) -> Callable[[], object]:
+    """``control.input_output_response`` over ``t`` on the closed loop, as a thunk."""
     import control
 
     try:
@@ -327,8 +344,7 @@ def _python_control_seconds(params: ControllerParams, scenario: Scenario, t: np.
             lambda tt, x, u, p: np.asarray(step(x, tt)[0]).ravel(),
             lambda tt, x, u, p: np.asarray(x[:2], dtype=float), inputs=0, outputs=2,
             states=z0.size, dt=params.T)
-    return median_seconds(lambda: control.input_output_response(sys, t, 0, z0), number=1,
-                          repeats=repeats)
+    return lambda: control.input_output_response(sys, t, 0, z0)
 
 
 def _targets(res: dict[str, object]) -> dict[str, object]:
