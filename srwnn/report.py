@@ -122,6 +122,7 @@ def reproduce(
     from srwnn.verification.trajectory import (
         check_boundary_layer_bound,
         check_continuous_decrease,
+        check_sampling_remainder,
         continuous_matched_run,
         flipped_adaptation_graph,
         sampled_attribution,
@@ -199,11 +200,13 @@ def reproduce(
     t0 = time.perf_counter()
     horizon = 5.0 if quick else 20.0
     traj_checks = [check_continuous_decrease(params, horizon=horizon),
-                   check_boundary_layer_bound(params, horizon=horizon)]
+                   check_boundary_layer_bound(params, horizon=horizon),
+                   check_sampling_remainder(params)]
     flipped = [check_continuous_decrease(params, horizon=horizon,
                                          design=flipped_adaptation_graph),
                check_boundary_layer_bound(params, horizon=horizon,
-                                          design=flipped_adaptation_graph)]
+                                          design=flipped_adaptation_graph),
+               check_sampling_remainder(params, design=flipped_adaptation_graph)]
     attribution = sampled_attribution(params)
     attribution_with_d = sampled_attribution(params, scenario=paper_scenario(True))
     a_trace = continuous_matched_run(params.replace(beta=0.0, delta_max=math.inf),
@@ -246,6 +249,7 @@ def reproduce(
         "checks_available": ext["checks"] is not None,
         "trajectory": {
             "case_a": traj_checks[0].to_dict(), "case_b": traj_checks[1].to_dict(),
+            "case_c_check": traj_checks[2].to_dict(),
             "case_a_60s_largest_increase": a_trace.largest_increase,
             "case_c": attribution.to_dict(), "case_c_with_disturbance":
                 attribution_with_d.to_dict(),
@@ -397,6 +401,10 @@ def render_report(s: dict[str, object]) -> str:
                            f"{_g(c['rise_by_cause'][k])}" for k in c["rise_by_cause"])
         add(f"- (c) sampled, Table 1 ({label}): {c['n_intervals']} intervals with V3_dot > 0;"
             f" {causes}; V3 from {_g(c['V3_start'], 6)} to {_g(c['V3_end'], 6)}.")
+    cc = tr["case_c_check"]
+    add(f"- (c) as a check: the part of the rises left to sampling must vanish with T; halving "
+        f"T divides it by {_g(cc['figure'])} (at least {cc['detail']['min_ratio']} required): "
+        f"**{'passed' if cc['passed'] else 'FAILED'}**.")
     intervals = tr["case_c"]["intervals"][:12]
     if intervals:
         add("\n| start (s) | end (s) | V3 rise | cause |\n|---|---|---|---|")

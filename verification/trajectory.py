@@ -435,6 +435,12 @@ class Attribution:
     rise_by_cause: dict[str, float]
     samples_by_cause: dict[str, int]
     trace: LyapunovTrace = field(repr=False)
+    parts: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((4, 0)))
+
+    @property
+    def sampling_remainder(self) -> float:
+        """Sum over all sample intervals of ``|dV - T V3_dot - saturation part|``."""
+        return float(np.sum(np.abs(self.parts[3])))
 
     def to_dict(self) -> dict[str, object]:
         """JSON-friendly form (intervals capped at 50)."""
@@ -504,15 +510,47 @@ def sampled_attribution(
                                       increase=float(dV[k:j].sum()),
                                       cause=CAUSES[int(np.argmax(seg))], samples=j - k))
         k = j
-    return Attribution(intervals, rise_by, count_by, tr)
+    return Attribution(intervals, rise_by, count_by, tr, parts)
+
+
+def check_sampling_remainder(
+    params: ControllerParams | None = None, *, seed: int = 0, A_star: object | None = None,
+    scenario: Scenario | None = None, design: Design | None = None, min_ratio: float = 1.5,
+) -> TrajectoryCheck:
+    """Case (c) as a check: what case (c) calls "sampling" must vanish as ``T -> 0``.
+
+    Runs :func:`sampled_attribution` at ``T`` and ``T / 2`` (same number of RK4 substeps per
+    sample, so the plant's integration error only shrinks) and compares the summed
+    remainders. For the
+    design the remainder per interval is O(T^2), so the sum halves (ratio ~ 2); a remainder
+    that does not shrink is a continuous-time defect (e.g. an uncancelled A~ term from a
+    wrong adaptation law), and the check fails when the ratio is below ``min_ratio``.
+    """
+    params = ControllerParams() if params is None else params
+    sc = paper_scenario(False) if scenario is None else scenario
+    kw = dict(seed=seed, A_star=A_star, design=design)
+    coarse = sampled_attribution(params, scenario=sc, **kw)
+    fine = sampled_attribution(params.replace(T=params.T / 2), scenario=sc, **kw)
+    r_c, r_f = coarse.sampling_remainder, fine.sampling_remainder
+    floor = 1e-12 * max(1.0, float(np.max(np.abs(coarse.trace.V3))))
+    ratio = r_c / r_f if r_f > floor else math.inf
+    return TrajectoryCheck(
+        name="V3 rises of the sampled loop vanish with T (case c)",
+        passed=bool(ratio >= min_ratio or r_c <= floor), figure=ratio,
+        detail={"remainder_T": r_c, "remainder_T_half": r_f, "ratio": ratio,
+                "min_ratio": min_ratio, "T": params.T,
+                "rise_by_cause": coarse.rise_by_cause,
+                "samples_by_cause": coarse.samples_by_cause, "seed": seed},
+    )
 
 
 def run_trajectory_checks(params: ControllerParams | None = None, *, quick: bool = False
                           ) -> list[TrajectoryCheck]:
-    """Cases (a) and (b) at ``params`` (Table 1 by default); ``quick`` shortens the horizon."""
+    """Cases (a), (b) and (c) at ``params`` (Table 1 by default); ``quick`` shortens (a), (b)."""
     horizon = 5.0 if quick else 20.0
     return [check_continuous_decrease(params, horizon=horizon),
-            check_boundary_layer_bound(params, horizon=horizon)]
+            check_boundary_layer_bound(params, horizon=horizon),
+            check_sampling_remainder(params)]
 
 
 def flipped_adaptation_graph(params: ControllerParams) -> ControllerGraph:

@@ -16,6 +16,7 @@ from srwnn.verification.trajectory import (
     CAUSES,
     check_boundary_layer_bound,
     check_continuous_decrease,
+    check_sampling_remainder,
     continuous_matched_run,
     flipped_adaptation_graph,
     run_trajectory_checks,
@@ -150,7 +151,20 @@ def test_case_c_flipped_design_rises_far_more() -> None:
     assert bad.trace.V3[-1] > bad.trace.V3[0] > good.trace.V3[-1]
 
 
+@pytest.mark.parametrize("params", [ControllerParams(),
+                                    ControllerParams(delta_max=math.radians(0.5))])
+def test_case_c_check_passes_on_the_design(params) -> None:
+    res = check_sampling_remainder(params)
+    assert res.passed and res.figure > 1.5  # remainder halves with T: a sampling effect
+
+
+@pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient])
+def test_case_c_check_fails_on_a_wrong_design(design) -> None:
+    res = check_sampling_remainder(design=design)
+    assert not res.passed and res.figure < 1.5
+
+
 def test_run_trajectory_checks_quick() -> None:
     res = run_trajectory_checks(quick=True)
-    assert [r.passed for r in res] == [True, True]
+    assert [r.passed for r in res] == [True, True, True]
     assert all(set(r.to_dict()) == {"name", "passed", "figure", "detail"} for r in res)
