@@ -138,14 +138,34 @@ def _template(name: str) -> Template:
     return Template(text)
 
 
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 def _check_target(out: Path, force: bool) -> None:
+    """Refuse to write where it would destroy something srwnn did not write."""
     if out.exists() and not out.is_dir():
         raise FileExistsError(f"out {str(out)!r} exists and is not a directory")
-    if out.is_dir() and any(out.iterdir()) and not (out / MANIFEST).is_file() and not force:
+    if force or not out.is_dir() or not any(out.iterdir()):
+        return
+    manifest = out / MANIFEST
+    if not manifest.is_file():
         raise FileExistsError(
             f"out {str(out)!r} is a non-empty directory srwnn did not write; "
             "choose an empty one or pass --force"
         )
+    # srwnn wrote it; still refuse if a generated file was edited since (user work).
+    try:
+        recorded = json.loads(manifest.read_text()).get("sha256", {})
+    except (OSError, ValueError):
+        recorded = {}
+    for name in PACKAGE_FILES:
+        path = out / name
+        if path.is_file() and name in recorded and _sha256(path) != recorded[name]:
+            raise FileExistsError(
+                f"out {str(out)!r}: {name} was edited since srwnn wrote it; pass --force "
+                "to overwrite"
+            )
 
 
 def generate_sources(
@@ -251,8 +271,8 @@ def generate_c_package(
     ----------
     out : str or pathlib.Path
         Target directory; created if missing. A non-empty directory is refused unless it
-        holds the marker :data:`MANIFEST` of an earlier run (then it is regenerated) or
-        ``force`` is set.
+        holds the marker :data:`MANIFEST` of an earlier run and none of the files that run
+        wrote was edited since (then it is regenerated), or ``force`` is set.
     params : ControllerParams, optional
         Defaults to Section IV / Table 1.
     scenario : Scenario, optional
@@ -271,7 +291,8 @@ def generate_c_package(
     Raises
     ------
     FileExistsError
-        ``out`` is a file, or a non-empty foreign directory without ``force``.
+        ``out`` is a file, a non-empty foreign directory, or holds an edited generated file,
+        and ``force`` is not set.
     ValueError
         ``seed`` is not an integer >= 0.
     """
@@ -311,6 +332,7 @@ def generate_c_package(
         "generator": "srwnn codegen", "casadi": ca.__version__, "files": list(PACKAGE_FILES),
         "source_sha256": digest, "seed": int(seed), "sizes": sizes, "sample_graph": graph,
         "params": params.to_dict(), "scenario": _scenario_dict(scenario),
+        "sha256": {p.name: _sha256(p) for p in written},
     }
     (out / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n")
     written.append(out / MANIFEST)

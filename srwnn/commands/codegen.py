@@ -19,7 +19,8 @@ eliminated, double precision, no malloc, no CasADi runtime):
   Makefile, README.md    build rules; the C API (argument order, sizes, units, rudder sign)
   srwnn_manifest.json    what was generated (sizes, params, source hash)
 
-A non-empty DIR that srwnn did not write (no srwnn_manifest.json) is refused unless --force.
+A non-empty DIR that srwnn did not write (no srwnn_manifest.json), or one where a generated
+file was edited since, is refused unless --force; srwnn's own package is regenerated.
 
 example:
   srwnn codegen --out c/ && make -C c && ./c/example_main

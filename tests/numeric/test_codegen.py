@@ -167,3 +167,14 @@ def test_regenerates_its_own_dir_and_refuses_a_file(tmp_path: Path) -> None:
 def test_bad_seed_names_the_field(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="seed"):
         generate_c_package(tmp_path / "c", seed=-1)
+
+
+def test_refuses_to_overwrite_an_edited_generated_file(tmp_path: Path) -> None:
+    out = tmp_path / "c"
+    generate_c_package(out)
+    (out / "Makefile").write_text((out / "Makefile").read_text() + "# my tweak\n")
+    with pytest.raises(FileExistsError, match="Makefile was edited"):
+        generate_c_package(out)
+    assert (out / "Makefile").read_text().endswith("# my tweak\n")
+    generate_c_package(out, force=True)
+    assert not (out / "Makefile").read_text().endswith("# my tweak\n")
