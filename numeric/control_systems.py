@@ -126,11 +126,11 @@ def closed_loop_initial_state(
     params: ControllerParams | None = None, scenario: Scenario | None = None, seed: int = 0
 ) -> np.ndarray:
     """Initial state of :func:`closed_loop_nlsys`, as :func:`simulate` builds it for ``seed``."""
-    from srwnn.numeric.simulate import _initial_state
+    from srwnn.numeric.simulate import initial_state
 
     params = ControllerParams() if params is None else params
     scenario = paper_scenario() if scenario is None else scenario
-    return _initial_state(params, scenario, seed, None)[0]
+    return initial_state(params, scenario, seed)[0]
 
 
 def closed_loop_response(

@@ -256,9 +256,23 @@ def _compiled(params: ControllerParams, scenario: Scenario, n: int) -> Callable:
     return compiled_rollout(params, scenario, n)
 
 
-def _initial_state(
-    params: ControllerParams, scenario: Scenario, seed: int | None, A0: object | None
+def initial_state(
+    params: ControllerParams, scenario: Scenario, seed: int | None = 0, A0: object | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
+    """The closed-loop state ``z0`` (:class:`StateLayout`) :func:`simulate` starts from.
+
+    Returns
+    -------
+    z0 : numpy.ndarray
+        ``[psi0, r0, A0, mem = 0, theta_u = 0]``.
+    A0 : numpy.ndarray
+        The initial weights: ``A0`` if given, else the draw of ``seed``.
+
+    Raises
+    ------
+    ValueError
+        Bad ``seed`` or ``A0``.
+    """
     layout = controller_layout(params)
     if A0 is None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -382,7 +396,7 @@ def simulate(
     params = ControllerParams() if params is None else params
     scenario = paper_scenario() if scenario is None else scenario
     _check_backend(backend)
-    z0, A = _initial_state(params, scenario, seed, A0)
+    z0, A = initial_state(params, scenario, seed, A0)
     used_seed = None if A0 is not None else int(seed)
     n = scenario.n_samples(params.T)
     t = np.arange(n) * params.T
@@ -461,7 +475,7 @@ def monte_carlo(
     try:
         for start in range(0, seed_arr.size, MC_CHUNK):
             chunk = seed_arr[start:start + MC_CHUNK]
-            z0s = [_initial_state(params, scenario, int(s), None)[0] for s in chunk]
+            z0s = [initial_state(params, scenario, int(s), None)[0] for s in chunk]
             if backend == "casadi":
                 f = _mapped_cached(params, scenario, id(scenario.heading), n, chunk.size)
                 Zs, LOGs = f(np.column_stack(z0s), np.tile(t, chunk.size)[None, :])
