@@ -102,14 +102,22 @@ def _normalise(expr: sp.Expr) -> sp.Expr:
 
 
 def _nonzero_somewhere(expr: sp.Expr, seed: int = 0) -> bool:
-    """Whether ``expr`` is visibly nonzero at a random rational point (a disproof)."""
+    """Whether ``expr`` is visibly nonzero at random rational points (a disproof).
+
+    Values have magnitudes in [1/2, 1] so that no wavelet exponential underflows and hides a
+    nonzero term; symbols are visited in name order so the points do not depend on hashing.
+    """
     rng = random.Random(seed)
-    point = {s: sp.Rational(rng.randint(-900, 900), 997) for s in expr.free_symbols}
-    for s in point:
-        if s.is_positive or s.is_nonnegative:
-            point[s] = abs(point[s]) + sp.Rational(1, 7)
-    value = sp.N(expr.subs(point), 40)
-    return value.is_number and value.is_finite is not False and abs(value) > 1e-25
+    symbols = sorted(expr.free_symbols, key=lambda s: s.name)
+    for _ in range(2):
+        point = {}
+        for s in symbols:
+            v = sp.Rational(rng.randint(500, 1000), 1000)
+            point[s] = v if (s.is_positive or s.is_nonnegative or rng.random() < 0.5) else -v
+        value = sp.N(expr.subs(point), 40)
+        if value.is_number and value.is_finite is not False and abs(value) > 1e-25:
+            return True
+    return False
 
 
 def vanishes(expr: sp.Expr, E2: sp.Symbol) -> bool:
@@ -140,6 +148,8 @@ def sympy_closed_loop(
     symbolic: tuple[str, ...] = ("k1", "k2", "lambda1", "lambda2", "beta"),
     adaptation: AdaptationHook | None = None,
     approximator: ca.Function | None = None,
+    closed: ClosedLoop | None = None,
+    extra: dict[str, ca.SX] | None = None,
 ) -> SympyClosedLoop:
     """Derive the closed loop in CasADi and translate it to sympy in error coordinates.
 
@@ -152,10 +162,21 @@ def sympy_closed_loop(
         ``sign(E2)`` controller.
     adaptation, approximator
         Passed to :func:`srwnn.symbolic.error_dynamics.closed_loop`.
+    closed : ClosedLoop, optional
+        A closed loop built already (its SX gains are the symbolic ones; ``symbolic``,
+        ``adaptation`` and ``approximator`` are then ignored).
+    extra : dict, optional
+        More SX expressions of the closed-loop symbols to translate (on the slice
+        A* = A_hat unless they are named ``coef_*``).
     """
     params = ControllerParams() if params is None else params
-    gains_sx = symbolic_gains(symbolic)
-    cl = closed_loop(params, gains=gains_sx, adaptation=adaptation, approximator=approximator)
+    if closed is None:
+        gains_sx = symbolic_gains(symbolic)
+        cl = closed_loop(params, gains=gains_sx, adaptation=adaptation,
+                         approximator=approximator)
+    else:
+        cl = closed
+        gains_sx = {n: v for n, v in cl.gains.items() if isinstance(v, ca.SX)}
     syms, names = cl.symbols.inputs()
     gain_names = list(gains_sx)
     outs = {
@@ -169,6 +190,7 @@ def sympy_closed_loop(
         "domega_dA": cl.domega_dA,
         # coefficient of A_tilde in V3_dot (V3_dot is affine in A* for fixed A_hat)
         "coef_A_tilde": ca.jacobian(cl.vdot3, cl.symbols.A_star).T,
+        **(extra or {}),
     }
     f = ca.Function(
         "closed_loop_sympy", syms + [gains_sx[n] for n in gain_names], list(outs.values()),
@@ -177,7 +199,7 @@ def sympy_closed_loop(
     sym: dict[str, object] = {n: _real(n) for n in gain_names}
     for n in ("k1", "k2", "lambda1", "lambda2", "beta"):
         if n not in sym:
-            sym[n] = sp.Rational(getattr(params, n))
+            sym[n] = sp.Rational(float(cl.gains[n]))
     for n in ("E1", "E2", "psi_d", "psi_d_dot", "psi_d_ddot", "alpha"):
         sym[n] = _real(n)
     def values(slice_: bool) -> list[list[sp.Expr]]:
@@ -204,7 +226,7 @@ def sympy_closed_loop(
     sliced = function_to_sympy(f, values(True))
     expr: dict[str, object] = {}
     for n, m_full, m_slice in zip(outs, full, sliced, strict=True):
-        m = m_full if n == "coef_A_tilde" else m_slice
+        m = m_full if n.startswith("coef_") else m_slice
         expr[n] = m[0, 0] if m.shape == (1, 1) else list(m)
     return SympyClosedLoop(sym=sym, expr=expr, closed=cl)
 
