@@ -147,6 +147,12 @@ def reproduce(
     rates = controller_rates_function(params)
     derived = {"step_function": step.name(), "rates_function": rates.name(),
                "n_A": int(step.size1_in(2)), "step_nodes": int(step.n_nodes())}
+    try:  # V3_dot by AD (issue 3), if that module is installed
+        from srwnn.symbolic.error_dynamics import vdot3_function
+    except ImportError:
+        derived["vdot3_function"] = None
+    else:
+        derived["vdot3_function"] = int(vdot3_function(params).n_nodes())
     lap("derive", t0)
 
     t0 = time.perf_counter()
@@ -337,6 +343,12 @@ def render_report(s: dict[str, object]) -> str:
         f"psi_d = sin(0.7 t) + 2 cos(0.3 t), d_r = r sin(5 t), horizon {sc['horizon']:g} s, "
         f"psi(0) = {sc['psi0']:g} rad, r(0) = {sc['r0']:g} rad/s, {sc['substeps']} RK4 "
         "substeps per sample. Choices and reasons: docs/paper-notes.md.\n")
+    d = s.get("derived", {})
+    if d:
+        vd = d.get("vdot3_function")
+        add(f"Derived (CasADi): the controller step, {d['n_A']} SRWNN weights, "
+            f"{d['step_nodes']} graph nodes; V3_dot by AD: "
+            + (f"{vd} nodes." if vd is not None else "not available.") + "\n")
     add("## Table 1\n")
     add(f"MSE of E1 = psi - psi_d over the samples; srwnn: median [5 %, 95 %] over "
         f"{s['seeds']} seeds of the initial weights, and the seed-0 run of the figures.\n")
