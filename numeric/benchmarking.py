@@ -240,6 +240,10 @@ def run_benchmarks(
     step_ns: dict[str, float] = {}
     compile_s: dict[str, float] = {}
     codegen_s: dict[str, float] = {}
+    # Build every timer first, then time in rounds over all of them (the floor included):
+    # a burst of load from another process then hits one round of every series alike
+    # instead of one N_w, and the medians over rounds discard it.
+    timers: dict[str, tuple[StepTimer, list[np.ndarray], int]] = {}
     for nw in wavelets:
         params = ControllerParams(n_wavelets=nw)
         say(f"compile N_w = {nw}")
@@ -249,27 +253,24 @@ def run_benchmarks(
         inputs = typical_inputs(params)
         iters = max(1000, step_iters // nw)
         timer.ns_per_step(inputs, iters // 10)  # warm caches and clocks
-        step_ns[str(nw)] = statistics.median(
-            timer.ns_per_step(inputs, iters) for _ in range(repeats))
-        say(f"step N_w = {nw}: {step_ns[str(nw)]:.1f} ns")
+        timers[str(nw)] = (timer, inputs, iters)
     p1 = ControllerParams(n_wavelets=1)
     floor = floor_timer()
     floor_ns = floor_err = None
     if floor is not None:
         floor_err = floor_agreement(floor, p1)
-        inputs = typical_inputs(p1)
-        floor.ns_per_step(inputs, step_iters // 10)
-        if 1 in wavelets:
-            # Interleaved with the generated N_w = 1 step, so that load from other processes
-            # hits both alike and their ratio stays fair; this replaces step_ns["1"].
-            gen = step_timer(p1)
-            pairs = [(gen.ns_per_step(inputs, step_iters), floor.ns_per_step(inputs, step_iters))
-                     for _ in range(repeats)]
-            step_ns["1"] = statistics.median(a for a, _ in pairs)
-            floor_ns = statistics.median(b for _, b in pairs)
+        timers["floor"] = (floor, typical_inputs(p1), step_iters)
+        floor.ns_per_step(typical_inputs(p1), step_iters // 10)
+    rounds: dict[str, list[float]] = {key: [] for key in timers}
+    for r in range(repeats):
+        say(f"step timings, round {r + 1} of {repeats}")
+        for key, (timer, inputs, iters) in timers.items():
+            rounds[key].append(timer.ns_per_step(inputs, iters))
+    for key, values in rounds.items():
+        if key == "floor":
+            floor_ns = statistics.median(values)
         else:
-            floor_ns = statistics.median(floor.ns_per_step(inputs, step_iters)
-                                         for _ in range(repeats))
+            step_ns[key] = statistics.median(values)
     say("CasADi call and buffer")
     call_s, buffer_s = casadi_call_seconds(p1, repeats)
     scenario = paper_scenario()
