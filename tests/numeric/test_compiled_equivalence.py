@@ -260,3 +260,14 @@ def test_library_cache_is_keyed_by_source(tmp_path: Path) -> None:
     src.write_text("double f(double x) { return x +; }\n")
     with pytest.raises(CompilationError, match="failed"):
         compile_cached([src], opt=("-O1",), name="t")
+
+
+def test_missing_compiler_and_source_are_reported(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    from srwnn.numeric import compile as cmod
+
+    with pytest.raises(ValueError, match="sources"):
+        compile_cached([tmp_path / "absent.c"])
+    monkeypatch.setenv("CC", "no-such-compiler-srwnn")
+    with pytest.raises(CompilationError, match="no C compiler"):
+        cmod.compiler()
