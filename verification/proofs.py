@@ -150,6 +150,7 @@ def sympy_closed_loop(
     approximator: ca.Function | None = None,
     closed: ClosedLoop | None = None,
     extra: dict[str, ca.SX] | None = None,
+    extra_inputs: dict[str, ca.SX] | None = None,
 ) -> SympyClosedLoop:
     """Derive the closed loop in CasADi and translate it to sympy in error coordinates.
 
@@ -168,6 +169,9 @@ def sympy_closed_loop(
     extra : dict, optional
         More SX expressions of the closed-loop symbols to translate (on the slice
         A* = A_hat unless they are named ``coef_*``).
+    extra_inputs : dict, optional
+        More free SX vectors the outputs use (e.g. unknown rates); each becomes a list of
+        real sympy symbols ``name_k`` in ``sym[name]``.
     """
     params = ControllerParams() if params is None else params
     if closed is None:
@@ -192,9 +196,10 @@ def sympy_closed_loop(
         "coef_A_tilde": ca.jacobian(cl.vdot3, cl.symbols.A_star).T,
         **(extra or {}),
     }
+    more = dict(extra_inputs or {})
     f = ca.Function(
-        "closed_loop_sympy", syms + [gains_sx[n] for n in gain_names], list(outs.values()),
-        names + gain_names, list(outs),
+        "closed_loop_sympy", syms + [gains_sx[n] for n in gain_names] + list(more.values()),
+        list(outs.values()), names + gain_names + list(more), list(outs),
     )
     sym: dict[str, object] = {n: _real(n) for n in gain_names}
     for n in ("k1", "k2", "lambda1", "lambda2", "beta"):
@@ -217,7 +222,10 @@ def sympy_closed_loop(
             else:
                 v = sym.setdefault(name, [_real(f"{name}_{k}") for k in range(f.nnz_in(i))])
             vals.append(v)
-        return vals + [[sym[n]] for n in gain_names]
+        vals += [[sym[n]] for n in gain_names]
+        for n, v in more.items():
+            vals.append(sym.setdefault(n, [_real(f"{n}_{k}") for k in range(v.nnz())]))
+        return vals
 
     # The A_tilde coefficients come from the full graph; everything else from the slice
     # A* = A_hat, which is exact once the coefficients are proved to vanish and to be free
