@@ -156,7 +156,7 @@ class CompiledController:
 
     def _times(self, t: object) -> np.ndarray:
         tv = np.ascontiguousarray(np.asarray(t, dtype=float).reshape(-1))
-        if not np.isfinite(tv.sum()):  # one pass; a NaN or inf anywhere makes the sum so
+        if not np.isfinite(tv).all():
             raise ValueError(f"t must be finite, got {tv[~np.isfinite(tv)][:3].tolist()!r}")
         return tv
 
