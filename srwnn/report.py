@@ -62,21 +62,38 @@ def _median(a) -> float:
 
 
 def _external_checks(quick: bool) -> dict[str, object]:
-    """Issue 3's checks and Theorem 1 verdict, if those modules exist."""
-    out: dict[str, object] = {}
+    """Issue 3's checks and Theorem 1 verdict, if those modules exist.
+
+    A module that is missing gives ``None`` ("not available"); one that exists but raises is
+    reported, never hidden: its error text lands in ``errors`` and counts as a failed check.
+    """
+    out: dict[str, object] = {"errors": {}}
     try:
         from srwnn.verification.checks import run_checks
     except ImportError:
         out["checks"] = None
     else:
-        out["checks"] = [c.to_dict() for c in run_checks(quick=quick)]
+        try:
+            out["checks"] = [c.to_dict() for c in run_checks(quick=quick)]
+        except Exception as exc:  # a crash is a failure to report, not to swallow
+            out["checks"] = []
+            out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
     try:
         from srwnn.verification.proofs import theorem1_verdict
     except ImportError:
         out["theorem1"] = None
     else:
-        out["theorem1"] = theorem1_verdict()
+        try:
+            out["theorem1"] = theorem1_verdict()
+        except Exception as exc:
+            out["theorem1"] = None
+            out["errors"]["srwnn.verification.proofs.theorem1_verdict"] = _one_line(exc)
     return out
+
+
+def _one_line(exc: BaseException) -> str:
+    text = f"{type(exc).__name__}: {exc}".strip().splitlines()
+    return text[0][:300] if text else type(exc).__name__
 
 
 def reproduce(
@@ -240,6 +257,9 @@ def reproduce(
                              "passed": bool(ext["theorem1"]["proved"]), "figure": math.nan,
                              "detail": ext["theorem1"]["applies"],
                              "source": "srwnn.verification.proofs"})
+    for where, err in ext["errors"].items():
+        verification.append({"name": f"{where} ran", "passed": False, "figure": math.nan,
+                             "detail": err, "source": where})
     failed = [v["name"] for v in verification if not v["passed"]]
     summary = {
         "params": params.to_dict(),
@@ -253,6 +273,7 @@ def reproduce(
         "sweep": sweep,
         "theorem1": ext["theorem1"],
         "checks_available": ext["checks"] is not None,
+        "external_errors": ext["errors"],
         "trajectory": {
             "case_a": traj_checks[0].to_dict(), "case_b": traj_checks[1].to_dict(),
             "case_c_check": traj_checks[2].to_dict(),
@@ -387,7 +408,10 @@ def render_report(s: dict[str, object]) -> str:
     add(f"\nRobust-term gain: ![delta_u_hat]({fig['delta_u_hat']})\n")
     add("## Theorem 1\n")
     th = s["theorem1"]
-    if th is None:
+    crash = s.get("external_errors", {}).get("srwnn.verification.proofs.theorem1_verdict")
+    if crash:
+        add(f"The exact proofs (srwnn.verification.proofs) **FAILED to run**: {crash}\n")
+    elif th is None:
         add("The exact proofs (srwnn.verification.proofs) are not available in this "
             "installation.\n")
     else:
@@ -431,6 +455,8 @@ def render_report(s: dict[str, object]) -> str:
     for v in s["verification"]:
         add(f"| {v['name']} | {'passed' if v['passed'] else '**FAILED**'} | "
             f"{_g(v['figure'])} | {v['source']} |")
+    for where, err in s.get("external_errors", {}).items():
+        add(f"\n{where} raised: `{err}`")
     add("\n## Timings\n")
     for k, v in s["timings"].items():
         add(f"- {k}: {v:.1f} s")

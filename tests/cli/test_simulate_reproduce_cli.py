@@ -132,3 +132,19 @@ def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, cap
     text = (out / "report.md").read_text()
     assert "FAILED" in text and "boundary-layer bound" in text
     assert "failed checks" in capsys.readouterr().err
+
+
+def test_reproduce_reports_a_crashing_proof_module(tmp_path, monkeypatch, capsys) -> None:
+    from srwnn.verification import proofs
+
+    def crash(params=None):
+        raise RuntimeError("boom in the proofs")
+
+    monkeypatch.setattr(proofs, "theorem1_verdict", crash)
+    monkeypatch.setattr(report, "SWEEP_LAMBDA1", (1e-3,))
+    monkeypatch.setattr(report, "SWEEP_SPLITS", ("linear",))
+    out = tmp_path / "r"
+    assert main(["reproduce", "--out", str(out), "--seeds", "2", "--sweep-seeds", "1",
+                 "--quick"]) == 1
+    text = (out / "report.md").read_text()
+    assert "FAILED to run" in text and "boom in the proofs" in text
