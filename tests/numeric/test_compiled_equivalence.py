@@ -246,6 +246,8 @@ def test_bad_input_names_the_field(ctrl: CompiledController) -> None:
         ctrl.step([0, 0], [0, 0, 0], np.zeros(8), [0, 0], [0, 0, 0])
     with pytest.raises(ValueError, match="n_steps"):
         compiled_rollout(ControllerParams(), paper_scenario(), 0)
+    with pytest.raises(ValueError, match="t must be finite"):
+        ctrl.rollout(np.zeros(16), [0.0, np.nan])
     with pytest.raises(ValueError, match="z0 must be n_batch"):
         ctrl.rollout_batch(np.zeros(16), np.zeros(3))
 
