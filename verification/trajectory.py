@@ -267,7 +267,7 @@ def check_continuous_decrease(
     params: ControllerParams | None = None, *, seed: int = 0, A_star: object | None = None,
     scenario: Scenario | None = None, design: Design | None = None,
     h: float = 2e-3, horizon: float = 20.0, safety: float = 10.0,
-    vdot_rtol: float = 0.02,
+    vdot_rtol: float = 1e-3,
 ) -> TrajectoryCheck:
     """Case (a): continuous mode, ``beta = 0``, no saturation: V3 never increases.
 

@@ -86,6 +86,7 @@ def test_ideal_case_v3_never_increases_along_trajectories(params, dpsi, r0, seed
     res = check_continuous_decrease(params, seed=seed % 10_000, A_star=A_star, scenario=sc,
                                     horizon=1.0, h=2e-3)
     assert res.figure <= res.detail["allowed"], res.detail
+    assert res.passed, res.detail  # and the measured V3_dot matches the derived one
 
 
 def test_the_property_fails_for_a_flipped_law() -> None:

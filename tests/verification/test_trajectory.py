@@ -12,6 +12,7 @@ import pytest
 from srwnn.numeric.initial import initial_weights
 from srwnn.symbolic.controller import controller_graph, controller_layout
 from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plant import split_plant
 from srwnn.verification.trajectory import (
     CAUSES,
     check_boundary_layer_bound,
@@ -42,6 +43,19 @@ def _wrong_gradient(params: ControllerParams):
     return replace(g, A_dot=A_dot, A_next=g.symbols.A + params.T * A_dot)
 
 
+def _missing_term(term: str):
+    """Wrong design: eq. (24) without one of its terms (``"E1"`` or ``"robust"``)."""
+
+    def design(params: ControllerParams):
+        g = controller_graph(params)
+        b = split_plant(params.plant_split).nominal.b
+        back = g.law.E1 if term == "E1" else g.law.robust
+        d = g.law.delta_unsat + back / b  # undo "- term" of eq. (24)
+        return replace(g, law=replace(g.law, delta_unsat=d, delta=d))
+
+    return design
+
+
 def test_case_a_passes_on_the_design() -> None:
     res = check_continuous_decrease(horizon=H)
     assert res.passed, res.detail
@@ -50,14 +64,18 @@ def test_case_a_passes_on_the_design() -> None:
     assert res.detail["vdot_mismatch_median"] < 1e-3
 
 
-@pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient])
-def test_case_a_fails_on_a_wrong_adaptation_law(design) -> None:
+@pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient,
+                                    _missing_term("E1"), _missing_term("robust")])
+def test_case_a_fails_on_a_wrong_design(design) -> None:
     res = check_continuous_decrease(horizon=H, design=design)
     assert not res.passed
-    assert res.figure > res.detail["allowed"]
+    # either V3 rises or its measured rate leaves the derived one
+    assert (res.figure > res.detail["allowed"]
+            or res.detail["vdot_mismatch_median"] > 1e-3)
 
 
-@pytest.mark.parametrize("design", [None, flipped_adaptation_graph])
+@pytest.mark.parametrize("design", [None, flipped_adaptation_graph, _missing_term("E1"),
+                                    _missing_term("robust")])
 def test_case_b_bound(design) -> None:
     res = check_boundary_layer_bound(horizon=H, design=design)
     assert res.passed is (design is None), res.detail
@@ -158,7 +176,8 @@ def test_case_c_check_passes_on_the_design(params) -> None:
     assert res.passed and res.figure > 1.5  # remainder halves with T: a sampling effect
 
 
-@pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient])
+@pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient,
+                                    _missing_term("E1")])
 def test_case_c_check_fails_on_a_wrong_design(design) -> None:
     res = check_sampling_remainder(design=design)
     assert not res.passed and res.figure < 1.5
