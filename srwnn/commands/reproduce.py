@@ -15,7 +15,7 @@ disturbance d_r = r sin(5 t), run Table 1 as a Monte Carlo over seeds of the ini
 (median and 5-95 % band beside the paper's 0.0071 / 0.0079), sweep lambda1, the rudder
 limit's unit (0.5 rad, 0.5 deg, none) and the plant split, check Lyapunov's V3 along
 trajectories of the matched case, and draw Figs. 4-7 (eight panels), delta_u_hat(t) and
-V3(t). About a minute on two cores.
+V3(t). About 20 s on two free cores (the sweep is most of it).
 
 example:
   srwnn reproduce --out results/
