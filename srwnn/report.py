@@ -13,6 +13,7 @@ import json
 import math
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 #: Marker file: a folder holding it was written by ``srwnn reproduce`` and may be refreshed.
@@ -25,6 +26,38 @@ PAPER_TABLE1 = {"with": 0.0071, "without": 0.0079, "n_wavelets": 1, "T": 0.1, "b
 SWEEP_LAMBDA1 = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)
 SWEEP_SATURATION = {"0.5 rad": 0.5, "0.5 deg": math.radians(0.5), "none": math.inf}
 SWEEP_SPLITS = ("linear", "exact", "zero")
+
+#: Sampling periods of the ideal-controller diagnostic.
+IDEAL_PERIODS = (0.1, 0.05, 0.01, 0.001)
+
+
+def ideal_floor(periods: tuple[float, ...] = IDEAL_PERIODS) -> list[dict[str, object]]:
+    """MSE(E1) of the ideal controller against the sampling period (no d_r).
+
+    Ideal: the controller knows the plant exactly (``plant_split="exact"``, so Omega = 0), no
+    rudder limit, the SRWNN starts with zero output (a = m = w = 0, d = 0.5, theta = 0) and
+    adaptation is off (lambda1 = lambda2 = 1e-12). What is left is the transient of eqs.
+    (12)-(24) from the chosen initial state at K1 = 0.5, K2 = 0.3, plus what the zero-order
+    hold costs against the stiff cross-flow drag. One RK4 substep per 10 ms (at least one per
+    sample). A diagnostic for the notes, not a tuning.
+    """
+    import numpy as np
+
+    from srwnn.numeric.simulate import simulate
+    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.scenarios import paper_scenario
+
+    A0 = np.zeros(9)
+    A0[4:6] = 0.5
+    rows = []
+    for linear in (False, True):
+        for T in periods:
+            p = ControllerParams(plant_split="linear" if linear else "exact",
+                                 delta_max=math.inf, lambda1=1e-12, lambda2=1e-12, T=T)
+            sc = replace(paper_scenario(False), substeps=max(1, int(round(T / 0.01))))
+            rows.append({"plant_split": p.plant_split, "T": T,
+                         "mse": simulate(p, sc, A0=A0).mse})
+    return rows
 
 
 def prepare_output(out: Path, force: bool) -> Path:
@@ -218,7 +251,8 @@ def reproduce(
         figures[f"sensitivity_{split}"] = plot_sensitivity(
             x, bands, f"lambda1 (plant split '{split}', with d_r)",
             out / f"sensitivity_{split}.png", paper=PAPER_TABLE1["with"], overwrite=True)
-    lap(f"sensitivity sweep, {sweep_seeds} seeds per point", t0)
+    ideal = ideal_floor()
+    lap(f"sensitivity sweep, {sweep_seeds} seeds per point, ideal-controller floor", t0)
 
     t0 = time.perf_counter()
     horizon = 5.0 if quick else 20.0
@@ -271,6 +305,7 @@ def reproduce(
         "seeds": seeds,
         "sweep_seeds": sweep_seeds,
         "sweep": sweep,
+        "ideal": ideal,
         "theorem1": ext["theorem1"],
         "checks_available": ext["checks"] is not None,
         "external_errors": ext["errors"],
@@ -341,6 +376,17 @@ def _explanation(s: dict[str, object]) -> str:
             " times the paper's 0.0071: no stated or nearby reading reaches it, and nothing "
             "was tuned to approach it. "
         )
+    ideal = {r["T"]: r["mse"] for r in s.get("ideal", []) if r["plant_split"] == "exact"}
+    if ideal:
+        fast, slow = min(ideal), max(ideal)
+        text += (
+            f"Even the ideal controller (plant known exactly, no limit, no adaptation, no d_r) "
+            f"gives {_g(ideal[slow])} at T = {slow:g} s; only a much faster controller "
+            f"(T = {fast:g} s: {_g(ideal[fast])}) comes down to the paper's order of "
+            "magnitude, the start-up transient of the backstepping errors at K1 = 0.5, "
+            "K2 = 0.3. The paper's figures are consistent with a nearly continuous controller "
+            "on a plant it nearly knows, not with the stated T = 0.1 s on the REMUS drag."
+        )
     return text
 
 
@@ -400,6 +446,24 @@ def render_report(s: dict[str, object]) -> str:
         add("")
         if f"sensitivity_{split}" in fig:
             add(f"![sensitivity, split {split}]({fig[f'sensitivity_{split}']})\n")
+    if s.get("ideal"):
+        from srwnn.symbolic.plant import remus_yaw_model
+
+        slope = 2 * abs(remus_yaw_model().f_quadratic)  # |d(f r|r|)/dr| at r = 1 rad/s
+        add("**The ideal controller** (no d_r): the plant known exactly (split `exact`), no "
+            "rudder limit, the SRWNN starting at zero output with adaptation off. What remains "
+            "is the start-up transient at K1 = 0.5, K2 = 0.3 and the cost of the zero-order "
+            f"hold against the stiff cross-flow drag (slope {slope:.1f} 1/s at r = 1 rad/s, "
+            f"a time constant of {1 / slope:.3f} s, shorter than T = 0.1 s). The `linear` rows "
+            "leave the "
+            "drag to an SRWNN that does not learn.\n")
+        periods = sorted({r["T"] for r in s["ideal"]}, reverse=True)
+        add("| plant split | " + " | ".join(f"T = {T:g} s" for T in periods) + " |")
+        add("|---|" + "---|" * len(periods))
+        for split in ("exact", "linear"):
+            vals = {r["T"]: r["mse"] for r in s["ideal"] if r["plant_split"] == split}
+            add(f"| {split} | " + " | ".join(_g(vals[T]) for T in periods) + " |")
+        add("")
     add("## Figures 4-7\n")
     add("| (a) without external disturbance | (b) with external disturbance |")
     add("|---|---|")
