@@ -3,17 +3,62 @@
 from __future__ import annotations
 
 import argparse
-import sys
+import json
 
 HELP = "derive dOmega_hat/dA_hat, V3_dot and the adaptation laws"
-DESCRIPTION = HELP + " (not built yet)."
+DESCRIPTION = """\
+Derive, for the SRWNN adaptive backstepping design, the SRWNN gradient dOmega_hat/dA_hat
+(CasADi AD of eqs. 6-9), V3_dot along the continuous closed loop (AD of eq. 27 with the law
+(24) and the error model (22)), the adaptation laws solved from V3 alone (they come out as
+eqs. 25-26) and the residual, the worst-case V3_dot with those laws. The gains K1, K2,
+lambda1, lambda2 and beta stay symbolic; expressions are exact sympy translations of the
+CasADi graphs, in the error coordinates psi = E1 + psi_d, r = E2 - K1 E1 + psi_d_dot.
+
+examples:
+  srwnn derive                     readable report for Table 1 (N_w = 1)
+  srwnn derive --wavelets 2 --json one JSON object
+  srwnn derive --latex > docs/derivation.md   regenerate the derivation document
+
+JSON keys:
+  vdot3            V3_dot (sympy srepr string)
+  residual         worst-case V3_dot with the derived laws (srepr)
+  adaptation_laws  {"A_hat_dot", "theta_u_hat_dot"}: the derived laws (srepr of matrices)
+  theorem1         {"beta_zero", "beta_positive", "bound"}: what is proved
+  symbols          each symbol's name and meaning
+Parse an expression back with sympy.parse_expr(...) or eval in a sympy namespace, e.g.
+  sympy.sympify(obj["vdot3"]) after `from sympy import *`.
+"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
+    parser.add_argument("--wavelets", type=int, default=1, metavar="N",
+                        help="number of wavelets N_w (default 1, Table 1)")
+    parser.add_argument("--gradient", choices=("truncated", "recurrent"), default="truncated",
+                        help="gradient mode of dOmega_hat/dA_hat (default truncated)")
+    out = parser.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="print one JSON object")
+    out.add_argument("--latex", action="store_true",
+                     help="print the Markdown/LaTeX document (docs/derivation.md)")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Not built yet: say so in one line and exit 2."""
-    print("srwnn derive: not built yet", file=sys.stderr)
-    return 2
+    """Derive and print; return 0."""
+    from srwnn.symbolic.params import ControllerParams
+    from srwnn.verification.derivation_doc import (
+        derivation_json,
+        derivation_markdown,
+        derivation_text,
+        derive,
+    )
+
+    params = ControllerParams(n_wavelets=args.wavelets, gradient=args.gradient)
+    if args.latex:
+        print(derivation_markdown(params), end="")
+        return 0
+    d = derive(params)
+    if args.json:
+        print(json.dumps(derivation_json(d), indent=1))
+    else:
+        print(derivation_text(d), end="")
+    return 0

@@ -1,0 +1,75 @@
+"""`srwnn derive` and `srwnn verify` from the command line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import sympy as sp
+
+from srwnn.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_derive_json_parses(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["derive", "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert set(obj) == {"vdot3", "residual", "adaptation_laws", "theorem1", "symbols"}
+    assert set(obj["adaptation_laws"]) == {"A_hat_dot", "theta_u_hat_dot"}
+    assert set(obj["theorem1"]) == {"beta_zero", "beta_positive", "bound"}
+    vdot = sp.sympify(obj["vdot3"])
+    assert sp.Symbol("alpha", real=True) in vdot.free_symbols
+    assert sp.sympify(obj["adaptation_laws"]["A_hat_dot"]).shape == (9, 1)
+    assert "E2" in obj["symbols"] and "meaning" not in obj["symbols"]
+
+
+def test_derive_text_and_two_wavelets(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["derive", "--wavelets", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "dOmega_hat/dA_hat" in out and "d/dw_2" in out
+    assert "16/16 identically 0" in out
+    assert "Residual" in out
+
+
+def test_derive_latex_is_the_document(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["derive", "--latex"]) == 0
+    assert capsys.readouterr().out == (ROOT / "docs" / "derivation.md").read_text()
+
+
+def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["verify", "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["passed"] is True
+    names = [c["name"] for c in obj["checks"]]
+    assert all(set(c) == {"name", "passed", "figure", "detail"} for c in obj["checks"])
+    for needle in ("A_tilde cancellation (N_w = 1", "A_tilde cancellation (N_w = 2",
+                   "rejects wrong designs", "derived laws", "finite differences",
+                   "sympy SRWNN", "region certificate", "attribution", "Theorem 1 verdict"):
+        assert any(needle in n for n in names), needle
+    assert main(["verify", "--quick"]) == 0
+    table = capsys.readouterr().out
+    assert table.splitlines()[0].split() == ["check", "verdict", "figure"]
+    assert "checks passed" in table.splitlines()[-1]
+
+
+def test_verify_exits_1_when_a_check_fails(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import srwnn.verification.checks as checks
+    from srwnn.symbolic.adaptation import adaptation_rates
+
+    # a "wrong design" that is in fact right: the rejection check must fail
+    monkeypatch.setattr(checks, "adaptation_hooks", lambda: {"not_wrong": adaptation_rates})
+    assert main(["verify", "--quick"]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out
+
+
+@pytest.mark.parametrize("argv", [["derive", "--wavelets", "0"], ["verify", "--beta", "-1"]])
+def test_bad_input_exits_2(argv, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1
+    assert "n_wavelets" in err or "beta" in err

@@ -1,0 +1,55 @@
+"""docs/derivation.md is generated, deterministic, and regenerating it reproduces the file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import sympy as sp
+
+from srwnn.symbolic.params import ControllerParams
+from srwnn.verification.derivation_doc import (
+    derivation_json,
+    derivation_markdown,
+    derive,
+    write_derivation_doc,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_committed_document_is_reproduced() -> None:
+    committed = (ROOT / "docs" / "derivation.md").read_text(encoding="utf-8")
+    assert derivation_markdown() == committed
+
+
+def test_derivation_contents() -> None:
+    d = derive(ControllerParams())
+    assert all(c == 0 for c in d.coef_A_tilde) and len(d.coef_A_tilde) == 9
+    assert d.law_is_lambda1_E2_gradient
+    E2, lam2 = sp.Symbol("E2", real=True), sp.Symbol("lambda2", real=True)
+    assert d.theta_u_hat_dot[0] == lam2 * sp.Abs(E2)  # eq. (26), first entry
+    psi, r = sp.Symbol("psi", real=True), sp.Symbol("r", real=True)
+    assert d.gradient[:2] == [psi, r]  # dy/da_k = x_k
+    j = derivation_json(d)
+    assert set(j) == {"vdot3", "residual", "adaptation_laws", "theorem1", "symbols"}
+    assert set(j["adaptation_laws"]) == {"A_hat_dot", "theta_u_hat_dot"}
+    assert set(j["theorem1"]) == {"beta_zero", "beta_positive", "bound"}
+    assert sp.sympify(j["residual"]) == d.residual  # srepr round-trips
+
+
+def test_two_wavelets_and_recurrent() -> None:
+    d = derive(ControllerParams(n_wavelets=2, gradient="recurrent"))
+    assert len(d.coef_A_tilde) == 16 and all(c == 0 for c in d.coef_A_tilde)
+    assert d.law_is_lambda1_E2_gradient
+
+
+def test_write_refuses_to_overwrite(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import srwnn.verification.derivation_doc as doc
+
+    monkeypatch.setattr(doc, "derivation_markdown", lambda params=None: "x\n")
+    out = write_derivation_doc(tmp_path / "d.md")
+    assert out.read_text() == "x\n"
+    with pytest.raises(FileExistsError, match="exists"):
+        write_derivation_doc(out)
+    write_derivation_doc(out, overwrite=True)
