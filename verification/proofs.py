@@ -151,6 +151,7 @@ def sympy_closed_loop(
     closed: ClosedLoop | None = None,
     extra: dict[str, ca.SX] | None = None,
     extra_inputs: dict[str, ca.SX] | None = None,
+    full_outputs: tuple[str, ...] = (),
 ) -> SympyClosedLoop:
     """Derive the closed loop in CasADi and translate it to sympy in error coordinates.
 
@@ -172,6 +173,8 @@ def sympy_closed_loop(
     extra_inputs : dict, optional
         More free SX vectors the outputs use (e.g. unknown rates); each becomes a list of
         real sympy symbols ``name_k`` in ``sym[name]``.
+    full_outputs : tuple of str
+        Names of ``extra`` outputs to translate for any A* rather than on the slice.
     """
     params = ControllerParams() if params is None else params
     if closed is None:
@@ -234,7 +237,7 @@ def sympy_closed_loop(
     sliced = function_to_sympy(f, values(True))
     expr: dict[str, object] = {}
     for n, m_full, m_slice in zip(outs, full, sliced, strict=True):
-        m = m_full if n.startswith("coef_") else m_slice
+        m = m_full if n.startswith("coef_") or n in full_outputs else m_slice
         expr[n] = m[0, 0] if m.shape == (1, 1) else list(m)
     return SympyClosedLoop(sym=sym, expr=expr, closed=cl)
 
