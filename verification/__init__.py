@@ -9,7 +9,19 @@ _STRATEGIES = (
 )
 
 
+# Checks of issue 3, also loaded on first use (they import sympy and python-flint).
+_CHECKS = {
+    "CheckResult": "checks", "run_checks": "checks", "theorem1_verdict": "proofs",
+    "cancellation_check": "proofs", "certify_region": "certificate",
+    "attribution": "attribution", "function_to_sympy": "sympy_bridge",
+}
+
+
 def __getattr__(name: str) -> object:
+    if name in _CHECKS:
+        import importlib
+
+        return getattr(importlib.import_module(f"srwnn.verification.{_CHECKS[name]}"), name)
     if name in _STRATEGIES:
         from srwnn.verification import strategies
 
