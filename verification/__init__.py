@@ -13,7 +13,7 @@ _STRATEGIES = (
 _CHECKS = {
     "CheckResult": "checks", "run_checks": "checks", "theorem1_verdict": "proofs",
     "cancellation_check": "proofs", "certify_region": "certificate",
-    "attribution": "attribution", "function_to_sympy": "sympy_bridge",
+    "AttributionTerm": "attribution", "function_to_sympy": "sympy_bridge",
 }
 
 
