@@ -256,6 +256,19 @@ def _compiled(params: ControllerParams, scenario: Scenario, n: int) -> Callable:
     return compiled_rollout(params, scenario, n)
 
 
+def _compiled_batch(params: ControllerParams, scenario: Scenario, n: int,
+                    z0s: list[np.ndarray], t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Compiled runs of a chunk: the threaded batch rollout if there is one, else one by one."""
+    try:
+        from srwnn.numeric.compiled import compiled_rollout_batch
+    except ImportError:
+        roll = _compiled(params, scenario, n)
+        return [tuple(np.asarray(v, dtype=float) for v in roll(z0, t)) for z0 in z0s]
+    batch = compiled_rollout_batch(params, scenario, n)(np.vstack(z0s), t, full=True,
+                                                        threads=2)
+    return [(batch.Z[i], batch.LOG[i]) for i in range(len(z0s))]  # n_batch x rows x samples
+
+
 def initial_state(
     params: ControllerParams, scenario: Scenario, seed: int | None = 0, A0: object | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -483,8 +496,7 @@ def monte_carlo(
                 LOGs = np.asarray(LOGs).reshape(nl, chunk.size, n)
                 runs = [(Zs[:, i, :], LOGs[:, i, :]) for i in range(chunk.size)]
             else:
-                roll = _compiled(params, scenario, n)
-                runs = [tuple(np.asarray(v, dtype=float) for v in roll(z0, t)) for z0 in z0s]
+                runs = _compiled_batch(params, scenario, n, z0s, t)
             for s, z0, (Z, LOG) in zip(chunk, z0s, runs, strict=True):
                 Z = Z.reshape(nz, n)
                 LOG = LOG.reshape(nl, n)

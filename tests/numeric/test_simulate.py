@@ -194,3 +194,12 @@ def test_monte_carlo_can_skip_diverged_seeds() -> None:
     assert [d[0] for d in mc.diverged] == [0, 1]
     assert mc.seeds.size == 0 and math.isnan(mc.mse_median)
     assert mc.to_dict()["diverged"][0]["seed"] == 0
+
+
+def test_c_backend_monte_carlo_when_available() -> None:
+    pytest.importorskip("srwnn.numeric.compiled")
+    sc = replace(paper_scenario(False), horizon=3.0)
+    a = monte_carlo(None, sc, [0, 3, 9])
+    b = monte_carlo(None, sc, [0, 3, 9], backend="c")
+    np.testing.assert_allclose(b.mse, a.mse, rtol=1e-9)
+    np.testing.assert_allclose(b.saturated_fraction, a.saturated_fraction)
