@@ -190,7 +190,8 @@ def run_checks(
     verdict = theorem1_verdict(params)
     results.append(CheckResult(
         name="Theorem 1 verdict", passed=bool(verdict["proved"]),
-        figure="beta = 0: holds; beta > 0: UUB only", detail=str(verdict["applies"]),
+        figure="beta = 0: holds; beta > 0: UUB only" if verdict["proved"] else "NOT proved",
+        detail=str(verdict["applies"]),
     ))
     return results
 

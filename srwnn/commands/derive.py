@@ -25,8 +25,7 @@ JSON keys:
   adaptation_laws  {"A_hat_dot", "theta_u_hat_dot"}: the derived laws (srepr of matrices)
   theorem1         {"beta_zero", "beta_positive", "bound"}: what is proved
   symbols          each symbol's name and meaning
-Parse an expression back with sympy.parse_expr(...) or eval in a sympy namespace, e.g.
-  sympy.sympify(obj["vdot3"]) after `from sympy import *`.
+Parse an expression back with sympy.sympify(obj["vdot3"]).
 """
 
 
