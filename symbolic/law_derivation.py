@@ -85,7 +85,7 @@ def _solve_affine(coef: ca.SX, unknown: ca.SX, what: str) -> ca.SX:
     if sp.is_diag() and J.nnz() == unknown.numel():
         # a diagonal system (the usual case, e.g. -I/lambda1): divide, keep the law readable
         return -c0 / ca.diag(J)
-    if J.nnz() == 0 or sp.sprank() < unknown.numel():
+    if J.nnz() == 0 or ca.sprank(sp) < unknown.numel():
         raise DerivationError(
             f"no {what} rate cancels the {what} terms: their coefficient does not depend on it "
             "(the Lyapunov candidate needs a term in that parameter error)"

@@ -106,3 +106,30 @@ def test_candidate_without_a_weight_error_term_has_no_law() -> None:
 
     with pytest.raises(DerivationError, match="A_tilde"):
         derive_adaptation_laws(lyapunov=no_weights)
+
+
+def test_full_weighting_matrix_goes_through_the_linear_solve() -> None:
+    # V = V2 + A~^T P A~ / 2 + ...: the law is P^{-1} dOmega_hat/dA_hat E2
+    rng = np.random.default_rng(8)
+    M = rng.normal(size=(9, 9))
+    P = M @ M.T + 9 * np.eye(9)
+
+    def weighted(E1, E2, At, tt, *, lambda1, lambda2):
+        return v2(E1, E2) + 0.5 * ca.mtimes([At.T, ca.DM(P), At]) + ca.dot(tt, tt) / (
+            2 * lambda2)
+
+    p = ControllerParams()
+    d = derive_adaptation_laws(p, lyapunov=weighted)
+    base = derive_adaptation_laws(p)
+    args = _args(d.function(), 9)
+    grad_E2 = np.asarray(base.function()(*args)[0]).ravel() / p.lambda1
+    got = np.asarray(d.function()(*args)[0]).ravel()
+    np.testing.assert_allclose(got, np.linalg.solve(P, grad_E2), rtol=1e-9, atol=1e-14)
+
+
+def test_law_that_needs_the_unknown_weights_is_refused() -> None:
+    def quartic(E1, E2, At, tt, *, lambda1, lambda2):
+        return v2(E1, E2) + ca.dot(At, At) ** 2 / 4 + ca.dot(tt, tt) / (2 * lambda2)
+
+    with pytest.raises(DerivationError, match="unknown A"):
+        derive_adaptation_laws(lyapunov=quartic)
