@@ -345,6 +345,11 @@ def _g(v: object, digits: int = 3) -> str:
     return str(v)
 
 
+def _esc(text: object) -> str:
+    """Text safe inside a Markdown table cell (``|`` would end the cell)."""
+    return str(text).replace("|", "\\|")
+
+
 def _cell(band: dict[str, object]) -> str:
     if not band["n"]:
         return f"all {band['diverged']} diverged"
@@ -510,15 +515,15 @@ def render_report(s: dict[str, object]) -> str:
         add("\n| start (s) | end (s) | V3 rise | cause |\n|---|---|---|---|")
         for iv in intervals:
             add(f"| {iv['start']:.1f} | {iv['end']:.1f} | {_g(iv['increase'])} | "
-                f"{iv['cause']} |")
+                f"{_esc(iv['cause'])} |")
     add(f"\n![V3]({fig['v3']})\n")
     add("## Verification\n")
     if not s["checks_available"]:
         add("srwnn.verification.checks: not available in this installation.\n")
     add("| check | result | figure | source |\n|---|---|---|---|")
     for v in s["verification"]:
-        add(f"| {v['name']} | {'passed' if v['passed'] else '**FAILED**'} | "
-            f"{_g(v['figure'])} | {v['source']} |")
+        add(f"| {_esc(v['name'])} | {'passed' if v['passed'] else '**FAILED**'} | "
+            f"{_esc(_g(v['figure']))} | {_esc(v['source'])} |")
     for where, err in s.get("external_errors", {}).items():
         add(f"\n{where} raised: `{err}`")
     add("\n## Timings\n")

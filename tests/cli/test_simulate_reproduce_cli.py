@@ -148,3 +148,24 @@ def test_reproduce_reports_a_crashing_proof_module(tmp_path, monkeypatch, capsys
                  "--quick"]) == 1
     text = (out / "report.md").read_text()
     assert "FAILED to run" in text and "boom in the proofs" in text
+
+
+def test_report_table_rows_have_their_columns(reproduced) -> None:
+    """Every row of every Markdown table has its header's columns: cells holding |E2| or
+    |alpha| must not split a row."""
+    _, out = reproduced
+    bars = re.compile(r"(?<!\\)\|")
+    tables, current = [], []
+    for ln in (out / "report.md").read_text().splitlines():
+        if ln.startswith("|"):
+            current.append(ln)
+        elif current:
+            tables.append(current)
+            current = []
+    if current:
+        tables.append(current)
+    assert len(tables) >= 5
+    for table in tables:
+        n = len(bars.findall(table[0]))
+        assert all(len(bars.findall(ln)) == n for ln in table), table
+    assert any("\\|E2\\|" in ln or "\\|alpha\\|" in ln for t in tables for ln in t)
