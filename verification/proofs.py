@@ -80,9 +80,10 @@ class SympyClosedLoop:
     ``sym`` maps names to sympy symbols (``E1``, ``E2``, ``psi_d``, ``psi_d_dot``,
     ``psi_d_ddot``, ``alpha``, gains, and lists ``A_hat``, ``A_star``, ``theta_u_hat``,
     ``theta_u_star``, ``mem``, ``dmem_dA``); ``expr`` maps output names to sympy
-    expressions in those symbols: ``coef_A_tilde`` (the coefficient of A_tilde in V3_dot)
-    for any A*, and ``vdot3``, ``E2``, ``delta_u_hat``, ``delta_u``, ``Lambda_u``,
-    ``A_hat_dot``, ``theta_u_hat_dot``, ``domega_dA`` on the slice A* = A_hat.
+    expressions in those symbols: ``coef_A_tilde`` (CasADi's coefficient of A_tilde in
+    V3_dot) and ``vdot3_any`` (V3_dot) for any A*, and ``vdot3``, ``E2``,
+    ``delta_u_hat``, ``delta_u``, ``Lambda_u``, ``A_hat_dot``, ``theta_u_hat_dot``,
+    ``domega_dA`` on the slice A* = A_hat.
     """
 
     sym: dict[str, object]
@@ -197,6 +198,7 @@ def sympy_closed_loop(
         "domega_dA": cl.domega_dA,
         # coefficient of A_tilde in V3_dot (V3_dot is affine in A* for fixed A_hat)
         "coef_A_tilde": ca.jacobian(cl.vdot3, cl.symbols.A_star).T,
+        "vdot3_any": cl.vdot3,  # for any A*, differentiated by sympy in the proof
         **(extra or {}),
     }
     more = dict(extra_inputs or {})
@@ -237,7 +239,7 @@ def sympy_closed_loop(
     sliced = function_to_sympy(f, values(True))
     expr: dict[str, object] = {}
     for n, m_full, m_slice in zip(outs, full, sliced, strict=True):
-        m = m_full if n.startswith("coef_") or n in full_outputs else m_slice
+        m = m_full if n.startswith("coef_") or n in (*full_outputs, "vdot3_any") else m_slice
         expr[n] = m[0, 0] if m.shape == (1, 1) else list(m)
     return SympyClosedLoop(sym=sym, expr=expr, closed=cl)
 
@@ -299,13 +301,17 @@ def cancellation_check(
                           approximator=approximator)
     E2 = s.sym["E2"]
     a_star = set(s.sym["A_star"])
-    left = [
-        c for c in s.expr["coef_A_tilde"] if c.free_symbols & a_star or not vanishes(c, E2)
-    ]
+    # the coefficient of each A_tilde entry, by sympy's own differentiation of the translated
+    # V3_dot (A_tilde = A* - A_hat, so d/dA_tilde = d/dA* at fixed A_hat); CasADi's
+    # Jacobian of the same graph must agree
+    coefs = [sp.diff(s.expr["vdot3_any"], a) for a in s.sym["A_star"]]
+    left = [c for c in coefs if c.free_symbols & a_star or not vanishes(c, E2)]
+    left_ad = [c for c in s.expr["coef_A_tilde"] if not vanishes(c, E2)]
+    agree = len(left) == len(left_ad)
     residual = s.expr["vdot3"] - claimed_vdot3(s)
     identity = vanishes(residual, E2)
     n_a = len(s.expr["coef_A_tilde"])
-    passed = not left and identity
+    passed = not left and identity and agree
     beta_txt = "beta symbolic" if "beta" in symbolic else f"beta = {params.beta:g}"
     detail = (
         f"{_design(params)}, gains {', '.join(symbolic) or 'numeric'} symbolic, {beta_txt}: "
@@ -313,6 +319,7 @@ def cancellation_check(
            if passed else
            f"{len(left)} of {n_a} A_tilde coefficients are not identically 0; "
            f"closed form {'holds' if identity else 'does not hold'}")
+        + ("" if agree else f"; CasADi's Jacobian leaves {len(left_ad)} (DISAGREES)")
     )
     return ProofResult(
         name=f"A_tilde cancellation ({_design(params)}, {beta_txt})",
