@@ -273,10 +273,7 @@ def closed_loop(
         sym.x, sym.ref, omega_hat, sym.theta_u_hat, k1=g["k1"], k2=g["k2"], beta=g["beta"],
         nominal=nominal, delta_max=params.delta_max if saturated else math.inf,
     )
-    if held_delta is not None:
-        delta = held_delta
-    else:
-        delta = law.delta
+    delta = law.delta if held_delta is None else held_delta
     A_tilde = sym.A_star - sym.A_hat
     theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
     omega = omega_hat + ca.dot(A_tilde, domega_dA) + sym.alpha  # eq. (22)
@@ -285,7 +282,8 @@ def closed_loop(
     A_hat_dot, theta_u_hat_dot = rates(
         domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"], lambda2=g["lambda2"]
     )
-    # The held reference's third derivative is not needed: no error depends on ref[2].
+    # psi_d's third derivative never matters: no error state depends on ref[2] (= psi_d_ddot),
+    # so whatever its rate, it meets a zero Jacobian column.
     ref_dot = ca.vertcat(sym.ref[1], sym.ref[2], 0)
     z = ca.vertcat(sym.x, sym.ref, sym.A_hat, sym.theta_u_hat)
     z_dot = ca.vertcat(x_dot, ref_dot, A_hat_dot, theta_u_hat_dot)
