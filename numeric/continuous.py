@@ -19,8 +19,15 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.rollout import LOG_FIELDS, StateLayout, rk4_hold, state_layout
-from srwnn.numeric.simulate import _check
+from srwnn.numeric.rollout import (
+    LOG_FIELDS,
+    controller_outputs_function,
+    sample_log,
+    sampled_step_function,
+    state_layout,
+    unpack_state,
+)
+from srwnn.numeric.simulate import check_rollout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
 from srwnn.symbolic.params import ControllerParams, require_count, require_positive
 from srwnn.symbolic.plant import paper_disturbance, split_plant
@@ -28,35 +35,6 @@ from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
 MODES = ("continuous", "sampled")
-
-
-def _controller_function(params: ControllerParams, graph: ControllerGraph) -> ca.Function:
-    """Everything one evaluation of ``graph`` gives, as one Function of its symbols."""
-    s = graph.symbols
-    ins = [s.x, s.ref, s.A, s.mem, s.theta_u]
-    if s.dmem_dA is not None:
-        ins.append(s.dmem_dA)
-    outs = [graph.law.delta, graph.law.delta_unsat, graph.A_dot, graph.theta_u_dot,
-            graph.mem_next, graph.omega_hat, graph.law.E1, graph.law.E2,
-            graph.law.delta_u_hat, graph.A_next, graph.theta_u_next]
-    if s.dmem_dA is not None:
-        outs.append(ca.vec(graph.dmem_dA_next))
-    return ca.Function("controller_all", ins, outs)
-
-
-def _unpack(z: ca.SX, sl: StateLayout, params: ControllerParams) -> list[ca.SX]:
-    s = sl.slices
-    lay = controller_layout(params)
-    parts = [z[s["x"]], z[s["A"]], z[s["mem"]], z[s["theta_u"]]]
-    if sl.recurrent:
-        parts.append(ca.reshape(z[s["dmem_dA"]], lay.n_pairs, lay.size))
-    return parts
-
-
-def _log(t: ca.SX, ref: ca.SX, c: list[ca.SX], omega: ca.SX, params: ControllerParams
-         ) -> ca.SX:
-    sat = ca.fabs(c[1]) > params.delta_max if params.saturated else 0
-    return ca.vertcat(t, ref[0], c[0], c[1], c[6], c[7], omega, c[5], c[8], sat)
 
 
 def continuous_step_function(
@@ -85,77 +63,43 @@ def continuous_step_function(
     substeps = require_count("substeps", substeps)
     plant = split_plant(params.plant_split) if plant is None else plant
     graph = controller_graph(params) if graph is None else graph
-    ctrl = _controller_function(params, graph)
-    sl = state_layout(params)
-    z = ca.SX.sym("z", sl.size)
+    ctrl = controller_outputs_function(graph)
+    names = ctrl.name_out()
+    z = ca.SX.sym("z", state_layout(params).size)
     t = ca.SX.sym("t")
-    n_x, n_A = 2, sl.n_A
+    n_x, n_A = 2, graph.symbols.A.numel()
 
-    def rates(tau: ca.SX, w: ca.SX, held: list[ca.SX]) -> ca.SX:
+    def evaluate(tau: ca.SX, w: ca.SX, held: list[ca.SX]) -> tuple[ca.SX, dict[str, ca.SX]]:
+        # eq. (24) and eqs. (25)-(26) inside the right-hand side, memory held
         x, A, th = w[:n_x], w[n_x:n_x + n_A], w[n_x + n_A:]
-        c = ctrl(x, reference_triple(tau, scenario.heading), A, held[0], th, *held[1:])
+        ref = reference_triple(tau, scenario.heading)
+        sig = dict(zip(names, ctrl(x, ref, A, held[0], th, *held[1:]), strict=True))
         d_r = paper_disturbance(tau, x[1]) if scenario.disturbance else 0
-        return ca.vertcat(plant.rhs(x, c[0], d_r), c[2], c[3])
+        rate = ca.vertcat(plant.rhs(x, sig["delta"], d_r), sig["A_dot"], sig["theta_u_dot"])
+        return rate, sig
 
-    x, A, mem, th, *S = _unpack(z, sl, params)
+    x, A, mem, th, *S = unpack_state(z, params)
     w = ca.vertcat(x, A, th)
-    tau = t
-    ref0 = reference_triple(t, scenario.heading)
-    c0 = ctrl(x, ref0, A, mem, th, *S)
-    d_r0 = paper_disturbance(t, x[1]) if scenario.disturbance else 0
-    log = _log(t, ref0, c0, plant.uncertainty(x, c0[0], d_r0), params)
     held = [mem, *S]
+    _, sig0 = evaluate(t, w, held)
+    d_r0 = paper_disturbance(t, x[1]) if scenario.disturbance else 0
+    log = sample_log(t, reference_triple(t, scenario.heading), sig0,
+                     plant.uncertainty(x, sig0["delta"], d_r0), params)
+    tau = t
     for _ in range(substeps):
-        xs, As, ths = w[:n_x], w[n_x:n_x + n_A], w[n_x + n_A:]
-        c = ctrl(xs, reference_triple(tau, scenario.heading), As, *held[:1], ths, *held[1:])
-        k1 = rates(tau, w, held)
-        k2 = rates(tau + h / 2, w + h / 2 * k1, held)
-        k3 = rates(tau + h / 2, w + h / 2 * k2, held)
-        k4 = rates(tau + h, w + h * k3, held)
+        k1, sig = evaluate(tau, w, held)
+        k2, _ = evaluate(tau + h / 2, w + h / 2 * k1, held)
+        k3, _ = evaluate(tau + h / 2, w + h / 2 * k2, held)
+        k4, _ = evaluate(tau + h, w + h * k3, held)
         w = w + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        held = [c[4]] + ([ca.reshape(c[11], *held[1].shape)] if S else [])
+        # the unit delay of eq. (7): the wavelet outputs at the step's start feed the next
+        held = [sig["mem_next"]] + ([ca.reshape(sig["dmem_dA_next"], *S[0].shape)] if S else [])
         tau = tau + h
     parts = [w[:n_x], w[n_x:n_x + n_A], held[0], w[n_x + n_A:]]
     if S:
         parts.append(ca.vec(held[1]))
     z_next = ca.vertcat(*parts)
     return ca.Function("srwnn_continuous", [z, t], [z_next, log], ["z", "t"], ["z_next", "log"])
-
-
-def sampled_step_with(
-    params: ControllerParams,
-    scenario: Scenario,
-    *,
-    plant: object | None = None,
-    graph: ControllerGraph | None = None,
-) -> ca.Function:
-    """One sample of the sampled closed loop with a chosen plant and controller graph.
-
-    The same construction as :func:`srwnn.numeric.rollout.sampled_step_function` (zero-order
-    hold, ``scenario.substeps`` RK4 steps, Euler step of eqs. 25-26), with hooks.
-
-    Returns
-    -------
-    casadi.Function
-        ``(z, t) -> (z_next, log)``.
-    """
-    plant = split_plant(params.plant_split) if plant is None else plant
-    graph = controller_graph(params) if graph is None else graph
-    ctrl = _controller_function(params, graph)
-    sl = state_layout(params)
-    z = ca.SX.sym("z", sl.size)
-    t = ca.SX.sym("t")
-    x, A, mem, th, *S = _unpack(z, sl, params)
-    ref = reference_triple(t, scenario.heading)
-    c = ctrl(x, ref, A, mem, th, *S)
-    d_r = paper_disturbance(t, x[1]) if scenario.disturbance else 0
-    x_next = rk4_hold(plant, x, c[0], t, params.T, scenario.substeps, scenario.disturbance)
-    parts = [x_next, c[9], c[4], c[10]]
-    if S:
-        parts.append(c[11])
-    log = _log(t, ref, c, plant.uncertainty(x, c[0], d_r), params)
-    return ca.Function("srwnn_sampled_with", [z, t], [ca.vertcat(*parts), log],
-                       ["z", "t"], ["z_next", "log"])
 
 
 @dataclass(frozen=True)
@@ -248,7 +192,7 @@ def rollout(
                                         substeps=substeps)
         dt = h * substeps
     else:
-        step = sampled_step_with(params, scenario, plant=plant, graph=graph)
+        step = sampled_step_function(params, scenario, plant=plant, graph=graph)
         dt = params.T
     n = int(round(scenario.horizon / dt))
     A = (initial_weights(controller_layout(params), seed) if A0 is None
@@ -258,7 +202,7 @@ def rollout(
     Z, LOG = step.mapaccum("roll", n)(z0, t[None, :])
     Z = np.asarray(Z, dtype=float).reshape(z0.size, n)
     LOG = np.asarray(LOG, dtype=float).reshape(len(LOG_FIELDS), n)
-    _check(params, z0, Z, LOG, t, seed if A0 is None else None, dt)
+    check_rollout(params, z0, Z, LOG, t, seed if A0 is None else None, dt)
     return Trajectory(
         t=np.arange(n + 1) * dt, Z=np.hstack([z0[:, None], Z]), LOG=LOG, dt=dt, mode=mode,
         params=params, scenario=scenario,

@@ -11,7 +11,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.controller import N_INPUTS, controller_graph, controller_layout
+from srwnn.symbolic.controller import (
+    N_INPUTS,
+    ControllerGraph,
+    controller_graph,
+    controller_layout,
+)
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plant import Plant, paper_disturbance, split_plant
 from srwnn.symbolic.reference import reference_triple
@@ -101,8 +106,73 @@ def rk4_hold(plant: Plant, x: ca.SX, delta: ca.SX, t0: ca.SX, T: float, substeps
     return x
 
 
-def sampled_step_function(params: ControllerParams, scenario: Scenario) -> ca.Function:
+def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
+    """Every signal of one controller evaluation as one Function of the graph's symbols.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x, ref, A, mem, theta_u[, dmem_dA])`` to ``delta, delta_unsat, A_dot,
+        theta_u_dot, mem_next, Omega_hat, E1, E2, delta_u_hat, A_next, theta_u_next[,
+        vec(dmem_dA_next)]`` (the names are the Function's output names).
+    """
+    s = graph.symbols
+    law = graph.law
+    ins = [s.x, s.ref, s.A, s.mem, s.theta_u]
+    outs = {
+        "delta": law.delta, "delta_unsat": law.delta_unsat, "A_dot": graph.A_dot,
+        "theta_u_dot": graph.theta_u_dot, "mem_next": graph.mem_next,
+        "Omega_hat": graph.omega_hat, "E1": law.E1, "E2": law.E2,
+        "delta_u_hat": law.delta_u_hat, "A_next": graph.A_next,
+        "theta_u_next": graph.theta_u_next,
+    }
+    if s.dmem_dA is not None:
+        ins.append(s.dmem_dA)
+        outs["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
+    return ca.Function("controller_signals", ins, list(outs.values()),
+                       ["x", "ref", "A", "mem", "theta_u", "dmem_dA"][: len(ins)], list(outs))
+
+
+def unpack_state(z: ca.SX, params: ControllerParams) -> list[ca.SX]:
+    """Split ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix, recurrent)."""
+    sl = state_layout(params)
+    s = sl.slices
+    parts = [z[s["x"]], z[s["A"]], z[s["mem"]], z[s["theta_u"]]]
+    if sl.recurrent:
+        lay = controller_layout(params)
+        parts.append(ca.reshape(z[s["dmem_dA"]], lay.n_pairs, lay.size))
+    return parts
+
+
+def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
+               params: ControllerParams) -> ca.SX:
+    """The :data:`LOG_FIELDS` column of one controller evaluation at time ``t``."""
+    unsat = signals["delta_unsat"]
+    saturated = ca.fabs(unsat) > params.delta_max if params.saturated else 0
+    return ca.vertcat(
+        t, ref[0], signals["delta"], unsat, signals["E1"], signals["E2"], omega,
+        signals["Omega_hat"], signals["delta_u_hat"], saturated,
+    )
+
+
+def sampled_step_function(
+    params: ControllerParams,
+    scenario: Scenario,
+    *,
+    plant: Plant | None = None,
+    graph: ControllerGraph | None = None,
+) -> ca.Function:
     """One controller sample plus the plant over one period, as a CasADi Function.
+
+    Parameters
+    ----------
+    params : ControllerParams
+    scenario : Scenario
+    plant : Plant, optional
+        Anything with ``rhs(x, delta, d_r)`` and ``uncertainty(x, delta, d_r)``; the split
+        REMUS plant of ``params`` by default (the matched case passes a teacher plant).
+    graph : ControllerGraph, optional
+        The controller; the design of ``params`` by default (tests pass a wrong one).
 
     Returns
     -------
@@ -110,34 +180,23 @@ def sampled_step_function(params: ControllerParams, scenario: Scenario) -> ca.Fu
         ``(z, t) -> (z_next, log)``; ``z`` as :class:`StateLayout`, ``log`` the column
         :data:`LOG_FIELDS` at time ``t``.
     """
-    sl = state_layout(params)
-    lay = controller_layout(params)
-    z = ca.SX.sym("z", sl.size)
+    plant = split_plant(params.plant_split) if plant is None else plant
+    graph = controller_graph(params) if graph is None else graph
+    ctrl = controller_outputs_function(graph)
+    z = ca.SX.sym("z", state_layout(params).size)
     t = ca.SX.sym("t")
-    s = sl.slices
-    g = controller_graph(params)
-    sym = g.symbols
+    x, *rest = unpack_state(z, params)
     ref = reference_triple(t, scenario.heading)
-    step_inputs = [sym.x, sym.ref, sym.A, sym.mem, sym.theta_u]
-    values = [z[s["x"]], ref, z[s["A"]], z[s["mem"]], z[s["theta_u"]]]
-    if sl.recurrent:
-        step_inputs.append(sym.dmem_dA)
-        values.append(ca.reshape(z[s["dmem_dA"]], lay.n_pairs, lay.size))
-    plant = split_plant(params.plant_split)
-    x, delta = sym.x, g.law.delta
+    sig = dict(zip(ctrl.name_out(), ctrl(x, ref, *rest), strict=True))
+    delta = sig["delta"]
     d_r = paper_disturbance(t, x[1]) if scenario.disturbance else 0
     x_next = rk4_hold(plant, x, delta, t, params.T, scenario.substeps, scenario.disturbance)
-    parts = [x_next, g.A_next, g.mem_next, g.theta_u_next]
-    if sl.recurrent:
-        parts.append(ca.vec(g.dmem_dA_next))
-    saturated = ca.fabs(g.law.delta_unsat) > params.delta_max if params.saturated else 0
-    log = ca.vertcat(
-        t, sym.ref[0], delta, g.law.delta_unsat, g.law.E1, g.law.E2,
-        plant.uncertainty(x, delta, d_r), g.omega_hat, g.law.delta_u_hat, saturated,
-    )
-    inner = ca.Function("inner", [*step_inputs, t], [ca.vertcat(*parts), log])
-    z_next, log_val = inner(*values, t)
-    return ca.Function("srwnn_sample", [z, t], [z_next, log_val], ["z", "t"], ["z_next", "log"])
+    parts = [x_next, sig["A_next"], sig["mem_next"], sig["theta_u_next"]]
+    if "dmem_dA_next" in sig:
+        parts.append(sig["dmem_dA_next"])
+    log = sample_log(t, ref, sig, plant.uncertainty(x, delta, d_r), params)
+    return ca.Function("srwnn_sample", [z, t], [ca.vertcat(*parts), log], ["z", "t"],
+                       ["z_next", "log"])
 
 
 def rollout_function(params: ControllerParams, scenario: Scenario, n_steps: int) -> ca.Function:

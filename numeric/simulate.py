@@ -341,8 +341,13 @@ def _z_names(params: ControllerParams) -> list[str]:
     return names
 
 
-def _check(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: np.ndarray,
-           t: np.ndarray, seed: int | None, dt: float | None = None) -> None:
+def check_rollout(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: np.ndarray,
+                  t: np.ndarray, seed: int | None, dt: float | None = None) -> None:
+    """Raise :class:`DivergenceError` at the first non-finite or runaway sample of a rollout.
+
+    ``Z`` holds the states after each step, ``LOG`` the :data:`LOG_FIELDS` at the grid
+    times ``t``; ``dt`` is the grid spacing (``params.T`` by default).
+    """
     # The state after sample n belongs to t_{n+1}; check it beside the log of t_n.
     hit_log = first_divergence(LOG_FIELDS, LOG, t)
     hit_z = first_divergence(_z_names(params), Z, t + (params.T if dt is None else dt))
@@ -419,7 +424,7 @@ def simulate(
         Z, LOG = _compiled(params, scenario, n)(z0, t)
     Z = np.asarray(Z, dtype=float).reshape(z0.size, n)
     LOG = np.asarray(LOG, dtype=float).reshape(len(LOG_FIELDS), n)
-    _check(params, z0, Z, LOG, t, used_seed)
+    check_rollout(params, z0, Z, LOG, t, used_seed)
     return _result(params, scenario, z0, A, Z, LOG, used_seed)
 
 
@@ -501,7 +506,7 @@ def monte_carlo(
                 Z = Z.reshape(nz, n)
                 LOG = LOG.reshape(nl, n)
                 try:
-                    _check(params, z0, Z, LOG, t, int(s))
+                    check_rollout(params, z0, Z, LOG, t, int(s))
                 except DivergenceError as exc:
                     if not skip_diverged:
                         raise
