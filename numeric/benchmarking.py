@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import statistics
 import tempfile
 import time
@@ -29,8 +30,25 @@ from srwnn.symbolic.scenarios import Scenario, paper_scenario
 #: N_w values of the step benchmark (the issue's).
 WAVELETS = (1, 2, 4, 8, 16, 32, 64)
 
-#: Where the hand-fused floor lives in a source checkout.
-FLOOR_SOURCE = Path(__file__).resolve().parents[1] / "benchmarks" / "floor_step_nw1.c"
+#: File name of the hand-fused floor, kept in the checkout's ``benchmarks/``.
+FLOOR_NAME = "floor_step_nw1.c"
+
+#: Where the hand-fused floor lives in a source checkout (an editable install).
+FLOOR_SOURCE = Path(__file__).resolve().parents[1] / "benchmarks" / FLOOR_NAME
+
+
+def find_floor_source() -> Path | None:
+    """Locate the hand-fused floor: ``$SRWNN_FLOOR_SOURCE``, ``./benchmarks/``, the checkout.
+
+    The floor is benchmark material, not part of the installed package, so a wheel install
+    finds it only when run from a checkout (or pointed at it).
+    """
+    env = os.environ.get("SRWNN_FLOOR_SOURCE")
+    for cand in ([Path(env)] if env else []) + [Path.cwd() / "benchmarks" / FLOOR_NAME,
+                                                  FLOOR_SOURCE]:
+        if cand.is_file():
+            return cand
+    return None
 
 _DP = ctypes.POINTER(ctypes.c_double)
 
@@ -134,9 +152,10 @@ def step_timer(params: ControllerParams, scenario: Scenario | None = None) -> St
     return StepTimer(lib)
 
 
-def floor_timer(floor_source: Path = FLOOR_SOURCE) -> StepTimer | None:
+def floor_timer(floor_source: Path | None = None) -> StepTimer | None:
     """Compile (cached) the hand-fused N_w = 1 step with the same loop; None if absent."""
-    if not floor_source.is_file():
+    floor_source = find_floor_source() if floor_source is None else floor_source
+    if floor_source is None or not floor_source.is_file():
         return None
     with tempfile.TemporaryDirectory(prefix="srwnn-floor-") as name:
         tmp = Path(name)

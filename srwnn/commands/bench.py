@@ -13,6 +13,7 @@ meaningful within one run only; the figures are medians of --repeats timings):
 
   step_ns           ns per compiled srwnn_step, by N_w (a C loop times it, no Python)
   floor_ns          the same loop over benchmarks/floor_step_nw1.c, a hand-fused N_w = 1 step
+                    (looked up in $SRWNN_FLOOR_SOURCE, ./benchmarks/, the checkout; null if absent)
   casadi_call_ns    the CasADi step Function called from Python, f(x, ref, A, mem, theta_u)
   casadi_buffer_ns  the same Function through Function.buffer() (CasADi VM, preset buffers)
   rollout_s         the compiled rollout of the paper scenario (600 samples, 10 RK4 substeps)
