@@ -19,9 +19,52 @@ def numpy_srwnn(x, mem, a, m, d, theta, w):
     return float(w @ Phi + a @ x), phi  # eq. (8)
 
 
-def remus_F(r, f_lin=-0.36975, f_quad=-11.2845):
-    """REMUS yaw drift typed from the reference file: ``-0.370 r - 11.28 r|r|``."""
+#: REMUS yaw-only coefficients typed from the reference sheet (I_zz - N_rdot = 8.33).
+REMUS_F_LIN, REMUS_F_QUAD, REMUS_B = -2.0 * 1.54 / 8.33, -94.0 / 8.33, 6.15 * 1.54**2 / 8.33
+
+
+def remus_F(r, f_lin=REMUS_F_LIN, f_quad=REMUS_F_QUAD):
+    """REMUS yaw drift ``-0.370 r - 11.28 r|r|``."""
     return f_lin * r + f_quad * r * abs(r)
+
+
+def python_loop_rollout(params, scenario, A0, step=None):
+    """The sampled closed loop as a plain Python loop, sample by sample.
+
+    The controller step Function (or ``step``), a NumPy RK4 of the REMUS plant with the rudder
+    held, the reference differentiated by hand. Returns ``E1``, ``delta``, ``psi`` arrays, the
+    values at each sample time.
+    """
+    import math
+
+    from srwnn.symbolic.controller import controller_step_function
+
+    step = controller_step_function(params) if step is None else step
+    n_mem = 2 * params.n_wavelets
+
+    def rhs(t, x, delta):
+        d_r = x[1] * math.sin(5 * t) if scenario.disturbance else 0.0
+        return np.array([x[1], remus_F(x[1]) + REMUS_B * delta + d_r])
+
+    x = np.array([scenario.psi0, scenario.r0])
+    A, mem, th = np.array(A0, float), np.zeros(n_mem), np.zeros(3)
+    out = {"E1": [], "delta": [], "psi": []}
+    h = params.T / scenario.substeps
+    for i in range(scenario.n_samples(params.T)):
+        t = i * params.T
+        ref = paper_reference(t)
+        delta, A, mem, th = (np.asarray(v).reshape(-1) for v in step(x, ref, A, mem, th))
+        out["E1"].append(x[0] - ref[0])
+        out["psi"].append(x[0])
+        out["delta"].append(float(delta[0]))
+        for k in range(scenario.substeps):
+            s = t + k * h
+            k1 = rhs(s, x, delta[0])
+            k2 = rhs(s + h / 2, x + h / 2 * k1, delta[0])
+            k3 = rhs(s + h / 2, x + h / 2 * k2, delta[0])
+            k4 = rhs(s + h, x + h * k3, delta[0])
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return {k: np.asarray(v) for k, v in out.items()}
 
 
 def paper_reference(t):

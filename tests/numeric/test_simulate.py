@@ -16,47 +16,14 @@ from srwnn.numeric.simulate import (
     monte_carlo,
     simulate,
 )
-from srwnn.symbolic.controller import controller_layout, controller_step_function
+from srwnn.symbolic.controller import controller_layout
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import paper_scenario
 
+from oracles import python_loop_rollout
+
 SHORT = 6.0  # s: long enough to saturate the rudder, short enough to be fast
-
-
-def _oracle(params: ControllerParams, scenario, A0: np.ndarray) -> dict[str, np.ndarray]:
-    """A plain Python loop: the controller step Function, a NumPy RK4 of the REMUS plant
-    (coefficients typed from the reference sheet), the reference by hand."""
-    step = controller_step_function(params)
-    f_lin, f_quad, b = -2.0 * 1.54 / 8.33, -94.0 / 8.33, 6.15 * 1.54**2 / 8.33
-
-    def rhs(t: float, x: np.ndarray, delta: float) -> np.ndarray:
-        r = x[1]
-        d_r = r * math.sin(5 * t) if scenario.disturbance else 0.0
-        return np.array([r, f_lin * r + f_quad * r * abs(r) + b * delta + d_r])
-
-    x = np.array([scenario.psi0, scenario.r0])
-    A, mem, th = A0.copy(), np.zeros(2), np.zeros(3)
-    n = scenario.n_samples(params.T)
-    out = {"E1": [], "delta": [], "psi": []}
-    for i in range(n):
-        t = i * params.T
-        ref = [math.sin(0.7 * t) + 2 * math.cos(0.3 * t),
-               0.7 * math.cos(0.7 * t) - 0.6 * math.sin(0.3 * t),
-               -0.49 * math.sin(0.7 * t) - 0.18 * math.cos(0.3 * t)]
-        delta, A, mem, th = (np.asarray(v).reshape(-1) for v in step(x, ref, A, mem, th))
-        out["E1"].append(x[0] - ref[0])
-        out["psi"].append(x[0])
-        out["delta"].append(float(delta[0]))
-        h = params.T / scenario.substeps
-        for k in range(scenario.substeps):
-            s = t + k * h
-            k1 = rhs(s, x, delta[0])
-            k2 = rhs(s + h / 2, x + h / 2 * k1, delta[0])
-            k3 = rhs(s + h / 2, x + h / 2 * k2, delta[0])
-            k4 = rhs(s + h, x + h * k3, delta[0])
-            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return {k: np.asarray(v) for k, v in out.items()}
 
 
 @pytest.mark.parametrize("disturbance", [False, True])
@@ -64,7 +31,7 @@ def test_simulate_matches_python_loop_oracle(disturbance: bool) -> None:
     params = ControllerParams()
     sc = replace(paper_scenario(disturbance), horizon=SHORT)
     res = simulate(params, sc, seed=3)
-    ref = _oracle(params, sc, initial_weights(controller_layout(params), 3))
+    ref = python_loop_rollout(params, sc, initial_weights(controller_layout(params), 3))
     np.testing.assert_allclose(res.E1, ref["E1"], rtol=1e-9, atol=1e-11)
     np.testing.assert_allclose(res.psi, ref["psi"], rtol=1e-9, atol=1e-11)
     np.testing.assert_allclose(res.delta, ref["delta"], rtol=1e-9, atol=1e-11)
