@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from srwnn.commands._design import add_design_arguments, params_from_args
+
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
 Write a self-contained C99 package of the SRWNN adaptive backstepping controller, generated
@@ -22,8 +24,9 @@ eliminated, double precision, no malloc, no CasADi runtime):
 A non-empty DIR that srwnn did not write (no srwnn_manifest.json), or one where a generated
 file was edited since, is refused unless --force; srwnn's own package is regenerated.
 
-example:
+examples:
   srwnn codegen --out c/ && make -C c && ./c/example_main
+  srwnn codegen --out c4/ --wavelets 4 --k2 0.6 --delta-max 25deg
 
 --json prints {"out": DIR, "files": [...], "source_sha256": ..., "sizes": {...}}.
 """
@@ -32,26 +35,22 @@ example:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
     parser.add_argument("--out", required=True, metavar="DIR", help="target directory")
-    parser.add_argument("--wavelets", type=int, default=1, metavar="N",
-                        help="number of wavelets N_w (default 1, Table 1)")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the initial weights example_main starts from (default 0)")
-    parser.add_argument("--gradient", choices=("truncated", "recurrent"), default="truncated",
-                        help="dOmega_hat/dA_hat as the paper (truncated) or RTRL (recurrent)")
     parser.add_argument("--no-disturbance", action="store_true",
                         help="simulate without the paper's d_r = r sin(5 t)")
     parser.add_argument("--force", action="store_true",
                         help="write into a non-empty directory srwnn did not write")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_design_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     """Generate the package; print what was written."""
     from srwnn.numeric.codegen import generate_c_package
-    from srwnn.symbolic.params import ControllerParams
     from srwnn.symbolic.scenarios import paper_scenario
 
-    params = ControllerParams(n_wavelets=args.wavelets, gradient=args.gradient)
+    params = params_from_args(args)
     pkg = generate_c_package(
         args.out, params, paper_scenario(not args.no_disturbance), seed=args.seed,
         force=args.force,

@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from srwnn.commands._design import add_design_arguments, params_from_args
+
 HELP = "simulate a scenario (single seed or Monte Carlo over seeds of the initial weights)"
 DESCRIPTION = """\
 Simulate the sampled closed loop of the SRWNN adaptive backstepping controller (Table 1
@@ -17,6 +19,8 @@ disturbance d_r = r sin(5 t) unless --no-disturbance.
 
 examples:
   srwnn simulate --json                       one run (seed 0), figures as JSON
+  srwnn simulate --delta-max 0.5deg --json    the saturation as printed (0.5 deg)
+  srwnn simulate --lambda1 0.01 --beta 0 --plant-split exact   another design
   srwnn simulate --seed 7 --out runs/s7       also write runs/s7/run.csv and run.json
   srwnn simulate --seeds 200 --no-disturbance --json    Monte Carlo over seeds 0..199
 
@@ -49,6 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr for --seeds")
+    add_design_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -56,10 +61,9 @@ def run(args: argparse.Namespace) -> int:
     from srwnn.numeric.initial import initial_weights
     from srwnn.numeric.simulate import monte_carlo, simulate
     from srwnn.symbolic.controller import controller_layout
-    from srwnn.symbolic.params import ControllerParams
     from srwnn.symbolic.scenarios import get_scenario
 
-    params = ControllerParams()
+    params = params_from_args(args)
     scenario = get_scenario(args.scenario, disturbance=not args.no_disturbance)
     if args.seeds is not None:
         if args.seeds < 1:
