@@ -38,6 +38,7 @@ from srwnn.numeric.continuous import Trajectory, rollout
 from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
+from srwnn.symbolic.error_dynamics import vdot3_bound_function, vdot3_function
 from srwnn.symbolic.lyapunov import v3
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plant import paper_disturbance, split_plant
@@ -80,47 +81,13 @@ class TrajectoryCheck:
                 "detail": self.detail}
 
 
-def vdot3_ad_function(params: ControllerParams) -> ca.Function:
-    """V3 (eq. 27) and its time derivative along the closed loop, by CasADi AD.
-
-    The plant enters through eq. (22): ``x2_dot = F_bar + B_bar delta + Omega_hat + A~^T
-    dOmega_hat/dA_hat + alpha``, with ``delta`` the unsaturated eq. (24) and the adaptation
-    laws (25)-(26) of ``params``' design; ``alpha`` is free.
-
-    Returns
-    -------
-    casadi.Function
-        ``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star, alpha) -> (v3, vdot3)``,
-        the interface of ``srwnn.symbolic.error_dynamics.vdot3_function``.
-    """
-    g = controller_graph(replace(params, delta_max=math.inf))
-    s = g.symbols
-    lay = controller_layout(params)
-    A_star = ca.SX.sym("A_star", lay.size)
-    th_star = ca.SX.sym("theta_u_star", 3)
-    alpha = ca.SX.sym("alpha")
-    nominal = split_plant(params.plant_split).nominal
-    omega = g.omega_hat + ca.dot(A_star - s.A, g.domega_dA) + alpha  # eq. (22)
-    x_dot = ca.vertcat(s.x[1], nominal.F(s.x[1]) + nominal.b * g.law.delta_unsat + omega)
-    ref_dot = ca.vertcat(s.ref[1], s.ref[2], 0)  # E1, E2 never read psi_d_ddot
-    V = v3(g.law.E1, g.law.E2, A_star - s.A, s.theta_u - th_star,
-           lambda1=params.lambda1, lambda2=params.lambda2)
-    state = ca.vertcat(s.x, s.ref, s.A, s.theta_u)
-    rate = ca.vertcat(x_dot, ref_dot, g.A_dot, g.theta_u_dot)
-    Vdot = ca.mtimes(ca.jacobian(V, state), rate)
-    ins = [s.x, s.ref, s.A, s.mem, s.theta_u, A_star, th_star, alpha]
-    names = ["x", "ref", "A_hat", "mem", "theta_u_hat", "A_star", "theta_u_star", "alpha"]
-    if s.dmem_dA is not None:
-        raise ValueError("gradient must be 'truncated' for the V3 checks, got 'recurrent'")
-    return ca.Function("vdot3_ad", ins, [V, Vdot], names, ["v3", "vdot3"])
-
-
 def vdot3_plant_function(params: ControllerParams, plant: object, design: Design | None = None
                          ) -> ca.Function:
     """V3 (eq. 27) and its time derivative along the *actual* plant, by CasADi AD.
 
-    Unlike :func:`vdot3_ad_function` the plant is not modelled by eq. (22): ``x2_dot`` is
-    ``plant.rhs`` (e.g. a :class:`~srwnn.symbolic.teacher.TeacherPlant`), no disturbance,
+    Unlike :func:`srwnn.symbolic.error_dynamics.vdot3_function` the plant is not modelled
+    by eq. (22): ``x2_dot`` is ``plant.rhs`` (e.g. a
+    :class:`~srwnn.symbolic.teacher.TeacherPlant`), no disturbance,
     with the unsaturated eq. (24) of ``params``; ``design`` replaces the controller (a
     deliberately wrong one in tests). ``alpha`` (eq. 22) is returned for reference.
 
@@ -172,7 +139,7 @@ def _signals_function(params: ControllerParams, scenario: Scenario, plant: objec
     omega_hat, dOdA, E1, E2, du_hat, lam = inner(x, ref, A, mem, th)
     d_r = paper_disturbance(t, x[1]) if scenario.disturbance else 0
     alpha = taylor_remainder(plant.uncertainty(x, 0, d_r), omega_hat, dOdA, A, A_star)
-    V, Vdot = vdot3_ad_function(params)(x, ref, A, mem, th, A_star, th_star, alpha)
+    V, Vdot = vdot3_function(params)(x, ref, A, mem, th, A_star, th_star, alpha)
     out = ca.vertcat(V, Vdot, alpha, E1, E2, du_hat, lam)
     return ca.Function("v3_signals", [z, t, A_star, th_star], [out])
 
@@ -301,7 +268,6 @@ def check_continuous_decrease(
     mismatch = np.abs(measured - derived) / scale
     med, worst = float(np.median(mismatch)), float(np.max(mismatch))
     passed = inc <= allowed and med <= vdot_rtol
-    other = _crosscheck_issue3_vdot(params, tr)
     return TrajectoryCheck(
         name="V3 non-increasing, continuous, beta = 0 (case a)",
         passed=bool(passed), figure=inc,
@@ -309,7 +275,7 @@ def check_continuous_decrease(
                 "V3_start": float(tr.V3[0]), "V3_end": float(tr.V3[-1]),
                 "vdot_mismatch_median": med, "vdot_mismatch_max": worst,
                 "theta_u_star": [float(v) for v in tr.theta_u_star], "h": h,
-                "horizon": horizon, "seed": seed, "issue3_vdot3_max_difference": other},
+                "horizon": horizon, "seed": seed},
     )
 
 
@@ -337,13 +303,13 @@ def check_boundary_layer_bound(
     slack = dt * np.maximum(bound[:-1], bound[1:]) - np.diff(tr.V3)
     tol = safety * int_err + 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))
     worst = float(-np.min(slack))
-    crosscheck = _crosscheck_issue3_bound(params, tr, bound)
+    crosscheck = _bound_crosscheck(params, tr, bound)
     return TrajectoryCheck(
         name="V3 increase within the boundary-layer bound, beta > 0 (case b)",
         passed=bool(worst <= tol), figure=worst,
         detail={"largest_violation": worst, "tolerance": tol, "integrator_error": int_err,
                 "largest_increase": tr.largest_increase, "beta": params.beta,
-                "bound_max": float(np.max(bound)), "issue3_bound_max_difference": crosscheck,
+                "bound_max": float(np.max(bound)), "bound_closed_form_max_difference": crosscheck,
                 "theta_u_star": [float(v) for v in tr.theta_u_star], "horizon": horizon,
                 "seed": seed},
     )
@@ -354,7 +320,7 @@ def _worst_case_bound(tr: LyapunovTrace) -> np.ndarray:
     traj = tr.trajectory
     params, sc = traj.params, traj.scenario
     sl = state_layout(params).slices
-    f = vdot3_ad_function(params)
+    f = vdot3_function(params)
     t = ca.SX.sym("t")
     ref = ca.Function("r", [t], [reference_triple(t, sc.heading)]).map(traj.t.size)
     refs = np.asarray(ref(traj.t[None, :]))
@@ -365,39 +331,12 @@ def _worst_case_bound(tr: LyapunovTrace) -> np.ndarray:
     return np.asarray(vd).ravel()
 
 
-def _crosscheck_issue3_vdot(params: ControllerParams, tr: LyapunovTrace) -> float | None:
-    """Largest difference between :func:`vdot3_ad_function` and
-    ``error_dynamics.vdot3_function`` (derived independently) along ``tr``, if it exists."""
-    try:
-        from srwnn.symbolic.error_dynamics import vdot3_function
-    except ImportError:
-        return None
-    traj = tr.trajectory
-    sl = state_layout(traj.params).slices
-    t = ca.SX.sym("t")
-    refs = np.asarray(ca.Function("r", [t], [reference_triple(t, traj.scenario.heading)])
-                      .map(traj.t.size)(traj.t[None, :]))
-    try:
-        _, vd = vdot3_function(traj.params).map(traj.t.size)(
-            traj.Z[sl["x"]], refs, traj.Z[sl["A"]], traj.Z[sl["mem"]], traj.Z[sl["theta_u"]],
-            tr.A_star, tr.theta_u_star, tr.alpha[None, :])
-    except Exception:  # a changed interface must not break the check itself
-        return None
-    return float(np.max(np.abs(np.asarray(vd).ravel() - tr.Vdot3)))
-
-
-def _crosscheck_issue3_bound(params: ControllerParams, tr: LyapunovTrace,
-                             bound: np.ndarray) -> float | None:
-    """Largest difference to ``error_dynamics.vdot3_bound_function`` if it exists."""
-    try:
-        from srwnn.symbolic.error_dynamics import vdot3_bound_function
-    except ImportError:
-        return None
-    try:
-        fb = vdot3_bound_function(params).map(tr.t.size)
-        other = np.asarray(fb(tr.E1[None, :], tr.E2[None, :], tr.delta_u_hat[None, :])).ravel()
-    except Exception:  # a changed interface must not break the check itself
-        return None
+def _bound_crosscheck(params: ControllerParams, tr: LyapunovTrace, bound: np.ndarray) -> float:
+    """Largest difference of ``bound`` from the closed-form bound of
+    :func:`srwnn.symbolic.error_dynamics.vdot3_bound_function` (delta_u* = delta_u_hat case)
+    along ``tr``."""
+    fb = vdot3_bound_function(params).map(tr.t.size)
+    other = np.asarray(fb(tr.E1[None, :], tr.E2[None, :], tr.delta_u_hat[None, :])).ravel()
     return float(np.max(np.abs(other - bound)))
 
 

@@ -14,6 +14,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
+from srwnn.symbolic.error_dynamics import vdot3_function
 from srwnn.symbolic.teacher import teacher_plant
 from srwnn.verification import (
     controller_params,
@@ -27,7 +28,6 @@ from srwnn.verification import (
 from srwnn.verification.trajectory import (
     check_continuous_decrease,
     flipped_adaptation_graph,
-    vdot3_ad_function,
     vdot3_plant_function,
 )
 
@@ -67,7 +67,7 @@ def test_eq22_model_matches_the_actual_plant(params, x, ref, A_star, A_hat, th_h
     """The derived V3_dot (plant written as eq. 22 with alpha) equals V3_dot along the
     actual teacher plant, with or without a boundary layer."""
     v, vd, alpha, *_ , th_star = _point(params, x, ref, A_star, A_hat, th_hat, mem)
-    v2, vd2 = (float(q) for q in vdot3_ad_function(params)(
+    v2, vd2 = (float(q) for q in vdot3_function(params)(
         x, ref, A_hat, mem, th_hat, A_star, th_star, alpha))
     assert v2 == v
     assert abs(vd2 - vd) <= 1e-8 * (1 + abs(vd) + abs(v))

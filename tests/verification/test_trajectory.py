@@ -11,6 +11,7 @@ import pytest
 
 from srwnn.numeric.initial import initial_weights
 from srwnn.symbolic.controller import controller_graph, controller_layout
+from srwnn.symbolic.error_dynamics import vdot3_function
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plant import split_plant
 from srwnn.verification.trajectory import (
@@ -22,7 +23,6 @@ from srwnn.verification.trajectory import (
     flipped_adaptation_graph,
     run_trajectory_checks,
     sampled_attribution,
-    vdot3_ad_function,
 )
 
 H = 5.0  # s of simulated time per check in the tests
@@ -97,11 +97,11 @@ def test_v3_at_start_matches_eq_27_by_hand() -> None:
     assert tr.V3[0] == pytest.approx(expected, rel=1e-12)
 
 
-def test_vdot3_ad_matches_the_papers_algebra() -> None:
+def test_derived_vdot3_matches_the_papers_algebra() -> None:
     """Oracle: eqs. (28)-(30) with the laws (25)-(26) substituted, typed by hand:
     V3_dot = -K1 E1^2 - K2 E2^2 + E2 alpha - du_hat E2^2/(|E2|+beta) + th~^T Lambda |E2|."""
     params = ControllerParams()
-    f = vdot3_ad_function(params)
+    f = vdot3_function(params)
     rng = np.random.default_rng(3)
     for _ in range(20):
         x = rng.uniform(-2, 2, 2)
@@ -121,12 +121,12 @@ def test_vdot3_ad_matches_the_papers_algebra() -> None:
         assert float(vd) == pytest.approx(oracle, rel=1e-9, abs=1e-12)
 
 
-def test_vdot3_ad_sees_a_flipped_law() -> None:
+def test_derived_vdot3_sees_a_flipped_law() -> None:
     """The derived V3_dot of a flipped design keeps the uncancelled cross term."""
     params = ControllerParams(beta=0.0)
     g = controller_graph(params)
     s = g.symbols
-    f = vdot3_ad_function(params)
+    f = vdot3_function(params)
     x, ref, A = [2.1, 0.1], [2.0, 0.7, -0.2], initial_weights(controller_layout(params), 0)
     A_star = initial_weights(controller_layout(params), 1)
     grad = np.asarray(ca.Function("g", [s.x, s.mem, s.A], [g.domega_dA])(x, [0, 0], A)).ravel()
