@@ -38,10 +38,10 @@ from srwnn.numeric.continuous import Trajectory, rollout
 from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
-from srwnn.symbolic.error_dynamics import vdot3_bound_function, vdot3_function
+from srwnn.symbolic.error_dynamics import closed_loop, vdot3_bound_function, vdot3_function
 from srwnn.symbolic.lyapunov import v3
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import paper_disturbance, split_plant
+from srwnn.symbolic.plant import paper_disturbance
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 from srwnn.symbolic.teacher import TeacherPlant, taylor_remainder, teacher_plant
@@ -209,7 +209,7 @@ def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
     )
 
 
-def _matched(params: ControllerParams, scenario: Scenario | None, seed: int,
+def _matched(params: ControllerParams, scenario: Scenario | None,
              A_star: object | None) -> tuple[Scenario, TeacherPlant, np.ndarray]:
     sc = paper_scenario(False) if scenario is None else scenario
     lay = controller_layout(params)
@@ -223,7 +223,7 @@ def continuous_matched_run(
     h: float = 2e-3, horizon: float | None = None, theta_u_star: object | None = None,
 ) -> LyapunovTrace:
     """Run the matched case in the continuous mode and trace V3 along it."""
-    sc, plant, A_star = _matched(params, scenario, seed, A_star)
+    sc, plant, A_star = _matched(params, scenario, A_star)
     if horizon is not None:
         sc = replace(sc, horizon=horizon)
     traj = rollout(params, sc, mode="continuous", seed=seed, plant=plant, graph=graph, h=h)
@@ -288,7 +288,10 @@ def check_boundary_layer_bound(
 
     Over every grid step, ``V3(t+h) - V3(t) <= h max(bound(t), bound(t+h)) + tol`` where
     ``bound`` is the derived V3_dot at the worst admissible ``alpha = delta_u* sign(E2)``
-    and ``tol`` is ``safety`` times the integrator's error (step halving).
+    and ``tol`` is ``safety`` times the integrator's error (step halving). The check also
+    requires ``bound`` to equal the proved closed form
+    (:func:`srwnn.symbolic.error_dynamics.vdot3_bound_function`) along the run, to within
+    rounding (``1e-9`` of its largest magnitude).
     """
     params = replace(ControllerParams() if params is None else params, delta_max=math.inf)
     if params.beta <= 0:
@@ -304,10 +307,12 @@ def check_boundary_layer_bound(
     tol = safety * int_err + 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))
     worst = float(-np.min(slack))
     crosscheck = _bound_crosscheck(params, tr, bound)
+    cross_tol = 1e-9 * max(1.0, float(np.max(np.abs(bound))))
     return TrajectoryCheck(
         name="V3 increase within the boundary-layer bound, beta > 0 (case b)",
-        passed=bool(worst <= tol), figure=worst,
+        passed=bool(worst <= tol and crosscheck <= cross_tol), figure=worst,
         detail={"largest_violation": worst, "tolerance": tol, "integrator_error": int_err,
+                "bound_closed_form_tolerance": cross_tol,
                 "largest_increase": tr.largest_increase, "beta": params.beta,
                 "bound_max": float(np.max(bound)), "bound_closed_form_max_difference": crosscheck,
                 "theta_u_star": [float(v) for v in tr.theta_u_star], "horizon": horizon,
@@ -315,26 +320,46 @@ def check_boundary_layer_bound(
     )
 
 
+def _loop_inputs(tr: LyapunovTrace) -> list[np.ndarray]:
+    """``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star)`` of
+    :func:`srwnn.symbolic.error_dynamics.vdot3_function` at every grid point of ``tr``."""
+    traj = tr.trajectory
+    sl = state_layout(traj.params).slices
+    t = ca.SX.sym("t")
+    ref = ca.Function("r", [t], [reference_triple(t, traj.scenario.heading)]).map(traj.t.size)
+    refs = np.asarray(ref(traj.t[None, :]))
+    return [traj.Z[sl["x"]], refs, traj.Z[sl["A"]], traj.Z[sl["mem"]], traj.Z[sl["theta_u"]],
+            tr.A_star, tr.theta_u_star]
+
+
 def _worst_case_bound(tr: LyapunovTrace) -> np.ndarray:
     """Derived V3_dot at ``alpha = delta_u* sign(E2)`` (the worst case of Assumption 4)."""
-    traj = tr.trajectory
-    params, sc = traj.params, traj.scenario
-    sl = state_layout(params).slices
-    f = vdot3_function(params)
-    t = ca.SX.sym("t")
-    ref = ca.Function("r", [t], [reference_triple(t, sc.heading)]).map(traj.t.size)
-    refs = np.asarray(ref(traj.t[None, :]))
+    f = vdot3_function(tr.trajectory.params)
     worst = tr.delta_u_star * np.sign(tr.E2)
-    _, vd = f.map(traj.t.size)(traj.Z[sl["x"]], refs, traj.Z[sl["A"]], traj.Z[sl["mem"]],
-                               traj.Z[sl["theta_u"]], tr.A_star, tr.theta_u_star,
-                               worst[None, :])
+    _, vd = f.map(tr.t.size)(*_loop_inputs(tr), worst[None, :])
     return np.asarray(vd).ravel()
+
+
+def _held_command_vdot3(tr: LyapunovTrace, u: np.ndarray) -> np.ndarray:
+    """Derived V3_dot at the first ``u.size`` grid points with the plant fed the command
+    ``u`` instead of eq. (24) (:func:`closed_loop` with ``held_delta``), at the true alpha."""
+    params = tr.trajectory.params
+    cmd = ca.SX.sym("u")
+    cl = closed_loop(params, held_delta=cmd)
+    syms, names = cl.symbols.inputs()
+    f = ca.Function("vdot3_held", [*syms, cmd], [cl.vdot3], [*names, "u"], ["vdot3"])
+    n = u.size
+    ins = [v[:, :n] if v.ndim == 2 else v for v in _loop_inputs(tr)]
+    return np.asarray(f.map(n)(*ins, tr.alpha[None, :n], u[None, :])).ravel()
 
 
 def _bound_crosscheck(params: ControllerParams, tr: LyapunovTrace, bound: np.ndarray) -> float:
     """Largest difference of ``bound`` from the closed-form bound of
-    :func:`srwnn.symbolic.error_dynamics.vdot3_bound_function` (delta_u* = delta_u_hat case)
-    along ``tr``."""
+    :func:`srwnn.symbolic.error_dynamics.vdot3_bound_function` along ``tr``.
+
+    The worst-case V3_dot equals ``-K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2|/(|E2|+beta)``
+    whatever ``theta_u*`` is (its terms cancel), so the two must agree to rounding.
+    """
     fb = vdot3_bound_function(params).map(tr.t.size)
     other = np.asarray(fb(tr.E1[None, :], tr.E2[None, :], tr.delta_u_hat[None, :])).ravel()
     return float(np.max(np.abs(other - bound)))
@@ -399,11 +424,16 @@ def sampled_attribution(
 
     Over the sample interval ``[t_k, t_k + T)`` the rise ``dV = V3(t_{k+1}) - V3(t_k)`` is
     split, with the derived expressions at ``t_k``, into
-    ``T * delta_u_hat |E2| beta/(|E2|+beta)`` (boundary layer),
-    ``T * (E2 alpha - delta_u* |E2|)`` (``|alpha| > delta_u``),
-    ``T * E2 B_bar (delta - delta_unsat)`` (saturation) and the rest of ``dV`` beyond the
-    continuous-time rate (sampling: the zero-order hold, the Euler step of eqs. 25-26 and the
-    memory's delay). The cause is the largest positive part.
+``T`` times the derived V3_dot at the worst admissible ``alpha = delta_u* sign(E2)``
+    minus Theorem 1's ``-K1 E1^2 - K2 E2^2`` (boundary layer; it equals
+    ``delta_u_hat beta |E2|/(|E2|+beta)``), ``T`` times the derived V3_dot at the true
+    alpha minus that worst case (``|alpha| > delta_u``; it equals
+    ``E2 alpha - delta_u* |E2|``), ``T`` times the derived V3_dot with the applied command
+    minus with eq. (24) unsaturated (saturation; it equals ``E2 B_bar (delta -
+    delta_unsat)``), and the rest of ``dV`` beyond the continuous-time rate (sampling: the
+    zero-order hold, the Euler step of eqs. 25-26 and the memory's delay). The cause is the
+    largest positive part. Every part is a difference of V3_dot derived by AD
+    (:mod:`srwnn.symbolic.error_dynamics`); none is typed here.
 
     Parameters
     ----------
@@ -413,18 +443,20 @@ def sampled_attribution(
         Default the paper scenario without disturbance (the matched case).
     """
     params = ControllerParams() if params is None else params
-    sc, plant, A_star = _matched(params, scenario, seed, A_star)
+    sc, plant, A_star = _matched(params, scenario, A_star)
     graph = None if design is None else design(params)
     traj = rollout(params, sc, mode="sampled", seed=seed, plant=plant, graph=graph)
     tr = lyapunov_trace(traj, plant, A_star, theta_u_star)
     T = params.T
-    E2 = tr.E2[:-1]
     dV = np.diff(tr.V3)
-    b = params.beta
-    bl = T * tr.delta_u_hat[:-1] * np.abs(E2) * (b / (np.abs(E2) + b) if b > 0 else 0.0)
-    ex = T * (E2 * tr.alpha[:-1] - tr.delta_u_star[:-1] * np.abs(E2))
-    B = split_plant(params.plant_split).nominal.b
-    sat = T * E2 * B * (traj.log("delta") - traj.log("delta_unsat"))
+    worst = _worst_case_bound(tr)[:-1]
+    theorem = np.asarray(vdot3_bound_function(params.replace(beta=0.0)).map(dV.size)(
+        tr.E1[None, :-1], tr.E2[None, :-1], tr.delta_u_hat[None, :-1])).ravel()
+    bl = T * (worst - theorem)
+    ex = T * (tr.Vdot3[:-1] - worst)
+    applied = _held_command_vdot3(tr, traj.log("delta"))
+    unsat = _held_command_vdot3(tr, traj.log("delta_unsat"))
+    sat = T * (applied - unsat)
     samp = dV - T * tr.Vdot3[:-1] - sat
     parts = np.vstack([bl, ex, sat, samp])
     tol = 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))

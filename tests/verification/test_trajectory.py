@@ -187,3 +187,41 @@ def test_run_trajectory_checks_quick() -> None:
     res = run_trajectory_checks(quick=True)
     assert [r.passed for r in res] == [True, True, True]
     assert all(set(r.to_dict()) == {"name", "passed", "figure", "detail"} for r in res)
+
+
+def test_case_b_fails_when_the_closed_form_bound_is_wrong(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The derived worst-case V3_dot must equal the proved closed form along the run: a
+    closed form with beta doubled (a wrong bound) makes case (b) fail."""
+    import srwnn.verification.trajectory as trajectory
+    from srwnn.symbolic.error_dynamics import vdot3_bound_function
+
+    def doubled(params, *, gains=None):
+        return vdot3_bound_function(params.replace(beta=2 * params.beta), gains=gains)
+
+    monkeypatch.setattr(trajectory, "vdot3_bound_function", doubled)
+    res = check_boundary_layer_bound(horizon=1.0)
+    assert not res.passed
+    assert res.detail["bound_closed_form_max_difference"] > res.detail[
+        "bound_closed_form_tolerance"]
+
+
+def test_case_c_parts_match_the_papers_algebra() -> None:
+    """Oracle, typed here: the derived parts of case (c) equal the closed forms
+    T delta_u_hat |E2| beta/(|E2|+beta), T (E2 alpha - delta_u* |E2|) and
+    T E2 B_bar (delta - delta_unsat)."""
+    params = ControllerParams(delta_max=math.radians(0.5))
+    att = sampled_attribution(params)
+    tr, T, b = att.trace, params.T, params.beta
+    E2 = tr.E2[:-1]
+    B = split_plant(params.plant_split).nominal.b
+    traj = tr.trajectory
+    oracle = [
+        T * tr.delta_u_hat[:-1] * np.abs(E2) * b / (np.abs(E2) + b),
+        T * (E2 * tr.alpha[:-1] - tr.delta_u_star[:-1] * np.abs(E2)),
+        T * E2 * B * (traj.log("delta") - traj.log("delta_unsat")),
+    ]
+    for got, want in zip(att.parts[:3], oracle, strict=True):
+        assert np.max(np.abs(got - want)) <= 1e-12 * (1 + np.max(np.abs(want)))
+    assert np.max(np.abs(oracle[2])) > 1e-3  # the rudder does saturate in this run
