@@ -89,7 +89,9 @@ def arb_compile(expr: sp.Expr, symbols: Sequence[sp.Symbol]) -> Callable[[Sequen
             c = Arb(int(e.p)) / int(e.q)
             return lambda v: c
         if e.is_Float:
-            c = Arb(float(e))
+            # a sympy Float may carry more bits than a double: take its exact binary value
+            q = sp.Rational(e)
+            c = Arb(int(q.p)) / int(q.q)
             return lambda v: c
         args = [build(a) for a in e.args]
         if e.is_Add:
@@ -328,7 +330,11 @@ def certify_region(
 
 
 def _counterexample(expr: sp.Expr, syms: list, residual: list, target: str):
-    """A residual point where the claim fails, checked in exact rational arithmetic."""
+    """A residual point where the claim provably fails.
+
+    Points are ranked by a float evaluation, then decided in exact rational arithmetic (or,
+    for a value that is not rational, on an outward-rounded arb ball).
+    """
     f = sp.lambdify(syms, expr, modules="math")
     candidates = []
     for b in residual:
@@ -341,13 +347,21 @@ def _counterexample(expr: sp.Expr, syms: list, residual: list, target: str):
             except (ZeroDivisionError, ValueError):
                 continue
     candidates.sort(key=lambda c: -c[0])
+    evaluate = arb_compile(expr, syms)
     for _, pt in candidates[:20]:
         exact = expr.subs({s: sp.Rational(v) for s, v in zip(syms, pt, strict=True)})
-        exact = sp.nsimplify(exact) if not exact.is_Rational else exact
-        fails = exact >= 0 if target == "negative" else exact > 0
-        if bool(fails):
+        if exact.is_Rational:
+            fails = bool(exact >= 0 if target == "negative" else exact > 0)
+            value, value_float = str(exact), float(exact)
+        else:
+            # not a rational number (e.g. an exp in a user's bound): decide on an arb ball
+            # around the exact value, never on a rounded guess of it
+            ball = evaluate([Arb(v) for v in pt])
+            fails = bool(ball >= 0 if target == "negative" else ball > 0)
+            value, value_float = ball.str(radius=True), float(ball.mid())
+        if fails:
             return {
                 "E1": pt[0], "E2": pt[1], "delta_u_hat": pt[2],
-                "value": str(exact), "value_float": float(exact),
+                "value": value, "value_float": value_float,
             }
     return None

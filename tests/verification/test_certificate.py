@@ -109,3 +109,25 @@ def test_arb_evaluation_encloses() -> None:
 def test_bad_box(box) -> None:
     with pytest.raises(ValueError, match="box"):
         certify_region(P, box)
+
+
+def test_float_constants_keep_their_precision() -> None:
+    # a 60-digit Float becomes a ball around its exact value, not a point at a double
+    f = sp.Float("0.1", 60)
+    out = arb_compile(f, [])([])
+    q = sp.Rational(f)
+    with flint.ctx.workprec(400):
+        exact = flint.arb(int(q.p)) / int(q.q)
+    assert out.contains(exact)
+    assert not flint.arb(float(f)).contains(exact)
+
+
+def test_counterexample_of_a_non_rational_value_is_decided_on_a_ball() -> None:
+    from srwnn.verification.certificate import _counterexample
+
+    E1, E2, dh = sp.symbols("E1 E2 delta_u_hat", real=True)
+    box = ((1.0, 2.0), (0.0, 1.0), (0.0, 1.0))
+    ce = _counterexample(sp.exp(E1) - 2, [E1, E2, dh], [box], "negative")
+    assert ce is not None and ce["value_float"] > 0 and "+/-" in ce["value"]
+    # exp(E1) - 8 < 0 on the whole box: no point is a counterexample
+    assert _counterexample(sp.exp(E1) - 8, [E1, E2, dh], [box], "negative") is None
