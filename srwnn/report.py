@@ -15,6 +15,11 @@ import time
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # heavy imports stay inside the functions (srwnn --help stays fast)
+    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.scenarios import Scenario
 
 #: Marker file: a folder holding it was written by ``srwnn reproduce`` and may be refreshed.
 MARKER = ".srwnn-reproduce"
@@ -95,32 +100,25 @@ def _median(a) -> float:
 
 
 def _external_checks(quick: bool) -> dict[str, object]:
-    """Issue 3's checks and Theorem 1 verdict, if those modules exist.
+    """Issue 3's checks and the Theorem 1 verdict.
 
-    A module that is missing gives ``None`` ("not available"); one that exists but raises is
-    reported, never hidden: its error text lands in ``errors`` and counts as a failed check.
+    Both modules ship with srwnn, so none is optional: one that fails to import, or that
+    raises while running, is reported, never hidden: its error text lands in ``errors`` and
+    counts as a failed check.
     """
-    out: dict[str, object] = {"errors": {}}
+    out: dict[str, object] = {"errors": {}, "checks": [], "theorem1": None}
     try:
         from srwnn.verification.checks import run_checks
-    except ImportError:
-        out["checks"] = None
-    else:
-        try:
-            out["checks"] = [c.to_dict() for c in run_checks(quick=quick)]
-        except Exception as exc:  # a crash is a failure to report, not to swallow
-            out["checks"] = []
-            out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
+
+        out["checks"] = [c.to_dict() for c in run_checks(quick=quick)]
+    except Exception as exc:  # a crash is a failure to report, not to swallow
+        out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
     try:
         from srwnn.verification.proofs import theorem1_verdict
-    except ImportError:
-        out["theorem1"] = None
-    else:
-        try:
-            out["theorem1"] = theorem1_verdict()
-        except Exception as exc:
-            out["theorem1"] = None
-            out["errors"]["srwnn.verification.proofs.theorem1_verdict"] = _one_line(exc)
+
+        out["theorem1"] = theorem1_verdict()
+    except Exception as exc:
+        out["errors"]["srwnn.verification.proofs.theorem1_verdict"] = _one_line(exc)
     return out
 
 
@@ -167,6 +165,7 @@ def reproduce(
     from srwnn.numeric.plots import plot_section_iv, plot_sensitivity, plot_v3
     from srwnn.numeric.simulate import monte_carlo, simulate
     from srwnn.symbolic.controller import controller_rates_function, controller_step_function
+    from srwnn.symbolic.error_dynamics import vdot3_function
     from srwnn.symbolic.params import ControllerParams
     from srwnn.symbolic.scenarios import paper_scenario
     from srwnn.verification.trajectory import (
@@ -197,12 +196,7 @@ def reproduce(
     rates = controller_rates_function(params)
     derived = {"step_function": step.name(), "rates_function": rates.name(),
                "n_A": int(step.size1_in(2)), "step_nodes": int(step.n_nodes())}
-    try:  # V3_dot by AD (issue 3), if that module is installed
-        from srwnn.symbolic.error_dynamics import vdot3_function
-    except ImportError:
-        derived["vdot3_function"] = None
-    else:
-        derived["vdot3_function"] = int(vdot3_function(params).n_nodes())
+    derived["vdot3_function"] = int(vdot3_function(params).n_nodes())
     lap("derive", t0)
 
     t0 = time.perf_counter()
@@ -252,6 +246,7 @@ def reproduce(
             x, bands, f"lambda1 (plant split '{split}', with d_r)",
             out / f"sensitivity_{split}.png", paper=PAPER_TABLE1["with"], overwrite=True)
     ideal = ideal_floor()
+    physics = rudder_authority(params, paper_scenario(True))
     lap(f"sensitivity sweep, {sweep_seeds} seeds per point, ideal-controller floor", t0)
 
     t0 = time.perf_counter()
@@ -276,7 +271,7 @@ def reproduce(
     lap("Lyapunov along trajectories", t0)
 
     verification: list[dict[str, object]] = []
-    for c in ext["checks"] or []:
+    for c in ext["checks"]:
         verification.append({**c, "source": "srwnn.verification.checks"})
     for c in traj_checks:
         verification.append({**c.to_dict(), "source": "srwnn.verification.trajectory"})
@@ -306,8 +301,8 @@ def reproduce(
         "sweep_seeds": sweep_seeds,
         "sweep": sweep,
         "ideal": ideal,
+        "physics": physics,
         "theorem1": ext["theorem1"],
-        "checks_available": ext["checks"] is not None,
         "external_errors": ext["errors"],
         "trajectory": {
             "case_a": traj_checks[0].to_dict(), "case_b": traj_checks[1].to_dict(),
@@ -359,39 +354,87 @@ def _cell(band: dict[str, object]) -> str:
     return txt
 
 
+def rudder_authority(params: ControllerParams, scenario: Scenario) -> dict[str, float]:
+    """What the rudder can do against the cross-flow drag along the reference.
+
+    Returns
+    -------
+    dict
+        ``peak_ref_rate`` (max |psi_d_dot| over the samples, rad/s), ``f_quadratic`` (the
+        actual plant's ``r|r|`` coefficient), ``drag_at_peak`` (``|f_quadratic|
+        peak_ref_rate^2``, rad/s^2) and ``rudder_authority`` (``B delta_max``, rad/s^2).
+    """
+    import numpy as np
+
+    from srwnn.symbolic.plant import split_plant
+    from srwnn.symbolic.reference import reference_function
+
+    t = np.arange(scenario.n_samples(params.T)) * params.T
+    ref = np.asarray(reference_function(scenario.heading)(t[None, :]))
+    peak = float(np.max(np.abs(ref[1])))
+    actual = split_plant(params.plant_split).actual
+    return {"peak_ref_rate": peak, "f_quadratic": actual.f_quadratic,
+            "drag_at_peak": abs(actual.f_quadratic) * peak**2,
+            "rudder_authority": actual.b * params.delta_max}
+
+
+def _times(value: float, ref: float) -> str:
+    """``value`` against ``ref`` in words: "N times", "1/N of", or "within a factor 2 of"."""
+    ratio = value / ref
+    if 0.5 <= ratio <= 2.0:
+        return "within a factor of 2 of"
+    return f"{ratio:.0f} times" if ratio > 1 else f"1/{1 / ratio:.0f} of"
+
+
 def _explanation(s: dict[str, object]) -> str:
-    """Why Table 1 differs, every number taken from the summary."""
+    """Why Table 1 differs (or not), every number and every claim taken from the summary."""
     t1 = s["table1"]
-    ratio = t1["with"]["median"] / PAPER_TABLE1["with"]
-    sat = 100 * t1["with"]["saturated_fraction_median"]
+    paper = PAPER_TABLE1["with"]
+    med = t1["with"]["median"]
+    if not math.isfinite(med):
+        return "Every seed of the Table 1 Monte Carlo with the disturbance diverged."
+    far = med > 2 * paper
+    text = (f"The median MSE with the disturbance is {_times(med, paper)} the paper's "
+            f"{paper}" + (": the stated parameters do not reproduce it. " if far else ". "))
+    phys = s.get("physics")
+    if phys:
+        ratio = phys["drag_at_peak"] / phys["rudder_authority"]
+        text += (
+            f"At the reference's peak yaw rate ({phys['peak_ref_rate']:.2f} rad/s) the REMUS "
+            f"cross-flow drag ({phys['f_quadratic']:.4g} r|r|) is "
+            f"{phys['drag_at_peak']:.3g} rad/s^2, {ratio:.2g} times what the rudder limit "
+            f"allows (B delta_max = {phys['rudder_authority']:.3g} rad/s^2). "
+        )
+    sat = t1["with"]["saturated_fraction_median"]
+    if math.isfinite(sat):
+        text += (f"Over the seeds, the median share of samples with the rudder at its limit "
+                 f"is {100 * sat:.0f} %. ")
     finite = [r for r in s["sweep"] if r["with"]["n"]]
     best = min(finite, key=lambda r: r["with"]["median"]) if finite else None
-    text = (
-        f"The stated parameters do not reproduce the paper's figures: the median MSE with the "
-        f"disturbance is {ratio:.0f} times the paper's. The REMUS cross-flow drag "
-        "(-11.28 r|r|, about 19 rad/s^2 at the reference's peak yaw rate of 1.3 rad/s) dwarfs "
-        "what a 0.5 rad rudder can give (B * 0.5 = 0.88 rad/s^2): the median run has the "
-        f"rudder at its limit in {sat:.0f} % of the samples. "
-    )
     if best is not None:
+        b_med = best["with"]["median"]
         text += (
-            f"Across the sensitivity sweep the smallest median is {_g(best['with']['median'])} "
+            f"Across the sensitivity sweep the smallest median is {_g(b_med)} "
             f"(lambda1 = {best['lambda1']:g}, rudder limit {best['saturation']}, plant split "
-            f"`{best['plant_split']}`), still {best['with']['median'] / PAPER_TABLE1['with']:.0f}"
-            " times the paper's 0.0071: no stated or nearby reading reaches it, and nothing "
-            "was tuned to approach it. "
+            f"`{best['plant_split']}`), {_times(b_med, paper)} the paper's {paper}"
+            + ("; no reading in the sweep reaches it. " if b_med > 2 * paper else ". ")
+            + "Nothing was tuned to approach it. "
         )
     ideal = {r["T"]: r["mse"] for r in s.get("ideal", []) if r["plant_split"] == "exact"}
     if ideal:
         fast, slow = min(ideal), max(ideal)
         text += (
-            f"Even the ideal controller (plant known exactly, no limit, no adaptation, no d_r) "
-            f"gives {_g(ideal[slow])} at T = {slow:g} s; only a much faster controller "
-            f"(T = {fast:g} s: {_g(ideal[fast])}) comes down to the paper's order of "
-            "magnitude, the start-up transient of the backstepping errors at K1 = 0.5, "
-            "K2 = 0.3. The paper's figures are consistent with a nearly continuous controller "
-            "on a plant it nearly knows, not with the stated T = 0.1 s on the REMUS drag."
+            f"The ideal controller (plant known exactly, no limit, no adaptation, no d_r) "
+            f"gives {_g(ideal[slow])} at T = {slow:g} s and {_g(ideal[fast])} at "
+            f"T = {fast:g} s. "
         )
+        if ideal[slow] > 2 * paper and ideal[fast] <= 2 * paper:
+            text += (
+                "So even a controller that knows the plant stays above the paper's figure at "
+                "the stated T; only a much faster one comes down to it: the paper's figures "
+                "are consistent with a nearly continuous controller on a plant it nearly "
+                "knows, not with the stated T on the REMUS drag."
+            )
     return text
 
 
@@ -417,10 +460,8 @@ def render_report(s: dict[str, object]) -> str:
         "substeps per sample. Choices and reasons: docs/paper-notes.md.\n")
     d = s.get("derived", {})
     if d:
-        vd = d.get("vdot3_function")
         add(f"Derived (CasADi): the controller step, {d['n_A']} SRWNN weights, "
-            f"{d['step_nodes']} graph nodes; V3_dot by AD: "
-            + (f"{vd} nodes." if vd is not None else "not available.") + "\n")
+            f"{d['step_nodes']} graph nodes; V3_dot by AD: {d['vdot3_function']} nodes.\n")
     add("## Table 1\n")
     add(f"MSE of E1 = psi - psi_d over the samples; srwnn: median [5 %, 95 %] over "
         f"{s['seeds']} seeds of the initial weights, and the seed-0 run of the figures.\n")
@@ -480,9 +521,6 @@ def render_report(s: dict[str, object]) -> str:
     crash = s.get("external_errors", {}).get("srwnn.verification.proofs.theorem1_verdict")
     if crash:
         add(f"The exact proofs (srwnn.verification.proofs) **FAILED to run**: {crash}\n")
-    elif th is None:
-        add("The exact proofs (srwnn.verification.proofs) are not available in this "
-            "installation.\n")
     else:
         add(f"- {th['beta_zero']}\n- {th['beta_positive']}\n- Table 1's design: "
             f"{th['applies']}.\n- Bound: ${th['bound']}$\n")
@@ -518,8 +556,6 @@ def render_report(s: dict[str, object]) -> str:
                 f"{_esc(iv['cause'])} |")
     add(f"\n![V3]({fig['v3']})\n")
     add("## Verification\n")
-    if not s["checks_available"]:
-        add("srwnn.verification.checks: not available in this installation.\n")
     add("| check | result | figure | source |\n|---|---|---|---|")
     for v in s["verification"]:
         add(f"| {_esc(v['name'])} | {'passed' if v['passed'] else '**FAILED**'} | "

@@ -1,0 +1,58 @@
+"""The report states what was measured: its claims follow the numbers, a broken module fails."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from srwnn import report
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.scenarios import paper_scenario
+
+
+def _summary(median: float, best: float, ideal_slow: float, ideal_fast: float) -> dict:
+    band = {"median": median, "p05": median, "p95": median, "n": 5, "diverged": 0,
+            "saturated_fraction_median": 0.25}
+    return {
+        "table1": {"with": band},
+        "sweep": [{"plant_split": "exact", "saturation": "none", "lambda1": 1.0,
+                   "with": {**band, "median": best}}],
+        "ideal": [{"plant_split": "exact", "T": 0.1, "mse": ideal_slow},
+                  {"plant_split": "exact", "T": 0.001, "mse": ideal_fast}],
+        "physics": report.rudder_authority(ControllerParams(), paper_scenario(True)),
+    }
+
+
+def test_explanation_claims_a_gap_only_when_there_is_one() -> None:
+    paper = report.PAPER_TABLE1["with"]
+    far = report._explanation(_summary(100 * paper, 10 * paper, 20 * paper, 0.5 * paper))
+    assert "do not reproduce" in far and "100 times" in far
+    assert "no reading in the sweep reaches it" in far
+    assert "nearly continuous controller" in far
+    near = report._explanation(_summary(1.1 * paper, 0.9 * paper, 1.2 * paper, paper))
+    assert "do not reproduce" not in near and "within a factor of 2" in near
+    assert "no reading in the sweep reaches it" not in near
+    assert "nearly continuous controller" not in near
+
+
+def test_rudder_authority_follows_the_plant_and_limit() -> None:
+    # Oracle typed from the reference sheet: N_rr / (I_zz - N_rdot), B = 6.15 u0^2 / 8.33,
+    # psi_d_dot = 0.7 cos(0.7 t) - 0.6 sin(0.3 t) peaks below 1.3 rad/s.
+    phys = report.rudder_authority(ControllerParams(), paper_scenario(True))
+    assert phys["f_quadratic"] == pytest.approx(-94.0 / 8.33, rel=1e-12)
+    assert phys["rudder_authority"] == pytest.approx(0.5 * 6.15 * 1.54**2 / 8.33, rel=1e-12)
+    assert 1.2 < phys["peak_ref_rate"] < 1.3
+    wider = report.rudder_authority(ControllerParams(delta_max=1.0), paper_scenario(True))
+    assert wider["rudder_authority"] == pytest.approx(2 * phys["rudder_authority"])
+
+
+def test_a_verification_module_that_fails_to_import_is_a_failure(monkeypatch) -> None:
+    """A broken import is reported as an error (a failed check), not as "not available"."""
+    monkeypatch.setitem(sys.modules, "srwnn.verification.checks", None)
+    monkeypatch.setitem(sys.modules, "srwnn.verification.proofs", None)
+    ext = report._external_checks(quick=True)
+    assert set(ext["errors"]) == {"srwnn.verification.checks.run_checks",
+                                  "srwnn.verification.proofs.theorem1_verdict"}
+    assert all("ImportError" in e or "ModuleNotFoundError" in e for e in ext["errors"].values())
+    assert ext["checks"] == [] and ext["theorem1"] is None
