@@ -87,9 +87,11 @@ class ClosedLoop:
     law : ControlLaw
         Eq. (24) and its signals (E1, E2, Lambda_u, delta_u_hat, ...).
     omega_hat, domega_dA : casadi.SX
-        The approximator's output and gradient dOmega_hat/dA_hat.
+        The approximator's output and the gradient dOmega_hat/dA_hat that the adaptation
+        law is given (a user network's own ``dy_dA`` output).
     omega : casadi.SX
-        The error model of Omega, eq. (22).
+        The error model of Omega, eq. (22), with the CasADi Jacobian of ``omega_hat`` as
+        its Taylor coefficient (the SRWNN's mode gradient, equal to it when truncated).
     delta : casadi.SX
         The rudder command that enters the plant.
     x_dot : casadi.SX
@@ -213,7 +215,8 @@ def closed_loop(
     approximator : casadi.Function, optional
         Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network observing Omega; the SRWNN of
         ``params`` by default (in the recurrent mode the memory sensitivity ``dmem_dA`` is
-        an extra free symbol, held like the memory).
+        an extra free symbol, held like the memory). Its ``dy_dA`` feeds the adaptation
+        law only; eq. (22) uses CasADi's Jacobian of ``y``.
     adaptation : callable, optional
         ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=) -> (A_hat_dot, theta_u_hat_dot)``;
         eqs. (25)-(26) by default. A wrong law here is how the checks are made to fail.
@@ -268,6 +271,11 @@ def closed_loop(
     else:
         omega_hat, _, domega_dA = approximator(sym.x, sym.mem, sym.A_hat)
         domega_dA = ca.reshape(domega_dA, n_A, 1)
+    # eq. (22) expands Omega* around A_hat with dOmega_hat/dA_hat: differentiate a user's
+    # network here rather than trust its dy_dA output, which only the adaptation law uses,
+    # so that a wrong dy_dA leaves A_tilde terms in V3_dot (the SRWNN's gradient is AD
+    # already; in the recurrent mode it is the total derivative, docs/paper-notes.md 6)
+    taylor = domega_dA if approximator is None else ca.jacobian(omega_hat, sym.A_hat).T
 
     law = backstepping_law(
         sym.x, sym.ref, omega_hat, sym.theta_u_hat, k1=g["k1"], k2=g["k2"], beta=g["beta"],
@@ -276,7 +284,7 @@ def closed_loop(
     delta = law.delta if held_delta is None else held_delta
     A_tilde = sym.A_star - sym.A_hat
     theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
-    omega = omega_hat + ca.dot(A_tilde, domega_dA) + sym.alpha  # eq. (22)
+    omega = omega_hat + ca.dot(A_tilde, taylor) + sym.alpha  # eq. (22)
     x_dot = ca.vertcat(sym.x[1], nominal.F(sym.x[1]) + nominal.b * delta + omega)  # eq. (11)
     rates = adaptation or adaptation_rates
     A_hat_dot, theta_u_hat_dot = rates(

@@ -126,3 +126,16 @@ def test_bound_proofs_fail_on_a_wrong_bound(monkeypatch: pytest.MonkeyPatch) -> 
     by_name = {r.name.split(" (")[0]: r for r in results}
     assert not by_name["V3_dot bound"].passed
     assert not by_name["Theorem 1, beta > 0"].passed
+
+
+def test_user_approximator_with_a_wrong_gradient_fails() -> None:
+    """eq. (22) differentiates the user's network itself: a dy_dA output that is not the
+    gradient (one component off by a factor 2) leaves that A_tilde term uncancelled."""
+    x, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 1), ca.SX.sym("A", 4)
+    y = A[0] * ca.exp(-((x[0] - A[1]) ** 2)) + A[2] * ca.exp(-((x[1] - A[3]) ** 2))
+    grad = ca.jacobian(y, A).T
+    wrong = ca.vertcat(grad[0], 2 * grad[1], grad[2:])
+    net = ca.Function("rbf_wrong", [x, mem, A], [y, mem, wrong])
+    r = cancellation_check(approximator=net)
+    assert not r.passed
+    assert r.figure == "1/4 A_tilde terms left"
