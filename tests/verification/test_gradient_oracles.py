@@ -78,3 +78,20 @@ def test_truncated_gradient_is_not_the_total_derivative() -> None:
     r = finite_difference_oracle(1, "recurrent", network=fake)
     assert not r.passed
     assert r.error > 1e-4
+
+
+@pytest.mark.parametrize("gradient", ["truncated", "recurrent"])
+def test_the_controllers_own_gradient_passes_the_oracles(gradient: str) -> None:
+    """The controller builds its dOmega_hat/dA_hat in controller_graph, not through
+    srwnn_function: that graph, the one that runs, must meet the oracles too."""
+    from srwnn.symbolic.controller import controller_graph
+    from srwnn.symbolic.params import ControllerParams
+
+    g = controller_graph(ControllerParams(n_wavelets=2, gradient=gradient))
+    s = g.symbols
+    ins = [s.x, s.mem, s.A] + ([s.dmem_dA] if s.dmem_dA is not None else [])
+    outs = [g.omega_hat, g.mem_next, g.domega_dA] + (
+        [g.dmem_dA_next] if g.dmem_dA_next is not None else [])
+    net = ca.Function("controller_gradient", ins, outs)
+    assert sympy_gradient_oracle(2, gradient, network=net).passed
+    assert finite_difference_oracle(2, gradient, network=net).passed
