@@ -30,6 +30,12 @@ from srwnn.symbolic.scenarios import Scenario, paper_scenario
 #: N_w values of the step benchmark (the issue's).
 WAVELETS = (1, 2, 4, 8, 16, 32, 64)
 
+#: Largest relative difference of the floor from CasADi's VM for it to count as the same step.
+FLOOR_RTOL = 1e-12
+
+#: Threads of the Monte Carlo timing: the issue's target is stated for 2 cores.
+MC_THREADS = 2
+
 #: File name of the hand-fused floor, kept in the checkout's ``benchmarks/``.
 FLOOR_NAME = "floor_step_nw1.c"
 
@@ -245,9 +251,10 @@ def run_benchmarks(
     dict
         ``step_ns`` and ``compile_s`` keyed by N_w (str), ``floor_ns``, ``casadi_call_ns``,
         ``casadi_buffer_ns``, ``rollout_s``, ``python_control_s``, plus ``codegen_s``,
-        ``monte_carlo_s`` / ``monte_carlo_n``, ``step_exponent`` (all N_w) and
-        ``step_exponent_large`` (N_w >= 8), ``floor_rel_error``,
-        ``ratios`` and ``targets`` (bool per target of issue 5).
+        ``monte_carlo_s`` / ``monte_carlo_n`` / ``monte_carlo_threads``, ``step_exponent``
+        (all N_w) and ``step_exponent_large`` (N_w >= 8), ``floor_rel_error``, ``ratios`` and
+        ``targets`` (bool per target of issue 5, ``None`` when not measured; the floor ratio
+        and its target only when ``floor_rel_error <= FLOOR_RTOL``).
     """
     from srwnn.numeric.compiled import build_controller
     from srwnn.numeric.rollout import state_layout
@@ -319,8 +326,8 @@ def run_benchmarks(
         Z0 = np.array([state_layout(p1).pack([scenario.psi0, scenario.r0],
                                              initial_weights(controller_layout(p1), rng))
                        for _ in range(monte_carlo)])
-        mc_s = median_seconds(lambda: ctrl.rollout_batch(Z0, t), number=1,
-                              repeats=max(1, repeats // 2))
+        mc_s = median_seconds(lambda: ctrl.rollout_batch(Z0, t, threads=MC_THREADS),
+                              number=1, repeats=max(1, repeats // 2))
     out["step_ns"] = step_ns
     out["floor_ns"] = floor_ns
     out["casadi_call_ns"] = call_s * 1e9
@@ -331,6 +338,7 @@ def run_benchmarks(
     out["codegen_s"] = codegen_s
     out["monte_carlo_s"] = mc_s
     out["monte_carlo_n"] = monte_carlo
+    out["monte_carlo_threads"] = MC_THREADS
     out["step_exponent"] = _exponent(step_ns, 1)
     # Fixed per-call costs (argument set-up, the plant-free control law) flatten the small
     # end; the exponent over N_w >= 8 is the one the linearity target reads.
@@ -352,26 +360,20 @@ def _python_control_runner(params: ControllerParams, scenario: Scenario, t: np.n
     """``control.input_output_response`` over ``t`` on the closed loop, as a thunk."""
     import control
 
-    try:
-        from srwnn.numeric.control_systems import closed_loop_nlsys
+    from srwnn.numeric.control_systems import closed_loop_nlsys
 
-        sys = closed_loop_nlsys(params, scenario)
-    except ImportError:  # fall back to a minimal discrete nlsys on the same sample
-        from srwnn.numeric.rollout import sampled_step_function
-
-        step = sampled_step_function(params, scenario)
-        sys = control.nlsys(
-            lambda tt, x, u, p: np.asarray(step(x, tt)[0]).ravel(),
-            lambda tt, x, u, p: np.asarray(x[:2], dtype=float), inputs=0, outputs=2,
-            states=z0.size, dt=params.T)
+    sys = closed_loop_nlsys(params, scenario)
     return lambda: control.input_output_response(sys, t, 0, z0)
 
 
 def _targets(res: dict[str, object]) -> dict[str, object]:
     step = res["step_ns"]
     s1 = step.get("1") if isinstance(step, dict) else None
+    # A floor that computes another step is no floor: its ratio is not reported.
+    floor_ok = res.get("floor_rel_error") is not None and res["floor_rel_error"] <= FLOOR_RTOL
     ratios: dict[str, float | None] = {
-        "step_over_floor": (s1 / res["floor_ns"]) if s1 and res["floor_ns"] else None,
+        "step_over_floor": (s1 / res["floor_ns"]) if s1 and res["floor_ns"] and floor_ok
+        else None,
         "casadi_call_over_step": (res["casadi_call_ns"] / s1) if s1 else None,
         "python_control_over_rollout": (res["python_control_s"] / res["rollout_s"])
         if res["python_control_s"] else None,

@@ -20,10 +20,11 @@ meaningful within one run only; the figures are medians of --repeats timings):
   python_control_s  control.input_output_response on the same closed loop (a discrete nlsys)
   compile_s         seconds of gcc -O3 on the generated source, by N_w (uncached)
 
-Also: codegen_s (CasADi generation, by N_w), monte_carlo_s for monte_carlo_n rollouts on all
-cores, step_exponent (log-log slope of step_ns over N_w; step_exponent_large over N_w >= 8),
-floor_rel_error (the floor against CasADi's VM), ratios and targets (issue 5's targets,
-true/false, null when not measured).
+Also: codegen_s (CasADi generation, by N_w), monte_carlo_s for monte_carlo_n rollouts on
+monte_carlo_threads (2) threads, step_exponent (log-log slope of step_ns over N_w;
+step_exponent_large over N_w >= 8), floor_rel_error (the floor against CasADi's VM; above
+1e-12 the floor computes another step and its ratio and target are null), ratios and targets
+(issue 5's targets, true/false, null when not measured).
 
 example:
   srwnn bench --json            full run, N_w = 1..64, about a minute

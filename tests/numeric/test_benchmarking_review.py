@@ -1,0 +1,75 @@
+"""Benchmark machinery that decides targets: the floor check bites, ratios need a valid floor."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from srwnn.numeric import benchmarking
+from srwnn.numeric.benchmarking import (
+    FLOOR_RTOL,
+    find_floor_source,
+    fit_exponent,
+    floor_agreement,
+    floor_timer,
+)
+from srwnn.symbolic.params import ControllerParams
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _private_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    mp = pytest.MonkeyPatch()
+    mp.setenv("SRWNN_CACHE_DIR", str(tmp_path_factory.mktemp("bench-cache")))
+    yield
+    mp.undo()
+
+
+def _floor() -> Path:
+    src = find_floor_source()
+    if src is None:
+        pytest.skip("benchmarks/floor_step_nw1.c is not in this checkout")
+    return src
+
+
+def test_floor_agrees_and_a_wrong_floor_is_caught(tmp_path: Path) -> None:
+    src = _floor()
+    p1 = ControllerParams(n_wavelets=1)
+    assert floor_agreement(floor_timer(src), p1, n=50) <= FLOOR_RTOL
+    # K2 off by 3 %: the agreement check must see it (the test of the check).
+    text = src.read_text()
+    assert "#define K2 0.3\n" in text
+    wrong = tmp_path / "floor_wrong.c"
+    wrong.write_text(text.replace("#define K2 0.3\n", "#define K2 0.31\n"))
+    assert floor_agreement(floor_timer(wrong), p1, n=50) > 1e-6
+
+
+def _result(floor_rel_error: float | None) -> dict[str, object]:
+    return {"step_ns": {"1": 30.0}, "floor_ns": 25.0, "casadi_call_ns": 5e4,
+            "python_control_s": 0.04, "rollout_s": 2e-4, "compile_s": {"1": 0.3},
+            "monte_carlo_s": 2.0, "monte_carlo_n": 10_000, "step_exponent_large": None,
+            "floor_rel_error": floor_rel_error}
+
+
+def test_floor_ratio_only_for_a_floor_that_computes_the_same_step() -> None:
+    good = benchmarking._targets(_result(1e-15))
+    assert good["ratios"]["step_over_floor"] == pytest.approx(30.0 / 25.0)
+    assert good["targets"]["step_within_1.5x_floor"] is True
+    for bad in (1e-3, None):
+        res = benchmarking._targets(_result(bad))
+        assert res["ratios"]["step_over_floor"] is None
+        assert res["targets"]["step_within_1.5x_floor"] is None
+    slow = _result(1e-15)
+    slow["step_ns"] = {"1": 40.0}
+    assert benchmarking._targets(slow)["targets"]["step_within_1.5x_floor"] is False
+
+
+def test_fit_exponent_recovers_a_power_law() -> None:
+    n = np.array([1.0, 2.0, 4.0, 8.0, 16.0])
+    assert fit_exponent(n, 7.0 * n**1.3) == pytest.approx(1.3, rel=1e-12)
+    with pytest.raises(ValueError, match="2 matching points"):
+        fit_exponent([1.0], [2.0])
+    with pytest.raises(ValueError, match="positive"):
+        fit_exponent([1.0, 2.0], [1.0, 0.0])
