@@ -18,7 +18,6 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import (
     LOG_FIELDS,
     controller_outputs_function,
@@ -27,8 +26,8 @@ from srwnn.numeric.rollout import (
     state_layout,
     unpack_state,
 )
-from srwnn.numeric.simulate import check_rollout
-from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
+from srwnn.numeric.simulate import check_rollout, initial_state
+from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.params import ControllerParams, require_count, require_positive
 from srwnn.symbolic.plant import paper_disturbance, split_plant
 from srwnn.symbolic.reference import reference_triple
@@ -179,7 +178,7 @@ def rollout(
     Raises
     ------
     ValueError
-        Unknown mode, bad step.
+        Unknown mode, bad step, seed, ``A0`` or ``theta_u0``.
     srwnn.symbolic.errors.DivergenceError
         A non-finite or runaway signal (named, with its time).
     """
@@ -195,8 +194,7 @@ def rollout(
         step = sampled_step_function(params, scenario, plant=plant, graph=graph)
         dt = params.T
     n = int(round(scenario.horizon / dt))
-    A = (initial_weights(controller_layout(params), seed) if A0 is None
-         else np.asarray(A0, dtype=float).reshape(-1))
+    _, A = initial_state(params, scenario, seed, A0)  # refuses a bad seed or A0
     z0 = state_layout(params).pack([scenario.psi0, scenario.r0], A, theta_u=theta_u0)
     t = np.arange(n) * dt
     Z, LOG = step.mapaccum("roll", n)(z0, t[None, :])

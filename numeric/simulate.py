@@ -251,19 +251,16 @@ def _rollout(params: ControllerParams, scenario: Scenario, n: int) -> ca.Functio
 
 
 def _compiled(params: ControllerParams, scenario: Scenario, n: int) -> Callable:
-    from srwnn.numeric.compiled import compiled_rollout  # C engineer's module, lazily
+    from srwnn.numeric.compiled import compiled_rollout  # lazily: it may run the compiler
 
     return compiled_rollout(params, scenario, n)
 
 
 def _compiled_batch(params: ControllerParams, scenario: Scenario, n: int,
                     z0s: list[np.ndarray], t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Compiled runs of a chunk: the threaded batch rollout if there is one, else one by one."""
-    try:
-        from srwnn.numeric.compiled import compiled_rollout_batch
-    except ImportError:
-        roll = _compiled(params, scenario, n)
-        return [tuple(np.asarray(v, dtype=float) for v in roll(z0, t)) for z0 in z0s]
+    """Compiled runs of a chunk, by the threaded batch rollout (2 threads)."""
+    from srwnn.numeric.compiled import compiled_rollout_batch  # compiles on first use
+
     batch = compiled_rollout_batch(params, scenario, n)(np.vstack(z0s), t, full=True,
                                                         threads=2)
     return [(batch.Z[i], batch.LOG[i]) for i in range(len(z0s))]  # n_batch x rows x samples
@@ -458,7 +455,8 @@ def monte_carlo(
         ``N`` for seeds ``0..N-1``, or the seeds themselves.
     backend : {"casadi", "c"}
         ``"casadi"`` maps the rollout over the seeds (``Function.map(k, "thread", 2)``);
-        ``"c"`` calls the compiled rollout once per seed.
+        ``"c"`` runs each chunk of :data:`MC_CHUNK` seeds through the compiled batch
+        rollout on 2 threads.
     progress : bool
         Show a tqdm progress bar on stderr.
     skip_diverged : bool

@@ -76,3 +76,13 @@ def test_rollout_bad_mode_and_divergence() -> None:
     params = ControllerParams(k1=50.0, k2=50.0, delta_max=math.inf)
     with pytest.raises(DivergenceError):
         rollout(params, paper_scenario(True), mode="sampled")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [({"seed": -1}, "seed"), ({"A0": [math.nan] * 9}, "A0"), ({"A0": [0.1] * 8}, "A0")],
+)
+def test_rollout_refuses_a_bad_seed_or_A0(kwargs: dict, field: str) -> None:
+    sc = replace(paper_scenario(False), horizon=0.2)
+    with pytest.raises(ValueError, match=field):
+        rollout(None, sc, mode="sampled", **kwargs)
