@@ -270,6 +270,22 @@ def _design(params: ControllerParams) -> str:
     return f"N_w = {params.n_wavelets}, {params.gradient} gradient, {params.plant_split} split"
 
 
+def _a_tilde_left(s: SympyClosedLoop) -> tuple[list[int], list[int]]:
+    """Indices of the A_tilde coefficients of V3_dot that are not identically 0.
+
+    Returns sympy's own (differentiating the translated V3_dot; A_tilde = A* - A_hat, so
+    d/dA_tilde = d/dA* at fixed A_hat; a coefficient that still contains A* counts as left)
+    and CasADi's (its Jacobian of the same graph), which must agree. Only when none is left
+    is V3_dot free of A*, and so the slice A* = A_hat of ``s.expr`` exact.
+    """
+    E2 = s.sym["E2"]
+    a_star = set(s.sym["A_star"])
+    coefs = [sp.diff(s.expr["vdot3_any"], a) for a in s.sym["A_star"]]
+    left = [i for i, c in enumerate(coefs) if c.free_symbols & a_star or not vanishes(c, E2)]
+    left_ad = [i for i, c in enumerate(s.expr["coef_A_tilde"]) if not vanishes(c, E2)]
+    return left, left_ad
+
+
 def cancellation_check(
     params: ControllerParams | None = None,
     *,
@@ -300,14 +316,8 @@ def cancellation_check(
     s = sympy_closed_loop(params, symbolic=symbolic, adaptation=adaptation,
                           approximator=approximator)
     E2 = s.sym["E2"]
-    a_star = set(s.sym["A_star"])
-    # the coefficient of each A_tilde entry, by sympy's own differentiation of the translated
-    # V3_dot (A_tilde = A* - A_hat, so d/dA_tilde = d/dA* at fixed A_hat); CasADi's
-    # Jacobian of the same graph must agree
-    coefs = [sp.diff(s.expr["vdot3_any"], a) for a in s.sym["A_star"]]
-    left = [c for c in coefs if c.free_symbols & a_star or not vanishes(c, E2)]
-    left_ad = [c for c in s.expr["coef_A_tilde"] if not vanishes(c, E2)]
-    agree = len(left) == len(left_ad)
+    left, left_ad = _a_tilde_left(s)
+    agree = left == left_ad
     residual = s.expr["vdot3"] - claimed_vdot3(s)
     identity = vanishes(residual, E2)
     n_a = len(s.expr["coef_A_tilde"])
@@ -370,8 +380,21 @@ def _bound_sympy(s: SympyClosedLoop, beta: object, dhat: sp.Expr | None = None) 
     return function_to_sympy(f, inputs)[0][0, 0]
 
 
-def bound_proofs(params: ControllerParams | None = None) -> list[ProofResult]:
+def bound_proofs(
+    params: ControllerParams | None = None, *, adaptation: AdaptationHook | None = None
+) -> list[ProofResult]:
     """Prove the V3_dot bound, Theorem 1 for beta = 0, and what beta > 0 leaves (UUB).
+
+    The identities are decided on the slice A* = A_hat, which is exact only because each
+    proof first establishes that V3_dot does not depend on A* (no A_tilde term left).
+
+    Parameters
+    ----------
+    params : ControllerParams, optional
+        Design (Table 1 by default).
+    adaptation : callable, optional
+        Adaptation hook of :func:`srwnn.symbolic.error_dynamics.closed_loop`; a wrong law
+        must make these proofs fail.
 
     Returns
     -------
@@ -383,27 +406,31 @@ def bound_proofs(params: ControllerParams | None = None) -> list[ProofResult]:
     out = []
     lemma = alpha_lemma()
     # beta > 0, symbolic: V3_dot = bound + (E2 alpha - |E2| delta_u)
-    s = sympy_closed_loop(params.replace(beta=max(params.beta, 1.0)))
+    s = sympy_closed_loop(params.replace(beta=max(params.beta, 1.0)), adaptation=adaptation)
+    free = not _a_tilde_left(s)[0]
     y = s.sym
     E1, E2, beta = y["E1"], y["E2"], y["beta"]
     bound = _bound_sympy(s, beta)
     slack = E2 * y["alpha"] - sp.Abs(E2) * s.expr["delta_u"]
-    ident = vanishes(s.expr["vdot3"] - bound - slack, E2)
+    ident = free and vanishes(s.expr["vdot3"] - bound - slack, E2)
     out.append(ProofResult(
         name=f"V3_dot bound ({_design(params)})",
         passed=ident and lemma.passed,
-        figure="residual 0" if ident else "residual nonzero",
+        figure="residual 0" if ident else (
+            "residual nonzero" if free else "A_tilde terms left: no bound"),
         detail="V3_dot = -K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2|/(|E2|+beta) "
         "+ (E2 alpha - |E2| delta_u), and the bracket is <= 0 under Assumption 4"
         + ("" if ident else ": the identity FAILED"),
     ))
     # beta = 0: the sign controller, Theorem 1's inequality
-    s0 = sympy_closed_loop(params.replace(beta=0.0), symbolic=("k1", "k2", "lambda1", "lambda2"))
+    s0 = sympy_closed_loop(params.replace(beta=0.0), symbolic=("k1", "k2", "lambda1", "lambda2"),
+                           adaptation=adaptation)
+    free0 = not _a_tilde_left(s0)[0]
     y0 = s0.sym
     theorem = -y0["k1"] * y0["E1"] ** 2 - y0["k2"] * y0["E2"] ** 2
     slack0 = y0["E2"] * y0["alpha"] - sp.Abs(y0["E2"]) * s0.expr["delta_u"]
     bound0 = _bound_sympy(s0, 0)
-    ok0 = vanishes(s0.expr["vdot3"] - theorem - slack0, y0["E2"]) and vanishes(
+    ok0 = free0 and vanishes(s0.expr["vdot3"] - theorem - slack0, y0["E2"]) and vanishes(
         bound0 - theorem, y0["E2"])
     out.append(ProofResult(
         name=f"Theorem 1, beta = 0 ({_design(params)})",
@@ -413,7 +440,7 @@ def bound_proofs(params: ControllerParams | None = None) -> list[ProofResult]:
         "|E2| delta_u) <= -K1 E1^2 - K2 E2^2 exactly",
     ))
     # beta > 0: the extra term is attained, positive, and bounded by delta_u_hat beta
-    tight = vanishes(
+    tight = free and vanishes(
         (s.expr["vdot3"] - bound).subs(y["alpha"], sp.sign(E2) * s.expr["delta_u"]), E2)
     # the same bound with delta_u_hat as a plain symbol, to decide signs with assumptions
     pb, pe, pd = (sp.Symbol(n, positive=True) for n in ("b", "e", "d"))

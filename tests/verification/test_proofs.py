@@ -139,3 +139,11 @@ def test_user_approximator_with_a_wrong_gradient_fails() -> None:
     r = cancellation_check(approximator=net)
     assert not r.passed
     assert r.figure == "1/4 A_tilde terms left"
+
+
+def test_bound_proofs_fail_on_a_flipped_law() -> None:
+    """The bound identities are decided where A_tilde = 0; with a flipped eq. (25) that
+    slice says nothing about V3_dot, and the proofs must say so instead of passing."""
+    results = bound_proofs(ControllerParams(), adaptation=_flipped)
+    assert [r.passed for r in results] == [False, False, False]
+    assert results[0].figure == "A_tilde terms left: no bound"
