@@ -105,8 +105,11 @@ BASE_MEANINGS = {
 
 def derive(params: ControllerParams | None = None) -> Derivation:
     """Derive gradient, V3_dot, laws and residual for ``params`` with every gain symbolic."""
-    params = ControllerParams() if params is None else params
-    params = params.replace(beta=max(params.beta, 1.0)) if params.beta == 0 else params
+    design = ControllerParams() if params is None else params
+    # beta is a symbol here, so its value never enters; a nonzero one only keeps the
+    # quotient form of the robust term. The Derivation reports the design as given (its
+    # beta decides which case of Theorem 1 applies).
+    params = design.replace(beta=1.0) if design.beta == 0 else design
     layout = ParameterLayout(N_INPUTS, params.n_wavelets)
     gains = symbolic_gains()
     d = derive_adaptation_laws(params, gains=gains)
@@ -155,7 +158,7 @@ def derive(params: ControllerParams | None = None) -> Derivation:
         for la, g in zip(law_A, s.expr["domega_dA"], strict=True)
     )
     return Derivation(
-        params=params, weight_names=layout.names(), gradient=list(grad),
+        params=design, weight_names=layout.names(), gradient=list(grad),
         vdot3=clean(real.expr["vdot3"]),
         coef_A_tilde=[clean(c) for c in real.expr["coef_A_tilde"]],
         A_hat_dot=[e.xreplace(sub) for e in law_A],

@@ -11,6 +11,7 @@ from srwnn.symbolic.params import ControllerParams
 from srwnn.verification.derivation_doc import (
     derivation_json,
     derivation_markdown,
+    derivation_text,
     derive,
     write_derivation_doc,
 )
@@ -53,3 +54,11 @@ def test_write_refuses_to_overwrite(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     with pytest.raises(FileExistsError, match="exists"):
         write_derivation_doc(out)
     write_derivation_doc(out, overwrite=True)
+
+
+def test_derivation_keeps_the_designs_beta() -> None:
+    """beta = 0 is the sign controller: the derivation must report that design (and the
+    Theorem 1 case and certificates that go with it), not the beta it used internally."""
+    d = derive(ControllerParams(beta=0.0))
+    assert d.params.beta == 0.0
+    assert "proved: True" in derivation_text(d)
