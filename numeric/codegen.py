@@ -32,6 +32,7 @@ import numpy as np
 from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function, state_layout
 from srwnn.symbolic.controller import N_INPUTS, controller_layout, controller_step_function
+from srwnn.symbolic.errors import CompilationError
 from srwnn.symbolic.params import ControllerParams, require_count
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
@@ -128,6 +129,25 @@ def _silence_unused_parameters(source: str) -> str:
     return "\n".join(out) + "\n"
 
 
+def _work_sizes(casadi_h: str, name: str) -> tuple[int, int]:
+    """``(sz_iw, sz_w)`` that CasADi's generated header declares for ``name``, at least 1.
+
+    C has no zero-length arrays, hence the floor of 1.
+
+    Raises
+    ------
+    CompilationError
+        The header does not declare them (an unexpected CasADi version).
+    """
+    sizes = []
+    for what in ("IW", "W"):
+        m = re.search(rf"^#define {name}_SZ_{what} (\d+)\s*$", casadi_h, re.MULTILINE)
+        if m is None:
+            raise CompilationError(f"CasADi's generated header does not define {name}_SZ_{what}")
+        sizes.append(max(int(m.group(1)), 1))
+    return sizes[0], sizes[1]
+
+
 def _hex_array(values: np.ndarray) -> str:
     # Hex floats (C99) are exact, so example_main starts from bit-identical weights.
     return ",\n  ".join(float(v).hex() for v in np.asarray(values, dtype=float).reshape(-1))
@@ -207,10 +227,11 @@ def generate_sources(
         gen.generate(str(tmp) + "/")
         casadi_c = (Path(tmp) / f"{BASENAME}.c").read_text()
         casadi_h = (Path(tmp) / f"{BASENAME}.h").read_text()
-    work = {
-        "STEP_SZ_IW": max(step.sz_iw(), 1), "STEP_SZ_W": max(step.sz_w(), 1),
-        "SAMPLE_SZ_IW": max(sample.sz_iw(), 1), "SAMPLE_SZ_W": max(sample.sz_w(), 1),
-    }
+    # The generated C keeps SX temporaries in locals and declares its own (usually zero) work
+    # sizes; the VM's sz_w() (34 doubles at N_w = 1, 1042 at N_w = 64) would only waste stack.
+    work = {}
+    for key, f in (("STEP", step), ("SAMPLE", sample)):
+        work[f"{key}_SZ_IW"], work[f"{key}_SZ_W"] = _work_sizes(casadi_h, f.name())
     fields = dict(sizes)
     fields.update(work)
     fields["N_W"] = params.n_wavelets

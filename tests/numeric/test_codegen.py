@@ -13,6 +13,7 @@ import pytest
 from srwnn.numeric import codegen
 from srwnn.numeric.codegen import BASENAME, MANIFEST, PACKAGE_FILES, generate_c_package
 from srwnn.numeric.compile import build_flags, compiler, run_compiler
+from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.errors import CompilationError
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import paper_scenario
@@ -178,3 +179,35 @@ def test_refuses_to_overwrite_an_edited_generated_file(tmp_path: Path) -> None:
     assert (out / "Makefile").read_text().endswith("# my tweak\n")
     generate_c_package(out, force=True)
     assert not (out / "Makefile").read_text().endswith("# my tweak\n")
+
+
+def test_wrappers_reserve_no_unused_work_memory(tmp_path: Path) -> None:
+    """The typed wrappers size their work arrays by the generated code's own needs.
+
+    The CasADi VM would need ``sz_w()`` doubles (82 for the N_w = 4 step); the generated SX
+    code keeps temporaries in locals, so a wrapper reserving the VM's size wastes that much
+    stack on an embedded target. Measured with -fstack-usage at -O0 (nothing optimised away).
+    """
+    params = ControllerParams(n_wavelets=4)
+    source, header, _, _ = codegen.generate_sources(params, paper_scenario())
+    (tmp_path / f"{BASENAME}.c").write_text(source)
+    (tmp_path / f"{BASENAME}.h").write_text(header)
+    obj = tmp_path / f"{BASENAME}.o"
+    try:
+        run_compiler([tmp_path / f"{BASENAME}.c"], obj,
+                     ["-std=c99", "-O0", "-fstack-usage", "-c"], [tmp_path])
+    except CompilationError as exc:
+        pytest.skip(f"the compiler has no -fstack-usage: {exc}")
+    su = obj.with_suffix(".su")
+    if not su.is_file():
+        su = Path.cwd() / f"{BASENAME}.su"
+    if not su.is_file():
+        pytest.skip("the compiler wrote no stack-usage file")
+    frames = {}
+    for line in su.read_text().splitlines():
+        where, size, _ = line.split("\t")
+        frames[where.rsplit(":", 1)[-1]] = int(size)
+    vm_w = controller_step_function(params).sz_w()
+    assert vm_w >= 32  # the waste the check is about is large enough to see
+    for name in ("srwnn_step", "srwnn_sample"):
+        assert frames[name] < 8 * vm_w, (name, frames[name])
