@@ -38,10 +38,13 @@ def _hand_vdot3(p: ControllerParams, cl, args) -> float:
     theta_tilde = args[4].ravel() - args[6].ravel()
     alpha = float(args[7].ravel()[0])
     robust = dh * E2 / (abs(E2) + p.beta) if p.beta else dh * np.sign(E2)
-    # the A_tilde terms cancel by hand: E2 A~.grad - A~.(lambda1 grad E2)/lambda1 = 0
-    assert abs(E2 * A_tilde @ grad - A_tilde @ (p.lambda1 * grad * E2) / p.lambda1) < 1e-9
+    # eq. (28) keeps E2 A~^T grad - A~^T A_hat_dot / lambda1; with eq. (25) typed here it is
+    # E2 A~^T grad - A~^T (lambda1 grad E2) / lambda1, written out so that the oracle holds
+    # the terms whose cancellation the product must reproduce
+    a_tilde_terms = E2 * A_tilde @ grad - A_tilde @ (p.lambda1 * grad * E2) / p.lambda1
     return (
         -p.k1 * E1**2 - p.k2 * E2**2 + E2 * alpha - E2 * robust + theta_tilde @ lam * abs(E2)
+        + a_tilde_terms
     )
 
 
