@@ -82,7 +82,7 @@ def test_recurrent_package_compiles_without_warning(tmp_path: Path) -> None:
     out = tmp_path / "rec"
     generate_c_package(out, ControllerParams(n_wavelets=2, gradient="recurrent"))
     err = run_compiler([out / "example_main.c", out / f"{BASENAME}.c"], tmp_path / "ex",
-                       ["-std=c99", "-Wall", "-Wextra", "-O1", "-Werror"], [out])
+                       ISSUE_FLAGS, [out])
     assert err.strip() == ""
 
 
