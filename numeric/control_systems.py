@@ -7,6 +7,7 @@ per sample (python-control's own loop), with sampling period ``dt = T``.
 
 from __future__ import annotations
 
+import casadi as ca
 import control
 import numpy as np
 
@@ -107,13 +108,17 @@ def closed_loop_nlsys(
     params = ControllerParams() if params is None else params
     scenario = paper_scenario() if scenario is None else scenario
     step = sampled_step_function(params, scenario)
+    # The outputs need the log of the sample only, not its RK4 plant steps: a Function of
+    # that output alone (CasADi keeps only the nodes it depends on, about 1/8 of the sample).
+    z_sym, t_sym = step.sx_in()
+    log_of = ca.Function("srwnn_sample_log", [z_sym, t_sym], [step(z_sym, t_sym)[1]])
     idx = [LOG_FIELDS.index(n) for n in CLOSED_LOOP_OUTPUTS[2:]]
 
     def update(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
         return np.asarray(step(x, t)[0]).ravel()
 
     def output(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
-        log = np.asarray(step(x, t)[1]).ravel()
+        log = np.asarray(log_of(x, t)).ravel()
         return np.concatenate([np.asarray(x[:2], dtype=float), log[idx]])
 
     return control.nlsys(
