@@ -39,7 +39,6 @@ from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
 from srwnn.symbolic.error_dynamics import closed_loop, vdot3_bound_function, vdot3_function
-from srwnn.symbolic.lyapunov import v3
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plant import paper_disturbance
 from srwnn.symbolic.reference import reference_triple
@@ -79,45 +78,6 @@ class TrajectoryCheck:
         """JSON-friendly form."""
         return {"name": self.name, "passed": bool(self.passed), "figure": float(self.figure),
                 "detail": self.detail}
-
-
-def vdot3_plant_function(params: ControllerParams, plant: object, design: Design | None = None
-                         ) -> ca.Function:
-    """V3 (eq. 27) and its time derivative along the *actual* plant, by CasADi AD.
-
-    Unlike :func:`srwnn.symbolic.error_dynamics.vdot3_function` the plant is not modelled
-    by eq. (22): ``x2_dot`` is ``plant.rhs`` (e.g. a
-    :class:`~srwnn.symbolic.teacher.TeacherPlant`), no disturbance,
-    with the unsaturated eq. (24) of ``params``; ``design`` replaces the controller (a
-    deliberately wrong one in tests). ``alpha`` (eq. 22) is returned for reference.
-
-    Returns
-    -------
-    casadi.Function
-        ``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star) -> (v3, vdot3, alpha)``.
-    """
-    p_inf = replace(params, delta_max=math.inf)
-    g = controller_graph(p_inf) if design is None else design(p_inf)
-    s = g.symbols
-    if s.dmem_dA is not None:
-        raise ValueError("gradient must be 'truncated' for the V3 checks, got 'recurrent'")
-    lay = controller_layout(params)
-    A_star = ca.SX.sym("A_star", lay.size)
-    th_star = ca.SX.sym("theta_u_star", 3)
-    x_dot = plant.rhs(s.x, g.law.delta_unsat, 0)
-    ref_dot = ca.vertcat(s.ref[1], s.ref[2], 0)
-    V = v3(g.law.E1, g.law.E2, A_star - s.A, s.theta_u - th_star,
-           lambda1=params.lambda1, lambda2=params.lambda2)
-    state = ca.vertcat(s.x, s.ref, s.A, s.theta_u)
-    rate = ca.vertcat(x_dot, ref_dot, g.A_dot, g.theta_u_dot)
-    Vdot = ca.mtimes(ca.jacobian(V, state), rate)
-    alpha = taylor_remainder(plant.uncertainty(s.x, 0, 0), g.omega_hat, g.domega_dA, s.A,
-                             A_star)
-    return ca.Function(
-        "vdot3_plant", [s.x, s.ref, s.A, s.mem, s.theta_u, A_star, th_star], [V, Vdot, alpha],
-        ["x", "ref", "A_hat", "mem", "theta_u_hat", "A_star", "theta_u_star"],
-        ["v3", "vdot3", "alpha"],
-    )
 
 
 def _signals_function(params: ControllerParams, scenario: Scenario, plant: object

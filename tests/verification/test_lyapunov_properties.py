@@ -9,13 +9,18 @@ weights and estimates; and along short continuous trajectories V3 never increase
 
 from __future__ import annotations
 
+import math
+
+import casadi as ca
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
+from srwnn.symbolic.controller import controller_graph, controller_layout
 from srwnn.symbolic.error_dynamics import vdot3_function
-from srwnn.symbolic.teacher import teacher_plant
+from srwnn.symbolic.lyapunov import v3
+from srwnn.symbolic.teacher import taylor_remainder, teacher_plant
 from srwnn.verification import (
     controller_params,
     estimator_weights,
@@ -25,13 +30,35 @@ from srwnn.verification import (
     theta_u_estimates,
     yaw_states,
 )
-from srwnn.verification.trajectory import (
-    check_continuous_decrease,
-    flipped_adaptation_graph,
-    vdot3_plant_function,
-)
+from srwnn.verification.trajectory import check_continuous_decrease, flipped_adaptation_graph
 
 FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None)
+
+
+def vdot3_plant_function(params, plant, design=None) -> ca.Function:
+    """Oracle: V3 (eq. 27) and its rate along the *actual* teacher plant, chain rule here.
+
+    Unlike the product's ``vdot3_function`` the plant is not modelled by eq. (22):
+    ``x_dot = plant.rhs`` with the unsaturated eq. (24) of ``design`` (the controller of
+    ``params`` by default). Returns ``(x, ref, A_hat, mem, theta_u_hat, A_star,
+    theta_u_star) -> (v3, vdot3, alpha)``.
+    """
+    p_inf = params.replace(delta_max=math.inf)
+    g = controller_graph(p_inf) if design is None else design(p_inf)
+    s = g.symbols
+    A_star = ca.SX.sym("A_star", controller_layout(params).size)
+    th_star = ca.SX.sym("theta_u_star", 3)
+    x_dot = plant.rhs(s.x, g.law.delta_unsat, 0)
+    ref_dot = ca.vertcat(s.ref[1], s.ref[2], 0)
+    V = v3(g.law.E1, g.law.E2, A_star - s.A, s.theta_u - th_star,
+           lambda1=params.lambda1, lambda2=params.lambda2)
+    state = ca.vertcat(s.x, s.ref, s.A, s.theta_u)
+    rate = ca.vertcat(x_dot, ref_dot, g.A_dot, g.theta_u_dot)
+    Vdot = ca.mtimes(ca.jacobian(V, state), rate)
+    alpha = taylor_remainder(plant.uncertainty(s.x, 0, 0), g.omega_hat, g.domega_dA, s.A,
+                             A_star)
+    return ca.Function("vdot3_plant", [s.x, s.ref, s.A, s.mem, s.theta_u, A_star, th_star],
+                       [V, Vdot, alpha])
 
 
 def _point(params, x, ref, A_star, A_hat, th_hat, mem, design=None):
