@@ -80,6 +80,14 @@ class TrajectoryCheck:
                 "detail": self.detail}
 
 
+def _require_truncated(params: ControllerParams) -> None:
+    """The trajectory checks hold the memory sensitivity nowhere: truncated gradient only."""
+    if params.gradient != "truncated":
+        raise ValueError(
+            f"gradient must be 'truncated' for the V3 trajectory checks, got {params.gradient!r}"
+        )
+
+
 def _signals_function(params: ControllerParams, scenario: Scenario, plant: object
                       ) -> ca.Function:
     """``(z, t, A*, theta*) -> [V3, Vdot3, alpha, E1, E2, delta_u_hat, Lambda_u]`` per point."""
@@ -151,6 +159,7 @@ def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
         Bound weights of Assumption 4; default ``[max |alpha|, 0, 0]`` along ``traj``.
     """
     params, sc = traj.params, traj.scenario
+    _require_truncated(params)
     f = _signals_function(params, sc, plant)
     n = traj.t.size
     A_star = np.asarray(A_star, dtype=float).reshape(-1)
@@ -171,6 +180,7 @@ def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
 
 def _matched(params: ControllerParams, scenario: Scenario | None,
              A_star: object | None) -> tuple[Scenario, TeacherPlant, np.ndarray]:
+    _require_truncated(params)
     sc = paper_scenario(False) if scenario is None else scenario
     lay = controller_layout(params)
     A_star = initial_weights(lay, TEACHER_SEED) if A_star is None else np.asarray(A_star)

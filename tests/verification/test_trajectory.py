@@ -225,3 +225,10 @@ def test_case_c_parts_match_the_papers_algebra() -> None:
     for got, want in zip(att.parts[:3], oracle, strict=True):
         assert np.max(np.abs(got - want)) <= 1e-12 * (1 + np.max(np.abs(want)))
     assert np.max(np.abs(oracle[2])) > 1e-3  # the rudder does saturate in this run
+
+
+@pytest.mark.parametrize("check", [check_continuous_decrease, check_boundary_layer_bound,
+                                   sampled_attribution])
+def test_recurrent_gradient_is_refused_by_name(check) -> None:
+    with pytest.raises(ValueError, match="gradient must be 'truncated'.*'recurrent'"):
+        check(ControllerParams(gradient="recurrent"))
