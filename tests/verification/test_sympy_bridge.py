@@ -24,6 +24,9 @@ def test_every_supported_operation_evaluates_like_casadi() -> None:
         ca.sinh(a), ca.cosh(a), ca.fabs(a), ca.sign(b), ca.fmin(a, b), ca.fmax(a, b),
         ca.fabs(b) ** c, ca.atan2(a, b), ca.floor(a), ca.ceil(b), a < b, a <= b,
         ca.if_else(a < b, a * c, 0), a**3, ca.asin(ca.tanh(a)), ca.erf(b),
+        ca.copysign(a, b), ca.hypot(a, b), a == b, a != b, ca.logic_and(a < b, b < c),
+        ca.logic_or(a < b, b < c), ca.logic_not(a < b), ca.log1p(ca.fabs(a)), ca.expm1(a),
+        ca.asinh(a), ca.acos(ca.tanh(a)), ca.acosh(ca.fabs(a) + 1), ca.atanh(ca.tanh(a) / 2),
     ]
     f = ca.Function("f", [x], [ca.vertcat(*exprs)])
     [m] = function_to_sympy(f)
