@@ -59,6 +59,10 @@ def _pow_int(x: Arb, n: int) -> Arb:
         return 1 / _pow_int(x, -n)
     base = _abs(x) if n % 2 == 0 else x
     lo, hi = base.lower(), base.upper()  # x^n is monotone on the (nonnegative) base
+    if n % 2 == 0 and not base >= 0:
+        # the ball [0, max |x|] of _abs reaches a little below 0 (midpoint-radius form), and
+        # lo^n > 0 would then leave out the values near x = 0
+        lo = Arb(0)
     return (lo**n).union(hi**n)
 
 
@@ -296,7 +300,8 @@ def certify_region(
         else:
             i = max(range(3), key=lambda k: (b[k][1] - b[k][0]) / widths[k])
             lo, hi = b[i]
-            mid = 0.5 * (lo + hi)  # exact in binary: the halves share the split point
+            # the halves share the float split point, so they cover the box exactly
+            mid = 0.5 * (lo + hi)
             left, right = list(b), list(b)
             left[i], right[i] = (lo, mid), (mid, hi)
             stack += [(tuple(right), depth + 1), (tuple(left), depth + 1)]

@@ -131,3 +131,12 @@ def test_counterexample_of_a_non_rational_value_is_decided_on_a_ball() -> None:
     assert ce is not None and ce["value_float"] > 0 and "+/-" in ce["value"]
     # exp(E1) - 8 < 0 on the whole box: no point is a counterexample
     assert _counterexample(sp.exp(E1) - 8, [E1, E2, dh], [box], "negative") is None
+
+
+@pytest.mark.parametrize(("lo", "hi"), [(-0.1, 0.3), (0.0, 0.3), (-0.3, 0.0), (-1e-300, 1.0)])
+def test_even_powers_of_a_ball_around_zero_keep_zero(lo: float, hi: float) -> None:
+    from srwnn.verification.certificate import _interval, _pow_int
+
+    for n in (2, 4):
+        out = _pow_int(_interval(lo, hi), n)
+        assert out.lower() <= 0 and out.upper() >= max(lo**n, hi**n)
