@@ -81,6 +81,10 @@ class SimulationResult:
         Initial SRWNN weights.
     params, scenario
         What was run.
+    final_state : numpy.ndarray or None
+        The closed-loop state ``z`` (:class:`srwnn.numeric.rollout.StateLayout`) after the
+        last sample, at ``t = n T`` (the horizon): the weights the last adaptation step
+        produced, which no row of ``A_hat`` holds.
     """
 
     t: np.ndarray
@@ -101,6 +105,7 @@ class SimulationResult:
     A0: np.ndarray
     params: ControllerParams = field(repr=False)
     scenario: Scenario = field(repr=False)
+    final_state: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def mse(self) -> float:
@@ -118,7 +123,17 @@ class SimulationResult:
         return float(np.mean(self.saturated))
 
     def summary(self) -> dict[str, object]:
-        """The scalar figures of the run (JSON-friendly)."""
+        """The scalar figures of the run (JSON-friendly).
+
+        ``A_final`` and ``theta_u_final`` are the weights at the horizon ``t = n T`` (after
+        the last sample's adaptation step), not the last row of ``A_hat`` (read at
+        ``t_{n-1}``).
+        """
+        if self.final_state is None:
+            A_end, th_end = self.A_hat[-1], self.theta_u_hat[-1]
+        else:
+            sl = state_layout(self.params).slices
+            A_end, th_end = self.final_state[sl["A"]], self.final_state[sl["theta_u"]]
         return {
             "mse": self.mse,
             "max_abs_delta": self.max_abs_delta,
@@ -128,8 +143,8 @@ class SimulationResult:
             "scenario": self.scenario.name,
             "horizon": self.scenario.horizon,
             "A0": [float(v) for v in self.A0],
-            "A_final": [float(v) for v in self.A_hat[-1]],
-            "theta_u_final": [float(v) for v in self.theta_u_hat[-1]],
+            "A_final": [float(v) for v in A_end],
+            "theta_u_final": [float(v) for v in th_end],
             "params": self.params.to_dict(),
         }
 
@@ -367,7 +382,7 @@ def _result(params: ControllerParams, scenario: Scenario, z0: np.ndarray, A0: np
         delta_u_hat=log["delta_u_hat"].copy(), A_hat=before[s["A"]].T.copy(),
         theta_u_hat=before[s["theta_u"]].T.copy(), saturated=log["saturated"] > 0.5,
         delta_unsat=log["delta_unsat"].copy(), seed=seed, A0=A0, params=params,
-        scenario=scenario,
+        scenario=scenario, final_state=Z[:, -1].copy(),
     )
 
 

@@ -27,9 +27,11 @@ examples:
 --json prints one object. A single run (--seed): mse (mean of E1^2 over the samples, the
 figure of Table 1), max_abs_delta (largest rudder command, rad), saturated_fraction (share of
 samples at the rudder limit), seed, disturbance, scenario, horizon, A0 (initial SRWNN weights
-in the order of eq. (9)), A_final, theta_u_final, params. A Monte Carlo (--seeds N): mse,
-max_abs_delta, saturated_fraction and A0 become per-seed lists aligned with seed (the list
-of seeds), plus mse_median, mse_p05 and mse_p95 (the 5-95 % band) and n_seeds.
+in the order of eq. (9)), A_final and theta_u_final (the weights at the horizon, after the
+last adaptation step), params. A Monte Carlo (--seeds N): mse, max_abs_delta,
+saturated_fraction and A0 become per-seed lists aligned with seed (the list of seeds), plus
+mse_median, mse_p05 and mse_p95 (5th, 50th, 95th percentiles over the seeds, linear
+interpolation), n_seeds and diverged.
 
 --out DIR writes run.csv (one row per sample) and run.json (a single run) or montecarlo.json;
 existing files are refused unless --force. A diverging run exits 1 naming the signal and time.

@@ -170,3 +170,17 @@ def test_c_backend_monte_carlo_when_available() -> None:
     b = monte_carlo(None, sc, [0, 3, 9], backend="c")
     np.testing.assert_allclose(b.mse, a.mse, rtol=1e-9)
     np.testing.assert_allclose(b.saturated_fraction, a.saturated_fraction)
+
+
+def test_final_weights_are_those_at_the_horizon() -> None:
+    """A_final is what the last sample's adaptation produced: the weights the controller of a
+    run one sample longer reads at t = horizon (not the last row of A_hat, read at t_{n-1})."""
+    params = ControllerParams()
+    short = simulate(params, replace(paper_scenario(True), horizon=2.0), seed=3)
+    longer = simulate(params, replace(paper_scenario(True), horizon=2.0 + params.T), seed=3)
+    summary = short.summary()
+    np.testing.assert_allclose(summary["A_final"], longer.A_hat[-1], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(summary["theta_u_final"], longer.theta_u_hat[-1], rtol=1e-12,
+                               atol=1e-15)
+    # the adaptation moved the weights over the last sample: the check tells them apart
+    assert np.max(np.abs(short.A_hat[-1] - longer.A_hat[-1])) > 1e-9
