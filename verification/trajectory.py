@@ -363,6 +363,9 @@ class Attribution:
     samples_by_cause : dict
         Number of rising sample intervals per cause.
     trace : LyapunovTrace
+    parts : numpy.ndarray
+        ``(4, n)``: each sample interval's rise split into the parts of :data:`CAUSES`, in
+        that order (see :func:`sampled_attribution`).
     """
 
     intervals: list[RiseInterval]
