@@ -209,17 +209,20 @@ class MonteCarloResult:
 
     @property
     def mse_median(self) -> float:
-        """Median MSE(E1) over the completed seeds (NaN if none completed)."""
+        """Median MSE(E1) over the completed seeds (NaN if none completed).
+
+        Diverged seeds are left out; ``percentile_band(mse, len(diverged))`` counts them.
+        """
         return percentile_band(self.mse)[1]
 
     @property
     def mse_p05(self) -> float:
-        """5th percentile of MSE(E1)."""
+        """5th percentile of MSE(E1) over the completed seeds."""
         return percentile_band(self.mse)[0]
 
     @property
     def mse_p95(self) -> float:
-        """95th percentile of MSE(E1)."""
+        """95th percentile of MSE(E1) over the completed seeds."""
         return percentile_band(self.mse)[2]
 
     def to_dict(self) -> dict[str, object]:
@@ -539,9 +542,37 @@ def monte_carlo(
     )
 
 
-def percentile_band(values: np.ndarray) -> tuple[float, float, float]:
-    """``(p05, median, p95)`` of ``values``; NaN for an empty array."""
-    if np.size(values) == 0:
+def percentile_band(values: np.ndarray, n_diverged: int = 0) -> tuple[float, float, float]:
+    """``(p05, median, p95)`` of ``values`` (NumPy's linear interpolation); NaN if empty.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Figures of the runs that completed.
+    n_diverged : int
+        Runs that diverged, counted as ``+inf`` (a diverged run's MSE is unbounded), so the
+        band is over all runs rather than over the survivors: a percentile whose order
+        statistics reach a diverged run is ``inf``.
+    """
+    vals = np.sort(np.asarray(values, dtype=float).reshape(-1))
+    if isinstance(n_diverged, bool) or not isinstance(n_diverged, (int, np.integer)) \
+            or n_diverged < 0:
+        raise ValueError(f"n_diverged must be an integer >= 0, got {n_diverged!r}")
+    total = vals.size + int(n_diverged)
+    if total == 0:
         return (math.nan, math.nan, math.nan)
-    return (float(np.percentile(values, 5)), float(np.median(values)),
-            float(np.percentile(values, 95)))
+    if n_diverged == 0:
+        return (float(np.percentile(vals, 5)), float(np.median(vals)),
+                float(np.percentile(vals, 95)))
+    band = []
+    for q in (5.0, 50.0, 95.0):
+        pos = q / 100.0 * (total - 1)
+        lo = int(math.floor(pos))
+        frac = pos - lo
+        hi = min(lo + 1, total - 1)
+        if lo >= vals.size or (frac > 0 and hi >= vals.size):
+            band.append(math.inf)
+        else:
+            band.append(float(vals[lo] + (vals[hi] - vals[lo]) * frac) if frac > 0
+                        else float(vals[lo]))
+    return band[0], band[1], band[2]

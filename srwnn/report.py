@@ -87,7 +87,15 @@ def prepare_output(out: Path, force: bool) -> Path:
 
 
 def _band(mc) -> dict[str, object]:
-    return {"median": mc.mse_median, "p05": mc.mse_p05, "p95": mc.mse_p95,
+    """MSE band over all seeds of a Monte Carlo, a diverged seed counted as an infinite MSE.
+
+    Over the survivors alone, a cell where most seeds diverge would show the small median of
+    the few that did not (and could be picked as the sweep's best).
+    """
+    from srwnn.numeric.simulate import percentile_band
+
+    p05, median, p95 = percentile_band(mc.mse, len(mc.diverged))
+    return {"median": median, "p05": p05, "p95": p95,
             "n": int(mc.seeds.size), "diverged": len(mc.diverged),
             "saturated_fraction_median": (float(_median(mc.saturated_fraction))
                                           if mc.seeds.size else math.nan)}
@@ -476,7 +484,8 @@ def render_report(s: dict[str, object]) -> str:
             f"{100 * r['seed0_saturated_fraction']:.0f} % |")
     add("\n" + _explanation(s) + "\n")
     add("## Sensitivity sweep\n")
-    add(f"Median [5 %, 95 %] MSE(E1) with the disturbance ({s['sweep_seeds']} seeds per cell); "
+    add(f"Median [5 %, 95 %] MSE(E1) with the disturbance ({s['sweep_seeds']} seeds per cell, "
+        "a diverged seed counted as an infinite MSE); "
         "the 0.5 deg row is the paper's printed unit, `none` removes the limit; plant splits "
         "as in docs/paper-notes.md section 1.\n")
     for split in SWEEP_SPLITS:

@@ -56,3 +56,19 @@ def test_a_verification_module_that_fails_to_import_is_a_failure(monkeypatch) ->
                                   "srwnn.verification.proofs.theorem1_verdict"}
     assert all("ImportError" in e or "ModuleNotFoundError" in e for e in ext["errors"].values())
     assert ext["checks"] == [] and ext["theorem1"] is None
+
+
+def test_sweep_band_does_not_hide_diverged_seeds() -> None:
+    """Five of six seeds diverged: the median is infinite, not the survivor's MSE."""
+    import numpy as np
+
+    from srwnn.numeric.simulate import MonteCarloResult
+
+    mc = MonteCarloResult(
+        seeds=np.array([3]), mse=np.array([0.01]), max_abs_delta=np.array([0.5]),
+        saturated_fraction=np.array([0.0]), params=ControllerParams(),
+        scenario=paper_scenario(True), diverged=tuple((s, "E1", 1.0) for s in (0, 1, 2, 4, 5)),
+    )
+    band = report._band(mc)
+    assert band["median"] == float("inf") and band["n"] == 1 and band["diverged"] == 5
+    assert mc.mse_median == pytest.approx(0.01)  # the survivors' figure, as documented

@@ -184,3 +184,23 @@ def test_final_weights_are_those_at_the_horizon() -> None:
                                atol=1e-15)
     # the adaptation moved the weights over the last sample: the check tells them apart
     assert np.max(np.abs(short.A_hat[-1] - longer.A_hat[-1])) > 1e-9
+
+
+def test_percentile_band_counts_diverged_runs_as_infinite() -> None:
+    from srwnn.numeric.simulate import percentile_band
+
+    rng = np.random.default_rng(5)
+    big = 1e300  # oracle: a diverged run as a huge finite MSE, percentiles by NumPy
+    for n_ok, n_div in ((1, 0), (7, 0), (50, 0), (45, 5), (20, 20), (3, 1), (1, 3), (0, 2)):
+        vals = rng.uniform(0.1, 3.0, n_ok)
+        got = percentile_band(vals, n_div)
+        full = np.concatenate([vals, np.full(n_div, big)])
+        for g, q in zip(got, (5, 50, 95), strict=True):
+            want = float(np.percentile(full, q))
+            if want > 1e200:
+                assert g == math.inf, (n_ok, n_div, q)
+            else:
+                assert g == pytest.approx(want, rel=1e-12), (n_ok, n_div, q)
+    assert all(math.isnan(v) for v in percentile_band(np.array([]), 0))
+    with pytest.raises(ValueError, match="n_diverged"):
+        percentile_band(np.ones(3), -1)
