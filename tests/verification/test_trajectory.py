@@ -74,8 +74,9 @@ def test_case_a_fails_on_a_wrong_design(design) -> None:
             or res.detail["vdot_mismatch_median"] > 1e-3)
 
 
-@pytest.mark.parametrize("design", [None, flipped_adaptation_graph, _missing_term("E1"),
-                                    _missing_term("robust")])
+@pytest.mark.parametrize("design", [None, flipped_adaptation_graph, _wrong_gradient,
+                                    _missing_term("E1"), _missing_term("robust"),
+                                    _no_theta_u_adaptation])
 def test_case_b_bound(design) -> None:
     res = check_boundary_layer_bound(horizon=H, design=design)
     assert res.passed is (design is None), res.detail
