@@ -4,7 +4,8 @@ Usage: python benchmarks/bench_rollout.py [--quick] [--monte-carlo N]
 
 Keys: rollout_s (600 samples, 10 RK4 substeps each), python_control_s
 (control.input_output_response on srwnn.numeric.control_systems.closed_loop_nlsys),
-monte_carlo_s for monte_carlo_n rollouts on all cores, ratios, targets.
+monte_carlo_s for monte_carlo_n rollouts on monte_carlo_threads (2) threads, ratios,
+targets.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ def main() -> int:
     res = run_benchmarks((1,), repeats=3 if args.quick else 5, step_iters=10_000,
                          monte_carlo=mc, log=lambda m: print(m, file=sys.stderr))
     out = {k: res[k] for k in ("rollout_s", "python_control_s", "monte_carlo_s",
-                               "monte_carlo_n")}
+                               "monte_carlo_n", "monte_carlo_threads")}
     out["ratios"] = {"python_control_over_rollout": res["ratios"]["python_control_over_rollout"]}
     out["targets"] = {k: res["targets"][k] for k in ("rollout_200x_python_control",
                                                       "monte_carlo_10k_within_10s")}

@@ -261,6 +261,9 @@ def run_benchmarks(
 
     say = log or (lambda _msg: None)
     repeats = require_count("repeats", repeats)
+    step_iters = require_count("step_iters", step_iters)
+    if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
+        raise ValueError(f"monte_carlo must be an integer >= 0, got {monte_carlo!r}")
     wavelets = [require_count("wavelets", int(n)) for n in wavelets]
     out: dict[str, object] = {}
     step_ns: dict[str, float] = {}

@@ -73,3 +73,11 @@ def test_fit_exponent_recovers_a_power_law() -> None:
         fit_exponent([1.0], [2.0])
     with pytest.raises(ValueError, match="positive"):
         fit_exponent([1.0, 2.0], [1.0, 0.0])
+
+
+@pytest.mark.parametrize(("kwargs", "field"), [({"monte_carlo": -1}, "monte_carlo"),
+                                               ({"step_iters": 0}, "step_iters"),
+                                               ({"repeats": 0}, "repeats")])
+def test_run_benchmarks_refuses_bad_counts_before_any_work(kwargs: dict, field: str) -> None:
+    with pytest.raises(ValueError, match=field):
+        benchmarking.run_benchmarks((1,), **kwargs)
