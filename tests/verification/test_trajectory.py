@@ -65,7 +65,8 @@ def test_case_a_passes_on_the_design() -> None:
 
 
 @pytest.mark.parametrize("design", [flipped_adaptation_graph, _wrong_gradient,
-                                    _missing_term("E1"), _missing_term("robust")])
+                                    _missing_term("E1"), _missing_term("robust"),
+                                    _no_theta_u_adaptation])
 def test_case_a_fails_on_a_wrong_design(design) -> None:
     res = check_continuous_decrease(horizon=H, design=design)
     assert not res.passed
