@@ -310,17 +310,18 @@ def _worst_case_bound(tr: LyapunovTrace) -> np.ndarray:
     return np.asarray(vd).ravel()
 
 
-def _held_command_vdot3(tr: LyapunovTrace, u: np.ndarray) -> np.ndarray:
-    """Derived V3_dot at the first ``u.size`` grid points with the plant fed the command
-    ``u`` instead of eq. (24) (:func:`closed_loop` with ``held_delta``), at the true alpha."""
+def _held_command_vdot3(tr: LyapunovTrace, *commands: np.ndarray) -> list[np.ndarray]:
+    """Derived V3_dot at the first ``n`` grid points with the plant fed each command series
+    (length ``n``) instead of eq. (24) (:func:`closed_loop` with ``held_delta``), at the
+    true alpha."""
     params = tr.trajectory.params
     cmd = ca.SX.sym("u")
     cl = closed_loop(params, held_delta=cmd)
     syms, names = cl.symbols.inputs()
-    f = ca.Function("vdot3_held", [*syms, cmd], [cl.vdot3], [*names, "u"], ["vdot3"])
-    n = u.size
+    n = commands[0].size
+    f = ca.Function("vdot3_held", [*syms, cmd], [cl.vdot3], [*names, "u"], ["vdot3"]).map(n)
     ins = [v[:, :n] if v.ndim == 2 else v for v in _loop_inputs(tr)]
-    return np.asarray(f.map(n)(*ins, tr.alpha[None, :n], u[None, :])).ravel()
+    return [np.asarray(f(*ins, tr.alpha[None, :n], u[None, :])).ravel() for u in commands]
 
 
 def _bound_crosscheck(params: ControllerParams, tr: LyapunovTrace, bound: np.ndarray) -> float:
@@ -427,8 +428,7 @@ def sampled_attribution(
         tr.E1[None, :-1], tr.E2[None, :-1], tr.delta_u_hat[None, :-1])).ravel()
     bl = T * (worst - theorem)
     ex = T * (tr.Vdot3[:-1] - worst)
-    applied = _held_command_vdot3(tr, traj.log("delta"))
-    unsat = _held_command_vdot3(tr, traj.log("delta_unsat"))
+    applied, unsat = _held_command_vdot3(tr, traj.log("delta"), traj.log("delta_unsat"))
     sat = T * (applied - unsat)
     samp = dV - T * tr.Vdot3[:-1] - sat
     parts = np.vstack([bl, ex, sat, samp])
