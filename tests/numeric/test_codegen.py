@@ -106,9 +106,14 @@ def _undefined_symbols(obj: Path) -> set[str]:
     return {line.split()[-1].split("@")[0] for line in out.stdout.splitlines() if line.strip()}
 
 
+#: No variable-length arrays either: a VLA is a run-time stack allocation of unknown size.
+NO_VLA = ("-Wvla", "-Werror")
+
+
 def _object(source: Path, tmp_path: Path) -> Path:
     obj = tmp_path / (source.stem + ".o")
-    run_compiler([source], obj, build_flags(shared=False, opt=("-O1",), extra=("-c",)),
+    run_compiler([source], obj,
+                 build_flags(shared=False, opt=("-O1",), extra=("-c", *NO_VLA)),
                  [source.parent])
     return obj
 
@@ -126,6 +131,13 @@ def test_symbol_check_sees_malloc(tmp_path: Path) -> None:
     src = tmp_path / "bad.c"
     src.write_text("#include <stdlib.h>\ndouble *f(int n) { return malloc(n * 8); }\n")
     assert "malloc" in _undefined_symbols(_object(src, tmp_path)) - ALLOWED_UNDEFINED
+
+
+def test_object_build_refuses_a_variable_length_array(tmp_path: Path) -> None:
+    src = tmp_path / "vla.c"
+    src.write_text("double f(int n) { double w[n]; w[0] = 1.0; return w[0]; }\n")
+    with pytest.raises(CompilationError, match="vla|variable length"):
+        _object(src, tmp_path)
 
 
 def _example_mse(exe: Path) -> dict:
