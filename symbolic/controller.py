@@ -122,6 +122,14 @@ def _inputs(g: ControllerGraph) -> tuple[list[ca.SX], list[str]]:
     return syms, names
 
 
+def _function(name: str, g: ControllerGraph, outputs: dict[str, ca.SX]) -> ca.Function:
+    """``outputs`` of ``g`` (plus ``dmem_dA_next`` in the recurrent mode) as a Function."""
+    syms, names = _inputs(g)
+    if g.dmem_dA_next is not None:
+        outputs = {**outputs, "dmem_dA_next": g.dmem_dA_next}
+    return ca.Function(name, syms, list(outputs.values()), names, list(outputs))
+
+
 def controller_step_function(params: ControllerParams | None = None) -> ca.Function:
     """Return one sample of the discrete controller as a CasADi Function.
 
@@ -144,13 +152,9 @@ def controller_step_function(params: ControllerParams | None = None) -> ca.Funct
     """
     params = ControllerParams() if params is None else params
     g = controller_graph(params)
-    syms, names = _inputs(g)
-    outs = [g.law.delta, g.A_next, g.mem_next, g.theta_u_next]
-    out_names = ["delta", "A_next", "mem_next", "theta_u_next"]
-    if g.dmem_dA_next is not None:
-        outs.append(g.dmem_dA_next)
-        out_names.append("dmem_dA_next")
-    return ca.Function("srwnn_controller_step", syms, outs, names, out_names)
+    return _function("srwnn_controller_step", g, {
+        "delta": g.law.delta, "A_next": g.A_next, "mem_next": g.mem_next,
+        "theta_u_next": g.theta_u_next})
 
 
 def controller_rates_function(params: ControllerParams | None = None) -> ca.Function:
@@ -166,10 +170,6 @@ def controller_rates_function(params: ControllerParams | None = None) -> ca.Func
     """
     params = ControllerParams() if params is None else params
     g = controller_graph(params)
-    syms, names = _inputs(g)
-    outs = [g.law.delta, g.A_dot, g.theta_u_dot, g.mem_next]
-    out_names = ["delta", "A_dot", "theta_u_dot", "mem_next"]
-    if g.dmem_dA_next is not None:
-        outs.append(g.dmem_dA_next)
-        out_names.append("dmem_dA_next")
-    return ca.Function("srwnn_controller_rates", syms, outs, names, out_names)
+    return _function("srwnn_controller_rates", g, {
+        "delta": g.law.delta, "A_dot": g.A_dot, "theta_u_dot": g.theta_u_dot,
+        "mem_next": g.mem_next})
