@@ -12,7 +12,8 @@ import control
 import numpy as np
 
 from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function, state_layout
-from srwnn.symbolic.controller import controller_layout, controller_step_function
+from srwnn.numeric.simulate import state_names
+from srwnn.symbolic.controller import N_INPUTS, controller_layout, controller_step_function
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
@@ -25,14 +26,8 @@ CLOSED_LOOP_OUTPUTS = ("psi", "r", "delta", "E1", "E2", "Omega_hat", "delta_u_ha
 
 
 def _state_names(params: ControllerParams, with_plant: bool) -> list[str]:
-    lay = controller_layout(params)
-    names = ["psi", "r"] if with_plant else []
-    names += [f"A_hat[{n}]" for n in lay.names()]
-    names += [f"mem[{q}]" for q in range(lay.n_pairs)]
-    names += ["theta_u_hat[1]", "theta_u_hat[2]", "theta_u_hat[3]"]
-    if params.gradient == "recurrent":
-        names += [f"dmem_dA[{q}]" for q in range(lay.n_pairs * lay.size)]
-    return names
+    names = state_names(params)
+    return names if with_plant else names[N_INPUTS:]
 
 
 def controller_nlsys(params: ControllerParams | None = None) -> control.NonlinearIOSystem:

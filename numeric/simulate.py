@@ -346,7 +346,12 @@ def first_divergence(names: Sequence[str], rows: np.ndarray, t: np.ndarray,
     return names[i], float(t[j]), float(rows[i, j])
 
 
-def _z_names(params: ControllerParams) -> list[str]:
+def state_names(params: ControllerParams) -> list[str]:
+    """Name of each entry of the closed-loop state ``z`` (:class:`StateLayout` order).
+
+    ``psi``, ``r``, ``A_hat[<weight>]`` (eq. 9 order), ``mem[q]``, ``theta_u_hat[1..3]`` and,
+    in the recurrent gradient mode, ``dmem_dA[q]`` (column-major).
+    """
     lay = controller_layout(params)
     names = ["psi", "r", *(f"A_hat[{n}]" for n in lay.names()),
              *(f"mem[{q}]" for q in range(lay.n_pairs)), "theta_u_hat[1]",
@@ -365,7 +370,7 @@ def check_rollout(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: 
     """
     # The state after sample n belongs to t_{n+1}; check it beside the log of t_n.
     hit_log = first_divergence(LOG_FIELDS, LOG, t)
-    hit_z = first_divergence(_z_names(params), Z, t + (params.T if dt is None else dt))
+    hit_z = first_divergence(state_names(params), Z, t + (params.T if dt is None else dt))
     hits = [h for h in (hit_log, hit_z) if h is not None]
     if hits:
         signal, time, value = min(hits, key=lambda h: h[1])
