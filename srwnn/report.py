@@ -49,16 +49,19 @@ def ideal_floor(periods: tuple[float, ...] = IDEAL_PERIODS) -> list[dict[str, ob
     import numpy as np
 
     from srwnn.numeric.simulate import simulate
+    from srwnn.symbolic.controller import controller_layout
     from srwnn.symbolic.params import ControllerParams
     from srwnn.symbolic.scenarios import paper_scenario
 
-    A0 = np.zeros(9)
-    A0[4:6] = 0.5
     rows = []
     for linear in (False, True):
         for T in periods:
             p = ControllerParams(plant_split="linear" if linear else "exact",
                                  delta_max=math.inf, lambda1=1e-12, lambda2=1e-12, T=T)
+            lay = controller_layout(p)
+            A0 = lay.pack(a=np.zeros(lay.n_inputs), m=np.zeros(lay.n_pairs),
+                          d=np.full(lay.n_pairs, 0.5), theta=np.zeros(lay.n_pairs),
+                          w=np.zeros(lay.n_wavelets))
             sc = replace(paper_scenario(False), substeps=max(1, int(round(T / 0.01))))
             rows.append({"plant_split": p.plant_split, "T": T,
                          "mse": simulate(p, sc, A0=A0).mse})
