@@ -21,9 +21,12 @@ example:
   srwnn reproduce --out results/
 
 DIR also gets summary.json (every figure of the report; keys: table1 {with, without}:
-median, p05, p95, n, diverged, seed0, paper; sweep; theorem1; trajectory {case_a, case_b,
-case_c}; verification (name, passed, figure, source); failed; timings), run_with.csv,
-run_without.csv, montecarlo_with.json, montecarlo_without.json and the PNG files.
+median, p05, p95, n, diverged, seed0, paper; sweep (bands over all seeds, a diverged seed
+counted as an infinite MSE); ideal (the ideal-controller floor against T); physics (peak
+reference yaw rate, cross-flow drag there, rudder authority B delta_max); theorem1;
+trajectory {case_a, case_b, case_c}; verification (name, passed, figure, source); failed;
+timings), run_with.csv, run_without.csv, montecarlo_with.json, montecarlo_without.json and
+the PNG files.
 
 A non-empty DIR that srwnn reproduce did not write is refused (exit 2) unless --force; its own
 output (marked by .srwnn-reproduce) is refreshed. Exit status 1 if a check ran and failed
