@@ -79,6 +79,10 @@ def run(args: argparse.Namespace) -> int:
     for key in ("floor_ns", "casadi_call_ns", "casadi_buffer_ns", "rollout_s",
                 "python_control_s", "monte_carlo_s", "step_exponent", "step_exponent_large"):
         print(f"{key}: {res[key]}")
+    floor_err = res["floor_rel_error"]
     for key, ok in res["targets"].items():
-        print(f"target {key}: {'met' if ok else ('not measured' if ok is None else 'MISSED')}")
+        state = "met" if ok else ("not measured" if ok is None else "MISSED")
+        if key == "step_within_1.5x_floor" and ok is None and floor_err is not None:
+            state = f"not comparable (the floor differs from the design by {floor_err:.2g})"
+        print(f"target {key}: {state}")
     return 0
