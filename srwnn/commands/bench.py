@@ -57,7 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks; print JSON or a table."""
-    from srwnn.numeric.benchmarking import WAVELETS, run_benchmarks
+    from srwnn.numeric.benchmarking import FLOOR_RTOL, WAVELETS, run_benchmarks
 
     wavelets = args.wavelets or ([1, 2, 4] if args.quick else list(WAVELETS))
     repeats = args.repeats if args.repeats is not None else (3 if args.quick else 5)
@@ -82,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     floor_err = res["floor_rel_error"]
     for key, ok in res["targets"].items():
         state = "met" if ok else ("not measured" if ok is None else "MISSED")
-        if key == "step_within_1.5x_floor" and ok is None and floor_err is not None:
+        if key == "step_within_1.5x_floor" and floor_err is not None and floor_err > FLOOR_RTOL:
             state = f"not comparable (the floor differs from the design by {floor_err:.2g})"
         print(f"target {key}: {state}")
     return 0
