@@ -16,8 +16,9 @@ every value of the symbols:
    claim, holds exactly;
 5. ``beta > 0``: the bound is attained (alpha = delta_u sign(E2)) and exceeds
    ``-K1 E1^2 - K2 E2^2`` by ``delta_u_hat beta |E2|/(|E2|+beta) > 0``, so Theorem 1's
-   inequality fails; ``V3_dot <= -K1 E1^2 - K2 E2^2 + delta_u_hat beta`` still gives uniform
-   ultimate boundedness of (E1, E2).
+   inequality fails; what is proved instead is ``V3_dot <= -K1 E1^2 - K2 E2^2 +
+   delta_u_hat beta``, which gives uniform ultimate boundedness of (E1, E2) only while
+   delta_u_hat stays bounded (eq. 26 never lets it decrease; that is not proved here).
 
 The closed forms in 2-5 are the claims being proved, never used to compute anything.
 Absolute values and signs of E2 are handled by splitting E2 > 0, E2 < 0, E2 = 0.
@@ -462,8 +463,8 @@ def bound_proofs(
         figure="bound attained, exceeds Theorem 1 by delta_u_hat beta |E2|/(|E2|+beta) > 0",
         detail="for beta > 0 the worst admissible alpha = delta_u sign(E2) attains the bound, "
         "which exceeds -K1 E1^2 - K2 E2^2 whenever delta_u_hat > 0 and E2 != 0: Theorem 1's "
-        "inequality fails; V3_dot <= -K1 E1^2 - K2 E2^2 + delta_u_hat beta gives uniform "
-        "ultimate boundedness of (E1, E2) only"
+        "inequality fails; V3_dot <= -K1 E1^2 - K2 E2^2 + delta_u_hat beta, which gives "
+        "uniform ultimate boundedness of (E1, E2) at most, while delta_u_hat stays bounded"
         + ("" if okp else f" (tight={tight}, positive={positive}, uub={uub})"),
     ))
     return out
@@ -519,7 +520,7 @@ def theorem1_verdict(params: ControllerParams | None = None) -> dict[str, object
     proved, failed = _verdict(params)
     applies = (
         "beta = 0: Theorem 1's inequality holds" if params.beta == 0 else
-        f"beta = {params.beta:g} > 0: only uniform ultimate boundedness; V3_dot < 0 is "
+        f"beta = {params.beta:g} > 0: at most uniform ultimate boundedness; V3_dot < 0 is "
         "certain only outside K1 E1^2 + K2 E2^2 <= delta_u_hat beta |E2|/(|E2|+beta)"
     )
     return {
@@ -529,8 +530,10 @@ def theorem1_verdict(params: ControllerParams | None = None) -> dict[str, object
         "beta_positive": "With beta > 0 the worst admissible alpha gives V3_dot = -K1 E1^2 - "
         "K2 E2^2 + delta_u_hat beta |E2|/(|E2|+beta), which is > -K1 E1^2 - K2 E2^2 whenever "
         "delta_u_hat > 0 and E2 != 0, so inequality (31) and the asymptotic stability "
-        "claim do not follow; V3_dot <= -K1 E1^2 - K2 E2^2 + delta_u_hat beta gives only "
-        "uniform ultimate boundedness of (E1, E2), to a set that grows with delta_u_hat beta.",
+        "claim do not follow; V3_dot <= -K1 E1^2 - K2 E2^2 + delta_u_hat beta gives at most "
+        "uniform ultimate boundedness of (E1, E2), to a set that grows with delta_u_hat beta, "
+        "and only while delta_u_hat stays bounded, which eq. (26) does not ensure (it never "
+        "decreases).",
         "bound": THEOREM1_BOUND,
         "proved": proved,
         "applies": applies + ("" if proved else f" (FAILED: {failed})"),
