@@ -9,8 +9,9 @@ HELP = "run every verification check"
 DESCRIPTION = """\
 Run every verification of the design and print one line per check: its verdict and its
 headline figure. The checks are exact sympy proofs (every A_tilde term of V3_dot cancels for
-N_w = 1, 2 and both gradient modes; the V3_dot bound; Theorem 1 holds for beta = 0, only
-uniform ultimate boundedness for beta > 0), the rejection of three deliberately wrong
+N_w = 1, 2 and both gradient modes; the V3_dot bound; Theorem 1 holds for beta = 0; for
+beta > 0 its inequality fails and at most uniform ultimate boundedness is left, while
+delta_u_hat stays bounded), the rejection of three deliberately wrong
 designs, the adaptation laws derived from V3 against eqs. (25)-(26), the gradient oracles
 (sympy SRWNN, finite differences), the arb interval certificates of the V3_dot bound and the
 attribution of the terms a real run adds. Exit status 0 only when every check passes, 1
