@@ -200,6 +200,20 @@ def continuous_matched_run(
     return lyapunov_trace(traj, plant, A_star, theta_u_star)
 
 
+#: Case (a): a V3_dot mismatch above ``vdot_rtol`` is accepted as discretisation error only if
+#: halving the step shrinks it to at most this fraction (first order gives 0.5).
+CONVERGENCE_RATIO = 0.6
+
+
+def _vdot_mismatch(tr: LyapunovTrace) -> tuple[float, float]:
+    """Median and largest ``|central-difference dV3/dt - derived V3_dot| / max |V3_dot|``."""
+    measured = (tr.V3[2:] - tr.V3[:-2]) / (2 * tr.trajectory.dt)
+    derived = tr.Vdot3[1:-1]
+    scale = float(np.max(np.abs(derived))) or 1.0
+    mismatch = np.abs(measured - derived) / scale
+    return float(np.median(mismatch)), float(np.max(mismatch))
+
+
 def check_continuous_decrease(
     params: ControllerParams | None = None, *, seed: int = 0, A_star: object | None = None,
     scenario: Scenario | None = None, design: Design | None = None,
@@ -212,7 +226,9 @@ def check_continuous_decrease(
     common grid; the check passes when (i) the largest increase of V3 between grid points is
     at most ``safety`` times that error estimate, and (ii) the central-difference dV3/dt
     matches the derived V3_dot within ``vdot_rtol`` of ``max |V3_dot|`` (median over the
-    grid, so isolated switching instants of ``sign(E2)`` do not decide it).
+    grid, so isolated switching instants of ``sign(E2)`` do not decide it), or, above that,
+    the mismatch converges: at ``h / 2`` it is at most :data:`CONVERGENCE_RATIO` of the
+    mismatch at ``h`` (strong self-feedback makes the memory's unit delay an O(h) term).
 
     Parameters
     ----------
@@ -232,18 +248,21 @@ def check_continuous_decrease(
     floor = 1e-12 * max(1.0, float(np.max(np.abs(tr.V3))))
     allowed = safety * int_err + floor
     inc = tr.largest_increase
-    measured = (tr.V3[2:] - tr.V3[:-2]) / (2 * tr.trajectory.dt)
-    derived = tr.Vdot3[1:-1]
-    scale = float(np.max(np.abs(derived))) or 1.0
-    mismatch = np.abs(measured - derived) / scale
-    med, worst = float(np.median(mismatch)), float(np.max(mismatch))
-    passed = inc <= allowed and med <= vdot_rtol
+    med, worst = _vdot_mismatch(tr)
+    med_fine, _ = _vdot_mismatch(fine)
+    # The memory is a unit delay of one integrator step, so the measured slope carries an
+    # O(h) error when the self-feedback is strong; a right design's mismatch then shrinks
+    # with h, a wrong design's (a model error) does not.
+    converging = med_fine <= CONVERGENCE_RATIO * med
+    passed = inc <= allowed and (med <= vdot_rtol or converging)
     return TrajectoryCheck(
         name="V3 non-increasing, continuous, beta = 0 (case a)",
         passed=bool(passed), figure=inc,
         detail={"largest_increase": inc, "integrator_error": int_err, "allowed": allowed,
                 "V3_start": float(tr.V3[0]), "V3_end": float(tr.V3[-1]),
                 "vdot_mismatch_median": med, "vdot_mismatch_max": worst,
+                "vdot_mismatch_median_half_step": med_fine,
+                "vdot_mismatch_converging": bool(converging),
                 "theta_u_star": [float(v) for v in tr.theta_u_star], "h": h,
                 "horizon": horizon, "seed": seed},
     )

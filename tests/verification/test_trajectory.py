@@ -234,3 +234,18 @@ def test_case_c_parts_match_the_papers_algebra() -> None:
 def test_recurrent_gradient_is_refused_by_name(check) -> None:
     with pytest.raises(ValueError, match="gradient must be 'truncated'.*'recurrent'"):
         check(ControllerParams(gradient="recurrent"))
+
+
+def test_case_a_accepts_a_converging_discretisation_mismatch_only() -> None:
+    """Fast adaptation with strong self-feedback: the V3_dot mismatch exceeds vdot_rtol at
+    a coarse step but halves with h, so the check passes; a flipped law does not converge."""
+    import math
+
+    params = ControllerParams(k1=1.0, k2=1.0, lambda1=1.0, lambda2=1.0, beta=0.0,
+                              delta_max=math.inf)
+    res = check_continuous_decrease(params, seed=0, horizon=2.0, h=4e-3)
+    assert res.detail["vdot_mismatch_median"] > 1e-3  # the plain tolerance alone would fail
+    assert res.detail["vdot_mismatch_converging"] and res.passed, res.detail
+    wrong = check_continuous_decrease(params, seed=0, horizon=2.0, h=4e-3,
+                                      design=flipped_adaptation_graph)
+    assert not wrong.detail["vdot_mismatch_converging"] and not wrong.passed, wrong.detail
