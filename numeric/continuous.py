@@ -195,6 +195,8 @@ def rollout(
         dt = params.T
     n = int(round(scenario.horizon / dt))
     _, A = initial_state(params, scenario, seed, A0)  # refuses a bad seed or A0
+    if theta_u0 is not None and not np.all(np.isfinite(np.asarray(theta_u0, dtype=float))):
+        raise ValueError(f"theta_u0 must be finite, got {np.asarray(theta_u0).tolist()!r}")
     z0 = state_layout(params).pack([scenario.psi0, scenario.r0], A, theta_u=theta_u0)
     t = np.arange(n) * dt
     Z, LOG = step.mapaccum("roll", n)(z0, t[None, :])

@@ -80,7 +80,8 @@ def test_rollout_bad_mode_and_divergence() -> None:
 
 @pytest.mark.parametrize(
     ("kwargs", "field"),
-    [({"seed": -1}, "seed"), ({"A0": [math.nan] * 9}, "A0"), ({"A0": [0.1] * 8}, "A0")],
+    [({"seed": -1}, "seed"), ({"A0": [math.nan] * 9}, "A0"), ({"A0": [0.1] * 8}, "A0"),
+     ({"theta_u0": [0.0, math.inf, 0.0]}, "theta_u0"), ({"theta_u0": [0.0]}, "theta_u")],
 )
 def test_rollout_refuses_a_bad_seed_or_A0(kwargs: dict, field: str) -> None:
     sc = replace(paper_scenario(False), horizon=0.2)
