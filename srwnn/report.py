@@ -508,13 +508,14 @@ def render_report(s: dict[str, object]) -> str:
         from srwnn.symbolic.plant import remus_yaw_model
 
         slope = 2 * abs(remus_yaw_model().f_quadratic)  # |d(f r|r|)/dr| at r = 1 rad/s
+        tau = 1 / slope
         add("**The ideal controller** (no d_r): the plant known exactly (split `exact`), no "
             "rudder limit, the SRWNN starting at zero output with adaptation off. What remains "
-            "is the start-up transient at K1 = 0.5, K2 = 0.3 and the cost of the zero-order "
-            f"hold against the stiff cross-flow drag (slope {slope:.1f} 1/s at r = 1 rad/s, "
-            f"a time constant of {1 / slope:.3f} s, shorter than T = 0.1 s). The `linear` rows "
-            "leave the "
-            "drag to an SRWNN that does not learn.\n")
+            f"is the start-up transient at K1 = {p['k1']}, K2 = {p['k2']} and the cost of the "
+            f"zero-order hold against the cross-flow drag (slope {slope:.1f} 1/s at r = 1 "
+            f"rad/s, a time constant of {tau:.3f} s, "
+            f"{'shorter' if tau < p['T'] else 'not shorter'} than T = {p['T']:g} s). The "
+            "`linear` rows leave the drag to an SRWNN that does not learn.\n")
         periods = sorted({r["T"] for r in s["ideal"]}, reverse=True)
         add("| plant split | " + " | ".join(f"T = {T:g} s" for T in periods) + " |")
         add("|---|" + "---|" * len(periods))
