@@ -17,7 +17,8 @@ meaningful within one run only; the figures are medians of --repeats timings):
   casadi_call_ns    the CasADi step Function called from Python, f(x, ref, A, mem, theta_u)
   casadi_buffer_ns  the same Function through Function.buffer() (CasADi VM, preset buffers)
   rollout_s         the compiled rollout of the paper scenario (600 samples, 10 RK4 substeps)
-  python_control_s  control.input_output_response on the same closed loop (a discrete nlsys)
+  python_control_s  control.input_output_response on the same closed loop (a discrete nlsys
+                    with the log as outputs: two CasADi calls per sample, update and output)
   compile_s         seconds of gcc -O3 on the generated source, by N_w (uncached)
 
 Also: codegen_s (CasADi generation, by N_w), monte_carlo_s for monte_carlo_n rollouts on
