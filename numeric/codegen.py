@@ -174,14 +174,20 @@ def _check_target(out: Path, force: bool) -> None:
             f"out {str(out)!r} is a non-empty directory srwnn did not write; "
             "choose an empty one or pass --force"
         )
-    # srwnn wrote it; still refuse if a generated file was edited since (user work).
+    # srwnn wrote it; still refuse if a generated file was edited since (user work). A
+    # manifest that cannot say what was written cannot vouch for the files either.
     try:
-        recorded = json.loads(manifest.read_text()).get("sha256", {})
-    except (OSError, ValueError):
-        recorded = {}
+        recorded = json.loads(manifest.read_text())["sha256"]
+        if not isinstance(recorded, dict):
+            raise TypeError(type(recorded).__name__)
+    except (OSError, ValueError, KeyError, TypeError):
+        raise FileExistsError(
+            f"out {str(out)!r}: {MANIFEST} is unreadable, so edits to the generated files "
+            "cannot be detected; pass --force to overwrite"
+        ) from None
     for name in PACKAGE_FILES:
         path = out / name
-        if path.is_file() and name in recorded and _sha256(path) != recorded[name]:
+        if path.is_file() and (name not in recorded or _sha256(path) != recorded[name]):
             raise FileExistsError(
                 f"out {str(out)!r}: {name} was edited since srwnn wrote it; pass --force "
                 "to overwrite"

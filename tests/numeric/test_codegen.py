@@ -223,3 +223,15 @@ def test_wrappers_reserve_no_unused_work_memory(tmp_path: Path) -> None:
     assert vm_w >= 32  # the waste the check is about is large enough to see
     for name in ("srwnn_step", "srwnn_sample"):
         assert frames[name] < 8 * vm_w, (name, frames[name])
+
+
+def test_refuses_a_package_whose_manifest_cannot_vouch_for_it(tmp_path: Path) -> None:
+    out = tmp_path / "c"
+    generate_c_package(out)
+    (out / "Makefile").write_text("# my build\n")
+    (out / MANIFEST).write_text("{not json")
+    with pytest.raises(FileExistsError, match="unreadable"):
+        generate_c_package(out)
+    assert (out / "Makefile").read_text() == "# my build\n"
+    generate_c_package(out, force=True)
+    assert (out / "Makefile").read_text() != "# my build\n"
