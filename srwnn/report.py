@@ -68,8 +68,11 @@ def ideal_floor(periods: tuple[float, ...] = IDEAL_PERIODS) -> list[dict[str, ob
     return rows
 
 
-def prepare_output(out: Path, force: bool) -> Path:
+def prepare_output(out: Path, force: bool, say: Callable[[str], None] | None = None) -> Path:
     """Create ``out`` or accept it if it is empty, ours (marker) or ``force`` is given.
+
+    Replacing an earlier reproduction (or writing into a foreign folder with ``force``) is
+    announced through ``say``, never silent.
 
     Raises
     ------
@@ -84,6 +87,9 @@ def prepare_output(out: Path, force: bool) -> Path:
             f"--out {out} is a non-empty folder not written by srwnn reproduce; "
             "pass --force to write into it"
         )
+    if say is not None and out.is_dir() and any(out.iterdir()):
+        what = "an earlier reproduction" if (out / MARKER).exists() else "other files (--force)"
+        say(f"{out} holds {what}; its report, figures and data are replaced")
     out.mkdir(parents=True, exist_ok=True)
     (out / MARKER).write_text("written by srwnn reproduce\n")
     return out
@@ -193,7 +199,7 @@ def reproduce(
     if isinstance(sweep_seeds, bool) or not isinstance(sweep_seeds, int) or sweep_seeds < 1:
         raise ValueError(f"sweep_seeds must be an integer >= 1, got {sweep_seeds!r}")
     say = log or (lambda _msg: None)
-    out = prepare_output(Path(out), force)
+    out = prepare_output(Path(out), force, say)
     t_start = time.perf_counter()
     timings: dict[str, float] = {}
     params = ControllerParams()

@@ -72,3 +72,18 @@ def test_sweep_band_does_not_hide_diverged_seeds() -> None:
     band = report._band(mc)
     assert band["median"] == float("inf") and band["n"] == 1 and band["diverged"] == 5
     assert mc.mse_median == pytest.approx(0.01)  # the survivors' figure, as documented
+
+
+def test_replacing_an_earlier_reproduction_is_announced(tmp_path) -> None:
+    from srwnn.report import MARKER, prepare_output
+
+    said: list[str] = []
+    out = tmp_path / "r"
+    prepare_output(out, False, said.append)
+    assert said == []  # a new folder: nothing replaced
+    (out / "report.md").write_text("old")
+    prepare_output(out, False, said.append)
+    assert len(said) == 1 and "earlier reproduction" in said[0]
+    (out / MARKER).unlink()
+    prepare_output(out, True, said.append)
+    assert len(said) == 2 and "--force" in said[1]
