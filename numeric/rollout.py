@@ -6,6 +6,7 @@ hold) while the plant is integrated over ``[t_n, t_n + T]`` by ``substeps`` fixe
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import casadi as ca
@@ -18,7 +19,12 @@ from srwnn.symbolic.controller import (
     controller_layout,
 )
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import Plant, paper_disturbance, split_plant
+from srwnn.symbolic.plant import (
+    PAPER_DISTURBANCE_OMEGA,
+    Plant,
+    paper_disturbance,
+    split_plant,
+)
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario
 
@@ -86,23 +92,43 @@ def state_layout(params: ControllerParams) -> StateLayout:
     return StateLayout(layout.size, layout.n_pairs, params.gradient == "recurrent")
 
 
+def disturbance_sines(t0: ca.SX, step: float, n: int) -> list[ca.SX]:
+    """``sin(5 t)`` of ``d_r = r sin(5 t)`` at ``t0 + j step``, ``j = 0..n``.
+
+    One ``sin`` and one ``cos`` at ``t0``, then rotations by the constant angle ``5 step``:
+    the RK4 stages of one sample need ``2 substeps + 1`` values, and libm's ``sin`` was most
+    of the cost of a compiled sample. The rotation's rounding grows like ``n`` ulps.
+    """
+    w = PAPER_DISTURBANCE_OMEGA
+    s, c = ca.sin(w * t0), ca.cos(w * t0)
+    ds, dc = math.sin(w * step), math.cos(w * step)
+    out = [s]
+    for _ in range(n):
+        s, c = s * dc + c * ds, c * dc - s * ds
+        out.append(s)
+    return out
+
+
 def rk4_hold(plant: Plant, x: ca.SX, delta: ca.SX, t0: ca.SX, T: float, substeps: int,
              disturbance: bool) -> ca.SX:
-    """Integrate eqs. (2)-(3) over ``[t0, t0 + T]`` with ``delta`` held, by fixed RK4."""
-    h = T / substeps
+    """Integrate eqs. (2)-(3) over ``[t0, t0 + T]`` with ``delta`` held, by fixed RK4.
 
-    def f(t: ca.SX, xs: ca.SX) -> ca.SX:
-        d_r = paper_disturbance(t, xs[1]) if disturbance else 0
+    The stage times are ``t0 + j h / 2``; with the disturbance on, its sines come from
+    :func:`disturbance_sines`.
+    """
+    h = T / substeps
+    sines = disturbance_sines(t0, h / 2, 2 * substeps) if disturbance else None
+
+    def f(j: int, xs: ca.SX) -> ca.SX:  # the rate at stage time t0 + j h/2
+        d_r = xs[1] * sines[j] if disturbance else 0
         return plant.rhs(xs, delta, d_r)
 
-    t = t0
-    for _ in range(substeps):
-        k1 = f(t, x)
-        k2 = f(t + h / 2, x + h / 2 * k1)
-        k3 = f(t + h / 2, x + h / 2 * k2)
-        k4 = f(t + h, x + h * k3)
+    for i in range(substeps):
+        k1 = f(2 * i, x)
+        k2 = f(2 * i + 1, x + h / 2 * k1)
+        k3 = f(2 * i + 1, x + h / 2 * k2)
+        k4 = f(2 * i + 2, x + h * k3)
         x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        t = t + h
     return x
 
 

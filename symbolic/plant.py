@@ -136,6 +136,10 @@ def split_plant(name: str = "linear", actual: YawModel | None = None) -> Plant:
     return Plant(actual=actual, nominal=nominal)
 
 
+#: Angular frequency of the paper's disturbance ``d_r = r sin(5 t)``, rad/s.
+PAPER_DISTURBANCE_OMEGA = 5.0
+
+
 def paper_disturbance(t: object, r: object) -> object:
     """The paper's yaw disturbance ``d_r = r sin(5 t)`` (Section IV)."""
-    return r * ca.sin(5 * t)
+    return r * ca.sin(PAPER_DISTURBANCE_OMEGA * t)
