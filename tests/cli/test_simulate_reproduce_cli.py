@@ -114,6 +114,16 @@ def test_prepare_output_accepts_own_or_forced(tmp_path, reproduced) -> None:
         report.prepare_output(tmp_path / "file", force=True)
 
 
+def _small_reproduction_failing(tmp_path, monkeypatch) -> str:
+    """A minimal `srwnn reproduce` that must exit 1; returns its report."""
+    monkeypatch.setattr(report, "SWEEP_LAMBDA1", (1e-3,))
+    monkeypatch.setattr(report, "SWEEP_SPLITS", ("linear",))
+    out = tmp_path / "r"
+    assert main(["reproduce", "--out", str(out), "--seeds", "2", "--sweep-seeds", "1",
+                 "--quick"]) == 1
+    return (out / "report.md").read_text()
+
+
 def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, capsys) -> None:
     from srwnn.verification import trajectory
 
@@ -124,12 +134,7 @@ def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, cap
         return real(params, **kw)
 
     monkeypatch.setattr(trajectory, "check_boundary_layer_bound", broken)
-    monkeypatch.setattr(report, "SWEEP_LAMBDA1", (1e-3,))
-    monkeypatch.setattr(report, "SWEEP_SPLITS", ("linear",))
-    out = tmp_path / "r"
-    assert main(["reproduce", "--out", str(out), "--seeds", "2", "--sweep-seeds", "1",
-                 "--quick"]) == 1
-    text = (out / "report.md").read_text()
+    text = _small_reproduction_failing(tmp_path, monkeypatch)
     assert "FAILED" in text and "boundary-layer bound" in text
     assert "failed checks" in capsys.readouterr().err
 
@@ -141,12 +146,7 @@ def test_reproduce_reports_a_crashing_proof_module(tmp_path, monkeypatch, capsys
         raise RuntimeError("boom in the proofs")
 
     monkeypatch.setattr(proofs, "theorem1_verdict", crash)
-    monkeypatch.setattr(report, "SWEEP_LAMBDA1", (1e-3,))
-    monkeypatch.setattr(report, "SWEEP_SPLITS", ("linear",))
-    out = tmp_path / "r"
-    assert main(["reproduce", "--out", str(out), "--seeds", "2", "--sweep-seeds", "1",
-                 "--quick"]) == 1
-    text = (out / "report.md").read_text()
+    text = _small_reproduction_failing(tmp_path, monkeypatch)
     assert "FAILED to run" in text and "boom in the proofs" in text
 
 
