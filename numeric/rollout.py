@@ -155,7 +155,8 @@ def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
     if s.dmem_dA is not None:
         ins.append(s.dmem_dA)
         outs["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
-    return ca.Function("controller_signals", ins, list(outs.values()),
+    # cse: the derived adaptation laws re-evaluate the SRWNN inside their own graph
+    return ca.Function("controller_signals", ins, ca.cse(list(outs.values())),
                        ["x", "ref", "A", "mem", "theta_u", "dmem_dA"][: len(ins)], list(outs))
 
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.adaptation import adaptation_rates, sampled_update
+from srwnn.symbolic.adaptation import design_adaptation, sampled_update
 from srwnn.symbolic.control_law import ControlLaw, backstepping_law
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plant import split_plant
@@ -101,8 +101,8 @@ def controller_graph(
         k1=params.k1, k2=params.k2, beta=params.beta, nominal=nominal,
         delta_max=params.delta_max,
     )
-    A_dot, theta_u_dot = adaptation_rates(
-        domega_dA, law.E2, law.Lambda_u, lambda1=params.lambda1, lambda2=params.lambda2
+    A_dot, theta_u_dot = design_adaptation(  # eqs. (25)-(26), derived from V3
+        params, sym.x, sym.ref, sym.A, sym.mem, sym.theta_u, sym.dmem_dA
     )
     return ControllerGraph(
         symbols=sym, law=law, omega_hat=omega_hat, domega_dA=domega_dA, mem_next=mem_next,
@@ -127,7 +127,9 @@ def _function(name: str, g: ControllerGraph, outputs: dict[str, ca.SX]) -> ca.Fu
     syms, names = _inputs(g)
     if g.dmem_dA_next is not None:
         outputs = {**outputs, "dmem_dA_next": g.dmem_dA_next}
-    return ca.Function(name, syms, list(outputs.values()), names, list(outputs))
+    # the derived laws re-evaluate the SRWNN inside their own graph: merge the duplicates
+    exprs = ca.cse(list(outputs.values()))
+    return ca.Function(name, syms, exprs, names, list(outputs))
 
 
 def controller_step_function(params: ControllerParams | None = None) -> ca.Function:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.adaptation import adaptation_rates
+from srwnn.symbolic.adaptation import design_adaptation
 from srwnn.symbolic.control_law import ControlLaw, backstepping_law
 from srwnn.symbolic.controller import N_INPUTS
 from srwnn.symbolic.lyapunov import v1, v2, v3
@@ -40,7 +40,7 @@ from srwnn.symbolic.wavelet_network import (
 GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
 
 #: Signature of an adaptation hook: ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=)`` ->
-#: ``(A_hat_dot, theta_u_hat_dot)``; the default is eqs. (25)-(26).
+#: ``(A_hat_dot, theta_u_hat_dot)``; the default is the law derived from V3 (eqs. 25-26).
 AdaptationHook = Callable[..., tuple[ca.SX, ca.SX]]
 
 #: Signature of a Lyapunov candidate: ``(E1, E2, A_tilde, theta_u_tilde, lambda1=,
@@ -219,7 +219,9 @@ def closed_loop(
         law only; eq. (22) uses CasADi's Jacobian of ``y``.
     adaptation : callable, optional
         ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=) -> (A_hat_dot, theta_u_hat_dot)``;
-        eqs. (25)-(26) by default. A wrong law here is how the checks are made to fail.
+        by default the design's laws, derived from V3 (eq. 27) by
+        :func:`srwnn.symbolic.adaptation.design_adaptation` (eqs. 25-26 for the SRWNN). A
+        wrong law here is how the checks are made to fail.
     saturated : bool
         Feed the plant the clipped command (``params.delta_max``) instead of eq. (24)
         unsaturated (the proof's assumption).
@@ -286,10 +288,15 @@ def closed_loop(
     theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
     omega = omega_hat + ca.dot(A_tilde, taylor) + sym.alpha  # eq. (22)
     x_dot = ca.vertcat(sym.x[1], nominal.F(sym.x[1]) + nominal.b * delta + omega)  # eq. (11)
-    rates = adaptation or adaptation_rates
-    A_hat_dot, theta_u_hat_dot = rates(
-        domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"], lambda2=g["lambda2"]
-    )
+    if adaptation is None:  # the design's laws, derived from V3 (eq. 27)
+        A_hat_dot, theta_u_hat_dot = design_adaptation(
+            params, sym.x, sym.ref, sym.A_hat, sym.mem, sym.theta_u_hat, sym.dmem_dA,
+            gains=gains, approximator=approximator,
+        )
+    else:
+        A_hat_dot, theta_u_hat_dot = adaptation(
+            domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"], lambda2=g["lambda2"]
+        )
     # psi_d's third derivative never matters: no error state depends on ref[2] (= psi_d_ddot),
     # so whatever its rate, it meets a zero Jacobian column.
     ref_dot = ca.vertcat(sym.ref[1], sym.ref[2], 0)

@@ -13,7 +13,6 @@ from dataclasses import asdict, dataclass
 
 import sympy as sp
 
-from srwnn.symbolic.adaptation import adaptation_rates
 from srwnn.symbolic.error_dynamics import symbolic_gains
 from srwnn.symbolic.law_derivation import derive_adaptation_laws
 from srwnn.symbolic.params import ControllerParams
@@ -26,6 +25,7 @@ from srwnn.verification.proofs import (
     adaptation_hooks,
     bound_proofs,
     cancellation_check,
+    paper_adaptation_laws,
     sympy_closed_loop,
     theorem1_verdict,
     vanishes,
@@ -62,7 +62,7 @@ def derived_law_check(params: ControllerParams) -> CheckResult:
     gains = symbolic_gains(("k1", "k2", "lambda1", "lambda2", "beta"))
     d = derive_adaptation_laws(params.replace(beta=max(params.beta, 1.0)), gains=gains)
     cl = d.closed
-    A_25, th_26 = adaptation_rates(cl.domega_dA, cl.E2, cl.law.Lambda_u,
+    A_25, th_26 = paper_adaptation_laws(cl.domega_dA, cl.E2, cl.law.Lambda_u,
                                    lambda1=gains["lambda1"], lambda2=gains["lambda2"])
     s = sympy_closed_loop(params, closed=cl, extra={
         "diff_A": d.A_hat_dot - A_25, "diff_theta": d.theta_u_hat_dot - th_26,

@@ -540,6 +540,18 @@ def theorem1_verdict(params: ControllerParams | None = None) -> dict[str, object
     }
 
 
+def paper_adaptation_laws(
+    domega_dA: ca.SX, E2: ca.SX, Lambda_u: ca.SX, *, lambda1: object, lambda2: object
+) -> tuple[ca.SX, ca.SX]:
+    """Eqs. (25)-(26) as the paper prints them, typed: the oracle the derived laws must meet.
+
+    ``A_hat_dot = lambda1 dOmega_hat/dA_hat E2`` and ``theta_u_hat_dot = lambda2 |E2|
+    Lambda_u`` (the paper writes the second as a law for delta_u_hat). The product never runs
+    these: its laws are solved from V3 (:func:`srwnn.symbolic.adaptation.design_adaptation`).
+    """
+    return lambda1 * domega_dA * E2, lambda2 * ca.fabs(E2) * Lambda_u
+
+
 def adaptation_hooks() -> dict[str, Callable[..., tuple[ca.SX, ca.SX]]]:
     """Deliberately wrong adaptation laws that the cancellation check must reject.
 

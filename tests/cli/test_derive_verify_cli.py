@@ -58,10 +58,10 @@ def test_verify_exits_1_when_a_check_fails(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     import srwnn.verification.checks as checks
-    from srwnn.symbolic.adaptation import adaptation_rates
+    from srwnn.verification.proofs import paper_adaptation_laws
 
     # a "wrong design" that is in fact right: the rejection check must fail
-    monkeypatch.setattr(checks, "adaptation_hooks", lambda: {"not_wrong": adaptation_rates})
+    monkeypatch.setattr(checks, "adaptation_hooks", lambda: {"not_wrong": paper_adaptation_laws})
     assert main(["verify", "--quick"]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out

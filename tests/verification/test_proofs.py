@@ -13,6 +13,7 @@ from srwnn.verification.proofs import (
     alpha_lemma,
     bound_proofs,
     cancellation_check,
+    paper_adaptation_laws,
     theorem1_verdict,
     vanishes,
 )
@@ -129,16 +130,18 @@ def test_bound_proofs_fail_on_a_wrong_bound(monkeypatch: pytest.MonkeyPatch) -> 
 
 
 def test_user_approximator_with_a_wrong_gradient_fails() -> None:
-    """eq. (22) differentiates the user's network itself: a dy_dA output that is not the
-    gradient (one component off by a factor 2) leaves that A_tilde term uncancelled."""
+    """eq. (22) differentiates the user's network itself: eq. (25) run on a dy_dA output that
+    is not the gradient (one component off by a factor 2) leaves that A_tilde term
+    uncancelled. The law srwnn derives from V3 uses the true gradient and cancels."""
     x, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 1), ca.SX.sym("A", 4)
     y = A[0] * ca.exp(-((x[0] - A[1]) ** 2)) + A[2] * ca.exp(-((x[1] - A[3]) ** 2))
     grad = ca.jacobian(y, A).T
     wrong = ca.vertcat(grad[0], 2 * grad[1], grad[2:])
     net = ca.Function("rbf_wrong", [x, mem, A], [y, mem, wrong])
-    r = cancellation_check(approximator=net)
+    r = cancellation_check(approximator=net, adaptation=paper_adaptation_laws)
     assert not r.passed
     assert r.figure == "1/4 A_tilde terms left"
+    assert cancellation_check(approximator=net).passed  # the derived law
 
 
 def test_bound_proofs_fail_on_a_flipped_law() -> None:

@@ -28,8 +28,8 @@ def _signed_theta(grad, E2, lam, *, lambda1, lambda2):
 def test_derived_law_check_fails_when_the_product_law_is_wrong(
     monkeypatch: pytest.MonkeyPatch, law, figure: str,
 ) -> None:
-    # the product's eqs. (25)-(26) replaced by a wrong law: the laws derived from V3 differ
-    monkeypatch.setattr(checks, "adaptation_rates", law)
+    # the reference eqs. (25)-(26) replaced by a wrong law: the laws derived from V3 differ
+    monkeypatch.setattr(checks, "paper_adaptation_laws", law)
     r = checks.derived_law_check(ControllerParams())
     assert not r.passed
     assert r.figure == f"{figure} entries differ"
