@@ -29,9 +29,11 @@ from string import Template
 import casadi as ca
 import numpy as np
 
-from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function, state_layout
-from srwnn.symbolic.controller import N_INPUTS, controller_layout, controller_step_function
+from srwnn.numeric.files import atomic_write_text, write_json
+from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function
+from srwnn.numeric.state import state_layout
+from srwnn.symbolic.controller import N_INPUTS, controller_step_function
+from srwnn.symbolic.design import N_THETA_U, Design, as_design
 from srwnn.symbolic.errors import CompilationError
 from srwnn.symbolic.params import ControllerParams, require_count
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
@@ -100,10 +102,10 @@ def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
     )
 
 
-def _sample_function(params: ControllerParams, scenario: Scenario) -> tuple[ca.Function, str]:
+def _sample_function(design: Design, scenario: Scenario) -> tuple[ca.Function, str]:
     # The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
     # is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
-    sample = cse_function(sampled_step_function(params, scenario), "srwnn_casadi_sample")
+    sample = cse_function(sampled_step_function(design, scenario), "srwnn_casadi_sample")
     return sample, "SX"
 
 
@@ -195,14 +197,14 @@ def _check_target(out: Path, force: bool) -> None:
 
 
 def generate_sources(
-    params: ControllerParams | None = None, scenario: Scenario | None = None
+    params: Design | ControllerParams | None = None, scenario: Scenario | None = None
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Defaults to Section IV / Table 1.
+    params : Design or ControllerParams, optional
+        The design; ``paper_design()`` by default.
     scenario : Scenario, optional
         The closed loop the sample and rollout integrate; the paper scenario by default.
 
@@ -213,17 +215,17 @@ def generate_sources(
         The array sizes the header defines (see :class:`CPackage`).
     sample_graph : {"SX", "MX"}
     """
-    params = ControllerParams() if params is None else params
+    design = as_design(params)
+    params = design.params
     scenario = paper_scenario() if scenario is None else scenario
-    step = cse_function(controller_step_function(params), "srwnn_casadi_step")
-    sample, graph = _sample_function(params, scenario)
-    lay = controller_layout(params)
-    sl = state_layout(params)
+    step = cse_function(controller_step_function(design), "srwnn_casadi_step")
+    sample, graph = _sample_function(design, scenario)
+    sl = state_layout(design)
     recurrent = sl.recurrent
     sizes = {
-        "N_X": N_INPUTS, "N_REF": 3, "N_A": lay.size, "N_MEM": lay.n_pairs, "N_THETA_U": 3,
-        "N_SENS": lay.n_pairs * lay.size if recurrent else 0, "N_Z": sl.size,
-        "N_LOG": len(LOG_FIELDS),
+        "N_X": N_INPUTS, "N_REF": 3, "N_A": sl.n_A, "N_MEM": sl.n_mem, "N_THETA_U": N_THETA_U,
+        "N_SENS": sl.n_mem * sl.n_A if recurrent else 0, "N_Z": sl.size,
+        "N_LOG": len(LOG_FIELDS), "N_PLANT": sl.n_x,
     }
     with tempfile.TemporaryDirectory(prefix="srwnn-cg-") as tmp:
         gen = ca.CodeGenerator(f"{BASENAME}.c", dict(CODEGEN_OPTIONS))
@@ -248,6 +250,7 @@ def generate_sources(
     fields["LOG_FIELDS"] = ", ".join(LOG_FIELDS)
     fields["PARAMS"] = json.dumps(params.to_dict())
     fields["SCENARIO"] = json.dumps(_scenario_dict(scenario))
+    fields["DESIGN"] = json.dumps(design_summary(design))
     if recurrent:
         fields["SENS_IN"] = "\n    const double dmem_dA[SRWNN_N_SENS],"
         fields["SENS_OUT"] = ",\n    double dmem_dA_next[SRWNN_N_SENS]"
@@ -284,24 +287,44 @@ def source_hash(source: str, header: str) -> str:
     return h.hexdigest()
 
 
+def design_summary(design: Design) -> dict[str, object]:
+    """What the manifest and the header record of the design (names, not code)."""
+    d = design.describe()
+    return {"name": d["name"], "plant": d["plant"]["name"],
+            "approximator": d["approximator"]["name"], "inputs": d["approximator"]["inputs"],
+            "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}
+
+
+def _package_args(design: object, out: object) -> tuple[Path, Design]:
+    """Accept ``(design, out)`` (the contract) and the older ``(out, params)``."""
+    if isinstance(design, (str, Path)) and not isinstance(out, (str, Path)):
+        design, out = out, design
+    if not isinstance(out, (str, Path)):
+        raise ValueError(f"out must be a folder path, got {out!r}")
+    if design is not None and not isinstance(design, (Design, ControllerParams)):
+        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
+    return Path(out), as_design(design)
+
+
 def generate_c_package(
-    out: str | Path,
-    params: ControllerParams | None = None,
+    design: Design | ControllerParams | str | Path | None,
+    out: str | Path | Design | ControllerParams | None = None,
     scenario: Scenario | None = None,
     *,
     seed: int = 0,
     force: bool = False,
 ) -> CPackage:
-    """Write the C controller package into ``out``.
+    """Write the C controller package of ``design`` into ``out``.
 
     Parameters
     ----------
+    design : Design or ControllerParams
+        The design (``generate_c_package(design, out)``); the older order
+        ``generate_c_package(out, params)`` is accepted too.
     out : str or pathlib.Path
         Target directory; created if missing. A non-empty directory is refused unless it
         holds the marker :data:`MANIFEST` of an earlier run and none of the files that run
         wrote was edited since (then it is regenerated), or ``force`` is set.
-    params : ControllerParams, optional
-        Defaults to Section IV / Table 1.
     scenario : Scenario, optional
         Closed loop of the sample, rollout and example; the paper scenario by default.
     seed : int
@@ -325,14 +348,15 @@ def generate_c_package(
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-    params = ControllerParams() if params is None else params
+    out, design = _package_args(design, out)
+    params = design.params
     scenario = paper_scenario() if scenario is None else scenario
-    out = Path(out)
+    from srwnn.numeric.simulate import check_samples, initial_state
+
+    n_steps = require_count("n_steps", check_samples(scenario, params.T))
     _check_target(out, force)
-    source, header, sizes, graph = generate_sources(params, scenario)
-    n_steps = require_count("n_steps", scenario.n_samples(params.T))
-    A0 = initial_weights(controller_layout(params), int(seed))
-    z0 = state_layout(params).pack([scenario.psi0, scenario.r0], A0)
+    source, header, sizes, graph = generate_sources(design, scenario)
+    z0, _ = initial_state(design, scenario, int(seed))
     fields = {
         "Z0": _hex_array(z0), "N_STEPS": n_steps, "T_HEX": float(params.T).hex(),
         "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
@@ -352,15 +376,16 @@ def generate_c_package(
     written = []
     for name in PACKAGE_FILES:
         path = out / name
-        path.write_text(texts[name])
+        atomic_write_text(path, texts[name], overwrite=True)  # _check_target decided
         written.append(path)
     digest = source_hash(source, header)
     manifest = {
         "generator": "srwnn codegen", "casadi": ca.__version__, "files": list(PACKAGE_FILES),
         "source_sha256": digest, "seed": int(seed), "sizes": sizes, "sample_graph": graph,
         "params": params.to_dict(), "scenario": _scenario_dict(scenario),
+        "design": design_summary(design),
         "sha256": {p.name: _sha256(p) for p in written},
     }
-    (out / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n")
+    write_json(out / MANIFEST, manifest, overwrite=True)
     written.append(out / MANIFEST)
     return CPackage(out, tuple(written), digest, sizes, graph)

@@ -11,7 +11,6 @@ threads (ctypes releases the GIL during the call and the C functions are reentra
 from __future__ import annotations
 
 import ctypes
-import functools
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -24,6 +23,7 @@ import numpy as np
 from srwnn.numeric.codegen import BASENAME, generate_sources, source_hash
 from srwnn.numeric.compile import OPT_FLAGS, cache_dir, compile_cached
 from srwnn.numeric.rollout import LOG_FIELDS
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.params import ControllerParams, require_count
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
@@ -90,10 +90,11 @@ class CompiledController:
     """
 
     def __init__(self, library: Path, sizes: dict[str, int], params: ControllerParams,
-                 scenario: Scenario, digest: str) -> None:
+                 scenario: Scenario, digest: str, design: Design | None = None) -> None:
         self.library = Path(library)
         self.sizes = dict(sizes)
         self.params = params
+        self.design = as_design(params) if design is None else design
         self.scenario = scenario
         self.digest = digest
         self.recurrent = sizes["N_SENS"] > 0
@@ -235,7 +236,8 @@ class CompiledController:
         return ca.external(name, str(self.library))
 
 
-def write_sources(params: ControllerParams, scenario: Scenario) -> tuple[Path, dict, str]:
+def write_sources(params: Design | ControllerParams, scenario: Scenario
+                  ) -> tuple[Path, dict, str]:
     """Write the controller source and header under the cache, keyed by their hash.
 
     Returns
@@ -255,26 +257,36 @@ def write_sources(params: ControllerParams, scenario: Scenario) -> tuple[Path, d
     return src_dir, sizes, digest
 
 
-# The scenario's heading callable is not part of its equality; its id joins the key.
-@functools.lru_cache(maxsize=32)
-def _build_cached(params: ControllerParams, scenario: Scenario, heading_id: int,
-                  opt: tuple[str, ...]) -> CompiledController:
-    src_dir, sizes, digest = write_sources(params, scenario)
-    lib = compile_cached(
-        [src_dir / f"{BASENAME}.c", src_dir / f"{BASENAME}.h"], opt=opt,
-        name=f"{BASENAME}-nw{params.n_wavelets}",
-    )
-    return CompiledController(lib, sizes, params, scenario, digest)
+#: Loaded controllers per (design content, scenario, heading, flags); the design and the
+#: heading live in the value so the ids in the key stay theirs.
+_BUILT: dict[tuple, tuple[CompiledController, Design, object]] = {}
 
 
-def build_controller(params: ControllerParams | None = None, scenario: Scenario | None = None,
+def _build_cached(design: Design, scenario: Scenario, opt: tuple[str, ...]
+                  ) -> CompiledController:
+    key = (design.key(), scenario, id(scenario.heading), opt)
+    if key not in _BUILT:
+        src_dir, sizes, digest = write_sources(design, scenario)
+        lib = compile_cached(
+            [src_dir / f"{BASENAME}.c", src_dir / f"{BASENAME}.h"], opt=opt,
+            name=f"{BASENAME}-nw{design.params.n_wavelets}",
+        )
+        if len(_BUILT) >= 32:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = (CompiledController(lib, sizes, design.params, scenario, digest,
+                                          design=design), design, scenario.heading)
+    return _BUILT[key][0]
+
+
+def build_controller(params: Design | ControllerParams | None = None,
+                     scenario: Scenario | None = None,
                      *, opt: Sequence[str] = OPT_FLAGS) -> CompiledController:
     """Generate, compile (cached) and load the C controller of ``params`` and ``scenario``.
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Defaults to Section IV / Table 1.
+    params : Design or ControllerParams, optional
+        The design; ``paper_design()`` by default.
     scenario : Scenario, optional
         The closed loop of the sample and rollout; the paper scenario by default.
     opt : sequence of str
@@ -289,9 +301,8 @@ def build_controller(params: ControllerParams | None = None, scenario: Scenario 
     srwnn.symbolic.errors.CompilationError
         If the compiler is missing or fails.
     """
-    params = ControllerParams() if params is None else params
     scenario = paper_scenario() if scenario is None else scenario
-    return _build_cached(params, scenario, id(scenario.heading), tuple(opt))
+    return _build_cached(as_design(params), scenario, tuple(opt))
 
 
 def compiled_rollout(

@@ -18,9 +18,13 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from srwnn.numeric.integrators import rk4
 from srwnn.numeric.rollout import (
     LOG_FIELDS,
+    active_disturbance,
     controller_outputs_function,
+    plant_omega,
+    plant_rate,
     sample_log,
     sampled_step_function,
     state_layout,
@@ -28,8 +32,8 @@ from srwnn.numeric.rollout import (
 )
 from srwnn.numeric.simulate import check_rollout, initial_state
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
+from srwnn.symbolic.design import Design, as_design, as_plant_model, evaluate_disturbance
 from srwnn.symbolic.params import ControllerParams, require_count, require_positive
-from srwnn.symbolic.plant import paper_disturbance, split_plant
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
@@ -37,7 +41,7 @@ MODES = ("continuous", "sampled")
 
 
 def continuous_step_function(
-    params: ControllerParams,
+    params: Design | ControllerParams,
     scenario: Scenario,
     *,
     plant: object | None = None,
@@ -60,37 +64,40 @@ def continuous_step_function(
     """
     h = require_positive("h", h)
     substeps = require_count("substeps", substeps)
-    plant = split_plant(params.plant_split) if plant is None else plant
-    graph = controller_graph(params) if graph is None else graph
+    design = as_design(params)
+    plant = design.plant if plant is None else as_plant_model(plant)
+    graph = controller_graph(design) if graph is None else graph
     ctrl = controller_outputs_function(graph)
     names = ctrl.name_out()
-    z = ca.SX.sym("z", state_layout(params).size)
+    disturbance = active_disturbance(design, scenario)
+    lay = state_layout(design)
+    z = ca.SX.sym("z", lay.size)
     t = ca.SX.sym("t")
-    n_x, n_A = 2, graph.symbols.A.numel()
+    n_x, n_A = lay.n_x, graph.symbols.A.numel()
 
     def evaluate(tau: ca.SX, w: ca.SX, held: list[ca.SX]) -> tuple[ca.SX, dict[str, ca.SX]]:
         # eq. (24) and eqs. (25)-(26) inside the right-hand side, memory held
         x, A, th = w[:n_x], w[n_x:n_x + n_A], w[n_x + n_A:]
         ref = reference_triple(tau, scenario.heading)
-        sig = dict(zip(names, ctrl(x, ref, A, held[0], th, *held[1:]), strict=True))
-        d_r = paper_disturbance(tau, x[1]) if scenario.disturbance else 0
-        rate = ca.vertcat(plant.rhs(x, sig["delta"], d_r), sig["A_dot"], sig["theta_u_dot"])
+        sig = dict(zip(names, ctrl(plant.heading(x), ref, A, held[0], th, *held[1:]),
+                       strict=True))
+        d = evaluate_disturbance(disturbance, tau, x, plant.heading)
+        rate = ca.vertcat(plant_rate(plant, x, sig["delta"], tau, d), sig["A_dot"],
+                          sig["theta_u_dot"])
         return rate, sig
 
-    x, A, mem, th, *S = unpack_state(z, params)
+    x, A, mem, th, *S = unpack_state(z, design)
     w = ca.vertcat(x, A, th)
     held = [mem, *S]
     _, sig0 = evaluate(t, w, held)
-    d_r0 = paper_disturbance(t, x[1]) if scenario.disturbance else 0
+    d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
     log = sample_log(t, reference_triple(t, scenario.heading), sig0,
-                     plant.uncertainty(x, sig0["delta"], d_r0), params)
+                     plant_omega(design, plant, x, sig0["delta"], t, d0), design)
     tau = t
     for _ in range(substeps):
-        k1, sig = evaluate(tau, w, held)
-        k2, _ = evaluate(tau + h / 2, w + h / 2 * k1, held)
-        k3, _ = evaluate(tau + h / 2, w + h / 2 * k2, held)
-        k4, _ = evaluate(tau + h, w + h * k3, held)
-        w = w + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        sig = evaluate(tau, w, held)[1]
+        stage_times = (tau, tau + h / 2, tau + h)
+        w = rk4(lambda j, ws, ts=stage_times, hd=held: evaluate(ts[j], ws, hd)[0], w, h, 1)
         # the unit delay of eq. (7): the wavelet outputs at the step's start feed the next
         held = [sig["mem_next"]] + ([ca.reshape(sig["dmem_dA_next"], *S[0].shape)] if S else [])
         tau = tau + h
@@ -126,6 +133,7 @@ class Trajectory:
     mode: str
     params: ControllerParams = field(repr=False)
     scenario: Scenario = field(repr=False)
+    design: Design | None = field(default=None, repr=False)
 
     def log(self, name: str) -> np.ndarray:
         """One row of the log by name."""
@@ -133,11 +141,11 @@ class Trajectory:
 
     def part(self, name: str) -> np.ndarray:
         """One part of the state (``"x"``, ``"A"``, ``"mem"``, ``"theta_u"``) over the grid."""
-        return self.Z[state_layout(self.params).slices[name]]
+        return self.Z[state_layout(self.design or self.params).slices[name]]
 
 
 def rollout(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     scenario: Scenario | None = None,
     *,
     mode: str = "continuous",
@@ -182,28 +190,31 @@ def rollout(
     srwnn.symbolic.errors.DivergenceError
         A non-finite or runaway signal (named, with its time).
     """
-    params = ControllerParams() if params is None else params
+    design = as_design(params)
+    params = design.params
     scenario = paper_scenario() if scenario is None else scenario
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     if mode == "continuous":
-        step = continuous_step_function(params, scenario, plant=plant, graph=graph, h=h,
+        step = continuous_step_function(design, scenario, plant=plant, graph=graph, h=h,
                                         substeps=substeps)
         dt = h * substeps
     else:
-        step = sampled_step_function(params, scenario, plant=plant, graph=graph)
+        step = sampled_step_function(design, scenario, plant=plant, graph=graph)
         dt = params.T
     n = int(round(scenario.horizon / dt))
-    _, A = initial_state(params, scenario, seed, A0)  # refuses a bad seed or A0
+    _, A = initial_state(design, scenario, seed, A0)  # refuses a bad seed or A0
     if theta_u0 is not None and not np.all(np.isfinite(np.asarray(theta_u0, dtype=float))):
         raise ValueError(f"theta_u0 must be finite, got {np.asarray(theta_u0).tolist()!r}")
-    z0 = state_layout(params).pack([scenario.psi0, scenario.r0], A, theta_u=theta_u0)
+    from srwnn.numeric.state import start_state
+
+    z0 = start_state(design, scenario, A, theta_u=theta_u0)
     t = np.arange(n) * dt
     Z, LOG = step.mapaccum("roll", n)(z0, t[None, :])
     Z = np.asarray(Z, dtype=float).reshape(z0.size, n)
     LOG = np.asarray(LOG, dtype=float).reshape(len(LOG_FIELDS), n)
-    check_rollout(params, z0, Z, LOG, t, seed if A0 is None else None, dt)
+    check_rollout(design, z0, Z, LOG, t, seed if A0 is None else None, dt)
     return Trajectory(
         t=np.arange(n + 1) * dt, Z=np.hstack([z0[:, None], Z]), LOG=LOG, dt=dt, mode=mode,
-        params=params, scenario=scenario,
+        params=params, scenario=scenario, design=design,
     )

@@ -1,29 +1,25 @@
 """The sampled-data closed loop as CasADi graphs: one sample, and N samples by ``mapaccum``.
 
-One sample: the controller reads the state at ``t_n``, the rudder command is held (zero-order
-hold) while the plant is integrated over ``[t_n, t_n + T]`` by ``substeps`` fixed RK4 steps.
+One sample: the controller reads the plant's heading at ``t_n``, the rudder command is held
+(zero-order hold) while the design's plant is integrated over ``[t_n, t_n + T]`` by
+``substeps`` fixed RK4 steps, with the design's disturbance acting along
+``plant.disturbance_gain()``.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
 import casadi as ca
-import numpy as np
 
-from srwnn.symbolic.controller import (
-    N_INPUTS,
-    ControllerGraph,
-    controller_graph,
-    controller_layout,
-)
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import (
-    PAPER_DISTURBANCE_OMEGA,
-    Plant,
-    paper_disturbance,
-    split_plant,
+from srwnn.numeric.integrators import rk4
+from srwnn.numeric.state import StateLayout, state_layout, state_names
+from srwnn.symbolic.controller import ControllerGraph, controller_graph
+from srwnn.symbolic.design import (
+    Design,
+    PlantModel,
+    as_design,
+    as_plant_model,
+    disturbance_stages,
+    evaluate_disturbance,
 )
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario
@@ -35,101 +31,54 @@ LOG_FIELDS = (
 )
 
 
-@dataclass(frozen=True)
-class StateLayout:
-    """Where each part of the closed-loop state vector ``z`` sits.
+def active_disturbance(design: Design, scenario: Scenario) -> object | None:
+    """The disturbance that acts in ``scenario``: the design's, unless the scenario is off."""
+    return design.disturbance if scenario.disturbance else None
 
-    ``z = [psi, r, A (n_A), mem (N_w N_i), theta_u (3), vec(dmem_dA)]``; the last part only in
-    the recurrent gradient mode (column-major, as CasADi's ``vec``).
+
+def plant_rate(plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca.SX, d: object) -> ca.SX:
+    """``x_dot = rhs(x, delta, t) + g d`` (``g`` the plant's disturbance gain).
+
+    ``d`` is added only on the rows where ``g`` is non-zero, so the paper's plant keeps its
+    graph (``F + B delta + d_r``) operation for operation.
     """
-
-    n_A: int
-    n_mem: int
-    recurrent: bool
-
-    @property
-    def slices(self) -> dict[str, slice]:
-        """Slice of ``z`` per part."""
-        i = N_INPUTS
-        out = {"x": slice(0, i), "A": slice(i, i + self.n_A)}
-        i += self.n_A
-        out["mem"] = slice(i, i + self.n_mem)
-        i += self.n_mem
-        out["theta_u"] = slice(i, i + 3)
-        i += 3
-        if self.recurrent:
-            out["dmem_dA"] = slice(i, i + self.n_mem * self.n_A)
-            i += self.n_mem * self.n_A
-        return out
-
-    @property
-    def size(self) -> int:
-        """Length of ``z``."""
-        return max(sl.stop for sl in self.slices.values())
-
-    def pack(
-        self, x: np.ndarray, A: np.ndarray, mem: np.ndarray | None = None,
-        theta_u: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Assemble ``z`` (zero memory, zero sensitivity and zero theta_u by default)."""
-        z = np.zeros(self.size)
-        sl = self.slices
-        for key, val in (("x", x), ("A", A), ("mem", mem), ("theta_u", theta_u)):
-            if val is None:
-                continue
-            arr = np.asarray(val, dtype=float).reshape(-1)
-            if arr.size != sl[key].stop - sl[key].start:
-                raise ValueError(
-                    f"{key} must have {sl[key].stop - sl[key].start} entries, got {arr.size}"
-                )
-            z[sl[key]] = arr
-        return z
+    xdot = plant.rhs(x, delta, t)
+    if isinstance(d, (int, float)) and d == 0:
+        return xdot
+    g = plant.disturbance_gain()
+    rows = [xdot[i] + (d if g[i] == 1.0 else g[i] * d) if g[i] != 0 else xdot[i]
+            for i in range(g.size)]
+    return ca.vertcat(*rows)
 
 
-def state_layout(params: ControllerParams) -> StateLayout:
-    """The closed-loop state layout for ``params``."""
-    layout = controller_layout(params)
-    return StateLayout(layout.size, layout.n_pairs, params.gradient == "recurrent")
+def plant_omega(design: Design, plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca.SX,
+                d: object) -> ca.SX:
+    """Omega of eq. (5): the actual yaw acceleration minus ``F_bar + B_bar delta``.
 
-
-def disturbance_sines(t0: ca.SX, step: float, n: int) -> list[ca.SX]:
-    """``sin(5 t)`` of ``d_r = r sin(5 t)`` at ``t0 + j step``, ``j = 0..n``.
-
-    One ``sin`` and one ``cos`` at ``t0``, then rotations by the constant angle ``5 step``:
-    the RK4 stages of one sample need ``2 substeps + 1`` values, and libm's ``sin`` was most
-    of the cost of a compiled sample. The rotation's rounding grows like ``n`` ulps.
+    The actual ``r_dot`` is the chain rule of ``heading(x)[1]`` along the plant, by AD.
     """
-    w = PAPER_DISTURBANCE_OMEGA
-    s, c = ca.sin(w * t0), ca.cos(w * t0)
-    ds, dc = math.sin(w * step), math.cos(w * step)
-    out = [s]
-    for _ in range(n):
-        s, c = s * dc + c * ds, c * dc - s * ds
-        out.append(s)
-    return out
+    r = plant.heading(x)[1]
+    r_dot = ca.mtimes(ca.jacobian(r, x), plant_rate(plant, x, delta, t, d))
+    y = plant.heading(x)
+    return r_dot - plant.nominal_F(y) - plant.nominal_B(y) * delta
 
 
-def rk4_hold(plant: Plant, x: ca.SX, delta: ca.SX, t0: ca.SX, T: float, substeps: int,
-             disturbance: bool) -> ca.SX:
-    """Integrate eqs. (2)-(3) over ``[t0, t0 + T]`` with ``delta`` held, by fixed RK4.
+def rk4_hold(plant: PlantModel, x: ca.SX, delta: ca.SX, t0: ca.SX, T: float, substeps: int,
+             disturbance: object | None) -> ca.SX:
+    """Integrate the plant over ``[t0, t0 + T]`` with ``delta`` held, by fixed RK4.
 
-    The stage times are ``t0 + j h / 2``; with the disturbance on, its sines come from
-    :func:`disturbance_sines`.
+    The stage times are ``t0 + j h / 2``; the disturbance's values there come from
+    :func:`srwnn.symbolic.design.disturbance_stages` (rotated sines for the paper's).
     """
     h = T / substeps
-    sines = disturbance_sines(t0, h / 2, 2 * substeps) if disturbance else None
+    stages = (disturbance_stages(disturbance, plant.heading, t0, h / 2, 2 * substeps)
+              if disturbance is not None else None)
 
     def f(j: int, xs: ca.SX) -> ca.SX:  # the rate at stage time t0 + j h/2
-        d_r = xs[1] * sines[j] if disturbance else 0
-        return plant.rhs(xs, delta, d_r)
+        d = stages[j](xs) if stages is not None else 0
+        return plant_rate(plant, xs, delta, t0 + j * h / 2, d)
 
-    for i in range(substeps):
-        k1 = f(2 * i, x)
-        k2 = f(2 * i + 1, x + h / 2 * k1)
-        k3 = f(2 * i + 1, x + h / 2 * k2)
-        k4 = f(2 * i + 2, x + h * k3)
-        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return x
+    return rk4(f, x, h, substeps)
 
 
 def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
@@ -155,25 +104,20 @@ def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
     if s.dmem_dA is not None:
         ins.append(s.dmem_dA)
         outs["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
-    # cse: the derived adaptation laws re-evaluate the SRWNN inside their own graph
+    # cse: the derived adaptation laws re-evaluate the network inside their own graph
     return ca.Function("controller_signals", ins, ca.cse(list(outs.values())),
                        ["x", "ref", "A", "mem", "theta_u", "dmem_dA"][: len(ins)], list(outs))
 
 
-def unpack_state(z: ca.SX, params: ControllerParams) -> list[ca.SX]:
+def unpack_state(z: ca.SX, design: Design | object) -> list[ca.SX]:
     """Split ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix, recurrent)."""
-    sl = state_layout(params)
-    s = sl.slices
-    parts = [z[s["x"]], z[s["A"]], z[s["mem"]], z[s["theta_u"]]]
-    if sl.recurrent:
-        lay = controller_layout(params)
-        parts.append(ca.reshape(z[s["dmem_dA"]], lay.n_pairs, lay.size))
-    return parts
+    return state_layout(design).unpack(z)
 
 
 def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
-               params: ControllerParams) -> ca.SX:
+               design: Design | object) -> ca.SX:
     """The :data:`LOG_FIELDS` column of one controller evaluation at time ``t``."""
+    params = as_design(design).params
     unsat = signals["delta_unsat"]
     saturated = ca.fabs(unsat) > params.delta_max if params.saturated else 0
     return ca.vertcat(
@@ -183,23 +127,23 @@ def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
 
 
 def sampled_step_function(
-    params: ControllerParams,
+    design: Design | object,
     scenario: Scenario,
     *,
-    plant: Plant | None = None,
+    plant: PlantModel | None = None,
     graph: ControllerGraph | None = None,
 ) -> ca.Function:
     """One controller sample plus the plant over one period, as a CasADi Function.
 
     Parameters
     ----------
-    params : ControllerParams
+    design : Design or ControllerParams
     scenario : Scenario
-    plant : Plant, optional
-        Anything with ``rhs(x, delta, d_r)`` and ``uncertainty(x, delta, d_r)``; the split
-        REMUS plant of ``params`` by default (the matched case passes a teacher plant).
+    plant : PlantModel, optional
+        The plant to integrate instead of ``design.plant`` (the matched case passes a
+        teacher plant); the controller keeps the design's nominal model.
     graph : ControllerGraph, optional
-        The controller; the design of ``params`` by default (tests pass a wrong one).
+        The controller; the design's by default (tests pass a wrong one).
 
     Returns
     -------
@@ -207,26 +151,30 @@ def sampled_step_function(
         ``(z, t) -> (z_next, log)``; ``z`` as :class:`StateLayout`, ``log`` the column
         :data:`LOG_FIELDS` at time ``t``.
     """
-    plant = split_plant(params.plant_split) if plant is None else plant
-    graph = controller_graph(params) if graph is None else graph
+    design = as_design(design)
+    plant = design.plant if plant is None else as_plant_model(plant)
+    graph = controller_graph(design) if graph is None else graph
     ctrl = controller_outputs_function(graph)
-    z = ca.SX.sym("z", state_layout(params).size)
+    disturbance = active_disturbance(design, scenario)
+    z = ca.SX.sym("z", state_layout(design).size)
     t = ca.SX.sym("t")
-    x, *rest = unpack_state(z, params)
+    x, *rest = unpack_state(z, design)
+    y = plant.heading(x)
     ref = reference_triple(t, scenario.heading)
-    sig = dict(zip(ctrl.name_out(), ctrl(x, ref, *rest), strict=True))
+    sig = dict(zip(ctrl.name_out(), ctrl(y, ref, *rest), strict=True))
     delta = sig["delta"]
-    d_r = paper_disturbance(t, x[1]) if scenario.disturbance else 0
-    x_next = rk4_hold(plant, x, delta, t, params.T, scenario.substeps, scenario.disturbance)
+    d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
+    x_next = rk4_hold(plant, x, delta, t, design.params.T, scenario.substeps, disturbance)
     parts = [x_next, sig["A_next"], sig["mem_next"], sig["theta_u_next"]]
     if "dmem_dA_next" in sig:
         parts.append(sig["dmem_dA_next"])
-    log = sample_log(t, ref, sig, plant.uncertainty(x, delta, d_r), params)
+    log = sample_log(t, ref, sig, plant_omega(design, plant, x, delta, t, d0), design)
     return ca.Function("srwnn_sample", [z, t], [ca.vertcat(*parts), log], ["z", "t"],
                        ["z_next", "log"])
 
 
-def rollout_function(params: ControllerParams, scenario: Scenario, n_steps: int) -> ca.Function:
+def rollout_function(design: Design | object, scenario: Scenario, n_steps: int
+                     ) -> ca.Function:
     """``n_steps`` samples of the closed loop, rolled out with ``mapaccum``.
 
     Returns
@@ -235,5 +183,12 @@ def rollout_function(params: ControllerParams, scenario: Scenario, n_steps: int)
         ``(z0, t) -> (Z, LOG)``: ``t`` is the ``1 x n_steps`` row of sample times, ``Z`` the
         ``n_z x n_steps`` states after each sample, ``LOG`` the logs at each sample time.
     """
-    step = sampled_step_function(params, scenario)
+    step = sampled_step_function(design, scenario)
     return step.mapaccum("srwnn_rollout", n_steps)
+
+
+__all__ = [
+    "LOG_FIELDS", "StateLayout", "active_disturbance", "controller_outputs_function",
+    "plant_omega", "plant_rate", "rk4_hold", "rollout_function", "sample_log",
+    "sampled_step_function", "state_layout", "state_names", "unpack_state",
+]

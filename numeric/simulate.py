@@ -7,20 +7,16 @@ A Monte Carlo maps the rollout over seeds with ``Function.map(n, "thread", 2)``.
 
 from __future__ import annotations
 
-import csv
-import functools
-import json
-import math
+import collections
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.rollout import LOG_FIELDS, rollout_function, state_layout
-from srwnn.symbolic.controller import controller_layout
+from srwnn.numeric.results import SIGNALS, MonteCarloResult, SimulationResult, percentile_band
+from srwnn.numeric.rollout import LOG_FIELDS, rollout_function
+from srwnn.numeric.state import start_state, state_layout, state_names
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
@@ -30,14 +26,56 @@ BACKENDS = ("casadi", "c")
 #: A signal whose magnitude exceeds this is treated as diverged (before it overflows).
 DIVERGENCE_BOUND = 1e8
 
-#: Per-sample signals of :class:`SimulationResult`, in CSV column order.
-SIGNALS = (
-    "t", "psi", "psi_d", "r", "delta", "E1", "E2", "Omega", "Omega_hat", "delta_u_hat",
-    "saturated",
-)
-
 #: Seeds per ``map`` call of a Monte Carlo: small enough for a live progress bar.
 MC_CHUNK = 25
+
+
+#: Most controller samples one run may have: 10^7 (a 300-digit N_STEPS is a typo, not a run).
+MAX_SAMPLES = 10**7
+
+#: Memory a run's stored trajectories may take, bytes (a quarter of this machine's 24 GiB).
+MAX_TRAJECTORY_BYTES = 6 * 2**30
+
+
+def check_samples(scenario: Scenario, T: float) -> int:
+    """The number of samples of ``scenario`` at period ``T``; refuse a bad period.
+
+    Raises
+    ------
+    ValueError
+        If ``T`` exceeds the horizon or gives more than :data:`MAX_SAMPLES` samples.
+    """
+    if T > scenario.horizon:
+        raise ValueError(f"period must lie in (0, horizon = {scenario.horizon:g}] s, got {T!r}")
+    ratio = scenario.horizon / T
+    if ratio > MAX_SAMPLES:
+        raise ValueError(
+            f"period {T!r} gives {ratio:.3g} samples over {scenario.horizon:g} s; at most "
+            f"{MAX_SAMPLES:.0e} are allowed")
+    return scenario.n_samples(T)
+
+
+def check_memory(rows: int, n: int, runs: int) -> None:
+    """Refuse a run whose stored trajectories would exceed :data:`MAX_TRAJECTORY_BYTES`."""
+    need = 8 * rows * n * max(runs, 1)
+    if need > MAX_TRAJECTORY_BYTES:
+        raise ValueError(
+            f"seeds: {runs} runs of {n} samples need {need / 2**30:.1f} GiB of trajectories; "
+            f"at most {MAX_TRAJECTORY_BYTES / 2**30:.0f} GiB are allowed")
+
+
+def _design_arg(design: object) -> Design:
+    if design is not None and not isinstance(design, (Design, ControllerParams)):
+        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
+    return as_design(design)
+
+
+def _scenario_arg(scenario: object) -> Scenario:
+    if scenario is None:
+        return paper_scenario()
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
+    return scenario
 
 
 def _check_backend(backend: str) -> str:
@@ -46,274 +84,88 @@ def _check_backend(backend: str) -> str:
     return backend
 
 
-def _refuse_overwrite(path: Path, overwrite: bool) -> Path:
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
-    return path
+#: Built rollout graphs, per (design content, scenario, heading, n, width). The design and
+#: the heading are kept in the value so the ids in the key stay theirs.
+_CACHE: collections.OrderedDict = collections.OrderedDict()
+_CACHE_SIZE = 32
 
 
-@dataclass(frozen=True)
-class SimulationResult:
-    """One closed-loop run, sampled at the controller instants ``t_n = n T``.
-
-    All per-sample arrays have length ``n`` (the number of samples); ``psi``, ``r``,
-    ``A_hat`` (``n x n_A``) and ``theta_u_hat`` (``n x 3``) are the values the controller
-    reads at ``t_n``, ``delta`` the command it holds over ``[t_n, t_n + T)``.
-
-    Attributes
-    ----------
-    t, psi, psi_d, r, delta, E1, E2, Omega, Omega_hat, delta_u_hat : numpy.ndarray
-        Time (s), heading and reference (rad), yaw rate (rad/s), rudder command (rad), the
-        backstepping errors, the uncertainty Omega (eq. 5), its SRWNN estimate and the
-        robust-term gain ``theta_u_hat^T Lambda_u``.
-    A_hat : numpy.ndarray
-        SRWNN weights (eq. 9 order), one row per sample.
-    theta_u_hat : numpy.ndarray
-        Error-bound weights, one row per sample.
-    saturated : numpy.ndarray of bool
-        Whether eq. (24)'s command exceeded the rudder limit at that sample.
-    delta_unsat : numpy.ndarray
-        Eq. (24) before the limit.
-    seed : int or None
-        Seed of the initial weights (``None`` when ``A0`` was given).
-    A0 : numpy.ndarray
-        Initial SRWNN weights.
-    params, scenario
-        What was run.
-    final_state : numpy.ndarray or None
-        The closed-loop state ``z`` (:class:`srwnn.numeric.rollout.StateLayout`) after the
-        last sample, at ``t = n T`` (the horizon): the weights the last adaptation step
-        produced, which no row of ``A_hat`` holds.
-    """
-
-    t: np.ndarray
-    psi: np.ndarray
-    psi_d: np.ndarray
-    r: np.ndarray
-    delta: np.ndarray
-    E1: np.ndarray
-    E2: np.ndarray
-    Omega: np.ndarray
-    Omega_hat: np.ndarray
-    delta_u_hat: np.ndarray
-    A_hat: np.ndarray
-    theta_u_hat: np.ndarray
-    saturated: np.ndarray
-    delta_unsat: np.ndarray
-    seed: int | None
-    A0: np.ndarray
-    params: ControllerParams = field(repr=False)
-    scenario: Scenario = field(repr=False)
-    final_state: np.ndarray | None = field(default=None, repr=False)
-
-    @property
-    def mse(self) -> float:
-        """Mean squared tracking error ``mean(E1^2)`` over the samples (Table 1's figure)."""
-        return float(np.mean(self.E1**2))
-
-    @property
-    def max_abs_delta(self) -> float:
-        """Largest rudder command magnitude (rad)."""
-        return float(np.max(np.abs(self.delta)))
-
-    @property
-    def saturated_fraction(self) -> float:
-        """Fraction of samples at which the rudder limit was active."""
-        return float(np.mean(self.saturated))
-
-    def summary(self) -> dict[str, object]:
-        """The scalar figures of the run (JSON-friendly).
-
-        ``A_final`` and ``theta_u_final`` are the weights at the horizon ``t = n T`` (after
-        the last sample's adaptation step), not the last row of ``A_hat`` (read at
-        ``t_{n-1}``).
-        """
-        if self.final_state is None:
-            A_end, th_end = self.A_hat[-1], self.theta_u_hat[-1]
-        else:
-            sl = state_layout(self.params).slices
-            A_end, th_end = self.final_state[sl["A"]], self.final_state[sl["theta_u"]]
-        return {
-            "mse": self.mse,
-            "max_abs_delta": self.max_abs_delta,
-            "saturated_fraction": self.saturated_fraction,
-            "seed": self.seed,
-            "disturbance": self.scenario.disturbance,
-            "scenario": self.scenario.name,
-            "horizon": self.scenario.horizon,
-            "A0": [float(v) for v in self.A0],
-            "A_final": [float(v) for v in A_end],
-            "theta_u_final": [float(v) for v in th_end],
-            "params": self.params.to_dict(),
-        }
-
-    def to_dict(self, signals: bool = True) -> dict[str, object]:
-        """Summary plus (by default) every per-sample signal as a list."""
-        out = self.summary()
-        if signals:
-            out["signals"] = {
-                name: [float(v) for v in getattr(self, name)] for name in SIGNALS
-            }
-        return out
-
-    def to_json(self, path: str | Path, *, overwrite: bool = False) -> Path:
-        """Write :meth:`to_dict` as JSON; refuse an existing file unless ``overwrite``."""
-        path = _refuse_overwrite(Path(path), overwrite)
-        path.write_text(json.dumps(self.to_dict(), indent=1) + "\n")
-        return path
-
-    def to_csv(self, path: str | Path, *, overwrite: bool = False) -> Path:
-        """Write one row per sample (columns :data:`SIGNALS`, then ``A_hat_*``, ``theta_u_*``).
-
-        Refuses an existing file unless ``overwrite``.
-        """
-        path = _refuse_overwrite(Path(path), overwrite)
-        names = controller_layout(self.params).names()
-        header = [*SIGNALS, *(f"A_hat_{n}" for n in names), "theta_u_1", "theta_u_2",
-                  "theta_u_3"]
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(header)
-            cols = [getattr(self, s).astype(float) for s in SIGNALS]
-            for i in range(self.t.size):
-                w.writerow([repr(float(c[i])) for c in cols]
-                           + [repr(float(v)) for v in self.A_hat[i]]
-                           + [repr(float(v)) for v in self.theta_u_hat[i]])
-        return path
+def _cached(kind: str, design: Design, scenario: Scenario, n: int, width: int,
+            build: Callable[[], object]) -> object:
+    key = (kind, design.key(), scenario, id(scenario.heading), n, width)
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key][0]
+    value = build()
+    _CACHE[key] = (value, design, scenario.heading)
+    while len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return value
 
 
-@dataclass(frozen=True)
-class MonteCarloResult:
-    """A Monte Carlo over seeds of the initial weights: per-seed figures and their spread.
-
-    Attributes
-    ----------
-    seeds : numpy.ndarray of int
-        Seeds whose run completed.
-    mse, max_abs_delta, saturated_fraction : numpy.ndarray
-        Per-seed figures (see :class:`SimulationResult`), aligned with ``seeds``.
-    params, scenario
-        What was run.
-    diverged : tuple
-        ``(seed, signal, time)`` of each run that diverged (only with ``skip_diverged``).
-    """
-
-    seeds: np.ndarray
-    mse: np.ndarray
-    max_abs_delta: np.ndarray
-    saturated_fraction: np.ndarray
-    params: ControllerParams = field(repr=False)
-    scenario: Scenario = field(repr=False)
-    diverged: tuple = ()
-
-    @property
-    def mse_median(self) -> float:
-        """Median MSE(E1) over the completed seeds (NaN if none completed).
-
-        Diverged seeds are left out; ``percentile_band(mse, len(diverged))`` counts them.
-        """
-        return percentile_band(self.mse)[1]
-
-    @property
-    def mse_p05(self) -> float:
-        """5th percentile of MSE(E1) over the completed seeds."""
-        return percentile_band(self.mse)[0]
-
-    @property
-    def mse_p95(self) -> float:
-        """95th percentile of MSE(E1) over the completed seeds."""
-        return percentile_band(self.mse)[2]
-
-    def to_dict(self) -> dict[str, object]:
-        """Spread and per-seed figures (JSON-friendly)."""
-        return {
-            "n_seeds": int(self.seeds.size),
-            "seeds": [int(s) for s in self.seeds],
-            "disturbance": self.scenario.disturbance,
-            "scenario": self.scenario.name,
-            "mse_median": self.mse_median,
-            "mse_p05": self.mse_p05,
-            "mse_p95": self.mse_p95,
-            "mse": [float(v) for v in self.mse],
-            "max_abs_delta": [float(v) for v in self.max_abs_delta],
-            "saturated_fraction": [float(v) for v in self.saturated_fraction],
-            "diverged": [{"seed": int(s), "signal": sig, "time": float(t)}
-                         for s, sig, t in self.diverged],
-            "params": self.params.to_dict(),
-        }
-
-    def to_json(self, path: str | Path, *, overwrite: bool = False) -> Path:
-        """Write :meth:`to_dict` as JSON; refuse an existing file unless ``overwrite``."""
-        path = _refuse_overwrite(Path(path), overwrite)
-        path.write_text(json.dumps(self.to_dict(), indent=1) + "\n")
-        return path
+def _rollout(design: Design, scenario: Scenario, n: int) -> ca.Function:
+    return _cached("rollout", design, scenario, n, 1,
+                   lambda: rollout_function(design, scenario, n))
 
 
-# Frozen dataclasses hash by value, so the built graphs are cached per (params, scenario).
-# The scenario's heading callable is excluded from equality; it is added to the key by id.
-@functools.lru_cache(maxsize=32)
-def _rollout_cached(params: ControllerParams, scenario: Scenario, heading_id: int,
-                    n: int) -> ca.Function:
-    return rollout_function(params, scenario, n)
+def _mapped(design: Design, scenario: Scenario, n: int, width: int) -> ca.Function:
+    return _cached("mapped", design, scenario, n, width,
+                   lambda: _rollout(design, scenario, n).map(width, "thread", 2))
 
 
-@functools.lru_cache(maxsize=32)
-def _mapped_cached(params: ControllerParams, scenario: Scenario, heading_id: int, n: int,
-                   width: int) -> ca.Function:
-    return _rollout_cached(params, scenario, heading_id, n).map(width, "thread", 2)
-
-
-def _rollout(params: ControllerParams, scenario: Scenario, n: int) -> ca.Function:
-    return _rollout_cached(params, scenario, id(scenario.heading), n)
-
-
-def _compiled(params: ControllerParams, scenario: Scenario, n: int) -> Callable:
+def _compiled(design: Design, scenario: Scenario, n: int) -> Callable:
     from srwnn.numeric.compiled import compiled_rollout  # lazily: it may run the compiler
 
-    return compiled_rollout(params, scenario, n)
+    return compiled_rollout(design, scenario, n)
 
 
-def _compiled_batch(params: ControllerParams, scenario: Scenario, n: int,
+def _compiled_batch(design: Design, scenario: Scenario, n: int,
                     z0s: list[np.ndarray], t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """Compiled runs of a chunk, by the threaded batch rollout (2 threads)."""
     from srwnn.numeric.compiled import compiled_rollout_batch  # compiles on first use
 
-    batch = compiled_rollout_batch(params, scenario, n)(np.vstack(z0s), t, full=True,
+    batch = compiled_rollout_batch(design, scenario, n)(np.vstack(z0s), t, full=True,
                                                         threads=2)
     return [(batch.Z[i], batch.LOG[i]) for i in range(len(z0s))]  # n_batch x rows x samples
 
 
 def initial_state(
-    params: ControllerParams, scenario: Scenario, seed: int | None = 0, A0: object | None = None
+    design: Design | ControllerParams, scenario: Scenario, seed: int | None = 0,
+    A0: object | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The closed-loop state ``z0`` (:class:`StateLayout`) :func:`simulate` starts from.
 
     Returns
     -------
     z0 : numpy.ndarray
-        ``[psi0, r0, A0, mem = 0, theta_u = 0]``.
+        ``[x0 (the plant's, with the scenario's heading), A0, mem = 0, theta_u = 0]``.
     A0 : numpy.ndarray
-        The initial weights: ``A0`` if given, else the draw of ``seed``.
+        The initial weights: ``A0`` if given, else the network's draw for ``seed``.
 
     Raises
     ------
     ValueError
-        Bad ``seed`` or ``A0``.
+        Bad ``seed`` or ``A0``, or a network without an initial draw and no ``A0``.
     """
-    layout = controller_layout(params)
+    design = as_design(design)
+    net = design.network
     if A0 is None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-        A = initial_weights(layout, int(seed))
+        if net.init is None:
+            raise ValueError(f"A0 must be given: approximator {net.name!r} has no initial "
+                             "weight draw (init)")
+        A = np.asarray(net.init(np.random.default_rng(int(seed))), dtype=float).reshape(-1)
     else:
-        A = np.asarray(A0, dtype=float).reshape(-1)
-        if A.size != layout.size or not np.all(np.isfinite(A)):
-            raise ValueError(
-                f"A0 must be {layout.size} finite numbers, got {np.asarray(A0).tolist()!r}"
-            )
-    z0 = state_layout(params).pack([scenario.psi0, scenario.r0], A)
-    return z0, A
+        try:
+            A = np.asarray(A0, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise ValueError(f"A0 must be {net.n_A} finite numbers, got {A0!r}") from None
+    if A.size != net.n_A or not np.all(np.isfinite(A)):
+        raise ValueError(
+            f"A0 must be {net.n_A} finite numbers, got {np.asarray(A).tolist()!r}"
+        )
+    return start_state(design, scenario, A), A
 
 
 def first_divergence(names: Sequence[str], rows: np.ndarray, t: np.ndarray,
@@ -346,23 +198,9 @@ def first_divergence(names: Sequence[str], rows: np.ndarray, t: np.ndarray,
     return names[i], float(t[j]), float(rows[i, j])
 
 
-def state_names(params: ControllerParams) -> list[str]:
-    """Name of each entry of the closed-loop state ``z`` (:class:`StateLayout` order).
-
-    ``psi``, ``r``, ``A_hat[<weight>]`` (eq. 9 order), ``mem[q]``, ``theta_u_hat[1..3]`` and,
-    in the recurrent gradient mode, ``dmem_dA[q]`` (column-major).
-    """
-    lay = controller_layout(params)
-    names = ["psi", "r", *(f"A_hat[{n}]" for n in lay.names()),
-             *(f"mem[{q}]" for q in range(lay.n_pairs)), "theta_u_hat[1]",
-             "theta_u_hat[2]", "theta_u_hat[3]"]
-    sl = state_layout(params)
-    names += [f"dmem_dA[{q}]" for q in range(sl.size - len(names))]
-    return names
-
-
-def check_rollout(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: np.ndarray,
-                  t: np.ndarray, seed: int | None, dt: float | None = None) -> None:
+def check_rollout(params: Design | ControllerParams, z0: np.ndarray, Z: np.ndarray,
+                  LOG: np.ndarray, t: np.ndarray, seed: int | None,
+                  dt: float | None = None) -> None:
     """Raise :class:`DivergenceError` at the first non-finite or runaway sample of a rollout.
 
     ``Z`` holds the states after each step, ``LOG`` the :data:`LOG_FIELDS` at the grid
@@ -370,7 +208,9 @@ def check_rollout(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: 
     """
     # The state after sample n belongs to t_{n+1}; check it beside the log of t_n.
     hit_log = first_divergence(LOG_FIELDS, LOG, t)
-    hit_z = first_divergence(state_names(params), Z, t + (params.T if dt is None else dt))
+    design = as_design(params)
+    T = design.params.T if dt is None else dt
+    hit_z = first_divergence(state_names(design), Z, t + T)
     hits = [h for h in (hit_log, hit_z) if h is not None]
     if hits:
         signal, time, value = min(hits, key=lambda h: h[1])
@@ -378,24 +218,35 @@ def check_rollout(params: ControllerParams, z0: np.ndarray, Z: np.ndarray, LOG: 
                               f"seed {seed}" if seed is not None else "given A0")
 
 
-def _result(params: ControllerParams, scenario: Scenario, z0: np.ndarray, A0: np.ndarray,
+def _heading_rows(design: Design, X: np.ndarray) -> np.ndarray:
+    """``[psi, r]`` of each column of plant states ``X`` (``n_x x n``)."""
+    idx = design.plant.heading_index
+    if idx is not None and design.plant.n_states == 2 and idx == (0, 1):
+        return X[:2]
+    f = design.plant.heading.map(X.shape[1])
+    return np.asarray(f(X), dtype=float).reshape(2, X.shape[1])
+
+
+def _result(design: Design, scenario: Scenario, z0: np.ndarray, A0: np.ndarray,
             Z: np.ndarray, LOG: np.ndarray, seed: int | None) -> SimulationResult:
-    s = state_layout(params).slices
+    s = state_layout(design).slices
     before = np.hstack([z0[:, None], Z[:, :-1]])  # state read at t_n
+    heading = _heading_rows(design, before[s["x"]])
     log = dict(zip(LOG_FIELDS, LOG, strict=True))
+    params = design.params
     return SimulationResult(
-        t=log["t"].copy(), psi=before[0].copy(), psi_d=log["psi_d"].copy(),
-        r=before[1].copy(), delta=log["delta"].copy(), E1=log["E1"].copy(),
+        t=log["t"].copy(), psi=heading[0].copy(), psi_d=log["psi_d"].copy(),
+        r=heading[1].copy(), delta=log["delta"].copy(), E1=log["E1"].copy(),
         E2=log["E2"].copy(), Omega=log["Omega"].copy(), Omega_hat=log["Omega_hat"].copy(),
         delta_u_hat=log["delta_u_hat"].copy(), A_hat=before[s["A"]].T.copy(),
         theta_u_hat=before[s["theta_u"]].T.copy(), saturated=log["saturated"] > 0.5,
         delta_unsat=log["delta_unsat"].copy(), seed=seed, A0=A0, params=params,
-        scenario=scenario, final_state=Z[:, -1].copy(),
+        scenario=scenario, final_state=Z[:, -1].copy(), design=design,
     )
 
 
 def simulate(
-    params: ControllerParams | None = None,
+    design: Design | ControllerParams | None = None,
     scenario: Scenario | None = None,
     *,
     seed: int | None = 0,
@@ -406,8 +257,9 @@ def simulate(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Defaults to Section IV / Table 1.
+    design : Design or ControllerParams, optional
+        ``paper_design()`` by default; a bare ControllerParams is the paper's design with
+        those params.
     scenario : Scenario, optional
         Defaults to the paper scenario with the disturbance.
     seed : int, optional
@@ -431,21 +283,21 @@ def simulate(
         A signal became non-finite or exceeded :data:`DIVERGENCE_BOUND`; the error names the
         first offending signal and its time.
     """
-    params = ControllerParams() if params is None else params
-    scenario = paper_scenario() if scenario is None else scenario
+    design = _design_arg(design)
+    scenario = _scenario_arg(scenario)
     _check_backend(backend)
-    z0, A = initial_state(params, scenario, seed, A0)
+    z0, A = initial_state(design, scenario, seed, A0)
     used_seed = None if A0 is not None else int(seed)
-    n = scenario.n_samples(params.T)
-    t = np.arange(n) * params.T
+    n = check_samples(scenario, design.params.T)
+    t = np.arange(n) * design.params.T
     if backend == "casadi":
-        Z, LOG = _rollout(params, scenario, n)(z0, t[None, :])
+        Z, LOG = _rollout(design, scenario, n)(z0, t[None, :])
     else:
-        Z, LOG = _compiled(params, scenario, n)(z0, t)
+        Z, LOG = _compiled(design, scenario, n)(z0, t)
     Z = np.asarray(Z, dtype=float).reshape(z0.size, n)
     LOG = np.asarray(LOG, dtype=float).reshape(len(LOG_FIELDS), n)
-    check_rollout(params, z0, Z, LOG, t, used_seed)
-    return _result(params, scenario, z0, A, Z, LOG, used_seed)
+    check_rollout(design, z0, Z, LOG, t, used_seed)
+    return _result(design, scenario, z0, A, Z, LOG, used_seed)
 
 
 def _seed_list(seeds: object) -> np.ndarray:
@@ -460,7 +312,7 @@ def _seed_list(seeds: object) -> np.ndarray:
 
 
 def monte_carlo(
-    params: ControllerParams | None = None,
+    design: Design | ControllerParams | None = None,
     scenario: Scenario | None = None,
     seeds: int | Sequence[int] = 100,
     *,
@@ -472,7 +324,7 @@ def monte_carlo(
 
     Parameters
     ----------
-    params, scenario
+    design, scenario
         As for :func:`simulate`.
     seeds : int or sequence of int
         ``N`` for seeds ``0..N-1``, or the seeds themselves.
@@ -498,13 +350,15 @@ def monte_carlo(
     """
     from tqdm import tqdm
 
-    params = ControllerParams() if params is None else params
-    scenario = paper_scenario() if scenario is None else scenario
+    design = _design_arg(design)
+    params = design.params
+    scenario = _scenario_arg(scenario)
     _check_backend(backend)
     seed_arr = _seed_list(seeds)
-    n = scenario.n_samples(params.T)
+    n = check_samples(scenario, params.T)
     t = np.arange(n) * params.T
-    nz = state_layout(params).size
+    nz = state_layout(design).size
+    check_memory(nz + len(LOG_FIELDS), n, min(seed_arr.size, MC_CHUNK))
     nl = len(LOG_FIELDS)
     rows = {"mse": [], "max_abs_delta": [], "saturated_fraction": []}
     done: list[int] = []
@@ -514,20 +368,20 @@ def monte_carlo(
     try:
         for start in range(0, seed_arr.size, MC_CHUNK):
             chunk = seed_arr[start:start + MC_CHUNK]
-            z0s = [initial_state(params, scenario, int(s), None)[0] for s in chunk]
+            z0s = [initial_state(design, scenario, int(s), None)[0] for s in chunk]
             if backend == "casadi":
-                f = _mapped_cached(params, scenario, id(scenario.heading), n, chunk.size)
+                f = _mapped(design, scenario, n, chunk.size)
                 Zs, LOGs = f(np.column_stack(z0s), np.tile(t, chunk.size)[None, :])
                 Zs = np.asarray(Zs).reshape(nz, chunk.size, n)
                 LOGs = np.asarray(LOGs).reshape(nl, chunk.size, n)
                 runs = [(Zs[:, i, :], LOGs[:, i, :]) for i in range(chunk.size)]
             else:
-                runs = _compiled_batch(params, scenario, n, z0s, t)
+                runs = _compiled_batch(design, scenario, n, z0s, t)
             for s, z0, (Z, LOG) in zip(chunk, z0s, runs, strict=True):
                 Z = Z.reshape(nz, n)
                 LOG = LOG.reshape(nl, n)
                 try:
-                    check_rollout(params, z0, Z, LOG, t, int(s))
+                    check_rollout(design, z0, Z, LOG, t, int(s))
                 except DivergenceError as exc:
                     if not skip_diverged:
                         raise
@@ -542,42 +396,15 @@ def monte_carlo(
     finally:
         bar.close()
     return MonteCarloResult(
-        seeds=np.asarray(done, dtype=int), params=params, scenario=scenario,
+        seeds=np.asarray(done, dtype=int), params=params, scenario=scenario, design=design,
         diverged=tuple(diverged), **{k: np.asarray(v, dtype=float) for k, v in rows.items()},
     )
 
 
-def percentile_band(values: np.ndarray, n_diverged: int = 0) -> tuple[float, float, float]:
-    """``(p05, median, p95)`` of ``values`` (NumPy's linear interpolation); NaN if empty.
 
-    Parameters
-    ----------
-    values : numpy.ndarray
-        Figures of the runs that completed.
-    n_diverged : int
-        Runs that diverged, counted as ``+inf`` (a diverged run's MSE is unbounded), so the
-        band is over all runs rather than over the survivors: a percentile whose order
-        statistics reach a diverged run is ``inf``.
-    """
-    vals = np.sort(np.asarray(values, dtype=float).reshape(-1))
-    if isinstance(n_diverged, bool) or not isinstance(n_diverged, (int, np.integer)) \
-            or n_diverged < 0:
-        raise ValueError(f"n_diverged must be an integer >= 0, got {n_diverged!r}")
-    total = vals.size + int(n_diverged)
-    if total == 0:
-        return (math.nan, math.nan, math.nan)
-    if n_diverged == 0:
-        return (float(np.percentile(vals, 5)), float(np.median(vals)),
-                float(np.percentile(vals, 95)))
-    band = []
-    for q in (5.0, 50.0, 95.0):
-        pos = q / 100.0 * (total - 1)
-        lo = int(math.floor(pos))
-        frac = pos - lo
-        hi = min(lo + 1, total - 1)
-        if lo >= vals.size or (frac > 0 and hi >= vals.size):
-            band.append(math.inf)
-        else:
-            band.append(float(vals[lo] + (vals[hi] - vals[lo]) * frac) if frac > 0
-                        else float(vals[lo]))
-    return band[0], band[1], band[2]
+
+__all__ = [
+    "BACKENDS", "DIVERGENCE_BOUND", "MAX_SAMPLES", "MC_CHUNK", "SIGNALS", "MonteCarloResult",
+    "SimulationResult", "check_rollout", "check_samples", "first_divergence", "initial_state",
+    "monte_carlo", "percentile_band", "simulate", "state_names",
+]

@@ -16,11 +16,12 @@ from collections.abc import Mapping
 
 import casadi as ca
 
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.params import ControllerParams
 
 
 def design_adaptation(
-    params: ControllerParams,
+    design: Design | ControllerParams,
     x: ca.SX,
     ref: ca.SX,
     A: ca.SX,
@@ -35,8 +36,8 @@ def design_adaptation(
 
     Parameters
     ----------
-    params : ControllerParams
-        The design: gains, N_w, gradient mode, plant split.
+    design : Design or ControllerParams
+        The design: gains, network, nominal model, Lyapunov candidate.
     x, ref, A, mem, theta_u : casadi.SX
         Where to evaluate the laws: state ``[psi, r]``, reference triple, weights, memory and
         error-bound weights of the caller's graph.
@@ -46,12 +47,18 @@ def design_adaptation(
         Gain overrides, possibly SX symbols (as
         :func:`srwnn.symbolic.error_dynamics.closed_loop` takes them).
     approximator : casadi.Function, optional
-        A user's ``(x, mem, A) -> (y, mem_next, dy_dA)`` network instead of the SRWNN.
+        A user's ``(x, mem, A) -> (y, mem_next, dy_dA)`` network instead of the design's.
 
     Returns
     -------
     A_dot, theta_u_dot : casadi.SX
         The rates of ``A_hat`` and ``theta_u_hat``.
+
+    Notes
+    -----
+    A gain ``lambda1 = 0`` (or ``lambda2 = 0``) switches that adaptation off. V3 divides by
+    the gain, so the law is solved with the gain kept as a symbol and the 0 put in after:
+    the rate is the gain times a finite expression, hence exactly 0.
 
     Raises
     ------
@@ -61,12 +68,22 @@ def design_adaptation(
     # imported here: the derivation builds the closed loop, whose default law is this one
     from srwnn.symbolic.law_derivation import derive_adaptation_laws
 
-    laws = derive_adaptation_laws(params, approximator=approximator, gains=gains)
+    design = as_design(design)
+    gains = dict(gains or {})
+    zeroed = {}
+    for name in ("lambda1", "lambda2"):
+        value = gains.get(name, getattr(design.params, name))
+        if isinstance(value, (int, float)) and value == 0:
+            zeroed[name] = ca.SX.sym(name)
+            gains[name] = zeroed[name]
+    laws = derive_adaptation_laws(design, approximator=approximator, gains=gains or None)
     f = laws.function()
     args = [x, ref, A, mem, theta_u]
     if laws.closed.symbols.dmem_dA is not None:
         args.append(dmem_dA)
     free = [v for v in laws.closed.gains.values() if isinstance(v, ca.SX)]
+    # a switched-off gain is a free input of the law; 0 goes in there
+    free = [ca.SX(0) if any(v is z for z in zeroed.values()) else v for v in free]
     A_dot, theta_u_dot = f(*args, *free)
     return A_dot, theta_u_dot
 

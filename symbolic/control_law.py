@@ -7,8 +7,6 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.plant import YawModel
-
 
 @dataclass(frozen=True)
 class ControlLaw:
@@ -69,8 +67,10 @@ def backstepping_law(
     k1: object,
     k2: object,
     beta: object,
-    nominal: YawModel,
+    F_bar: object,
+    B_bar: object,
     delta_max: float = math.inf,
+    wrap: bool = False,
 ) -> ControlLaw:
     """Build the SRWNN adaptive backstepping law, eqs. (12)-(14) and (24).
 
@@ -90,10 +90,14 @@ def backstepping_law(
         Estimate ``theta_u_hat`` (3) of the error-bound weights.
     k1, k2, beta : float or casadi.SX
         Gains; symbols are allowed so proofs can keep them free.
-    nominal : YawModel
-        The known model F_bar, B_bar.
+    F_bar, B_bar : casadi.SX
+        The known drift and rudder gain of eq. (5) at the measured state (the design's
+        ``plant.nominal_F(x)``, ``plant.nominal_B(x)``).
     delta_max : float
         Rudder limit (rad); ``inf`` for none.
+    wrap : bool
+        Wrap the heading error E1 to (-pi, pi] (a real compass); the paper's plant keeps
+        the unwrapped error of eq. (12).
 
     Returns
     -------
@@ -101,6 +105,8 @@ def backstepping_law(
     """
     psi_d, dpsi_d, ddpsi_d = ref[0], ref[1], ref[2]
     E1 = x[0] - psi_d  # eq. (12)
+    if wrap:  # the shortest turn: atan2 of the error's sine and cosine
+        E1 = ca.atan2(ca.sin(E1), ca.cos(E1))
     E1_dot = x[1] - dpsi_d  # eq. (13), v = x2
     s = -k1 * E1 + dpsi_d  # eq. (14)
     E2 = x[1] - s
@@ -108,8 +114,8 @@ def backstepping_law(
     delta_u_hat = ca.dot(theta_u, Lambda_u)
     robust = delta_u_hat * boundary_layer(E2, beta)
     delta_unsat = (  # eq. (24), nominal F_bar, B_bar and psi_d_ddot
-        -nominal.F(x[1]) - omega_hat - robust - k1 * E1_dot + ddpsi_d - k2 * E2 - E1
-    ) / nominal.b
+        -F_bar - omega_hat - robust - k1 * E1_dot + ddpsi_d - k2 * E2 - E1
+    ) / B_bar
     return ControlLaw(
         E1=E1, E1_dot=E1_dot, s=s, E2=E2, Lambda_u=Lambda_u, delta_u_hat=delta_u_hat,
         robust=robust, delta_unsat=delta_unsat, delta=saturate(delta_unsat, delta_max),

@@ -8,16 +8,12 @@ import casadi as ca
 
 from srwnn.symbolic.adaptation import design_adaptation, sampled_update
 from srwnn.symbolic.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.design import N_HEADING, N_THETA_U, Design, as_design, is_recurrent
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import split_plant
-from srwnn.symbolic.wavelet_network import (
-    ParameterLayout,
-    recurrent_sensitivity,
-    srwnn_expressions,
-)
+from srwnn.symbolic.wavelet_network import ParameterLayout, recurrent_sensitivity
 
-#: Number of SRWNN inputs of the yaw controller: x = (x1, x2) = (psi, r), Section III.
-N_INPUTS = 2
+#: Number of measured signals of the yaw controller: x = (x1, x2) = (psi, r), Section III.
+N_INPUTS = N_HEADING
 
 
 @dataclass(frozen=True)
@@ -53,31 +49,46 @@ class ControllerGraph:
 
 def controller_layout(params: ControllerParams) -> ParameterLayout:
     """The SRWNN parameter layout of the yaw controller (2 inputs, ``params.n_wavelets``)."""
+    if isinstance(params, Design):
+        params = params.params
     return ParameterLayout(N_INPUTS, params.n_wavelets)
 
 
-def controller_symbols(params: ControllerParams) -> ControllerSymbols:
-    """Fresh input symbols for the controller of ``params``."""
-    layout = controller_layout(params)
-    recurrent = params.gradient == "recurrent"
+def controller_symbols(design: Design | ControllerParams) -> ControllerSymbols:
+    """Fresh input symbols for the controller of ``design``."""
+    design = as_design(design)
+    net = design.network
+    recurrent = is_recurrent(design)
     return ControllerSymbols(
         x=ca.SX.sym("x", N_INPUTS),
         ref=ca.SX.sym("ref", 3),
-        A=ca.SX.sym("A", layout.size),
-        mem=ca.SX.sym("mem", layout.n_pairs),
-        theta_u=ca.SX.sym("theta_u", 3),
-        dmem_dA=ca.SX.sym("dmem_dA", layout.n_pairs, layout.size) if recurrent else None,
+        A=ca.SX.sym("A", net.n_A),
+        mem=ca.SX.sym("mem", net.n_mem),
+        theta_u=ca.SX.sym("theta_u", N_THETA_U),
+        dmem_dA=ca.SX.sym("dmem_dA", net.n_mem, net.n_A) if recurrent else None,
     )
 
 
+def network_signals(design: Design, x: ca.SX, ref: ca.SX, mem: ca.SX, A: ca.SX
+                    ) -> tuple[ca.SX, ca.SX]:
+    """The network's output ``Omega_hat`` and next memory at the measured ``x``.
+
+    The design's input map chooses what feeds the network (``(psi, r)`` for the paper).
+    """
+    net = design.network
+    y, mem_next, _ = net.function(net.inputs(x, ref), mem, A)
+    return y, mem_next
+
+
 def controller_graph(
-    params: ControllerParams, symbols: ControllerSymbols | None = None
+    design: Design | ControllerParams, symbols: ControllerSymbols | None = None
 ) -> ControllerGraph:
-    """Build the controller's signals: SRWNN observer, eq. (24), eqs. (25)-(26).
+    """Build the controller's signals: network observer, eq. (24), eqs. (25)-(26).
 
     Parameters
     ----------
-    params : ControllerParams
+    design : Design or ControllerParams
+        A bare ControllerParams means ``paper_design`` with those params.
     symbols : ControllerSymbols, optional
         Input symbols; fresh ones by default.
 
@@ -85,10 +96,10 @@ def controller_graph(
     -------
     ControllerGraph
     """
-    sym = controller_symbols(params) if symbols is None else symbols
-    layout = controller_layout(params)
-    nominal = split_plant(params.plant_split).nominal
-    omega_hat, mem_next = srwnn_expressions(sym.x, sym.mem, sym.A, layout)
+    design = as_design(design)
+    params = design.params
+    sym = controller_symbols(design) if symbols is None else symbols
+    omega_hat, mem_next = network_signals(design, sym.x, sym.ref, sym.mem, sym.A)
     if sym.dmem_dA is None:
         domega_dA = ca.jacobian(omega_hat, sym.A).T
         dmem_dA_next = None
@@ -98,11 +109,12 @@ def controller_graph(
         )
     law = backstepping_law(
         sym.x, sym.ref, omega_hat, sym.theta_u,
-        k1=params.k1, k2=params.k2, beta=params.beta, nominal=nominal,
-        delta_max=params.delta_max,
+        k1=params.k1, k2=params.k2, beta=params.beta,
+        F_bar=design.plant.nominal_F(sym.x), B_bar=design.plant.nominal_B(sym.x),
+        delta_max=params.delta_max, wrap=design.plant.wrap_heading,
     )
     A_dot, theta_u_dot = design_adaptation(  # eqs. (25)-(26), derived from V3
-        params, sym.x, sym.ref, sym.A, sym.mem, sym.theta_u, sym.dmem_dA
+        design, sym.x, sym.ref, sym.A, sym.mem, sym.theta_u, sym.dmem_dA
     )
     return ControllerGraph(
         symbols=sym, law=law, omega_hat=omega_hat, domega_dA=domega_dA, mem_next=mem_next,
@@ -110,6 +122,13 @@ def controller_graph(
         A_next=sampled_update(sym.A, A_dot, params.T),
         theta_u_next=sampled_update(sym.theta_u, theta_u_dot, params.T),
     )
+
+
+def _design_arg(design: object) -> Design:
+    """``as_design`` for the public Function builders (a clear error for a wrong type)."""
+    if design is not None and not isinstance(design, (Design, ControllerParams)):
+        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
+    return as_design(design)
 
 
 def _inputs(g: ControllerGraph) -> tuple[list[ca.SX], list[str]]:
@@ -132,7 +151,7 @@ def _function(name: str, g: ControllerGraph, outputs: dict[str, ca.SX]) -> ca.Fu
     return ca.Function(name, syms, exprs, names, list(outputs))
 
 
-def controller_step_function(params: ControllerParams | None = None) -> ca.Function:
+def controller_step_function(design: Design | ControllerParams | None = None) -> ca.Function:
     """Return one sample of the discrete controller as a CasADi Function.
 
     At sample ``n`` the controller reads ``x``, evaluates the SRWNN with the stored memory,
@@ -141,8 +160,8 @@ def controller_step_function(params: ControllerParams | None = None) -> ca.Funct
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Defaults to Section IV / Table 1.
+    design : Design or ControllerParams, optional
+        Defaults to ``paper_design()`` (Section IV / Table 1).
 
     Returns
     -------
@@ -152,14 +171,14 @@ def controller_step_function(params: ControllerParams | None = None) -> ca.Funct
         gradient mode the memory sensitivity ``dmem_dA`` is a sixth input and
         ``dmem_dA_next`` a fifth output.
     """
-    params = ControllerParams() if params is None else params
-    g = controller_graph(params)
+    g = controller_graph(_design_arg(design))
     return _function("srwnn_controller_step", g, {
         "delta": g.law.delta, "A_next": g.A_next, "mem_next": g.mem_next,
         "theta_u_next": g.theta_u_next})
 
 
-def controller_rates_function(params: ControllerParams | None = None) -> ca.Function:
+def controller_rates_function(design: Design | ControllerParams | None = None
+                              ) -> ca.Function:
     """Return the continuous-time controller (for verification) as a CasADi Function.
 
     Returns
@@ -170,8 +189,7 @@ def controller_rates_function(params: ControllerParams | None = None) -> ca.Func
         discrete delay by construction; a continuous-time integrator feeds ``mem_next`` back
         at its own step. The recurrent mode adds ``dmem_dA`` / ``dmem_dA_next``.
     """
-    params = ControllerParams() if params is None else params
-    g = controller_graph(params)
+    g = controller_graph(_design_arg(design))
     return _function("srwnn_controller_rates", g, {
         "delta": g.law.delta, "A_dot": g.A_dot, "theta_u_dot": g.theta_u_dot,
         "mem_next": g.mem_next})

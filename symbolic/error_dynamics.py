@@ -27,14 +27,10 @@ import casadi as ca
 from srwnn.symbolic.adaptation import design_adaptation
 from srwnn.symbolic.control_law import ControlLaw, backstepping_law
 from srwnn.symbolic.controller import N_INPUTS
-from srwnn.symbolic.lyapunov import v1, v2, v3
+from srwnn.symbolic.design import N_THETA_U, Approximator, Design, as_design, is_recurrent
+from srwnn.symbolic.lyapunov import v1, v2
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import YawModel, split_plant
-from srwnn.symbolic.wavelet_network import (
-    ParameterLayout,
-    recurrent_sensitivity,
-    srwnn_expressions,
-)
+from srwnn.symbolic.wavelet_network import recurrent_sensitivity
 
 #: Names of the gains that may be given as CasADi symbols.
 GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
@@ -82,8 +78,10 @@ class ClosedLoop:
     symbols : ClosedLoopSymbols
     gains : dict
         ``k1, k2, lambda1, lambda2, beta`` as used (floats or SX symbols).
-    nominal : YawModel
-        F_bar, B_bar of the control law.
+    design : Design
+        The design the loop was built from (with a given approximator folded in).
+    F_bar, B_bar : casadi.SX
+        The nominal model of the control law at the measured state.
     law : ControlLaw
         Eq. (24) and its signals (E1, E2, Lambda_u, delta_u_hat, ...).
     omega_hat, domega_dA : casadi.SX
@@ -112,7 +110,9 @@ class ClosedLoop:
 
     symbols: ClosedLoopSymbols
     gains: dict[str, object]
-    nominal: YawModel
+    design: Design
+    F_bar: ca.SX
+    B_bar: ca.SX
     law: ControlLaw
     omega_hat: ca.SX
     domega_dA: ca.SX
@@ -154,7 +154,9 @@ def symbolic_gains(names: tuple[str, ...] = GAIN_NAMES) -> dict[str, ca.SX]:
     return {name: ca.SX.sym(name) for name in names}
 
 
-def _resolve_gains(params: ControllerParams, gains: Mapping[str, object] | None) -> dict:
+def _resolve_gains(params: ControllerParams | Design, gains: Mapping[str, object] | None) -> dict:
+    if isinstance(params, Design):
+        params = params.params
     out: dict[str, object] = {name: getattr(params, name) for name in GAIN_NAMES}
     for name, value in (gains or {}).items():
         if name not in GAIN_NAMES:
@@ -192,8 +194,18 @@ def approximator_layout_sizes(approximator: ca.Function) -> tuple[int, int, int]
     return n_x, n_mem, n_A
 
 
+def _with_approximator(design: Design, approximator: object) -> Design:
+    """Fold an ``approximator`` argument (a Function or an Approximator) into the design."""
+    if approximator is None:
+        return design
+    if isinstance(approximator, ca.Function):
+        approximator_layout_sizes(approximator)
+        approximator = Approximator(approximator, name=approximator.name())
+    return design.replace(approximator=approximator)
+
+
 def closed_loop(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     *,
     gains: Mapping[str, object] | None = None,
     approximator: ca.Function | None = None,
@@ -206,13 +218,14 @@ def closed_loop(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Design (Table 1 by default): gains, N_w, gradient mode, plant split.
+    params : Design or ControllerParams, optional
+        The design (``paper_design()`` by default; a bare ControllerParams means the paper's
+        design with those params): gains, network, nominal model, Lyapunov candidate.
     gains : mapping, optional
         Overrides for ``k1, k2, lambda1, lambda2, beta``; values may be SX symbols
         (:func:`symbolic_gains`) so that a proof covers every value. ``beta`` as the number
         0 gives the ``sign(E2)`` robust term.
-    approximator : casadi.Function, optional
+    approximator : casadi.Function or Approximator, optional
         Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network observing Omega; the SRWNN of
         ``params`` by default (in the recurrent mode the memory sensitivity ``dmem_dA`` is
         an extra free symbol, held like the memory). Its ``dy_dA`` feeds the adaptation
@@ -242,56 +255,53 @@ def closed_loop(
     samples it is held, so its rate is zero here (as is ``dmem_dA``'s). The reference's third
     derivative never enters: E1, E2 depend on ``psi_d`` and ``psi_d_dot`` only.
     """
-    params = ControllerParams() if params is None else params
+    design = _with_approximator(as_design(params), approximator)
+    params = design.params
     g = _resolve_gains(params, gains)
-    nominal = split_plant(params.plant_split).nominal
-    recurrent = approximator is None and params.gradient == "recurrent"
-    if approximator is None:
-        layout = ParameterLayout(N_INPUTS, params.n_wavelets)
-        n_mem, n_A = layout.n_pairs, layout.size
-    else:
-        _, n_mem, n_A = approximator_layout_sizes(approximator)
+    net = design.network
+    recurrent = is_recurrent(design)
+    n_mem, n_A = net.n_mem, net.n_A
     sym = ClosedLoopSymbols(
         x=ca.SX.sym("x", N_INPUTS),
         ref=ca.SX.sym("ref", 3),
         A_hat=ca.SX.sym("A_hat", n_A),
         mem=ca.SX.sym("mem", n_mem),
-        theta_u_hat=ca.SX.sym("theta_u_hat", 3),
+        theta_u_hat=ca.SX.sym("theta_u_hat", N_THETA_U),
         A_star=ca.SX.sym("A_star", n_A),
-        theta_u_star=ca.SX.sym("theta_u_star", 3),
+        theta_u_star=ca.SX.sym("theta_u_star", N_THETA_U),
         alpha=ca.SX.sym("alpha"),
         dmem_dA=ca.SX.sym("dmem_dA", n_mem, n_A) if recurrent else None,
     )
-    if approximator is None:
-        omega_hat, mem_next = srwnn_expressions(sym.x, sym.mem, sym.A_hat, layout)
-        if recurrent:
-            domega_dA, _ = recurrent_sensitivity(
-                omega_hat, mem_next, sym.mem, sym.A_hat, sym.dmem_dA
-            )
-        else:
-            domega_dA = ca.jacobian(omega_hat, sym.A_hat).T
+    omega_hat, mem_next, own_grad = net.function(net.inputs(sym.x, sym.ref), sym.mem,
+                                                 sym.A_hat)
+    if recurrent:
+        taylor, _ = recurrent_sensitivity(omega_hat, mem_next, sym.mem, sym.A_hat,
+                                          sym.dmem_dA)
     else:
-        omega_hat, _, domega_dA = approximator(sym.x, sym.mem, sym.A_hat)
-        domega_dA = ca.reshape(domega_dA, n_A, 1)
-    # eq. (22) expands Omega* around A_hat with dOmega_hat/dA_hat: differentiate a user's
-    # network here rather than trust its dy_dA output, which only the adaptation law uses,
-    # so that a wrong dy_dA leaves A_tilde terms in V3_dot (the SRWNN's gradient is AD
-    # already; in the recurrent mode it is the total derivative, docs/paper-notes.md 6)
-    taylor = domega_dA if approximator is None else ca.jacobian(omega_hat, sym.A_hat).T
+        taylor = ca.jacobian(omega_hat, sym.A_hat).T
+    # eq. (22) expands Omega* around A_hat with dOmega_hat/dA_hat: differentiate the
+    # network here rather than trust a user's dy_dA output, which only the adaptation hook
+    # is given, so that a wrong dy_dA leaves A_tilde terms in V3_dot (in the recurrent mode
+    # the expansion uses the total derivative, docs/paper-notes.md 6)
+    domega_dA = taylor if (design.is_srwnn or recurrent) else ca.reshape(own_grad, n_A, 1)
+    F_bar = design.plant.nominal_F(sym.x)
+    B_bar = design.plant.nominal_B(sym.x)
+    lyapunov = design.lyapunov if lyapunov is None else lyapunov
 
     law = backstepping_law(
         sym.x, sym.ref, omega_hat, sym.theta_u_hat, k1=g["k1"], k2=g["k2"], beta=g["beta"],
-        nominal=nominal, delta_max=params.delta_max if saturated else math.inf,
+        F_bar=F_bar, B_bar=B_bar, delta_max=params.delta_max if saturated else math.inf,
+        wrap=design.plant.wrap_heading,
     )
     delta = law.delta if held_delta is None else held_delta
     A_tilde = sym.A_star - sym.A_hat
     theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
     omega = omega_hat + ca.dot(A_tilde, taylor) + sym.alpha  # eq. (22)
-    x_dot = ca.vertcat(sym.x[1], nominal.F(sym.x[1]) + nominal.b * delta + omega)  # eq. (11)
+    x_dot = ca.vertcat(sym.x[1], F_bar + B_bar * delta + omega)  # eq. (11)
     if adaptation is None:  # the design's laws, derived from V3 (eq. 27)
         A_hat_dot, theta_u_hat_dot = design_adaptation(
-            params, sym.x, sym.ref, sym.A_hat, sym.mem, sym.theta_u_hat, sym.dmem_dA,
-            gains=gains, approximator=approximator,
+            design, sym.x, sym.ref, sym.A_hat, sym.mem, sym.theta_u_hat, sym.dmem_dA,
+            gains=gains,
         )
     else:
         A_hat_dot, theta_u_hat_dot = adaptation(
@@ -309,11 +319,12 @@ def closed_loop(
 
     V1 = v1(law.E1)
     V2 = v2(law.E1, law.E2)
-    V3 = (lyapunov or v3)(
+    V3 = lyapunov(
         law.E1, law.E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"]
     )
     return ClosedLoop(
-        symbols=sym, gains=g, nominal=nominal, law=law, omega_hat=omega_hat,
+        symbols=sym, gains=g, design=design, F_bar=F_bar, B_bar=B_bar, law=law,
+        omega_hat=omega_hat,
         domega_dA=domega_dA, omega=omega, delta=delta, x_dot=x_dot, A_hat_dot=A_hat_dot,
         theta_u_hat_dot=theta_u_hat_dot, E1=law.E1, E2=law.E2, A_tilde=A_tilde,
         theta_u_tilde=theta_u_tilde, E1_dot=rate(law.E1), E2_dot=rate(law.E2),

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.error_dynamics import ClosedLoop, LyapunovCandidate, closed_loop
 from srwnn.symbolic.errors import SrwnnError
 from srwnn.symbolic.params import ControllerParams
@@ -94,7 +95,7 @@ def _solve_affine(coef: ca.SX, unknown: ca.SX, what: str) -> ca.SX:
 
 
 def derive_adaptation_laws(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     *,
     lyapunov: LyapunovCandidate | None = None,
     approximator: ca.Function | None = None,
@@ -104,13 +105,14 @@ def derive_adaptation_laws(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Design (Table 1 by default).
+    params : Design or ControllerParams, optional
+        The design (``paper_design()`` by default; a bare ControllerParams is the paper's
+        design with those params).
     lyapunov : callable, optional
-        ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; eq. (27) by default.
+        ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; the design's
+        (eq. 27 by default).
     approximator : casadi.Function, optional
-        Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network; the SRWNN of ``params`` by
-        default.
+        Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network; the design's by default.
     gains : mapping, optional
         Gain overrides, possibly SX symbols (see :func:`closed_loop`).
 
@@ -124,7 +126,7 @@ def derive_adaptation_laws(
         If the candidate leaves no unique rate (e.g. it has no A_tilde term), if the law
         would need the unknown A* or theta_u*, or if V_dot is not affine in alpha.
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
     holder: dict[str, ca.SX] = {}
 
     def unknown_rates(grad, E2, lam, *, lambda1, lambda2):

@@ -11,11 +11,23 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 GRADIENT_MODES = ("truncated", "recurrent")
 PLANT_SPLITS = ("linear", "exact", "zero")
 
 
+#: Largest number of wavelets a design may have: the generated C grows linearly and the
+#: compile at N_w = 64 takes about 4 s; past this a typo (``--wavelets 100000``) would hang.
+MAX_WAVELETS = 256
+
+#: Largest rudder limit accepted (rad): 90 deg; a larger one is not a rudder.
+MAX_DELTA_MAX = math.pi / 2
+
+
 def _require_finite(name: str, value: object) -> float:
+    if isinstance(value, np.generic) and not isinstance(value, np.bool_):
+        value = value.item()
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"{name} must be a real number, got {value!r}")
     value = float(value)
@@ -44,8 +56,21 @@ def require_positive(name: str, value: object) -> float:
     return value
 
 
+def require_nonnegative(name: str, value: object) -> float:
+    """Return ``value`` as a finite float >= 0, or raise ``ValueError`` naming ``name``."""
+    value = _require_finite(name, value)
+    if value < 0.0:
+        raise ValueError(f"{name} must be >= 0, got {value!r}")
+    return value
+
+
 def require_count(name: str, value: object) -> int:
-    """Return ``value`` as an int >= 1, or raise ``ValueError`` naming ``name``."""
+    """Return ``value`` as an int >= 1, or raise ``ValueError`` naming ``name``.
+
+    NumPy integers are accepted; bools and floats are not.
+    """
+    if isinstance(value, np.integer):
+        value = int(value)
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
         raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
     return int(value)
@@ -60,18 +85,19 @@ class ControllerParams:
     k1, k2 : float
         Backstepping gains K1 (eq. 14) and K2 (eq. 24), > 0.
     lambda1 : float
-        Adaptation gain of the SRWNN weights (eq. 25), > 0.
+        Adaptation gain of the SRWNN weights (eq. 25), >= 0; 0 switches that adaptation off
+        (the weights stay at their initial values, a standard ablation).
     lambda2 : float
-        Adaptation gain of the error-bound estimate (eq. 26), > 0.
+        Adaptation gain of the error-bound estimate (eq. 26), >= 0; 0 switches it off.
     beta : float
         Boundary-layer width of the robust term (eq. 24, Remark 1), >= 0. ``beta = 0`` turns
         the term into ``delta_u_hat * sign(E2)``.
     T : float
         Sampling period of the discrete controller, seconds, > 0.
     delta_max : float
-        Rudder limit, radians, > 0; ``math.inf`` disables saturation.
+        Rudder limit, radians, in (0, pi/2]; ``math.inf`` disables saturation.
     n_wavelets : int
-        Number of wavelets N_w of the SRWNN, >= 1 (Table 1: 1).
+        Number of wavelets N_w of the SRWNN, in [1, :data:`MAX_WAVELETS`] (Table 1: 1).
     gradient : {"truncated", "recurrent"}
         How dOmega_hat/dA_hat is formed: ``"truncated"`` holds the self-feedback memory
         constant (the paper's), ``"recurrent"`` carries d(mem)/dA (real-time recurrent
@@ -98,19 +124,29 @@ class ControllerParams:
     plant_split: str = "linear"
 
     def __post_init__(self) -> None:
-        for name in ("k1", "k2", "lambda1", "lambda2", "T"):
+        for name in ("k1", "k2", "T"):
             object.__setattr__(self, name, require_positive(name, getattr(self, name)))
+        for name in ("lambda1", "lambda2"):
+            object.__setattr__(self, name, require_nonnegative(name, getattr(self, name)))
         beta = _require_finite("beta", self.beta)
         if beta < 0.0:
             raise ValueError(f"beta must be >= 0, got {beta!r}")
         object.__setattr__(self, "beta", beta)
         dmax = self.delta_max
+        if isinstance(dmax, np.floating):
+            dmax = float(dmax)
         if isinstance(dmax, bool) or not isinstance(dmax, (int, float)) or math.isnan(dmax):
             raise ValueError(f"delta_max must be a positive number or inf, got {dmax!r}")
         if dmax <= 0.0:
             raise ValueError(f"delta_max must be positive, got {dmax!r}")
+        if math.isfinite(dmax) and dmax > MAX_DELTA_MAX:
+            raise ValueError(
+                f"delta_max must be at most pi/2 rad (90 deg) or inf, got {dmax!r}")
         object.__setattr__(self, "delta_max", float(dmax))
         object.__setattr__(self, "n_wavelets", require_count("n_wavelets", self.n_wavelets))
+        if self.n_wavelets > MAX_WAVELETS:
+            raise ValueError(
+                f"n_wavelets must be at most {MAX_WAVELETS}, got {self.n_wavelets!r}")
         if self.gradient not in GRADIENT_MODES:
             raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {self.gradient!r}")
         if self.plant_split not in PLANT_SPLITS:

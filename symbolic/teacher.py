@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 
 from srwnn.symbolic.controller import controller_layout
+from srwnn.symbolic.design import PlantModel, as_design
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plant import YawModel, split_plant
 from srwnn.symbolic.wavelet_network import ParameterLayout, srwnn_expressions
@@ -83,6 +84,22 @@ class TeacherPlant:
         """``Omega = Omega_hat(x | A*) + d_r`` (eq. 5 with dF = dB = 0 beyond the teacher)."""
         return self.omega(x) + d_r
 
+    def plant_model(self) -> PlantModel:
+        """This plant as a :class:`srwnn.symbolic.design.PlantModel` (what rollouts take)."""
+        x = ca.SX.sym("x", 2)
+        delta = ca.SX.sym("delta")
+        t = ca.SX.sym("t")
+        rhs = ca.Function("teacher_rhs", [x, delta, t], [self.rhs(x, delta)],
+                          ["x", "delta", "t"], ["x_dot"])
+        heading = ca.Function("heading", [x], [x], ["x"], ["heading"])
+        nominal_F = ca.Function("nominal_F", [x], [self.nominal.F(x[1])], ["heading"],
+                                ["F_bar"])
+        nominal_B = ca.Function("nominal_B", [x], [ca.SX(self.nominal.b)], ["heading"],
+                                ["B_bar"])
+        return PlantModel(rhs=rhs, heading=heading, nominal_F=nominal_F, nominal_B=nominal_B,
+                          x0=(0.0, 0.0), name="teacher", disturbance_input=(0.0, 1.0),
+                          heading_index=(0, 1))
+
 
 def teacher_plant(params: ControllerParams, A_star: object) -> TeacherPlant:
     """The matched-case plant for the controller of ``params``.
@@ -99,8 +116,11 @@ def teacher_plant(params: ControllerParams, A_star: object) -> TeacherPlant:
     -------
     TeacherPlant
     """
-    nominal = split_plant(params.plant_split).nominal
-    layout = controller_layout(params)
+    design = as_design(params)
+    if not design.is_srwnn or design.plant.n_states != 2:
+        raise ValueError("teacher_plant needs a design with the SRWNN on the yaw plant")
+    nominal = split_plant(design.params.plant_split).nominal
+    layout = controller_layout(design.params)
     return TeacherPlant(nominal, tuple(np.asarray(A_star, dtype=float).reshape(-1)), layout)
 
 

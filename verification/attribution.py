@@ -134,14 +134,13 @@ def _saturation(params: ControllerParams) -> AttributionTerm:
     s = held.symbols
     syms, names = s.inputs()
     slope = ca.jacobian(held.vdot3, u)
-    nominal_b = held.nominal.b
     sat_cl = closed_loop(params, saturated=True)
     unsat_cl = closed_loop(params)
     f_sat = sat_cl.function(("vdot3", "E2", "delta"))
     f_uns = unsat_cl.function(("vdot3", "E2", "delta"))
-    f_slope = ca.Function("s", [*syms, u], [slope, held.E2])
+    f_slope = ca.Function("s", [*syms, u], [slope, held.E2, held.B_bar])
     vals = _state(unsat_cl, 13, E2_target=-3.0)
-    sl, E2v = (float(v) for v in f_slope(*vals, 0.0))
+    sl, E2v, nominal_b = (float(v) for v in f_slope(*vals, 0.0))
     vs, _, d_sat = (float(v) for v in f_sat(*vals))
     vu, _, d_uns = (float(v) for v in f_uns(*vals))
     active = params.saturated

@@ -36,11 +36,11 @@ import numpy as np
 
 from srwnn.numeric.continuous import Trajectory, rollout
 from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.rollout import state_layout
+from srwnn.numeric.rollout import active_disturbance, state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
+from srwnn.symbolic.design import as_design, evaluate_disturbance
 from srwnn.symbolic.error_dynamics import closed_loop, vdot3_bound_function, vdot3_function
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import paper_disturbance
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 from srwnn.symbolic.teacher import TeacherPlant, taylor_remainder, teacher_plant
@@ -105,7 +105,8 @@ def _signals_function(params: ControllerParams, scenario: Scenario, plant: objec
                         [g.omega_hat, g.domega_dA, g.law.E1, g.law.E2, g.law.delta_u_hat,
                          g.law.Lambda_u])
     omega_hat, dOdA, E1, E2, du_hat, lam = inner(x, ref, A, mem, th)
-    d_r = paper_disturbance(t, x[1]) if scenario.disturbance else 0
+    design = as_design(params)
+    d_r = evaluate_disturbance(active_disturbance(design, scenario), t, x, design.plant.heading)
     alpha = taylor_remainder(plant.uncertainty(x, 0, d_r), omega_hat, dOdA, A, A_star)
     V, Vdot = vdot3_function(params)(x, ref, A, mem, th, A_star, th_star, alpha)
     out = ca.vertcat(V, Vdot, alpha, E1, E2, du_hat, lam)

@@ -29,7 +29,7 @@ def test_simulate_takes_the_design_from_options(capsys):
     ("argv", "needle"),
     [
         (["simulate", "--k1", "-2"], "k1"),
-        (["simulate", "--lambda2", "0"], "lambda2"),
+        (["simulate", "--lambda2", "-1"], "lambda2"),
         (["simulate", "--period", "nan"], "T"),
         (["simulate", "--beta", "-0.1"], "beta"),
         (["simulate", "--delta-max", "0"], "delta_max"),

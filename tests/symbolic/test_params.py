@@ -16,7 +16,7 @@ def test_defaults_are_section_iv_and_table_1():
 @pytest.mark.parametrize(
     ("field", "value"),
     [
-        ("k1", 0.0), ("k1", -0.5), ("k2", -1.0), ("lambda1", 0.0), ("lambda2", -0.01),
+        ("k1", 0.0), ("k1", -0.5), ("k2", -1.0), ("lambda1", -1e-3), ("lambda2", -0.01),
         ("T", 0.0), ("T", -0.1), ("beta", -0.1), ("delta_max", 0.0), ("delta_max", -1.0),
         ("n_wavelets", 0), ("n_wavelets", 1.5), ("k1", math.nan), ("k2", math.inf),
         ("beta", math.inf), ("delta_max", math.nan), ("lambda1", "0.1"), ("k1", True),

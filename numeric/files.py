@@ -1,0 +1,86 @@
+"""The one file guard: refuse to overwrite unless asked, write atomically, strict JSON.
+
+Every writer of srwnn (results, CSV, figures, the C package, the derivation, the report)
+goes through these, so that no output is overwritten silently, a full disk or an interrupted
+run never leaves a truncated file (a temporary file in the same folder is renamed over the
+target), and JSON output never holds ``NaN`` or ``Infinity`` (they are written as ``null``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+
+def refuse_overwrite(path: str | Path, overwrite: bool, *, hint: str = "overwrite=True"
+                     ) -> Path:
+    """Return ``path``; raise ``FileExistsError`` if it exists and ``overwrite`` is false."""
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise FileExistsError(f"{path} exists; pass {hint} to replace it")
+    return path
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path, *, overwrite: bool = True, hint: str = "overwrite=True"
+                ) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it over ``path`` when the block ends.
+
+    On an exception the temporary file is removed and ``path`` is left as it was.
+    """
+    path = refuse_overwrite(path, overwrite, hint=hint)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        yield tmp_path
+        os.replace(tmp_path, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp_path.unlink()
+        raise
+
+
+def atomic_write_text(path: str | Path, text: str, *, overwrite: bool = False,
+                      hint: str = "overwrite=True") -> Path:
+    """Write ``text`` to ``path`` atomically (refusing an existing file unless ``overwrite``)."""
+    path = Path(path)
+    with atomic_path(path, overwrite=overwrite, hint=hint) as tmp:
+        with open(tmp, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+    return path
+
+
+def strict(obj: object) -> object:
+    """``obj`` with every non-finite float replaced by ``None`` and NumPy scalars unboxed."""
+    if isinstance(obj, dict):
+        return {str(k): strict(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return strict(obj.tolist())
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def json_text(obj: object, *, indent: int | None = 1) -> str:
+    """Strict JSON (no NaN, no Infinity: they become ``null``), newline-terminated."""
+    return json.dumps(strict(obj), indent=indent, allow_nan=False) + "\n"
+
+
+def write_json(path: str | Path, obj: object, *, overwrite: bool = False,
+               hint: str = "overwrite=True") -> Path:
+    """Write strict JSON atomically."""
+    return atomic_write_text(path, json_text(obj), overwrite=overwrite, hint=hint)

@@ -1,0 +1,129 @@
+"""The one layout of the closed-loop state vector ``z`` and the start state of a run.
+
+``z = [x (plant, n), A (n_A), mem (n_mem), theta_u (3), vec(dmem_dA)]``; the last part only in
+the recurrent gradient mode (column-major, as CasADi's ``vec``). Every consumer (the CasADi
+rollout, the compiled C, python-control, the trajectory checks) slices ``z`` through this.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from srwnn.symbolic.design import N_THETA_U, Design, as_design, is_recurrent
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """Where each part of the closed-loop state vector ``z`` sits.
+
+    Parameters
+    ----------
+    n_A, n_mem : int
+        Sizes of the network's weights and memory.
+    recurrent : bool
+        Whether ``vec(dmem_dA)`` is carried.
+    n_x : int
+        Size of the plant state (2 for the yaw plant ``[psi, r]``).
+    """
+
+    n_A: int
+    n_mem: int
+    recurrent: bool
+    n_x: int = 2
+
+    @property
+    def slices(self) -> dict[str, slice]:
+        """Slice of ``z`` per part."""
+        i = self.n_x
+        out = {"x": slice(0, i), "A": slice(i, i + self.n_A)}
+        i += self.n_A
+        out["mem"] = slice(i, i + self.n_mem)
+        i += self.n_mem
+        out["theta_u"] = slice(i, i + N_THETA_U)
+        i += N_THETA_U
+        if self.recurrent:
+            out["dmem_dA"] = slice(i, i + self.n_mem * self.n_A)
+            i += self.n_mem * self.n_A
+        return out
+
+    @property
+    def size(self) -> int:
+        """Length of ``z``."""
+        return max(sl.stop for sl in self.slices.values())
+
+    def pack(
+        self, x: np.ndarray, A: np.ndarray, mem: np.ndarray | None = None,
+        theta_u: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Assemble ``z`` (zero memory, zero sensitivity and zero theta_u by default).
+
+        Raises
+        ------
+        ValueError
+            If a part has the wrong length (never broadcast) or is not finite.
+        """
+        z = np.zeros(self.size)
+        sl = self.slices
+        for key, val in (("x", x), ("A", A), ("mem", mem), ("theta_u", theta_u)):
+            if val is None:
+                continue
+            arr = np.asarray(val, dtype=float).reshape(-1)
+            if arr.size != sl[key].stop - sl[key].start:
+                raise ValueError(
+                    f"{key} must have {sl[key].stop - sl[key].start} entries, got {arr.size}"
+                )
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"{key} must be finite, got {arr.tolist()!r}")
+            z[sl[key]] = arr
+        return z
+
+    def unpack(self, z: ca.SX) -> list[ca.SX]:
+        """Split a symbolic ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix)."""
+        s = self.slices
+        parts = [z[s["x"]], z[s["A"]], z[s["mem"]], z[s["theta_u"]]]
+        if self.recurrent:
+            parts.append(ca.reshape(z[s["dmem_dA"]], self.n_mem, self.n_A))
+        return parts
+
+
+def state_layout(design: Design | object) -> StateLayout:
+    """The closed-loop state layout of ``design`` (a Design or a bare ControllerParams)."""
+    design = as_design(design)
+    net = design.network
+    return StateLayout(net.n_A, net.n_mem, is_recurrent(design), design.plant.n_states)
+
+
+def start_state(design: Design | object, scenario: object, A: np.ndarray,
+                theta_u: np.ndarray | None = None) -> np.ndarray:
+    """``z0``: the plant's initial state (with the scenario's heading), ``A``, zero memory."""
+    design = as_design(design)
+    x0 = design.plant.initial_state(scenario.psi0, scenario.r0)
+    return state_layout(design).pack(x0, A, theta_u=theta_u)
+
+
+def state_names(design: Design | object) -> list[str]:
+    """Name of each entry of ``z`` (:class:`StateLayout` order).
+
+    ``x[i]`` (``psi``, ``r`` for the yaw plant), ``A_hat[<weight>]``, ``mem[q]``,
+    ``theta_u_hat[1..3]`` and, in the recurrent gradient mode, ``dmem_dA[q]``.
+    """
+    design = as_design(design)
+    sl = state_layout(design)
+    if design.plant.n_states == 2 and design.plant.heading_index == (0, 1):
+        xs = ["psi", "r"]
+    else:
+        xs = [f"x[{i}]" for i in range(sl.n_x)]
+    if design.is_srwnn:
+        from srwnn.symbolic.controller import controller_layout
+
+        weights = controller_layout(design.params).names()
+    else:
+        weights = [str(i) for i in range(sl.n_A)]
+    names = [*xs, *(f"A_hat[{n}]" for n in weights),
+             *(f"mem[{q}]" for q in range(sl.n_mem)), "theta_u_hat[1]",
+             "theta_u_hat[2]", "theta_u_hat[3]"]
+    names += [f"dmem_dA[{q}]" for q in range(sl.size - len(names))]
+    return names
