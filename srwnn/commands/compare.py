@@ -1,0 +1,121 @@
+"""`srwnn compare`: every controller on the same plant, manoeuvres and seeds."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from srwnn.commands._design import add_design_arguments, params_from_args
+
+HELP = "compare the SRWNN design with five baselines (PID, ISMC, no network, WNN, RBF)"
+DESCRIPTION = """\
+Run six controllers on the same plant, manoeuvre(s) and seeds and tabulate who tracks best:
+
+  srwnn         the paper's SRWNN adaptive backstepping design, Table 1 gains, untuned
+  backstepping  the same law with Omega_hat = 0 and lambda1 = 0 (no network)
+  wnn           the same law with the wavelet network without self-feedback (theta = 0)
+  rbf           the same law with a Gaussian RBF network (5 x 5 centres over the input box)
+  pid           PID heading autopilot with anti-windup, pole placement on Nomoto
+  ismc          Fossen's integral sliding-mode heading autopilot on Nomoto
+
+Baseline gains come from stated rules on the plant's nominal model linearised at r = 0
+(T_n = -1/(dF_bar/dr), K = B_bar T_n) at the backstepping design's bandwidth
+omega_n = sqrt(1 + K1 K2), zeta = 1 (docs/compare.md); nothing is tuned on the comparison.
+
+Metrics after the settling time (10 s, or a quarter of a shorter-than-40-s horizon): RMS and
+max of the wrapped heading error (deg), IAE (deg s), rudder total variation (deg), saturated
+fraction. Random-weight controllers (srwnn, wnn): median [5 %, 95 %] over the seeds; the
+others run once. A diverged run counts as an infinite error ("diverged"; null in JSON).
+
+examples:
+  srwnn compare --plant remus-yaw --scenario gentle-steps
+  srwnn compare --plant remus-yaw --scenario paper,gentle-sine,gentle-turn --seeds 20 \\
+      --out cmp/ --input-maps
+  srwnn compare --plant 6dof --scenario zigzag --json
+
+--json prints one object: rows (one per controller and scenario: controller, label, plant,
+scenario, rms_deg, max_deg, iae, rudder_tv_deg, saturated_fraction, each with _p05/_p95,
+n_seeds, n_diverged, settle_s, input_map), winners (scenario -> lowest-RMS controller) and,
+with --input-maps, input_maps (the SRWNN with each network input map: psi-r, e1-e2, e1-r).
+--out DIR writes compare.json and one figure per manoeuvre (compare_<scenario>.png: heading
+and rudder of each controller, first seed); existing files are refused unless --force.
+"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add this subcommand's options to ``parser``."""
+    parser.add_argument("--plant", default="remus-yaw", help="named plant (default remus-yaw)")
+    parser.add_argument("--scenario", default="paper",
+                        help="named manoeuvre(s), comma-separated (default paper)")
+    parser.add_argument("--seeds", type=int, default=10, metavar="N",
+                        help="seeds 0..N-1 of the random initial weights (default 10)")
+    parser.add_argument("--inputs", default="psi-r", metavar="MAP",
+                        help="network input map of the network designs: psi-r (paper), "
+                        "e1-e2, e1-r (default psi-r)")
+    parser.add_argument("--input-maps", action="store_true",
+                        help="also tabulate the SRWNN with every input map")
+    parser.add_argument("--backend", default="casadi", choices=("casadi", "c"),
+                        help="rollouts of the backstepping designs: CasADi VM or compiled C")
+    parser.add_argument("--out", type=Path, default=None, help="folder for JSON and figures")
+    parser.add_argument("--force", action="store_true", help="overwrite files in --out")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_design_arguments(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the comparison and report it."""
+    from srwnn.numeric.compare import compare_rows, input_map_rows, winner
+    from srwnn.numeric.compare_report import (
+        format_input_map_table,
+        format_table,
+        write_figure,
+    )
+    from srwnn.numeric.files import json_text, refuse_overwrite, write_json
+    from srwnn.symbolic.compare_scenarios import find_scenario
+    from srwnn.symbolic.input_maps import get_input_map
+    from srwnn.symbolic.plant_library import get_plant
+
+    if args.seeds < 1:
+        raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
+    params = params_from_args(args)
+    get_plant(args.plant)
+    get_input_map(args.inputs)
+    names = [s.strip() for s in args.scenario.split(",") if s.strip()]
+    if not names:
+        raise ValueError(f"--scenario must name at least one manoeuvre, got {args.scenario!r}")
+    scenarios = [find_scenario(n) for n in names]  # all checked before any run
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        for name in ["compare.json", *(f"compare_{s.name}.png" for s in scenarios)]:
+            refuse_overwrite(args.out / name, args.force, hint="--force")
+    rows, maps, winners, text = [], [], {}, []
+    for sc in scenarios:
+        traces: dict = {}
+        part = compare_rows(args.plant, sc, args.seeds, params=params, input_map=args.inputs,
+                            backend=args.backend, progress=not args.no_progress,
+                            traces=traces)
+        rows += part
+        winners[sc.name] = winner(part)
+        text.append(format_table(part))
+        if args.input_maps:
+            mrows = input_map_rows(args.plant, sc, args.seeds, params=params,
+                                   backend=args.backend)
+            maps += mrows
+            text.append(format_input_map_table(mrows))
+        if args.out is not None:
+            write_figure(traces, args.out / f"compare_{sc.name}.png",
+                         f"{args.plant}, {sc.name}", overwrite=args.force)
+    out = {"rows": rows, "winners": winners, "params": params.to_dict(),
+           "seeds": args.seeds}
+    if args.input_maps:
+        out["input_maps"] = maps
+    if args.out is not None:
+        write_json(args.out / "compare.json", out, overwrite=args.force)
+    if args.json:
+        sys.stdout.write(json_text(out, indent=None))
+    else:
+        sys.stdout.write("\n".join(text))
+    sys.stdout.flush()
+    return 0
