@@ -150,11 +150,19 @@ def _scenario(scenario: str | Scenario) -> Scenario:
 
 
 def base_design(plant_name: str, params: ControllerParams | None = None) -> Design:
-    """The paper's design (Table 1 unless ``params``) on the named plant."""
+    """The paper's design (Table 1 unless ``params``) on the named plant.
+
+    With the paper's disturbance ``r sin(5 t)`` where the plant says where a yaw
+    acceleration enters (``PlantModel.disturbance_gain``), else with none.
+    """
     from srwnn.symbolic.plant_library import get_plant
 
     params = ControllerParams() if params is None else params
-    return Design(params=params, plant=get_plant(plant_name), name="paper")
+    plant = get_plant(plant_name)
+    try:
+        return Design(params=params, plant=plant, name="paper")
+    except ValueError:  # a plant the paper's yaw disturbance r sin(5 t) cannot act on
+        return Design(params=params, plant=plant, disturbance=None, name="paper")
 
 
 def compare_rows(plant_name: str, scenario_name: str | Scenario, seeds: int | Sequence[int] = 10,
