@@ -1,0 +1,57 @@
+"""Every controller of `srwnn compare` on every registered plant and manoeuvre, plus the
+SRWNN with each network input map. Tables on stderr, one JSON object on stdout.
+
+    python benchmarks/compare_plants.py [--plants remus-yaw,sway-yaw,6dof]
+        [--scenarios paper,zigzag,...] [--seeds 20] [--out DIR]
+
+Defaults: every plant of srwnn.symbolic.plant_library.PLANTS, every scenario of
+srwnn.symbolic.scenarios.SCENARIOS and of srwnn.symbolic.compare_scenarios, 20 seeds.
+A plant/scenario pair that cannot be built is reported in "skipped" with the reason.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from srwnn.numeric.compare import compare_rows, input_map_rows
+from srwnn.numeric.compare_report import format_input_map_table, format_table
+from srwnn.numeric.files import json_text, write_json
+from srwnn.symbolic.compare_scenarios import COMPARE_SCENARIOS
+from srwnn.symbolic.plant_library import PLANTS
+from srwnn.symbolic.scenarios import SCENARIOS
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--plants", default=",".join(PLANTS))
+    ap.add_argument("--scenarios", default=",".join([*SCENARIOS, *COMPARE_SCENARIOS]))
+    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--out", type=Path, default=None, help="also write DIR/compare_plants.json")
+    args = ap.parse_args()
+    out = {"rows": [], "input_maps": [], "skipped": [], "seeds": args.seeds, "seconds": {}}
+    for plant in filter(None, args.plants.split(",")):
+        for sc in filter(None, args.scenarios.split(",")):
+            t0 = time.perf_counter()
+            try:
+                rows = compare_rows(plant, sc, args.seeds, progress=True)
+                maps = input_map_rows(plant, sc, args.seeds)
+            except (ValueError, RuntimeError) as exc:  # e.g. a scenario a plant cannot run
+                out["skipped"].append({"plant": plant, "scenario": sc, "reason": str(exc)})
+                print(f"skipped {plant}/{sc}: {exc}", file=sys.stderr)
+                continue
+            out["seconds"][f"{plant}/{sc}"] = time.perf_counter() - t0
+            out["rows"] += rows
+            out["input_maps"] += maps
+            print(format_table(rows) + format_input_map_table(maps), file=sys.stderr)
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        write_json(args.out / "compare_plants.json", out, overwrite=True)
+    sys.stdout.write(json_text(out, indent=None))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
