@@ -31,7 +31,7 @@ from srwnn.numeric.results import percentile_band
 from srwnn.numeric.simulate import simulate
 from srwnn.symbolic.autopilots import ismc_baseline, pid_baseline
 from srwnn.symbolic.baselines import no_network_design, rbf_design, wnn_design
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, PlantModel
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.input_maps import INPUT_MAPS, get_input_map, with_input_map
 from srwnn.symbolic.params import ControllerParams
@@ -141,6 +141,10 @@ def aggregate(runs: Sequence[dict[str, float] | None]) -> dict[str, float]:
     return out
 
 
+def _plant_label(plant: str | PlantModel) -> str:
+    return plant.name if isinstance(plant, PlantModel) else plant
+
+
 def _scenario(scenario: str | Scenario) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
@@ -149,7 +153,8 @@ def _scenario(scenario: str | Scenario) -> Scenario:
     return find_scenario(scenario)
 
 
-def base_design(plant_name: str, params: ControllerParams | None = None) -> Design:
+def base_design(plant_name: str | PlantModel, params: ControllerParams | None = None
+                ) -> Design:
     """The paper's design (Table 1 unless ``params``) on the named plant.
 
     With the paper's disturbance ``r sin(5 t)`` where the plant says where a yaw
@@ -158,14 +163,15 @@ def base_design(plant_name: str, params: ControllerParams | None = None) -> Desi
     from srwnn.symbolic.plant_library import get_plant
 
     params = ControllerParams() if params is None else params
-    plant = get_plant(plant_name)
+    plant = plant_name if isinstance(plant_name, PlantModel) else get_plant(plant_name)
     try:
         return Design(params=params, plant=plant, name="paper")
     except ValueError:  # a plant the paper's yaw disturbance r sin(5 t) cannot act on
         return Design(params=params, plant=plant, disturbance=None, name="paper")
 
 
-def compare_rows(plant_name: str, scenario_name: str | Scenario, seeds: int | Sequence[int] = 10,
+def compare_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
+                 seeds: int | Sequence[int] = 10,
                  *, params: ControllerParams | None = None, input_map: str = "psi-r",
                  backend: str = "casadi", progress: bool = False,
                  traces: dict[str, Trace] | None = None) -> list[dict[str, object]]:
@@ -173,8 +179,8 @@ def compare_rows(plant_name: str, scenario_name: str | Scenario, seeds: int | Se
 
     Parameters
     ----------
-    plant_name : str
-        A name of :data:`srwnn.symbolic.plant_library.PLANTS`.
+    plant_name : str or PlantModel
+        A name of :data:`srwnn.symbolic.plant_library.PLANTS` (or a PlantModel).
     scenario_name : str or Scenario
         A name for :func:`srwnn.symbolic.scenarios.get_scenario`, or a Scenario.
     seeds : int or sequence of int
@@ -212,7 +218,8 @@ def compare_rows(plant_name: str, scenario_name: str | Scenario, seeds: int | Se
                 if traces is not None and i == 0 and tr is not None:
                     traces[key] = tr
                 bar.update()
-            rows.append({"controller": key, "label": CONTROLLERS[key], "plant": plant_name,
+            rows.append({"controller": key, "label": CONTROLLERS[key],
+                         "plant": _plant_label(plant_name),
                          "scenario": scenario.name, **aggregate(runs), "n_seeds": len(runs),
                          "settle_s": settling_time(scenario), "input_map": input_map})
     return rows
@@ -224,7 +231,7 @@ def winner(rows: Sequence[dict[str, object]], metric: str = "rms_deg") -> str | 
     return min(finite, key=lambda r: r[metric])["controller"] if finite else None
 
 
-def input_map_rows(plant_name: str, scenario_name: str | Scenario,
+def input_map_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
                    seeds: int | Sequence[int] = 10, *, params: ControllerParams | None = None,
                    backend: str = "casadi") -> list[dict[str, object]]:
     """The SRWNN design with each input map of :data:`INPUT_MAPS`: MSE(E1) and RMS bands."""
@@ -242,7 +249,8 @@ def input_map_rows(plant_name: str, scenario_name: str | Scenario,
                 mses.append((np.radians(m["rms_deg"])) ** 2)
         agg = aggregate(runs)
         p05, med, p95 = percentile_band(np.array(mses), agg["n_diverged"])
-        rows.append({"input_map": name, "plant": plant_name, "scenario": scenario.name,
+        rows.append({"input_map": name, "plant": _plant_label(plant_name),
+                     "scenario": scenario.name,
                      "mse_after_settle": med, "mse_p05": p05, "mse_p95": p95,
                      **{k: agg[k] for k in ("rms_deg", "rms_deg_p05", "rms_deg_p95",
                                             "n_diverged")},

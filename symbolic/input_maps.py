@@ -4,7 +4,9 @@ The paper's SRWNN reads the absolute state ``(psi, r)`` (Section III). Once the 
 (a real compass), absolute heading is a questionable input: the same vehicle state reads as
 ``psi`` and ``psi + 2 pi``. The maps here are design options (``Approximator.inputs``):
 
-* ``psi-r``: the paper's ``(psi, r)``.
+* ``psi-r``: the paper's ``(psi, r)``, ``psi`` as the plant's ``heading`` reports it.
+* ``wpsi-r``: ``(wrap(psi), r)``: absolute heading as a compass reads it, in (-pi, pi]
+  (jumps by 2 pi when the vehicle turns through south).
 * ``e1-e2``: the error pair ``(E1, E2)`` of eqs. (12)-(14): ``E1 = psi - psi_d`` (wrapped to
   (-pi, pi] when the plant wraps), ``E2 = r - s``, ``s = -K1 E1 + psi_d_dot``; K1 comes from
   the design's params (the map is a small callable object built from them).
@@ -57,6 +59,18 @@ class PaperInputs:
 
     def __repr__(self) -> str:
         return "PaperInputs(psi, r)"
+
+
+class CompassInputs:
+    """``(wrap(psi), r)``: the compass heading in (-pi, pi] and the yaw rate."""
+
+    __name__ = "wpsi-r"
+
+    def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
+        return ca.vertcat(wrap_angle(heading[0]), heading[1])
+
+    def __repr__(self) -> str:
+        return "CompassInputs(wrap(psi), r)"
 
 
 @dataclass(frozen=True)
@@ -112,7 +126,7 @@ class InputMap:
     Parameters
     ----------
     name : str
-        Registry name (``psi-r``, ``e1-e2``, ``e1-r``).
+        Registry name (``psi-r``, ``wpsi-r``, ``e1-e2``, ``e1-r``).
     labels : tuple of str
         Name of each input, for reports.
     make : callable
@@ -134,18 +148,17 @@ class InputMap:
     def box(self, params: ControllerParams, plant: PlantModel, psi_lo: float, psi_hi: float,
             rate_max: float) -> Box:
         """The box of the inputs for a reference envelope ``[psi_lo, psi_hi]``, ``|r| <=
-        rate_max`` (a wrapping plant's heading spans (-pi, pi] whatever the reference)."""
+        rate_max``."""
         return self.extent(params, plant, psi_lo, psi_hi, rate_max)
-
-
-def _psi_box(plant: PlantModel, lo: float, hi: float) -> tuple[float, float]:
-    return (-math.pi, math.pi) if plant.wrap_heading else (lo, hi)
 
 
 INPUT_MAPS: dict[str, InputMap] = {
     "psi-r": InputMap(
         "psi-r", ("psi", "r"), lambda p, pl: PaperInputs(),
-        lambda p, pl, lo, hi, rm: (_psi_box(pl, lo, hi), (-rm, rm))),
+        lambda p, pl, lo, hi, rm: ((lo, hi), (-rm, rm))),
+    "wpsi-r": InputMap(
+        "wpsi-r", ("wrap(psi)", "r"), lambda p, pl: CompassInputs(),
+        lambda p, pl, lo, hi, rm: ((-math.pi, math.pi), (-rm, rm))),
     "e1-e2": InputMap(
         "e1-e2", ("E1", "E2"), lambda p, pl: ErrorInputs(p.k1, pl.wrap_heading),
         lambda p, pl, lo, hi, rm: ((-E1_EXTENT, E1_EXTENT),

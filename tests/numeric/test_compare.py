@@ -75,7 +75,7 @@ def test_tiny_compare_has_every_controller_and_strict_json():
 
 def test_input_map_rows_cover_every_map():
     rows = cmp.input_map_rows("remus-yaw", TINY, [0])
-    assert [r["input_map"] for r in rows] == ["psi-r", "e1-e2", "e1-r"]
+    assert [r["input_map"] for r in rows] == ["psi-r", "wpsi-r", "e1-e2", "e1-r"]
     assert all(math.isfinite(r["rms_deg"]) for r in rows)
 
 
@@ -110,3 +110,19 @@ def test_generated_c_has_the_casadi_interface(tmp_path):
     c, h = generate_c_function(pid_baseline(paper_design()).step(), tmp_path)
     assert "int pid_step(const casadi_real** arg" in h.read_text()
     assert c.read_text().count("pid_step") > 1
+
+
+def test_compare_on_a_wrapping_open_loop_unstable_plant():
+    # a yaw plant whose nominal model is unstable (a > 0, like the sway-yaw one) and whose
+    # heading wraps: the rules still place their poles, the turn passes +-pi without a jump
+    from srwnn.symbolic.design import yaw_plant_model
+    from srwnn.symbolic.plant import YawModel
+
+    actual = YawModel(0.3, -11.28, 1.751)
+    plant = yaw_plant_model(actual, YawModel(0.3, 0.0, 1.751), name="unstable-wrapped")
+    plant = plant.replace(wrap_heading=True)
+    turn = dataclasses.replace(COMPARE_SCENARIOS["gentle-turn"], horizon=60.0)
+    rows = {r["controller"]: r for r in cmp.compare_rows(plant, turn, [0])}
+    assert rows["pid"]["plant"] == "unstable-wrapped"
+    for key in ("backstepping", "pid", "ismc"):
+        assert rows[key]["n_diverged"] == 0 and rows[key]["max_deg"] < 10.0, rows[key]

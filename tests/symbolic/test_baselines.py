@@ -174,3 +174,10 @@ def test_input_map_designs_and_skipped_maps():
         assert reason
     with pytest.raises(ValueError, match="input map must be one of"):
         get_input_map("bogus")
+
+
+def test_compass_inputs_wrap_the_heading_and_keep_r():
+    d = paper_design()
+    f = get_input_map("wpsi-r").inputs(d.params, d.plant)
+    out = np.asarray(ca.evalf(f(ca.DM([3 * math.pi + 0.2, 0.05]), ca.DM.zeros(3)))).ravel()
+    assert out == pytest.approx([-math.pi + 0.2, 0.05])
