@@ -22,6 +22,11 @@ Run six controllers on the same plant, manoeuvre(s) and seeds and tabulate who t
 Baseline gains come from stated rules on the plant's nominal model linearised at r = 0
 (T_n = -1/(dF_bar/dr), K = B_bar T_n) at the backstepping design's bandwidth
 omega_n = sqrt(1 + K1 K2), zeta = 1 (docs/compare.md); nothing is tuned on the comparison.
+The design options below change the paper design (and through K1, K2 the baselines'
+bandwidth); without them every controller uses Table 1.
+
+Manoeuvres: those of srwnn simulate --scenario, plus gentle-sine, gentle-steps and
+gentle-turn (trackable within REMUS 100's rudder; the paper reference is not).
 
 Metrics after the settling time (10 s, or a quarter of a shorter-than-40-s horizon): RMS and
 max of the wrapped heading error (deg), IAE (deg s), rudder total variation (deg), saturated
@@ -37,7 +42,8 @@ examples:
 --json prints one object: rows (one per controller and scenario: controller, label, plant,
 scenario, rms_deg, max_deg, iae, rudder_tv_deg, saturated_fraction, each with _p05/_p95,
 n_seeds, n_diverged, settle_s, input_map), winners (scenario -> lowest-RMS controller) and,
-with --input-maps, input_maps (the SRWNN with each network input map: psi-r, e1-e2, e1-r).
+with --input-maps, input_maps (the SRWNN with each network input map: psi-r, wpsi-r,
+e1-e2, e1-r).
 --out DIR writes compare.json and one figure per manoeuvre (compare_<scenario>.png: heading
 and rudder of each controller, first seed); existing files are refused unless --force.
 """
