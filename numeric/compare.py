@@ -160,10 +160,20 @@ def base_design(plant_name: str | PlantModel, params: ControllerParams | None = 
     With the paper's disturbance ``r sin(5 t)`` where the plant says where a yaw
     acceleration enters (``PlantModel.disturbance_gain``), else with none.
     """
-    from srwnn.symbolic.plant_library import get_plant
+    from srwnn.symbolic.plant_library import PLANTS, get_plant
 
     params = ControllerParams() if params is None else params
-    plant = plant_name if isinstance(plant_name, PlantModel) else get_plant(plant_name)
+    if isinstance(plant_name, PlantModel):
+        plant = plant_name
+    else:
+        import inspect
+
+        factory = PLANTS.get(plant_name)
+        takes_split = factory is not None and "plant_split" in inspect.signature(
+            factory).parameters
+        # the yaw plant's split is a design option (--plant-split): honour it
+        plant = (get_plant(plant_name, plant_split=params.plant_split) if takes_split
+                 else get_plant(plant_name))
     try:
         return Design(params=params, plant=plant, name="paper")
     except ValueError:  # a plant the paper's yaw disturbance r sin(5 t) cannot act on

@@ -126,3 +126,27 @@ def test_compare_on_a_wrapping_open_loop_unstable_plant():
     assert rows["pid"]["plant"] == "unstable-wrapped"
     for key in ("backstepping", "pid", "ismc"):
         assert rows[key]["n_diverged"] == 0 and rows[key]["max_deg"] < 10.0, rows[key]
+
+
+def test_the_plant_split_option_reaches_the_yaw_plant():
+    exact = cmp.base_design("remus-yaw", paper_design().params.replace(plant_split="exact"))
+    assert exact.plant.name == paper_design("exact").plant.name == "remus-yaw (exact)"
+    assert cmp.base_design("remus-yaw").plant is paper_design().plant
+
+
+@pytest.mark.parametrize("make", ["no_network_design", "wnn_design"])
+def test_network_baselines_run_in_the_compiled_backend(make):
+    from srwnn.numeric.compile import compiler
+    from srwnn.numeric.simulate import simulate
+    from srwnn.symbolic import baselines
+    from srwnn.symbolic.errors import CompilationError
+
+    try:
+        compiler()
+    except CompilationError as exc:
+        pytest.skip(str(exc))
+    d = getattr(baselines, make)(paper_design())
+    vm = simulate(d, TINY, seed=1)
+    c = simulate(d, TINY, seed=1, backend="c")
+    assert np.allclose(c.E1, vm.E1, rtol=0, atol=1e-9)
+    assert np.allclose(c.delta, vm.delta, rtol=0, atol=1e-9)
