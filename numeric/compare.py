@@ -169,9 +169,11 @@ def base_design(plant_name: str | PlantModel, params: ControllerParams | None = 
         import inspect
 
         factory = PLANTS.get(plant_name)
-        takes_split = factory is not None and "plant_split" in inspect.signature(
-            factory).parameters
-        # the yaw plant's split is a design option (--plant-split): honour it
+        takes_split = (params.plant_split != ControllerParams().plant_split
+                       and factory is not None
+                       and "plant_split" in inspect.signature(factory).parameters)
+        # the yaw plant's split is a design option (--plant-split): honour a non-default
+        # one (the default call keeps the paper design's cached plant object)
         plant = (get_plant(plant_name, plant_split=params.plant_split) if takes_split
                  else get_plant(plant_name))
     try:
