@@ -172,8 +172,7 @@ def base_design(plant_name: str | PlantModel, params: ControllerParams | None = 
         takes_split = (params.plant_split != ControllerParams().plant_split
                        and factory is not None
                        and "plant_split" in inspect.signature(factory).parameters)
-        # the yaw plant's split is a design option (--plant-split): honour a non-default
-        # one (the default call keeps the paper design's cached plant object)
+        # the yaw plant's split is a design option (--plant-split): honour a non-default one
         plant = (get_plant(plant_name, plant_split=params.plant_split) if takes_split
                  else get_plant(plant_name))
     try:

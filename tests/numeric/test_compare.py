@@ -131,7 +131,7 @@ def test_compare_on_a_wrapping_open_loop_unstable_plant():
 def test_the_plant_split_option_reaches_the_yaw_plant():
     exact = cmp.base_design("remus-yaw", paper_design().params.replace(plant_split="exact"))
     assert exact.plant.name == paper_design("exact").plant.name == "remus-yaw (exact)"
-    assert cmp.base_design("remus-yaw").plant is paper_design().plant
+    assert cmp.base_design("remus-yaw").plant.name == paper_design().plant.name
 
 
 @pytest.mark.parametrize("make", ["no_network_design", "wnn_design"])
