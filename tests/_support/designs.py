@@ -9,7 +9,6 @@ Gaussian RBF network on ``(psi, r)`` (no memory), weights the output layer.
 from __future__ import annotations
 
 import casadi as ca
-import numpy as np
 
 from srwnn.symbolic.design import Approximator, Design, PlantModel
 from srwnn.symbolic.params import ControllerParams

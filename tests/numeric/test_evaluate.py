@@ -5,13 +5,13 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 import pytest
+from designs import actuator_design, rbf_approximator
 
 from srwnn.numeric.evaluate import NonFiniteSignalError, controller_step, signals_function
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Approximator, Design
 from srwnn.symbolic.errors import SrwnnError
 from srwnn.symbolic.params import ControllerParams
-from tests._support.designs import actuator_design, rbf_approximator
 
 NAMES = ("x", "ref", "A", "mem", "theta_u")
 
