@@ -1,150 +1,204 @@
-"""The controller and the sampled closed loop as python-control discrete ``nlsys`` systems.
+"""A design's controller and its sampled plant loop as python-control discrete ``nlsys``.
 
-Both wrap the CasADi Functions srwnn simulates with, so ``control.input_output_response``
-runs exactly the same arithmetic as :func:`srwnn.numeric.simulate.simulate`, one Python call
-per sample (python-control's own loop), with sampling period ``dt = T``.
+Two systems, for any :class:`srwnn.symbolic.design.Design` (any plant size, any network):
+
+- :func:`controller_nlsys`: the discrete controller alone, driven by measured heading and
+  reference; each sample goes through the checked evaluation of
+  :mod:`srwnn.numeric.evaluate` (a non-finite input raises, it never becomes a command).
+- :func:`sampled_loop_nlsys` (alias ``closed_loop_nlsys``): controller, zero-order hold and
+  RK4 plant over one period, i.e. the graph :func:`srwnn.numeric.simulate.simulate` rolls
+  out, so ``control.input_output_response`` runs the same arithmetic, one Python call per
+  sample (python-control's own loop), with ``dt = T``.
+
+Not to be confused with :func:`srwnn.symbolic.error_dynamics.closed_loop`: that is the
+*continuous-time error dynamics* of the proof of Theorem 1 (symbolic, unsaturated eq. 24,
+Omega by its error model eq. 22), not a simulation of the sampled plant.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import casadi as ca
 import control
 import numpy as np
 
-from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function, state_layout
-from srwnn.numeric.simulate import state_names
-from srwnn.symbolic.controller import N_INPUTS, controller_layout, controller_step_function
+from srwnn.numeric.evaluate import controller_step
+from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function
+from srwnn.numeric.simulate import initial_state
+from srwnn.numeric.state import state_layout, state_names
+from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
-#: Inputs of :func:`controller_nlsys`: measured state and reference triple.
+#: Inputs of :func:`controller_nlsys`: measured heading and reference triple.
 CONTROLLER_INPUTS = ("psi", "r", "psi_d", "psi_d_dot", "psi_d_ddot")
 
-#: Outputs of :func:`closed_loop_nlsys`.
-CLOSED_LOOP_OUTPUTS = ("psi", "r", "delta", "E1", "E2", "Omega_hat", "delta_u_hat",
-                       "saturated")
+#: Outputs of :func:`sampled_loop_nlsys` (``psi``, ``r`` are the plant's heading map).
+SAMPLED_LOOP_OUTPUTS = ("psi", "r", "delta", "E1", "E2", "Omega_hat", "delta_u_hat",
+                        "saturated")
+
+#: Old name of :data:`SAMPLED_LOOP_OUTPUTS`.
+CLOSED_LOOP_OUTPUTS = SAMPLED_LOOP_OUTPUTS
 
 
-def _state_names(params: ControllerParams, with_plant: bool) -> list[str]:
-    names = state_names(params)
-    return names if with_plant else names[N_INPUTS:]
+def _design_arg(design: object) -> Design:
+    if design is not None and not isinstance(design, (Design, ControllerParams)):
+        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
+    return as_design(design)
 
 
-def controller_nlsys(params: ControllerParams | None = None) -> control.NonlinearIOSystem:
-    """The discrete SRWNN controller (eqs. 6-9, 24-26) as a ``control.nlsys``.
+def _scenario_arg(scenario: object) -> Scenario:
+    if scenario is None:
+        return paper_scenario()
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
+    return scenario
+
+
+def controller_nlsys(design: Design | ControllerParams | None = None
+                     ) -> control.NonlinearIOSystem:
+    """The discrete controller of ``design`` (eq. 24, eqs. 25-26) as a ``control.nlsys``.
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Defaults to Section IV / Table 1.
+    design : Design or ControllerParams, optional
+        ``paper_design()`` by default; a bare ControllerParams is the paper's design.
 
     Returns
     -------
     control.NonlinearIOSystem
-        Discrete (``dt = params.T``). Inputs :data:`CONTROLLER_INPUTS`; state
-        ``[A_hat, mem, theta_u_hat(, vec dmem_dA)]``; output ``delta`` (the saturated rudder
-        command of eq. 24 from the state at the current sample).
+        Discrete (``dt = T``). Inputs :data:`CONTROLLER_INPUTS`; state ``[A_hat, mem,
+        theta_u_hat(, vec dmem_dA)]`` (the closed-loop layout of
+        :mod:`srwnn.numeric.state` without the plant); output ``delta``, the saturated
+        command of eq. (24) from the state at the current sample. Each evaluation is
+        :func:`srwnn.numeric.evaluate.controller_step`: a non-finite or wrong-length input
+        raises ``ValueError``, a non-finite signal ``NonFiniteSignalError``.
     """
-    params = ControllerParams() if params is None else params
-    step = controller_step_function(params)
-    lay = controller_layout(params)
-    n_A, n_m = lay.size, lay.n_pairs
-    recurrent = params.gradient == "recurrent"
+    design = _design_arg(design)
+    sl = dataclasses.replace(state_layout(design), n_x=0).slices  # the controller's part
+    recurrent = is_recurrent(design)
+    net = design.network
 
-    def split(x: np.ndarray) -> list[np.ndarray]:
-        parts = [x[:n_A], x[n_A:n_A + n_m], x[n_A + n_m:n_A + n_m + 3]]
-        if recurrent:
-            parts.append(x[n_A + n_m + 3:].reshape(n_m, n_A, order="F"))
-        return parts
-
-    def evaluate(x: np.ndarray, u: np.ndarray) -> list[np.ndarray]:
-        return step(u[:2], u[2:5], *split(np.asarray(x, dtype=float)))
+    def evaluate(x: np.ndarray, u: np.ndarray):
+        x = np.asarray(x, dtype=float)
+        extra = ({"dmem_dA": x[sl["dmem_dA"]].reshape(net.n_mem, net.n_A, order="F")}
+                 if recurrent else {})
+        return controller_step(design, u[:2], u[2:5], x[sl["A"]], x[sl["mem"]],
+                               x[sl["theta_u"]], **extra)
 
     def update(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
         out = evaluate(x, u)
-        parts = [np.asarray(out[1]).ravel(), np.asarray(out[2]).ravel(),
-                 np.asarray(out[3]).ravel()]
+        parts = [out.A_next, out.mem_next, out.theta_u_next]
         if recurrent:
-            parts.append(np.asarray(out[4]).ravel(order="F"))
+            parts.append(out.dmem_dA_next.ravel(order="F"))
         return np.concatenate(parts)
 
     def output(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
-        return np.asarray(evaluate(x, u)[0]).ravel()
+        return np.array([evaluate(x, u).delta])
 
-    names = _state_names(params, with_plant=False)
+    names = state_names(design)[design.plant.n_states:]
     return control.nlsys(
         update, output, inputs=list(CONTROLLER_INPUTS), outputs=["delta"], states=names,
-        dt=params.T, name="srwnn_controller",
+        dt=design.params.T, name="srwnn_controller",
     )
 
 
-def closed_loop_nlsys(
-    params: ControllerParams | None = None, scenario: Scenario | None = None
+def sampled_loop_nlsys(
+    design: Design | ControllerParams | None = None, scenario: Scenario | None = None
 ) -> control.NonlinearIOSystem:
-    """The sampled closed loop (controller, zero-order hold, RK4 plant) as a ``control.nlsys``.
+    """The sampled plant loop (controller, zero-order hold, RK4 plant) as a ``control.nlsys``.
 
-    The update is :func:`srwnn.numeric.rollout.sampled_step_function`, the same graph
+    This is a simulation model of the real sampled loop, not the continuous error dynamics
+    :func:`srwnn.symbolic.error_dynamics.closed_loop` of the proof. The update is
+    :func:`srwnn.numeric.rollout.sampled_step_function`, the graph
     :func:`srwnn.numeric.simulate.simulate` rolls out, so ``input_output_response`` over
-    ``t = n T`` from :func:`closed_loop_initial_state` reproduces srwnn's own run.
+    ``t = n T`` from :func:`sampled_loop_initial_state` reproduces srwnn's own run.
 
     Parameters
     ----------
-    params : ControllerParams, optional
+    design : Design or ControllerParams, optional
+        Any plant size, any network; ``paper_design()`` by default.
     scenario : Scenario, optional
         Defaults to the paper scenario with the disturbance.
 
     Returns
     -------
     control.NonlinearIOSystem
-        Discrete (``dt = params.T``), no inputs (the reference and disturbance are functions
-        of time inside the scenario); state as :class:`srwnn.numeric.rollout.StateLayout`;
-        outputs :data:`CLOSED_LOOP_OUTPUTS` at each sample.
+        Discrete (``dt = T``), no inputs (the reference and the disturbance are functions of
+        time inside the scenario); state as :func:`srwnn.numeric.state.state_layout`
+        (named by :func:`~srwnn.numeric.state.state_names`); outputs
+        :data:`SAMPLED_LOOP_OUTPUTS` at each sample. A non-finite next state raises
+        :class:`srwnn.symbolic.errors.DivergenceError` naming the state entry and time.
     """
-    params = ControllerParams() if params is None else params
-    scenario = paper_scenario() if scenario is None else scenario
-    step = sampled_step_function(params, scenario)
-    # The outputs need the log of the sample only, not its RK4 plant steps: a Function of
-    # that output alone (CasADi keeps only the nodes it depends on, about 1/8 of the sample).
+    design = _design_arg(design)
+    scenario = _scenario_arg(scenario)
+    step = sampled_step_function(design, scenario)
+    # The outputs need the heading and the log of the sample only, not its RK4 plant steps:
+    # a Function of those alone (CasADi keeps only the nodes they depend on).
     z_sym, t_sym = step.sx_in()
-    log_of = ca.Function("srwnn_sample_log", [z_sym, t_sym], [step(z_sym, t_sym)[1]])
-    idx = [LOG_FIELDS.index(n) for n in CLOSED_LOOP_OUTPUTS[2:]]
+    x_sym = state_layout(design).unpack(z_sym)[0]
+    idx = [LOG_FIELDS.index(n) for n in SAMPLED_LOOP_OUTPUTS[2:]]
+    log = step(z_sym, t_sym)[1]
+    outputs_of = ca.Function("srwnn_sample_outputs", [z_sym, t_sym], [ca.vertcat(
+        design.plant.heading(x_sym), *[log[i] for i in idx])])
+    names = state_names(design)
 
     def update(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
-        return np.asarray(step(x, t)[0]).ravel()
+        z_next = np.asarray(step(x, t)[0], dtype=float).ravel()
+        bad = np.flatnonzero(~np.isfinite(z_next))
+        if bad.size:
+            raise DivergenceError(names[bad[0]], t + design.params.T, z_next[bad[0]])
+        return z_next
 
     def output(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
-        log = np.asarray(log_of(x, t)).ravel()
-        return np.concatenate([np.asarray(x[:2], dtype=float), log[idx]])
+        return np.asarray(outputs_of(x, t), dtype=float).ravel()
 
     return control.nlsys(
-        update, output, inputs=0, outputs=list(CLOSED_LOOP_OUTPUTS),
-        states=_state_names(params, with_plant=True), dt=params.T, name="srwnn_closed_loop",
+        update, output, inputs=0, outputs=list(SAMPLED_LOOP_OUTPUTS), states=names,
+        dt=design.params.T, name="srwnn_sampled_loop",
     )
 
 
-def closed_loop_initial_state(
-    params: ControllerParams | None = None, scenario: Scenario | None = None, seed: int = 0
+def sampled_loop_initial_state(
+    design: Design | ControllerParams | None = None, scenario: Scenario | None = None,
+    seed: int = 0, A0: object | None = None,
 ) -> np.ndarray:
-    """Initial state of :func:`closed_loop_nlsys`, as :func:`simulate` builds it for ``seed``."""
-    from srwnn.numeric.simulate import initial_state
+    """Initial state of :func:`sampled_loop_nlsys`, as :func:`simulate` builds it.
 
-    params = ControllerParams() if params is None else params
-    scenario = paper_scenario() if scenario is None else scenario
-    return initial_state(params, scenario, seed)[0]
+    The plant's ``x0`` with the scenario's heading (:func:`srwnn.numeric.state.start_state`),
+    ``A0`` or the network's draw for ``seed``, zero memory and estimates.
+    """
+    design = _design_arg(design)
+    return initial_state(design, _scenario_arg(scenario), seed, A0)[0]
 
 
-def closed_loop_response(
-    params: ControllerParams | None = None, scenario: Scenario | None = None, seed: int = 0
+def sampled_loop_response(
+    design: Design | ControllerParams | None = None, scenario: Scenario | None = None,
+    seed: int = 0, A0: object | None = None,
 ) -> control.TimeResponseData:
-    """Run :func:`closed_loop_nlsys` with ``control.input_output_response`` over the horizon."""
-    params = ControllerParams() if params is None else params
-    scenario = paper_scenario() if scenario is None else scenario
-    sys = closed_loop_nlsys(params, scenario)
-    t = np.arange(scenario.n_samples(params.T)) * params.T
-    x0 = closed_loop_initial_state(params, scenario, seed)
+    """Run :func:`sampled_loop_nlsys` with ``control.input_output_response`` over the horizon."""
+    design = _design_arg(design)
+    scenario = _scenario_arg(scenario)
+    sys = sampled_loop_nlsys(design, scenario)
+    t = np.arange(scenario.n_samples(design.params.T)) * design.params.T
+    x0 = sampled_loop_initial_state(design, scenario, seed, A0)
     return control.input_output_response(sys, t, 0, x0)
 
 
-def state_size(params: ControllerParams) -> int:
-    """Number of states of :func:`closed_loop_nlsys` for ``params``."""
-    return state_layout(params).size
+def state_size(design: Design | ControllerParams | None = None) -> int:
+    """Number of states of :func:`sampled_loop_nlsys` for ``design``."""
+    return state_layout(_design_arg(design)).size
+
+
+#: Old names (before the sampled loop was told apart from ``error_dynamics.closed_loop``).
+closed_loop_nlsys = sampled_loop_nlsys
+closed_loop_initial_state = sampled_loop_initial_state
+closed_loop_response = sampled_loop_response
+
+__all__ = [
+    "CLOSED_LOOP_OUTPUTS", "CONTROLLER_INPUTS", "SAMPLED_LOOP_OUTPUTS",
+    "closed_loop_initial_state", "closed_loop_nlsys", "closed_loop_response", "controller_nlsys",
+    "sampled_loop_initial_state", "sampled_loop_nlsys", "sampled_loop_response", "state_size",
+]

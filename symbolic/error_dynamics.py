@@ -216,6 +216,12 @@ def closed_loop(
 ) -> ClosedLoop:
     """Build the continuous closed-loop error dynamics and V1, V2, V3 with their rates.
 
+    This is the symbolic, continuous-time loop of the proof of Theorem 1 (eq. 24
+    unsaturated, Omega by its error model eq. 22), in error coordinates; it simulates
+    nothing. The sampled plant loop (controller, zero-order hold, RK4 plant) that
+    ``simulate`` runs is :func:`srwnn.numeric.rollout.sampled_step_function`, as a
+    python-control system :func:`srwnn.numeric.control_systems.sampled_loop_nlsys`.
+
     Parameters
     ----------
     params : Design or ControllerParams, optional
