@@ -7,8 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from designs import actuator_design, rbf_approximator
 
-from srwnn.numeric import benchmarking
+from srwnn.numeric import benchmarking, timing
 from srwnn.numeric.benchmarking import (
     FLOOR_RTOL,
     find_floor_source,
@@ -16,6 +17,8 @@ from srwnn.numeric.benchmarking import (
     floor_agreement,
     floor_timer,
 )
+from srwnn.symbolic.controller import controller_step_function
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
 
 
@@ -44,6 +47,8 @@ def test_floor_agrees_and_a_wrong_floor_is_caught(tmp_path: Path) -> None:
     wrong = tmp_path / "floor_wrong.c"
     wrong.write_text(text.replace("#define K2 0.3\n", "#define K2 0.31\n"))
     assert floor_agreement(floor_timer(wrong), p1, n=50) > 1e-6
+    # and the floor is not the step of another design (a Design, K2 off by 3 %)
+    assert floor_agreement(floor_timer(src), paper_design(k2=0.31), n=20) > 1e-6
 
 
 def _result(floor_rel_error: float | None) -> dict[str, object]:
@@ -81,3 +86,44 @@ def test_fit_exponent_recovers_a_power_law() -> None:
 def test_run_benchmarks_refuses_bad_counts_before_any_work(kwargs: dict, field: str) -> None:
     with pytest.raises(ValueError, match=field):
         benchmarking.run_benchmarks((1,), **kwargs)
+
+
+@pytest.mark.parametrize("design", [None, paper_design(n_wavelets=3),
+                                    paper_design(gradient="recurrent"),
+                                    actuator_design(rbf_approximator())],
+                         ids=["paper", "nw3", "recurrent", "rbf"])
+def test_typical_inputs_fit_the_design(design) -> None:
+    ins = benchmarking.typical_inputs(design)
+    f = controller_step_function(design)
+    assert len(ins) == f.n_in()
+    for i, a in enumerate(ins):
+        assert np.asarray(a).size == f.numel_in(i)
+    outs = [np.asarray(v).ravel() for v in f(*ins)]
+    assert np.all(np.isfinite(np.concatenate(outs)))
+    np.testing.assert_array_equal(ins[2], benchmarking.typical_inputs(design)[2])  # seeded
+
+
+def test_benchmarking_keeps_the_timers_names() -> None:
+    for name in ("typical_inputs", "step_timer", "compile_seconds", "casadi_call_seconds",
+                 "floor_agreement", "median_seconds", "fit_exponent"):
+        assert getattr(benchmarking, name) is getattr(timing, name)
+
+
+@pytest.mark.parametrize(("design", "match"), [
+    (actuator_design(rbf_approximator()), "needs the SRWNN"),
+    (paper_design(gradient="recurrent"), "truncated-gradient"),
+    ("paper", "design must be a Design"),
+])
+def test_run_benchmarks_refuses_a_design_it_cannot_time(design, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        benchmarking.run_benchmarks((1,), design=design)
+
+
+def test_step_timer_refuses_a_recurrent_design() -> None:
+    with pytest.raises(ValueError, match="truncated-gradient"):
+        benchmarking.step_timer(paper_design(gradient="recurrent"))
+
+
+def test_casadi_call_seconds_times_a_user_design() -> None:
+    call_s, buffer_s = benchmarking.casadi_call_seconds(actuator_design(rbf_approximator()), 1)
+    assert call_s > 0 and buffer_s > 0
