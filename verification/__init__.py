@@ -6,6 +6,7 @@ trajectories and hypothesis strategies for property tests."""
 _STRATEGIES = (
     "controller_params", "estimator_weights", "gains", "lambdas", "references", "seeds",
     "teacher_weights", "theta_u_estimates", "yaw_states",
+    "designs", "memories", "network_weights", "plant_states", "step_inputs",
 )
 
 

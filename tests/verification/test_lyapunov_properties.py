@@ -5,6 +5,9 @@ theta_u* chosen so that delta_u* = |alpha| (Assumption 4 with equality). Then al
 *actual* plant V3_dot <= -K1 E1^2 - K2 E2^2 at every state, for all gains, lambdas, teacher
 weights and estimates; and along short continuous trajectories V3 never increases.
 260 examples in total, plus a search that must find a counterexample for a flipped law.
+The same decrease, along the derived error dynamics (eq. 22 with alpha free), for designs
+drawn around the paper's and around a user's (3-state plant, SRWNN or RBF network), with
+its own must-fail search.
 """
 
 from __future__ import annotations
@@ -14,16 +17,21 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
+from designs import actuator_design, rbf_approximator
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from srwnn.symbolic.controller import controller_graph, controller_layout
-from srwnn.symbolic.error_dynamics import vdot3_function
+from srwnn.symbolic.design import paper_design
+from srwnn.symbolic.error_dynamics import closed_loop, vdot3_function
 from srwnn.symbolic.lyapunov import v3
 from srwnn.symbolic.teacher import taylor_remainder, teacher_plant
 from srwnn.verification import (
     controller_params,
+    designs,
     estimator_weights,
+    memories,
+    network_weights,
     references,
     seeds,
     teacher_weights,
@@ -127,6 +135,64 @@ def test_the_property_fails_for_a_flipped_law() -> None:
         v, vd, _, E1, E2, _ = _point(params, x, ref, A_star, A_hat, th_hat, mem,
                                       design=flipped_adaptation_graph)
         assert vd <= -params.k1 * E1**2 - params.k2 * E2**2 + 1e-9 * (1 + abs(v) + abs(vd))
+
+    with pytest.raises(AssertionError):
+        flipped()
+
+
+BASES = {
+    "paper": lambda: paper_design(),
+    "actuator-srwnn": lambda: actuator_design(),
+    "actuator-rbf": lambda: actuator_design(rbf_approximator()),
+}
+
+
+def _flipped_eq25(domega_dA, E2, Lambda_u, *, lambda1, lambda2):
+    """Oracle of a wrong law: eqs. (25)-(26) typed here with the sign of eq. (25) flipped."""
+    return -lambda1 * domega_dA * E2, lambda2 * ca.fabs(E2) * Lambda_u
+
+
+def _design_point(data, base, adaptation=None):
+    design = data.draw(designs(base), label="design")
+    x, ref = data.draw(yaw_states(), label="x"), data.draw(references(), label="ref")
+    A_hat = data.draw(network_weights(design), label="A_hat")
+    A_star = data.draw(network_weights(design), label="A_star")
+    mem = data.draw(memories(design), label="mem")
+    th_hat = data.draw(theta_u_estimates(), label="theta_u_hat")
+    alpha = data.draw(st.floats(-2.0, 2.0), label="alpha")
+    loop = closed_loop(design, adaptation=adaptation)
+    f = loop.function(("v3", "vdot3"))
+    th_star = np.array([abs(alpha), 0.0, 0.0])  # delta_u* = |alpha| (Assumption 4)
+    v, vd = (float(q) for q in f(x, ref, A_hat, mem, th_hat, A_star, th_star, alpha))
+    p = design.params
+    E1 = x[0] - ref[0]  # eq. (12); the oracle of eq. (14) below
+    E2 = x[1] + p.k1 * E1 - ref[1]
+    return v, vd, -p.k1 * E1**2 - p.k2 * E2**2
+
+
+@pytest.mark.parametrize("key", list(BASES))
+def test_ideal_case_decrease_holds_for_designs_drawn_around_any_base(key: str) -> None:
+    base = BASES[key]()
+
+    @settings(FAST, max_examples=40)
+    @given(st.data())
+    def check(data) -> None:
+        v, vd, bound = _design_point(data, base)
+        assert v >= 0
+        assert vd <= bound + 1e-9 * (1 + abs(v) + abs(vd))
+
+    check()
+
+
+@pytest.mark.parametrize("key", ["actuator-srwnn", "actuator-rbf"])
+def test_the_design_property_fails_for_a_flipped_law(key: str) -> None:
+    base = BASES[key]()
+
+    @settings(FAST, max_examples=200, phases=(Phase.generate,))
+    @given(st.data())
+    def flipped(data) -> None:
+        v, vd, bound = _design_point(data, base, adaptation=_flipped_eq25)
+        assert vd <= bound + 1e-9 * (1 + abs(v) + abs(vd))
 
     with pytest.raises(AssertionError):
         flipped()
