@@ -305,7 +305,11 @@ def _seed_list(seeds: object) -> np.ndarray:
         if seeds < 1:
             raise ValueError(f"seeds must be >= 1, got {seeds!r}")
         return np.arange(int(seeds))
-    arr = np.asarray(list(seeds))  # type: ignore[arg-type]
+    try:  # a bool or another scalar is not a seed list (a bool is not a count either)
+        arr = np.asarray(list(seeds))  # type: ignore[arg-type]
+    except TypeError:
+        raise ValueError(f"seeds must be a count >= 1 or non-negative integers, got "
+                         f"{seeds!r}") from None
     if arr.size == 0 or arr.dtype.kind not in "iu" or np.any(arr < 0):
         raise ValueError(f"seeds must be non-negative integers, got {seeds!r}")
     return arr.astype(int)

@@ -133,7 +133,7 @@ class ControllerParams:
             raise ValueError(f"beta must be >= 0, got {beta!r}")
         object.__setattr__(self, "beta", beta)
         dmax = self.delta_max
-        if isinstance(dmax, np.floating):
+        if isinstance(dmax, (np.floating, np.integer)):
             dmax = float(dmax)
         if isinstance(dmax, bool) or not isinstance(dmax, (int, float)) or math.isnan(dmax):
             raise ValueError(f"delta_max must be a positive number or inf, got {dmax!r}")

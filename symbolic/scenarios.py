@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import casadi as ca
+import numpy as np
 
 from srwnn.symbolic.params import require_count, require_positive
 from srwnn.symbolic.reference import paper_reference
@@ -50,6 +51,8 @@ class Scenario:
         object.__setattr__(self, "horizon", require_positive("horizon", self.horizon))
         for name in ("psi0", "r0"):
             val = getattr(self, name)
+            if isinstance(val, (np.floating, np.integer)):  # NumPy numbers as Python ones
+                val = val.item()
             if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(
                 val
             ):
