@@ -3,7 +3,7 @@
 Usage: python benchmarks/bench_rollout.py [--quick] [--monte-carlo N]
 
 Keys: rollout_s (600 samples, 10 RK4 substeps each), python_control_s
-(control.input_output_response on srwnn.numeric.control_systems.closed_loop_nlsys),
+(control.input_output_response on srwnn.numeric.control_systems.sampled_loop_nlsys),
 monte_carlo_s for monte_carlo_n rollouts on monte_carlo_threads (2) threads, ratios,
 targets.
 """
