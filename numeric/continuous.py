@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from srwnn.numeric.evaluate import checked_input
 from srwnn.numeric.integrators import rk4
 from srwnn.numeric.rollout import (
     LOG_FIELDS,
@@ -193,6 +194,8 @@ def rollout(
     design = as_design(params)
     params = design.params
     scenario = paper_scenario() if scenario is None else scenario
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     if mode == "continuous":
@@ -204,8 +207,8 @@ def rollout(
         dt = params.T
     n = int(round(scenario.horizon / dt))
     _, A = initial_state(design, scenario, seed, A0)  # refuses a bad seed or A0
-    if theta_u0 is not None and not np.all(np.isfinite(np.asarray(theta_u0, dtype=float))):
-        raise ValueError(f"theta_u0 must be finite, got {np.asarray(theta_u0).tolist()!r}")
+    if theta_u0 is not None:
+        theta_u0 = checked_input("theta_u0", theta_u0, (3,))
     from srwnn.numeric.state import start_state
 
     z0 = start_state(design, scenario, A, theta_u=theta_u0)

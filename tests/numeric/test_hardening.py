@@ -158,3 +158,17 @@ def test_lambda2_zero_holds_the_bound_estimate_at_zero(backend: str) -> None:
     assert not np.array_equal(res.A_hat[-1], res.A0)
     both = simulate(paper_design(lambda1=0.0, lambda2=0.0), SHORT, seed=1, backend=backend)
     assert np.array_equal(both.A_hat[-1], both.A0) and not np.any(both.theta_u_hat)
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"scenario": "paper"}, "scenario must be a Scenario"),
+    ({"theta_u0": [0.0]}, "theta_u0 must have 3 entries"),
+    ({"theta_u0": "ab"}, "theta_u0 must be an array of numbers"),
+    ({"theta_u0": [0.0, np.nan, 0.0]}, "theta_u0 must be finite"),
+    ({"params": "x"}, "design must be"),
+])
+def test_continuous_rollout_refuses_bad_arguments(kwargs: dict, match: str) -> None:
+    from srwnn.numeric.continuous import rollout
+
+    with pytest.raises(ValueError, match=match):
+        rollout(**kwargs, h=0.01)
