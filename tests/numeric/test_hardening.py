@@ -42,13 +42,15 @@ def test_non_finite_A0_is_refused_before_any_work(backend: str, bad: float) -> N
         simulate(None, SHORT, A0=A0, backend=backend)
 
 
-def test_a_nan_producing_design_raises_divergence_not_a_command() -> None:
+@pytest.mark.parametrize("backend", ["casadi", "c"])
+def test_a_nan_producing_design_raises_divergence_not_a_command(backend: str) -> None:
+    design = _nan_design()
     with pytest.raises(DivergenceError, match="delta") as err:
-        simulate(_nan_design(), SHORT)
+        simulate(design, SHORT, backend=backend)
     assert err.value.time == 0.0 and np.isnan(err.value.value)
     with pytest.raises(DivergenceError, match="seed 0"):
-        monte_carlo(_nan_design(), SHORT, seeds=2)
-    mc = monte_carlo(_nan_design(), SHORT, seeds=2, skip_diverged=True)
+        monte_carlo(design, SHORT, seeds=2, backend=backend)
+    mc = monte_carlo(design, SHORT, seeds=2, skip_diverged=True, backend=backend)
     assert mc.seeds.size == 0 and [d[0] for d in mc.diverged] == [0, 1]
 
 
