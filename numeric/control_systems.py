@@ -129,8 +129,9 @@ def sampled_loop_nlsys(
         Discrete (``dt = T``), no inputs (the reference and the disturbance are functions of
         time inside the scenario); state as :func:`srwnn.numeric.state.state_layout`
         (named by :func:`~srwnn.numeric.state.state_names`); outputs
-        :data:`SAMPLED_LOOP_OUTPUTS` at each sample. A non-finite next state raises
-        :class:`srwnn.symbolic.errors.DivergenceError` naming the state entry and time.
+        :data:`SAMPLED_LOOP_OUTPUTS` at each sample. A non-finite initial state is a
+        ``ValueError``, a non-finite signal of a sample or next state a
+        :class:`srwnn.symbolic.errors.DivergenceError`, each naming the entry.
     """
     design = _design_arg(design)
     scenario = _scenario_arg(scenario)
@@ -146,10 +147,21 @@ def sampled_loop_nlsys(
     names = state_names(design)
 
     def update(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:
-        z_next = np.asarray(step(x, t)[0], dtype=float).ravel()
+        # a non-finite state here can only be the caller's x0: every later one was checked
+        x = np.asarray(x, dtype=float)
+        bad = np.flatnonzero(~np.isfinite(x))
+        if bad.size:
+            raise ValueError(f"state {names[bad[0]]} must be finite, got {float(x[bad[0]])!r} "
+                             f"at t = {t:g} s")
+        z_next, log = (np.asarray(v, dtype=float).ravel() for v in step(x, t))
+        # the sample's own signals too: a NaN network output is clipped to a finite command
+        # and, with adaptation off, leaves the next state finite
+        bad = np.flatnonzero(~np.isfinite(log))
+        if bad.size:
+            raise DivergenceError(LOG_FIELDS[bad[0]], t, float(log[bad[0]]))
         bad = np.flatnonzero(~np.isfinite(z_next))
         if bad.size:
-            raise DivergenceError(names[bad[0]], t + design.params.T, z_next[bad[0]])
+            raise DivergenceError(names[bad[0]], t + design.params.T, float(z_next[bad[0]]))
         return z_next
 
     def output(t: float, x: np.ndarray, u: np.ndarray, p: dict) -> np.ndarray:

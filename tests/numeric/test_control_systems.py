@@ -116,12 +116,30 @@ def test_controller_nlsys_refuses_a_nan_measurement() -> None:
         control.input_output_response(ctrl, t, u, x0)
 
 
-def test_sampled_loop_raises_on_a_non_finite_state() -> None:
+def test_sampled_loop_refuses_a_non_finite_initial_state() -> None:
     sys = sampled_loop_nlsys(None, replace(paper_scenario(), horizon=1.0))
     x0 = sampled_loop_initial_state()
-    x0[3] = np.nan  # A_hat[1]
-    with pytest.raises(DivergenceError, match="diverged"):
+    x0[3] = np.nan
+    with pytest.raises(ValueError, match=r"state A_hat\[a_2\] must be finite, got nan"):
         control.input_output_response(sys, np.arange(10) * 0.1, 0, x0)
+
+
+def test_sampled_loop_raises_divergence_on_a_non_finite_next_state() -> None:
+    import casadi as ca
+
+    from srwnn.symbolic.design import Approximator, Design
+
+    xin, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 0), ca.SX.sym("A", 1)
+    y = A[0] * ca.sqrt(xin[0] - 3.0)  # NaN for psi < 3: a broken user network
+    net = Approximator(ca.Function("bad", [xin, mem, A], [y, mem, ca.jacobian(y, A).T]))
+    sc = replace(paper_scenario(), horizon=1.0)
+    # with adaptation off the next state stays finite: the sample's own signals are checked
+    for design in (Design(approximator=net), Design(approximator=net).replace(
+            lambda1=0.0, lambda2=0.0)):
+        x0 = sampled_loop_initial_state(design, sc, A0=[0.5])
+        with pytest.raises(DivergenceError, match="delta_unsat = nan at t = 0 s"):
+            control.input_output_response(sampled_loop_nlsys(design, sc), np.arange(10) * 0.1,
+                                          0, x0)
 
 
 def test_bad_arguments_are_value_errors() -> None:
