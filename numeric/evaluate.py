@@ -100,7 +100,10 @@ def checked_input(name: str, value: object, shape: tuple[int, ...]) -> np.ndarra
         Naming ``name`` and the value.
     """
     try:
-        arr = np.asarray(value, dtype=float)
+        raw = np.asarray(value)
+        if raw.dtype.kind == "b":  # True is not a heading
+            raise TypeError
+        arr = np.asarray(raw, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be an array of numbers, got {value!r}") from None
     size = int(np.prod(shape))

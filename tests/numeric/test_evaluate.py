@@ -91,9 +91,10 @@ def test_a_wrong_length_input_is_refused_not_broadcast(name: str) -> None:
             controller_step(None, **ins)
     ins[name] = good[:, None]  # a column with the right entries is fine
     controller_step(None, **ins)
-    ins[name] = ["a"] * good.size
-    with pytest.raises(ValueError, match=rf"^{name} must be an array of numbers"):
-        controller_step(None, **ins)
+    for wrong in (["a"] * good.size, [True] * good.size, [1j] * good.size, None):
+        ins[name] = wrong
+        with pytest.raises(ValueError, match=rf"^{name} must (be an array of numbers|have)"):
+            controller_step(None, **ins)
 
 
 def test_length_one_x_was_broadcast_by_the_bare_function() -> None:
