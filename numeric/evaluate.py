@@ -101,7 +101,7 @@ def checked_input(name: str, value: object, shape: tuple[int, ...]) -> np.ndarra
     """
     try:
         raw = np.asarray(value)
-        if raw.dtype.kind == "b":  # True is not a heading
+        if raw.dtype.kind in "bc":  # True is not a heading, nor is 1j (nor its real part)
             raise TypeError
         arr = np.asarray(raw, dtype=float)
     except (TypeError, ValueError):
