@@ -27,7 +27,7 @@ class DivergenceError(SrwnnError):
 
     def __init__(self, signal: str, time: float, value: float, detail: str = "") -> None:
         self.signal, self.time, self.value = signal, float(time), float(value)
-        msg = f"simulation diverged: {signal} = {value!r} at t = {time:.4g} s"
+        msg = f"simulation diverged: {signal} = {self.value!r} at t = {self.time:.4g} s"
         super().__init__(msg + (f" ({detail})" if detail else ""))
 
 

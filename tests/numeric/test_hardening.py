@@ -174,3 +174,8 @@ def test_continuous_rollout_refuses_bad_arguments(kwargs: dict, match: str) -> N
 
     with pytest.raises(ValueError, match=match):
         rollout(**kwargs, h=0.01)
+
+
+def test_divergence_message_prints_plain_numbers() -> None:
+    err = DivergenceError("A_hat[w_1]", np.float64(2.5), np.float64(np.nan), "seed 3")
+    assert str(err) == "simulation diverged: A_hat[w_1] = nan at t = 2.5 s (seed 3)"
