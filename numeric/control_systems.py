@@ -23,7 +23,7 @@ import casadi as ca
 import control
 import numpy as np
 
-from srwnn.numeric.evaluate import controller_step
+from srwnn.numeric.evaluate import ControllerStep, controller_step
 from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.simulate import initial_state
 from srwnn.numeric.state import state_layout, state_names
@@ -81,7 +81,7 @@ def controller_nlsys(design: Design | ControllerParams | None = None
     recurrent = is_recurrent(design)
     net = design.network
 
-    def evaluate(x: np.ndarray, u: np.ndarray):
+    def evaluate(x: np.ndarray, u: np.ndarray) -> ControllerStep:
         x = np.asarray(x, dtype=float)
         extra = ({"dmem_dA": x[sl["dmem_dA"]].reshape(net.n_mem, net.n_A, order="F")}
                  if recurrent else {})
