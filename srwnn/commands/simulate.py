@@ -40,9 +40,13 @@ existing files are refused unless --force. A diverging run exits 1 naming the si
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    parser.add_argument("--scenario", default="paper", help="named scenario (default: paper)")
+    from srwnn.symbolic.scenarios import SCENARIOS
+
+    parser.add_argument("--scenario", default="paper", metavar="{" + ",".join(SCENARIOS) + "}",
+                        help="named scenario (default: paper; the manoeuvres zigzag, steps, "
+                             "sweep, turn run 200 s in calm water, docs/plants.md)")
     parser.add_argument("--no-disturbance", action="store_true",
-                        help="switch the yaw disturbance d_r = r sin(5 t) off")
+                        help="switch the yaw disturbance d_r = r sin(5 t) off (paper only)")
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--seed", type=int, default=None,
                        help="seed of the initial weights for a single run (default 0)")
@@ -66,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     from srwnn.symbolic.scenarios import get_scenario
 
     params = params_from_args(args)
-    scenario = get_scenario(args.scenario, disturbance=not args.no_disturbance)
+    scenario = get_scenario(args.scenario, disturbance=False if args.no_disturbance else None)
     if args.seeds is not None:
         if args.seeds < 1:
             raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
