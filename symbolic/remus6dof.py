@@ -189,6 +189,35 @@ def trim_speed(c: Mapping[str, float]) -> float:
     return math.sqrt(c["X_prop"] / -c["X_uu"])
 
 
+def straight_trim(rhs: ca.Function, u_guess: float) -> tuple[np.ndarray, float]:
+    """The straight, level course of the 13-state ``rhs``: ``r = 0``, steady, depth held.
+
+    Newton on the unknowns ``u, v, w, p, q, z, phi, theta`` and the rudder ``delta`` (held by
+    the actuator) with the six accelerations, ``z_dot``, ``phi_dot`` and ``theta_dot`` zero
+    (``psi_dot = 0`` follows from ``q = r = 0``). The course is an unstable equilibrium in yaw
+    (the sway-yaw mode), which the heading controller holds.
+
+    Returns
+    -------
+    x : numpy.ndarray
+        The 13-state at ``x_n = y_e = psi = 0``.
+    residual : float
+        Largest residual (``inf`` if Newton failed).
+    """
+    y = ca.SX.sym("y", 9)
+    x = ca.vertcat(y[0:5], 0, 0, 0, y[5], y[6], y[7], 0, y[8])
+    xdot = rhs(x, y[8], 0.0)
+    g = ca.Function("trim_residual", [y], [ca.vertcat(xdot[0:6], xdot[8], xdot[9], xdot[10])])
+    fx = ca.Function("trim_state", [y], [x])
+    try:
+        sol = ca.rootfinder("trim", "newton", g, {"abstol": 1e-12, "error_on_fail": True})(
+            np.r_[u_guess, np.zeros(8)])
+    except RuntimeError:
+        return np.r_[u_guess, np.zeros(12)], math.inf
+    residual = float(np.max(np.abs(np.asarray(g(sol)))))
+    return np.asarray(fx(sol), dtype=float).reshape(-1), residual
+
+
 def remus_6dof_plant(current: tuple[float, float] | None = None,
                      coefficients: Mapping[str, float] | None = None, *,
                      depth_loop: DepthLoop | None = None, rudder_limit: float = RUDDER_LIMIT,
@@ -216,7 +245,7 @@ def remus_6dof_plant(current: tuple[float, float] | None = None,
     -------
     PlantModel
         ``heading = [psi, r]`` (``heading_index = (11, 5)``), yaw disturbance on ``r_dot``,
-        wrapped heading errors; ``x0``: level at the thrust/drag speed, rudder centred.
+        wrapped heading errors; ``x0``: the straight, level trim (:func:`straight_trim`).
     """
     key = None if coefficients is None else tuple(sorted(dict(coefficients).items()))
     return _plant(_current_ned(current), key, depth_loop or DepthLoop(),
@@ -242,9 +271,11 @@ def _plant(current_ned: tuple[float, float], key: tuple | None, loop: DepthLoop,
     heading = ca.Function("heading", [x], [ca.vertcat(x[PSI_INDEX], x[R_INDEX])], ["x"],
                           ["heading"])
     F, B = yaw_nominal(c, U0, nominal)
-    x0 = np.zeros(13)
-    x0[0] = trim_speed(c) if c["X_prop"] > 0 else U0
-    x0[8] = loop.z_ref
+    u_guess = trim_speed(c) if c["X_prop"] > 0 else U0
+    x0, residual = straight_trim(rhs, u_guess)
+    if not (residual < 1e-8 and abs(x0[9]) < 1.0 and abs(x0[10]) < 1.0):
+        x0 = np.r_[u_guess, np.zeros(12)]  # no sensible trim (a test's flipped plant): level
+        x0[8] = loop.z_ref
     g = np.zeros(13)
     g[R_INDEX] = 1.0
     label = "6dof" if current_ned == (0.0, 0.0) else (
