@@ -35,7 +35,7 @@ import numpy as np
 from srwnn.symbolic.design import PlantModel
 from srwnn.symbolic.params import require_positive
 from srwnn.symbolic.remus_coefficients import remus_coefficients
-from srwnn.symbolic.sway_yaw import U0, yaw_nominal
+from srwnn.symbolic.sway_yaw import U0, compass_heading, yaw_nominal
 
 #: Names of the 13 state entries.
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "x_n", "y_e", "z_d", "phi", "theta", "psi",
@@ -221,8 +221,8 @@ def straight_trim(rhs: ca.Function, u_guess: float) -> tuple[np.ndarray, float]:
 def remus_6dof_plant(current: tuple[float, float] | None = None,
                      coefficients: Mapping[str, float] | None = None, *,
                      depth_loop: DepthLoop | None = None, rudder_limit: float = RUDDER_LIMIT,
-                     actuator_tau: float = ACTUATOR_TAU, nominal: str = "linear"
-                     ) -> PlantModel:
+                     actuator_tau: float = ACTUATOR_TAU, nominal: str = "linear",
+                     compass: bool = False) -> PlantModel:
     """The 6-DOF REMUS 100 as a :class:`PlantModel` (module docstring for the model).
 
     Parameters
@@ -240,6 +240,9 @@ def remus_6dof_plant(current: tuple[float, float] | None = None,
     nominal : {"linear", "zero"}
         What the controller is told: the yaw-only linear model at cruise speed
         (:func:`srwnn.symbolic.sway_yaw.yaw_nominal`), or only the rudder gain.
+    compass : bool
+        Measure the heading wrapped to (-pi, pi] (:func:`srwnn.symbolic.sway_yaw.
+        compass_heading`); the continuous heading by default.
 
     Returns
     -------
@@ -248,14 +251,16 @@ def remus_6dof_plant(current: tuple[float, float] | None = None,
         wrapped heading errors; ``x0``: the straight, level trim (:func:`straight_trim`).
     """
     key = None if coefficients is None else tuple(sorted(dict(coefficients).items()))
+    if depth_loop is not None and not isinstance(depth_loop, DepthLoop):
+        raise ValueError(f"depth_loop must be a DepthLoop or None, got {depth_loop!r}")
     return _plant(_current_ned(current), key, depth_loop or DepthLoop(),
                   require_positive("rudder_limit", rudder_limit),
-                  require_positive("actuator_tau", actuator_tau), nominal)
+                  require_positive("actuator_tau", actuator_tau), nominal, bool(compass))
 
 
 @functools.cache
 def _plant(current_ned: tuple[float, float], key: tuple | None, loop: DepthLoop,
-           rudder_limit: float, tau: float, nominal: str) -> PlantModel:
+           rudder_limit: float, tau: float, nominal: str, compass: bool) -> PlantModel:
     c = remus_coefficients(dict(key) if key else None)
     Minv = ca.DM(np.linalg.inv(mass_matrix(c)))  # constant: inverted once, numerically
     x = ca.SX.sym("x", 13)
@@ -268,8 +273,7 @@ def _plant(current_ned: tuple[float, float], key: tuple | None, loop: DepthLoop,
     rhs = ca.Function("rhs", [x, delta, t],
                       [ca.vertcat(nu_dot, kinematics(nu, eta, current_ned), act_dot)],
                       ["x", "delta", "t"], ["x_dot"])
-    heading = ca.Function("heading", [x], [ca.vertcat(x[PSI_INDEX], x[R_INDEX])], ["x"],
-                          ["heading"])
+    heading = compass_heading(x, PSI_INDEX, R_INDEX, compass)
     F, B = yaw_nominal(c, U0, nominal)
     u_guess = trim_speed(c) if c["X_prop"] > 0 else U0
     x0, residual = straight_trim(rhs, u_guess)

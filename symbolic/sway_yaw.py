@@ -74,8 +74,16 @@ def _key(coefficients: Mapping[str, float] | None) -> tuple | None:
     return None if coefficients is None else tuple(sorted(dict(coefficients).items()))
 
 
+def compass_heading(x: ca.SX, psi_index: int, r_index: int, compass: bool) -> ca.Function:
+    """``x -> [psi, r]``: the state's continuous heading, or a compass's (-pi, pi] reading."""
+    psi = x[psi_index]
+    if compass:
+        psi = ca.atan2(ca.sin(psi), ca.cos(psi))
+    return ca.Function("heading", [x], [ca.vertcat(psi, x[r_index])], ["x"], ["heading"])
+
+
 def sway_yaw_plant(u0: float = U0, coefficients: Mapping[str, float] | None = None,
-                   nominal: str = "linear") -> PlantModel:
+                   nominal: str = "linear", compass: bool = False) -> PlantModel:
     """REMUS 100's coupled sway-yaw model as a :class:`PlantModel` (state ``[v, r, psi]``).
 
     Parameters
@@ -86,6 +94,10 @@ def sway_yaw_plant(u0: float = U0, coefficients: Mapping[str, float] | None = No
         Overrides of Prestero's table (:func:`remus_coefficients`), e.g. a flipped sign.
     nominal : {"linear", "zero"}
         What the controller is told (:func:`yaw_nominal`).
+    compass : bool
+        Measure the heading as a compass does, wrapped to (-pi, pi] (it jumps at +-pi);
+        by default the continuous heading of the state (the network and the bounding
+        regressor then see an unbounded heading in a turning circle).
 
     Returns
     -------
@@ -93,11 +105,12 @@ def sway_yaw_plant(u0: float = U0, coefficients: Mapping[str, float] | None = No
         ``heading = [psi, r]``, ``heading_index = (2, 1)``, the yaw disturbance on
         ``r_dot``, heading errors wrapped; ``x0 = 0`` (a scenario writes psi0, r0).
     """
-    return _sway_yaw_plant(require_positive("u0", u0), _key(coefficients), nominal)
+    return _sway_yaw_plant(require_positive("u0", u0), _key(coefficients), nominal,
+                           bool(compass))
 
 
 @functools.cache
-def _sway_yaw_plant(u0: float, key: tuple | None, nominal: str) -> PlantModel:
+def _sway_yaw_plant(u0: float, key: tuple | None, nominal: str, compass: bool) -> PlantModel:
     c = remus_coefficients(dict(key) if key else None)
     Minv = np.linalg.inv(sway_yaw_mass(c))  # constant: inverted once, numerically
     x = ca.SX.sym("x", 3)
@@ -108,7 +121,7 @@ def _sway_yaw_plant(u0: float, key: tuple | None, nominal: str) -> PlantModel:
     acc = ca.mtimes(ca.DM(Minv), ca.vertcat(Y, N))
     rhs = ca.Function("rhs", [x, delta, t], [ca.vertcat(acc, r)], ["x", "delta", "t"],
                       ["x_dot"])
-    heading = ca.Function("heading", [x], [ca.vertcat(x[2], x[1])], ["x"], ["heading"])
+    heading = compass_heading(x, 2, 1, compass)
     F, B = yaw_nominal(c, u0, nominal)
     return PlantModel(rhs=rhs, heading=heading, nominal_F=F, nominal_B=B, x0=(0.0, 0.0, 0.0),
                       name=f"sway-yaw (u0 = {u0:g} m/s)", disturbance_input=(0.0, 1.0, 0.0),

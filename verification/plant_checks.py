@@ -116,17 +116,23 @@ def energy_check(plant: str = "6dof", coefficients: Mapping[str, float] | None =
     The sway-yaw plant holds surge at ``u0``, and the held speed is a power source (it feeds
     the Munk moment: that is why the plant is open-loop unstable), so its check frees surge
     with Prestero's X equation (:func:`srwnn.symbolic.sway_yaw.horizontal_unforced`). The
-    samples include the corners of the box's velocity part and the origin.
+    samples include the corners of the box's velocity part, each velocity alone and the
+    origin. A sampled check, not a proof: the cubic drag terms dominate at large speeds, so
+    a flipped pure-damping coefficient shows, while a flipped lift coupling may hide behind
+    the surge drag (the eigenvalue check catches those on the sway-yaw model).
     """
     f = energy_rate_function(plant, coefficients)
     lo, hi = _box(ENERGY_BOX_6DOF if plant == "6dof" else ENERGY_BOX_HORIZONTAL)
     rng = np.random.default_rng(seed)
     S = lo[:, None] + (hi - lo)[:, None] * rng.random((lo.size, int(n_samples)))
-    # the corners of the velocity box (where the cubic drag terms are largest), zero elsewhere
+    # the corners of the velocity box (where the cubic drag terms are largest), each velocity
+    # alone at its bounds (where one flipped drag term shows), and the origin
     n_vel = 6 if plant == "6dof" else 3
     corners = np.array(np.meshgrid(*[(lo[i], hi[i]) for i in range(n_vel)])).reshape(n_vel, -1)
-    extra = np.zeros((lo.size, corners.shape[1] + 1))
-    extra[:n_vel, 1:] = corners
+    axes = np.hstack([np.diag(np.where(np.arange(n_vel) == i, b, 0.0))[:, [i]]
+                      for i in range(n_vel) for b in (lo[i], hi[i], hi[i] / 4) if b != 0])
+    extra = np.zeros((lo.size, corners.shape[1] + axes.shape[1] + 1))
+    extra[:n_vel, 1:] = np.hstack([corners, axes])
     S = np.hstack([S, extra])
     rates = np.asarray(f.map(S.shape[1])(S)).reshape(-1)
     j = int(np.argmax(rates))
