@@ -1,0 +1,14 @@
+"""The plant rollout benchmark's machinery on a short case (no timing assertions)."""
+
+import dataclasses
+
+from srwnn.numeric.plant_bench import plant_design, rollout_speed
+from srwnn.symbolic.scenarios import get_scenario
+
+
+def test_rollout_speed_reports_both_backends_and_their_agreement() -> None:
+    sc = dataclasses.replace(get_scenario("zigzag"), horizon=2.0)
+    out = rollout_speed(plant_design("sway-yaw"), sc, repeats=1)
+    assert out["n_samples"] == 20 and out["max_abs_difference"] < 1e-12
+    assert out["compiled_s"] > 0 and out["casadi_s"] > 0
+    assert set(out["goals"]) == {"realtime_4000x", "casadi_100x"}
