@@ -56,14 +56,15 @@ class DepthLoop:
     ``theta_d = sat(k_z (z - z_ref), theta_max)``; ``ds = sat(k_theta (theta - theta_d)
     + k_q q, ds_max)``. Positive ``ds`` pitches the nose down (``M_uuds < 0``), so a nose-up
     error or a pitch-up rate asks for positive ``ds``; too deep (``z > z_ref``) asks for a
-    nose-up ``theta_d``. ``ds_max`` is 25 deg (public REMUS models use 15-30 deg fins): at
+    nose-up ``theta_d``. Gains: every longitudinal mode at the trim damped with ratio
+    >= 0.7 (docs/plants.md). ``ds_max`` is 25 deg (public REMUS models use 15-30 deg fins): at
     15 deg the loop saturates in hard turns, where the slightly buoyant vehicle slows, and it
     sinks (docs/plants.md). ``enabled=False`` holds ``ds = 0``.
     """
 
     k_theta: float = 2.0
-    k_q: float = 1.5
-    k_z: float = 0.3
+    k_q: float = 3.0
+    k_z: float = 0.2
     theta_max: float = math.radians(20.0)
     ds_max: float = math.radians(25.0)
     z_ref: float = 0.0
