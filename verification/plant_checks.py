@@ -273,6 +273,51 @@ def trim(coefficients: Mapping[str, float] | None = None) -> Trim:
                 phi_deg=math.degrees(x[9]), rudder_deg=math.degrees(x[12]), residual=residual)
 
 
+@dataclass(frozen=True)
+class LinearModes:
+    """Modes of the 6-DOF linearisation at the straight trim (CasADi Jacobian)."""
+
+    longitudinal: tuple[tuple[float, float], ...]
+    lateral: tuple[tuple[float, float], ...]
+    min_longitudinal_damping: float
+    yaw_unstable: bool
+    passed: bool
+
+    def to_dict(self) -> dict[str, object]:
+        return asdict(self)
+
+
+#: The depth loop's gain rule: every longitudinal mode damped at least this much.
+LONGITUDINAL_DAMPING = 0.7
+
+
+def linear_modes(plant: object | None = None) -> LinearModes:
+    """Eigenvalues (real, imag) of the 6-DOF plant linearised at its ``x0`` (the trim).
+
+    Longitudinal: ``u, w, q, z, theta``; lateral: ``v, p, r, phi`` and the actuator. Passes
+    when the longitudinal modes meet the depth loop's rule (damping ratio >= 0.7, all
+    stable); ``yaw_unstable`` reports the sway-yaw mode the heading controller must hold.
+    """
+    plant = remus_6dof_plant() if plant is None else plant
+    x = ca.SX.sym("x", plant.n_states)
+    d = ca.SX.sym("d")
+    J = ca.Function("modes", [x, d], [ca.jacobian(plant.rhs(x, d, 0.0), x)])
+    x0 = np.array(plant.x0)
+    A = np.asarray(J(x0, x0[12]))
+
+    def modes(idx: list[int]) -> list[complex]:
+        return sorted(np.linalg.eigvals(A[np.ix_(idx, idx)]), key=lambda e: e.real)
+
+    lon, lat = modes([0, 2, 4, 8, 10]), modes([1, 3, 5, 9, 12])
+    damping = min(-e.real / abs(e) if abs(e) > 0 else 0.0 for e in lon)
+    return LinearModes(
+        longitudinal=tuple((float(e.real), float(e.imag)) for e in lon),
+        lateral=tuple((float(e.real), float(e.imag)) for e in lat),
+        min_longitudinal_damping=float(damping),
+        yaw_unstable=bool(max(e.real for e in lat) > 0),
+        passed=bool(damping >= LONGITUDINAL_DAMPING))
+
+
 def plant_report(plant: str, coefficients: Mapping[str, float] | None = None
                  ) -> dict[str, object]:
     """Every check and figure of ``plant`` as one JSON-friendly dict (``passed`` overall)."""
@@ -289,5 +334,8 @@ def plant_report(plant: str, coefficients: Mapping[str, float] | None = None
         passed = passed and eig.passed
     else:
         out["trim"] = trim(coefficients).to_dict()
+        modes = linear_modes(remus_6dof_plant(coefficients=coefficients))
+        out["linear_modes"] = modes.to_dict()
+        passed = passed and modes.passed
     out["passed"] = bool(passed)
     return out

@@ -6,6 +6,7 @@ from srwnn.verification.plant_checks import (
     REFERENCE_ZERO_RUDDER_TURN,
     eigenvalue_check,
     energy_check,
+    linear_modes,
     plant_report,
     steady_turn,
     trim,
@@ -62,3 +63,11 @@ def test_report_and_bad_names() -> None:
     assert not plant_report("sway-yaw", {"N_ur": 2.0})["passed"]
     with pytest.raises(ValueError, match="plant must be one of"):
         energy_check("remus-yaw")
+
+
+def test_depth_loop_meets_its_gain_rule_and_fails_without_pitch_damping() -> None:
+    modes = linear_modes()
+    assert modes.passed and modes.yaw_unstable
+    from srwnn.symbolic.remus6dof import DepthLoop, remus_6dof_plant
+
+    assert not linear_modes(remus_6dof_plant(depth_loop=DepthLoop(k_q=0.0))).passed
