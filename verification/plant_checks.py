@@ -5,6 +5,8 @@
   forward-moving states (``u >= 0``: Prestero's lift coefficients describe forward motion).
   ``E`` is the kinetic energy of the rigid-body plus added mass matrix (plus the hydrostatic
   potential on the 6-DOF, which only exchanges energy with it).
+- :func:`srwnn.verification.plant_certificate.certify_dissipation`: the same claim proved
+  for every forward state at every speed, in interval arithmetic (``plant_report`` runs both).
 - :func:`eigenvalue_check`: the sway-yaw linearisation at cruise (CasADi Jacobian) against
   ``../shared/reference/remus-prestero.md`` (eigenvalues -2.334 and +1.022 1/s).
 - :func:`steady_turn` and :func:`trim`: the steady turning rate for a rudder angle and the
@@ -323,9 +325,13 @@ def plant_report(plant: str, coefficients: Mapping[str, float] | None = None
     """Every check and figure of ``plant`` as one JSON-friendly dict (``passed`` overall)."""
     _check_plant(plant)
     out: dict[str, object] = {"plant": plant}
+    from srwnn.verification.plant_certificate import certify_dissipation  # sympy, flint
+
     energy = energy_check(plant, coefficients)
     out["energy"] = energy.to_dict()
-    passed = energy.passed
+    cert = certify_dissipation(plant, coefficients)
+    out["energy_certificate"] = cert.to_dict()
+    passed = energy.passed and cert.passed
     turns = [steady_turn(plant, deg, coefficients) for deg in (0.0, 10.0)]
     out["steady_turns"] = [t.to_dict() for t in turns]
     if plant == "sway-yaw":
