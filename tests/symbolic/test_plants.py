@@ -169,3 +169,59 @@ def test_compiled_rollout_equals_casadi(name: str) -> None:
     b = simulate(design, scenario, backend="c")
     np.testing.assert_allclose(b.final_state, a.final_state, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(b.delta, a.delta, rtol=1e-10, atol=1e-12)
+
+
+def _prestero_oracle(c: dict, nu: np.ndarray, eta: np.ndarray, dr: float, ds: float
+                     ) -> np.ndarray:
+    """The reference file's X..N, typed again from remus-prestero-6dof.md (the oracle)."""
+    u, v, w, p, q, r = nu
+    phi, th = eta[3], eta[4]
+    m, W, B = c["m"], c["W"], c["B"]
+    xg, yg, zg, xb, yb, zb = c["x_g"], c["y_g"], c["z_g"], c["x_b"], c["y_b"], c["z_b"]
+    Ixx, Iyy, Izz = c["I_xx"], c["I_yy"], c["I_zz"]
+    g = c.get
+    X = (-(W - B) * np.sin(th) + g("X_uu") * u * abs(u) + (g("X_wq") - m) * w * q
+         + (g("X_qq") + m * xg) * q * q + (g("X_vr") + m) * v * r + (g("X_rr") + m * xg) * r * r
+         - m * yg * p * q - m * zg * p * r + g("X_prop"))
+    Y = ((W - B) * np.cos(th) * np.sin(phi) + g("Y_vv") * v * abs(v) + g("Y_rr") * r * abs(r)
+         + g("Y_uv") * u * v + (g("Y_wp") + m) * w * p + (g("Y_ur") - m) * u * r
+         - m * zg * q * r + (g("Y_pq") - m * xg) * p * q + g("Y_uudr") * u * u * dr)
+    Z = ((W - B) * np.cos(th) * np.cos(phi) + g("Z_ww") * w * abs(w) + g("Z_qq") * q * abs(q)
+         + g("Z_uw") * u * w + (g("Z_uq") + m) * u * q + (g("Z_vp") - m) * v * p
+         + m * zg * (p * p + q * q) + (g("Z_rp") - m * xg) * r * p + g("Z_uuds") * u * u * ds)
+    K = (-(yg * W - yb * B) * np.cos(th) * np.cos(phi)
+         - (zg * W - zb * B) * np.cos(th) * np.sin(phi) + g("K_pp") * p * abs(p)
+         - (Izz - Iyy) * q * r - m * zg * w * p + m * zg * u * r + g("K_prop"))
+    M = (-(zg * W - zb * B) * np.sin(th) - (xg * W - xb * B) * np.cos(th) * np.cos(phi)
+         + g("M_ww") * w * abs(w) + g("M_qq") * q * abs(q) + (g("M_rp") - (Ixx - Izz)) * r * p
+         + m * zg * v * r - m * zg * w * q + (g("M_uq") - m * xg) * u * q + g("M_uw") * u * w
+         + (g("M_vp") + m * xg) * v * p + g("M_uuds") * u * u * ds)
+    N = (-(xg * W - xb * B) * np.cos(th) * np.sin(phi) - (yg * W - yb * B) * np.sin(th)
+         + g("N_vv") * v * abs(v) + g("N_rr") * r * abs(r) + g("N_uv") * u * v
+         + (g("N_pq") - (Iyy - Ixx)) * p * q + (g("N_wp") - m * xg) * w * p
+         + (g("N_ur") + m * xg) * u * r + g("N_uudr") * u * u * dr)
+    return np.array([X, Y, Z, K, M, N])
+
+
+def test_6dof_matches_the_printed_equations_and_kinematics() -> None:
+    c = remus_coefficients()
+    plant = remus_6dof_plant(depth_loop=DepthLoop(enabled=False))
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        x = rng.uniform(-0.5, 0.5, 13)
+        x[0] = 1.5
+        nu, eta = x[:6], x[6:12]
+        xdot = _rate(plant, x, x[12])
+        Ma = mass_matrix(c)
+        np.testing.assert_allclose(Ma @ xdot[:6], _prestero_oracle(c, nu, eta, -x[12], 0.0),
+                                   rtol=1e-10, atol=1e-10)
+        # Fossen (2021) eqs. (2.18), (2.29): R = Rz Ry Rx and the Euler-angle rates
+        f, t, s = eta[3], eta[4], eta[5]
+        Rz = np.array([[np.cos(s), -np.sin(s), 0], [np.sin(s), np.cos(s), 0], [0, 0, 1]])
+        Ry = np.array([[np.cos(t), 0, np.sin(t)], [0, 1, 0], [-np.sin(t), 0, np.cos(t)]])
+        Rx = np.array([[1, 0, 0], [0, np.cos(f), -np.sin(f)], [0, np.sin(f), np.cos(f)]])
+        np.testing.assert_allclose(xdot[6:9], Rz @ Ry @ Rx @ nu[:3], rtol=1e-12, atol=1e-14)
+        T = np.array([[1, np.sin(f) * np.tan(t), np.cos(f) * np.tan(t)],
+                      [0, np.cos(f), -np.sin(f)],
+                      [0, np.sin(f) / np.cos(t), np.cos(f) / np.cos(t)]])
+        np.testing.assert_allclose(xdot[9:12], T @ nu[3:], rtol=1e-12, atol=1e-14)
