@@ -9,6 +9,7 @@
   for every forward state at every speed, in interval arithmetic (``plant_report`` runs both).
 - :func:`eigenvalue_check`: the sway-yaw linearisation at cruise (CasADi Jacobian) against
   ``../shared/reference/remus-prestero.md`` (eigenvalues -2.334 and +1.022 1/s).
+- :func:`zigzag_test`: the rudder-switching zigzag's overshoots (reported; no reference).
 - :func:`steady_turn` and :func:`trim`: the steady turning rate for a rudder angle and the
   straight-course trim speed, reported beside Prestero's figures where the reference has them.
 
@@ -318,6 +319,58 @@ def linear_modes(plant: object | None = None) -> LinearModes:
         min_longitudinal_damping=float(damping),
         yaw_unstable=bool(max(e.real for e in lat) > 0),
         passed=bool(damping >= LONGITUDINAL_DAMPING))
+
+
+@dataclass(frozen=True)
+class ZigzagTest:
+    """The rudder-switching zigzag (the standard manoeuvring test) on a plant."""
+
+    plant: str
+    rudder_deg: float
+    switch_deg: float
+    overshoots_deg: tuple[float, ...]
+    switch_times: tuple[float, ...]
+
+    def to_dict(self) -> dict[str, object]:
+        return asdict(self)
+
+
+def zigzag_test(plant: str = "6dof", rudder_deg: float = 10.0, switch_deg: float = 10.0, *,
+                horizon: float = 120.0, dt: float = 0.05) -> ZigzagTest:
+    """Rudder to +``rudder_deg``; reverse it each time the heading passes +-``switch_deg``.
+
+    The closed-loop event the scenario ``zigzag`` replaces by a heading reference
+    (docs/plants.md). Integrated by CVODES over ``dt`` steps with the rudder held; a switch
+    happens at the first step past the threshold. Overshoot: the heading's excursion past the
+    threshold after each switch (deg).
+    """
+    from srwnn.symbolic.plant_library import get_plant
+
+    _check_plant(plant)
+    pm = get_plant(plant)
+    x = ca.SX.sym("x", pm.n_states)
+    d = ca.SX.sym("d")
+    step = ca.integrator("zigzag", "cvodes", {"x": x, "p": d, "ode": pm.rhs(x, d, 0.0)},
+                         0.0, dt, {"abstol": 1e-10, "reltol": 1e-10})
+    heading = pm.heading
+    xk = np.array(pm.x0)
+    psi0 = float(heading(xk)[0])
+    sign, a, thr = 1.0, math.radians(rudder_deg), math.radians(switch_deg)
+    switches: list[float] = []
+    peaks: list[float] = []
+    extreme = 0.0
+    for k in range(int(round(horizon / dt))):
+        xk = np.asarray(step(x0=xk, p=sign * a)["xf"]).reshape(-1)
+        dpsi = float(heading(xk)[0]) - psi0
+        if switches:  # the excursion against the new rudder, past the last threshold
+            extreme = max(extreme, -sign * dpsi)
+        if sign * dpsi >= thr:  # past the threshold in the rudder's direction: reverse
+            if switches:
+                peaks.append(math.degrees(extreme) - switch_deg)
+            switches.append((k + 1) * dt)
+            sign, extreme = -sign, -math.inf
+    return ZigzagTest(plant=plant, rudder_deg=float(rudder_deg), switch_deg=float(switch_deg),
+                      overshoots_deg=tuple(peaks), switch_times=tuple(switches))
 
 
 def plant_report(plant: str, coefficients: Mapping[str, float] | None = None

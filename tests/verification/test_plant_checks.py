@@ -1,5 +1,6 @@
 """The plant checks pass on Prestero's plants and fail on a flipped damping sign."""
 
+import numpy as np
 import pytest
 
 from srwnn.verification.plant_checks import (
@@ -10,6 +11,7 @@ from srwnn.verification.plant_checks import (
     plant_report,
     steady_turn,
     trim,
+    zigzag_test,
 )
 
 
@@ -71,3 +73,9 @@ def test_depth_loop_meets_its_gain_rule_and_fails_without_pitch_damping() -> Non
     from srwnn.symbolic.remus6dof import DepthLoop, remus_6dof_plant
 
     assert not linear_modes(remus_6dof_plant(depth_loop=DepthLoop(k_q=0.0))).passed
+
+
+def test_rudder_zigzag_switches_and_overshoots() -> None:
+    z = zigzag_test("sway-yaw", 10.0, 10.0, horizon=30.0, dt=0.1)
+    assert len(z.switch_times) >= 4 and all(np.diff(z.switch_times) > 0)
+    assert all(o > 0 for o in z.overshoots_deg)  # the unstable vehicle overshoots
