@@ -84,3 +84,50 @@ def write_json(path: str | Path, obj: object, *, overwrite: bool = False,
                hint: str = "overwrite=True") -> Path:
     """Write strict JSON atomically."""
     return atomic_write_text(path, json_text(obj), overwrite=overwrite, hint=hint)
+
+
+#: Marker file of a folder whose writer has not finished (interrupted, failed or running).
+INCOMPLETE = "INCOMPLETE"
+
+
+def prepare_folder(path: str | Path, marker: str, *, force: bool, owner: str,
+                   hint: str = "--force") -> str:
+    """Create the output folder ``path`` or accept it; refuse a foreign one unless ``force``.
+
+    A folder is accepted if it is new or empty (``"new"``), holds ``marker`` (an earlier run
+    of ``owner``: ``"ours"``) or ``force`` is given (``"forced"``). ``marker`` is written.
+
+    Raises
+    ------
+    FileExistsError
+        ``path`` is a file, or a non-empty folder without ``marker`` and ``force`` is false.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise FileExistsError(f"{path} exists and is not a folder")
+    state = "new"
+    if path.is_dir() and any(path.iterdir()):
+        if (path / marker).exists():
+            state = "ours"
+        elif force:
+            state = "forced"
+        else:
+            raise FileExistsError(f"{path} is a non-empty folder not written by {owner}; "
+                                  f"pass {hint} to write into it")
+    path.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path / marker, f"written by {owner}\n", overwrite=True)
+    return state
+
+
+@contextlib.contextmanager
+def incomplete_marker(folder: str | Path, what: str) -> Iterator[Path]:
+    """Mark ``folder`` :data:`INCOMPLETE` while the block runs; unmark it when it succeeds.
+
+    An interrupted or failed run leaves the marker (saying so), so a folder never passes for
+    a finished run while it holds a part of one.
+    """
+    marker = Path(folder) / INCOMPLETE
+    atomic_write_text(marker, f"{what} did not finish: the files here may be partial or mix "
+                              "two runs; run it again\n", overwrite=True)
+    yield marker
+    marker.unlink()

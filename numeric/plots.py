@@ -17,7 +17,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from srwnn.numeric.simulate import SimulationResult  # noqa: E402
+from srwnn.numeric.files import atomic_path  # noqa: E402
+from srwnn.numeric.results import SimulationResult  # noqa: E402
 
 #: Figure number -> (title, y label) as the paper captions them.
 FIGURES = {
@@ -28,14 +29,6 @@ FIGURES = {
 }
 
 PANELS = {"a": "without external disturbance", "b": "with external disturbance"}
-
-
-def _target(path: Path, overwrite: bool) -> Path:
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    return path
 
 
 def panel_figure(number: int, panel: str, res: SimulationResult) -> Figure:
@@ -76,10 +69,19 @@ def panel_figure(number: int, panel: str, res: SimulationResult) -> Figure:
 
 
 def save(fig: Figure, path: str | Path, *, overwrite: bool = False) -> Path:
-    """Write ``fig`` as PNG and close it; refuse an existing file unless ``overwrite``."""
-    path = _target(Path(path), overwrite)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    """Write ``fig`` as PNG atomically and close it; refuse an existing file unless
+    ``overwrite``.
+
+    The PNG is drawn into a temporary file beside ``path`` and renamed over it, so an
+    interrupted or failed write never leaves a truncated figure.
+    """
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path, overwrite=overwrite) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")
+    finally:
+        plt.close(fig)
     return path
 
 

@@ -44,7 +44,7 @@ _LAZY = {
     "closed_loop_nlsys": "srwnn.numeric.control_systems",
     "teacher_plant": "srwnn.symbolic.teacher",
     "TeacherPlant": "srwnn.symbolic.teacher",
-    "reproduce": "srwnn.report",
+    "reproduce": "srwnn.commands.reproduce",
     # the generated C controller (issue 5)
     "generate_c_package": "srwnn.numeric.codegen",
     "build_controller": "srwnn.numeric.compiled",

@@ -15,10 +15,11 @@ from srwnn import __version__
 from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
-SUBCOMMANDS = ("derive", "verify", "simulate", "codegen", "bench", "reproduce")
+SUBCOMMANDS = ("design", "derive", "verify", "simulate", "codegen", "bench", "reproduce")
 
 EPILOG = """\
 typical session:
+  srwnn design --show      print the resolved design (--design FILE and options applied)
   srwnn derive             print dOmega_hat/dA_hat, V3_dot and the derived adaptation laws
   srwnn verify             run every check (exact proofs, certificates, oracles)
   srwnn simulate --json    run the paper scenario and print its figures as JSON
@@ -63,9 +64,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; return the exit status.
 
-    Bad input (``ValueError``, :class:`CLIError`, an existing output) and run-time failures
-    (:class:`~srwnn.symbolic.errors.SrwnnError`) print one line on stderr; bad input exits 2,
-    run-time failures 1.
+    Bad input (``ValueError``, :class:`CLIError`, an existing output), run-time failures
+    (:class:`~srwnn.symbolic.errors.SrwnnError`) and operating-system errors (``OSError``: a
+    read-only folder, a parent that is a file, a full disk) print one line on stderr; bad
+    input exits 2, run-time and OS failures 1.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -80,9 +82,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SrwnnError as exc:
         print(f"srwnn {args.command}: error: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:  # after FileExistsError (an OSError too), which is bad input
+        print(f"srwnn {args.command}: error: {_os_error(exc)}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"srwnn {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def _os_error(exc: OSError) -> str:
+    """One line for an OS error: its text, the path(s) it names."""
+    text = exc.strerror or str(exc) or type(exc).__name__
+    paths = [p for p in (exc.filename, exc.filename2) if p is not None]
+    where = (": " + " -> ".join(str(p) for p in paths)) if paths else ""
+    return " ".join(f"{text}{where}".split())
 
 
 if __name__ == "__main__":  # pragma: no cover

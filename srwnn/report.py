@@ -1,350 +1,20 @@
-"""The reproduction of Section IV: run everything and write ``DIR/report.md``.
+"""Rendering of the reproduction of Section IV: the summary as Markdown, and nothing else.
 
-:func:`reproduce` derives and verifies the design, simulates both paper scenarios, runs the
-Table 1 Monte Carlo and a sensitivity sweep, checks V3 along trajectories, draws the figures
-and writes the report (figures embedded, Table 1 beside the paper's numbers, the Theorem 1
-finding, the verification table) plus ``summary.json``. :func:`render_report` turns the
-summary into Markdown and nothing else.
+:func:`render_report` turns the summary that ``srwnn reproduce``
+(:func:`srwnn.commands.reproduce.reproduce`) measured into ``report.md``: figures embedded,
+Table 1 beside the paper's numbers, the sensitivity sweep, the ideal-controller floor, the
+Theorem 1 finding, Lyapunov along trajectories and the verification table. Every number and
+every claim comes from the summary; the diagnostics are computed in
+:mod:`srwnn.numeric.diagnostics`.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import time
-from collections.abc import Callable
-from dataclasses import replace
-from pathlib import Path
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:  # heavy imports stay inside the functions (srwnn --help stays fast)
-    from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.scenarios import Scenario
+from srwnn.numeric.diagnostics import PAPER_TABLE1
 
-#: Marker file: a folder holding it was written by ``srwnn reproduce`` and may be refreshed.
-MARKER = ".srwnn-reproduce"
-
-#: Table 1 of the paper.
-PAPER_TABLE1 = {"with": 0.0071, "without": 0.0079, "n_wavelets": 1, "T": 0.1, "beta": 0.7}
-
-#: Sensitivity sweep axes.
-SWEEP_LAMBDA1 = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)
-SWEEP_SATURATION = {"0.5 rad": 0.5, "0.5 deg": math.radians(0.5), "none": math.inf}
-SWEEP_SPLITS = ("linear", "exact", "zero")
-
-#: Sampling periods of the ideal-controller diagnostic.
-IDEAL_PERIODS = (0.1, 0.05, 0.01, 0.001)
-
-
-def ideal_floor(periods: tuple[float, ...] = IDEAL_PERIODS) -> list[dict[str, object]]:
-    """MSE(E1) of the ideal controller against the sampling period (no d_r).
-
-    Ideal: the controller knows the plant exactly (``plant_split="exact"``, so Omega = 0), no
-    rudder limit, the SRWNN starts with zero output (a = m = w = 0, d = 0.5, theta = 0) and
-    adaptation is off (lambda1 = lambda2 = 1e-12). What is left is the transient of eqs.
-    (12)-(24) from the chosen initial state at K1 = 0.5, K2 = 0.3, plus what the zero-order
-    hold costs against the stiff cross-flow drag. One RK4 substep per 10 ms (at least one per
-    sample). A diagnostic for the notes, not a tuning.
-    """
-    import numpy as np
-
-    from srwnn.numeric.simulate import simulate
-    from srwnn.symbolic.controller import controller_layout
-    from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.scenarios import paper_scenario
-
-    rows = []
-    for linear in (False, True):
-        for T in periods:
-            p = ControllerParams(plant_split="linear" if linear else "exact",
-                                 delta_max=math.inf, lambda1=1e-12, lambda2=1e-12, T=T)
-            lay = controller_layout(p)
-            A0 = lay.pack(a=np.zeros(lay.n_inputs), m=np.zeros(lay.n_pairs),
-                          d=np.full(lay.n_pairs, 0.5), theta=np.zeros(lay.n_pairs),
-                          w=np.zeros(lay.n_wavelets))
-            sc = replace(paper_scenario(False), substeps=max(1, int(round(T / 0.01))))
-            rows.append({"plant_split": p.plant_split, "T": T,
-                         "mse": simulate(p, sc, A0=A0).mse})
-    return rows
-
-
-def prepare_output(out: Path, force: bool, say: Callable[[str], None] | None = None) -> Path:
-    """Create ``out`` or accept it if it is empty, ours (marker) or ``force`` is given.
-
-    Replacing an earlier reproduction (or writing into a foreign folder with ``force``) is
-    announced through ``say``, never silent.
-
-    Raises
-    ------
-    FileExistsError
-        ``out`` is a non-empty folder not written by ``srwnn reproduce`` (or a file).
-    """
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise FileExistsError(f"--out {out} exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists() and not force:
-        raise FileExistsError(
-            f"--out {out} is a non-empty folder not written by srwnn reproduce; "
-            "pass --force to write into it"
-        )
-    if say is not None and out.is_dir() and any(out.iterdir()):
-        what = "an earlier reproduction" if (out / MARKER).exists() else "other files (--force)"
-        say(f"{out} holds {what}; its report, figures and data are replaced")
-    out.mkdir(parents=True, exist_ok=True)
-    (out / MARKER).write_text("written by srwnn reproduce\n")
-    return out
-
-
-def _band(mc) -> dict[str, object]:
-    """MSE band over all seeds of a Monte Carlo, a diverged seed counted as an infinite MSE.
-
-    Over the survivors alone, a cell where most seeds diverge would show the small median of
-    the few that did not (and could be picked as the sweep's best).
-    """
-    from srwnn.numeric.simulate import percentile_band
-
-    p05, median, p95 = percentile_band(mc.mse, len(mc.diverged))
-    return {"median": median, "p05": p05, "p95": p95,
-            "n": int(mc.seeds.size), "diverged": len(mc.diverged),
-            "saturated_fraction_median": (float(_median(mc.saturated_fraction))
-                                          if mc.seeds.size else math.nan)}
-
-
-def _median(a) -> float:
-    import numpy as np
-
-    return float(np.median(a))
-
-
-def _external_checks(quick: bool) -> dict[str, object]:
-    """Issue 3's checks and the Theorem 1 verdict.
-
-    Both modules ship with srwnn, so none is optional: one that fails to import, or that
-    raises while running, is reported, never hidden: its error text lands in ``errors`` and
-    counts as a failed check.
-    """
-    out: dict[str, object] = {"errors": {}, "checks": [], "theorem1": None}
-    try:
-        from srwnn.verification.checks import run_checks
-
-        out["checks"] = [c.to_dict() for c in run_checks(quick=quick)]
-    except Exception as exc:  # a crash is a failure to report, not to swallow
-        out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
-    try:
-        from srwnn.verification.proofs import theorem1_verdict
-
-        out["theorem1"] = theorem1_verdict()
-    except Exception as exc:
-        out["errors"]["srwnn.verification.proofs.theorem1_verdict"] = _one_line(exc)
-    return out
-
-
-def _one_line(exc: BaseException) -> str:
-    text = f"{type(exc).__name__}: {exc}".strip().splitlines()
-    return text[0][:300] if text else type(exc).__name__
-
-
-def reproduce(
-    out: str | Path,
-    *,
-    seeds: int = 100,
-    sweep_seeds: int = 50,
-    quick: bool = False,
-    force: bool = False,
-    progress: bool = False,
-    log: Callable[[str], None] | None = None,
-) -> dict[str, object]:
-    """Run the whole reproduction and write ``out/report.md``, figures and ``summary.json``.
-
-    Parameters
-    ----------
-    out : path
-        Output folder; refused if non-empty and not ours unless ``force``.
-    seeds : int
-        Seeds of the Table 1 Monte Carlo (>= 1; the report uses 100).
-    sweep_seeds : int
-        Seeds per point of the sensitivity sweep.
-    quick : bool
-        Shorter verification horizons (for tests).
-    progress : bool
-        Progress bars on stderr.
-    log : callable, optional
-        Receives one line per stage.
-
-    Returns
-    -------
-    dict
-        The summary also written to ``summary.json``; ``"failed"`` lists checks that ran and
-        failed.
-    """
-    import numpy as np
-
-    from srwnn.numeric.plots import plot_section_iv, plot_sensitivity, plot_v3
-    from srwnn.numeric.simulate import monte_carlo, simulate
-    from srwnn.symbolic.controller import controller_rates_function, controller_step_function
-    from srwnn.symbolic.error_dynamics import vdot3_function
-    from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.scenarios import paper_scenario
-    from srwnn.verification.trajectory import (
-        check_boundary_layer_bound,
-        check_continuous_decrease,
-        check_sampling_remainder,
-        continuous_matched_run,
-        flipped_adaptation_graph,
-        sampled_attribution,
-    )
-
-    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
-        raise ValueError(f"seeds must be an integer >= 1, got {seeds!r}")
-    if isinstance(sweep_seeds, bool) or not isinstance(sweep_seeds, int) or sweep_seeds < 1:
-        raise ValueError(f"sweep_seeds must be an integer >= 1, got {sweep_seeds!r}")
-    say = log or (lambda _msg: None)
-    out = prepare_output(Path(out), force, say)
-    t_start = time.perf_counter()
-    timings: dict[str, float] = {}
-    params = ControllerParams()
-
-    def lap(name: str, t0: float) -> None:
-        timings[name] = time.perf_counter() - t0
-        say(f"{name}: {timings[name]:.1f} s")
-
-    t0 = time.perf_counter()
-    step = controller_step_function(params)
-    rates = controller_rates_function(params)
-    derived = {"step_function": step.name(), "rates_function": rates.name(),
-               "n_A": int(step.size1_in(2)), "step_nodes": int(step.n_nodes())}
-    derived["vdot3_function"] = int(vdot3_function(params).n_nodes())
-    lap("derive", t0)
-
-    t0 = time.perf_counter()
-    ext = _external_checks(quick)
-    lap("verify (proofs and checks)", t0)
-
-    t0 = time.perf_counter()
-    runs = {key: simulate(params, paper_scenario(key == "with"), seed=0)
-            for key in ("without", "with")}
-    for key, res in runs.items():
-        res.to_csv(out / f"run_{key}.csv", overwrite=True)
-    figures = plot_section_iv(runs["without"], runs["with"], out, overwrite=True)
-    lap("simulate both scenarios and draw Figs. 4-7", t0)
-
-    t0 = time.perf_counter()
-    table1 = {}
-    for key in ("with", "without"):
-        mc = monte_carlo(params, paper_scenario(key == "with"), seeds, progress=progress)
-        mc.to_json(out / f"montecarlo_{key}.json", overwrite=True)
-        table1[key] = {**_band(mc), "seed0": runs[key].mse,
-                       "seed0_max_abs_delta": runs[key].max_abs_delta,
-                       "seed0_saturated_fraction": runs[key].saturated_fraction,
-                       "paper": PAPER_TABLE1[key]}
-    lap(f"Monte Carlo, {seeds} seeds x 2 scenarios", t0)
-
-    t0 = time.perf_counter()
-    sweep: list[dict[str, object]] = []
-    for split in SWEEP_SPLITS:
-        for sat_name, sat in SWEEP_SATURATION.items():
-            for lam in SWEEP_LAMBDA1:
-                p = params.replace(lambda1=lam, delta_max=sat, plant_split=split)
-                row: dict[str, object] = {"plant_split": split, "saturation": sat_name,
-                                          "lambda1": lam}
-                for key in ("with", "without"):
-                    mc = monte_carlo(p, paper_scenario(key == "with"), sweep_seeds,
-                                     skip_diverged=True)
-                    row[key] = _band(mc)
-                sweep.append(row)
-    for split in SWEEP_SPLITS:
-        x = np.array(SWEEP_LAMBDA1)
-        bands = {}
-        for sat_name in SWEEP_SATURATION:
-            rows = [r for r in sweep if r["plant_split"] == split and r["saturation"] == sat_name]
-            bands[f"rudder limit {sat_name}"] = tuple(
-                np.array([r["with"][k] for r in rows]) for k in ("p05", "median", "p95"))
-        figures[f"sensitivity_{split}"] = plot_sensitivity(
-            x, bands, f"lambda1 (plant split '{split}', with d_r)",
-            out / f"sensitivity_{split}.png", paper=PAPER_TABLE1["with"], overwrite=True)
-    ideal = ideal_floor()
-    physics = rudder_authority(params, paper_scenario(True))
-    lap(f"sensitivity sweep, {sweep_seeds} seeds per point, ideal-controller floor", t0)
-
-    t0 = time.perf_counter()
-    horizon = 5.0 if quick else 20.0
-    traj_checks = [check_continuous_decrease(params, horizon=horizon),
-                   check_boundary_layer_bound(params, horizon=horizon),
-                   check_sampling_remainder(params)]
-    flipped = [check_continuous_decrease(params, horizon=horizon,
-                                         design=flipped_adaptation_graph),
-               check_boundary_layer_bound(params, horizon=horizon,
-                                          design=flipped_adaptation_graph),
-               check_sampling_remainder(params, design=flipped_adaptation_graph)]
-    attribution = sampled_attribution(params)
-    attribution_with_d = sampled_attribution(params, scenario=paper_scenario(True))
-    a_trace = continuous_matched_run(params.replace(beta=0.0, delta_max=math.inf),
-                                     horizon=60.0)
-    figures["v3"] = plot_v3({
-        "(a) continuous, beta = 0, no limit": (a_trace.t, a_trace.V3),
-        "(c) sampled, Table 1 (beta 0.7, 0.5 rad)": (attribution.trace.t,
-                                                     attribution.trace.V3),
-    }, out / "v3.png", overwrite=True)
-    lap("Lyapunov along trajectories", t0)
-
-    verification: list[dict[str, object]] = []
-    for c in ext["checks"]:
-        verification.append({**c, "source": "srwnn.verification.checks"})
-    for c in traj_checks:
-        verification.append({**c.to_dict(), "source": "srwnn.verification.trajectory"})
-    for c in flipped:
-        verification.append({
-            "name": f"{c.name} rejects a flipped adaptation sign",
-            "passed": not c.passed, "figure": c.figure, "detail": c.detail,
-            "source": "srwnn.verification.trajectory (wrong design)",
-        })
-    if ext["theorem1"] is not None:
-        verification.append({"name": "Theorem 1 proofs (sympy)",
-                             "passed": bool(ext["theorem1"]["proved"]), "figure": math.nan,
-                             "detail": ext["theorem1"]["applies"],
-                             "source": "srwnn.verification.proofs"})
-    for where, err in ext["errors"].items():
-        verification.append({"name": f"{where} ran", "passed": False, "figure": math.nan,
-                             "detail": err, "source": where})
-    failed = [v["name"] for v in verification if not v["passed"]]
-    summary = {
-        "params": params.to_dict(),
-        "scenario": {"name": "paper", "horizon": runs["with"].scenario.horizon,
-                     "psi0": runs["with"].scenario.psi0, "r0": runs["with"].scenario.r0,
-                     "substeps": runs["with"].scenario.substeps},
-        "derived": derived,
-        "table1": table1,
-        "seeds": seeds,
-        "sweep_seeds": sweep_seeds,
-        "sweep": sweep,
-        "ideal": ideal,
-        "physics": physics,
-        "theorem1": ext["theorem1"],
-        "external_errors": ext["errors"],
-        "trajectory": {
-            "case_a": traj_checks[0].to_dict(), "case_b": traj_checks[1].to_dict(),
-            "case_c_check": traj_checks[2].to_dict(),
-            "case_a_60s_largest_increase": a_trace.largest_increase,
-            "case_c": attribution.to_dict(), "case_c_with_disturbance":
-                attribution_with_d.to_dict(),
-        },
-        "verification": verification,
-        "failed": failed,
-        "figures": {k: Path(v).name for k, v in figures.items()},
-        "timings": timings,
-    }
-    summary["elapsed"] = time.perf_counter() - t_start
-    (out / "report.md").write_text(render_report(summary))
-    (out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json) + "\n")
-    say(f"report: {out / 'report.md'} ({summary['elapsed']:.1f} s)")
-    return summary
-
-
-def _json(obj: object) -> object:
-    try:
-        return float(obj)  # numpy scalars
-    except (TypeError, ValueError):
-        return str(obj)
+__all__ = ["PAPER_TABLE1", "render_report"]
 
 
 def _g(v: object, digits: int = 3) -> str:
@@ -369,30 +39,6 @@ def _cell(band: dict[str, object]) -> str:
     if band["diverged"]:
         txt += f" ({band['diverged']} diverged)"
     return txt
-
-
-def rudder_authority(params: ControllerParams, scenario: Scenario) -> dict[str, float]:
-    """What the rudder can do against the cross-flow drag along the reference.
-
-    Returns
-    -------
-    dict
-        ``peak_ref_rate`` (max |psi_d_dot| over the samples, rad/s), ``f_quadratic`` (the
-        actual plant's ``r|r|`` coefficient), ``drag_at_peak`` (``|f_quadratic|
-        peak_ref_rate^2``, rad/s^2) and ``rudder_authority`` (``B delta_max``, rad/s^2).
-    """
-    import numpy as np
-
-    from srwnn.symbolic.plant import split_plant
-    from srwnn.symbolic.reference import reference_function
-
-    t = np.arange(scenario.n_samples(params.T)) * params.T
-    ref = np.asarray(reference_function(scenario.heading)(t[None, :]))
-    peak = float(np.max(np.abs(ref[1])))
-    actual = split_plant(params.plant_split).actual
-    return {"peak_ref_rate": peak, "f_quadratic": actual.f_quadratic,
-            "drag_at_peak": abs(actual.f_quadratic) * peak**2,
-            "rudder_authority": actual.b * params.delta_max}
 
 
 def _times(value: float, ref: float) -> str:
@@ -497,23 +143,24 @@ def render_report(s: dict[str, object]) -> str:
         "a diverged seed counted as an infinite MSE); "
         "the 0.5 deg row is the paper's printed unit, `none` removes the limit; plant splits "
         "as in docs/paper-notes.md section 1.\n")
-    for split in SWEEP_SPLITS:
+    # The table's axes are the sweep's own, in the order it ran them.
+    saturations = list(dict.fromkeys(r["saturation"] for r in s["sweep"]))
+    lambdas = list(dict.fromkeys(r["lambda1"] for r in s["sweep"]))
+    for split in dict.fromkeys(r["plant_split"] for r in s["sweep"]):
         rows = [r for r in s["sweep"] if r["plant_split"] == split]
         add(f"**plant split `{split}`**\n")
-        add("| lambda1 | " + " | ".join(f"limit {k}" for k in SWEEP_SATURATION) + " |")
-        add("|---|" + "---|" * len(SWEEP_SATURATION))
-        for lam in SWEEP_LAMBDA1:
+        add("| lambda1 | " + " | ".join(f"limit {k}" for k in saturations) + " |")
+        add("|---|" + "---|" * len(saturations))
+        for lam in lambdas:
             cells = [_cell(next(r for r in rows if r["lambda1"] == lam
                                 and r["saturation"] == k)["with"])
-                     for k in SWEEP_SATURATION]
+                     for k in saturations]
             add(f"| {lam:g} | " + " | ".join(cells) + " |")
         add("")
         if f"sensitivity_{split}" in fig:
             add(f"![sensitivity, split {split}]({fig[f'sensitivity_{split}']})\n")
     if s.get("ideal"):
-        from srwnn.symbolic.plant import remus_yaw_model
-
-        slope = 2 * abs(remus_yaw_model().f_quadratic)  # |d(f r|r|)/dr| at r = 1 rad/s
+        slope = 2 * abs(s["physics"]["f_quadratic"])  # |d(f r|r|)/dr| at r = 1 rad/s
         tau = 1 / slope
         add("**The ideal controller** (no d_r): the plant known exactly (split `exact`), no "
             "rudder limit, the SRWNN starting at zero output with adaptation off. What remains "

@@ -24,6 +24,11 @@ MAX_WAVELETS = 256
 #: Largest rudder limit accepted (rad): 90 deg; a larger one is not a rudder.
 MAX_DELTA_MAX = math.pi / 2
 
+#: Largest gain (K1, K2, lambda1, lambda2) and boundary layer beta accepted. Above this the
+#: closed loop saturates or diverges on the first sample, and near 1e308 the derivation
+#: itself overflows (``lambda1 = 1e308`` made the adaptation solve fail): a typo, not a design.
+MAX_GAIN = 1e6
+
 
 def _require_finite(name: str, value: object) -> float:
     if isinstance(value, np.generic) and not isinstance(value, np.bool_):
@@ -83,7 +88,7 @@ class ControllerParams:
     Parameters
     ----------
     k1, k2 : float
-        Backstepping gains K1 (eq. 14) and K2 (eq. 24), > 0.
+        Backstepping gains K1 (eq. 14) and K2 (eq. 24), in (0, :data:`MAX_GAIN`].
     lambda1 : float
         Adaptation gain of the SRWNN weights (eq. 25), >= 0; 0 switches that adaptation off
         (the weights stay at their initial values, a standard ablation).
@@ -132,6 +137,10 @@ class ControllerParams:
         if beta < 0.0:
             raise ValueError(f"beta must be >= 0, got {beta!r}")
         object.__setattr__(self, "beta", beta)
+        for name in ("k1", "k2", "lambda1", "lambda2", "beta"):
+            if getattr(self, name) > MAX_GAIN:
+                raise ValueError(f"{name} must be at most {MAX_GAIN:g}, got "
+                                 f"{getattr(self, name)!r}")
         dmax = self.delta_max
         if isinstance(dmax, np.floating):
             dmax = float(dmax)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from srwnn.commands._design import add_design_arguments, params_from_args
+from srwnn.commands._design import add_design_arguments, design_from_args
 
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
@@ -50,9 +50,9 @@ def run(args: argparse.Namespace) -> int:
     from srwnn.numeric.codegen import generate_c_package
     from srwnn.symbolic.scenarios import paper_scenario
 
-    params = params_from_args(args)
+    design = design_from_args(args)
     pkg = generate_c_package(
-        args.out, params, paper_scenario(not args.no_disturbance), seed=args.seed,
+        design, args.out, paper_scenario(not args.no_disturbance), seed=args.seed,
         force=args.force,
     )
     if args.json:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 
-from srwnn.commands._design import add_design_arguments, params_from_args
+from srwnn.commands._design import add_design_arguments, design_from_args
 
 HELP = "simulate a scenario (single seed or Monte Carlo over seeds of the initial weights)"
 DESCRIPTION = """\
@@ -23,6 +23,8 @@ examples:
   srwnn simulate --lambda1 0.01 --beta 0 --plant-split exact   another design
   srwnn simulate --seed 7 --out runs/s7       also write runs/s7/run.csv and run.json
   srwnn simulate --seeds 200 --no-disturbance --json    Monte Carlo over seeds 0..199
+  srwnn simulate --horizon 600 --json         a ten-minute run
+  srwnn simulate --design my_design.toml      a user's design (see `srwnn design --help`)
 
 --json prints one object. A single run (--seed): mse (mean of E1^2 over the samples, the
 figure of Table 1), max_abs_delta (largest rudder command, rad), saturated_fraction (share of
@@ -34,7 +36,10 @@ mse_median, mse_p05 and mse_p95 (5th, 50th, 95th percentiles over the seeds, lin
 interpolation), n_seeds and diverged.
 
 --out DIR writes run.csv (one row per sample) and run.json (a single run) or montecarlo.json;
-existing files are refused unless --force. A diverging run exits 1 naming the signal and time.
+existing files are refused unless --force (which needs --out). Files are written atomically.
+Bad input (a period outside (0, horizon] or giving more than 10^7 samples, more seeds than
+the machine's memory holds) exits 2 naming the option, before any work; a diverging run, or
+a folder that cannot be written, exits 1 with one line.
 """
 
 
@@ -43,6 +48,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="paper", help="named scenario (default: paper)")
     parser.add_argument("--no-disturbance", action="store_true",
                         help="switch the yaw disturbance d_r = r sin(5 t) off")
+    parser.add_argument("--horizon", type=float, default=None, metavar="SECONDS",
+                        help="simulated time (default: the scenario's, 60 s for paper)")
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--seed", type=int, default=None,
                        help="seed of the initial weights for a single run (default 0)")
@@ -51,39 +58,84 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--backend", default="casadi", choices=("casadi", "c"),
                         help="CasADi virtual machine or the compiled C rollout")
     parser.add_argument("--out", type=Path, default=None, help="folder for CSV/JSON output")
-    parser.add_argument("--force", action="store_true", help="overwrite files in --out")
+    parser.add_argument("--force", action="store_true",
+                        help="overwrite files in --out (only with --out)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr for --seeds")
     add_design_arguments(parser)
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run one simulation or a Monte Carlo and report it."""
-    from srwnn.numeric.initial import initial_weights
-    from srwnn.numeric.simulate import monte_carlo, simulate
-    from srwnn.symbolic.controller import controller_layout
+#: Bytes one seed of a Monte Carlo costs in the output (per-seed figures and A0 as Python
+#: floats in lists, then JSON text): about 64 per number, measured on CPython 3.11.
+BYTES_PER_NUMBER = 64
+
+
+def check_seeds(n_seeds: int, n_A: int) -> None:
+    """Refuse ``--seeds`` whose per-seed output would not fit the memory bound.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--seeds``, if ``n_seeds < 1`` or the output exceeds
+        :data:`srwnn.numeric.simulate.MAX_TRAJECTORY_BYTES`.
+    """
+    from srwnn.numeric.simulate import MAX_TRAJECTORY_BYTES
+
+    if n_seeds < 1:
+        raise ValueError(f"--seeds must be >= 1, got {n_seeds!r}")
+    need = n_seeds * (n_A + 4) * BYTES_PER_NUMBER
+    if need > MAX_TRAJECTORY_BYTES:
+        raise ValueError(
+            f"--seeds {n_seeds}: the per-seed results need about {need / 2**30:.3g} GiB; at "
+            f"most {MAX_TRAJECTORY_BYTES / 2**30:.0f} GiB are allowed")
+
+
+def scenario_from_args(args: argparse.Namespace, design: object) -> object:
+    """The scenario of ``--scenario``, ``--no-disturbance`` and ``--horizon``, checked against
+    the design's period (before any work)."""
+    from srwnn.numeric.simulate import check_samples
     from srwnn.symbolic.scenarios import get_scenario
 
-    params = params_from_args(args)
     scenario = get_scenario(args.scenario, disturbance=not args.no_disturbance)
+    if args.horizon is not None:
+        try:
+            scenario = replace(scenario, horizon=args.horizon)
+        except ValueError as exc:
+            raise ValueError(f"--horizon: {exc}") from None
+    try:
+        check_samples(scenario, design.params.T)
+    except ValueError as exc:
+        which = "--period/--horizon" if args.horizon is not None else "--period"
+        raise ValueError(f"{which}: {exc}") from None
+    return scenario
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run one simulation or a Monte Carlo and report it."""
+    from srwnn.cli import CLIError
+    from srwnn.numeric.files import json_text, refuse_overwrite, write_json
+    from srwnn.numeric.simulate import initial_state, monte_carlo, simulate
+
+    if args.force and args.out is None:
+        raise CLIError("--force needs --out (it allows overwriting files there)")
+    design = design_from_args(args)
+    scenario = scenario_from_args(args, design)
+    hint = "--force"
     if args.seeds is not None:
-        if args.seeds < 1:
-            raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
-        mc = monte_carlo(params, scenario, args.seeds, backend=args.backend,
+        check_seeds(args.seeds, design.network.n_A)
+        if args.out is not None:
+            refuse_overwrite(args.out / "montecarlo.json", args.force, hint=hint)
+            args.out.mkdir(parents=True, exist_ok=True)  # an unwritable folder fails first
+        mc = monte_carlo(design, scenario, args.seeds, backend=args.backend,
                          progress=not args.no_progress)
-        lay = controller_layout(params)
         out = mc.to_dict()
         out["seed"] = out.pop("seeds")
-        out["A0"] = [[float(v) for v in initial_weights(lay, int(s))] for s in mc.seeds]
+        out["A0"] = [initial_state(design, scenario, int(s))[1].tolist() for s in mc.seeds]
         if args.out is not None:
-            args.out.mkdir(parents=True, exist_ok=True)
-            target = args.out / "montecarlo.json"
-            if target.exists() and not args.force:
-                raise FileExistsError(f"{target} exists; pass --force to overwrite it")
-            target.write_text(json.dumps(out, indent=1) + "\n")
+            write_json(args.out / "montecarlo.json", out, overwrite=args.force, hint=hint)
         if args.json:
-            print(json.dumps(out))
+            sys.stdout.write(json_text(out, indent=None))
         else:
             onoff = "on" if scenario.disturbance else "off"
             print(f"scenario {scenario.name}, disturbance {onoff}, {mc.seeds.size} seeds: "
@@ -91,16 +143,16 @@ def run(args: argparse.Namespace) -> int:
                   f"5-95 % [{mc.mse_p05:.4g}, {mc.mse_p95:.4g}]")
         return 0
     seed = 0 if args.seed is None else args.seed
-    res = simulate(params, scenario, seed=seed, backend=args.backend)
     if args.out is not None:
+        for name in ("run.csv", "run.json"):  # check both before any work
+            refuse_overwrite(args.out / name, args.force, hint=hint)
         args.out.mkdir(parents=True, exist_ok=True)
-        for name in ("run.csv", "run.json"):  # check both before writing either
-            if (args.out / name).exists() and not args.force:
-                raise FileExistsError(f"{args.out / name} exists; pass --force to overwrite it")
+    res = simulate(design, scenario, seed=seed, backend=args.backend)
+    if args.out is not None:
         res.to_csv(args.out / "run.csv", overwrite=args.force)
         res.to_json(args.out / "run.json", overwrite=args.force)
     if args.json:
-        print(json.dumps(res.summary()))
+        sys.stdout.write(json_text(res.summary(), indent=None))
     else:
         print(f"scenario {scenario.name}, disturbance {'on' if scenario.disturbance else 'off'}"
               f", seed {seed}: MSE(E1) {res.mse:.4g}, max |delta| {res.max_abs_delta:.3g} rad, "
