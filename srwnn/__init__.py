@@ -4,10 +4,17 @@ The reference design is the controller of the ICROS journal paper (2007): a self
 wavelet neural network observes the unknown part of an AUV's yaw dynamics and an adaptive
 backstepping law steers the vehicle.
 
-The symbolic core is imported eagerly (CasADi only). Names whose modules need sympy,
-python-flint, matplotlib, python-control or a C compiler load on first use.
+The symbolic core is imported eagerly (CasADi only). Every other public name loads its
+module on first use; the few whose modules import sympy, python-flint, matplotlib or
+python-control are thin forwarding functions here, so that ``from srwnn import *`` loads
+none of those. ``dir(srwnn)`` lists :data:`__all__`, the public API.
+
+The design contract: ``simulate(design, scenario, A0=...)``, ``simulate(..., backend="c")``,
+``derive_adaptation_laws(design)``, ``run_checks(design)``, ``generate_c_package(design,
+out_dir)``, with a :class:`Design` of a :class:`PlantModel` and an :class:`Approximator`.
 """
 
+from collections.abc import Callable
 from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
@@ -26,22 +33,26 @@ except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
 
 #: Public names loaded on first use, by the module that holds them.
 _LAZY = {
+    # the design as one object (issue 8)
+    "Design": "srwnn.symbolic.design",
+    "PlantModel": "srwnn.symbolic.design",
+    "Approximator": "srwnn.symbolic.design",
+    "paper_design": "srwnn.symbolic.design",
+    "as_design": "srwnn.symbolic.design",
+    "remus_yaw_plant": "srwnn.symbolic.design",
+    "get_plant": "srwnn.symbolic.plant_library",
+    "state_layout": "srwnn.numeric.state",
     # derive and verify (issue 3)
     "vdot3_function": "srwnn.symbolic.error_dynamics",
     "vdot3_bound_function": "srwnn.symbolic.error_dynamics",
     "closed_loop": "srwnn.symbolic.error_dynamics",
     "derive_adaptation_laws": "srwnn.symbolic.law_derivation",
-    "run_checks": "srwnn.verification.checks",
     "CheckResult": "srwnn.verification.checks",
-    "theorem1_verdict": "srwnn.verification.proofs",
-    "certify_region": "srwnn.verification.certificate",
     # simulate and reproduce (issue 4)
     "simulate": "srwnn.numeric.simulate",
     "monte_carlo": "srwnn.numeric.simulate",
     "SimulationResult": "srwnn.numeric.simulate",
     "MonteCarloResult": "srwnn.numeric.simulate",
-    "controller_nlsys": "srwnn.numeric.control_systems",
-    "closed_loop_nlsys": "srwnn.numeric.control_systems",
     "teacher_plant": "srwnn.symbolic.teacher",
     "TeacherPlant": "srwnn.symbolic.teacher",
     "reproduce": "srwnn.commands.reproduce",
@@ -53,6 +64,34 @@ _LAZY = {
 }
 
 
+#: Public functions whose modules import sympy/flint/matplotlib/control: forwarded on call.
+_FORWARDED = {
+    "run_checks": "srwnn.verification.checks",
+    "theorem1_verdict": "srwnn.verification.proofs",
+    "certify_region": "srwnn.verification.certificate",
+    "controller_nlsys": "srwnn.numeric.control_systems",
+    "closed_loop_nlsys": "srwnn.numeric.control_systems",
+}
+
+#: Lazy names left out of ``__all__``: resolving them imports sympy (their module does).
+_NOT_STARRED = ("CheckResult",)
+
+
+def _forwarder(name: str, module: str) -> Callable[..., object]:
+    def forward(*args: object, **kwargs: object) -> object:
+        return getattr(import_module(module), name)(*args, **kwargs)
+
+    forward.__name__ = forward.__qualname__ = name
+    forward.__module__ = __name__
+    forward.__doc__ = (f"Forward to :func:`{module}.{name}` (imported on the first call; "
+                       f"``help({module}.{name})`` for its parameters).")
+    forward.__srwnn_target__ = f"{module}:{name}"  # type: ignore[attr-defined]
+    return forward
+
+
+globals().update({name: _forwarder(name, mod) for name, mod in _FORWARDED.items()})
+
+
 def __getattr__(name: str) -> object:
     if name in _LAZY:
         return getattr(import_module(_LAZY[name]), name)
@@ -60,7 +99,7 @@ def __getattr__(name: str) -> object:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+    return sorted(__all__)
 
 
 __all__ = [
@@ -81,5 +120,6 @@ __all__ = [
     "remus_yaw_model",
     "split_plant",
     "srwnn_function",
-    *_LAZY,
+    *_FORWARDED,
+    *(name for name in _LAZY if name not in _NOT_STARRED),
 ]

@@ -187,6 +187,8 @@ def render_report(s: dict[str, object]) -> str:
     crash = s.get("external_errors", {}).get("srwnn.verification.proofs.theorem1_verdict")
     if crash:
         add(f"The exact proofs (srwnn.verification.proofs) **FAILED to run**: {crash}\n")
+    elif th is None:
+        add("The exact proofs were not run.\n")
     else:
         add(f"- {th['beta_zero']}\n- {th['beta_positive']}\n- Table 1's design: "
             f"{th['applies']}.\n- Bound: ${th['bound']}$\n")

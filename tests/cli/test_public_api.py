@@ -11,6 +11,29 @@ def test_every_public_name_resolves():
 def test_lazy_names_are_the_subpackage_objects():
     for name, module in srwnn._LAZY.items():
         assert getattr(srwnn, name) is getattr(importlib.import_module(module), name)
+    for name, module in srwnn._FORWARDED.items():  # forwarders name the real function
+        assert getattr(srwnn, name).__srwnn_target__ == f"{module}:{name}"
+        assert callable(getattr(importlib.import_module(module), name))
+
+
+def test_dir_is_the_public_api():
+    assert dir(srwnn) == sorted(srwnn.__all__)
+    assert not [n for n in dir(srwnn) if n.startswith("_") and n != "__version__"]
+    for name in ("Design", "PlantModel", "Approximator", "paper_design", "as_design",
+                 "remus_yaw_plant", "get_plant", "state_layout", "simulate",
+                 "derive_adaptation_laws", "run_checks", "generate_c_package"):
+        assert name in srwnn.__all__, name
+
+
+def test_star_import_loads_no_heavy_library():
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom srwnn import *\n"
+            "print([m for m in ('sympy', 'flint', 'matplotlib', 'control') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "[]"
 
 
 def imported_modules(path):

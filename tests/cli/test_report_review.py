@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from srwnn import report
+from srwnn.numeric import diagnostics
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import paper_scenario
 
@@ -20,7 +21,7 @@ def _summary(median: float, best: float, ideal_slow: float, ideal_fast: float) -
                    "with": {**band, "median": best}}],
         "ideal": [{"plant_split": "exact", "T": 0.1, "mse": ideal_slow},
                   {"plant_split": "exact", "T": 0.001, "mse": ideal_fast}],
-        "physics": report.rudder_authority(ControllerParams(), paper_scenario(True)),
+        "physics": diagnostics.rudder_authority(ControllerParams(), paper_scenario(True)),
     }
 
 
@@ -39,11 +40,11 @@ def test_explanation_claims_a_gap_only_when_there_is_one() -> None:
 def test_rudder_authority_follows_the_plant_and_limit() -> None:
     # Oracle typed from the reference sheet: N_rr / (I_zz - N_rdot), B = 6.15 u0^2 / 8.33,
     # psi_d_dot = 0.7 cos(0.7 t) - 0.6 sin(0.3 t) peaks below 1.3 rad/s.
-    phys = report.rudder_authority(ControllerParams(), paper_scenario(True))
+    phys = diagnostics.rudder_authority(ControllerParams(), paper_scenario(True))
     assert phys["f_quadratic"] == pytest.approx(-94.0 / 8.33, rel=1e-12)
     assert phys["rudder_authority"] == pytest.approx(0.5 * 6.15 * 1.54**2 / 8.33, rel=1e-12)
     assert 1.2 < phys["peak_ref_rate"] < 1.3
-    wider = report.rudder_authority(ControllerParams(delta_max=1.0), paper_scenario(True))
+    wider = diagnostics.rudder_authority(ControllerParams(delta_max=1.0), paper_scenario(True))
     assert wider["rudder_authority"] == pytest.approx(2 * phys["rudder_authority"])
 
 
@@ -51,7 +52,10 @@ def test_a_verification_module_that_fails_to_import_is_a_failure(monkeypatch) ->
     """A broken import is reported as an error (a failed check), not as "not available"."""
     monkeypatch.setitem(sys.modules, "srwnn.verification.checks", None)
     monkeypatch.setitem(sys.modules, "srwnn.verification.proofs", None)
-    ext = report._external_checks(quick=True)
+    from srwnn.commands.reproduce import _external_checks
+    from srwnn.symbolic.design import paper_design
+
+    ext = _external_checks(paper_design(), quick=True)
     assert set(ext["errors"]) == {"srwnn.verification.checks.run_checks",
                                   "srwnn.verification.proofs.theorem1_verdict"}
     assert all("ImportError" in e or "ModuleNotFoundError" in e for e in ext["errors"].values())
@@ -69,13 +73,13 @@ def test_sweep_band_does_not_hide_diverged_seeds() -> None:
         saturated_fraction=np.array([0.0]), params=ControllerParams(),
         scenario=paper_scenario(True), diverged=tuple((s, "E1", 1.0) for s in (0, 1, 2, 4, 5)),
     )
-    band = report._band(mc)
+    band = diagnostics.mc_band(mc)
     assert band["median"] == float("inf") and band["n"] == 1 and band["diverged"] == 5
     assert mc.mse_median == pytest.approx(0.01)  # the survivors' figure, as documented
 
 
 def test_replacing_an_earlier_reproduction_is_announced(tmp_path) -> None:
-    from srwnn.report import MARKER, prepare_output
+    from srwnn.commands.reproduce import MARKER, prepare_output
 
     said: list[str] = []
     out = tmp_path / "r"
@@ -84,6 +88,8 @@ def test_replacing_an_earlier_reproduction_is_announced(tmp_path) -> None:
     (out / "report.md").write_text("old")
     prepare_output(out, False, said.append)
     assert len(said) == 1 and "earlier reproduction" in said[0]
+    assert not (out / "report.md").exists()  # the old report goes first
     (out / MARKER).unlink()
+    (out / "notes.txt").write_text("a user's")
     prepare_output(out, True, said.append)
     assert len(said) == 2 and "--force" in said[1]

@@ -7,8 +7,9 @@ import re
 
 import pytest
 
-from srwnn import report
 from srwnn.cli import main
+from srwnn.commands import reproduce as report
+from srwnn.numeric import diagnostics
 from srwnn.numeric.simulate import monte_carlo, simulate
 from srwnn.symbolic.scenarios import paper_scenario
 
@@ -101,7 +102,10 @@ def test_reproduce_refuses_a_foreign_folder(tmp_path, capsys) -> None:
 
 
 def test_prepare_output_accepts_own_or_forced(tmp_path, reproduced) -> None:
-    _, out = reproduced
+    import shutil
+
+    out = tmp_path / "copy"
+    shutil.copytree(reproduced[1], out)  # the shared reproduction stays as it is
     assert report.prepare_output(out, force=False) == out  # marker present
     foreign = tmp_path / "f"
     foreign.mkdir()
@@ -116,8 +120,8 @@ def test_prepare_output_accepts_own_or_forced(tmp_path, reproduced) -> None:
 
 def _small_reproduction_failing(tmp_path, monkeypatch) -> str:
     """A minimal `srwnn reproduce` that must exit 1; returns its report."""
-    monkeypatch.setattr(report, "SWEEP_LAMBDA1", (1e-3,))
-    monkeypatch.setattr(report, "SWEEP_SPLITS", ("linear",))
+    monkeypatch.setattr(diagnostics, "SWEEP_LAMBDA1", (1e-3,))
+    monkeypatch.setattr(diagnostics, "SWEEP_SPLITS", ("linear",))
     out = tmp_path / "r"
     assert main(["reproduce", "--out", str(out), "--seeds", "2", "--sweep-seeds", "1",
                  "--quick"]) == 1
@@ -169,3 +173,33 @@ def test_report_table_rows_have_their_columns(reproduced) -> None:
         n = len(bars.findall(table[0]))
         assert all(len(bars.findall(ln)) == n for ln in table), table
     assert any("\\|E2\\|" in ln or "\\|alpha\\|" in ln for t in tables for ln in t)
+
+
+def test_reproduce_json_files_are_strict(reproduced) -> None:
+    """summary.json held NaN (a figure of no number); every JSON file is strict now."""
+    _, out = reproduced
+
+    def refuse(name: str) -> None:
+        raise ValueError(f"non-strict JSON constant {name}")
+
+    files = sorted(out.glob("*.json"))
+    assert {p.name for p in files} >= {"summary.json", "montecarlo_with.json"}
+    for path in files:
+        json.loads(path.read_text(), parse_constant=refuse)
+    assert not (out / "INCOMPLETE").exists()
+
+
+def test_reproduce_takes_a_design(tmp_path, monkeypatch) -> None:
+    """Another design (not the REMUS plant object): its own numbers, no REMUS diagnostics."""
+    from srwnn.numeric.simulate import simulate
+    from srwnn.symbolic.design import paper_design, remus_yaw_plant
+
+    monkeypatch.setattr(diagnostics, "SWEEP_LAMBDA1", (1e-3,))
+    monkeypatch.setattr(report, "_external_checks",
+                        lambda design, quick: {"errors": {}, "checks": [], "theorem1": None})
+    design = paper_design(k1=0.8).replace(plant=remus_yaw_plant("exact").replace(name="own"))
+    summary = report.reproduce(tmp_path / "r", design, seeds=2, sweep_seeds=1, quick=True)
+    assert summary["params"]["k1"] == 0.8 and summary["physics"] is None
+    assert summary["ideal"] == [] and {r["plant_split"] for r in summary["sweep"]} == {"linear"}
+    assert summary["table1"]["with"]["seed0"] == simulate(design).mse
+    assert "Theorem 1" in (tmp_path / "r" / "report.md").read_text()

@@ -1,0 +1,220 @@
+"""Bad input and faults, tried as a new user would: one line, the right exit status, no debris."""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from srwnn import cli
+
+
+def _run(argv: list[str], capsys) -> tuple[int, list[str]]:
+    try:
+        rc = cli.main(argv)
+    except SystemExit as ex:  # argparse's own errors
+        rc = ex.code
+    return rc, capsys.readouterr().err.strip().splitlines()
+
+
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path_factory: pytest.TempPathFactory,
+                   monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("SRWNN_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "cli-cache"))
+
+
+# ---- bounds: exit 2 naming the option, before any work ---------------------------------
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["simulate", "--period", "0"], "--period"),
+        (["simulate", "--period", "-1"], "--period"),
+        (["simulate", "--period", "100"], "--period"),
+        (["simulate", "--period", "1e-9"], "--period"),
+        (["simulate", "--horizon", "1e9"], "--horizon"),
+        (["simulate", "--horizon", "0"], "--horizon"),
+        (["simulate", "--horizon", "nan"], "--horizon"),
+        (["simulate", "--wavelets", "100000"], "--wavelets"),
+        (["simulate", "--wavelets", "0"], "--wavelets"),
+        (["simulate", "--seeds", "100000000000"], "--seeds"),
+        (["simulate", "--lambda1", "1e308"], "--lambda1"),
+        (["simulate", "--k1", "1e12"], "--k1"),
+        (["simulate", "--k2", "inf"], "--k2"),
+        (["simulate", "--beta", "1e300"], "--beta"),
+        (["simulate", "--delta-max", "100deg"], "--delta-max"),
+        (["simulate", "--delta-max", "2"], "--delta-max"),
+        (["simulate", "--force"], "--force"),
+        (["reproduce", "--force"], "--force"),
+        (["reproduce", "--seeds", "100000000000", "--out", "unused-folder"], "--seeds"),
+        (["reproduce", "--sweep-seeds", "0", "--out", "unused-folder"], "--sweep-seeds"),
+        (["codegen", "--out", "unused-folder", "--period", "1e-300"], "period"),
+        (["codegen", "--out", "unused-folder", "--lambda1", "1e308"], "--lambda1"),
+        (["design", "--show", "--period", "nan"], "--period"),
+    ],
+)
+def test_bad_bound_is_one_line_exit_2(argv, needle, capsys, tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    rc, err = _run(argv, capsys)
+    assert rc == 2 and len(err) == 1 and needle in err[0], (rc, err)
+    assert not (tmp_path / "unused-folder").exists()  # refused before any work
+    assert not (tmp_path / "results").exists()
+
+
+def test_lambda1_1e308_is_a_bad_value_not_a_derivation_failure() -> None:
+    from srwnn.symbolic.params import MAX_GAIN, ControllerParams
+
+    for field in ("k1", "k2", "lambda1", "lambda2", "beta"):
+        with pytest.raises(ValueError, match=field):
+            ControllerParams(**{field: 1e308})
+        ControllerParams(**{field: MAX_GAIN})  # the bound itself is allowed
+
+
+def test_codegen_tiny_period_writes_nothing(tmp_path, capsys) -> None:
+    out = tmp_path / "c"
+    rc, err = _run(["codegen", "--out", str(out), "--period", "1e-300"], capsys)
+    assert rc == 2 and len(err) == 1 and "1e-300" in err[0]
+    assert not out.exists() or not any(out.iterdir())
+
+
+# ---- OS errors: one line, exit 1 -------------------------------------------------------
+
+@pytest.mark.parametrize("command", [
+    ["simulate", "--seed", "1", "--out"],
+    ["simulate", "--seeds", "2", "--no-progress", "--out"],
+    ["codegen", "--out"],
+    ["reproduce", "--seeds", "1", "--sweep-seeds", "1", "--quick", "--out"],
+])
+def test_parent_is_a_file_is_one_line_exit_1(command, tmp_path, capsys) -> None:
+    (tmp_path / "file").write_text("x")
+    rc, err = _run([*command, str(tmp_path / "file" / "sub")], capsys)
+    assert rc == 1 and len(err) == 1 and "Not a directory" in err[0], err
+    assert "Traceback" not in "\n".join(err)
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0,
+                    reason="root ignores permissions; the parent-is-a-file case covers it")
+def test_read_only_folder_is_one_line_exit_1(tmp_path, capsys) -> None:
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        rc, err = _run(["simulate", "--seed", "1", "--out", str(ro / "s")], capsys)
+    finally:
+        ro.chmod(0o700)
+    assert rc == 1 and len(err) == 1 and "Permission denied" in err[0]
+
+
+def test_disk_full_is_one_line_exit_1_and_leaves_no_partial_file(tmp_path, capsys,
+                                                                 monkeypatch) -> None:
+    from srwnn.numeric import files
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(files.os, "replace", full)
+    out = tmp_path / "s"
+    rc, err = _run(["simulate", "--seed", "1", "--out", str(out)], capsys)
+    assert rc == 1 and len(err) == 1 and "No space left on device" in err[0], err
+    assert list(out.iterdir()) == []  # no run.csv, no truncated temporary file
+
+
+def test_figure_write_is_atomic(tmp_path, monkeypatch) -> None:
+    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    from srwnn.numeric import plots
+
+    target = tmp_path / "f.png"
+    target.write_bytes(b"old")
+    fig, _ = plt.subplots()
+
+    def broken(self, fname, **kw):
+        Path(fname).write_bytes(b"\x89PNG half")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", broken)
+    with pytest.raises(OSError):
+        plots.save(fig, target, overwrite=True)
+    assert target.read_bytes() == b"old" and sorted(p.name for p in tmp_path.iterdir()) == [
+        "f.png"]
+    with pytest.raises(FileExistsError):
+        plots.save(fig, target)
+
+
+def test_interrupted_reproduce_is_marked_incomplete(tmp_path, monkeypatch, capsys) -> None:
+    from srwnn.commands import reproduce
+    from srwnn.numeric.files import INCOMPLETE
+
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / reproduce.MARKER).write_text("written by srwnn reproduce\n")
+    (out / "report.md").write_text("the report of an earlier run")
+    (out / "summary.json").write_text("{}")
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(reproduce, "_external_checks", interrupt)
+    rc, err = _run(["reproduce", "--out", str(out), "--seeds", "1", "--sweep-seeds", "1",
+                    "--quick"], capsys)
+    assert rc == 130 and "interrupted" in err[-1]
+    assert (out / INCOMPLETE).exists()
+    assert not (out / "report.md").exists() and not (out / "summary.json").exists()
+
+
+# ---- strict JSON -----------------------------------------------------------------------
+
+def _strict(text: str) -> object:
+    def refuse(name: str) -> None:
+        raise ValueError(f"non-strict JSON constant {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_outputs_are_strict(tmp_path, capsys) -> None:
+    from srwnn.numeric.files import json_text
+
+    assert json_text({"a": float("nan"), "b": [float("inf"), np.float64(1.5)]}) == (
+        '{\n "a": null,\n "b": [\n  null,\n  1.5\n ]\n}\n')
+    for argv in (["simulate", "--json", "--seed", "1", "--out", str(tmp_path / "s")],
+                 ["simulate", "--json", "--seeds", "2", "--no-progress", "--out",
+                  str(tmp_path / "m")],
+                 ["design", "--show", "--json", "--delta-max", "inf"]):
+        assert cli.main(argv) == 0
+        _strict(capsys.readouterr().out)
+    for path in tmp_path.rglob("*.json"):
+        _strict(path.read_text())
+
+
+# ---- smaller -----------------------------------------------------------------------------
+
+def test_numpy_integers_are_accepted_where_an_int_is() -> None:
+    from srwnn.numeric.simulate import monte_carlo, simulate
+    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.scenarios import Scenario
+
+    assert ControllerParams(n_wavelets=np.int64(2)).n_wavelets == 2
+    assert Scenario(substeps=np.int32(4)).substeps == 4
+    assert simulate(seed=np.int64(3)).mse == simulate(seed=3).mse
+    assert monte_carlo(seeds=np.int64(2)).seeds.tolist() == [0, 1]
+
+
+def test_scenario_by_name_is_a_value_error() -> None:
+    import srwnn
+
+    with pytest.raises(ValueError, match="scenario"):
+        srwnn.simulate(scenario="paper")
+
+
+def test_wrong_length_arrays_are_refused_not_broadcast() -> None:
+    import srwnn
+
+    with pytest.raises(ValueError, match="A0"):
+        srwnn.simulate(srwnn.paper_design(), srwnn.paper_scenario(), A0=[0.1])
+    with pytest.raises(ValueError, match="A0"):
+        srwnn.simulate(srwnn.paper_design(), srwnn.paper_scenario(), A0=np.zeros(10))
