@@ -1,4 +1,4 @@
-"""`--design FILE`, `--plant` and `srwnn design --show`: every subcommand takes the design one way."""
+"""`--design FILE`, `--plant`, `srwnn design --show`: every subcommand takes the design one way."""
 
 from __future__ import annotations
 

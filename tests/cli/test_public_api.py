@@ -66,3 +66,34 @@ def test_subpackages_import_only_downwards():
                 assert mod != "srwnn" and not mod.startswith(("srwnn.cli", "srwnn.commands",
                                                               "srwnn.report")), (path, mod)
                 assert not mod.startswith(banned), (path, mod)
+
+
+def test_the_design_contract_through_the_front_door(tmp_path, monkeypatch):
+    """The calls an outside check makes, each with a Design (not the paper's params)."""
+    import numpy as np
+
+    monkeypatch.setenv("SRWNN_CACHE_DIR", str(tmp_path / "cache"))
+    design = srwnn.Design(params=srwnn.ControllerParams(k1=0.8, n_wavelets=2),
+                          plant=srwnn.remus_yaw_plant("exact"), name="contract")
+    scenario = srwnn.paper_scenario(True)
+    A0 = design.network.init(np.random.default_rng(5))
+    vm = srwnn.simulate(design, scenario, A0=A0)
+    c = srwnn.simulate(design, scenario, A0=A0, backend="c")
+    assert vm.A0.tolist() == A0.tolist() and vm.seed is None
+    np.testing.assert_allclose(c.E1, vm.E1, rtol=1e-9, atol=1e-12)
+    laws = srwnn.derive_adaptation_laws(design)
+    assert laws is not None
+    pkg = srwnn.generate_c_package(design, tmp_path / "c")
+    assert pkg.sizes["N_A"] == design.network.n_A == 16
+    assert srwnn.state_layout(design).n_A == 16
+
+
+def test_run_checks_takes_a_design():
+    import pytest
+
+    try:
+        results = srwnn.run_checks(srwnn.paper_design(), quick=True)
+    except AttributeError as exc:  # today's run_checks reads params fields off its argument
+        pytest.xfail(f"run_checks(design) lands with the checks registry (issue 8 item 6): "
+                     f"{exc}")
+    assert results and all(hasattr(r, "passed") for r in results)
