@@ -80,6 +80,13 @@ def run(args: argparse.Namespace) -> int:
                        "folder)")
     out = Path("results") if args.out is None else args.out
     design = design_from_args(args)
+    from srwnn.numeric.simulate import check_samples
+    from srwnn.symbolic.scenarios import paper_scenario
+
+    try:
+        check_samples(paper_scenario(), design.params.T)
+    except ValueError as exc:
+        raise ValueError(f"--period: {exc}") from None
     for opt, n in (("--seeds", args.seeds), ("--sweep-seeds", args.sweep_seeds)):
         try:
             check_seeds(n, design.network.n_A)
