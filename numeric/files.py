@@ -9,6 +9,7 @@ target), and JSON output never holds ``NaN`` or ``Infinity`` (they are written a
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
@@ -131,3 +132,33 @@ def incomplete_marker(folder: str | Path, what: str) -> Iterator[Path]:
                               "two runs; run it again\n", overwrite=True)
     yield marker
     marker.unlink()
+
+
+@contextlib.contextmanager
+def folder_lock(folder: str | Path, *, wait: bool = True) -> Iterator[None]:
+    """Hold an exclusive lock on the folder ``folder`` (``flock`` on its descriptor).
+
+    Two runs writing the same folder take turns, so the files of one write (``run.csv`` and
+    ``run.json``; a whole reproduction) never mix two runs. No file is created; where
+    ``fcntl`` is missing (Windows) no lock is taken.
+
+    Raises
+    ------
+    BlockingIOError
+        ``wait`` is false and another process holds the lock.
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+        except BlockingIOError:
+            raise BlockingIOError(errno.EWOULDBLOCK, "being written by another srwnn run",
+                                  str(folder)) from None
+        yield
+    finally:
+        os.close(fd)  # closing the descriptor releases the lock

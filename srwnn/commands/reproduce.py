@@ -209,7 +209,12 @@ def reproduce(
         The summary also written to ``summary.json``; ``"failed"`` lists checks that ran and
         failed.
     """
-    from srwnn.numeric.files import atomic_write_text, incomplete_marker, write_json
+    from srwnn.numeric.files import (
+        atomic_write_text,
+        folder_lock,
+        incomplete_marker,
+        write_json,
+    )
     from srwnn.symbolic.design import as_design
 
     if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
@@ -218,15 +223,21 @@ def reproduce(
         raise ValueError(f"sweep_seeds must be an integer >= 1, got {sweep_seeds!r}")
     design = as_design(design)
     say = log or (lambda _msg: None)
-    out = prepare_output(Path(out), force, say)
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise FileExistsError(f"{out} exists and is not a folder")
+    out.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
-    with incomplete_marker(out, "srwnn reproduce"):
-        summary = _run_all(out, design, seeds, sweep_seeds, quick, progress, say)
-        summary["elapsed"] = time.perf_counter() - t_start
-        from srwnn.report import render_report
+    # One reproduction at a time per folder: a second one fails at once, never interleaves.
+    with folder_lock(out, wait=False):
+        prepare_output(out, force, say)
+        with incomplete_marker(out, "srwnn reproduce"):
+            summary = _run_all(out, design, seeds, sweep_seeds, quick, progress, say)
+            summary["elapsed"] = time.perf_counter() - t_start
+            from srwnn.report import render_report
 
-        atomic_write_text(out / "report.md", render_report(summary), overwrite=True)
-        write_json(out / "summary.json", summary, overwrite=True)
+            atomic_write_text(out / "report.md", render_report(summary), overwrite=True)
+            write_json(out / "summary.json", summary, overwrite=True)
     say(f"report: {out / 'report.md'} ({summary['elapsed']:.1f} s)")
     return summary
 

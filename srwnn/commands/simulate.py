@@ -114,7 +114,7 @@ def scenario_from_args(args: argparse.Namespace, design: object) -> object:
 def run(args: argparse.Namespace) -> int:
     """Run one simulation or a Monte Carlo and report it."""
     from srwnn.cli import CLIError
-    from srwnn.numeric.files import json_text, refuse_overwrite, write_json
+    from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
     from srwnn.numeric.simulate import initial_state, monte_carlo, simulate
 
     if args.force and args.out is None:
@@ -133,7 +133,8 @@ def run(args: argparse.Namespace) -> int:
         out["seed"] = out.pop("seeds")
         out["A0"] = [initial_state(design, scenario, int(s))[1].tolist() for s in mc.seeds]
         if args.out is not None:
-            write_json(args.out / "montecarlo.json", out, overwrite=args.force, hint=hint)
+            with folder_lock(args.out):
+                write_json(args.out / "montecarlo.json", out, overwrite=args.force, hint=hint)
         if args.json:
             sys.stdout.write(json_text(out, indent=None))
         else:
@@ -149,8 +150,11 @@ def run(args: argparse.Namespace) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
     res = simulate(design, scenario, seed=seed, backend=args.backend)
     if args.out is not None:
-        res.to_csv(args.out / "run.csv", overwrite=args.force)
-        res.to_json(args.out / "run.json", overwrite=args.force)
+        with folder_lock(args.out):  # a concurrent run writes its pair before or after ours
+            for name in ("run.csv", "run.json"):  # it may have written them meanwhile
+                refuse_overwrite(args.out / name, args.force, hint=hint)
+            res.to_csv(args.out / "run.csv", overwrite=args.force)
+            res.to_json(args.out / "run.json", overwrite=args.force)
     if args.json:
         sys.stdout.write(json_text(res.summary(), indent=None))
     else:

@@ -219,3 +219,20 @@ def test_wrong_length_arrays_are_refused_not_broadcast() -> None:
         srwnn.simulate(srwnn.paper_design(), srwnn.paper_scenario(), A0=[0.1])
     with pytest.raises(ValueError, match="A0"):
         srwnn.simulate(srwnn.paper_design(), srwnn.paper_scenario(), A0=np.zeros(10))
+
+
+def test_a_folder_being_written_is_not_interleaved(tmp_path, capsys) -> None:
+    """A second reproduction into a folder another run holds fails at once (exit 1)."""
+    import fcntl
+
+    out = tmp_path / "r"
+    out.mkdir()
+    fd = os.open(out, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        rc, err = _run(["reproduce", "--out", str(out), "--seeds", "1", "--sweep-seeds", "1",
+                        "--quick"], capsys)
+    finally:
+        os.close(fd)
+    assert rc == 1 and len(err) == 1 and "another srwnn run" in err[0], err
+    assert list(out.iterdir()) == []
