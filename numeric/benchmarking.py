@@ -228,6 +228,7 @@ def run_benchmarks(
     monte_carlo: int = 10_000,
     python_control: bool = True,
     log: Callable[[str], None] | None = None,
+    params: ControllerParams | None = None,
 ) -> dict[str, object]:
     """Measure everything ``srwnn bench`` reports, in one process.
 
@@ -245,6 +246,9 @@ def run_benchmarks(
         Time ``control.input_output_response`` on the closed loop (the slow part).
     log : callable, optional
         Progress messages (e.g. to stderr).
+    params : ControllerParams, optional
+        The design whose N_w is swept (Table 1 by default); the floor is Table 1's N_w = 1
+        step, so other gains make it not comparable (``floor_rel_error`` says so).
 
     Returns
     -------
@@ -265,6 +269,7 @@ def run_benchmarks(
     if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
         raise ValueError(f"monte_carlo must be an integer >= 0, got {monte_carlo!r}")
     wavelets = [require_count("wavelets", int(n)) for n in wavelets]
+    base = ControllerParams() if params is None else params
     out: dict[str, object] = {}
     step_ns: dict[str, float] = {}
     compile_s: dict[str, float] = {}
@@ -274,16 +279,16 @@ def run_benchmarks(
     # instead of one N_w, and the medians over rounds discard it.
     timers: dict[str, tuple[StepTimer, list[np.ndarray], int]] = {}
     for nw in wavelets:
-        params = ControllerParams(n_wavelets=nw)
+        params_nw = base.replace(n_wavelets=nw)
         say(f"compile N_w = {nw}")
-        cg, cc = compile_seconds(params)
+        cg, cc = compile_seconds(params_nw)
         codegen_s[str(nw)], compile_s[str(nw)] = cg, cc
-        timer = step_timer(params)
-        inputs = typical_inputs(params)
+        timer = step_timer(params_nw)
+        inputs = typical_inputs(params_nw)
         iters = max(1000, step_iters // nw)
         timer.ns_per_step(inputs, iters // 10)  # warm caches and clocks
         timers[str(nw)] = (timer, inputs, iters)
-    p1 = ControllerParams(n_wavelets=1)
+    p1 = base.replace(n_wavelets=1)
     floor = floor_timer()
     floor_ns = floor_err = None
     if floor is not None:

@@ -101,7 +101,8 @@ def _plant_names() -> tuple[str, ...]:
     return tuple(PLANTS)
 
 
-def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True) -> None:
+def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True,
+                         exclude: tuple[str, ...] = ()) -> None:
     """Add the design options; any left out keeps the ``--design`` file's or the paper's value.
 
     Parameters
@@ -109,6 +110,8 @@ def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True)
     parser : argparse.ArgumentParser
     plant : bool
         Also add ``--plant NAME``.
+    exclude : tuple of str
+        Options the subcommand defines itself (``bench`` has its own ``--wavelets LIST``).
     """
     g = parser.add_argument_group(
         "design (defaults: Section IV and Table 1; options override --design FILE)")
@@ -121,8 +124,11 @@ def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True)
                        help=f"named plant of srwnn.symbolic.plant_library (default "
                             f"{DEFAULT_PLANT})")
     for opt, field, text in _NUMERIC:
-        g.add_argument(opt, dest=field, type=float, default=None, metavar="X", help=text)
+        if opt not in exclude:
+            g.add_argument(opt, dest=field, type=float, default=None, metavar="X", help=text)
     for opt, field, kw in _OTHER:
+        if opt in exclude:
+            continue
         kw = dict(kw)
         if kw.get("type") == "rudder_limit":
             kw["type"] = rudder_limit
@@ -352,3 +358,20 @@ def design_from_args(args: argparse.Namespace) -> object:
         raise ValueError("--plant-split: applies to the remus-yaw plant only; the --design "
                          "file names its own plant")
     return design
+
+
+def check_period(design: object, scenario: object = None, option: str = "--period") -> None:
+    """Refuse a period outside (0, horizon] or giving more than 10^7 samples, before any work.
+
+    Raises
+    ------
+    ValueError
+        Naming ``option``.
+    """
+    from srwnn.numeric.simulate import check_samples
+    from srwnn.symbolic.scenarios import paper_scenario
+
+    try:
+        check_samples(paper_scenario() if scenario is None else scenario, design.params.T)
+    except ValueError as exc:
+        raise ValueError(f"{option}: {exc}") from None

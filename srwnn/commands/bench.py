@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+
+from srwnn.commands._design import add_design_arguments, check_period, design_from_args
 
 HELP = "benchmark the compiled controller"
 DESCRIPTION = """\
@@ -27,9 +28,15 @@ step_exponent_large over N_w >= 8), floor_rel_error (the floor against CasADi's 
 1e-12 the floor computes another step and its ratio and target are null), ratios and targets
 (issue 5's targets, true/false, null when not measured).
 
+The design options (--k1 ... --plant-split, --design FILE) set the SRWNN design whose N_w is
+swept (Table 1 by default; the floor is Table 1's, so other gains make it not comparable).
+bench times the SRWNN on the remus-yaw plant: a design with another plant, network or
+disturbance is refused (exit 2).
+
 example:
   srwnn bench --json            full run, N_w = 1..64, about a minute
   srwnn bench --quick --json    smoke run, N_w = 1, 2, 4, a few seconds
+  srwnn bench --quick --k2 0.6 --plant-split exact --json
 """
 
 
@@ -54,11 +61,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="timings per figure (default 5; 3 with --quick)")
     parser.add_argument("--monte-carlo", type=int, default=None, metavar="N",
                         help="rollouts of the Monte Carlo timing (default 10000; 0 skips)")
+    add_design_arguments(parser, plant=False, exclude=("--wavelets",))
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks; print JSON or a table."""
+    from srwnn.cli import CLIError
     from srwnn.numeric.benchmarking import FLOOR_RTOL, WAVELETS, run_benchmarks
+    from srwnn.numeric.diagnostics import is_remus_plant
+    from srwnn.numeric.files import json_text
+    from srwnn.symbolic.design import PAPER_DISTURBANCE
 
     wavelets = args.wavelets or ([1, 2, 4] if args.quick else list(WAVELETS))
     repeats = args.repeats if args.repeats is not None else (3 if args.quick else 5)
@@ -67,12 +79,19 @@ def run(args: argparse.Namespace) -> int:
     mc = args.monte_carlo if args.monte_carlo is not None else (200 if args.quick else 10_000)
     if mc < 0:
         raise ValueError(f"monte-carlo must be >= 0, got {mc!r}")
+    design = design_from_args(args)
+    check_period(design)
+    if not (design.is_srwnn and is_remus_plant(design)
+            and design.disturbance is PAPER_DISTURBANCE):
+        raise CLIError("bench times the SRWNN on the remus-yaw plant with the paper's "
+                       "disturbance; --design names another plant, network or disturbance")
     res = run_benchmarks(
         wavelets, repeats=repeats, step_iters=50_000 if args.quick else 200_000,
         monte_carlo=mc, log=lambda msg: print(f"srwnn bench: {msg}", file=sys.stderr),
+        params=design.params,
     )
     if args.json:
-        print(json.dumps(res, indent=1))
+        sys.stdout.write(json_text(res))
         return 0
     print("N_w   step_ns   compile_s")
     for key, ns in res["step_ns"].items():

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from srwnn.commands._design import add_design_arguments, design_from_args
+from srwnn.commands._design import add_design_arguments, check_period, design_from_args
 
 if TYPE_CHECKING:  # heavy imports stay inside the functions (srwnn --help stays fast)
     from srwnn.symbolic.design import Design
@@ -80,13 +80,7 @@ def run(args: argparse.Namespace) -> int:
                        "folder)")
     out = Path("results") if args.out is None else args.out
     design = design_from_args(args)
-    from srwnn.numeric.simulate import check_samples
-    from srwnn.symbolic.scenarios import paper_scenario
-
-    try:
-        check_samples(paper_scenario(), design.params.T)
-    except ValueError as exc:
-        raise ValueError(f"--period: {exc}") from None
+    check_period(design)
     for opt, n in (("--seeds", args.seeds), ("--sweep-seeds", args.sweep_seeds)):
         try:
             check_seeds(n, design.network.n_A)

@@ -7,7 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from srwnn.commands._design import add_design_arguments, design_from_args
+from srwnn.commands._design import add_design_arguments, check_period, design_from_args
 
 HELP = "simulate a scenario (single seed or Monte Carlo over seeds of the initial weights)"
 DESCRIPTION = """\
@@ -94,7 +94,6 @@ def check_seeds(n_seeds: int, n_A: int) -> None:
 def scenario_from_args(args: argparse.Namespace, design: object) -> object:
     """The scenario of ``--scenario``, ``--no-disturbance`` and ``--horizon``, checked against
     the design's period (before any work)."""
-    from srwnn.numeric.simulate import check_samples
     from srwnn.symbolic.scenarios import get_scenario
 
     scenario = get_scenario(args.scenario, disturbance=not args.no_disturbance)
@@ -103,11 +102,8 @@ def scenario_from_args(args: argparse.Namespace, design: object) -> object:
             scenario = replace(scenario, horizon=args.horizon)
         except ValueError as exc:
             raise ValueError(f"--horizon: {exc}") from None
-    try:
-        check_samples(scenario, design.params.T)
-    except ValueError as exc:
-        which = "--period/--horizon" if args.horizon is not None else "--period"
-        raise ValueError(f"{which}: {exc}") from None
+    check_period(design, scenario,
+                 "--period/--horizon" if args.horizon is not None else "--period")
     return scenario
 
 

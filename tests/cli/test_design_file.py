@@ -147,3 +147,21 @@ def test_plant_choices_come_from_the_library(capsys) -> None:
 def test_design_without_show_is_exit_2(capsys) -> None:
     assert cli.main(["design"]) == 2
     assert "--show" in capsys.readouterr().err
+
+
+def test_bench_takes_the_design_params(tmp_path, user_module, monkeypatch, capsys) -> None:
+    from srwnn.numeric import benchmarking
+
+    seen = {}
+
+    def fake(wavelets, **kw):
+        seen.update(kw, wavelets=wavelets)
+        return {"step_ns": {}, "targets": {}}
+
+    monkeypatch.setattr(benchmarking, "run_benchmarks", fake)
+    assert cli.main(["bench", "--quick", "--json", "--k2", "0.6", "--wavelets", "1,2"]) == 0
+    assert seen["params"].k2 == 0.6 and seen["wavelets"] == [1, 2]
+    _strict(capsys.readouterr().out)
+    path = _toml(tmp_path, f'plant = "{user_module}:plant"\n')
+    assert cli.main(["bench", "--quick", "--design", str(path)]) == 2
+    assert "remus-yaw" in capsys.readouterr().err

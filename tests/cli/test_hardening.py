@@ -56,6 +56,8 @@ def _private_cache(tmp_path_factory: pytest.TempPathFactory,
         (["codegen", "--out", "unused-folder", "--period", "1e-300"], "period"),
         (["codegen", "--out", "unused-folder", "--lambda1", "1e308"], "--lambda1"),
         (["design", "--show", "--period", "nan"], "--period"),
+        (["bench", "--quick", "--period", "100"], "--period"),
+        (["bench", "--quick", "--lambda1", "-1"], "--lambda1"),
     ],
 )
 def test_bad_bound_is_one_line_exit_2(argv, needle, capsys, tmp_path, monkeypatch) -> None:
