@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from srwnn.commands._design import add_design_arguments, design_from_args
+from srwnn.commands._design import add_design_arguments, check_period, design_from_args
 
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
     from srwnn.symbolic.scenarios import paper_scenario
 
     design = design_from_args(args)
+    check_period(design)
     pkg = generate_c_package(
         design, args.out, paper_scenario(not args.no_disturbance), seed=args.seed,
         force=args.force,
