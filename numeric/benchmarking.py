@@ -68,6 +68,7 @@ def run_benchmarks(
     monte_carlo: int = 10_000,
     python_control: bool = True,
     log: Callable[[str], None] | None = None,
+    params: ControllerParams | None = None,
 ) -> dict[str, object]:
     """Measure everything ``srwnn bench`` reports, in one process.
 
@@ -91,6 +92,9 @@ def run_benchmarks(
         Time ``control.input_output_response`` on the closed loop (the slow part).
     log : callable, optional
         Progress messages (e.g. to stderr).
+    params : ControllerParams, optional
+        Older spelling of ``design`` (a bare ControllerParams); the floor is Table 1's
+        N_w = 1 step, so other gains make it not comparable (``floor_rel_error`` says so).
 
     Returns
     -------
@@ -114,6 +118,8 @@ def run_benchmarks(
     if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
         raise ValueError(f"monte_carlo must be an integer >= 0, got {monte_carlo!r}")
     wavelets = [require_count("wavelets", int(n)) for n in wavelets]
+    if params is not None:  # the older keyword: a bare ControllerParams is the paper design
+        base = _base_design(params)
     out: dict[str, object] = {}
     step_ns: dict[str, float] = {}
     compile_s: dict[str, float] = {}
