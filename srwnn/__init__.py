@@ -62,7 +62,6 @@ _LAZY = {
     "compiled_rollout": "srwnn.numeric.compiled",
     "compiled_rollout_batch": "srwnn.numeric.compiled",
     # the plant library (issue 10)
-    "get_plant": "srwnn.symbolic.plant_library",
     "sway_yaw_plant": "srwnn.symbolic.sway_yaw",
     "remus_6dof_plant": "srwnn.symbolic.remus6dof",
     "plant_report": "srwnn.verification.plant_checks",
