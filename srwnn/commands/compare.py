@@ -67,7 +67,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
-    add_design_arguments(parser)
+    add_design_arguments(parser, plant=False)  # --plant is a name here
 
 
 def run(args: argparse.Namespace) -> int:
