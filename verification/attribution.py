@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.error_dynamics import closed_loop, vdot3_bound_function
 from srwnn.symbolic.params import ControllerParams
 from srwnn.verification.proofs import cancellation_check, sympy_closed_loop, vanishes
@@ -78,7 +79,8 @@ def _state(cl, seed: int, E2_target: float, x2: float = 0.4) -> list[np.ndarray]
     return vals
 
 
-def _boundary_layer(params: ControllerParams) -> AttributionTerm:
+def _boundary_layer(design: Design) -> AttributionTerm:
+    params = design.params
     E1, E2, dh = (sp.Symbol(n, real=True) for n in ("E1", "E2", "delta_u_hat"))
     [b] = function_to_sympy(vdot3_bound_function(params), [[E1], [E2], [dh]])
     extra = sp.simplify(b[0, 0] + sp.Rational(params.k1) * E1**2
@@ -104,7 +106,7 @@ def _boundary_layer(params: ControllerParams) -> AttributionTerm:
         ok, f"bound = {float(val):.4g}")
 
 
-def _alpha_excess(params: ControllerParams) -> AttributionTerm:
+def _alpha_excess(params: Design) -> AttributionTerm:
     cl = closed_loop(params)
     s = cl.symbols
     syms, _ = s.inputs()
@@ -128,7 +130,7 @@ def _alpha_excess(params: ControllerParams) -> AttributionTerm:
         ok, f"excess {vdot - bound:.4g}")
 
 
-def _saturation(params: ControllerParams) -> AttributionTerm:
+def _saturation(params: Design) -> AttributionTerm:
     u = ca.SX.sym("u")
     held = closed_loop(params, held_delta=u)
     s = held.symbols
@@ -143,7 +145,7 @@ def _saturation(params: ControllerParams) -> AttributionTerm:
     sl, E2v, nominal_b = (float(v) for v in f_slope(*vals, 0.0))
     vs, _, d_sat = (float(v) for v in f_sat(*vals))
     vu, _, d_uns = (float(v) for v in f_uns(*vals))
-    active = params.saturated
+    active = params.params.saturated
     ok = abs(sl - E2v * nominal_b) < 1e-9 and (not active or vs > vu)
     return AttributionTerm(
         "rudder saturation", active,
@@ -155,7 +157,7 @@ def _saturation(params: ControllerParams) -> AttributionTerm:
         ok, f"+{vs - vu:.4g}" if active else "0")
 
 
-def _sampling(params: ControllerParams) -> AttributionTerm:
+def _sampling(params: Design) -> AttributionTerm:
     def held_weights(grad, E2, lam, *, lambda1, lambda2):
         return 0 * grad, 0 * lam  # between samples the weights do not move
 
@@ -165,14 +167,14 @@ def _sampling(params: ControllerParams) -> AttributionTerm:
         "sampling (T > 0)", True,
         "+ E2 B_bar (delta(t_n) - delta(t)) from the held command; between samples "
         "A_hat_dot = 0, so E2 A_tilde^T dOmega_hat/dA_hat is left uncancelled",
-        f"T = {params.T:g} s; with held weights {between.figure} (derived): the cancellation "
-        "of Theorem 1 only holds for the continuous law",
+        f"T = {params.params.T:g} s; with held weights {between.figure} (derived): the "
+        "cancellation of Theorem 1 only holds for the continuous law",
         ok, between.figure)
 
 
-def _monotone_growth(params: ControllerParams, adaptation=None) -> AttributionTerm:
+def _monotone_growth(params: Design, adaptation=None) -> AttributionTerm:
     s = sympy_closed_loop(params, symbolic=("k1", "k2", "lambda1", "lambda2", "beta")
-                          if params.beta > 0 else ("k1", "k2", "lambda1", "lambda2"),
+                          if params.params.beta > 0 else ("k1", "k2", "lambda1", "lambda2"),
                           adaptation=adaptation)
     lam2 = s.sym["lambda2"]
     pos = sp.Symbol("lambda2_pos", positive=True)
@@ -191,14 +193,14 @@ def _monotone_growth(params: ControllerParams, adaptation=None) -> AttributionTe
 
 
 def attribution(
-    params: ControllerParams | None = None, *, adaptation=None
+    params: Design | ControllerParams | None = None, *, adaptation=None
 ) -> list[AttributionTerm]:
     """Name every term that can make V3_dot positive in a real run, with evidence.
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Table 1 by default.
+    params : Design or ControllerParams, optional
+        The design (the paper's by default).
     adaptation : callable, optional
         Adaptation hook (see :func:`srwnn.symbolic.error_dynamics.closed_loop`) whose
         theta_u_hat law the monotone-growth proof examines; eq. (26) by default.
@@ -209,7 +211,7 @@ def attribution(
         Boundary layer, alpha exceeding delta_u, rudder saturation, sampling, and the
         monotone growth of delta_u_hat, in that order.
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
     return [
         _boundary_layer(params), _alpha_excess(params), _saturation(params),
         _sampling(params), _monotone_growth(params, adaptation),

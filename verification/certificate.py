@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import flint
 import sympy as sp
 
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.error_dynamics import vdot3_bound_function
 from srwnn.symbolic.params import ControllerParams
 from srwnn.verification.sympy_bridge import TranslationError, function_to_sympy
@@ -229,7 +230,7 @@ def checked_expression(params: ControllerParams, target: str) -> tuple[sp.Expr, 
 
 
 def certify_region(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     box: Sequence[Sequence[float]] = DEFAULT_BOX,
     *,
     target: str = "negative",
@@ -240,8 +241,9 @@ def certify_region(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Gains K1, K2 and beta (Table 1 by default).
+    params : Design or ControllerParams, optional
+        The design whose gains K1, K2 and beta enter the bound (Table 1 by default; the
+        bound does not depend on the plant or the network).
     box : three (lo, hi) pairs
         Ranges of E1, E2 and delta_u_hat.
     target : {"negative", "theorem1"}
@@ -261,7 +263,7 @@ def certify_region(
     ValueError
         If the box, target or limits are invalid.
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params).params
     root = _validate_box(box)
     if max_depth < 0 or max_evaluations < 1:
         raise ValueError(

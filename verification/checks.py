@@ -1,35 +1,29 @@
-"""Run every verification of issue 3 and report each as a :class:`CheckResult`.
+"""Every check of a design, one result type, one registry that decides what applies.
 
-The checks: the exact A_tilde cancellation for N_w in {1, 2} and both gradient modes (beta
-symbolic and beta = 0), the rejection of three wrong designs by that same check, the V3_dot
-bound and what Theorem 1 gives, the adaptation laws derived from V3 against eqs. (25)-(26),
-the gradient oracles, the interval certificates and the attribution of the terms a real run
-adds. ``srwnn verify`` prints them; ``srwnn reproduce`` puts them in its report.
+Each check returns :class:`CheckResult` ``(name, passed, figure, detail, source)``: ``figure``
+is the headline number (a count of A_tilde terms left, a largest error, a certified
+fraction) or ``None``, ``detail`` the sentence a person reads, ``source`` the
+``module:function`` that ran. :data:`REGISTRY` lists the checks with the rule that says
+whether one applies to a design: the exact proofs, derived laws, bound proofs, interval
+certificates and the sampled-update check apply to every design; the sympy SRWNN oracles,
+the N_w / gradient-mode sweeps and the matched-teacher trajectory checks (a teacher SRWNN on
+the REMUS yaw plant) to the paper's SRWNN only; a user's network gets its own-gradient checks
+instead (eq. 25 with its ``dy_dA``, and finite differences of its ``y``). What does not apply
+is listed in :attr:`CheckList.skipped`, never run as a check that cannot fail.
+``srwnn verify`` prints the list; ``srwnn reproduce`` puts it in its report.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
 
-import sympy as sp
-
-from srwnn.symbolic.error_dynamics import symbolic_gains
-from srwnn.symbolic.law_derivation import derive_adaptation_laws
+from srwnn.symbolic.design import Design, as_design, remus_yaw_plant
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.attribution import attribution
-from srwnn.verification.certificate import DEFAULT_BOX, certify_region
-from srwnn.verification.gradient_oracles import finite_difference_oracle, sympy_gradient_oracle
-from srwnn.verification.proofs import (
-    PROOF_GRADIENTS,
-    PROOF_WAVELETS,
-    adaptation_hooks,
-    bound_proofs,
-    cancellation_check,
-    paper_adaptation_laws,
-    sympy_closed_loop,
-    theorem1_verdict,
-    vanishes,
-)
+
+#: The module path results name as their ``source``.
+_HERE = "srwnn.verification"
 
 
 @dataclass(frozen=True)
@@ -41,159 +35,169 @@ class CheckResult:
     name : str
         What was checked.
     passed : bool
-    figure : str
-        The headline number of the check.
+    figure : float or None
+        The headline number (``None`` when the check has none); never NaN in JSON.
     detail : str
-        One or two sentences: the claim and what was found.
+        One or two sentences: the claim, what was found, the figure in words.
+    source : str
+        ``module:function`` that ran the check.
     """
 
     name: str
     passed: bool
-    figure: str
+    figure: float | None
     detail: str
+    source: str
+
+    def __post_init__(self) -> None:
+        fig = self.figure
+        if fig is not None:
+            if isinstance(fig, bool) or not isinstance(fig, (int, float)):
+                raise ValueError(f"figure must be a number or None, got {fig!r}")
+            object.__setattr__(self, "figure", float(fig))
+        object.__setattr__(self, "passed", bool(self.passed))
 
     def to_dict(self) -> dict[str, object]:
-        """``{"name", "passed", "figure", "detail"}``."""
-        return asdict(self)
+        """``{"name", "passed", "figure", "detail", "source"}``, strict JSON (NaN -> null)."""
+        fig = self.figure
+        return {"name": self.name, "passed": self.passed,
+                "figure": fig if fig is None or math.isfinite(fig) else None,
+                "detail": self.detail, "source": self.source}
+
+    def figure_text(self) -> str:
+        """The figure for a table: ``4.2e-13``, ``3``, or an em dash for ``None``."""
+        fig = self.figure
+        if fig is None or not math.isfinite(fig):
+            return "—"
+        return f"{fig:.0f}" if fig.is_integer() and abs(fig) < 1e6 else f"{fig:.3g}"
 
 
-def derived_law_check(params: ControllerParams) -> CheckResult:
-    """Prove that the laws derived from V3 alone equal eqs. (25)-(26) for every gain value."""
-    gains = symbolic_gains(("k1", "k2", "lambda1", "lambda2", "beta"))
-    d = derive_adaptation_laws(params.replace(beta=max(params.beta, 1.0)), gains=gains)
-    cl = d.closed
-    A_25, th_26 = paper_adaptation_laws(cl.domega_dA, cl.E2, cl.law.Lambda_u,
-                                   lambda1=gains["lambda1"], lambda2=gains["lambda2"])
-    s = sympy_closed_loop(params, closed=cl, extra={
-        "diff_A": d.A_hat_dot - A_25, "diff_theta": d.theta_u_hat_dot - th_26,
-    }, extra_inputs={"rate_A": d.rate_A, "rate_theta": d.rate_theta})
-    E2 = s.sym["E2"]
-    diffs = list(s.expr["diff_A"]) + list(s.expr["diff_theta"])
-    differing = sum(not vanishes(sp.sympify(e), E2) for e in diffs)
-    design = f"N_w = {params.n_wavelets}, {params.gradient}"
-    return CheckResult(
-        name=f"derived laws = eqs. (25)-(26) ({design})",
-        passed=differing == 0,
-        figure=f"{differing}/{len(diffs)} entries differ",
-        detail="A_hat_dot and theta_u_hat_dot solved from V3 (eq. 27) alone, by cancelling "
-        "the A_tilde and theta_u_tilde coefficients of the worst-case V3_dot, equal "
-        "lambda1 dOmega_hat/dA_hat E2 and lambda2 |E2| Lambda_u exactly (gains symbolic)",
-    )
+class CheckList(list):
+    """The results of :func:`run_checks`; ``skipped`` holds ``(check, reason)`` pairs of the
+    registry entries that do not apply to the design."""
+
+    skipped: list[tuple[str, str]]
+
+    def __init__(self, results: list[CheckResult] = (), skipped=()) -> None:
+        super().__init__(results)
+        self.skipped = list(skipped)
 
 
-def _proof_checks(params: ControllerParams) -> list[CheckResult]:
-    out = []
-    for nw in PROOF_WAVELETS:
-        for grad in PROOF_GRADIENTS:
-            design = params.replace(n_wavelets=nw, gradient=grad)
-            for beta in (max(params.beta, 1.0), 0.0):
-                r = cancellation_check(design.replace(beta=beta))
-                out.append(CheckResult(r.name, r.passed, r.figure, r.detail))
-    rejected = []
-    for name, hook in adaptation_hooks().items():
-        r = cancellation_check(params, adaptation=hook)
-        rejected.append((name, not r.passed, r.figure))
-    out.append(CheckResult(
-        name="cancellation check rejects wrong designs",
-        passed=all(ok for _, ok, _ in rejected),
-        figure=f"{sum(ok for _, ok, _ in rejected)}/{len(rejected)} rejected",
-        detail="; ".join(f"{n}: {'rejected' if ok else 'NOT rejected'} ({fig})"
-                         for n, ok, fig in rejected),
-    ))
-    for r in bound_proofs(params):
-        out.append(CheckResult(r.name, r.passed, r.figure, r.detail))
-    return out
+@dataclass(frozen=True)
+class Check:
+    """A registry entry: a group of checks and when it applies.
+
+    Attributes
+    ----------
+    name : str
+    applies : callable
+        ``design -> bool``.
+    run : callable
+        ``(design, quick) -> list of CheckResult``.
+    unless : str
+        Why it is skipped when it does not apply.
+    """
+
+    name: str
+    applies: Callable[[Design], bool]
+    run: Callable[[Design, bool], list[CheckResult]]
+    unless: str = ""
 
 
-def _oracle_checks(quick: bool) -> list[CheckResult]:
-    out = []
-    n_points = 2 if quick else 4
-    for nw in PROOF_WAVELETS:
-        for grad in PROOF_GRADIENTS:
-            for r in (sympy_gradient_oracle(nw, grad, n_points=n_points),
-                      finite_difference_oracle(nw, grad, n_points=max(1, n_points - 1))):
-                out.append(CheckResult(
-                    r.name, r.passed, f"{r.error:.1e} (tol {r.tolerance:g})", r.detail))
-    return out
+def on_paper_plant(design: Design) -> bool:
+    """The paper's SRWNN on the REMUS yaw plant of ``params.plant_split``."""
+    return design.is_srwnn and design.plant is remus_yaw_plant(design.params.plant_split)
 
 
-def _certificate_checks(params: ControllerParams, quick: bool) -> list[CheckResult]:
-    depth = 12 if quick else 15
-    out = []
-    cert = certify_region(params, DEFAULT_BOX, max_depth=depth)
-    ce = cert.counterexample
-    consistent = cert.certified or (ce is not None and ce["value_float"] >= 0)
-    bb = cert.residual_bounding_box
-    out.append(CheckResult(
-        name=f"region certificate, V3_dot bound < 0 (beta = {params.beta:g})",
-        passed=consistent and cert.certified_fraction > 0,
-        figure=(f"{100 * cert.certified_fraction:.1f}% certified; residual |E2| <= "
-                f"{max(abs(bb[1][0]), abs(bb[1][1])):.3g}, radius {cert.residual_radius:.3g}"
-                if bb else "100% certified"),
-        detail=cert.summary(),
-    ))
-    zero = certify_region(params.replace(beta=0.0), DEFAULT_BOX, target="theorem1",
-                          max_depth=depth)
-    out.append(CheckResult(
-        name="region certificate, beta = 0: bound <= -K1 E1^2 - K2 E2^2",
-        passed=zero.certified,
-        figure=f"{100 * zero.certified_fraction:.0f}% of the box certified",
-        detail=zero.summary(),
-    ))
-    if params.beta > 0:
-        pos = certify_region(params, DEFAULT_BOX, target="theorem1", max_depth=6,
-                             max_evaluations=2000)
-        refuted = not pos.certified and pos.counterexample is not None and (
-            pos.counterexample["value_float"] > 0)
-        out.append(CheckResult(
-            name=f"region certificate, beta = {params.beta:g}: Theorem 1's bound refuted",
-            passed=refuted,
-            figure=(f"counterexample excess {pos.counterexample['value_float']:.3g}"
-                    if pos.counterexample else "no counterexample"),
-            detail=pos.summary(),
-        ))
-    return out
+def _any(design: Design) -> bool:
+    return True
+
+
+def _user_network(design: Design) -> bool:
+    return not design.is_srwnn
+
+
+def _registry() -> list[Check]:
+    from srwnn.verification import design_checks as dc
+
+    srwnn_only = "the SRWNN of eqs. (6)-(9) only; this design has its own network"
+    teacher = ("needs the matched teacher case: the SRWNN (truncated gradient) on the REMUS "
+               "yaw plant")
+    return [
+        Check("A_tilde cancellation (design's laws)", _any, dc.cancellation_results),
+        Check("A_tilde cancellation, N_w in {1, 2} x both gradient modes", on_paper_plant,
+              dc.cancellation_sweep, srwnn_only),
+        Check("eq. (25) with the network's own dy_dA", _user_network, dc.own_gradient_results,
+              "the SRWNN's gradient is CasADi's own (covered by the oracles)"),
+        Check("cancellation check rejects wrong designs", _any, dc.rejection_result),
+        Check("V3_dot bound and Theorem 1", _any, dc.bound_results),
+        Check("derived laws = eq. (25)-(26)", _any, dc.derived_law_results),
+        Check("SRWNN vs sympy and finite differences", on_paper_plant, dc.srwnn_oracles,
+              srwnn_only),
+        Check("network dy_dA vs finite differences", _user_network, dc.network_oracle,
+              "the SRWNN has its own oracles"),
+        Check("sampled update A_next = A + T A_dot", _any, dc.sampled_update_results),
+        Check("region certificates", _any, dc.certificate_results),
+        Check("attribution of positive V3_dot terms", _any, dc.attribution_result),
+        Check("Theorem 1 verdict", _any, dc.verdict_result),
+        Check("V3 along trajectories (matched teacher, cases a-c)",
+              lambda d: on_paper_plant(d) and d.params.gradient == "truncated",
+              dc.trajectory_results, teacher),
+    ]
+
+
+def registry() -> list[Check]:
+    """The check registry, in run order."""
+    return _registry()
+
+
+def _crashed(check: Check, exc: Exception) -> CheckResult:
+    """A check that raised is a failed check, with the error as its detail."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return CheckResult(f"{check.name} (raised)", False, None,
+                       f"{type(exc).__name__}: {text[:300]}", f"{_HERE}.checks:run_checks")
 
 
 def run_checks(
-    params: ControllerParams | None = None, *, quick: bool = False
-) -> list[CheckResult]:
-    """Run every verification.
+    design: Design | ControllerParams | None = None, *, quick: bool = False,
+    trajectory: bool = True,
+) -> CheckList:
+    """Run every check that applies to ``design``.
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Design (Table 1 by default); the exact proofs also cover N_w in {1, 2} and both
-        gradient modes whatever ``params`` says.
+    design : Design or ControllerParams, optional
+        The paper's design by default; a bare ControllerParams is the paper's design with
+        those params. For the SRWNN the exact proofs also cover N_w in {1, 2} and both
+        gradient modes whatever the design says.
     quick : bool
-        Fewer oracle points and shallower certificates (same proofs).
+        Fewer oracle points, shallower certificates, shorter trajectories (same proofs).
+    trajectory : bool
+        Run the trajectory checks where they apply (``srwnn reproduce`` runs its own).
 
     Returns
     -------
-    list of CheckResult
+    CheckList
+        The results in registry order; ``.skipped`` lists what did not apply and why. A
+        check that raises is reported as failed, never hidden.
     """
-    params = ControllerParams() if params is None else params
-    results = _proof_checks(params)
-    for nw in PROOF_WAVELETS:
-        for grad in PROOF_GRADIENTS:
-            results.append(derived_law_check(params.replace(n_wavelets=nw, gradient=grad)))
-    results += _oracle_checks(quick)
-    results += _certificate_checks(params, quick)
-    terms = attribution(params)
-    results.append(CheckResult(
-        name="attribution of positive V3_dot terms",
-        passed=all(t.established for t in terms),
-        figure=f"{sum(t.active for t in terms)}/{len(terms)} active",
-        detail="; ".join(f"{t.name}: {'active' if t.active else 'inactive'}, {t.figure}"
-                         for t in terms),
-    ))
-    verdict = theorem1_verdict(params)
-    results.append(CheckResult(
-        name="Theorem 1 verdict", passed=bool(verdict["proved"]),
-        figure="beta = 0: holds; beta > 0: UUB only" if verdict["proved"] else "NOT proved",
-        detail=str(verdict["applies"]),
-    ))
-    return results
+    if design is not None and not isinstance(design, (Design, ControllerParams)):
+        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
+    design = as_design(design)
+    results: list[CheckResult] = []
+    skipped: list[tuple[str, str]] = []
+    for check in registry():
+        if not trajectory and check.run.__name__ == "trajectory_results":
+            skipped.append((check.name, "not requested (trajectory=False)"))
+            continue
+        if not check.applies(design):
+            skipped.append((check.name, check.unless))
+            continue
+        try:
+            results += check.run(design, quick)
+        except Exception as exc:  # a crash is a failure to report, not to swallow
+            results.append(_crashed(check, exc))
+    return CheckList(results, skipped)
 
 
 def all_passed(results: list[CheckResult]) -> bool:
@@ -201,4 +205,12 @@ def all_passed(results: list[CheckResult]) -> bool:
     return bool(results) and all(r.passed for r in results)
 
 
-__all__ = ["CheckResult", "all_passed", "derived_law_check", "run_checks"]
+def derived_law_check(params: Design | ControllerParams) -> CheckResult:
+    """Prove that the laws derived from V3 alone equal eq. (25)-(26) (see design_checks)."""
+    from srwnn.verification.design_checks import derived_law_check as check
+
+    return check(params)
+
+
+__all__ = ["Check", "CheckList", "CheckResult", "all_passed", "derived_law_check",
+           "registry", "run_checks"]

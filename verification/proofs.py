@@ -26,7 +26,6 @@ Absolute values and signs of E2 are handled by splitting E2 > 0, E2 < 0, E2 = 0.
 
 from __future__ import annotations
 
-import functools
 import random
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -34,6 +33,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import sympy as sp
 
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.error_dynamics import (
     AdaptationHook,
     ClosedLoop,
@@ -65,6 +65,8 @@ class ProofResult:
         One sentence: the claim, the design, and what was left if it failed.
     residual : sympy.Expr or None
         What remained of the claimed identity (0 when it holds).
+    value : float or None
+        The headline number of ``figure`` (e.g. the count of A_tilde terms left).
     """
 
     name: str
@@ -72,6 +74,7 @@ class ProofResult:
     figure: str
     detail: str
     residual: sp.Expr | None = field(default=None, compare=False, repr=False)
+    value: float | None = None
 
 
 @dataclass(frozen=True)
@@ -145,7 +148,7 @@ def vanishes(expr: sp.Expr, E2: sp.Symbol) -> bool:
 
 
 def sympy_closed_loop(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     *,
     symbolic: tuple[str, ...] = ("k1", "k2", "lambda1", "lambda2", "beta"),
     adaptation: AdaptationHook | None = None,
@@ -159,8 +162,9 @@ def sympy_closed_loop(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Design; its values are used for the gains not listed in ``symbolic``.
+    params : Design or ControllerParams, optional
+        Design (:func:`srwnn.symbolic.design.as_design`); its values are used for the gains
+        not listed in ``symbolic``.
     symbolic : tuple of str
         Gains kept as free symbols. Leave ``beta`` out with ``params.beta = 0`` to get the
         ``sign(E2)`` controller.
@@ -178,7 +182,7 @@ def sympy_closed_loop(
     full_outputs : tuple of str
         Names of ``extra`` outputs to translate for any A* rather than on the slice.
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
     if closed is None:
         gains_sx = symbolic_gains(symbolic)
         cl = closed_loop(params, gains=gains_sx, adaptation=adaptation,
@@ -267,8 +271,23 @@ def claimed_vdot3(s: SympyClosedLoop) -> sp.Expr:
     )
 
 
-def _design(params: ControllerParams) -> str:
-    return f"N_w = {params.n_wavelets}, {params.gradient} gradient, {params.plant_split} split"
+def _design(design: Design | ControllerParams) -> str:
+    """How a design is named in the proofs' results (the paper's wording for the SRWNN)."""
+    design = as_design(design)
+    p = design.params
+    if design.is_srwnn and design.plant.name.startswith("remus-yaw"):
+        return f"N_w = {p.n_wavelets}, {p.gradient} gradient, {p.plant_split} split"
+    return f"{design.network.name} on {design.plant.name}"
+
+
+def weight_names(design: Design | ControllerParams) -> list[str]:
+    """Names of the entries of A: eq. (9)'s for the SRWNN, ``A[i]`` for a user network."""
+    design = as_design(design)
+    if design.is_srwnn:
+        from srwnn.symbolic.wavelet_network import ParameterLayout
+
+        return ParameterLayout(2, design.params.n_wavelets).names()
+    return [f"A[{i}]" for i in range(design.network.n_A)]
 
 
 def _a_tilde_left(s: SympyClosedLoop) -> tuple[list[int], list[int]]:
@@ -288,7 +307,7 @@ def _a_tilde_left(s: SympyClosedLoop) -> tuple[list[int], list[int]]:
 
 
 def cancellation_check(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     *,
     adaptation: AdaptationHook | None = None,
     approximator: ca.Function | None = None,
@@ -298,8 +317,8 @@ def cancellation_check(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Design. With ``params.beta == 0`` beta stays the number 0 (the sign controller).
+    params : Design or ControllerParams, optional
+        Design. With ``beta == 0`` beta stays the number 0 (the sign controller).
     adaptation, approximator
         Hooks of :func:`srwnn.symbolic.error_dynamics.closed_loop`; a wrong adaptation law
         must make this check fail.
@@ -309,11 +328,13 @@ def cancellation_check(
     Returns
     -------
     ProofResult
-        ``figure`` counts the A_tilde coefficients that are not identically zero.
+        ``figure`` (and ``value``) count the A_tilde coefficients that are not identically
+        zero; ``detail`` names them.
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
+    beta = params.params.beta
     if symbolic is None:
-        symbolic = ("k1", "k2", "lambda1", "lambda2") + (("beta",) if params.beta > 0 else ())
+        symbolic = ("k1", "k2", "lambda1", "lambda2") + (("beta",) if beta > 0 else ())
     s = sympy_closed_loop(params, symbolic=symbolic, adaptation=adaptation,
                           approximator=approximator)
     E2 = s.sym["E2"]
@@ -323,13 +344,17 @@ def cancellation_check(
     identity = vanishes(residual, E2)
     n_a = len(s.expr["coef_A_tilde"])
     passed = not left and identity and agree
-    beta_txt = "beta symbolic" if "beta" in symbolic else f"beta = {params.beta:g}"
+    beta_txt = "beta symbolic" if "beta" in symbolic else f"beta = {beta:g}"
+    names = weight_names(params)
+    which = ", ".join(names[i] if i < len(names) else str(i) for i in left[:12])
+    which += ", ..." if len(left) > 12 else ""
     detail = (
         f"{_design(params)}, gains {', '.join(symbolic) or 'numeric'} symbolic, {beta_txt}: "
         + ("every A_tilde term cancels and V3_dot equals the closed form exactly"
            if passed else
-           f"{len(left)} of {n_a} A_tilde coefficients are not identically 0; "
-           f"closed form {'holds' if identity else 'does not hold'}")
+           f"{len(left)} of {n_a} A_tilde coefficients are not identically 0"
+           + (f" (those of {which})" if left else "")
+           + f"; closed form {'holds' if identity else 'does not hold'}")
         + ("" if agree else f"; CasADi's Jacobian leaves {len(left_ad)} (DISAGREES)")
     )
     return ProofResult(
@@ -338,6 +363,7 @@ def cancellation_check(
         figure=f"{len(left)}/{n_a} A_tilde terms left",
         detail=detail,
         residual=sp.Integer(0) if identity else sp.expand(_normalise(residual)),
+        value=float(len(left)),
     )
 
 
@@ -382,7 +408,8 @@ def _bound_sympy(s: SympyClosedLoop, beta: object, dhat: sp.Expr | None = None) 
 
 
 def bound_proofs(
-    params: ControllerParams | None = None, *, adaptation: AdaptationHook | None = None
+    params: Design | ControllerParams | None = None, *,
+    adaptation: AdaptationHook | None = None
 ) -> list[ProofResult]:
     """Prove the V3_dot bound, Theorem 1 for beta = 0, and what beta > 0 leaves (UUB).
 
@@ -391,8 +418,8 @@ def bound_proofs(
 
     Parameters
     ----------
-    params : ControllerParams, optional
-        Design (Table 1 by default).
+    params : Design or ControllerParams, optional
+        Design (the paper's by default).
     adaptation : callable, optional
         Adaptation hook of :func:`srwnn.symbolic.error_dynamics.closed_loop`; a wrong law
         must make these proofs fail.
@@ -403,11 +430,12 @@ def bound_proofs(
         ``bound identity`` (beta symbolic), ``beta = 0`` (sign controller), ``beta > 0``
         (bound attained and above Theorem 1's, UUB).
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
     out = []
     lemma = alpha_lemma()
     # beta > 0, symbolic: V3_dot = bound + (E2 alpha - |E2| delta_u)
-    s = sympy_closed_loop(params.replace(beta=max(params.beta, 1.0)), adaptation=adaptation)
+    s = sympy_closed_loop(params.replace(beta=max(params.params.beta, 1.0)),
+                          adaptation=adaptation)
     free = not _a_tilde_left(s)[0]
     y = s.sym
     E1, E2, beta = y["E1"], y["E2"], y["beta"]
@@ -471,23 +499,25 @@ def bound_proofs(
 
 
 def theorem1_proofs(
-    params: ControllerParams | None = None,
+    params: Design | ControllerParams | None = None,
     *,
     wavelets: tuple[int, ...] = PROOF_WAVELETS,
     gradients: tuple[str, ...] = PROOF_GRADIENTS,
 ) -> list[ProofResult]:
     """Run every exact proof: cancellation (beta symbolic and beta = 0) and the bounds.
 
-    Each (N_w, gradient) pair of ``wavelets`` x ``gradients`` gets the cancellation proofs;
-    the bound proofs run on ``params`` (Table 1 by default).
+    Each (N_w, gradient) pair of ``wavelets`` x ``gradients`` gets the cancellation proofs
+    (a user's network: the design itself); the bound proofs run on ``params`` (the paper's
+    design by default).
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
+    beta = max(params.params.beta, 1.0)
+    variants = ([params.replace(n_wavelets=nw, gradient=grad) for nw in wavelets
+                 for grad in gradients] if params.is_srwnn else [params])
     results = []
-    for nw in wavelets:
-        for grad in gradients:
-            design = params.replace(n_wavelets=nw, gradient=grad)
-            results.append(cancellation_check(design.replace(beta=max(params.beta, 1.0))))
-            results.append(cancellation_check(design.replace(beta=0.0)))
+    for design in variants:
+        results.append(cancellation_check(design.replace(beta=beta)))
+        results.append(cancellation_check(design.replace(beta=0.0)))
     results.append(alpha_lemma())
     results.extend(bound_proofs(params))
     return results
@@ -498,15 +528,24 @@ THEOREM1_BOUND = (
 )
 
 
-@functools.lru_cache(maxsize=8)
-def _verdict(params: ControllerParams) -> tuple[bool, str]:
-    results = theorem1_proofs(params, wavelets=(params.n_wavelets,),
-                              gradients=(params.gradient,))
-    failed = [r.name for r in results if not r.passed]
-    return not failed, "; ".join(failed)
+#: Verdicts per design content (:meth:`Design.key`); the design is kept beside its verdict so
+#: that the ids in the key stay its own.
+_VERDICTS: dict[tuple, tuple[tuple[bool, str], Design]] = {}
 
 
-def theorem1_verdict(params: ControllerParams | None = None) -> dict[str, object]:
+def _verdict(design: Design) -> tuple[bool, str]:
+    key = design.key()
+    if key not in _VERDICTS:
+        p = design.params
+        results = theorem1_proofs(design, wavelets=(p.n_wavelets,), gradients=(p.gradient,))
+        failed = [r.name for r in results if not r.passed]
+        if len(_VERDICTS) >= 8:
+            _VERDICTS.pop(next(iter(_VERDICTS)))
+        _VERDICTS[key] = ((not failed, "; ".join(failed)), design)
+    return _VERDICTS[key][0]
+
+
+def theorem1_verdict(params: Design | ControllerParams | None = None) -> dict[str, object]:
     """What Theorem 1 gives, as proved by sympy for the design ``params``.
 
     Returns
@@ -516,11 +555,12 @@ def theorem1_verdict(params: ControllerParams | None = None) -> dict[str, object
         ``proved`` (whether every proof behind the statements passed), ``applies`` (which
         case the design's beta falls in).
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
     proved, failed = _verdict(params)
+    beta = params.params.beta
     applies = (
-        "beta = 0: Theorem 1's inequality holds" if params.beta == 0 else
-        f"beta = {params.beta:g} > 0: at most uniform ultimate boundedness; V3_dot < 0 is "
+        "beta = 0: Theorem 1's inequality holds" if beta == 0 else
+        f"beta = {beta:g} > 0: at most uniform ultimate boundedness; V3_dot < 0 is "
         "certain only outside K1 E1^2 + K2 E2^2 <= delta_u_hat beta |E2|/(|E2|+beta)"
     )
     return {
