@@ -127,6 +127,8 @@ def main(out_dir: Path) -> int:
     for r in results:
         fig = "—" if r.figure is None else f"{r.figure:.3g}"
         print(f"  {'PASS' if r.passed else 'FAIL'}  {fig:>9}  {r.name}")
+    for name, why in results.skipped:
+        print(f"  skipped: {name} ({why})")
     assert all(r.passed for r in results), [r.name for r in results if not r.passed]
 
     A0 = design.network.init(np.random.default_rng(0))
@@ -135,9 +137,9 @@ def main(out_dir: Path) -> int:
     diff = float(np.max(np.abs(vm.psi - c.psi)))
     print(f"MSE {vm.mse:.6g} (CasADi VM), {c.mse:.6g} (C); max |psi_VM - psi_C| {diff:.1e}")
     assert diff < 1e-12 and abs(vm.mse - c.mse) <= 1e-12 * max(vm.mse, 1e-300)
-    # the network learns the damping: without it the same loop tracks worse
+    # what the network adds: the same loop with its weights frozen at A0 (lambda1 = 0)
     off = simulate(design.replace(lambda1=0.0), scenario, A0=A0)
-    print(f"MSE with adaptation off (lambda1 = 0): {off.mse:.6g}")
+    print(f"MSE with the weights frozen (lambda1 = 0): {off.mse:.6g}")
 
     pkg = out_dir / "c"
     generate_c_package(design, pkg, scenario, seed=0, force=True)

@@ -127,7 +127,8 @@ def _external_checks(quick: bool) -> dict[str, object]:
     try:
         from srwnn.verification.checks import run_checks
 
-        out["checks"] = [c.to_dict() for c in run_checks(quick=quick)]
+        # the trajectory checks run below, at the report's own horizons
+        out["checks"] = [c.to_dict() for c in run_checks(quick=quick, trajectory=False)]
     except Exception as exc:  # a crash is a failure to report, not to swallow
         out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
     try:
@@ -289,7 +290,7 @@ def reproduce(
 
     verification: list[dict[str, object]] = []
     for c in ext["checks"]:
-        verification.append({**c, "source": "srwnn.verification.checks"})
+        verification.append({"source": "srwnn.verification.checks", **c})
     for c in traj_checks:
         verification.append({**c.to_dict(), "source": "srwnn.verification.trajectory"})
     for c in flipped:

@@ -10,13 +10,14 @@ deterministic, so ``docs/derivation.md`` can be regenerated and compared byte fo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
 import sympy as sp
 
 from srwnn.symbolic.controller import N_INPUTS
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.error_dynamics import closed_loop, symbolic_gains
 from srwnn.symbolic.law_derivation import derive_adaptation_laws
 from srwnn.symbolic.params import ControllerParams
@@ -53,6 +54,8 @@ class Derivation:
         did not vanish, which would make the slice A* = A_hat unrepresentative).
     symbols : dict
         Each symbol's name and meaning.
+    design : Design
+        The design derived (``params`` is its parameters).
     """
 
     params: ControllerParams
@@ -65,19 +68,34 @@ class Derivation:
     law_is_lambda1_E2_gradient: bool
     residual: sp.Expr
     symbols: dict[str, str]
+    design: Design | None = field(default=None, compare=False, repr=False)
 
 
-def _rename(layout: ParameterLayout) -> dict[str, tuple[str, str]]:
+def _weight_and_memory_names(design: Design) -> tuple[list[str], list[tuple[str, str]]]:
+    """Names of A's entries and of the memory entries with meanings (SRWNN: eqs. 7, 9)."""
+    if design.is_srwnn:
+        layout = ParameterLayout(N_INPUTS, design.params.n_wavelets)
+        mems = []
+        for q in range(layout.n_pairs):
+            j, k = divmod(q, layout.n_inputs)
+            mems.append((f"phi_{j + 1}{k + 1}_prev",
+                         f"memory phi_{j + 1}{k + 1}(n-1) of the self-feedback (eq. 7)"))
+        return layout.names(), mems
+    net = design.network
+    return ([f"a_{k + 1}" for k in range(net.n_A)],
+            [(f"mem_{q + 1}_prev", f"network memory entry {q + 1}") for q in range(net.n_mem)])
+
+
+def _rename(design: Design) -> dict[str, tuple[str, str]]:
     """Readable symbol names for the weights, memory and bound parameters, with meanings."""
-    names = layout.names()
+    names, mems = _weight_and_memory_names(design)
+    what = "SRWNN weight" if design.is_srwnn else "network weight"
     mapping: dict[str, tuple[str, str]] = {}
     for k, n in enumerate(names):
-        mapping[f"A_hat_{k}"] = (f"{n}", f"estimate of the SRWNN weight {n} (A_hat, eq. 9)")
+        mapping[f"A_hat_{k}"] = (f"{n}", f"estimate of the {what} {n} (A_hat, eq. 9)")
         mapping[f"A_star_{k}"] = (f"{n}_star", f"optimal weight {n} (A*, eq. 21)")
-    for q in range(layout.n_pairs):
-        j, k = divmod(q, layout.n_inputs)
-        mapping[f"mem_{q}"] = (f"phi_{j + 1}{k + 1}_prev",
-                               f"memory phi_{j + 1}{k + 1}(n-1) of the self-feedback (eq. 7)")
+    for q, (n, meaning) in enumerate(mems):
+        mapping[f"mem_{q}"] = (n, meaning)
     for i in range(3):
         mapping[f"theta_u_hat_{i}"] = (f"theta_u{i + 1}_hat",
                                        f"estimate of theta_u entry {i + 1} (eq. 23)")
@@ -103,14 +121,14 @@ BASE_MEANINGS = {
 }
 
 
-def derive(params: ControllerParams | None = None) -> Derivation:
-    """Derive gradient, V3_dot, laws and residual for ``params`` with every gain symbolic."""
-    design = ControllerParams() if params is None else params
+def derive(params: Design | ControllerParams | None = None) -> Derivation:
+    """Derive gradient, V3_dot, laws and residual for the design with every gain symbolic."""
+    design = as_design(params)
     # beta is a symbol here, so its value never enters; a nonzero one only keeps the
     # quotient form of the robust term. The Derivation reports the design as given (its
     # beta decides which case of Theorem 1 applies).
-    params = design.replace(beta=1.0) if design.beta == 0 else design
-    layout = ParameterLayout(N_INPUTS, params.n_wavelets)
+    params = design.replace(beta=1.0) if design.params.beta == 0 else design
+    names, mems = _weight_and_memory_names(design)
     gains = symbolic_gains()
     d = derive_adaptation_laws(params, gains=gains)
     cl = d.closed
@@ -124,7 +142,7 @@ def derive(params: ControllerParams | None = None) -> Derivation:
     )
     # V3_dot of the closed loop with the product's laws (eqs. 25-26), not the free rates
     real = sympy_closed_loop(params, closed=closed_loop(params, gains=gains))
-    mapping = _rename(layout)
+    mapping = _rename(design)
     sub = {}
     symbols = dict(BASE_MEANINGS)
     for vals in real.sym.values():
@@ -145,8 +163,8 @@ def derive(params: ControllerParams | None = None) -> Derivation:
     psi, r = sp.Symbol("psi", real=True), sp.Symbol("r", real=True)
     sx_in = [cl.symbols.x, cl.symbols.A_hat, cl.symbols.mem]
     values = [[psi, r], [sp.Symbol(mapping[f"A_hat_{k}"][0], real=True)
-                         for k in range(layout.size)],
-              [sp.Symbol(mapping[f"mem_{q}"][0], real=True) for q in range(layout.n_pairs)]]
+                         for k in range(len(names))],
+              [sp.Symbol(mapping[f"mem_{q}"][0], real=True) for q in range(len(mems))]]
     if cl.symbols.dmem_dA is not None:
         sx_in.append(cl.symbols.dmem_dA)
         values.append(list(real.sym["dmem_dA"]))
@@ -158,20 +176,20 @@ def derive(params: ControllerParams | None = None) -> Derivation:
         for la, g in zip(law_A, s.expr["domega_dA"], strict=True)
     )
     return Derivation(
-        params=design, weight_names=layout.names(), gradient=list(grad),
+        params=design.params, weight_names=names, gradient=list(grad),
         vdot3=clean(real.expr["vdot3"]),
         coef_A_tilde=[clean(c) for c in real.expr["coef_A_tilde"]],
         A_hat_dot=[e.xreplace(sub) for e in law_A],
         theta_u_hat_dot=[clean(e) for e in s.expr["law_theta"]],
         law_is_lambda1_E2_gradient=ratio_ok,
         residual=clean(s.expr["residual"]) if residual_free_of_A_star else sp.nan,
-        symbols=symbols,
+        symbols=symbols, design=design,
     )
 
 
 def derivation_json(d: Derivation) -> dict[str, object]:
     """The ``srwnn derive --json`` object: expressions as sympy ``srepr`` strings."""
-    verdict = theorem1_verdict(d.params)
+    verdict = theorem1_verdict(d.design or d.params)
     return {
         "vdot3": sp.srepr(d.vdot3),
         "residual": sp.srepr(d.residual),
@@ -187,8 +205,11 @@ def derivation_json(d: Derivation) -> dict[str, object]:
 def derivation_text(d: Derivation) -> str:
     """Plain-text report of the derivation (what ``srwnn derive`` prints)."""
     p = d.params
-    lines = [f"SRWNN backstepping design: N_w = {p.n_wavelets}, {p.gradient} gradient, "
-             f"{p.plant_split} plant split; K1, K2, lambda1, lambda2, beta kept symbolic", ""]
+    design = d.design or as_design(p)
+    head = (f"SRWNN backstepping design: N_w = {p.n_wavelets}, {p.gradient} gradient, "
+            f"{p.plant_split} plant split" if design.is_srwnn else
+            f"Backstepping design with {design.network.name} on {design.plant.name}")
+    lines = [f"{head}; K1, K2, lambda1, lambda2, beta kept symbolic", ""]
     lines.append("dOmega_hat/dA_hat (CasADi AD, eq. 9 order), in psi, r:")
     lines += [f"  d/d{n} = {sp.sstr(g)}" for n, g in zip(d.weight_names, d.gradient,
                                                        strict=True)]
@@ -203,7 +224,7 @@ def derivation_text(d: Derivation) -> str:
               for i, e in enumerate(d.theta_u_hat_dot)]
     lines += ["", "Residual (worst-case V3_dot with the derived laws):",
               f"  {sp.sstr(d.residual)}"]
-    verdict = theorem1_verdict(p)
+    verdict = theorem1_verdict(design)
     lines += ["", "Theorem 1:", f"  beta = 0: {verdict['beta_zero']}",
               f"  beta > 0: {verdict['beta_positive']}", f"  proved: {verdict['proved']}"]
     return "\n".join(lines) + "\n"
@@ -229,26 +250,30 @@ def _tex(e: sp.Expr) -> str:
     return sp.latex(e, symbol_names={s: n for s, n in names.items() if n is not None})
 
 
-def derivation_markdown(params: ControllerParams | None = None) -> str:
-    """Generate docs/derivation.md (LaTeX math) for ``params`` (Table 1 by default)."""
+def derivation_markdown(params: Design | ControllerParams | None = None) -> str:
+    """Generate docs/derivation.md (LaTeX math) for the design (the paper's by default)."""
     d = derive(params)
     p = d.params
-    verdict = theorem1_verdict(p)
+    verdict = theorem1_verdict(d.design)
     cert = certify_region(p, DEFAULT_BOX)
     zero = certify_region(p.replace(beta=0.0), DEFAULT_BOX, target="theorem1")
+    design = d.design
+    srwnn = design.is_srwnn
+    net = "SRWNN" if srwnn else design.network.name
     out = [
-        "# Derivation of the SRWNN adaptive backstepping design",
+        f"# Derivation of the {net} adaptive backstepping design",
         "",
         "<!-- Generated by srwnn.verification.derivation_doc.derivation_markdown; do not "
         "edit. Regenerate with `srwnn derive --latex > docs/derivation.md`. -->",
         "",
-        f"Design: $N_w = {p.n_wavelets}$, {p.gradient} gradient, {p.plant_split} plant "
-        "split. The gains $K_1, K_2, \\lambda_1, \\lambda_2, \\beta$ are kept as symbols, so "
+        (f"Design: $N_w = {p.n_wavelets}$, {p.gradient} gradient, {p.plant_split} plant "
+         "split." if srwnn else f"Design: {net} on {design.plant.name}.")
+        + " The gains $K_1, K_2, \\lambda_1, \\lambda_2, \\beta$ are kept as symbols, so "
         "every identity below holds for all their values. Every expression is computed: "
         "CasADi differentiates the definitions and the graph is translated into sympy "
         "instruction by instruction.",
         "",
-        "## 1. Gradient of the SRWNN output (eqs. 6-9)",
+        f"## 1. Gradient of the {net} output" + (" (eqs. 6-9)" if srwnn else ""),
         "",
         "$\\partial\\hat\\Omega/\\partial\\hat A$ by CasADi AD, in the plant coordinates "
         "$\\psi, r$ (memory $\\phi_{jk}(n-1)$ held):",
@@ -310,7 +335,7 @@ def derivation_markdown(params: ControllerParams | None = None) -> str:
 
 
 def write_derivation_doc(
-    path: str | Path = DOC_PATH, params: ControllerParams | None = None, *,
+    path: str | Path = DOC_PATH, params: Design | ControllerParams | None = None, *,
     overwrite: bool = False,
 ) -> Path:
     """Write :func:`derivation_markdown` to ``path``.

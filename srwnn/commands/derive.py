@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from srwnn.commands._design import add_design_arguments, params_from_args
+
 HELP = "derive dOmega_hat/dA_hat, V3_dot and the adaptation laws"
 DESCRIPTION = """\
 Derive, for the SRWNN adaptive backstepping design, the SRWNN gradient dOmega_hat/dA_hat
@@ -31,19 +33,16 @@ Parse an expression back with sympy.sympify(obj["vdot3"]).
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    parser.add_argument("--wavelets", type=int, default=1, metavar="N",
-                        help="number of wavelets N_w (default 1, Table 1)")
-    parser.add_argument("--gradient", choices=("truncated", "recurrent"), default="truncated",
-                        help="gradient mode of dOmega_hat/dA_hat (default truncated)")
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print one JSON object")
     out.add_argument("--latex", action="store_true",
                      help="print the Markdown/LaTeX document (docs/derivation.md)")
+    add_design_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     """Derive and print; return 0."""
-    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.design import paper_design
     from srwnn.verification.derivation_doc import (
         derivation_json,
         derivation_markdown,
@@ -51,11 +50,11 @@ def run(args: argparse.Namespace) -> int:
         derive,
     )
 
-    params = ControllerParams(n_wavelets=args.wavelets, gradient=args.gradient)
+    design = paper_design(params=params_from_args(args))
     if args.latex:
-        print(derivation_markdown(params), end="")
+        print(derivation_markdown(design), end="")
         return 0
-    d = derive(params)
+    d = derive(design)
     if args.json:
         print(json.dumps(derivation_json(d), indent=1))
     else:

@@ -1,53 +1,64 @@
-"""`srwnn verify`: run every verification check."""
+"""`srwnn verify`: run every verification check of the design."""
 
 from __future__ import annotations
 
 import argparse
 import json
 
-HELP = "run every verification check"
+from srwnn.commands._design import add_design_arguments, params_from_args
+
+HELP = "run every verification check of the design"
 DESCRIPTION = """\
-Run every verification of the design and print one line per check: its verdict and its
-headline figure. The checks are exact sympy proofs (every A_tilde term of V3_dot cancels for
-N_w = 1, 2 and both gradient modes; the V3_dot bound; Theorem 1 holds for beta = 0; for
-beta > 0 its inequality fails and at most uniform ultimate boundedness is left, while
-delta_u_hat stays bounded), the rejection of three deliberately wrong
-designs, the adaptation laws derived from V3 against eqs. (25)-(26), the gradient oracles
-(sympy SRWNN, finite differences), the arb interval certificates of the V3_dot bound and the
-attribution of the terms a real run adds. Exit status 0 only when every check passes, 1
-otherwise.
+Run every check that applies to the design and print one line per check: its name, verdict and
+headline figure ("—" where a check has no number). The checks: exact sympy
+proofs (every A_tilde term of V3_dot cancels, for the SRWNN with N_w = 1, 2 and both
+gradient modes; the V3_dot bound; Theorem 1 holds for beta = 0, for beta > 0 only uniform
+ultimate boundedness while delta_u_hat stays bounded), the rejection of three deliberately
+wrong adaptation laws, the laws derived from V3 against eqs. (25)-(26), the network oracles
+(the SRWNN against a sympy SRWNN: output, memory, gradient and memory sensitivity, also over
+a rollout from zero memory; finite differences), the sampled update A + T A_dot at T = 0.05
+and 0.2 s, the arb interval certificates of the V3_dot bound, the attribution of the terms a
+real run adds, and Lyapunov's V3 along trajectories of the matched teacher case (cases a-c).
+Checks that do not apply to the design are listed as skipped, with the reason. Exit status 0
+only when every check passes, 1 otherwise.
 
 examples:
   srwnn verify
-  srwnn verify --json --beta 0
+  srwnn verify --quick --beta 0
+  srwnn verify --json
 
-JSON: {"passed": bool, "checks": [{"name", "passed", "figure", "detail"}, ...]}
+JSON: {"passed": bool, "checks": [{"name", "passed", "figure" (number or null), "detail",
+"source" (module:function)}, ...], "skipped": [{"name", "reason"}, ...]}
 """
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--beta", type=float, default=None,
-                        help="boundary-layer width beta (default 0.7, Table 1)")
     parser.add_argument("--quick", action="store_true",
-                        help="fewer oracle points and shallower certificates")
+                        help="fewer oracle points, shallower certificates, shorter trajectories")
+    add_design_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the checks, print them; return 0 if all pass, else 1."""
-    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.design import paper_design
     from srwnn.verification.checks import all_passed, run_checks
 
-    params = ControllerParams() if args.beta is None else ControllerParams(beta=args.beta)
-    results = run_checks(params, quick=args.quick)
+    design = paper_design(params=params_from_args(args))
+    results = run_checks(design, quick=args.quick)
     ok = all_passed(results)
     if args.json:
-        print(json.dumps({"passed": ok, "checks": [r.to_dict() for r in results]}, indent=1))
-    else:
-        width = max(len(r.name) for r in results)
-        print(f"{'check':<{width}}  verdict  figure")
-        for r in results:
-            print(f"{r.name:<{width}}  {'PASS' if r.passed else 'FAIL':<7}  {r.figure}")
-        print(f"{sum(r.passed for r in results)}/{len(results)} checks passed")
+        print(json.dumps({"passed": ok, "checks": [r.to_dict() for r in results],
+                          "skipped": [{"name": n, "reason": why}
+                                      for n, why in results.skipped]},
+                         indent=1, allow_nan=False))
+        return 0 if ok else 1
+    width = max((len(r.name) for r in results), default=5)
+    print(f"{'check':<{width}}  verdict  figure")
+    for r in results:
+        print(f"{r.name:<{width}}  {'PASS' if r.passed else 'FAIL':<7}  {r.figure_text()}")
+    for name, why in results.skipped:
+        print(f"skipped: {name} ({why})")
+    print(f"{sum(r.passed for r in results)}/{len(results)} checks passed")
     return 0 if ok else 1

@@ -43,11 +43,17 @@ def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str])
     obj = json.loads(capsys.readouterr().out)
     assert obj["passed"] is True
     names = [c["name"] for c in obj["checks"]]
-    assert all(set(c) == {"name", "passed", "figure", "detail"} for c in obj["checks"])
+    assert all(set(c) == {"name", "passed", "figure", "detail", "source"}
+               for c in obj["checks"])
+    assert all(c["figure"] is None or isinstance(c["figure"], (int, float))
+               for c in obj["checks"])
     for needle in ("A_tilde cancellation (N_w = 1", "A_tilde cancellation (N_w = 2",
                    "rejects wrong designs", "derived laws", "finite differences",
-                   "sympy SRWNN", "region certificate", "attribution", "Theorem 1 verdict"):
+                   "sympy SRWNN", "region certificate", "attribution", "Theorem 1 verdict",
+                   "sampled update", "(case a)", "(case b)", "(case c)"):
         assert any(needle in n for n in names), needle
+    assert {s["name"] for s in obj["skipped"]} == {"eq. (25) with the network's own dy_dA",
+                                                  "network dy_dA vs finite differences"}
     assert main(["verify", "--quick"]) == 0
     table = capsys.readouterr().out
     assert table.splitlines()[0].split() == ["check", "verdict", "figure"]
@@ -57,7 +63,7 @@ def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str])
 def test_verify_exits_1_when_a_check_fails(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import srwnn.verification.checks as checks
+    import srwnn.verification.design_checks as checks
     from srwnn.verification.proofs import paper_adaptation_laws
 
     # a "wrong design" that is in fact right: the rejection check must fail

@@ -1,0 +1,47 @@
+"""run_checks on a user's design (examples/your_own_design.py): what applies, and that a
+wrong user gradient fails."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+from _user_design import load  # noqa: E402
+
+from srwnn.verification.checks import all_passed, run_checks  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def example():
+    return load()
+
+
+def test_the_users_design_passes_and_lists_what_does_not_apply(example) -> None:
+    out = run_checks(example.user_design(), quick=True)
+    assert all_passed(out), [(r.name, r.detail) for r in out if not r.passed]
+    names = " | ".join(r.name for r in out)
+    assert "network's own dy_dA" in names and "finite differences of its y" in names
+    assert "sampled update" in names and "region certificate" in names
+    assert "sympy SRWNN" not in names  # the SRWNN's oracles do not apply here
+    skipped = dict(out.skipped)
+    assert any("trajectories" in n for n in skipped)
+    assert all(reason for reason in skipped.values())
+
+
+def test_a_negated_user_gradient_fails_the_checks(example) -> None:
+    out = run_checks(example.user_design(negate_gradient=True), quick=True)
+    assert not all_passed(out)
+    failed = {r.name: r for r in out if not r.passed}
+    own = [r for n, r in failed.items() if "network's own dy_dA" in n]
+    assert len(own) == 2
+    n_A = example.CENTRES.size
+    assert all(r.figure == n_A for r in own)  # every A_tilde coefficient left
+    assert all(f"{n_A}/{n_A} A_tilde terms left" in r.detail and "A[0]" in r.detail
+               for r in own)
+    assert any(n.startswith("derived laws") for n in failed)
+    assert any("finite differences of its y" in n for n in failed)
+    # the controller that runs uses CasADi's own Jacobian: its proofs still hold
+    assert not any(n.startswith("A_tilde cancellation (") for n in failed)
