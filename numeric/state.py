@@ -107,15 +107,15 @@ def start_state(design: Design | object, scenario: object, A: np.ndarray,
 def state_names(design: Design | object) -> list[str]:
     """Name of each entry of ``z`` (:class:`StateLayout` order).
 
-    ``x[i]`` (``psi``, ``r`` for the yaw plant), ``A_hat[<weight>]``, ``mem[q]``,
+    ``x[i]`` (``psi``, ``r`` at the plant's ``heading_index``), ``A_hat[<weight>]``, ``mem[q]``,
     ``theta_u_hat[1..3]`` and, in the recurrent gradient mode, ``dmem_dA[q]``.
     """
     design = as_design(design)
     sl = state_layout(design)
-    if design.plant.n_states == 2 and design.plant.heading_index == (0, 1):
-        xs = ["psi", "r"]
-    else:
-        xs = [f"x[{i}]" for i in range(sl.n_x)]
+    xs = [f"x[{i}]" for i in range(sl.n_x)]
+    if design.plant.heading_index is not None:  # where psi and r sit, whatever the plant
+        for i, name in zip(design.plant.heading_index, ("psi", "r"), strict=True):
+            xs[i] = name
     if design.is_srwnn:
         from srwnn.symbolic.controller import controller_layout
 

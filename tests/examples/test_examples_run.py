@@ -13,7 +13,8 @@ def test_there_are_examples():
     assert len(EXAMPLES) >= 4
 
 
-@pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("script", [p for p in EXAMPLES if p.stem != "your_own_design"],
+                         ids=lambda p: p.stem)
 def test_example_runs(script, tmp_path):
     args = [sys.executable, str(script)]
     if script.stem == "simulate_and_monte_carlo":
@@ -21,3 +22,16 @@ def test_example_runs(script, tmp_path):
     done = subprocess.run(args, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.strip()
+
+
+def test_your_own_design_runs_end_to_end(tmp_path):
+    """The user-design example derives, checks, simulates on both backends, exports C,
+    builds it with its Makefile and finds the C example's MSE equal to Python's."""
+    script = EXAMPLES[0].parent / "your_own_design.py"
+    done = subprocess.run([sys.executable, str(script), str(tmp_path)], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = done.stdout
+    assert "FAIL" not in out and "skipped: V3 along trajectories" in out
+    assert "example_main: MSE" in out
+    assert (tmp_path / "c" / "Makefile").exists() and (tmp_path / "c" / "example_main").exists()

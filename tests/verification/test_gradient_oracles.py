@@ -95,3 +95,23 @@ def test_the_controllers_own_gradient_passes_the_oracles(gradient: str) -> None:
     net = ca.Function("controller_gradient", ins, outs)
     assert sympy_gradient_oracle(2, gradient, network=net).passed
     assert finite_difference_oracle(2, gradient, network=net).passed
+
+
+def _recurrent_with(n_wavelets: int, *, mem_scale: float = 1.0, drop_carry: bool = False
+                    ) -> ca.Function:
+    """The recurrent SRWNN with a wrong next memory or a sensitivity without its carry."""
+    layout = ParameterLayout(2, n_wavelets)
+    x, mem = ca.SX.sym("x", 2), ca.SX.sym("mem", layout.n_pairs)
+    A, S = ca.SX.sym("A", layout.size), ca.SX.sym("S", layout.n_pairs, layout.size)
+    y, mem_next, g, S_next = srwnn_function(2, n_wavelets, "recurrent")(x, mem, A, S)
+    if drop_carry:  # dmem_next/dA only: the dmem_next/dmem S term of RTRL forgotten
+        S_next = ca.jacobian(mem_next, A)
+    return ca.Function("wrong", [x, mem, A, S], [y, mem_scale * mem_next, g, S_next])
+
+
+def test_sympy_oracle_checks_the_memory_and_its_sensitivity() -> None:
+    bad_mem = sympy_gradient_oracle(1, "recurrent", network=_recurrent_with(1, mem_scale=1.01))
+    assert not bad_mem.passed and "mem_next" in bad_mem.detail
+    bad_S = sympy_gradient_oracle(1, "recurrent", network=_recurrent_with(1, drop_carry=True))
+    assert not bad_S.passed and bad_S.error > 1e-6
+    assert "dmem_dA" in bad_S.name and "rollout from zero memory" in bad_S.detail
