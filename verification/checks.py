@@ -96,12 +96,15 @@ class Check:
         ``(design, quick) -> list of CheckResult``.
     unless : str
         Why it is skipped when it does not apply.
+    trajectory : bool
+        Whether it runs along trajectories (``run_checks(trajectory=False)`` leaves it out).
     """
 
     name: str
     applies: Callable[[Design], bool]
     run: Callable[[Design, bool], list[CheckResult]]
     unless: str = ""
+    trajectory: bool = False
 
 
 def on_paper_plant(design: Design) -> bool:
@@ -115,6 +118,11 @@ def _any(design: Design) -> bool:
 
 def _user_network(design: Design) -> bool:
     return not design.is_srwnn
+
+
+def _matched(design: Design) -> bool:
+    """The matched teacher case of :mod:`srwnn.verification.trajectory` can be built."""
+    return on_paper_plant(design) and design.params.gradient == "truncated"
 
 
 def _registry() -> list[Check]:
@@ -140,9 +148,11 @@ def _registry() -> list[Check]:
         Check("region certificates", _any, dc.certificate_results),
         Check("attribution of positive V3_dot terms", _any, dc.attribution_result),
         Check("Theorem 1 verdict", _any, dc.verdict_result),
-        Check("V3 along trajectories (matched teacher, cases a-c)",
-              lambda d: on_paper_plant(d) and d.params.gradient == "truncated",
-              dc.trajectory_results, teacher),
+        Check("V3 along trajectories (matched teacher, cases a and c)", _matched,
+              dc.trajectory_results, teacher, trajectory=True),
+        Check("V3 within the boundary-layer bound (matched teacher, case b)",
+              lambda d: _matched(d) and d.params.beta > 0, dc.boundary_layer_result,
+              "needs beta > 0 and " + teacher.removeprefix("needs "), trajectory=True),
     ]
 
 
@@ -187,7 +197,7 @@ def run_checks(
     results: list[CheckResult] = []
     skipped: list[tuple[str, str]] = []
     for check in registry():
-        if not trajectory and check.run.__name__ == "trajectory_results":
+        if check.trajectory and not trajectory:
             skipped.append((check.name, "not requested (trajectory=False)"))
             continue
         if not check.applies(design):

@@ -300,24 +300,29 @@ def _sentence(detail: dict) -> str:
     return "; ".join(parts)
 
 
+def _trajectory_result(check: object, fn: str) -> CheckResult:
+    return CheckResult(check.name, check.passed, check.figure, _sentence(check.detail),
+                       f"{_P}.trajectory:{fn}")
+
+
 def trajectory_results(design: Design, quick: bool) -> list[CheckResult]:
-    """Cases (a), (b) (beta > 0 only) and (c) of :mod:`srwnn.verification.trajectory`."""
+    """Cases (a) and (c) of :mod:`srwnn.verification.trajectory` (``quick``: 5 s for a)."""
     from srwnn.verification import trajectory as tr
 
     params = design.params
     horizon = 5.0 if quick else 20.0
-    runs = [("check_continuous_decrease", lambda: tr.check_continuous_decrease(
-        params, horizon=horizon))]
-    if params.beta > 0:
-        runs.append(("check_boundary_layer_bound", lambda: tr.check_boundary_layer_bound(
-            params, horizon=horizon)))
-    runs.append(("check_sampling_remainder", lambda: tr.check_sampling_remainder(params)))
-    out = []
-    for fn, run in runs:
-        c = run()
-        out.append(CheckResult(c.name, c.passed, c.figure, _sentence(c.detail),
-                               f"{_P}.trajectory:{fn}"))
-    return out
+    return [_trajectory_result(tr.check_continuous_decrease(params, horizon=horizon),
+                               "check_continuous_decrease"),
+            _trajectory_result(tr.check_sampling_remainder(params),
+                               "check_sampling_remainder")]
+
+
+def boundary_layer_result(design: Design, quick: bool) -> list[CheckResult]:
+    """Case (b) of :mod:`srwnn.verification.trajectory` (beta > 0; ``quick``: 5 s)."""
+    from srwnn.verification import trajectory as tr
+
+    c = tr.check_boundary_layer_bound(design.params, horizon=5.0 if quick else 20.0)
+    return [_trajectory_result(c, "check_boundary_layer_bound")]
 
 
 __all__ = ["UPDATE_PERIODS", "derived_law_check", "sampled_update_check"]

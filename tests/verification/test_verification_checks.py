@@ -119,3 +119,18 @@ def test_registry_decides_what_applies_and_lists_the_rest() -> None:
 def test_run_checks_refuses_a_wrong_design_type() -> None:
     with pytest.raises(ValueError, match="design"):
         run_checks("paper")
+
+
+def test_trajectory_checks_can_be_left_to_the_caller() -> None:
+    from srwnn.verification import checks
+
+    traj = [c for c in registry() if c.trajectory]
+    assert len(traj) == 2
+    fake = [checks.Check("t", lambda d: True, lambda d, q: 1 / 0, trajectory=True)]
+    orig = checks.registry
+    try:
+        checks.registry = lambda: fake
+        out = run_checks(paper_design(), trajectory=False)
+    finally:
+        checks.registry = orig
+    assert list(out) == [] and out.skipped == [("t", "not requested (trajectory=False)")]
