@@ -168,4 +168,8 @@ def test_report_table_rows_have_their_columns(reproduced) -> None:
     for table in tables:
         n = len(bars.findall(table[0]))
         assert all(len(bars.findall(ln)) == n for ln in table), table
-    assert any("\\|E2\\|" in ln or "\\|alpha\\|" in ln for t in tables for ln in t)
+    # check figures are numbers now (CheckResult.figure), so no table cell need hold a
+    # pipe; the escaping that keeps such a cell whole:
+    from srwnn.report import _esc
+
+    assert _esc("|E2| <= 1") == "\\|E2\\| <= 1"
