@@ -11,7 +11,8 @@ _STRATEGIES = (
 
 # Checks of issue 3, also loaded on first use (they import sympy and python-flint).
 _CHECKS = {
-    "CheckResult": "checks", "run_checks": "checks", "theorem1_verdict": "proofs",
+    "CheckResult": "checks", "CheckList": "checks", "run_checks": "checks",
+    "registry": "checks", "theorem1_verdict": "proofs",
     "cancellation_check": "proofs", "certify_region": "certificate",
     "AttributionTerm": "attribution", "function_to_sympy": "sympy_bridge",
 }
