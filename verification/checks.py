@@ -5,10 +5,11 @@ is the headline number (a count of A_tilde terms left, a largest error, a certif
 fraction) or ``None``, ``detail`` the sentence a person reads, ``source`` the
 ``module:function`` that ran. :data:`REGISTRY` lists the checks with the rule that says
 whether one applies to a design: the exact proofs, derived laws, bound proofs, interval
-certificates and the sampled-update check apply to every design; the sympy SRWNN oracles,
-the N_w / gradient-mode sweeps and the matched-teacher trajectory checks (a teacher SRWNN on
-the REMUS yaw plant) to the paper's SRWNN only; a user's network gets its own-gradient checks
-instead (eq. 25 with its ``dy_dA``, and finite differences of its ``y``). What does not apply
+certificates, the sampled-update check and the matched-teacher trajectory checks (the
+design's nominal model plus its own network with weights A* as the plant; truncated
+gradient) apply to every design; the sympy SRWNN oracles and the N_w / gradient-mode sweeps
+to the paper's SRWNN only; a user's network gets its own-gradient checks instead (eq. 25
+with its ``dy_dA``, and finite differences of its ``y``). What does not apply
 is listed in :attr:`CheckList.skipped`, never run as a check that cannot fail.
 ``srwnn verify`` prints the list; ``srwnn reproduce`` puts it in its report.
 """
@@ -121,16 +122,21 @@ def _user_network(design: Design) -> bool:
 
 
 def _matched(design: Design) -> bool:
-    """The matched teacher case of :mod:`srwnn.verification.trajectory` can be built."""
-    return on_paper_plant(design) and design.params.gradient == "truncated"
+    """The matched teacher case of :mod:`srwnn.verification.trajectory` can be built: the
+    truncated gradient (no memory sensitivity carried), and teacher weights A* (the paper's
+    SRWNN teacher, or a draw of the network's ``init``)."""
+    from srwnn.symbolic.design import is_recurrent
+
+    return not is_recurrent(design) and (on_paper_plant(design)
+                                         or design.network.init is not None)
 
 
 def _registry() -> list[Check]:
     from srwnn.verification import design_checks as dc
 
     srwnn_only = "the SRWNN of eqs. (6)-(9) only; this design has its own network"
-    teacher = ("needs the matched teacher case: the SRWNN (truncated gradient) on the REMUS "
-               "yaw plant")
+    teacher = ("needs the matched teacher case: the truncated gradient and a network with "
+               "an initial-weight draw (init) for the teacher weights A*")
     return [
         Check("A_tilde cancellation (design's laws)", _any, dc.cancellation_results),
         Check("A_tilde cancellation, N_w in {1, 2} x both gradient modes", on_paper_plant,

@@ -309,11 +309,10 @@ def trajectory_results(design: Design, quick: bool) -> list[CheckResult]:
     """Cases (a) and (c) of :mod:`srwnn.verification.trajectory` (``quick``: 5 s for a)."""
     from srwnn.verification import trajectory as tr
 
-    params = design.params
     horizon = 5.0 if quick else 20.0
-    return [_trajectory_result(tr.check_continuous_decrease(params, horizon=horizon),
+    return [_trajectory_result(tr.check_continuous_decrease(design, horizon=horizon),
                                "check_continuous_decrease"),
-            _trajectory_result(tr.check_sampling_remainder(params),
+            _trajectory_result(tr.check_sampling_remainder(design),
                                "check_sampling_remainder")]
 
 
@@ -321,7 +320,7 @@ def boundary_layer_result(design: Design, quick: bool) -> list[CheckResult]:
     """Case (b) of :mod:`srwnn.verification.trajectory` (beta > 0; ``quick``: 5 s)."""
     from srwnn.verification import trajectory as tr
 
-    c = tr.check_boundary_layer_bound(design.params, horizon=5.0 if quick else 20.0)
+    c = tr.check_boundary_layer_bound(design, horizon=5.0 if quick else 20.0)
     return [_trajectory_result(c, "check_boundary_layer_bound")]
 
 

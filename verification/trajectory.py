@@ -38,12 +38,19 @@ from srwnn.numeric.continuous import Trajectory, rollout
 from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import active_disturbance, state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
-from srwnn.symbolic.design import as_design, evaluate_disturbance
+from srwnn.symbolic.design import Design as DesignObject
+from srwnn.symbolic.design import (
+    PlantModel,
+    as_design,
+    evaluate_disturbance,
+    is_recurrent,
+    remus_yaw_plant,
+)
 from srwnn.symbolic.error_dynamics import closed_loop, vdot3_bound_function, vdot3_function
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
-from srwnn.symbolic.teacher import TeacherPlant, taylor_remainder, teacher_plant
+from srwnn.symbolic.teacher import taylor_remainder, teacher_plant
 
 #: Seed of the default teacher weights A* (the estimator's A_hat(0) uses ``seed``).
 TEACHER_SEED = 12345
@@ -51,8 +58,8 @@ TEACHER_SEED = 12345
 #: Causes a V3 increase of the sampled loop is attributed to, in report order.
 CAUSES = ("boundary layer", "|alpha| > delta_u", "saturation", "sampling")
 
-#: A controller design: builds the graph that runs from the parameters.
-Design = Callable[[ControllerParams], ControllerGraph]
+#: A controller design hook: builds the graph that runs from the design (or its params).
+Design = Callable[[DesignObject], ControllerGraph]
 
 
 @dataclass(frozen=True)
@@ -80,24 +87,77 @@ class TrajectoryCheck:
                 "detail": self.detail}
 
 
-def _require_truncated(params: ControllerParams) -> None:
+def _require_truncated(params: DesignObject | ControllerParams) -> None:
     """The trajectory checks hold the memory sensitivity nowhere: truncated gradient only."""
-    if params.gradient != "truncated":
+    if is_recurrent(as_design(params)):
         raise ValueError(
-            f"gradient must be 'truncated' for the V3 trajectory checks, got {params.gradient!r}"
+            "gradient must be 'truncated' for the V3 trajectory checks, got "
+            f"{as_design(params).params.gradient!r}"
         )
 
 
-def _signals_function(params: ControllerParams, scenario: Scenario, plant: object
+def _hook_graph(hook: Design | None, design: DesignObject) -> ControllerGraph | None:
+    """The graph a wrong-design hook builds: called with the ControllerParams for the
+    paper's design (the hooks' original contract), with the Design otherwise."""
+    if hook is None:
+        return None
+    return hook(design.params if on_paper_plant(design) else design)
+
+
+def on_paper_plant(design: DesignObject) -> bool:
+    """The SRWNN on the REMUS yaw plant: the matched case is :func:`teacher_plant`'s."""
+    return design.is_srwnn and design.plant is remus_yaw_plant(design.params.plant_split)
+
+
+@dataclass(frozen=True)
+class MatchedPlant:
+    """The matched case of any design: its nominal model plus its own network as teacher.
+
+    ``psi_dot = r``, ``r_dot = F_bar + B_bar delta + y(inputs(x, ref(t)), 0, A*)``: the
+    network with the teacher weights ``A*`` and zero memory is the uncertainty Omega, so
+    ``A_tilde``, ``alpha`` (eq. 22) and V3 are known along a run. Duck-types
+    :class:`srwnn.symbolic.teacher.TeacherPlant` (``uncertainty``, ``plant_model``).
+    """
+
+    design: DesignObject
+    A_star: tuple[float, ...]
+    scenario: Scenario
+
+    def omega(self, x: object, t: object) -> object:
+        """The teacher's output at the heading ``x = [psi, r]`` and time ``t``."""
+        net = self.design.network
+        ref = reference_triple(t, self.scenario.heading)
+        y, _, _ = net.function(net.inputs(x, ref), ca.DM.zeros(net.n_mem), ca.DM(self.A_star))
+        return y
+
+    def uncertainty(self, x: object, delta: object, d_r: object = 0, t: object = 0) -> object:
+        """``Omega = y(x | A*) + d_r``."""
+        return self.omega(x, t) + d_r
+
+    def plant_model(self) -> PlantModel:
+        """This plant as a :class:`PlantModel` (what rollouts take)."""
+        plant = self.design.plant
+        x, delta, t = ca.SX.sym("x", 2), ca.SX.sym("delta"), ca.SX.sym("t")
+        r_dot = plant.nominal_F(x) + plant.nominal_B(x) * delta + self.omega(x, t)
+        rhs = ca.Function("matched_rhs", [x, delta, t], [ca.vertcat(x[1], r_dot)],
+                          ["x", "delta", "t"], ["x_dot"])
+        heading = ca.Function("heading", [x], [x], ["x"], ["heading"])
+        return PlantModel(rhs=rhs, heading=heading, nominal_F=plant.nominal_F,
+                          nominal_B=plant.nominal_B, x0=(0.0, 0.0), name="matched teacher",
+                          disturbance_input=(0.0, 1.0), heading_index=(0, 1),
+                          wrap_heading=plant.wrap_heading)
+
+
+def _signals_function(params: DesignObject, scenario: Scenario, plant: object
                       ) -> ca.Function:
     """``(z, t, A*, theta*) -> [V3, Vdot3, alpha, E1, E2, delta_u_hat, Lambda_u]`` per point."""
-    g = controller_graph(replace(params, delta_max=math.inf))
+    params = as_design(params)
+    g = controller_graph(params.replace(delta_max=math.inf))
     s = g.symbols
     sl = state_layout(params).slices
-    lay = controller_layout(params)
     z = ca.SX.sym("z", state_layout(params).size)
     t = ca.SX.sym("t")
-    A_star = ca.SX.sym("A_star", lay.size)
+    A_star = ca.SX.sym("A_star", params.network.n_A)
     th_star = ca.SX.sym("theta_u_star", 3)
     x, A, mem, th = z[sl["x"]], z[sl["A"]], z[sl["mem"]], z[sl["theta_u"]]
     ref = reference_triple(t, scenario.heading)
@@ -105,9 +165,11 @@ def _signals_function(params: ControllerParams, scenario: Scenario, plant: objec
                         [g.omega_hat, g.domega_dA, g.law.E1, g.law.E2, g.law.delta_u_hat,
                          g.law.Lambda_u])
     omega_hat, dOdA, E1, E2, du_hat, lam = inner(x, ref, A, mem, th)
-    design = as_design(params)
+    design = params
     d_r = evaluate_disturbance(active_disturbance(design, scenario), t, x, design.plant.heading)
-    alpha = taylor_remainder(plant.uncertainty(x, 0, d_r), omega_hat, dOdA, A, A_star)
+    omega = (plant.uncertainty(x, 0, d_r, t) if isinstance(plant, MatchedPlant)
+             else plant.uncertainty(x, 0, d_r))
+    alpha = taylor_remainder(omega, omega_hat, dOdA, A, A_star)
     V, Vdot = vdot3_function(params)(x, ref, A, mem, th, A_star, th_star, alpha)
     out = ca.vertcat(V, Vdot, alpha, E1, E2, du_hat, lam)
     return ca.Function("v3_signals", [z, t, A_star, th_star], [out])
@@ -159,7 +221,7 @@ def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
     theta_u_star : array_like, optional
         Bound weights of Assumption 4; default ``[max |alpha|, 0, 0]`` along ``traj``.
     """
-    params, sc = traj.params, traj.scenario
+    params, sc = traj.design or as_design(traj.params), traj.scenario
     _require_truncated(params)
     f = _signals_function(params, sc, plant)
     n = traj.t.size
@@ -179,13 +241,31 @@ def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
     )
 
 
-def _matched(params: ControllerParams, scenario: Scenario | None,
-             A_star: object | None) -> tuple[Scenario, TeacherPlant, np.ndarray]:
-    _require_truncated(params)
+def _matched(params: DesignObject | ControllerParams, scenario: Scenario | None,
+             A_star: object | None
+             ) -> tuple[Scenario, object, np.ndarray, DesignObject]:
+    """The matched case: scenario, teacher plant, ``A*`` and the design that runs on it.
+
+    The SRWNN on the REMUS yaw plant gets :func:`teacher_plant` (a static SRWNN); any other
+    design its own network as the teacher (:class:`MatchedPlant`), with ``A*`` drawn by the
+    network's ``init`` from :data:`TEACHER_SEED` by default.
+    """
+    design = as_design(params)
+    _require_truncated(design)
     sc = paper_scenario(False) if scenario is None else scenario
-    lay = controller_layout(params)
-    A_star = initial_weights(lay, TEACHER_SEED) if A_star is None else np.asarray(A_star)
-    return sc, teacher_plant(params, A_star), np.asarray(A_star, dtype=float).reshape(-1)
+    if on_paper_plant(design):
+        lay = controller_layout(design.params)
+        A_star = initial_weights(lay, TEACHER_SEED) if A_star is None else np.asarray(A_star)
+        A_star = np.asarray(A_star, dtype=float).reshape(-1)
+        return sc, teacher_plant(design.params, A_star), A_star, design
+    if A_star is None:
+        if design.network.init is None:
+            raise ValueError(f"A_star must be given: approximator {design.network.name!r} "
+                             "has no initial weight draw (init)")
+        A_star = design.network.init(np.random.default_rng(TEACHER_SEED))
+    A_star = np.asarray(A_star, dtype=float).reshape(-1)
+    plant = MatchedPlant(design, tuple(A_star), sc)
+    return sc, plant, A_star, design.replace(plant=plant.plant_model())
 
 
 def continuous_matched_run(
@@ -194,10 +274,12 @@ def continuous_matched_run(
     h: float = 2e-3, horizon: float | None = None, theta_u_star: object | None = None,
 ) -> LyapunovTrace:
     """Run the matched case in the continuous mode and trace V3 along it."""
-    sc, plant, A_star = _matched(params, scenario, A_star)
+    sc, plant, A_star, design = _matched(params, scenario, A_star)
     if horizon is not None:
         sc = replace(sc, horizon=horizon)
-    traj = rollout(params, sc, mode="continuous", seed=seed, plant=plant, graph=graph, h=h)
+        if isinstance(plant, MatchedPlant):
+            plant = MatchedPlant(plant.design, plant.A_star, sc)
+    traj = rollout(design, sc, mode="continuous", seed=seed, plant=plant, graph=graph, h=h)
     return lyapunov_trace(traj, plant, A_star, theta_u_star)
 
 
@@ -237,11 +319,10 @@ def check_continuous_decrease(
         ``beta`` and ``delta_max`` are overridden (0 and inf).
     design : callable, optional
         ``design(params) -> ControllerGraph``: the design that runs (default: the correct
-        one), called with the overridden params.
+        one), called with the overridden params (the Design for a user's design).
     """
-    params = replace(ControllerParams() if params is None else params, beta=0.0,
-                     delta_max=math.inf)
-    graph = None if design is None else design(params)
+    params = as_design(params).replace(beta=0.0, delta_max=math.inf)
+    graph = _hook_graph(design, params)
     kw = dict(seed=seed, A_star=A_star, scenario=scenario, graph=graph, horizon=horizon)
     tr = continuous_matched_run(params, h=h, **kw)
     fine = continuous_matched_run(params, h=h / 2, theta_u_star=tr.theta_u_star, **kw)
@@ -283,10 +364,11 @@ def check_boundary_layer_bound(
     (:func:`srwnn.symbolic.error_dynamics.vdot3_bound_function`) along the run, to within
     rounding (``1e-9`` of its largest magnitude).
     """
-    params = replace(ControllerParams() if params is None else params, delta_max=math.inf)
-    if params.beta <= 0:
-        raise ValueError(f"beta must be > 0 for the boundary-layer check, got {params.beta!r}")
-    graph = None if design is None else design(params)
+    params = as_design(params).replace(delta_max=math.inf)
+    beta = params.params.beta
+    if beta <= 0:
+        raise ValueError(f"beta must be > 0 for the boundary-layer check, got {beta!r}")
+    graph = _hook_graph(design, params)
     kw = dict(seed=seed, A_star=A_star, scenario=scenario, graph=graph, horizon=horizon)
     tr = continuous_matched_run(params, h=h, **kw)
     fine = continuous_matched_run(params, h=h / 2, theta_u_star=tr.theta_u_star, **kw)
@@ -303,7 +385,7 @@ def check_boundary_layer_bound(
         passed=bool(worst <= tol and crosscheck <= cross_tol), figure=worst,
         detail={"largest_violation": worst, "tolerance": tol, "integrator_error": int_err,
                 "bound_closed_form_tolerance": cross_tol,
-                "largest_increase": tr.largest_increase, "beta": params.beta,
+                "largest_increase": tr.largest_increase, "beta": beta,
                 "bound_max": float(np.max(bound)), "bound_closed_form_max_difference": crosscheck,
                 "theta_u_star": [float(v) for v in tr.theta_u_star], "horizon": horizon,
                 "seed": seed},
@@ -314,7 +396,7 @@ def _loop_inputs(tr: LyapunovTrace) -> list[np.ndarray]:
     """``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star)`` of
     :func:`srwnn.symbolic.error_dynamics.vdot3_function` at every grid point of ``tr``."""
     traj = tr.trajectory
-    sl = state_layout(traj.params).slices
+    sl = state_layout(traj.design or traj.params).slices
     t = ca.SX.sym("t")
     ref = ca.Function("r", [t], [reference_triple(t, traj.scenario.heading)]).map(traj.t.size)
     refs = np.asarray(ref(traj.t[None, :]))
@@ -324,7 +406,7 @@ def _loop_inputs(tr: LyapunovTrace) -> list[np.ndarray]:
 
 def _worst_case_bound(tr: LyapunovTrace) -> np.ndarray:
     """Derived V3_dot at ``alpha = delta_u* sign(E2)`` (the worst case of Assumption 4)."""
-    f = vdot3_function(tr.trajectory.params)
+    f = vdot3_function(tr.trajectory.design or tr.trajectory.params)
     worst = tr.delta_u_star * np.sign(tr.E2)
     _, vd = f.map(tr.t.size)(*_loop_inputs(tr), worst[None, :])
     return np.asarray(vd).ravel()
@@ -334,7 +416,7 @@ def _held_command_vdot3(tr: LyapunovTrace, *commands: np.ndarray) -> list[np.nda
     """Derived V3_dot at the first ``n`` grid points with the plant fed each command series
     (length ``n``) instead of eq. (24) (:func:`closed_loop` with ``held_delta``), at the
     true alpha."""
-    params = tr.trajectory.params
+    params = tr.trajectory.design or tr.trajectory.params
     cmd = ca.SX.sym("u")
     cl = closed_loop(params, held_delta=cmd)
     syms, names = cl.symbols.inputs()
@@ -344,14 +426,14 @@ def _held_command_vdot3(tr: LyapunovTrace, *commands: np.ndarray) -> list[np.nda
     return [np.asarray(f(*ins, tr.alpha[None, :n], u[None, :])).ravel() for u in commands]
 
 
-def _bound_crosscheck(params: ControllerParams, tr: LyapunovTrace, bound: np.ndarray) -> float:
+def _bound_crosscheck(params: DesignObject, tr: LyapunovTrace, bound: np.ndarray) -> float:
     """Largest difference of ``bound`` from the closed-form bound of
     :func:`srwnn.symbolic.error_dynamics.vdot3_bound_function` along ``tr``.
 
     The worst-case V3_dot equals ``-K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2|/(|E2|+beta)``
     whatever ``theta_u*`` is (its terms cancel), so the two must agree to rounding.
     """
-    fb = vdot3_bound_function(params).map(tr.t.size)
+    fb = vdot3_bound_function(as_design(params).params).map(tr.t.size)  # gains only
     other = np.asarray(fb(tr.E1[None, :], tr.E2[None, :], tr.delta_u_hat[None, :])).ravel()
     return float(np.max(np.abs(other - bound)))
 
@@ -436,15 +518,14 @@ def sampled_attribution(
     scenario : Scenario, optional
         Default the paper scenario without disturbance (the matched case).
     """
-    params = ControllerParams() if params is None else params
-    sc, plant, A_star = _matched(params, scenario, A_star)
-    graph = None if design is None else design(params)
+    sc, plant, A_star, params = _matched(params, scenario, A_star)
+    graph = _hook_graph(design, params)
     traj = rollout(params, sc, mode="sampled", seed=seed, plant=plant, graph=graph)
     tr = lyapunov_trace(traj, plant, A_star, theta_u_star)
-    T = params.T
+    T = params.params.T
     dV = np.diff(tr.V3)
     worst = _worst_case_bound(tr)[:-1]
-    theorem = np.asarray(vdot3_bound_function(params.replace(beta=0.0)).map(dV.size)(
+    theorem = np.asarray(vdot3_bound_function(params.params.replace(beta=0.0)).map(dV.size)(
         tr.E1[None, :-1], tr.E2[None, :-1], tr.delta_u_hat[None, :-1])).ravel()
     bl = T * (worst - theorem)
     ex = T * (tr.Vdot3[:-1] - worst)
@@ -490,11 +571,11 @@ def check_sampling_remainder(
     that does not shrink is a continuous-time defect (e.g. an uncancelled A~ term from a
     wrong adaptation law), and the check fails when the ratio is below ``min_ratio``.
     """
-    params = ControllerParams() if params is None else params
+    params = as_design(params)
     sc = paper_scenario(False) if scenario is None else scenario
     kw = dict(seed=seed, A_star=A_star, design=design)
     coarse = sampled_attribution(params, scenario=sc, **kw)
-    fine = sampled_attribution(params.replace(T=params.T / 2), scenario=sc, **kw)
+    fine = sampled_attribution(params.replace(T=params.params.T / 2), scenario=sc, **kw)
     r_c, r_f = coarse.sampling_remainder, fine.sampling_remainder
     floor = 1e-12 * max(1.0, float(np.max(np.abs(coarse.trace.V3))))
     ratio = r_c / r_f if r_f > floor else math.inf
@@ -502,7 +583,7 @@ def check_sampling_remainder(
         name="V3 rises of the sampled loop vanish with T (case c)",
         passed=bool(ratio >= min_ratio or r_c <= floor), figure=ratio,
         detail={"remainder_T": r_c, "remainder_T_half": r_f, "ratio": ratio,
-                "min_ratio": min_ratio, "T": params.T,
+                "min_ratio": min_ratio, "T": params.params.T,
                 "rise_by_cause": coarse.rise_by_cause,
                 "samples_by_cause": coarse.samples_by_cause, "seed": seed},
     )
@@ -517,7 +598,8 @@ def run_trajectory_checks(params: ControllerParams | None = None, *, quick: bool
             check_sampling_remainder(params)]
 
 
-def flipped_adaptation_graph(params: ControllerParams) -> ControllerGraph:
+def flipped_adaptation_graph(params: DesignObject | ControllerParams) -> ControllerGraph:
     """The design with the sign of eq. (25) flipped: a deliberately wrong design."""
-    g = controller_graph(params)
-    return replace(g, A_dot=-g.A_dot, A_next=g.symbols.A - params.T * g.A_dot)
+    design = as_design(params)
+    g = controller_graph(design)
+    return replace(g, A_dot=-g.A_dot, A_next=g.symbols.A - design.params.T * g.A_dot)

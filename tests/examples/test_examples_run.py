@@ -32,6 +32,6 @@ def test_your_own_design_runs_end_to_end(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     out = done.stdout
-    assert "FAIL" not in out and "skipped: V3 along trajectories" in out
+    assert "FAIL" not in out and "(case a)" in out and "skipped: SRWNN vs sympy" in out
     assert "example_main: MSE" in out
     assert (tmp_path / "c" / "Makefile").exists() and (tmp_path / "c" / "example_main").exists()

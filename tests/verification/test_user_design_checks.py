@@ -26,9 +26,23 @@ def test_the_users_design_passes_and_lists_what_does_not_apply(example) -> None:
     assert "network's own dy_dA" in names and "finite differences of its y" in names
     assert "sampled update" in names and "region certificate" in names
     assert "sympy SRWNN" not in names  # the SRWNN's oracles do not apply here
+    # the matched case on the user's own network: its nominal model plus the RBF with A*
+    for case in ("(case a)", "(case b)", "(case c)"):
+        assert case in names, case
     skipped = dict(out.skipped)
-    assert any("trajectories" in n for n in skipped)
+    assert any("sympy" in n for n in skipped)
     assert all(reason for reason in skipped.values())
+
+
+def test_the_users_trajectory_checks_fail_on_a_flipped_law(example) -> None:
+    from srwnn.verification import trajectory as tr
+
+    design = example.user_design()
+    assert tr.check_continuous_decrease(design, horizon=5.0).passed
+    a = tr.check_continuous_decrease(design, horizon=5.0, design=tr.flipped_adaptation_graph)
+    c = tr.check_sampling_remainder(design, design=tr.flipped_adaptation_graph)
+    assert not a.passed and a.figure > a.detail["allowed"]
+    assert not c.passed and c.figure < c.detail["min_ratio"]
 
 
 def test_a_negated_user_gradient_fails_the_checks(example) -> None:
