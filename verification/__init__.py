@@ -4,7 +4,7 @@ trajectories and hypothesis strategies for property tests."""
 # Hypothesis strategies (issue 4): loaded on first use, so that importing
 # srwnn.verification never needs hypothesis, which is only a test dependency.
 _STRATEGIES = (
-    "controller_params", "estimator_weights", "gains", "lambdas", "references", "seeds",
+    "controller_params", "designs", "estimator_weights", "gains", "lambdas", "references", "seeds",
     "teacher_weights", "theta_u_estimates", "yaw_states",
 )
 

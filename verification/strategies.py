@@ -25,6 +25,7 @@ from srwnn.symbolic.wavelet_network import ParameterLayout
 
 __all__ = [
     "controller_params",
+    "designs",
     "estimator_weights",
     "gains",
     "lambdas",
@@ -73,6 +74,27 @@ def controller_params(
             n_wavelets=n_wavelets, plant_split=plant_split),
         gains(), lambdas(), beta_st,
     )
+
+
+def designs(base: object | None = None, **params_kw: object) -> st.SearchStrategy[object]:
+    """Designs with drawn gains: ``base`` (a Design; the paper's by default) with the
+    params of :func:`controller_params` (``params_kw`` passed on) put in.
+
+    The plant, network, disturbance and Lyapunov candidate stay ``base``'s, so a property
+    of a user's design is tested over its gains::
+
+        @given(designs(my_design, beta=None))
+        def test_my_property(design): ...
+    """
+    from srwnn.symbolic.design import as_design
+
+    design = as_design(base)
+    if "plant_split" not in params_kw and design.is_srwnn:
+        params_kw["plant_split"] = design.params.plant_split
+    if "n_wavelets" not in params_kw:
+        params_kw["n_wavelets"] = design.params.n_wavelets
+    return controller_params(**params_kw).map(lambda p: design.replace(
+        params=p.replace(T=design.params.T, gradient=design.params.gradient)))
 
 
 def yaw_states(psi: float = math.pi, r: float = 1.5) -> st.SearchStrategy[np.ndarray]:

@@ -59,3 +59,29 @@ def test_a_negated_user_gradient_fails_the_checks(example) -> None:
     assert any("finite differences of its y" in n for n in failed)
     # the controller that runs uses CasADi's own Jacobian: its proofs still hold
     assert not any(n.startswith("A_tilde cancellation (") for n in failed)
+
+
+def test_designs_strategy_keeps_the_users_plant_and_network(example) -> None:
+    import numpy as np
+    from hypothesis import given, settings
+
+    from srwnn.symbolic.controller import controller_rates_function
+    from srwnn.verification.strategies import designs
+
+    base = example.user_design()
+
+    @settings(max_examples=10, deadline=None)
+    @given(designs(base, beta=None))
+    def prop(design) -> None:
+        assert design.plant is base.plant and design.approximator is base.approximator
+        f = controller_rates_function(design)
+        x, ref = np.array([0.1, 0.05]), np.array([0.0, 0.1, 0.0])
+        A = np.linspace(-0.1, 0.1, design.network.n_A)
+        out = dict(zip(f.name_out(), f(x, ref, A, np.zeros(0), np.zeros(3)), strict=True))
+        p = design.params
+        E2 = x[1] + p.k1 * (x[0] - ref[0]) - ref[1]
+        phi = np.asarray(design.network.function(x[1], np.zeros(0), A)[2]).ravel()
+        np.testing.assert_allclose(np.asarray(out["A_dot"]).ravel(), p.lambda1 * E2 * phi,
+                                   rtol=1e-12, atol=1e-15)
+
+    prop()
