@@ -20,7 +20,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from srwnn.symbolic.design import Design, as_design, remus_yaw_plant
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.params import ControllerParams
 
 #: The module path results name as their ``source``.
@@ -110,7 +110,9 @@ class Check:
 
 def on_paper_plant(design: Design) -> bool:
     """The paper's SRWNN on the REMUS yaw plant of ``params.plant_split``."""
-    return design.is_srwnn and design.plant is remus_yaw_plant(design.params.plant_split)
+    from srwnn.verification.matched import on_paper_plant as on_paper
+
+    return on_paper(design)
 
 
 def _any(design: Design) -> bool:

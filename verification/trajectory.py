@@ -35,25 +35,24 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.continuous import Trajectory, rollout
-from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.rollout import active_disturbance, state_layout
-from srwnn.symbolic.controller import ControllerGraph, controller_graph, controller_layout
+from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design as DesignObject
 from srwnn.symbolic.design import (
-    PlantModel,
     as_design,
     evaluate_disturbance,
-    is_recurrent,
-    remus_yaw_plant,
 )
 from srwnn.symbolic.error_dynamics import closed_loop, vdot3_bound_function, vdot3_function
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.reference import reference_triple
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
-from srwnn.symbolic.teacher import taylor_remainder, teacher_plant
-
-#: Seed of the default teacher weights A* (the estimator's A_hat(0) uses ``seed``).
-TEACHER_SEED = 12345
+from srwnn.symbolic.teacher import taylor_remainder
+from srwnn.verification.matched import (
+    MatchedPlant,
+    matched_case,
+    on_paper_plant,
+)
+from srwnn.verification.matched import require_truncated as _require_truncated
 
 #: Causes a V3 increase of the sampled loop is attributed to, in report order.
 CAUSES = ("boundary layer", "|alpha| > delta_u", "saturation", "sampling")
@@ -87,65 +86,12 @@ class TrajectoryCheck:
                 "detail": self.detail}
 
 
-def _require_truncated(params: DesignObject | ControllerParams) -> None:
-    """The trajectory checks hold the memory sensitivity nowhere: truncated gradient only."""
-    if is_recurrent(as_design(params)):
-        raise ValueError(
-            "gradient must be 'truncated' for the V3 trajectory checks, got "
-            f"{as_design(params).params.gradient!r}"
-        )
-
-
 def _hook_graph(hook: Design | None, design: DesignObject) -> ControllerGraph | None:
     """The graph a wrong-design hook builds: called with the ControllerParams for the
     paper's design (the hooks' original contract), with the Design otherwise."""
     if hook is None:
         return None
     return hook(design.params if on_paper_plant(design) else design)
-
-
-def on_paper_plant(design: DesignObject) -> bool:
-    """The SRWNN on the REMUS yaw plant: the matched case is :func:`teacher_plant`'s."""
-    return design.is_srwnn and design.plant is remus_yaw_plant(design.params.plant_split)
-
-
-@dataclass(frozen=True)
-class MatchedPlant:
-    """The matched case of any design: its nominal model plus its own network as teacher.
-
-    ``psi_dot = r``, ``r_dot = F_bar + B_bar delta + y(inputs(x, ref(t)), 0, A*)``: the
-    network with the teacher weights ``A*`` and zero memory is the uncertainty Omega, so
-    ``A_tilde``, ``alpha`` (eq. 22) and V3 are known along a run. Duck-types
-    :class:`srwnn.symbolic.teacher.TeacherPlant` (``uncertainty``, ``plant_model``).
-    """
-
-    design: DesignObject
-    A_star: tuple[float, ...]
-    scenario: Scenario
-
-    def omega(self, x: object, t: object) -> object:
-        """The teacher's output at the heading ``x = [psi, r]`` and time ``t``."""
-        net = self.design.network
-        ref = reference_triple(t, self.scenario.heading)
-        y, _, _ = net.function(net.inputs(x, ref), ca.DM.zeros(net.n_mem), ca.DM(self.A_star))
-        return y
-
-    def uncertainty(self, x: object, delta: object, d_r: object = 0, t: object = 0) -> object:
-        """``Omega = y(x | A*) + d_r``."""
-        return self.omega(x, t) + d_r
-
-    def plant_model(self) -> PlantModel:
-        """This plant as a :class:`PlantModel` (what rollouts take)."""
-        plant = self.design.plant
-        x, delta, t = ca.SX.sym("x", 2), ca.SX.sym("delta"), ca.SX.sym("t")
-        r_dot = plant.nominal_F(x) + plant.nominal_B(x) * delta + self.omega(x, t)
-        rhs = ca.Function("matched_rhs", [x, delta, t], [ca.vertcat(x[1], r_dot)],
-                          ["x", "delta", "t"], ["x_dot"])
-        heading = ca.Function("heading", [x], [x], ["x"], ["heading"])
-        return PlantModel(rhs=rhs, heading=heading, nominal_F=plant.nominal_F,
-                          nominal_B=plant.nominal_B, x0=(0.0, 0.0), name="matched teacher",
-                          disturbance_input=(0.0, 1.0), heading_index=(0, 1),
-                          wrap_heading=plant.wrap_heading)
 
 
 def _signals_function(params: DesignObject, scenario: Scenario, plant: object
@@ -241,40 +187,13 @@ def lyapunov_trace(traj: Trajectory, plant: object, A_star: object,
     )
 
 
-def _matched(params: DesignObject | ControllerParams, scenario: Scenario | None,
-             A_star: object | None
-             ) -> tuple[Scenario, object, np.ndarray, DesignObject]:
-    """The matched case: scenario, teacher plant, ``A*`` and the design that runs on it.
-
-    The SRWNN on the REMUS yaw plant gets :func:`teacher_plant` (a static SRWNN); any other
-    design its own network as the teacher (:class:`MatchedPlant`), with ``A*`` drawn by the
-    network's ``init`` from :data:`TEACHER_SEED` by default.
-    """
-    design = as_design(params)
-    _require_truncated(design)
-    sc = paper_scenario(False) if scenario is None else scenario
-    if on_paper_plant(design):
-        lay = controller_layout(design.params)
-        A_star = initial_weights(lay, TEACHER_SEED) if A_star is None else np.asarray(A_star)
-        A_star = np.asarray(A_star, dtype=float).reshape(-1)
-        return sc, teacher_plant(design.params, A_star), A_star, design
-    if A_star is None:
-        if design.network.init is None:
-            raise ValueError(f"A_star must be given: approximator {design.network.name!r} "
-                             "has no initial weight draw (init)")
-        A_star = design.network.init(np.random.default_rng(TEACHER_SEED))
-    A_star = np.asarray(A_star, dtype=float).reshape(-1)
-    plant = MatchedPlant(design, tuple(A_star), sc)
-    return sc, plant, A_star, design.replace(plant=plant.plant_model())
-
-
 def continuous_matched_run(
     params: ControllerParams, *, seed: int = 0, A_star: object | None = None,
     scenario: Scenario | None = None, graph: ControllerGraph | None = None,
     h: float = 2e-3, horizon: float | None = None, theta_u_star: object | None = None,
 ) -> LyapunovTrace:
     """Run the matched case in the continuous mode and trace V3 along it."""
-    sc, plant, A_star, design = _matched(params, scenario, A_star)
+    sc, plant, A_star, design = matched_case(params, scenario, A_star)
     if horizon is not None:
         sc = replace(sc, horizon=horizon)
         if isinstance(plant, MatchedPlant):
@@ -518,7 +437,7 @@ def sampled_attribution(
     scenario : Scenario, optional
         Default the paper scenario without disturbance (the matched case).
     """
-    sc, plant, A_star, params = _matched(params, scenario, A_star)
+    sc, plant, A_star, params = matched_case(params, scenario, A_star)
     graph = _hook_graph(design, params)
     traj = rollout(params, sc, mode="sampled", seed=seed, plant=plant, graph=graph)
     tr = lyapunov_trace(traj, plant, A_star, theta_u_star)
