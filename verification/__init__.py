@@ -4,7 +4,7 @@ trajectories and hypothesis strategies for property tests."""
 # Hypothesis strategies (issue 4): loaded on first use, so that importing
 # srwnn.verification never needs hypothesis, which is only a test dependency.
 _STRATEGIES = (
-    "controller_params", "estimator_weights", "gains", "lambdas", "references", "seeds",
+    "controller_params", "designs", "estimator_weights", "gains", "lambdas", "references", "seeds",
     "teacher_weights", "theta_u_estimates", "yaw_states",
     "designs", "memories", "network_weights", "plant_states", "step_inputs",
 )
@@ -12,7 +12,8 @@ _STRATEGIES = (
 
 # Checks of issue 3, also loaded on first use (they import sympy and python-flint).
 _CHECKS = {
-    "CheckResult": "checks", "run_checks": "checks", "theorem1_verdict": "proofs",
+    "CheckResult": "checks", "CheckList": "checks", "run_checks": "checks",
+    "registry": "checks", "theorem1_verdict": "proofs",
     "cancellation_check": "proofs", "certify_region": "certificate",
     "AttributionTerm": "attribution", "function_to_sympy": "sympy_bridge",
 }

@@ -150,13 +150,15 @@ def _external_checks(design: Design, quick: bool) -> dict[str, object]:
     try:
         from srwnn.verification.checks import run_checks
 
-        out["checks"] = [c.to_dict() for c in run_checks(target, quick=quick)]
+        # the trajectory checks run below, at the report's own horizons
+        out["checks"] = [c.to_dict() for c in run_checks(target, quick=quick,
+                                                          trajectory=False)]
     except Exception as exc:  # a crash is a failure to report, not to swallow
         out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
     try:
         from srwnn.verification.proofs import theorem1_verdict
 
-        out["theorem1"] = theorem1_verdict()
+        out["theorem1"] = theorem1_verdict(target)
     except Exception as exc:
         out["errors"]["srwnn.verification.proofs.theorem1_verdict"] = _one_line(exc)
     return out
@@ -335,7 +337,7 @@ def _run_all(out: Path, design: Design, seeds: int, sweep_seeds: int, quick: boo
 
     verification: list[dict[str, object]] = []
     for c in ext["checks"]:
-        verification.append({**c, "source": "srwnn.verification.checks"})
+        verification.append({"source": "srwnn.verification.checks", **c})
     for c in traj_checks:
         verification.append({**c.to_dict(), "source": "srwnn.verification.trajectory"})
     for c in flipped:
