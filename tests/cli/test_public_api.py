@@ -89,11 +89,6 @@ def test_the_design_contract_through_the_front_door(tmp_path, monkeypatch):
 
 
 def test_run_checks_takes_a_design():
-    import pytest
-
-    try:
-        results = srwnn.run_checks(srwnn.paper_design(), quick=True)
-    except AttributeError as exc:  # today's run_checks reads params fields off its argument
-        pytest.xfail(f"run_checks(design) lands with the checks registry (issue 8 item 6): "
-                     f"{exc}")
+    results = srwnn.run_checks(srwnn.paper_design(), quick=True, trajectory=False)
     assert results and all(hasattr(r, "passed") for r in results)
+    assert all(r.passed for r in results)
