@@ -8,6 +8,9 @@ The laws are not typed here. :func:`design_adaptation` solves them from the Lyap
 
 `srwnn verify` proves this equality against the paper's printed formulas, with every gain
 symbolic.
+
+A robust modification (``params.modification``, :mod:`srwnn.symbolic.modification`) is a
+stated term added to the solved laws; the solve itself is the same.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from collections.abc import Mapping
 import casadi as ca
 
 from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.modification import modify_rates, tracking_errors
 from srwnn.symbolic.params import ControllerParams
 
 
@@ -70,6 +74,9 @@ def design_adaptation(
 
     design = as_design(design)
     gains = dict(gains or {})
+    # the robust modification's own gains are not part of the solve (symbolic/modification.py)
+    mod_gains = {k: gains.pop(k) for k in ("sigma1", "sigma2") if k in gains}
+    given = dict(gains)
     zeroed = {}
     for name in ("lambda1", "lambda2"):
         value = gains.get(name, getattr(design.params, name))
@@ -85,7 +92,13 @@ def design_adaptation(
     # a switched-off gain is a free input of the law; 0 goes in there
     free = [ca.SX(0) if any(v is z for z in zeroed.values()) else v for v in free]
     A_dot, theta_u_dot = f(*args, *free)
-    return A_dot, theta_u_dot
+    if design.params.modification == "none":
+        return A_dot, theta_u_dot
+    # the stated robust term, added to the law solved from V3 (issue 9)
+    E2 = tracking_errors(x, ref, given.get("k1", design.params.k1), design.plant.wrap_heading)
+    lam = {k: given.get(k, getattr(design.params, k)) for k in ("lambda1", "lambda2")}
+    return modify_rates(design.params, A_dot, theta_u_dot, A, theta_u, E2,
+                        gains={**lam, **mod_gains}, is_srwnn=design.is_srwnn)
 
 
 def sampled_update(value: ca.SX, rate: ca.SX, T: float) -> ca.SX:

@@ -35,6 +35,10 @@ from srwnn.symbolic.wavelet_network import recurrent_sensitivity
 #: Names of the gains that may be given as CasADi symbols.
 GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
 
+#: Leakage gains of the robust modifications (symbolic/modification.py), accepted as gain
+#: overrides too so that a proof can keep them symbolic.
+MODIFICATION_GAINS = ("sigma1", "sigma2")
+
 #: Signature of an adaptation hook: ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=)`` ->
 #: ``(A_hat_dot, theta_u_hat_dot)``; the default is the law derived from V3 (eqs. 25-26).
 AdaptationHook = Callable[..., tuple[ca.SX, ca.SX]]
@@ -159,8 +163,9 @@ def _resolve_gains(params: ControllerParams | Design, gains: Mapping[str, object
         params = params.params
     out: dict[str, object] = {name: getattr(params, name) for name in GAIN_NAMES}
     for name, value in (gains or {}).items():
-        if name not in GAIN_NAMES:
-            raise ValueError(f"gain name must be one of {GAIN_NAMES}, got {name!r}")
+        if name not in GAIN_NAMES + MODIFICATION_GAINS:
+            raise ValueError(f"gain name must be one of {GAIN_NAMES + MODIFICATION_GAINS}, "
+                             f"got {name!r}")
         out[name] = value
     return out
 

@@ -16,6 +16,10 @@ import numpy as np
 GRADIENT_MODES = ("truncated", "recurrent")
 PLANT_SPLITS = ("linear", "exact", "zero")
 
+#: Robust modifications of the adaptation laws (issue 9; symbolic/modification.py): the
+#: paper's laws ("none"), sigma- and e-modification, smooth projection, continuous dead zone.
+MODIFICATIONS = ("none", "sigma", "e", "projection", "deadzone")
+
 
 #: Largest number of wavelets a design may have: the generated C grows linearly and the
 #: compile at N_w = 64 takes about 4 s; past this a typo (``--wavelets 100000``) would hang.
@@ -23,6 +27,10 @@ MAX_WAVELETS = 256
 
 #: Largest rudder limit accepted (rad): 90 deg; a larger one is not a rudder.
 MAX_DELTA_MAX = math.pi / 2
+
+#: Lower end of the dilations kept by the projection modification: below the 0.1 of the
+#: initial draw (wavelet_network.D_MIN), so a drawn A0 starts inside the projection set.
+PROJECTION_D_MIN = 0.05
 
 
 def _require_finite(name: str, value: object) -> float:
@@ -105,6 +113,20 @@ class ControllerParams:
     plant_split : {"linear", "exact", "zero"}
         Which part of the yaw dynamics the controller knows as F_bar, B_bar; see
         :func:`srwnn.symbolic.plant.split_plant`.
+    modification : {"none", "sigma", "e", "projection", "deadzone"}
+        Robust term added to the laws solved from V3 (:mod:`srwnn.symbolic.modification`);
+        ``"none"`` is the paper's eqs. (25)-(26).
+    sigma1, sigma2 : float
+        Leakage gains of the sigma- and e-modification on A_hat and theta_u_hat, >= 0. The
+        default sigma2 = 5 meets the sigma-modification proof's condition
+        ``sigma2 >= 4 beta^2 max(1/K1, K1 + 1/(2 K2))`` at Table 1 (4.25).
+    weight_bound : float
+        Projection radius M_A: the ball ``||A_hat without d|| <= M_A`` and each dilation
+        ``d_jk`` in ``[d_min, M_A]`` (> d_min = 0.05).
+    theta_u_max : float
+        Projection box ``|theta_u_hat_i| <= theta_u_max``, > 0.
+    deadzone : float
+        Dead-zone width e0 on ``|E2|`` (rad/s), > 0: no adaptation for ``|E2| <= e0``.
 
     Raises
     ------
@@ -122,6 +144,12 @@ class ControllerParams:
     n_wavelets: int = 1
     gradient: str = "truncated"
     plant_split: str = "linear"
+    modification: str = "none"
+    sigma1: float = 0.1
+    sigma2: float = 5.0
+    weight_bound: float = 10.0
+    theta_u_max: float = 10.0
+    deadzone: float = 0.01
 
     def __post_init__(self) -> None:
         for name in ("k1", "k2", "T"):
@@ -153,6 +181,22 @@ class ControllerParams:
             raise ValueError(
                 f"plant_split must be one of {PLANT_SPLITS}, got {self.plant_split!r}"
             )
+        self._validate_modification()
+
+    def _validate_modification(self) -> None:
+        """Validate the robust-modification fields (issue 9)."""
+        if self.modification not in MODIFICATIONS:
+            raise ValueError(
+                f"modification must be one of {MODIFICATIONS}, got {self.modification!r}")
+        for name in ("sigma1", "sigma2"):
+            object.__setattr__(self, name, require_nonnegative(name, getattr(self, name)))
+        for name in ("theta_u_max", "deadzone"):
+            object.__setattr__(self, name, require_positive(name, getattr(self, name)))
+        bound = require_positive("weight_bound", self.weight_bound)
+        if bound <= PROJECTION_D_MIN:
+            raise ValueError(f"weight_bound must exceed d_min = {PROJECTION_D_MIN}, got "
+                             f"{bound!r}")
+        object.__setattr__(self, "weight_bound", bound)
 
     @property
     def saturated(self) -> bool:

@@ -5,7 +5,12 @@ from __future__ import annotations
 import argparse
 import math
 
-from srwnn.symbolic.params import GRADIENT_MODES, PLANT_SPLITS, ControllerParams
+from srwnn.symbolic.params import (
+    GRADIENT_MODES,
+    MODIFICATIONS,
+    PLANT_SPLITS,
+    ControllerParams,
+)
 
 #: (option, field, type, help) of the numeric design options.
 _NUMERIC = (
@@ -15,6 +20,13 @@ _NUMERIC = (
     ("--lambda2", "lambda2", "error-bound adaptation gain of eq. (26) (default 0.01)"),
     ("--beta", "beta", "boundary-layer width of eq. (24), 0 for sign(E2) (default 0.7)"),
     ("--period", "T", "sampling period T in s (default 0.1)"),
+    # robust modifications (issue 9; symbolic/modification.py)
+    ("--sigma1", "sigma1", "leakage of A_hat in the sigma/e modification (default 0.1)"),
+    ("--sigma2", "sigma2", "leakage of theta_u_hat in the sigma/e modification (default 5)"),
+    ("--weight-bound", "weight_bound", "projection radius M_A on A_hat, d_jk kept in "
+     "[0.05, M_A] (default 10)"),
+    ("--theta-u-max", "theta_u_max", "projection box |theta_u_hat_i| <= X (default 10)"),
+    ("--deadzone", "deadzone", "dead-zone width e0 on |E2| in rad/s (default 0.01)"),
 )
 
 
@@ -48,11 +60,15 @@ def add_design_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--plant-split", choices=PLANT_SPLITS, default=None,
                    help="what the controller knows of the plant (default linear; "
                    "docs/paper-notes.md section 1)")
+    g.add_argument("--modification", choices=MODIFICATIONS, default=None,
+                   help="robust term added to the adaptation laws: none (the paper's, "
+                   "default), sigma, e, projection, deadzone (docs/robust-modifications.md)")
 
 
 def params_from_args(args: argparse.Namespace) -> ControllerParams:
     """The validated :class:`ControllerParams` the design options describe."""
     fields = {"n_wavelets": args.wavelets, "gradient": args.gradient,
-              "delta_max": args.delta_max, "plant_split": args.plant_split}
+              "delta_max": args.delta_max, "plant_split": args.plant_split,
+              "modification": getattr(args, "modification", None)}
     fields.update({field: getattr(args, field) for _, field, _ in _NUMERIC})
     return ControllerParams(**{k: v for k, v in fields.items() if v is not None})
