@@ -591,3 +591,49 @@ def ultimate_bound_checks(design: object = None, quick: bool = False) -> list[Bo
             f"{ce['V3_dot']:.3g} (unchanged from A_tilde = 0) > -c V3 + b = "
             f"{-ce['c'] * ce['V3'] + ce['b']:.3g} for c = {ce['c']:.3g}, b = {ce['b']:.3g}"))
     return checks
+
+
+def _fmt(v: object) -> str:
+    return "none" if v is None else f"{v:.4g}"
+
+
+def ultimate_bound_text(res: dict[str, object]) -> str:
+    """Plain-text lines of :func:`ultimate_bound` for ``srwnn derive``."""
+    a = res["assumptions"]
+    lines = [
+        f"ultimate bound ({res['modification']}): "
+        + ("PROVED" if res["proved"] else "no bound V3_dot <= -c V3 + b"),
+        f"  assumptions: |alpha| <= theta*^T Lambda_u, ||A*|| <= M = {a['A_star_max']:g}, "
+        f"||theta*|| <= Theta = {a['theta_star_max']:g}, |psi_d| <= P0 = {a['psi_d_max']:g}, "
+        f"|psi_d_dot| <= P1 = {a['psi_d_dot_max']:g}",
+        f"  {res['text']}",
+    ]
+    if res["c"] is not None:
+        w = res["weight_error_max"]
+        lines.append(f"  c = {_fmt(res['c'])}, b = {_fmt(res['b'])}, E1_max = E2_max = "
+                     f"{_fmt(res['E1_max'])}, ||A_tilde|| <= {_fmt(w['A_tilde'])}, "
+                     f"||theta_tilde|| <= {_fmt(w['theta_u_tilde'])}")
+    for name, ok in res["conditions"].items():
+        lines.append(f"  condition {name}: {'holds' if ok else 'FAILS'}")
+    ce = res.get("counterexample")
+    if ce:
+        lines.append(f"  counterexample: E2 = 0, ||A_tilde|| = {ce['R']:.3g}: V3_dot = "
+                     f"{ce['V3_dot']:.3g} > -c V3 + b = {-ce['c'] * ce['V3'] + ce['b']:.3g} "
+                     f"(c = {ce['c']:.3g}, b = {ce['b']:.3g}); any c > 0, b fail likewise")
+    return "\n".join(lines) + "\n"
+
+
+def ultimate_bound_markdown(res: dict[str, object]) -> str:
+    """A Markdown/LaTeX section of :func:`ultimate_bound` for ``srwnn derive --latex``."""
+    out = [f"\n## Ultimate bound ({res['modification']})\n"]
+    if res["latex"]:
+        out.append(f"$$ {res['latex']} $$\n")
+    out.append("```\n" + ultimate_bound_text(res) + "```\n")
+    return "\n".join(out)
+
+
+def ultimate_bound_json(res: dict[str, object]) -> dict[str, object]:
+    """Strict-JSON form of :func:`ultimate_bound` (the ``ultimate_bound`` key of derive)."""
+    keep = ("modification", "c", "b", "E1_max", "E2_max", "weight_error_max", "proved",
+            "conditions", "assumptions", "text", "latex", "counterexample")
+    return {k: res[k] for k in keep}

@@ -18,6 +18,7 @@ examples:
   srwnn derive                     readable report for Table 1 (N_w = 1)
   srwnn derive --wavelets 2 --json one JSON object
   srwnn derive --latex > docs/derivation.md   regenerate the derivation document
+  srwnn derive --modification sigma   also the proved ultimate bound V3_dot <= -c V3 + b
 
 JSON keys:
   vdot3            V3_dot (sympy srepr string)
@@ -25,6 +26,8 @@ JSON keys:
   adaptation_laws  {"A_hat_dot", "theta_u_hat_dot"}: the derived laws (srepr of matrices)
   theorem1         {"beta_zero", "beta_positive", "bound"}: what is proved
   symbols          each symbol's name and meaning
+  ultimate_bound   with --modification: {"c", "b", "E1_max", "E2_max", "weight_error_max",
+                   "proved", "conditions", "assumptions", ...} (verification/ultimate_bound.py)
 Parse an expression back with sympy.sympify(obj["vdot3"]).
 """
 
@@ -35,6 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="number of wavelets N_w (default 1, Table 1)")
     parser.add_argument("--gradient", choices=("truncated", "recurrent"), default="truncated",
                         help="gradient mode of dOmega_hat/dA_hat (default truncated)")
+    parser.add_argument("--modification", default=None,
+                        choices=("none", "sigma", "e", "projection", "deadzone"),
+                        help="robust modification: print its ultimate bound too")
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print one JSON object")
     out.add_argument("--latex", action="store_true",
@@ -52,12 +58,21 @@ def run(args: argparse.Namespace) -> int:
     )
 
     params = ControllerParams(n_wavelets=args.wavelets, gradient=args.gradient)
+    bound = None
+    if args.modification is not None:  # issue 9: the modified loop's ultimate bound
+        from srwnn.verification import ultimate_bound as ub
+
+        bound = ub.ultimate_bound(params.replace(modification=args.modification))
     if args.latex:
-        print(derivation_markdown(params), end="")
+        print(derivation_markdown(params) + (ub.ultimate_bound_markdown(bound) if bound else ""),
+              end="")
         return 0
     d = derive(params)
     if args.json:
-        print(json.dumps(derivation_json(d), indent=1))
+        out = derivation_json(d)
+        if bound:
+            out["ultimate_bound"] = ub.ultimate_bound_json(bound)
+        print(json.dumps(out, indent=1, allow_nan=False))
     else:
-        print(derivation_text(d), end="")
+        print(derivation_text(d) + (ub.ultimate_bound_text(bound) if bound else ""), end="")
     return 0

@@ -30,6 +30,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--beta", type=float, default=None,
                         help="boundary-layer width beta (default 0.7, Table 1)")
+    parser.add_argument("--modification", default=None,
+                        choices=("none", "sigma", "e", "projection", "deadzone"),
+                        help="also check the robust modification's ultimate bound (the other "
+                        "checks are of the laws solved from V3 it is added to)")
     parser.add_argument("--quick", action="store_true",
                         help="fewer oracle points and shallower certificates")
 
@@ -41,6 +45,11 @@ def run(args: argparse.Namespace) -> int:
 
     params = ControllerParams() if args.beta is None else ControllerParams(beta=args.beta)
     results = run_checks(params, quick=args.quick)
+    if args.modification is not None:  # issue 9 (verification/ultimate_bound.py)
+        from srwnn.verification.ultimate_bound import ultimate_bound_checks
+
+        results += ultimate_bound_checks(params.replace(modification=args.modification),
+                                         quick=args.quick)
     ok = all_passed(results)
     if args.json:
         print(json.dumps({"passed": ok, "checks": [r.to_dict() for r in results]}, indent=1))
