@@ -40,6 +40,8 @@ def robust_figures(params: ControllerParams | None = None, *, horizon: float = 3
         d = study[mod]
         rows[mod] = {"mse_60s_median": mc.mse_median, "mse_60s_mean": float(mc.mse.mean()),
                      "growth": d["growth"], "bounded": d["bounded"],
+                     "growth_per_weight": d["growth_per_weight"],
+                     "growth_per_seed": d["growth_per_seed"],
                      "theta_slope": d["theta_slope"], "theta_final": d["theta_final"],
                      "A_norm_final": d["A_norm_final"], "c": bound["c"], "b": bound["b"],
                      "E1_max": bound["E1_max"], "proved": bound["proved"]}
@@ -56,20 +58,22 @@ def robust_markdown(fig: dict[str, object], figure_path: str | None = FIGURE_NAM
         "Each modification is a stated term added to the laws solved from V3 "
         "(symbolic/modification.py). MSE(E1) over "
         f"{fig['mc_seeds']} seeds at the paper's 60 s; drift over {h:g} s (paper scenario "
-        f"with d_r, {fig['seeds']} seeds): the largest growth of a weight's maximum from the "
-        f"first to the second half (bounded if <= {DRIFT_TOLERANCE:.0%}) and the slope of "
+        f"with d_r, {fig['seeds']} seeds): the largest growth of a weight's maximum (over "
+        f"all seeds) from the first to the second half (bounded if <= {DRIFT_TOLERANCE:.0%}; "
+        "the worst single seed beside it) and the slope of "
         "theta_u_hat over the second half; the ultimate bound V3_dot <= -c V3 + b as proved "
         "(verification/ultimate_bound.py; '-' where none holds).",
         "",
-        "| modification | MSE 60 s (median) | growth 2nd/1st half | bounded | "
+        "| modification | MSE 60 s (median) | growth 2nd/1st half | worst seed | bounded | "
         "theta_u_hat slope (1/s) | theta_u_hat(end) | c | b | E1_max |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for mod, r in fig["rows"].items():
         slope = ", ".join(f"{v:.2e}" for v in r["theta_slope"])
         final = ", ".join(f"{v:.2f}" for v in r["theta_final"])
         lines.append(
             f"| {mod} | {r['mse_60s_median']:.4g} | {r['growth']:+.1%} | "
+            f"{r['growth_per_seed']:+.1%} | "
             f"{'yes' if r['bounded'] else 'NO'} | {slope} | {final} | {_num(r['c'])} | "
             f"{_num(r['b'])} | {_num(r['E1_max'])} |")
     if figure_path:

@@ -122,9 +122,12 @@ class ControllerParams:
         ``sigma2 >= 4 beta^2 max(1/K1, K1 + 1/(2 K2))`` at Table 1 (4.25).
     weight_bound : float
         Projection radius M_A: the ball ``||A_hat without d|| <= M_A`` and each dilation
-        ``d_jk`` in ``[d_min, M_A]`` (> d_min = 0.05).
+        ``d_jk`` in ``[d_min, M_A]`` (> d_min = 0.05). The default 3 contains every initial
+        draw (``||A0 without d|| <= sqrt(7) = 2.65``, ``d_jk`` in [0.1, 1]).
     theta_u_max : float
-        Projection box ``|theta_u_hat_i| <= theta_u_max``, > 0.
+        Projection box ``|theta_u_hat_i| <= theta_u_max``, > 0. The default 2 holds the
+        assumed ``||theta_u*|| <= 1`` inside the inner box (1.91) and is reached within the
+        first half hour of the paper's mission (eq. 26 grows theta_u_hat_1 at ~6e-3 /s).
     deadzone : float
         Dead-zone width e0 on ``|E2|`` (rad/s), > 0: no adaptation for ``|E2| <= e0``.
 
@@ -147,8 +150,8 @@ class ControllerParams:
     modification: str = "none"
     sigma1: float = 0.1
     sigma2: float = 5.0
-    weight_bound: float = 10.0
-    theta_u_max: float = 10.0
+    weight_bound: float = 3.0
+    theta_u_max: float = 2.0
     deadzone: float = 0.01
 
     def __post_init__(self) -> None:

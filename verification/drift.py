@@ -72,8 +72,23 @@ class DriftRun:
         w = np.concatenate([self.theta_max, self.A_max[:, :, None]], axis=2)
         return {"first": w[:, :k].max(axis=1), "second": w[:, k:].max(axis=1)}
 
+    def growth_per_weight(self) -> np.ndarray:
+        """``second / first - 1`` of each weight's maximum over all seeds and each half.
+
+        The maximum is taken over the seeds too: a single seed's maximum of a stationary,
+        fluctuating estimate (theta_u_hat near 0.1 under sigma-modification) moves by
+        several percent between halves without any drift.
+        """
+        h = self.halves()
+        first, second = h["first"].max(axis=0), h["second"].max(axis=0)
+        return (second - first) / np.maximum(first, 1e-12)
+
     def growth(self) -> float:
-        """Largest relative growth ``second / first - 1`` over seeds and weights."""
+        """Largest of :meth:`growth_per_weight` (theta_u_hat 1-3, ||A_hat||)."""
+        return float(np.max(self.growth_per_weight()))
+
+    def growth_per_seed(self) -> float:
+        """The same rule per seed, worst seed and weight (reported, not the verdict)."""
         h = self.halves()
         return float(np.max((h["second"] - h["first"]) / np.maximum(h["first"], 1e-12)))
 
@@ -143,7 +158,10 @@ def drift_study(params: ControllerParams | None = None, *, horizon: float = 3600
     for mod in tqdm(modifications, disable=not progress, desc="drift", unit="design"):
         run = drift_run(params.replace(modification=mod), scenario, seeds)
         ok, g = check_bounded(run)
-        out[mod] = {"growth": g, "bounded": ok, "theta_slope": run.theta_slope().tolist(),
+        out[mod] = {"growth": g, "bounded": ok,
+                    "growth_per_weight": run.growth_per_weight().tolist(),
+                    "growth_per_seed": run.growth_per_seed(),
+                    "theta_slope": run.theta_slope().tolist(),
                     "theta_final": run.theta_u[:, -1].mean(axis=0).tolist(),
                     "A_norm_final": float(run.A_norm[:, -1].mean()),
                     "mse": float(run.mse.mean()), "finite": run.finite, "run": run}

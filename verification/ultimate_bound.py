@@ -443,7 +443,8 @@ def closed_forms(params: ControllerParams, bounds: BoundAssumptions) -> dict[str
         latex = (r"c = \min(K_1, K_2),\quad b = b_0 + \frac{c W_A^2}{2\lambda_1} + "
                  r"\frac{c W_\theta^2}{2\lambda_2},\quad b_0 = \beta\bar\theta(1 + P_0 + P_1)"
                  r" + \beta^2\bar\theta^2\Big(\frac{(1+K_1)^2}{2K_1} + \frac{1}{2K_2}\Big)")
-    return {"c": c, "b": b, "conditions": conds, "text": text, "latex": latex}
+    return {"c": c, "b": b, "conditions": conds, "text": text, "latex": latex,
+            "b0": b0 if mod != "sigma" else None}
 
 
 # ---- the counterexample where no bound holds ------------------------------------------------

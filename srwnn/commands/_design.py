@@ -24,8 +24,8 @@ _NUMERIC = (
     ("--sigma1", "sigma1", "leakage of A_hat in the sigma/e modification (default 0.1)"),
     ("--sigma2", "sigma2", "leakage of theta_u_hat in the sigma/e modification (default 5)"),
     ("--weight-bound", "weight_bound", "projection radius M_A on A_hat, d_jk kept in "
-     "[0.05, M_A] (default 10)"),
-    ("--theta-u-max", "theta_u_max", "projection box |theta_u_hat_i| <= X (default 10)"),
+     "[0.05, M_A] (default 3)"),
+    ("--theta-u-max", "theta_u_max", "projection box |theta_u_hat_i| <= X (default 2)"),
     ("--deadzone", "deadzone", "dead-zone width e0 on |E2| in rad/s (default 0.01)"),
 )
 
