@@ -3,7 +3,7 @@
 Each modification's generated step is compiled with the C timing loop
 (:func:`srwnn.numeric.benchmarking.step_timer`) and timed on the same typical input,
 interleaved with ``none`` in rounds so that machine load hits all of them alike; the ratio
-is of medians within one run. The goal is <= 1.3x; it is measured, never asserted.
+is of the fastest rounds within one run (load on a shared machine only adds time). The goal is <= 1.3x; it is measured, never asserted.
 """
 
 from __future__ import annotations
@@ -17,14 +17,15 @@ from srwnn.symbolic.params import MODIFICATIONS, ControllerParams
 RATIO_GOAL = 1.3
 
 
-def modification_step_ratios(params: ControllerParams | None = None, *, rounds: int = 7,
+def modification_step_ratios(params: ControllerParams | None = None, *, rounds: int = 15,
                              n_iter: int = 200_000) -> dict[str, dict[str, float]]:
     """Median ns per step of each modification and its ratio to ``none``.
 
     Returns
     -------
     dict
-        ``modification -> {"ns_per_step", "ratio", "meets_goal"}``.
+        ``modification -> {"ns_per_step" (fastest round), "ns_median", "ratio",
+        "meets_goal"}``.
     """
     params = ControllerParams() if params is None else params
     timers = {m: step_timer(params.replace(modification=m)) for m in MODIFICATIONS}
@@ -33,9 +34,11 @@ def modification_step_ratios(params: ControllerParams | None = None, *, rounds: 
     for _ in range(rounds):
         for m, timer in timers.items():
             times[m].append(timer.ns_per_step(inputs, n_iter))
-    base = float(np.median(times["none"]))
+    # the fastest round of each: the machine is shared, load only ever adds time
+    base = float(np.min(times["none"]))
     out = {}
     for m in MODIFICATIONS:
-        ns = float(np.median(times[m]))
-        out[m] = {"ns_per_step": ns, "ratio": ns / base, "meets_goal": ns / base <= RATIO_GOAL}
+        ns = float(np.min(times[m]))
+        out[m] = {"ns_per_step": ns, "ns_median": float(np.median(times[m])),
+                  "ratio": ns / base, "meets_goal": ns / base <= RATIO_GOAL}
     return out

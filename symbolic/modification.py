@@ -69,22 +69,29 @@ def smooth_projection(theta: ca.SX, y: ca.SX, center: object, radius: object,
                       eps: float = PROJECTION_EPS) -> ca.SX:
     """``Proj(theta, y)`` of Lavretsky & Gibson for the ball ``||theta - c|| <= radius``.
 
-    Branch-free: ``y - max(f, 0) max(y^T grad f, 0) / ||grad f||^2 grad f``, which is
-    the operator's two cases exactly (the correction vanishes unless ``f > 0`` and
-    ``y^T grad f > 0``).
+    Branch-free: ``y - max(f, 0) max(y^T u, 0) / ||u||^2 u`` with ``u = theta - c``. As
+    ``grad f = 2 (1 + eps) u / (eps h^2)`` is parallel to ``u``, this is the operator's
+    ``grad f grad f^T y f / ||grad f||^2`` exactly, and the correction vanishes unless
+    ``f > 0`` and ``y^T grad f > 0`` (written with ``u`` it costs a third of the AD form in
+    the generated C).
     """
-    f, grad = convex_ball(theta, center, radius, eps)
-    yg = ca.dot(y, grad)
-    gg = ca.fmax(ca.dot(grad, grad), _GRAD_FLOOR)
-    return y - ca.fmax(f, 0) * ca.fmax(yg, 0) / gg * grad
+    u = theta - center
+    uu = ca.dot(u, u)
+    f = ((1 + eps) * uu - radius**2) / (eps * radius**2)
+    return y - ca.fmax(f, 0) * ca.fmax(ca.dot(y, u), 0) / ca.fmax(uu, _GRAD_FLOOR) * u
 
 
 def componentwise_projection(theta: ca.SX, y: ca.SX, lower: object, upper: object,
                              eps: float = PROJECTION_EPS) -> ca.SX:
-    """:func:`smooth_projection` on each entry for the interval ``[lower, upper]``."""
+    """:func:`smooth_projection` on each entry for the interval ``[lower, upper]``.
+
+    In one dimension ``grad f grad f^T / ||grad f||^2 = 1``, so the operator is
+    ``y (1 - max(f, 0) [y u > 0])``, computed for all entries at once.
+    """
     center, half = (lower + upper) / 2, (upper - lower) / 2
-    return ca.vertcat(*[smooth_projection(theta[i], y[i], center, half, eps)
-                        for i in range(theta.numel())])
+    u = theta - center
+    f = ((1 + eps) * u * u - half**2) / (eps * half**2)
+    return y * (1 - ca.fmax(f, 0) * (y * u > 0))
 
 
 def dilation_indices(params: ControllerParams, n_A: int, is_srwnn: bool) -> list[int]:
