@@ -3,7 +3,8 @@
 Each modification's generated step is compiled with the C timing loop
 (:func:`srwnn.numeric.benchmarking.step_timer`) and timed on the same typical input,
 interleaved with ``none`` in rounds so that machine load hits all of them alike; the ratio
-is of the fastest rounds within one run (load on a shared machine only adds time). The goal is <= 1.3x; it is measured, never asserted.
+is of the fastest rounds within one run (load on a shared machine only adds time).
+The goal is <= 1.3x; it is measured, never asserted.
 """
 
 from __future__ import annotations
