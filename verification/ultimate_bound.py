@@ -591,6 +591,11 @@ def ultimate_bound_checks(design: object = None, quick: bool = False) -> list[Bo
             detail=f"counterexample: E2 = 0, ||A_tilde|| = {ce['R']:.3g}: V3_dot = "
             f"{ce['V3_dot']:.3g} (unchanged from A_tilde = 0) > -c V3 + b = "
             f"{-ce['c'] * ce['V3'] + ce['b']:.3g} for c = {ce['c']:.3g}, b = {ce['b']:.3g}"))
+    # the interval certificate of V3_dot < 0 outside the set (bound_certificate.py)
+    from srwnn.verification.bound_certificate import certificate_checks
+
+    if res["proved"]:
+        checks += certificate_checks(params, quick=quick)
     return checks
 
 
