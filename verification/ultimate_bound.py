@@ -77,6 +77,26 @@ class BoundAssumptions:
     theta_star_max: float = 1.0
 
 
+def parse_bounds(text: str | None) -> BoundAssumptions:
+    """``"M,THETA,P0,P1"`` (the ``--bounds`` option) as :class:`BoundAssumptions`.
+
+    Raises
+    ------
+    ValueError
+        Naming ``bounds``, unless four finite numbers >= 0.
+    """
+    if text is None:
+        return BoundAssumptions()
+    try:
+        vals = [float(v) for v in text.split(",")]
+    except ValueError:
+        vals = []
+    if len(vals) != 4 or not all(math.isfinite(v) and v >= 0 for v in vals):
+        raise ValueError(f"bounds must be four numbers >= 0 M,THETA,P0,P1, got {text!r}")
+    M, Th, P0, P1 = vals
+    return BoundAssumptions(psi_d_max=P0, psi_d_dot_max=P1, A_star_max=M, theta_star_max=Th)
+
+
 @dataclass(frozen=True)
 class BoundCheck:
     """One step of the ultimate-bound proof (CheckResult-like for ``srwnn verify``)."""

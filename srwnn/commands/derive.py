@@ -41,6 +41,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--modification", default=None,
                         choices=("none", "sigma", "e", "projection", "deadzone"),
                         help="robust modification: print its ultimate bound too")
+    parser.add_argument("--bounds", default=None, metavar="M,THETA,P0,P1",
+                        help="with --modification: ||A*|| <= M, ||theta*|| <= THETA, "
+                        "|psi_d| <= P0, |psi_d_dot| <= P1 (default 2,1,3,1.3)")
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print one JSON object")
     out.add_argument("--latex", action="store_true",
@@ -62,7 +65,8 @@ def run(args: argparse.Namespace) -> int:
     if args.modification is not None:  # issue 9: the modified loop's ultimate bound
         from srwnn.verification import ultimate_bound as ub
 
-        bound = ub.ultimate_bound(params.replace(modification=args.modification))
+        bound = ub.ultimate_bound(params.replace(modification=args.modification),
+                                  ub.parse_bounds(args.bounds))
     if args.latex:
         print(derivation_markdown(params) + (ub.ultimate_bound_markdown(bound) if bound else ""),
               end="")

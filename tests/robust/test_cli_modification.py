@@ -28,3 +28,12 @@ def test_bad_modification_is_one_line_exit_2(capsys: pytest.CaptureFixture[str])
     rc = main(["simulate", "--modification", "sigma", "--sigma1", "-1", "--json"])
     err = capsys.readouterr().err
     assert rc == 2 and "sigma1" in err and "Traceback" not in err
+
+
+def test_derive_bounds_option(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["derive", "--modification", "sigma", "--bounds", "1,0.5,3,1.3",
+                 "--json"]) == 0
+    ub = json.loads(capsys.readouterr().out)["ultimate_bound"]
+    assert ub["assumptions"]["A_star_max"] == 1.0 and ub["b"] < 3.85
+    assert main(["derive", "--modification", "sigma", "--bounds", "1,x"]) == 2
+    assert "bounds" in capsys.readouterr().err
