@@ -65,7 +65,9 @@ class BoundCertificate:
     certified_fraction : float
         Volume fraction of the box where ``B < 0`` is certified.
     inside_fraction : float
-        Volume fraction of the left-over boxes, all inside the ultimate-bound set.
+        Volume fraction of the left-over boxes, all inside the ultimate-bound set (those
+        are refined too, on half the budget, so that the fraction measures where
+        ``B < 0`` really fails to be certified).
     n_boxes, n_evaluations : int
     counterexample : dict or None
         A point outside the set with ``B >= 0`` (exact value), if the certificate failed.
@@ -179,31 +181,48 @@ def certify_ultimate_bound(params: ControllerParams,
     fB, fV = arb_compile(B, syms), arb_compile(V3, syms)
     widths = [hi - lo for lo, hi in box]
     total = math.prod(widths)
+
+    def split(b: tuple, depth: int) -> list:
+        i = max(range(len(b)), key=lambda k: (b[k][1] - b[k][0]) / widths[k])
+        lo, hi = b[i]
+        mid = 0.5 * (lo + hi)  # the halves share the float split point: an exact cover
+        left, right = list(b), list(b)
+        left[i], right[i] = (lo, mid), (mid, hi)
+        return [(tuple(right), depth + 1), (tuple(left), depth + 1)]
+
     stack = [(box, 0)]
     vol_cert = vol_inside = 0.0
     outside: list = []
+    inside: list = []
     n_eval = n_boxes = 0
-    while stack:
+    while stack:  # the claim: B < 0 on every box not inside the set
         b, depth = stack.pop()
         n_boxes += 1
-        vol = math.prod(hi - lo for lo, hi in b)
         balls = [_ball(lo, hi) for lo, hi in b]
         n_eval += 1
         if n_eval <= max_evaluations and bool(fB(balls) < 0):
-            vol_cert += vol
-            continue
-        if bool(fV(balls) <= rho):
-            vol_inside += vol
-            continue
-        if depth >= max_depth or n_eval >= max_evaluations:
+            vol_cert += math.prod(hi - lo for lo, hi in b)
+        elif bool(fV(balls) <= rho):
+            inside.append((b, depth))
+        elif depth >= max_depth or n_eval >= max_evaluations:
             outside.append(b)
+        else:
+            stack += split(b, depth)
+    # the measure only: refine inside the set too, on its own budget, for the fraction where
+    # B < 0 is certified (a box left here is inside the set, so it never fails the claim)
+    budget = max_evaluations // 2
+    while inside:
+        b, depth = inside.pop()
+        vol = math.prod(hi - lo for lo, hi in b)
+        if budget > 0 and depth < max_depth:
+            budget -= 1
+            n_eval += 1
+            if bool(fB([_ball(lo, hi) for lo, hi in b]) < 0):
+                vol_cert += vol
+                continue
+            inside += split(b, depth)
             continue
-        i = max(range(len(b)), key=lambda k: (b[k][1] - b[k][0]) / widths[k])
-        lo, hi = b[i]
-        mid = 0.5 * (lo + hi)
-        left, right = list(b), list(b)
-        left[i], right[i] = (lo, mid), (mid, hi)
-        stack += [(tuple(right), depth + 1), (tuple(left), depth + 1)]
+        vol_inside += vol
     ce = _counterexample(B, V3, syms, outside, rho)
     return BoundCertificate(
         modification=params.modification, names=tuple(str(s) for s in syms), box=box,
