@@ -81,7 +81,9 @@ class DriftRun:
         """
         h = self.halves()
         first, second = h["first"].max(axis=0), h["second"].max(axis=0)
-        return (second - first) / np.maximum(first, 1e-12)
+        with np.errstate(invalid="ignore", over="ignore"):
+            g = (second - first) / np.maximum(first, 1e-12)
+        return np.where(np.isfinite(g), g, np.inf)  # a run that blew up grew without bound
 
     def growth(self) -> float:
         """Largest of :meth:`growth_per_weight` (theta_u_hat 1-3, ||A_hat||)."""
@@ -90,7 +92,9 @@ class DriftRun:
     def growth_per_seed(self) -> float:
         """The same rule per seed, worst seed and weight (reported, not the verdict)."""
         h = self.halves()
-        return float(np.max((h["second"] - h["first"]) / np.maximum(h["first"], 1e-12)))
+        with np.errstate(invalid="ignore", over="ignore"):
+            g = (h["second"] - h["first"]) / np.maximum(h["first"], 1e-12)
+        return float(np.max(np.where(np.isfinite(g), g, np.inf)))
 
     def theta_slope(self) -> np.ndarray:
         """Least-squares slope of theta_u_hat over the second half (per entry, seed mean)."""

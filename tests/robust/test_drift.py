@@ -55,3 +55,13 @@ def test_the_envelope_fails_for_a_flipped_sign(monkeypatch):
 
 def test_no_envelope_without_a_bound():
     assert not drift.check_lyapunov_envelope(ControllerParams(), horizon=1.0)["passed"]
+
+
+def test_projection_holds_the_box_and_a_flipped_one_does_not(monkeypatch):
+    sc = dataclasses.replace(paper_scenario(), horizon=600.0)
+    run = drift.drift_run(ControllerParams(modification="projection", theta_u_max=0.2), sc, 3)
+    assert drift.check_bounded(run)[0] and run.theta_max.max() <= 0.2 + 1e-9
+    _flip(monkeypatch)
+    bad = drift.drift_run(ControllerParams(modification="projection", theta_u_max=0.2001),
+                          sc, 3)
+    assert not drift.check_bounded(bad)[0] and bad.theta_max.max() > 0.2001
