@@ -77,7 +77,7 @@ def smooth_projection(theta: ca.SX, y: ca.SX, center: object, radius: object,
     """
     u = theta - center
     uu = ca.dot(u, u)
-    f = ((1 + eps) * uu - radius**2) / (eps * radius**2)
+    f = (1 + eps) / (eps * radius**2) * uu - 1 / eps  # constants folded here, not in C
     return y - ca.fmax(f, 0) * ca.fmax(ca.dot(y, u), 0) / ca.fmax(uu, _GRAD_FLOOR) * u
 
 
@@ -90,8 +90,8 @@ def componentwise_projection(theta: ca.SX, y: ca.SX, lower: object, upper: objec
     """
     center, half = (lower + upper) / 2, (upper - lower) / 2
     u = theta - center
-    f = ((1 + eps) * u * u - half**2) / (eps * half**2)
-    return y * (1 - ca.fmax(f, 0) * (y * u > 0))
+    f = (1 + eps) / (eps * half**2) * (u * u) - 1 / eps
+    return y - y * ca.fmax(f, 0) * (y * u > 0)
 
 
 def dilation_indices(params: ControllerParams, n_A: int, is_srwnn: bool) -> list[int]:
