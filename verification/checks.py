@@ -156,12 +156,24 @@ def _registry() -> list[Check]:
         Check("region certificates", _any, dc.certificate_results),
         Check("attribution of positive V3_dot terms", _any, dc.attribution_result),
         Check("Theorem 1 verdict", _any, dc.verdict_result),
+        Check("ultimate bound of the robust modification (issue 9)",
+              lambda d: d.params.modification != "none", _ultimate_bound_results,
+              "the design adds no robust modification (modification = none)"),
         Check("V3 along trajectories (matched teacher, cases a and c)", _matched,
               dc.trajectory_results, teacher, trajectory=True),
         Check("V3 within the boundary-layer bound (matched teacher, case b)",
               lambda d: _matched(d) and d.params.beta > 0, dc.boundary_layer_result,
               "needs beta > 0 and " + teacher.removeprefix("needs "), trajectory=True),
     ]
+
+
+def _ultimate_bound_results(design: Design, quick: bool) -> list[CheckResult]:
+    """The proof steps and verdict of :mod:`srwnn.verification.ultimate_bound`."""
+    from srwnn.verification.ultimate_bound import ultimate_bound_checks
+
+    return [CheckResult(c.name, bool(c.passed), c.figure, c.detail,
+                        "srwnn.verification.ultimate_bound.ultimate_bound_checks")
+            for c in ultimate_bound_checks(design, quick=quick)]
 
 
 def registry() -> list[Check]:

@@ -34,7 +34,12 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-from srwnn.symbolic.params import GRADIENT_MODES, PLANT_SPLITS, ControllerParams
+from srwnn.symbolic.params import (
+    GRADIENT_MODES,
+    MODIFICATIONS,
+    PLANT_SPLITS,
+    ControllerParams,
+)
 
 #: (option, ControllerParams field, help) of the numeric design options (type float).
 _NUMERIC = (
@@ -46,6 +51,13 @@ _NUMERIC = (
      "(default 0.01)"),
     ("--beta", "beta", "boundary-layer width of eq. (24), 0 for sign(E2) (default 0.7)"),
     ("--period", "T", "sampling period T in s, in (0, horizon] (default 0.1)"),
+    # robust modifications (issue 9; symbolic/modification.py)
+    ("--sigma1", "sigma1", "leakage of A_hat in the sigma/e modification (default 0.1)"),
+    ("--sigma2", "sigma2", "leakage of theta_u_hat in the sigma/e modification (default 5)"),
+    ("--weight-bound", "weight_bound", "projection radius M_A on A_hat, d_jk kept in "
+     "[0.05, M_A] (default 3)"),
+    ("--theta-u-max", "theta_u_max", "projection box |theta_u_hat_i| <= X (default 2)"),
+    ("--deadzone", "deadzone", "dead-zone width e0 on |E2| in rad/s (default 0.01)"),
 )
 
 #: (option, ControllerParams field, argparse keywords) of the other design options.
@@ -63,6 +75,11 @@ _OTHER: tuple[tuple[str, str, dict[str, object]], ...] = (
                                       "help": "what the controller knows of the remus-yaw "
                                               "plant (default linear; docs/paper-notes.md "
                                               "section 1)"}),
+    ("--modification", "modification", {"choices": MODIFICATIONS,
+                                        "help": "robust term added to the adaptation laws: "
+                                                "none (the paper's, default), sigma, e, "
+                                                "projection, deadzone "
+                                                "(docs/robust-modifications.md)"}),
 )
 
 #: Keys of a ``--design`` TOML file naming Python objects, and what each must be.

@@ -20,6 +20,7 @@ examples:
   srwnn derive                     readable report for Table 1 (N_w = 1)
   srwnn derive --wavelets 2 --json one JSON object
   srwnn derive --latex > docs/derivation.md   regenerate the derivation document
+  srwnn derive --modification sigma   also the proved ultimate bound V3_dot <= -c V3 + b
 
 JSON keys:
   vdot3            V3_dot (sympy srepr string)
@@ -27,12 +28,17 @@ JSON keys:
   adaptation_laws  {"A_hat_dot", "theta_u_hat_dot"}: the derived laws (srepr of matrices)
   theorem1         {"beta_zero", "beta_positive", "bound"}: what is proved
   symbols          each symbol's name and meaning
+  ultimate_bound   with --modification: {"c", "b", "E1_max", "E2_max", "weight_error_max",
+                   "proved", "conditions", "assumptions", ...} (verification/ultimate_bound.py)
 Parse an expression back with sympy.sympify(obj["vdot3"]).
 """
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
+    parser.add_argument("--bounds", default=None, metavar="M,THETA,P0,P1",
+                        help="with --modification: ||A*|| <= M, ||theta*|| <= THETA, "
+                        "|psi_d| <= P0, |psi_d_dot| <= P1 (default 2,1,3,1.3)")
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print one JSON object")
     out.add_argument("--latex", action="store_true",
@@ -50,12 +56,21 @@ def run(args: argparse.Namespace) -> int:
     )
 
     design = design_from_args(args)
+    bound = None
+    if design.params.modification != "none":  # issue 9: the modified loop's ultimate bound
+        from srwnn.verification import ultimate_bound as ub
+
+        bound = ub.ultimate_bound(design.params, ub.parse_bounds(args.bounds))
     if args.latex:
-        print(derivation_markdown(design), end="")
+        print(derivation_markdown(design) + (ub.ultimate_bound_markdown(bound) if bound else ""),
+              end="")
         return 0
     d = derive(design)
     if args.json:
-        print(json.dumps(derivation_json(d), indent=1))
+        out = derivation_json(d)
+        if bound:
+            out["ultimate_bound"] = ub.ultimate_bound_json(bound)
+        print(json.dumps(out, indent=1, allow_nan=False))
     else:
-        print(derivation_text(d), end="")
+        print(derivation_text(d) + (ub.ultimate_bound_text(bound) if bound else ""), end="")
     return 0
