@@ -61,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
         from srwnn.verification import ultimate_bound as ub
 
         bound = ub.ultimate_bound(design.params, ub.parse_bounds(args.bounds))
+        # the derivation shows the laws solved from V3; the modification is the stated term
+        # added to them, whose bound is printed after it
+        design = design.replace(modification="none")
     if args.latex:
         print(derivation_markdown(design) + (ub.ultimate_bound_markdown(bound) if bound else ""),
               end="")
