@@ -29,6 +29,7 @@ from string import Template
 import casadi as ca
 import numpy as np
 
+from srwnn.numeric.c_precision import C_TYPE, check_precision, to_single
 from srwnn.numeric.files import atomic_write_text, write_json
 from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
@@ -150,9 +151,13 @@ def _work_sizes(casadi_h: str, name: str) -> tuple[int, int]:
     return sizes[0], sizes[1]
 
 
-def _hex_array(values: np.ndarray) -> str:
-    # Hex floats (C99) are exact, so example_main starts from bit-identical weights.
-    return ",\n  ".join(float(v).hex() for v in np.asarray(values, dtype=float).reshape(-1))
+def _hex_array(values: np.ndarray, precision: str = "double") -> str:
+    # Hex floats (C99) are exact, so example_main starts from bit-identical weights (in
+    # single precision: from the weights rounded to float, with the f suffix).
+    flat = np.asarray(values, dtype=float).reshape(-1)
+    if precision == "single":
+        return ",\n  ".join(float(np.float32(v)).hex() + "f" for v in flat)
+    return ",\n  ".join(float(v).hex() for v in flat)
 
 
 def _template(name: str) -> Template:
@@ -197,7 +202,8 @@ def _check_target(out: Path, force: bool) -> None:
 
 
 def generate_sources(
-    params: Design | ControllerParams | None = None, scenario: Scenario | None = None
+    params: Design | ControllerParams | None = None, scenario: Scenario | None = None,
+    precision: str = "double",
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
@@ -207,6 +213,8 @@ def generate_sources(
         The design; ``paper_design()`` by default.
     scenario : Scenario, optional
         The closed loop the sample and rollout integrate; the paper scenario by default.
+    precision : {"double", "single"}
+        The arithmetic of the C (:mod:`srwnn.numeric.c_precision`).
 
     Returns
     -------
@@ -215,9 +223,11 @@ def generate_sources(
         The array sizes the header defines (see :class:`CPackage`).
     sample_graph : {"SX", "MX"}
     """
+    precision = check_precision(precision)
     design = as_design(params)
     params = design.params
     scenario = paper_scenario() if scenario is None else scenario
+    real = C_TYPE[precision]
     step = cse_function(controller_step_function(design), "srwnn_casadi_step")
     sample, graph = _sample_function(design, scenario)
     sl = state_layout(design)
@@ -228,13 +238,15 @@ def generate_sources(
         "N_LOG": len(LOG_FIELDS), "N_PLANT": sl.n_x,
     }
     with tempfile.TemporaryDirectory(prefix="srwnn-cg-") as tmp:
-        gen = ca.CodeGenerator(f"{BASENAME}.c", dict(CODEGEN_OPTIONS))
+        gen = ca.CodeGenerator(f"{BASENAME}.c", {**CODEGEN_OPTIONS, "casadi_real": real})
         gen.add(step)
         gen.add(sample)
         # CasADi writes into the current directory only when given a bare name.
         gen.generate(str(tmp) + "/")
         casadi_c = (Path(tmp) / f"{BASENAME}.c").read_text()
         casadi_h = (Path(tmp) / f"{BASENAME}.h").read_text()
+    if precision == "single":
+        casadi_c = to_single(casadi_c)
     # The generated C keeps SX temporaries in locals and declares its own (usually zero) work
     # sizes; the VM's sz_w() (34 doubles at N_w = 1, 1042 at N_w = 64) would only waste stack.
     work = {}
@@ -251,13 +263,7 @@ def generate_sources(
     fields["PARAMS"] = json.dumps(params.to_dict())
     fields["SCENARIO"] = json.dumps(_scenario_dict(scenario))
     fields["DESIGN"] = json.dumps(design_summary(design))
-    if recurrent:
-        fields["SENS_IN"] = "\n    const double dmem_dA[SRWNN_N_SENS],"
-        fields["SENS_OUT"] = ",\n    double dmem_dA_next[SRWNN_N_SENS]"
-        fields["SENS_ARG"] = "\n  arg[5] = dmem_dA;"
-        fields["SENS_RES"] = "\n  res[4] = dmem_dA_next;"
-    else:
-        fields["SENS_IN"] = fields["SENS_OUT"] = fields["SENS_ARG"] = fields["SENS_RES"] = ""
+    fields.update(_precision_fields(precision, recurrent))
     api_h = _template("api.h.tmpl").substitute(fields)
     api_c = _template("api.c.tmpl").substitute(fields)
     header = api_h.replace("/*@CASADI_HEADER@*/", casadi_h)
@@ -267,6 +273,27 @@ def generate_sources(
         + api_c
     )
     return source, header, sizes, graph
+
+
+def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
+    """Template fields of the arithmetic type and of the recurrent mode's extra buffers."""
+    fields: dict[str, object] = {"PRECISION": precision, "REAL": C_TYPE[precision],
+                                 "SINGLE": int(precision == "single")}
+    keys = ("SENS_IN", "SENS_OUT", "SENS_ARG", "SENS_RES", "SENS_NULL", "SENS_CHECK",
+            "SENS_OUT_CHECK", "SENS_COPY")
+    if not recurrent:
+        return {**fields, **dict.fromkeys(keys, "")}
+    fields.update({
+        "SENS_IN": "\n    const srwnn_real dmem_dA[SRWNN_N_SENS],",
+        "SENS_OUT": ",\n    srwnn_real dmem_dA_next[SRWNN_N_SENS]",
+        "SENS_ARG": "\n    arg[5] = dmem_dA;",
+        "SENS_RES": "\n    res[4] = dmem_dA_next;",
+        "SENS_NULL": " || !dmem_dA || !dmem_dA_next",
+        "SENS_CHECK": "\n      || !srwnn_all_finite(dmem_dA, SRWNN_N_SENS)",
+        "SENS_OUT_CHECK": "\n        || !srwnn_all_finite(dmem_dA_next, SRWNN_N_SENS)",
+        "SENS_COPY": "\n    srwnn_copy(dmem_dA_next, dmem_dA, SRWNN_N_SENS);",
+    })
+    return fields
 
 
 def _scenario_dict(scenario: Scenario) -> dict[str, object]:
@@ -313,6 +340,7 @@ def generate_c_package(
     *,
     seed: int = 0,
     force: bool = False,
+    precision: str = "double",
 ) -> CPackage:
     """Write the C controller package of ``design`` into ``out``.
 
@@ -333,6 +361,9 @@ def generate_c_package(
         ``srwnn simulate --seed``.
     force : bool
         Write into a non-empty directory srwnn did not write.
+    precision : {"double", "single"}
+        Arithmetic of the C: ``double`` (default) or ``float`` with float literals and float
+        libm calls (:mod:`srwnn.numeric.c_precision`).
 
     Returns
     -------
@@ -348,6 +379,7 @@ def generate_c_package(
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    precision = check_precision(precision)
     out, design = _package_args(design, out)
     params = design.params
     scenario = paper_scenario() if scenario is None else scenario
@@ -355,10 +387,11 @@ def generate_c_package(
 
     n_steps = require_count("n_steps", check_samples(scenario, params.T))
     _check_target(out, force)
-    source, header, sizes, graph = generate_sources(design, scenario)
+    source, header, sizes, graph = generate_sources(design, scenario, precision)
     z0, _ = initial_state(design, scenario, int(seed))
     fields = {
-        "Z0": _hex_array(z0), "N_STEPS": n_steps, "T_HEX": float(params.T).hex(),
+        "Z0": _hex_array(z0, precision), "PRECISION": precision, "REAL": C_TYPE[precision],
+        "N_STEPS": n_steps, "T_HEX": float(params.T).hex(),
         "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
         "BASENAME": BASENAME, "PARAMS": json.dumps(params.to_dict()),
         "SCENARIO": json.dumps(_scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
@@ -381,7 +414,8 @@ def generate_c_package(
     digest = source_hash(source, header)
     manifest = {
         "generator": "srwnn codegen", "casadi": ca.__version__, "files": list(PACKAGE_FILES),
-        "source_sha256": digest, "seed": int(seed), "sizes": sizes, "sample_graph": graph,
+        "source_sha256": digest, "seed": int(seed), "precision": precision, "sizes": sizes,
+        "sample_graph": graph,
         "params": params.to_dict(), "scenario": _scenario_dict(scenario),
         "design": design_summary(design),
         "sha256": {p.name: _sha256(p) for p in written},
