@@ -30,6 +30,15 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.c_precision import C_TYPE, check_precision, to_single
+from srwnn.numeric.c_readme import readme_sections
+from srwnn.numeric.embedded import (
+    N_ROLL,
+    TARGET_FILES,
+    arm_toolchain,
+    check_target,
+    count_flops,
+    measure_target,
+)
 from srwnn.numeric.files import atomic_write_text, write_json
 from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
@@ -192,7 +201,7 @@ def _check_target(out: Path, force: bool) -> None:
             f"out {str(out)!r}: {MANIFEST} is unreadable, so edits to the generated files "
             "cannot be detected; pass --force to overwrite"
         ) from None
-    for name in PACKAGE_FILES:
+    for name in (*PACKAGE_FILES, *TARGET_FILES):
         path = out / name
         if path.is_file() and (name not in recorded or _sha256(path) != recorded[name]):
             raise FileExistsError(
@@ -341,6 +350,8 @@ def generate_c_package(
     seed: int = 0,
     force: bool = False,
     precision: str = "double",
+    target: str | None = None,
+    certificate: dict | None = None,
 ) -> CPackage:
     """Write the C controller package of ``design`` into ``out``.
 
@@ -364,6 +375,14 @@ def generate_c_package(
     precision : {"double", "single"}
         Arithmetic of the C: ``double`` (default) or ``float`` with float literals and float
         libm calls (:mod:`srwnn.numeric.c_precision`).
+    target : {None, "cortex-m4"}
+        Add the Cortex-M4F build, the QEMU program and their Makefile rules
+        (:mod:`srwnn.numeric.embedded`); size and stack are measured if the toolchain is
+        installed, flops always.
+    certificate : dict, optional
+        What the caller verified of the design (rounding bound, checks, Theorem 1 verdict;
+        built by :func:`srwnn.verification.package.certificate`), recorded in the manifest
+        and the README.
 
     Returns
     -------
@@ -382,22 +401,68 @@ def generate_c_package(
     precision = check_precision(precision)
     out, design = _package_args(design, out)
     params = design.params
+    target = check_target(target)
+    _check_target(out, force)
+    texts, digest, sizes, graph = package_texts(design, scenario, seed=int(seed),
+                                                precision=precision, target=target)
+    names = [*PACKAGE_FILES, *(TARGET_FILES if target else ())]
+    readme = texts.pop("README.md")
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in names:
+        if name == "README.md":
+            continue
+        atomic_write_text(out / name, texts[name], overwrite=True)  # _check_target decided
+        written.append(out / name)
+    figures = None
+    if target is not None:
+        figures = _target_figures(design, out, texts)
+    extra = {"target": target, "target_figures": figures, "certificate": certificate}
+    atomic_write_text(out / "README.md", readme + readme_sections(extra), overwrite=True)
+    written.append(out / "README.md")
     scenario = paper_scenario() if scenario is None else scenario
+    manifest = {
+        "generator": "srwnn codegen", "casadi": ca.__version__, "files": names,
+        "source_sha256": digest, "seed": int(seed), "precision": precision, "target": target,
+        "sizes": sizes, "sample_graph": graph, "params": params.to_dict(),
+        "scenario": _scenario_dict(scenario), "design": design_summary(design),
+        "graph_sha256": graph_hash(design, scenario), "target_figures": figures,
+        "certificate": certificate,
+        "sha256": {p.name: _sha256(p) for p in written},
+    }
+    write_json(out / MANIFEST, manifest, overwrite=True)
+    written.append(out / MANIFEST)
+    return CPackage(out, tuple(written), digest, sizes, graph)
+
+
+def package_texts(design: Design, scenario: Scenario | None, *, seed: int = 0,
+                  precision: str = "double", target: str | None = None
+                  ) -> tuple[dict[str, str], str, dict[str, int], str]:
+    """Every generated file's text (README without its measured sections), as strings.
+
+    ``srwnn check-package`` regenerates these and compares them with the files on disk.
+
+    Returns
+    -------
+    (texts, source_hash, sizes, sample_graph)
+    """
     from srwnn.numeric.simulate import check_samples, initial_state
 
+    params = design.params
+    scenario = paper_scenario() if scenario is None else scenario
     n_steps = require_count("n_steps", check_samples(scenario, params.T))
-    _check_target(out, force)
     source, header, sizes, graph = generate_sources(design, scenario, precision)
     z0, _ = initial_state(design, scenario, int(seed))
     fields = {
         "Z0": _hex_array(z0, precision), "PRECISION": precision, "REAL": C_TYPE[precision],
-        "N_STEPS": n_steps, "T_HEX": float(params.T).hex(),
+        "N_STEPS": n_steps, "T_HEX": float(params.T).hex(), "N_ROLL": N_ROLL,
         "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
         "BASENAME": BASENAME, "PARAMS": json.dumps(params.to_dict()),
         "SCENARIO": json.dumps(_scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
         "CASADI_VERSION": ca.__version__, "SAMPLE_GRAPH": graph,
         **{k: v for k, v in sizes.items()},
     }
+    fields.update(_target_fields(target, fields))
     texts = {
         f"{BASENAME}.c": source,
         f"{BASENAME}.h": header,
@@ -405,21 +470,47 @@ def generate_c_package(
         "Makefile": _template("Makefile.tmpl").substitute(fields),
         "README.md": _template("README.md.tmpl").substitute(fields),
     }
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name in PACKAGE_FILES:
-        path = out / name
-        atomic_write_text(path, texts[name], overwrite=True)  # _check_target decided
-        written.append(path)
-    digest = source_hash(source, header)
-    manifest = {
-        "generator": "srwnn codegen", "casadi": ca.__version__, "files": list(PACKAGE_FILES),
-        "source_sha256": digest, "seed": int(seed), "precision": precision, "sizes": sizes,
-        "sample_graph": graph,
-        "params": params.to_dict(), "scenario": _scenario_dict(scenario),
-        "design": design_summary(design),
-        "sha256": {p.name: _sha256(p) for p in written},
+    if target is not None:
+        for name in TARGET_FILES:
+            texts[name] = _template(name + ".tmpl").substitute(fields)
+    return texts, source_hash(source, header), sizes, graph
+
+
+def _target_fields(target: str | None, fields: dict[str, object]) -> dict[str, object]:
+    if target is None:
+        return dict.fromkeys(("TARGET_HELP", "TARGET_RULES", "TARGET_CLEAN", "TARGET_PHONY"),
+                             "")
+    return {
+        "TARGET_HELP": "\n# Cortex-M4F: cortex-m4 (object + QEMU program), size, qemu, "
+                       "target_main_host.",
+        "TARGET_RULES": _template("Makefile_cm4.tmpl").substitute(fields),
+        "TARGET_CLEAN": f" {BASENAME}_cm4.o {BASENAME}_cm4.su target_main.elf "
+                        "target_main_host",
+        "TARGET_PHONY": " cortex-m4 size qemu",
     }
-    write_json(out / MANIFEST, manifest, overwrite=True)
-    written.append(out / MANIFEST)
-    return CPackage(out, tuple(written), digest, sizes, graph)
+
+
+def _target_figures(design: Design, out: Path, texts: dict[str, str]) -> dict[str, object]:
+    """Size, stack (measured in a scratch copy, if the toolchain is here) and flops."""
+    figures: dict[str, object] = {"flops_per_step": count_flops(
+        cse_function(controller_step_function(design), "srwnn_casadi_step"))}
+    ok, why = arm_toolchain()
+    if not ok:
+        figures["not_measured"] = why
+        return figures
+    with tempfile.TemporaryDirectory(prefix="srwnn-cm4-") as tmp:
+        for name in (*texts, "Makefile"):
+            (Path(tmp) / name).write_text((out / name).read_text())
+        figures.update(measure_target(tmp))
+    return figures
+
+
+def graph_hash(design: Design, scenario: Scenario | None = None) -> str:
+    """SHA-256 of the serialized CasADi step and sample Functions the C is generated from."""
+    scenario = paper_scenario() if scenario is None else scenario
+    h = hashlib.sha256()
+    h.update(cse_function(controller_step_function(design), "srwnn_casadi_step")
+             .serialize().encode())
+    h.update(b"\0")
+    h.update(_sample_function(design, scenario)[0].serialize().encode())
+    return h.hexdigest()

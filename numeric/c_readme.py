@@ -1,0 +1,64 @@
+"""The measured and verified sections of the C package's README (target figures, certificate)."""
+
+from __future__ import annotations
+
+import json
+
+
+def _fmt(value: float) -> str:
+    return f"{value:.3g}"
+
+
+def readme_sections(extra: dict[str, object]) -> str:
+    """Markdown for the target's size/stack/flops and the design's certificate, if any."""
+    parts = []
+    fig = extra.get("target_figures")
+    if isinstance(fig, dict):
+        flops = fig.get("flops_per_step", {})
+        lines = ["", "## Cortex-M4F build (`make cortex-m4`, `make size`, `make qemu`)", "",
+                 f"Flags: `{fig.get('flags', '')}`; toolchain: {fig.get('toolchain', 'n/a')}.",
+                 "`make qemu` runs `target_main.elf` on QEMU's MPS2 AN386 (Cortex-M4F) and "
+                 "prints the step, a short rollout and the NaN-input checks as exact bits; "
+                 "`make target_main_host` prints the same on the host.", ""]
+        if "step" in fig:
+            st, ob = fig["step"], fig["object"]
+            lines += ["| | .text (+.rodata) | .data | .bss | stack |", "|---|---|---|---|---|",
+                      f"| step (`srwnn_step` and its call tree, libm excluded) | {st['text']} "
+                      f"| {st['data']} | {st['bss']} | {st['stack']} (worst case, "
+                      "`-fstack-usage`, libm frame excluded) |",
+                      f"| whole controller object | {ob['text']} | {ob['data']} | {ob['bss']} "
+                      f"| largest frame {ob['stack_max_frame']} |", ""]
+        else:
+            lines += [f"Size and stack not measured: {fig.get('not_measured')}.", ""]
+        lines += ["Floating-point operations per step (counted from the CasADi SX graph): "
+                  f"{flops.get('total', 0)} (" + ", ".join(
+                      f"{k} {v}" for k, v in flops.items() if k != "total") + ")."]
+        parts.append("\n".join(lines))
+    cert = extra.get("certificate")
+    if isinstance(cert, dict):
+        lines = ["", "## Certificate (verified by srwnn; `srwnn check-package DIR` re-checks)",
+                 ""]
+        rb = cert.get("rounding")
+        if isinstance(rb, dict):
+            lines += [f"Rounding error of the {rb['precision']} step over the operating box "
+                      f"`{json.dumps(rb['box'])}` (rigorous bound: {rb['method']}; unit "
+                      f"roundoff {rb['unit_roundoff']:.3g}, libm within {rb['ulp_libm']} ulp) "
+                      "and the error measured against CasADi's double VM on "
+                      f"{cert.get('measured_n', 0)} points of the box:", "",
+                      "| output | bound | measured |", "|---|---|---|"]
+            meas = cert.get("measured_error", {})
+            for k, v in rb["max_per_output"].items():
+                lines.append(f"| {k} | {_fmt(v)} | {_fmt(max(meas.get(k, [0.0]), default=0))} |")
+            lines.append("")
+        verdict = cert.get("theorem1")
+        if verdict is not None:
+            lines.append(f"Theorem 1 verdict: `{json.dumps(verdict)[:400]}`")
+        checks = cert.get("checks")
+        if isinstance(checks, list):
+            n_ok = sum(1 for c in checks if c.get("passed"))
+            lines.append(f"Checks (`run_checks(design, quick=True)`): {n_ok} of {len(checks)} "
+                         "passed; the list is in srwnn_manifest.json.")
+        lines.append(f"Graph hash (sha256 of the serialized step and sample): "
+                     f"`{cert.get('graph_sha256', '')}`.")
+        parts.append("\n".join(lines))
+    return "\n".join(parts) + ("\n" if parts else "")
