@@ -15,7 +15,7 @@ from srwnn import __version__
 from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
-SUBCOMMANDS = ("derive", "verify", "simulate", "codegen", "bench", "reproduce")
+SUBCOMMANDS = ("derive", "verify", "simulate", "codegen", "check-package", "bench", "reproduce")
 
 EPILOG = """\
 typical session:
@@ -50,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"srwnn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in SUBCOMMANDS:
-        mod = importlib.import_module(f"srwnn.commands.{name}")
+        mod = importlib.import_module(f"srwnn.commands.{name.replace('-', '_')}")
         p = sub.add_parser(
             name, help=mod.HELP, description=mod.DESCRIPTION,
             formatter_class=argparse.RawDescriptionHelpFormatter,

@@ -337,7 +337,8 @@ def rounding_bound(design: Design | object = None, precision: str = "single",
 
 def measured_error(design: Design | object = None, precision: str = "single", n: int = 10_000,
                    *, seed: int = 0, box: OperatingBox | None = None,
-                   inputs: dict[str, np.ndarray] | None = None) -> dict[str, list[float]]:
+                   inputs: dict[str, np.ndarray] | None = None,
+                   ctrl: object | None = None) -> dict[str, list[float]]:
     """Max ``|C step - CasADi VM (double)|`` per output entry over ``n`` points of the box.
 
     The points (``box.sample``, or ``inputs``: ``{name: n x size}``) are first rounded to the
@@ -360,7 +361,8 @@ def measured_error(design: Design | object = None, precision: str = "single", n:
     names = STEP_INPUTS[:f.n_in()]
     vm = f.map(n)(*[pts[k].T for k in names])
     vm = [np.asarray(v).reshape(f.nnz_out(i), n) for i, v in enumerate(vm)]
-    ctrl = build_controller(design, precision=precision)
+    if ctrl is None:  # else: a CompiledController of the package under test
+        ctrl = build_controller(design, precision=precision)
     err = [np.zeros(f.nnz_out(i)) for i in range(f.n_out())]
     for j in range(n):
         outs = ctrl.step(*[pts[k][j] for k in names])

@@ -19,7 +19,16 @@ eliminated, double precision, no malloc, no CasADi runtime):
   example_main.c         runs the paper scenario and prints {"mse": ...}; the same number
                          as `srwnn simulate --json` with the same --seed
   Makefile, README.md    build rules; the C API (argument order, sizes, units, rudder sign)
-  srwnn_manifest.json    what was generated (sizes, params, source hash)
+  srwnn_manifest.json    what was generated (sizes, params, source hash) and the design's
+                         certificate: design.describe(), the CasADi graph hash, the
+                         rounding-error bound and measured error, the checks' results and
+                         the Theorem 1 verdict (`srwnn check-package DIR` re-derives it)
+
+--precision single writes float C (float literals, expf/fminf..., clean under
+-Wdouble-promotion); --target cortex-m4 adds `make cortex-m4`/`size`/`qemu` (arm-none-eabi-gcc
+-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -O2, QEMU MPS2 AN386) and records size,
+stack and flops in the manifest and README. The certificate costs about 20 s (the checks);
+--no-certificate skips it (check-package then fails: nothing to check against).
 
 A non-empty DIR that srwnn did not write (no srwnn_manifest.json), or one where a generated
 file was edited since, is refused unless --force; srwnn's own package is regenerated.
@@ -27,6 +36,7 @@ file was edited since, is refused unless --force; srwnn's own package is regener
 examples:
   srwnn codegen --out c/ && make -C c && ./c/example_main
   srwnn codegen --out c4/ --wavelets 4 --k2 0.6 --delta-max 25deg
+  srwnn codegen --precision single --target cortex-m4 --out m4/ && make -C m4 all cortex-m4
 
 --json prints {"out": DIR, "files": [...], "source_sha256": ..., "sizes": {...}}.
 """
@@ -41,6 +51,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="simulate without the paper's d_r = r sin(5 t)")
     parser.add_argument("--force", action="store_true",
                         help="write into a non-empty directory srwnn did not write")
+    parser.add_argument("--precision", choices=("double", "single"), default="double",
+                        help="arithmetic of the C (default double)")
+    parser.add_argument("--target", choices=("cortex-m4",), default=None,
+                        help="add the Cortex-M4F build, its size/stack figures and QEMU run")
+    parser.add_argument("--no-certificate", action="store_true",
+                        help="skip the rounding bound, checks and verdict in the manifest")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     add_design_arguments(parser)
 
@@ -48,12 +64,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Generate the package; print what was written."""
     from srwnn.numeric.codegen import generate_c_package
+    from srwnn.symbolic.design import paper_design
     from srwnn.symbolic.scenarios import paper_scenario
 
-    params = params_from_args(args)
+    design = paper_design(params=params_from_args(args))
+    scenario = paper_scenario(not args.no_disturbance)
+    cert = None
+    if not args.no_certificate:
+        from srwnn.verification.package import certificate
+
+        cert = certificate(design, args.precision, scenario)
     pkg = generate_c_package(
-        args.out, params, paper_scenario(not args.no_disturbance), seed=args.seed,
-        force=args.force,
+        design, args.out, scenario, seed=args.seed, force=args.force,
+        precision=args.precision, target=args.target, certificate=cert,
     )
     if args.json:
         print(json.dumps({
