@@ -62,7 +62,8 @@ def float_literal(value: float) -> str:
     ValueError
         The constant overflows single precision (its literal would be an infinity).
     """
-    f = np.float32(value)
+    with np.errstate(over="ignore"):
+        f = np.float32(value)
     if not np.isfinite(f) and np.isfinite(value):
         raise ValueError(f"the constant {value!r} of the graph overflows single precision")
     text = f"{float(f):.9g}"

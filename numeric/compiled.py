@@ -62,6 +62,7 @@ def _vector(name: str, value: object, size: int, dtype: type = np.float64) -> np
 def _nonfinite(named: Sequence[tuple[str, np.ndarray]]) -> str:
     """``"x[1] = nan"`` for the first non-finite entry of the named buffers."""
     for name, arr in named:
+        arr = np.asarray(arr).reshape(-1)
         bad = np.flatnonzero(~np.isfinite(arr))
         if bad.size:
             return f"{name}[{int(bad[0])}] = {float(arr[bad[0]])!r}"

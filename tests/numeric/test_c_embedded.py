@@ -1,0 +1,194 @@
+"""Issue 12: single precision, the rounding bound, the Cortex-M4 build, QEMU, check-package."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from srwnn import cli
+from srwnn.numeric import c_precision
+from srwnn.numeric.codegen import BASENAME, MANIFEST, generate_c_package, generate_sources
+from srwnn.numeric.compile import run_compiler
+from srwnn.numeric.compiled import build_controller
+from srwnn.numeric.embedded import (
+    arm_toolchain,
+    measure_target,
+    qemu_available,
+    run_host,
+    run_qemu,
+)
+from srwnn.symbolic.design import paper_design
+from srwnn.symbolic.params import ControllerParams
+from srwnn.verification import rounding
+from srwnn.verification.package import certificate, check_package
+from srwnn.verification.rounding import OperatingBox, measured_error, rounding_bound, step_function
+
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wdouble-promotion", "-O2", "-Werror"]
+_ARM, _ARM_WHY = arm_toolchain()
+_QEMU, _QEMU_WHY = qemu_available()
+needs_arm = pytest.mark.skipif(not _ARM, reason=f"no Cortex-M toolchain: {_ARM_WHY}")
+needs_qemu = pytest.mark.skipif(not (_ARM and _QEMU), reason=f"no QEMU: {_QEMU_WHY or _ARM_WHY}")
+
+
+def test_single_source_is_float_throughout(tmp_path: Path) -> None:
+    source, header, _, _ = generate_sources(ControllerParams(n_wavelets=2), None, "single")
+    assert "#define casadi_real float" in source and "typedef float srwnn_real;" in header
+    body = source[source.index("static int casadi_f0"):]
+    assert not re.search(r"=[-+]?\d+\.\d*(e[-+]?\d+)?;", body), "a double literal is left"
+    assert re.search(r"\bexpf\(", body) and not re.search(r"\bexp\(", body)
+    (tmp_path / f"{BASENAME}.c").write_text(source)
+    (tmp_path / f"{BASENAME}.h").write_text(header)
+    assert run_compiler([tmp_path / f"{BASENAME}.c"], tmp_path / "o.o", [*STRICT, "-c"],
+                        [tmp_path]).strip() == ""
+
+
+def test_double_promotion_check_bites_without_the_rewrite(tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch
+                                                          ) -> None:
+    from srwnn.numeric import codegen
+    from srwnn.symbolic.errors import CompilationError
+
+    monkeypatch.setattr(codegen, "to_single", lambda s: s)
+    source, header, _, _ = codegen.generate_sources(ControllerParams(), None, "single")
+    (tmp_path / f"{BASENAME}.c").write_text(source)
+    (tmp_path / f"{BASENAME}.h").write_text(header)
+    with pytest.raises(CompilationError, match="double"):
+        run_compiler([tmp_path / f"{BASENAME}.c"], tmp_path / "o.o", [*STRICT, "-c"])
+
+
+def test_float_literal_is_exact() -> None:
+    for c in (0.1, -0.36974789915966388, 1e-30, 2.0):
+        lit = c_precision.float_literal(c)
+        assert lit.endswith("f") and np.float32(float(lit[:-1])) == np.float32(c)
+    with pytest.raises(ValueError, match="overflows"):
+        c_precision.float_literal(1e300)
+
+
+def _box_points(draw: st.DrawFn, design: object) -> dict[str, np.ndarray]:
+    out = {}
+    for name, (lo, hi) in OperatingBox().bounds(design).items():
+        out[name] = np.array([draw(st.floats(float(a), float(b), allow_nan=False))
+                              for a, b in zip(lo, hi, strict=True)])
+    return out
+
+
+DESIGN = paper_design()
+BOUND = rounding_bound(DESIGN, "single").outputs
+VM_BOUND = rounding_bound(DESIGN, "double").outputs
+STEP = step_function(DESIGN)
+CTRL32 = build_controller(DESIGN, precision="single")
+
+
+@settings(max_examples=1_500, deadline=None, suppress_health_check=list(HealthCheck))
+@given(st.data())
+def test_rounding_bound_covers_the_error_on_hypothesis_inputs(data: st.DataObject) -> None:
+    """Hypothesis points of the box (10^4 numpy points in the certificate): |C float - VM double| <= bound (+ the VM's own)."""
+    pts = {k: v.astype(np.float32).astype(float) for k, v in _box_points(data.draw,
+                                                                           DESIGN).items()}
+    vm = [np.asarray(v, dtype=float).reshape(-1) for v in STEP(*pts.values())]
+    c = CTRL32.step(*pts.values())
+    for i, name in enumerate(("delta", "A_next", "mem_next", "theta_u_next")):
+        err = np.abs(np.asarray(c[i], dtype=float).reshape(-1) - vm[i])
+        assert np.all(err <= np.asarray(BOUND[name]) + np.asarray(VM_BOUND[name])), name
+
+
+def test_bound_is_sound_but_a_too_small_unit_roundoff_fails(monkeypatch: pytest.MonkeyPatch
+                                                            ) -> None:
+    meas = measured_error(DESIGN, "single", 2000)
+    assert all(m <= b for k in BOUND for m, b in zip(meas[k], BOUND[k], strict=True))
+    # The test's teeth: with u = 2^-40 (as if the C were near-double) the bound fails.
+    monkeypatch.setitem(rounding.UNIT_ROUNDOFF, "single", 2.0 ** -40)
+    small = rounding_bound(DESIGN, "single").outputs
+    assert any(m > b for k in small for m, b in zip(meas[k], small[k], strict=True))
+
+
+def test_bound_refuses_a_box_with_a_zero_dilation() -> None:
+    with pytest.raises(ValueError, match="d_min"):
+        OperatingBox(d_min=0.0)
+
+
+@needs_arm
+@pytest.mark.parametrize("precision", ["single", "double"])
+def test_cortex_m4_build_size_stack_and_flops(tmp_path: Path, precision: str) -> None:
+    out = tmp_path / "m4"
+    generate_c_package(DESIGN, out, precision=precision, target="cortex-m4")
+    proc = subprocess.run(["make", "-C", str(out), "cortex-m4"], capture_output=True,
+                          text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" not in proc.stderr
+    fig = json.loads((out / MANIFEST).read_text())["target_figures"]
+    assert fig["step"]["text"] > 0 and fig["step"]["stack"] > 0
+    assert fig["flops_per_step"]["total"] > 100
+    assert "| step" in (out / "README.md").read_text()
+    assert measure_target(out)["step"] == fig["step"]
+
+
+@needs_qemu
+def test_qemu_output_equals_the_host_bit_for_bit(tmp_path: Path) -> None:
+    out = tmp_path / "q"
+    generate_c_package(DESIGN, out, precision="single", target="cortex-m4")
+    target, host = run_qemu(out, timeout=20), run_host(out)
+    assert target == host
+    assert "srwnn_target: ok" in target
+    for name in ("nan_x", "nan_ref", "nan_A", "nan_mem", "nan_theta_u"):
+        assert f"{name} 1 00000000" in target  # status 1, delta = +0.0 on the target
+
+
+@pytest.fixture(scope="module")
+def certified(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("cert") / "pkg"
+    cert = certificate(DESIGN, "single", n_measure=2000, checks=False)
+    assert cert["bound_holds"]
+    generate_c_package(DESIGN, out, precision="single", target="cortex-m4", certificate=cert)
+    return out
+
+
+def test_check_package_passes_on_a_fresh_package(certified: Path) -> None:
+    rep = check_package(certified, checks=False, n_equivalence=500)
+    assert rep.ok, rep.failures
+
+
+def test_check_package_fails_on_an_edited_coefficient(certified: Path, tmp_path: Path) -> None:
+    pkg = tmp_path / "p"
+    shutil.copytree(certified, pkg)
+    src = (pkg / f"{BASENAME}.c").read_text()
+    lit = re.search(r"=(-?\d\.\d{4,}f);", src).group(1)
+    (pkg / f"{BASENAME}.c").write_text(src.replace(lit, "1.5f", 1))
+    rep = check_package(pkg, checks=False, n_equivalence=200)
+    assert not rep.ok
+    assert any(f"{BASENAME}.c differs" in f for f in rep.failures)
+
+
+def test_check_package_fails_on_an_edited_manifest(certified: Path, tmp_path: Path) -> None:
+    for edit in ("k1", "bound"):
+        pkg = tmp_path / edit
+        shutil.copytree(certified, pkg)
+        man = json.loads((pkg / MANIFEST).read_text())
+        if edit == "k1":
+            man["params"]["k1"] = 0.6
+        else:
+            man["certificate"]["rounding"]["outputs"]["delta"][0] /= 10
+        (pkg / MANIFEST).write_text(json.dumps(man))
+        rep = check_package(pkg, checks=False, n_equivalence=200)
+        assert not rep.ok, edit
+        want = "differs" if edit == "k1" else "rounding bound differs"
+        assert any(want in f for f in rep.failures), (edit, rep.failures)
+
+
+def test_check_package_cli(certified: Path, tmp_path: Path, capsys: pytest.CaptureFixture
+                           ) -> None:
+    assert cli.main(["check-package", str(tmp_path / "nothing")]) == 2
+    pkg = tmp_path / "p"
+    shutil.copytree(certified, pkg)
+    (pkg / "Makefile").write_text((pkg / "Makefile").read_text() + "# edit\n")
+    assert cli.main(["check-package", str(pkg), "--json"]) == 1
+    rep = json.loads(capsys.readouterr().out)
+    assert not rep["ok"] and any("Makefile differs" in f for f in rep["failures"])
