@@ -90,7 +90,7 @@ CTRL32 = build_controller(DESIGN, precision="single")
 @settings(max_examples=1_500, deadline=None, suppress_health_check=list(HealthCheck))
 @given(st.data())
 def test_rounding_bound_covers_the_error_on_hypothesis_inputs(data: st.DataObject) -> None:
-    """Hypothesis points of the box (10^4 numpy points in the certificate): |C float - VM double| <= bound (+ the VM's own)."""
+    """Box points from hypothesis: |C float - VM double| <= bound (+ the VM's own bound)."""
     pts = {k: v.astype(np.float32).astype(float) for k, v in _box_points(data.draw,
                                                                            DESIGN).items()}
     vm = [np.asarray(v, dtype=float).reshape(-1) for v in STEP(*pts.values())]
