@@ -25,7 +25,7 @@ a * b               ``|Va| Eb + |Vb| Ea + Ea Eb + u |Wa Wb| + eta``
 a / b               ``(Ea + |Va / Vb| Eb) / |Wb| + u |Wa / Wb| + eta`` (needs 0 outside Wb)
 a^2                 ``Ea (2 |Va| + Ea) + u |Wa|^2 + eta``
 -a, |a|, 2a         ``Ea``, ``Ea``, ``2 Ea`` (exact operations)
-fmin, fmax          ``max(Ea, Eb)`` (exact; 1-Lipschitz)
+fmin, fmax          ``min(max(Ea, Eb), width of op(Wa, Wb))`` (exact; 1-Lipschitz)
 exp a               ``exp(sup Wa) Ea + ULP_LIBM * 2u |exp Wa| + eta``
 sin a, cos a        ``Ea + ULP_LIBM * 2u + eta`` (|derivative| <= 1, |value| <= 1)
 sqrt a              ``Ea / (2 sqrt(inf Wa)) + u |sqrt Wa|`` (correctly rounded)
@@ -263,7 +263,11 @@ def _op(op: str, a: tuple[arb, arb], b: tuple[arb, arb] | None, u: arb, eta: arb
     if op == "twice":
         return 2 * va, 2 * ea
     if op in ("fmin", "fmax"):
-        return _minmax(va, vb, op), arb.union(ea, eb).abs_upper()
+        # Exact ops, 1-Lipschitz; and both the exact and the computed result lie in
+        # op(Wa, Wb), so its width caps the error too (a rudder clip bounds delta's).
+        hull = _minmax(wa, wb, op)
+        width = hull.upper() - hull.lower()
+        return _minmax(va, vb, op), arb.union(ea, eb).abs_upper().min(width.abs_upper())
     libm = ULP_LIBM * 2 * u
     if op == "exp":
         ew = wa.upper().exp()

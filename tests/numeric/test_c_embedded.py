@@ -192,3 +192,27 @@ def test_check_package_cli(certified: Path, tmp_path: Path, capsys: pytest.Captu
     assert cli.main(["check-package", str(pkg), "--json"]) == 1
     rep = json.loads(capsys.readouterr().out)
     assert not rep["ok"] and any("Makefile differs" in f for f in rep["failures"])
+
+
+@needs_arm
+def test_must_show_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """The issue's sequence: codegen single + cortex-m4, make host and target, check-package."""
+    out = tmp_path / "m4"
+    assert cli.main(["codegen", "--precision", "single", "--target", "cortex-m4", "--out",
+                     str(out), "--json"]) == 0
+    capsys.readouterr()
+    proc = subprocess.run(["make", "-C", str(out), "all", "cortex-m4",
+                           "CFLAGS=-std=c99 -Wall -Wextra -Wdouble-promotion -O3 -Werror"],
+                          capture_output=True, text=True, check=False)
+    assert proc.returncode == 0 and "warning" not in proc.stderr, proc.stderr
+    man = json.loads((out / MANIFEST).read_text())
+    cert = man["certificate"]
+    assert cert["bound_holds"] and all(c["passed"] for c in cert["checks"])
+    assert man["precision"] == "single" and man["graph_sha256"] == cert["graph_sha256"]
+    assert cli.main(["check-package", str(out)]) == 0
+    src = (out / f"{BASENAME}.c").read_text()
+    lit = re.search(r"=(-?\d\.\d{4,}f);", src).group(1)
+    edited = lit[:-2] + str((int(lit[-2]) + 1) % 10) + "f"  # one digit of one coefficient
+    (out / f"{BASENAME}.c").write_text(src.replace(lit, edited, 1))
+    assert cli.main(["check-package", str(out)]) == 1
+    assert f"{BASENAME}.c differs" in capsys.readouterr().err
