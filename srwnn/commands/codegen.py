@@ -38,7 +38,9 @@ examples:
   srwnn codegen --out c4/ --wavelets 4 --k2 0.6 --delta-max 25deg
   srwnn codegen --precision single --target cortex-m4 --out m4/ && make -C m4 all cortex-m4
 
---json prints {"out": DIR, "files": [...], "source_sha256": ..., "sizes": {...}}.
+--json prints {"out": DIR, "files": [...], "source_sha256": ..., "sizes": {...},
+"precision", "target", "target_figures" (size, stack, flops), "rounding_bound" and
+"measured_error" (max per output)}.
 """
 
 
@@ -79,9 +81,15 @@ def run(args: argparse.Namespace) -> int:
         precision=args.precision, target=args.target, certificate=cert,
     )
     if args.json:
+        man = json.loads((pkg.directory / "srwnn_manifest.json").read_text())
         print(json.dumps({
             "out": str(pkg.directory), "files": [p.name for p in pkg.files],
             "source_sha256": pkg.source_hash, "sizes": pkg.sizes,
+            "precision": args.precision, "target": args.target,
+            "target_figures": man.get("target_figures"),
+            "rounding_bound": (cert or {}).get("rounding", {}).get("max_per_output"),
+            "measured_error": {k: max(v, default=0.0) for k, v in
+                               (cert or {}).get("measured_error", {}).items()} or None,
         }))
     else:
         for path in pkg.files:
