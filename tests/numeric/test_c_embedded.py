@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import shutil
@@ -84,7 +85,12 @@ DESIGN = paper_design()
 BOUND = rounding_bound(DESIGN, "single").outputs
 VM_BOUND = rounding_bound(DESIGN, "double").outputs
 STEP = step_function(DESIGN)
-CTRL32 = build_controller(DESIGN, precision="single")
+
+
+@functools.lru_cache(maxsize=1)
+def _ctrl32() -> object:
+    # Compiled on first use, not at collection (a missing compiler fails the test, not pytest).
+    return build_controller(DESIGN, precision="single")
 
 
 @settings(max_examples=1_500, deadline=None, suppress_health_check=list(HealthCheck))
@@ -94,7 +100,7 @@ def test_rounding_bound_covers_the_error_on_hypothesis_inputs(data: st.DataObjec
     pts = {k: v.astype(np.float32).astype(float) for k, v in _box_points(data.draw,
                                                                            DESIGN).items()}
     vm = [np.asarray(v, dtype=float).reshape(-1) for v in STEP(*pts.values())]
-    c = CTRL32.step(*pts.values())
+    c = _ctrl32().step(*pts.values())
     for i, name in enumerate(("delta", "A_next", "mem_next", "theta_u_next")):
         err = np.abs(np.asarray(c[i], dtype=float).reshape(-1) - vm[i])
         assert np.all(err <= np.asarray(BOUND[name]) + np.asarray(VM_BOUND[name])), name
