@@ -33,9 +33,13 @@ sqrt a              ``Ea / (2 sqrt(inf Wa)) + u |sqrt Wa|`` (correctly rounded)
 sign a              0 if ``Wa`` excludes 0, else 2 (the jump)
 ==================  =========================================================================
 
-``ULP_LIBM = 1``: ``expf``, ``sinf``, ``cosf`` (and the double ones) of glibc >= 2.28 and of
-newlib >= 3.0 (the same ARM optimized-routines code) are documented within 1 ulp (0.502 ulp
-for expf, 0.56 for sinf/cosf); one ulp of ``y`` is at most ``2u|y|`` for a normal ``y``. Any
+``ULP_LIBM = 1``: glibc documents ``expf``/``sinf``/``cosf`` (x86-64) within 1 ulp and
+newlib's float functions (fdlibm's) claim less than 1 ulp. Measured on 10^5 arguments in
+[-20, 0] against ``(float)exp((double)x)`` (and sin, cos): glibc 2.36 differs on 55 (expf),
+1361 (sinf), 1302 (cosf) of them, newlib 4.3 (Debian's arm-none-eabi, under QEMU) on about
+9800, 9900, 9100, every difference 1 ulp. One ulp of ``y`` is at most ``2u|y|`` for a
+normal ``y``. The allowance is the documented accuracy of the library, not a proof of it.
+Any
 other op raises: the analysis refuses what it cannot bound. The bound is sound but not tight:
 interval enclosures ignore the correlation of operands (the dependency problem).
 """
@@ -363,8 +367,18 @@ def measured_error(design: Design | object = None, precision: str = "single", n:
     n = next(iter(pts.values())).shape[0]
     f = step_function(design)
     names = STEP_INPUTS[:f.n_in()]
-    vm = f.map(n)(*[pts[k].T for k in names])
-    vm = [np.asarray(v).reshape(f.nnz_out(i), n) for i, v in enumerate(vm)]
+    # A matrix input (dmem_dA, N_mem x N_A) maps as N_mem x (n N_A): one block per point;
+    # each point's row holds CasADi's column-major vec.
+    args = []
+    for i, k in enumerate(names):
+        r, c = f.size_in(i)
+        blocks = pts[k].reshape(n, c, r).transpose(0, 2, 1)
+        args.append(np.concatenate(list(blocks), axis=1))
+    vm = []
+    for i, v in enumerate(f.map(n)(*args)):
+        r, c = f.size_out(i)
+        blocks = np.asarray(v).reshape(r, n, c).transpose(1, 2, 0)  # n x c x r
+        vm.append(blocks.reshape(n, r * c).T)
     if ctrl is None:  # else: a CompiledController of the package under test
         ctrl = build_controller(design, precision=precision)
     err = [np.zeros(f.nnz_out(i)) for i in range(f.n_out())]

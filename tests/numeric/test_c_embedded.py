@@ -222,3 +222,35 @@ def test_must_show_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture) -> 
     (out / f"{BASENAME}.c").write_text(src.replace(lit, edited, 1))
     assert cli.main(["check-package", str(out)]) == 1
     assert f"{BASENAME}.c differs" in capsys.readouterr().err
+
+
+def test_bound_covers_the_recurrent_mode() -> None:
+    design = paper_design(params=ControllerParams(n_wavelets=2, gradient="recurrent"))
+    bound = rounding_bound(design, "single").outputs
+    meas = measured_error(design, "single", 1000)
+    assert set(meas) == set(bound) and "dmem_dA_next" in meas
+    assert all(m <= b for k in bound for m, b in zip(meas[k], bound[k], strict=True))
+
+
+def _ulps(a: str, b: str) -> int:
+    """Largest distance in ulp between two target_main outputs (float bits per value)."""
+    worst = 0
+    for la, lb in zip(a.splitlines(), b.splitlines(), strict=True):
+        assert la.split()[:2] == lb.split()[:2]  # same line, same status
+        for x, y in zip(la.split()[2:], lb.split()[2:], strict=True):
+            ix, iy = (np.array([int(v, 16)], dtype=np.uint32).view(np.int32)[0] for v in (x, y))
+            worst = max(worst, abs(int(ix) - int(iy)))
+    return worst
+
+
+@needs_qemu
+def test_qemu_recurrent_step_within_one_ulp_of_the_host(tmp_path: Path) -> None:
+    """glibc's and newlib's expf differ by 1 ulp on some arguments; nothing else differs."""
+    out = tmp_path / "r"
+    generate_c_package(ControllerParams(n_wavelets=2, gradient="recurrent"), out,
+                       precision="single", target="cortex-m4")
+    target, host = run_qemu(out, timeout=20), run_host(out)
+    steps = [(t, h) for t, h in zip(target.splitlines(), host.splitlines(), strict=True)
+             if t.startswith("step_")]
+    assert _ulps("\n".join(t for t, _ in steps), "\n".join(h for _, h in steps)) <= 1
+    assert _ulps(target.replace("srwnn_target: ok", ""), host.replace("srwnn_target: ok", "")) < 64
