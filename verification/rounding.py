@@ -268,7 +268,7 @@ def _op(op: str, a: tuple[arb, arb], b: tuple[arb, arb] | None, u: arb, eta: arb
         return 2 * va, 2 * ea
     if op in ("fmin", "fmax"):
         # Exact ops, 1-Lipschitz; and both the exact and the computed result lie in
-        # op(Wa, Wb), so its width caps the error too (a rudder clip bounds delta's).
+        # op(Wa, Wb), so its width caps the error too.
         hull = _minmax(wa, wb, op)
         width = hull.upper() - hull.lower()
         return _minmax(va, vb, op), arb.union(ea, eb).abs_upper().min(width.abs_upper())
