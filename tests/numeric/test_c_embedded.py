@@ -174,19 +174,34 @@ def test_check_package_fails_on_an_edited_coefficient(certified: Path, tmp_path:
 
 
 def test_check_package_fails_on_an_edited_manifest(certified: Path, tmp_path: Path) -> None:
-    for edit in ("k1", "bound"):
+    wants = {"k1": "differs", "bound": "rounding bound differs", "hash": "graph hash differs"}
+    for edit, want in wants.items():
         pkg = tmp_path / edit
         shutil.copytree(certified, pkg)
         man = json.loads((pkg / MANIFEST).read_text())
         if edit == "k1":
             man["params"]["k1"] = 0.6
-        else:
+        elif edit == "bound":
             man["certificate"]["rounding"]["outputs"]["delta"][0] /= 10
+        else:
+            man["certificate"]["graph_sha256"] = "0" * 64
         (pkg / MANIFEST).write_text(json.dumps(man))
         rep = check_package(pkg, checks=False, n_equivalence=200)
         assert not rep.ok, edit
-        want = "differs" if edit == "k1" else "rounding bound differs"
         assert any(want in f for f in rep.failures), (edit, rep.failures)
+
+
+def test_check_package_fails_when_a_rerun_check_fails(certified: Path,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    from srwnn.verification import package
+
+    def failing(design: object) -> list[dict]:
+        return [{"name": "a deliberately failing check", "passed": False}]
+
+    monkeypatch.setattr(package, "design_checks", failing)
+    rep = check_package(certified, checks=True, n_equivalence=200)
+    assert not rep.ok
+    assert any("failing: a deliberately failing check" in f for f in rep.failures)
 
 
 def test_check_package_cli(certified: Path, tmp_path: Path, capsys: pytest.CaptureFixture
