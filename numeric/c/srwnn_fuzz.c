@@ -5,7 +5,9 @@
  * the documented sizes (so AddressSanitizer sees any out-of-bounds access), and every 16th
  * iteration also runs srwnn_sample and a 3-sample srwnn_rollout from a random state.
  * Define SRWNN_FUZZ_SHORT_A to hand srwnn_step a weight buffer one element short (the
- * sanitizer must then abort: the test of the test). */
+ * sanitizer must then abort: the test of the test). Every 32nd iteration also puts a NaN
+ * into one input and requires status SRWNN_ERR_NONFINITE_INPUT and delta = 0. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -85,6 +87,20 @@ int main(int argc, char **argv) {
     srwnn_step(x, ref, A, mem, th, delta, A_next, mem_next, th_next);
 #endif
     acc += *delta + A_next[0] + mem_next[0] + th_next[0];
+#if !SRWNN_RECURRENT
+    if (it % 32 == 0) {
+      /* The safety path under the sanitizers: NaN in one input, status 1, delta = 0. */
+      double *ins[5];
+      int which = (int)(it / 32 % 5), status;
+      ins[0] = x; ins[1] = ref; ins[2] = A; ins[3] = mem; ins[4] = th;
+      ins[which][0] = NAN;
+      status = srwnn_step(x, ref, A, mem, th, delta, A_next, mem_next, th_next);
+      if (status != SRWNN_ERR_NONFINITE_INPUT || *delta != 0.0) {
+        fprintf(stderr, "srwnn_fuzz: NaN input gave status %d, delta %g\n", status, *delta);
+        return 4;
+      }
+    }
+#endif
     if (it % 16 == 0) {
       z[0] = wide(10.0);
       z[1] = wide(2.0);
