@@ -135,6 +135,12 @@ def test_cortex_m4_build_size_stack_and_flops(tmp_path: Path, precision: str) ->
     assert fig["flops_per_step"]["total"] > 100
     assert "| step" in (out / "README.md").read_text()
     assert measure_target(out)["step"] == fig["step"]
+    # No silent promotion: the single object calls no software double (__aeabi_d*) nor a
+    # double libm function; the double one does (the check can see them).
+    nm = subprocess.run(["arm-none-eabi-nm", "-u", str(out / f"{BASENAME}_cm4.o")],
+                        capture_output=True, text=True, check=True).stdout.split()
+    soft_double = {s for s in nm if s.startswith("__aeabi_d")} | ({"exp", "fmin"} & set(nm))
+    assert bool(soft_double) == (precision == "double"), soft_double
 
 
 @needs_qemu
