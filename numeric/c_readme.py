@@ -51,8 +51,10 @@ def readme_sections(extra: dict[str, object]) -> str:
                 lines.append(f"| {k} | {_fmt(v)} | {_fmt(max(meas.get(k, [0.0]), default=0))} |")
             lines.append("")
         verdict = cert.get("theorem1")
-        if verdict is not None:
-            lines.append(f"Theorem 1 verdict: `{json.dumps(verdict)[:400]}`")
+        if isinstance(verdict, dict):
+            lines.append(f"Theorem 1 verdict (every proof behind it passed: "
+                         f"{verdict.get('proved')}): {verdict.get('applies')}")
+            lines.append("")
         checks = cert.get("checks")
         if isinstance(checks, list):
             n_ok = sum(1 for c in checks if c.get("passed"))
