@@ -21,21 +21,19 @@ import hashlib
 import json
 import re
 import tempfile
-from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from string import Template
 
 import casadi as ca
-import numpy as np
 
-from srwnn.numeric.files import atomic_write_text, write_json
+from srwnn.numeric.c_precision import C_TYPE, check_precision, to_single
 from srwnn.numeric.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import N_INPUTS, controller_step_function
 from srwnn.symbolic.design import N_THETA_U, Design, as_design
 from srwnn.symbolic.errors import CompilationError
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios import Scenario, paper_scenario
 
 #: Base name of the generated controller source and header.
@@ -65,32 +63,6 @@ _DEF_RE = re.compile(
     r"^(?P<head>(?:static |CASADI_SYMBOL_EXPORT )?[A-Za-z_][\w \*]*?\b(?P<name>\w+))"
     r"\((?P<params>[^()]*)\)\s*\{\s*$"
 )
-
-
-@dataclass(frozen=True)
-class CPackage:
-    """What :func:`generate_c_package` wrote.
-
-    Attributes
-    ----------
-    directory : pathlib.Path
-    files : tuple of pathlib.Path
-        Every written file (the manifest included).
-    source_hash : str
-        SHA-256 of the controller source and header (the compile cache key's core).
-    sizes : dict
-        ``N_X``, ``N_REF``, ``N_A``, ``N_MEM``, ``N_THETA_U``, ``N_SENS``, ``N_Z``, ``N_LOG``.
-    sample_graph : str
-        How the closed-loop sample was generated: ``"SX"``. Flat SX compiles in about 4 s at
-        N_w = 64 (gcc 12, -O3), inside the 10 s target, so no size needs an MX graph
-        (docs/c-controller.md).
-    """
-
-    directory: Path
-    files: tuple[Path, ...]
-    source_hash: str
-    sizes: dict[str, int]
-    sample_graph: str
 
 
 def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
@@ -150,54 +122,14 @@ def _work_sizes(casadi_h: str, name: str) -> tuple[int, int]:
     return sizes[0], sizes[1]
 
 
-def _hex_array(values: np.ndarray) -> str:
-    # Hex floats (C99) are exact, so example_main starts from bit-identical weights.
-    return ",\n  ".join(float(v).hex() for v in np.asarray(values, dtype=float).reshape(-1))
-
-
 def _template(name: str) -> Template:
     text = resources.files("srwnn.numeric").joinpath("templates", name).read_text()
     return Template(text)
 
 
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def _check_target(out: Path, force: bool) -> None:
-    """Refuse to write where it would destroy something srwnn did not write."""
-    if out.exists() and not out.is_dir():
-        raise FileExistsError(f"out {str(out)!r} exists and is not a directory")
-    if force or not out.is_dir() or not any(out.iterdir()):
-        return
-    manifest = out / MANIFEST
-    if not manifest.is_file():
-        raise FileExistsError(
-            f"out {str(out)!r} is a non-empty directory srwnn did not write; "
-            "choose an empty one or pass --force"
-        )
-    # srwnn wrote it; still refuse if a generated file was edited since (user work). A
-    # manifest that cannot say what was written cannot vouch for the files either.
-    try:
-        recorded = json.loads(manifest.read_text())["sha256"]
-        if not isinstance(recorded, dict):
-            raise TypeError(type(recorded).__name__)
-    except (OSError, ValueError, KeyError, TypeError):
-        raise FileExistsError(
-            f"out {str(out)!r}: {MANIFEST} is unreadable, so edits to the generated files "
-            "cannot be detected; pass --force to overwrite"
-        ) from None
-    for name in PACKAGE_FILES:
-        path = out / name
-        if path.is_file() and (name not in recorded or _sha256(path) != recorded[name]):
-            raise FileExistsError(
-                f"out {str(out)!r}: {name} was edited since srwnn wrote it; pass --force "
-                "to overwrite"
-            )
-
-
 def generate_sources(
-    params: Design | ControllerParams | None = None, scenario: Scenario | None = None
+    params: Design | ControllerParams | None = None, scenario: Scenario | None = None,
+    precision: str = "double",
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
@@ -207,6 +139,8 @@ def generate_sources(
         The design; ``paper_design()`` by default.
     scenario : Scenario, optional
         The closed loop the sample and rollout integrate; the paper scenario by default.
+    precision : {"double", "single"}
+        The arithmetic of the C (:mod:`srwnn.numeric.c_precision`).
 
     Returns
     -------
@@ -215,9 +149,11 @@ def generate_sources(
         The array sizes the header defines (see :class:`CPackage`).
     sample_graph : {"SX", "MX"}
     """
+    precision = check_precision(precision)
     design = as_design(params)
     params = design.params
     scenario = paper_scenario() if scenario is None else scenario
+    real = C_TYPE[precision]
     step = cse_function(controller_step_function(design), "srwnn_casadi_step")
     sample, graph = _sample_function(design, scenario)
     sl = state_layout(design)
@@ -228,13 +164,15 @@ def generate_sources(
         "N_LOG": len(LOG_FIELDS), "N_PLANT": sl.n_x,
     }
     with tempfile.TemporaryDirectory(prefix="srwnn-cg-") as tmp:
-        gen = ca.CodeGenerator(f"{BASENAME}.c", dict(CODEGEN_OPTIONS))
+        gen = ca.CodeGenerator(f"{BASENAME}.c", {**CODEGEN_OPTIONS, "casadi_real": real})
         gen.add(step)
         gen.add(sample)
         # CasADi writes into the current directory only when given a bare name.
         gen.generate(str(tmp) + "/")
         casadi_c = (Path(tmp) / f"{BASENAME}.c").read_text()
         casadi_h = (Path(tmp) / f"{BASENAME}.h").read_text()
+    if precision == "single":
+        casadi_c = to_single(casadi_c)
     # The generated C keeps SX temporaries in locals and declares its own (usually zero) work
     # sizes; the VM's sz_w() (34 doubles at N_w = 1, 1042 at N_w = 64) would only waste stack.
     work = {}
@@ -251,13 +189,7 @@ def generate_sources(
     fields["PARAMS"] = json.dumps(params.to_dict())
     fields["SCENARIO"] = json.dumps(_scenario_dict(scenario))
     fields["DESIGN"] = json.dumps(design_summary(design))
-    if recurrent:
-        fields["SENS_IN"] = "\n    const double dmem_dA[SRWNN_N_SENS],"
-        fields["SENS_OUT"] = ",\n    double dmem_dA_next[SRWNN_N_SENS]"
-        fields["SENS_ARG"] = "\n  arg[5] = dmem_dA;"
-        fields["SENS_RES"] = "\n  res[4] = dmem_dA_next;"
-    else:
-        fields["SENS_IN"] = fields["SENS_OUT"] = fields["SENS_ARG"] = fields["SENS_RES"] = ""
+    fields.update(_precision_fields(precision, recurrent))
     api_h = _template("api.h.tmpl").substitute(fields)
     api_c = _template("api.c.tmpl").substitute(fields)
     header = api_h.replace("/*@CASADI_HEADER@*/", casadi_h)
@@ -267,6 +199,27 @@ def generate_sources(
         + api_c
     )
     return source, header, sizes, graph
+
+
+def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
+    """Template fields of the arithmetic type and of the recurrent mode's extra buffers."""
+    fields: dict[str, object] = {"PRECISION": precision, "REAL": C_TYPE[precision],
+                                 "SINGLE": int(precision == "single")}
+    keys = ("SENS_IN", "SENS_OUT", "SENS_ARG", "SENS_RES", "SENS_NULL", "SENS_CHECK",
+            "SENS_OUT_CHECK", "SENS_COPY")
+    if not recurrent:
+        return {**fields, **dict.fromkeys(keys, "")}
+    fields.update({
+        "SENS_IN": "\n    const srwnn_real dmem_dA[SRWNN_N_SENS],",
+        "SENS_OUT": ",\n    srwnn_real dmem_dA_next[SRWNN_N_SENS]",
+        "SENS_ARG": "\n    arg[5] = dmem_dA;",
+        "SENS_RES": "\n    res[4] = dmem_dA_next;",
+        "SENS_NULL": " || !dmem_dA || !dmem_dA_next",
+        "SENS_CHECK": "\n      || !srwnn_all_finite(dmem_dA, SRWNN_N_SENS)",
+        "SENS_OUT_CHECK": "\n        || !srwnn_all_finite(dmem_dA_next, SRWNN_N_SENS)",
+        "SENS_COPY": "\n    srwnn_copy(dmem_dA_next, dmem_dA, SRWNN_N_SENS);",
+    })
+    return fields
 
 
 def _scenario_dict(scenario: Scenario) -> dict[str, object]:
@@ -295,97 +248,14 @@ def design_summary(design: Design) -> dict[str, object]:
             "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}
 
 
-def _package_args(design: object, out: object) -> tuple[Path, Design]:
-    """Accept ``(design, out)`` (the contract) and the older ``(out, params)``."""
-    if isinstance(design, (str, Path)) and not isinstance(out, (str, Path)):
-        design, out = out, design
-    if not isinstance(out, (str, Path)):
-        raise ValueError(f"out must be a folder path, got {out!r}")
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return Path(out), as_design(design)
+#: Names that live in :mod:`srwnn.numeric.c_package` (the package writer), served from here
+#: lazily (PEP 562) because that module imports this one.
+_PACKAGE_NAMES = ("CPackage", "generate_c_package", "package_texts", "graph_hash")
 
 
-def generate_c_package(
-    design: Design | ControllerParams | str | Path | None,
-    out: str | Path | Design | ControllerParams | None = None,
-    scenario: Scenario | None = None,
-    *,
-    seed: int = 0,
-    force: bool = False,
-) -> CPackage:
-    """Write the C controller package of ``design`` into ``out``.
+def __getattr__(name: str) -> object:
+    if name in _PACKAGE_NAMES:
+        from srwnn.numeric import c_package
 
-    Parameters
-    ----------
-    design : Design or ControllerParams
-        The design (``generate_c_package(design, out)``); the older order
-        ``generate_c_package(out, params)`` is accepted too.
-    out : str or pathlib.Path
-        Target directory; created if missing. A non-empty directory is refused unless it
-        holds the marker :data:`MANIFEST` of an earlier run and none of the files that run
-        wrote was edited since (then it is regenerated), or ``force`` is set.
-    scenario : Scenario, optional
-        Closed loop of the sample, rollout and example; the paper scenario by default.
-    seed : int
-        Seed of the initial weights that ``example_main.c`` starts from
-        (:func:`srwnn.numeric.initial.initial_weights`), the same draw as
-        ``srwnn simulate --seed``.
-    force : bool
-        Write into a non-empty directory srwnn did not write.
-
-    Returns
-    -------
-    CPackage
-
-    Raises
-    ------
-    FileExistsError
-        ``out`` is a file, a non-empty foreign directory, or holds an edited generated file,
-        and ``force`` is not set.
-    ValueError
-        ``seed`` is not an integer >= 0.
-    """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-    out, design = _package_args(design, out)
-    params = design.params
-    scenario = paper_scenario() if scenario is None else scenario
-    from srwnn.numeric.simulate import check_samples, initial_state
-
-    n_steps = require_count("n_steps", check_samples(scenario, params.T))
-    _check_target(out, force)
-    source, header, sizes, graph = generate_sources(design, scenario)
-    z0, _ = initial_state(design, scenario, int(seed))
-    fields = {
-        "Z0": _hex_array(z0), "N_STEPS": n_steps, "T_HEX": float(params.T).hex(),
-        "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
-        "BASENAME": BASENAME, "PARAMS": json.dumps(params.to_dict()),
-        "SCENARIO": json.dumps(_scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
-        "CASADI_VERSION": ca.__version__, "SAMPLE_GRAPH": graph,
-        **{k: v for k, v in sizes.items()},
-    }
-    texts = {
-        f"{BASENAME}.c": source,
-        f"{BASENAME}.h": header,
-        "example_main.c": _template("example_main.c.tmpl").substitute(fields),
-        "Makefile": _template("Makefile.tmpl").substitute(fields),
-        "README.md": _template("README.md.tmpl").substitute(fields),
-    }
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name in PACKAGE_FILES:
-        path = out / name
-        atomic_write_text(path, texts[name], overwrite=True)  # _check_target decided
-        written.append(path)
-    digest = source_hash(source, header)
-    manifest = {
-        "generator": "srwnn codegen", "casadi": ca.__version__, "files": list(PACKAGE_FILES),
-        "source_sha256": digest, "seed": int(seed), "sizes": sizes, "sample_graph": graph,
-        "params": params.to_dict(), "scenario": _scenario_dict(scenario),
-        "design": design_summary(design),
-        "sha256": {p.name: _sha256(p) for p in written},
-    }
-    write_json(out / MANIFEST, manifest, overwrite=True)
-    written.append(out / MANIFEST)
-    return CPackage(out, tuple(written), digest, sizes, graph)
+        return getattr(c_package, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
