@@ -15,7 +15,7 @@ from srwnn import __version__
 from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
-SUBCOMMANDS = ("derive", "verify", "simulate", "codegen", "bench", "reproduce")
+SUBCOMMANDS = ("derive", "verify", "simulate", "codegen", "bench", "reproduce", "tune")
 
 EPILOG = """\
 typical session:

@@ -1,0 +1,320 @@
+"""`srwnn tune`: design by search (CMA-ES on Dask), verified before it is written."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib.util
+import inspect
+import math
+import sys
+import time
+from pathlib import Path
+
+HELP = "tune the design's gains by CMA-ES, evaluated in parallel on Dask, then verify"
+DESCRIPTION = """\
+Search the continuous gains K1, K2, lambda1, lambda2, beta (and sigma1, sigma2 where the
+robust laws provide them) by CMA-ES, for a fixed N_w, input map, period and rudder limit.
+Every gain is searched on a log scale inside stated bounds (numeric/tuning.py BOUNDS),
+starting from Table 1.
+
+Objective: the median over training runs (seeds 0..S-1 of the initial weights x the
+--scenarios manoeuvres) of RMS(E1) [rad] + w * rudder total variation / horizon [rad/s]
+(w = --tv-weight, s). A diverged run makes the candidate's cost infinite (recorded, never
+dropped). Held out: seeds 10000.. on the same manoeuvres, the same manoeuvres started
+0.5 rad off the reference, and any named scenario not searched on; the tuned design and
+Table 1's are both scored there.
+
+Evaluation runs on Dask: a LocalCluster of --workers processes, or --scheduler
+tcp://HOST:PORT (a running `dask scheduler` with `dask worker`s). One task is a batch of
+--batch-size rollouts of a compiled kernel with the gains as run-time inputs, built once per
+worker. The same --seed gives the same design whatever the workers.
+
+The result is verified: `srwnn verify`'s checks (quick) and a --long-horizon s rollout
+(finite, weights not growing by > 5 % from the first half to the second). Only a design
+that passes is written as OUT/design.toml ([params] for --design FILE, [tune] with the
+search's settings); one that fails goes to OUT/rejected-design.toml and the exit status is
+1. Ctrl-C stops the search and writes the best design so far to OUT/best-so-far.toml
+(not verified), exit status 130.
+
+examples:
+  srwnn tune --budget 300 --out tuned/            tune on the paper scenario, 2 workers
+  srwnn tune --workers 1 --seed 7 --json          one worker, seed 7, JSON on stdout
+  dask scheduler --port 8786 & dask worker tcp://127.0.0.1:8786 &
+  srwnn tune --scheduler tcp://127.0.0.1:8786 --out tuned/
+"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add this subcommand's options to ``parser``."""
+    parser.add_argument("--plant", default="remus-yaw", help="plant (default remus-yaw)")
+    parser.add_argument("--scenarios", default="paper",
+                        help="training manoeuvres, comma-separated (default paper)")
+    parser.add_argument("--modification", default=None,
+                        help="robust modification of the laws (sigma, e, projection, "
+                        "deadzone), where the robust laws are available")
+    parser.add_argument("--budget", type=int, default=200,
+                        help="candidate evaluations, whole generations (default 200)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of CMA-ES (default 0)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="tcp://HOST:PORT of a running Dask scheduler")
+    parser.add_argument("--workers", type=int, default=2,
+                        help="local worker processes without --scheduler (default 2)")
+    parser.add_argument("--batch-size", type=int, default=None, metavar="N",
+                        help="rollouts per Dask task (default 64)")
+    parser.add_argument("--train-seeds", type=int, default=16, metavar="S",
+                        help="training seeds of the initial weights (default 16)")
+    parser.add_argument("--holdout-seeds", type=int, default=64, metavar="H",
+                        help="held-out seeds (default 64)")
+    parser.add_argument("--tv-weight", type=float, default=None, metavar="W",
+                        help="weight (s) of the rudder total variation per second "
+                        "(default 0.1)")
+    parser.add_argument("--popsize", type=int, default=None, help="CMA-ES population")
+    parser.add_argument("--wavelets", type=int, default=1, metavar="N",
+                        help="fixed N_w (default 1)")
+    parser.add_argument("--horizon", type=float, default=None, metavar="S",
+                        help="override the manoeuvres' horizon (s), e.g. for a quick run")
+    parser.add_argument("--long-horizon", type=float, default=600.0, metavar="S",
+                        help="horizon of the boundedness check (default 600 s)")
+    parser.add_argument("--max-bound", type=float, default=None, metavar="X",
+                        help="require the proved ultimate bound on |E1| below X (needs the "
+                        "robust-law machinery)")
+    parser.add_argument("--out", type=Path, default=None, help="folder for the design file")
+    parser.add_argument("--force", action="store_true", help="overwrite files in --out")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _count(name: str, value: int, low: int = 1) -> int:
+    if value < low:
+        raise ValueError(f"{name} must be >= {low}, got {value!r}")
+    return value
+
+
+def _base_design(args: argparse.Namespace) -> object:
+    from srwnn.symbolic.design import Design
+    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.plant_library import get_plant
+
+    fields = {f.name for f in dataclasses.fields(ControllerParams)}
+    kw: dict[str, object] = {"n_wavelets": args.wavelets}
+    if args.modification is not None:
+        if "modification" not in fields:
+            raise ValueError(f"--modification {args.modification!r}: not available (this "
+                             "build's ControllerParams has no robust modification)")
+        kw["modification"] = args.modification
+    return Design(params=ControllerParams(**kw), plant=get_plant(args.plant), name="tuned")
+
+
+def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
+    from srwnn.symbolic.scenarios import SCENARIOS, get_scenario
+
+    names = [s.strip() for s in args.scenarios.split(",") if s.strip()]
+    if not names:
+        raise ValueError("--scenarios must name at least one scenario")
+    train = [get_scenario(n) for n in names]
+    held = [get_scenario(n) for n in SCENARIOS if n not in names]
+    if args.horizon is not None:
+        if not args.horizon > 0:
+            raise ValueError(f"--horizon must be positive, got {args.horizon!r}")
+        train = [dataclasses.replace(s, horizon=args.horizon) for s in train]
+        held = [dataclasses.replace(s, horizon=args.horizon) for s in held]
+    return train, held, names
+
+
+def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object]]:
+    available = importlib.util.find_spec("srwnn.verification.ultimate_bound") is not None
+    info: dict[str, object] = {"requested": limit,
+                               "status": "checked" if available else "not available"}
+    if limit is None:
+        return None, info
+    if not available:
+        raise ValueError("--max-bound: not available (srwnn.verification.ultimate_bound is "
+                         "not in this build)")
+    from srwnn.verification import ultimate_bound as ub
+
+    def ok(design: object) -> bool:
+        res = ub.ultimate_bound(design)
+        return float(getattr(res, "bound", res)) <= limit
+
+    return ok, info
+
+
+def _run_checks(design: object) -> list:
+    from srwnn.verification.checks import run_checks
+
+    first = next(iter(inspect.signature(run_checks).parameters))
+    # the Design-taking registry is landing in parallel; until then it takes the params of
+    # the paper's plant, which is what a remus-yaw design is
+    return run_checks(design if first == "design" else design.params, quick=True)
+
+
+def _held_out_sets(design: object, train: list, held: list, names: tuple, seeds: list
+                   ) -> list:
+    from srwnn.numeric.tuning import run_set
+
+    sets = [("held-out seeds", run_set(design, train, seeds, names))]
+    starts = [dataclasses.replace(s, psi0=s.psi0 + off) for s in train for off in (0.5, -0.5)]
+    labels = [f"{s.name} psi0{off:+g}" for s in train for off in (0.5, -0.5)]
+    sets.append(("held-out starts (psi0 +/- 0.5 rad)",
+                 run_set(design, starts, seeds, names, labels)))
+    if held:
+        sets.append(("held-out manoeuvres", run_set(design, held, seeds, names)))
+    return sets
+
+
+def run(args: argparse.Namespace) -> int:
+    """Tune, verify, report."""
+    from tqdm import tqdm
+
+    from srwnn.numeric import tuning
+    from srwnn.numeric.distributed import BATCH_SIZE, DaskEvaluator, dask_client
+    from srwnn.numeric.files import json_text, write_json
+    from srwnn.numeric.tuning_files import write_design
+
+    budget = _count("--budget", args.budget)
+    _count("--train-seeds", args.train_seeds)
+    _count("--holdout-seeds", args.holdout_seeds)
+    batch = _count("--batch-size", args.batch_size if args.batch_size else BATCH_SIZE)
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed!r}")
+    w = tuning.TV_WEIGHT if args.tv_weight is None else args.tv_weight
+    if not (math.isfinite(w) and w >= 0):
+        raise ValueError(f"--tv-weight must be a finite number >= 0, got {w!r}")
+    if args.popsize is not None:
+        _count("--popsize", args.popsize, 2)
+    if not args.long_horizon > 0:
+        raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
+    base = _base_design(args)
+    train, held, train_names = _scenarios(args)
+    constraint, bound_info = _max_bound_constraint(args.max_bound)
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        for name in ("design.toml", "tune.json"):
+            if (args.out / name).exists() and not args.force:
+                raise FileExistsError(f"{args.out / name} exists; pass --force to overwrite it")
+    names = tuning.searched_gains(base.params)
+    runs = tuning.run_set(base, train, range(args.train_seeds), names)
+    # feasibility: every candidate also runs each manoeuvre over the long horizon (2 seeds)
+    longs = [dataclasses.replace(s, horizon=args.long_horizon) for s in train]
+    guard = tuning.run_set(base, longs, range(min(2, args.train_seeds)), names)
+    bound_theta_u = args.modification is not None
+    hold_seeds = list(range(tuning.HOLDOUT_SEED0, tuning.HOLDOUT_SEED0 + args.holdout_seeds))
+    t0 = time.perf_counter()
+    with dask_client(args.scheduler, args.workers) as client:
+        n_workers = len(client.scheduler_info()["workers"])
+        ev = DaskEvaluator(client, batch_size=batch)
+        ev.warm(runs)
+        ev.warm(guard)
+        bar = tqdm(total=budget, disable=args.no_progress, unit="eval", desc="tune",
+                   leave=False)
+
+        def progress(done: int, best: float) -> None:
+            bar.n = done
+            bar.set_postfix(best=f"{best:.5g}")
+
+        try:
+            res = tuning.search(base, runs, ev, budget=budget, seed=args.seed, tv_weight=w,
+                                popsize=args.popsize, guard=guard,
+                                bound_theta_u=bound_theta_u, constraint=constraint,
+                                progress=progress)
+        finally:
+            bar.close()
+        tuned = base.replace(**res.best_gains)
+        paper = base
+        held_rows = []
+        if not res.interrupted:
+            for label, rs in _held_out_sets(base, train, held, names, hold_seeds):
+                held_rows.append({"set": label, "manoeuvres": list(rs.labels),
+                                  "n_runs": rs.n_runs,
+                                  "tuned": tuning.evaluate_design(tuned, rs, ev, w).to_dict(),
+                                  "table1": tuning.evaluate_design(paper, rs, ev, w).to_dict()})
+    search_s = time.perf_counter() - t0
+    summary: dict[str, object] = {
+        "plant": args.plant, "scenarios": train_names, "modification": args.modification,
+        "objective": tuning.objective_text(w), "units": "RMS(E1) rad, MSE rad^2, TV rad/s",
+        "tv_weight_s": w, "seed": args.seed, "budget": budget,
+        "evaluations": res.evaluations, "generations": res.generations,
+        "workers": n_workers, "scheduler": args.scheduler or "LocalCluster",
+        "batch_size": batch, "tasks": ev.tasks, "seconds": search_s,
+        "train_seeds": args.train_seeds, "holdout_seeds": args.holdout_seeds,
+        "holdout_seed0": tuning.HOLDOUT_SEED0,
+        "searched": {n: list(tuning.BOUNDS[n]) for n in names}, "scale": "log",
+        "n_wavelets": base.params.n_wavelets, "max_bound": bound_info,
+        "gains": res.best_gains, "training": {"tuned": res.best.to_dict(),
+                                              "table1": res.start.to_dict()},
+        "held_out": held_rows, "interrupted": res.interrupted,
+        "feasibility": {"long_horizon_s": args.long_horizon, "seeds": list(guard.seeds),
+                        "judged": ["A_hat", "theta_u_hat"] if bound_theta_u else ["A_hat"],
+                        "tolerance": 0.05, "rejected_unbounded": res.rejected_unbounded,
+                        "table1_feasible": res.start_feasible,
+                        "feasible_found": res.feasible_found},
+    }
+    if res.interrupted:
+        summary["status"] = "interrupted (best so far, not verified)"
+        if args.out is not None:
+            write_design(args.out / "best-so-far.toml", tuned.params,
+                         _tune_table(summary), overwrite=True)
+        _report(args, summary, json_text)
+        return 130
+    checks = _run_checks(tuned)
+    long = tuning.long_horizon_check(tuned, train[0], args.long_horizon,
+                                      bound_theta_u=bound_theta_u)
+    failed = [c.name for c in checks if not c.passed]
+    passed = res.feasible_found and not failed and bool(long["passed"])
+    summary["verification"] = {"checks": len(checks), "failed_checks": failed,
+                               "long_horizon": long, "passed": passed}
+    summary["status"] = "verified" if passed else "failed verification"
+    if args.out is not None:
+        target = "design.toml" if passed else "rejected-design.toml"
+        summary["design_file"] = str(args.out / target)
+        write_design(args.out / target, tuned.params, _tune_table(summary),
+                     header="srwnn design file written by `srwnn tune`", overwrite=True)
+        write_json(args.out / "tune.json", summary, overwrite=True)
+    _report(args, summary, json_text)
+    return 0 if passed else 1
+
+
+def _tune_table(summary: dict[str, object]) -> dict[str, object]:
+    """The ``[tune]`` table: the search's settings and figures (flat where TOML wants)."""
+    keys = ("status", "plant", "scenarios", "modification", "objective", "units",
+            "tv_weight_s", "seed", "budget", "evaluations", "generations", "workers",
+            "batch_size", "train_seeds", "holdout_seeds", "holdout_seed0", "scale",
+            "n_wavelets", "seconds", "interrupted")
+    table: dict[str, object] = {k: summary.get(k) for k in keys}
+    table["bounds"] = summary["searched"]
+    tr = summary["training"]
+    table["cost_train"] = tr["tuned"]["cost"]
+    table["cost_train_table1"] = tr["table1"]["cost"]
+    for i, row in enumerate(summary.get("held_out", [])):
+        table[f"held_out_{i}"] = {"set": row["set"], "n_runs": row["n_runs"],
+                                  "mse_median": row["tuned"]["mse_median"],
+                                  "mse_median_table1": row["table1"]["mse_median"],
+                                  "cost": row["tuned"]["cost"],
+                                  "cost_table1": row["table1"]["cost"],
+                                  "diverged": row["tuned"]["diverged"]}
+    table["max_bound"] = summary["max_bound"]["status"]
+    return table
+
+
+def _report(args: argparse.Namespace, summary: dict[str, object], json_text: object) -> None:
+    if args.json:
+        sys.stdout.write(json_text(summary, indent=None))
+        return
+    tr = summary["training"]
+    print(f"srwnn tune: {summary['status']}; {summary['evaluations']} evaluations on "
+          f"{summary['workers']} worker(s) in {summary['seconds']:.1f} s")
+    print(f"objective: {summary['objective']}")
+    print("gains: " + ", ".join(f"{k} = {v:.4g}" for k, v in summary["gains"].items()))
+    print(f"training cost: tuned {tr['tuned']['cost']:.4g}, Table 1 {tr['table1']['cost']:.4g}")
+    for row in summary.get("held_out", []):
+        print(f"{row['set']} ({row['n_runs']} runs): median MSE(E1) tuned "
+              f"{row['tuned']['mse_median']:.4g} rad^2 vs Table 1 "
+              f"{row['table1']['mse_median']:.4g}; cost {row['tuned']['cost']:.4g} vs "
+              f"{row['table1']['cost']:.4g}; diverged {row['tuned']['diverged']}")
+    ver = summary.get("verification")
+    if ver:
+        print(f"verification: {ver['checks']} checks, failed {ver['failed_checks'] or 'none'};"
+              f" long horizon: {ver['long_horizon']['detail']}")
+    if "design_file" in summary:
+        print(f"wrote {summary['design_file']}")
