@@ -16,7 +16,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from srwnn.numeric.tuning import RunSet
-from srwnn.numeric.tuning_kernel import KernelSpec, load_kernel, loaded_digests
+from srwnn.numeric.tuning_kernel import KernelSpec, load_kernel, load_stats
 
 #: Default rollouts per task: the smallest batch whose scheduling overhead stayed under 5 %
 #: of the task on this 2-core machine (benchmarks/bench_tune.py, docs/tuning.md).
@@ -34,9 +34,9 @@ def run_batch(spec: KernelSpec, z0: np.ndarray, p: np.ndarray, n_steps: int,
     return load_kernel(spec).run(z0, p, np.arange(n_steps) * T)
 
 
-def worker_digests() -> list[str]:
-    """Worker side: the kernels this worker process has loaded."""
-    return loaded_digests()
+def worker_stats() -> dict[str, object]:
+    """Worker side: :func:`srwnn.numeric.tuning_kernel.load_stats` of this worker process."""
+    return load_stats()
 
 
 @contextlib.contextmanager

@@ -89,7 +89,8 @@ def from_unit(names: Sequence[str], u: Sequence[float]) -> np.ndarray:
     u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
     lo = np.array([BOUNDS[n][0] for n in names])
     hi = np.array([BOUNDS[n][1] for n in names])
-    return np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo)))
+    g = np.clip(np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo))), lo, hi)
+    return np.where(u <= 0.0, lo, np.where(u >= 1.0, hi, g))  # the bounds exactly
 
 
 @dataclass(frozen=True)

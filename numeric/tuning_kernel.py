@@ -216,9 +216,13 @@ class Kernel:
 #: Kernels loaded in this process, by source digest (a Dask worker keeps its own).
 _LOADED: dict[str, Kernel] = {}
 
+#: ``load_kernel`` calls and library loads in this process (a test reads them on workers).
+_STATS = {"calls": 0, "loads": 0}
+
 
 def load_kernel(spec: KernelSpec) -> Kernel:
     """The loaded kernel of ``spec``: compiled (disk-cached) and loaded once per process."""
+    _STATS["calls"] += 1
     kern = _LOADED.get(spec.digest)
     if kern is not None:
         return kern
@@ -231,10 +235,14 @@ def load_kernel(spec: KernelSpec) -> Kernel:
         os.replace(tmp, path)
     library = compile_cached([path], name="srwnn_tune")
     kern = Kernel(spec, library)
+    _STATS["loads"] += 1
     _LOADED[spec.digest] = kern
     return kern
 
 
-def loaded_digests() -> list[str]:
-    """Digests of the kernels this process has loaded (how a test sees "once per worker")."""
-    return sorted(_LOADED)
+def load_stats() -> dict[str, object]:
+    """This process's kernels: digests loaded, ``load_kernel`` calls, library loads.
+
+    How a test sees that a worker builds each kernel once however many tasks it runs.
+    """
+    return {"digests": sorted(_LOADED), **_STATS}

@@ -241,7 +241,10 @@ def run(args: argparse.Namespace) -> int:
         "holdout_seed0": tuning.HOLDOUT_SEED0,
         "searched": {n: list(tuning.BOUNDS[n]) for n in names}, "scale": "log",
         "n_wavelets": base.params.n_wavelets, "max_bound": bound_info,
-        "gains": res.best_gains, "training": {"tuned": res.best.to_dict(),
+        "gains": res.best_gains,
+        "at_bound": [n for n, u in zip(names, tuning.to_unit(names, list(
+            res.best_gains.values())), strict=True) if u < 0.01 or u > 0.99],
+        "training": {"tuned": res.best.to_dict(),
                                               "table1": res.start.to_dict()},
         "held_out": held_rows, "interrupted": res.interrupted,
         "feasibility": {"long_horizon_s": args.long_horizon, "seeds": list(guard.seeds),
@@ -305,7 +308,9 @@ def _report(args: argparse.Namespace, summary: dict[str, object], json_text: obj
     print(f"srwnn tune: {summary['status']}; {summary['evaluations']} evaluations on "
           f"{summary['workers']} worker(s) in {summary['seconds']:.1f} s")
     print(f"objective: {summary['objective']}")
-    print("gains: " + ", ".join(f"{k} = {v:.4g}" for k, v in summary["gains"].items()))
+    print("gains: " + ", ".join(f"{k} = {v:.4g}" for k, v in summary["gains"].items())
+          + (f" (at a search bound: {', '.join(summary['at_bound'])})"
+             if summary["at_bound"] else ""))
     print(f"training cost: tuned {tr['tuned']['cost']:.4g}, Table 1 {tr['table1']['cost']:.4g}")
     for row in summary.get("held_out", []):
         print(f"{row['set']} ({row['n_runs']} runs): median MSE(E1) tuned "

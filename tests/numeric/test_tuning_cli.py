@@ -1,0 +1,91 @@
+"""`srwnn tune` end to end on a tiny budget, its refusals, and Ctrl-C."""
+
+import importlib.util
+import json
+import math
+
+import pytest
+
+from srwnn.cli import main
+from srwnn.numeric import tuning
+from srwnn.numeric.tuning_files import read_params
+from srwnn.symbolic.params import ControllerParams
+
+TINY = ["tune", "--budget", "8", "--train-seeds", "2", "--holdout-seeds", "2", "--horizon",
+        "10", "--long-horizon", "30", "--workers", "1", "--no-progress"]
+
+
+def test_tune_writes_a_verified_design_or_says_why(tmp_path, capsys):
+    rc = main([*TINY, "--out", str(tmp_path), "--json"])
+    out = json.loads(capsys.readouterr().out)  # strict JSON: json.loads refuses NaN
+    assert rc in (0, 1)
+    assert out["status"] == ("verified" if rc == 0 else "failed verification")
+    assert "RMS(E1) [rad]" in out["objective"] and out["evaluations"] == 8
+    assert out["max_bound"]["status"] in ("checked", "not available")
+    assert [r["set"] for r in out["held_out"]][:2] == [
+        "held-out seeds", "held-out starts (psi0 +/- 0.5 rad)"]
+    for row in out["held_out"]:
+        assert row["tuned"]["n_runs"] == row["n_runs"] == row["table1"]["n_runs"]
+    ver = out["verification"]
+    assert ver["checks"] > 0 and "passed" in ver["long_horizon"]
+    name = "design.toml" if rc == 0 else "rejected-design.toml"
+    assert out["design_file"].endswith(name)
+    params = read_params(tmp_path / name)
+    assert {k: getattr(params, k) for k in out["gains"]} == out["gains"]
+    assert json.loads((tmp_path / "tune.json").read_text())["seed"] == 0
+    # an existing result is not overwritten silently
+    assert main([*TINY, "--out", str(tmp_path)]) == 2
+    assert "exists" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--budget", "0"], "--budget"),
+    (["--scenarios", "nowhere"], "scenario"),
+    (["--plant", "nowhere"], "plant"),
+    (["--tv-weight", "nan"], "--tv-weight"),
+    (["--scheduler", "localhost:1"], "scheduler"),
+    (["--seed", "-1"], "--seed"),
+])
+def test_bad_input_is_one_line_exit_2(extra, needle, capsys):
+    assert main([*TINY, *extra]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
+
+
+def test_missing_machinery_is_said_not_faked(capsys):
+    if importlib.util.find_spec("srwnn.verification.ultimate_bound") is None:
+        assert main([*TINY, "--max-bound", "0.5"]) == 2
+        assert "not available" in capsys.readouterr().err
+    if "modification" not in ControllerParams.__dataclass_fields__:
+        assert main([*TINY, "--modification", "sigma"]) == 2
+        assert "not available" in capsys.readouterr().err
+
+
+def test_ctrl_c_writes_the_best_so_far(tmp_path, capsys, monkeypatch):
+    real = tuning.search
+
+    def interrupted(base, runs, evaluate, **kw):
+        calls = {"n": 0}
+
+        def ev(rs, P):
+            calls["n"] += 1
+            if calls["n"] > 4:  # start point (+ guard), one generation (+ guard)
+                raise KeyboardInterrupt
+            return evaluate(rs, P)
+
+        return real(base, runs, ev, **kw)
+
+    monkeypatch.setattr(tuning, "search", interrupted)
+    rc = main([*TINY, "--budget", "40", "--out", str(tmp_path), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 130 and out["interrupted"] and out["generations"] == 1
+    assert out["status"].startswith("interrupted")
+    assert not (tmp_path / "design.toml").exists()
+    params = read_params(tmp_path / "best-so-far.toml")
+    assert all(math.isfinite(getattr(params, k)) for k in out["gains"])
+
+
+def test_tune_is_listed(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    assert "tune" in capsys.readouterr().out
