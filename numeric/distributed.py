@@ -11,6 +11,8 @@ seed gives the same design with 1, 2 or 20 workers, local or remote.
 from __future__ import annotations
 
 import contextlib
+import functools
+import os
 from collections.abc import Iterator
 
 import numpy as np
@@ -18,9 +20,10 @@ import numpy as np
 from srwnn.numeric.tuning import RunSet
 from srwnn.numeric.tuning_kernel import KernelSpec, load_kernel, load_stats
 
-#: Default rollouts per task: the smallest batch whose scheduling overhead stayed under 5 %
-#: of the task on this 2-core machine (benchmarks/bench_tune.py, docs/tuning.md).
-BATCH_SIZE = 64
+#: Default most rollouts per task: the smallest batch whose scheduling overhead stayed under
+#: 5 % of the task on this (shared, loaded) 2-core machine (benchmarks/bench_tune.py,
+#: docs/tuning.md). A generation is still split into at least one task per worker.
+BATCH_SIZE = 256
 
 
 def _warm(spec: KernelSpec) -> str:
@@ -113,12 +116,17 @@ class DaskEvaluator:
     def __call__(self, runs: RunSet, P: np.ndarray) -> np.ndarray:
         P = np.atleast_2d(np.asarray(P, dtype=float))
         futures, shapes = [], []
+        n_workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+        rows = P.shape[0] * len(runs.seeds)
+        # at most batch_size rollouts a task, and at least one task per worker; the split
+        # changes no result (each rollout is computed alone), only the wall time
+        size = max(1, min(self.batch_size, -(-rows // n_workers)))
         for spec, n, z0 in zip(runs.specs, runs.n_steps, runs.z0, strict=True):
             fut = self._spec_future(spec)
             Z = np.tile(z0, (P.shape[0], 1))  # candidate-major, seed-minor
             PP = np.repeat(P, z0.shape[0], axis=0)
-            for lo in range(0, Z.shape[0], self.batch_size):
-                hi = min(lo + self.batch_size, Z.shape[0])
+            for lo in range(0, Z.shape[0], size):
+                hi = min(lo + size, Z.shape[0])
                 futures.append(self.client.submit(run_batch, fut, Z[lo:hi], PP[lo:hi], n,
                                                   runs.T, pure=False))
             shapes.append(z0.shape[0])
@@ -139,3 +147,117 @@ class DaskEvaluator:
                 k += 1
             blocks.append(np.vstack(got).reshape(P.shape[0], n_seeds, -1))
         return np.concatenate(blocks, axis=1)
+
+
+def _median_time(fn: object, repeats: int) -> float:
+    import statistics
+    import time
+
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def tune_benchmark(*, quick: bool = False, seeds: int = 16,
+                   batch_sizes: tuple[int, ...] = (1, 4, 16, 64, 256)) -> dict[str, object]:
+    """``srwnn bench``'s tune section: evaluations per second and Dask overhead per task.
+
+    An evaluation is one candidate scored on ``seeds`` rollouts of the paper scenario (60 s,
+    600 samples). Figures: the kernel in this process (one thread, no Dask); evaluations per
+    second through a LocalCluster of 1 and 2 workers, for one large generation (64
+    candidates in tasks of :data:`BATCH_SIZE`) and for the search loop's generation
+    (8 candidates, CMA-ES's default population for 5 gains); the scheduling overhead per task
+    against the batch size (1 worker: wall time per task minus the kernel's own time for the
+    same batch, and its share of the wall time), and the smallest batch whose overhead stays
+    under 5 %.
+
+    Returns
+    -------
+    dict
+        JSON-friendly figures (seconds, per-second rates, fractions).
+    """
+    from srwnn.numeric.tuning import CORE_GAINS, run_set
+    from srwnn.symbolic.design import paper_design
+    from srwnn.symbolic.scenarios import paper_scenario
+
+    reps = 3 if quick else 5
+    d = paper_design()
+    runs = run_set(d, [paper_scenario()], range(seeds), CORE_GAINS)
+    spec, n, z0 = runs.specs[0], runs.n_steps[0], runs.z0[0]
+    kern = load_kernel(spec)
+    gains = np.array([getattr(d.params, g) for g in CORE_GAINS])
+    t = np.arange(n) * runs.T
+    rng = np.random.default_rng(0)
+
+    def batch(b: int) -> tuple[np.ndarray, np.ndarray]:
+        rows = rng.integers(0, z0.shape[0], b)
+        return z0[rows], np.tile(gains, (b, 1))
+
+    Z, P = batch(256)
+    kernel_s = _median_time(lambda: kern.run(Z, P, t), reps) / 256
+    out: dict[str, object] = {
+        "load_average_1min_at_start": os.getloadavg()[0],
+        "evaluation": f"1 candidate x {seeds} seeds of the paper scenario ({n} samples)",
+        "kernel_rollouts_per_s_1_thread": 1.0 / kernel_s,
+        "kernel_evaluations_per_s_1_thread": 1.0 / (kernel_s * seeds),
+    }
+    big = np.tile(gains, (64, 1)) * rng.uniform(0.5, 2.0, (64, gains.size))
+    small = big[:8]
+    for workers in (1, 2):
+        with dask_client(workers=workers) as client:
+            evaluator = DaskEvaluator(client)
+            evaluator.warm(runs)
+            evaluator(runs, small)  # first round trips (connections, deserialisation)
+            t_big = _median_time(functools.partial(evaluator, runs, big), reps)
+            t_small = _median_time(functools.partial(evaluator, runs, small), reps)
+            out[f"evaluations_per_s_{workers}_workers"] = 64 / t_big
+            out[f"search_generation_evaluations_per_s_{workers}_workers"] = 8 / t_small
+            if workers == 1:
+                out["overhead"] = _overhead(client, spec, batch, n, runs.T, batch_sizes,
+                                            reps)
+    out["load_average_1min_at_end"] = os.getloadavg()[0]
+    under = [row["batch_size"] for row in out["overhead"] if row["overhead_fraction"] < 0.05]
+    out["batch_size_under_5_percent"] = min(under) if under else None
+    out["speedup_2_workers"] = (out["evaluations_per_s_2_workers"]
+                                / out["evaluations_per_s_1_workers"])
+    return out
+
+
+def timed_batch(spec: KernelSpec, z0: np.ndarray, p: np.ndarray, n_steps: int,
+                T: float) -> float:
+    """Worker side: :func:`run_batch`, returning the seconds the kernel itself took."""
+    import time
+
+    kern = load_kernel(spec)
+    t = np.arange(n_steps) * T
+    t0 = time.perf_counter()
+    kern.run(z0, p, t)
+    return time.perf_counter() - t0
+
+
+def _overhead(client: object, spec: KernelSpec, batch: object, n: int, T: float,
+              batch_sizes: tuple[int, ...], reps: int) -> list:
+    # the kernel's time is taken inside each task, so load drifts hit both sides alike
+    import statistics
+    import time
+
+    fut = client.scatter(spec, broadcast=True, hash=False)
+    rows = []
+    for b in batch_sizes:
+        Z, P = batch(b)
+        k = max(8, min(200, 4096 // b))
+        walls, inner = [], []
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            inner += client.gather([client.submit(timed_batch, fut, Z, P, n, T, pure=False)
+                                    for _ in range(k)])
+            walls.append((time.perf_counter() - t0) / k)
+        wall, compute = statistics.median(walls), statistics.median(inner)
+        over = max(wall - compute, 0.0)
+        rows.append({"batch_size": b, "tasks": k, "kernel_s_per_task": compute,
+                     "wall_s_per_task": wall, "overhead_s_per_task": over,
+                     "overhead_fraction": over / wall})
+    return rows

@@ -1,0 +1,20 @@
+"""Benchmark of `srwnn tune`'s evaluation: evaluations per second on 1 and 2 Dask workers,
+and the scheduling overhead per task against the batch size (JSON on stdout).
+
+usage: python benchmarks/bench_tune.py [--quick]
+"""
+
+import sys
+
+from srwnn.numeric.distributed import tune_benchmark
+from srwnn.numeric.files import json_text
+
+
+def main() -> int:
+    quick = "--quick" in sys.argv[1:]
+    sys.stdout.write(json_text(tune_benchmark(quick=quick)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
