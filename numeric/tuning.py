@@ -75,20 +75,50 @@ def searched_gains(params: ControllerParams) -> tuple[str, ...]:
     return CORE_GAINS + extra
 
 
-def to_unit(names: Sequence[str], values: Sequence[float]) -> np.ndarray:
+def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
+    """:data:`BOUNDS` with the overrides of ``"k1=0.01:20,beta=0.1:1"`` applied.
+
+    Raises
+    ------
+    ValueError
+        Naming the entry: an unknown gain, or bounds that are not ``0 < low < high`` finite.
+    """
+    bounds = dict(BOUNDS)
+    for item in (text or "").split(","):
+        if not item.strip():
+            continue
+        name, _, rng = item.partition("=")
+        name = name.strip()
+        if name not in BOUNDS:
+            raise ValueError(f"bounds: unknown gain {name!r} (one of {tuple(BOUNDS)})")
+        try:
+            lo, hi = (float(v) for v in rng.split(":"))
+        except ValueError:
+            raise ValueError(f"bounds: {item.strip()!r} must read NAME=LOW:HIGH") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+            raise ValueError(f"bounds: {name} needs finite 0 < low < high, got {lo!r}:{hi!r}")
+        bounds[name] = (lo, hi)
+    return bounds
+
+
+def to_unit(names: Sequence[str], values: Sequence[float],
+            bounds: dict[str, tuple[float, float]] | None = None) -> np.ndarray:
     """Gains to the normalised coordinates ``u`` (log scale), clipped into [0, 1]."""
+    bounds = BOUNDS if bounds is None else bounds
     out = []
     for n, v in zip(names, values, strict=True):
-        lo, hi = BOUNDS[n]
+        lo, hi = bounds[n]
         out.append((math.log(max(v, lo)) - math.log(lo)) / (math.log(hi) - math.log(lo)))
     return np.clip(np.asarray(out), 0.0, 1.0)
 
 
-def from_unit(names: Sequence[str], u: Sequence[float]) -> np.ndarray:
+def from_unit(names: Sequence[str], u: Sequence[float],
+              bounds: dict[str, tuple[float, float]] | None = None) -> np.ndarray:
     """Normalised coordinates to gains, ``lo (hi / lo)^u`` with ``u`` clipped into [0, 1]."""
+    bounds = BOUNDS if bounds is None else bounds
     u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
-    lo = np.array([BOUNDS[n][0] for n in names])
-    hi = np.array([BOUNDS[n][1] for n in names])
+    lo = np.array([bounds[n][0] for n in names])
+    hi = np.array([bounds[n][1] for n in names])
     g = np.clip(np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo))), lo, hi)
     return np.where(u <= 0.0, lo, np.where(u >= 1.0, hi, g))  # the bounds exactly
 
@@ -229,6 +259,7 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
            tv_weight: float = TV_WEIGHT, popsize: int | None = None, sigma0: float = 0.25,
            guard: RunSet | None = None, bound_theta_u: bool = False,
            constraint: Callable[[Design], bool] | None = None,
+           bounds: dict[str, tuple[float, float]] | None = None,
            progress: Callable[[int, float], None] | None = None) -> SearchResult:
     """CMA-ES over the gains ``runs.specs[0].names`` of ``base``, ``budget`` evaluations.
 
@@ -252,6 +283,8 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
         ``design -> bool``, checked for each feasible candidate that would become the best
         (e.g. a proved ultimate bound: too costly for every candidate); a rejected one counts
         as infeasible.
+    bounds : dict, optional
+        ``name -> (low, high)``; :data:`BOUNDS` by default (:func:`parse_bounds`).
     progress : callable, optional
         ``(evaluations_done, best_cost)`` after each generation.
     """
@@ -259,7 +292,10 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
 
     names = runs.specs[0].names
     rng = np.random.default_rng(seed)
-    x0 = to_unit(names, [getattr(base.params, n) for n in names])
+    b = BOUNDS if bounds is None else bounds
+    # the start point: the base design's gains, clipped into the bounds
+    g0 = np.array([min(max(float(getattr(base.params, n)), b[n][0]), b[n][1]) for n in names])
+    x0 = to_unit(names, g0, bounds)
     opts = {"bounds": [0.0, 1.0], "seed": np.nan, "verbose": -9, "verb_log": 0,
             "verb_disp": 0, "randn": lambda lam, n: rng.standard_normal((lam, n)),
             "tolfun": 0.0, "tolx": 0.0, "tolflatfitness": 10**9, "tolstagnation": 10**9}
@@ -270,8 +306,7 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
     t0 = time.perf_counter()
     state = {"best_u": None, "best": None, "rejected": 0}
 
-    def judge(U: np.ndarray) -> tuple[list[Score], list[float]]:
-        G = from_unit(names, U)
+    def judge(U: np.ndarray, G: np.ndarray) -> tuple[list[Score], list[float]]:
         outs = evaluate(runs, G)
         safe = (np.ones(len(G), bool) if guard is None else np.array(
             [bool(bounded(guard, o, bound_theta_u=bound_theta_u).all())
@@ -291,14 +326,14 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
             fit.append(s.cost if ok else PENALTY * (1.0 + s.diverged / s.n_runs + (not ok_b)))
         return scores, fit
 
-    (start,), _ = judge(x0[None, :])
+    (start,), _ = judge(x0[None, :], g0[None, :])
     start_feasible = state["best"] is start
     history: list[float] = []
     evals, gens, interrupted = 0, 0, False
     try:
         for _ in range(n_gen):
             U = np.asarray(es.ask(), dtype=float)
-            _, fit = judge(U)
+            _, fit = judge(U, from_unit(names, U, bounds))
             es.tell(list(U), fit)
             evals += len(U)
             gens += 1
@@ -309,9 +344,9 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
         interrupted = True
     best = state["best"]
     if best is None or best is start:  # keep the start point's exact values
-        gains = {n: float(getattr(base.params, n)) for n in names}
+        gains = {n: float(v) for n, v in zip(names, g0, strict=True)}
     else:
-        gains = dict(zip(names, (float(v) for v in from_unit(names, state["best_u"])),
+        gains = dict(zip(names, (float(v) for v in from_unit(names, state["best_u"], bounds)),
                          strict=True))
     return SearchResult(names=names, best_gains=gains, best=start if best is None else best,
                         start=start, start_feasible=start_feasible, evaluations=evals,

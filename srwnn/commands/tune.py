@@ -71,6 +71,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="weight (s) of the rudder total variation per second "
                         "(default 0.1)")
     parser.add_argument("--popsize", type=int, default=None, help="CMA-ES population")
+    parser.add_argument("--bounds", default=None, metavar="NAME=LOW:HIGH,...",
+                        help="override search bounds, e.g. k1=0.01:20,beta=0.1:1 (defaults: "
+                        "K1, K2 [0.05, 20], lambda1, lambda2 [1e-5, 1], beta [0.01, 10])")
     parser.add_argument("--wavelets", type=int, default=1, metavar="N",
                         help="fixed N_w (default 1)")
     parser.add_argument("--horizon", type=float, default=None, metavar="S",
@@ -186,6 +189,7 @@ def run(args: argparse.Namespace) -> int:
         _count("--popsize", args.popsize, 2)
     if not args.long_horizon > 0:
         raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
+    bounds = tuning.parse_bounds(args.bounds)
     base = _base_design(args)
     train, held, train_names = _scenarios(args)
     constraint, bound_info = _max_bound_constraint(args.max_bound)
@@ -218,11 +222,12 @@ def run(args: argparse.Namespace) -> int:
             res = tuning.search(base, runs, ev, budget=budget, seed=args.seed, tv_weight=w,
                                 popsize=args.popsize, guard=guard,
                                 bound_theta_u=bound_theta_u, constraint=constraint,
-                                progress=progress)
+                                bounds=bounds, progress=progress)
         finally:
             bar.close()
         tuned = base.replace(**res.best_gains)
-        paper = base
+        paper = base  # Table 1 (the start point unless --bounds excluded it)
+        train_table1 = tuning.evaluate_design(paper, runs, ev, w)
         held_rows = []
         if not res.interrupted:
             for label, rs in _held_out_sets(base, train, held, names, hold_seeds):
@@ -240,13 +245,13 @@ def run(args: argparse.Namespace) -> int:
         "batch_size": batch, "tasks": ev.tasks, "seconds": search_s,
         "train_seeds": args.train_seeds, "holdout_seeds": args.holdout_seeds,
         "holdout_seed0": tuning.HOLDOUT_SEED0,
-        "searched": {n: list(tuning.BOUNDS[n]) for n in names}, "scale": "log",
+        "searched": {n: list(bounds[n]) for n in names}, "scale": "log",
         "n_wavelets": base.params.n_wavelets, "max_bound": bound_info,
         "gains": res.best_gains,
         "at_bound": [n for n, u in zip(names, tuning.to_unit(names, list(
-            res.best_gains.values())), strict=True) if u < 0.01 or u > 0.99],
+            res.best_gains.values()), bounds), strict=True) if u < 0.01 or u > 0.99],
         "training": {"tuned": res.best.to_dict(),
-                                              "table1": res.start.to_dict()},
+                                              "table1": train_table1.to_dict()},
         "held_out": held_rows, "interrupted": res.interrupted,
         "feasibility": {"long_horizon_s": args.long_horizon, "seeds": list(guard.seeds),
                         "judged": ["A_hat", "theta_u_hat"] if bound_theta_u else ["A_hat"],

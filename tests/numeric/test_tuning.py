@@ -162,3 +162,18 @@ def test_design_file_round_trips(tmp_path):
     assert read_params(path) == p
     with pytest.raises(ValueError, match="TOML"):
         toml_value(object())
+
+
+def test_bounds_can_be_overridden_and_are_checked():
+    b = tuning.parse_bounds("k1=1:20, beta=0.1:1")
+    assert b["k1"] == (1.0, 20.0) and b["beta"] == (0.1, 1.0) and b["k2"] == tuning.BOUNDS["k2"]
+    for bad, needle in (("kx=1:2", "unknown gain"), ("k1=2:1", "0 < low < high"),
+                        ("k1=0:1", "0 < low < high"), ("k1=1", "NAME=LOW:HIGH"),
+                        ("k1=1:inf", "finite")):
+        with pytest.raises(ValueError, match=needle):
+            tuning.parse_bounds(bad)
+    d, runs, _ = _small_runs()
+    res = tuning.search(d, runs, tuning.local_evaluator, budget=8, seed=1, bounds=b)
+    for n, (lo, hi) in b.items():
+        if n in res.best_gains:
+            assert lo <= res.best_gains[n] <= hi
