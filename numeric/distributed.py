@@ -64,14 +64,18 @@ def dask_client(scheduler: str | None = None, workers: int = 1) -> Iterator[obje
     if scheduler is None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+        # a terminal's Ctrl-C reaches the workers too (they print a traceback and stop);
+        # the search keeps its best design and the command uses the cluster no more
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1")
+                               dashboard_address=":0", host="127.0.0.1")
         client = Client(cluster)
         try:
             yield client
-        finally:
-            client.close()
-            cluster.close()
+        finally:  # after a Ctrl-C the workers may be gone already: close what is left
+            with contextlib.suppress(Exception):
+                client.close()
+            with contextlib.suppress(Exception):
+                cluster.close()
         return
     if not isinstance(scheduler, str) or not scheduler.startswith(("tcp://", "tls://")):
         raise ValueError(f"scheduler must be an address tcp://HOST:PORT, got {scheduler!r}")
@@ -79,7 +83,8 @@ def dask_client(scheduler: str | None = None, workers: int = 1) -> Iterator[obje
     try:
         yield client
     finally:
-        client.close()
+        with contextlib.suppress(Exception):
+            client.close()
 
 
 class DaskEvaluator:

@@ -227,7 +227,9 @@ def run(args: argparse.Namespace) -> int:
             bar.close()
         tuned = base.replace(**res.best_gains)
         paper = base  # Table 1 (the start point unless --bounds excluded it)
-        train_table1 = tuning.evaluate_design(paper, runs, ev, w)
+        # after Ctrl-C the workers got the signal too: no more work on the cluster
+        train_table1 = (res.start if res.interrupted
+                        else tuning.evaluate_design(paper, runs, ev, w))
         held_rows = []
         if not res.interrupted:
             for label, rs in _held_out_sets(base, train, held, names, hold_seeds):
