@@ -23,7 +23,7 @@ from srwnn.numeric.tuning_kernel import KernelSpec, load_kernel, load_stats
 #: Default most rollouts per task: the smallest batch whose scheduling overhead stayed under
 #: 5 % of the task on this (shared, loaded) 2-core machine (benchmarks/bench_tune.py,
 #: docs/tuning.md). A generation is still split into at least one task per worker.
-BATCH_SIZE = 256
+BATCH_SIZE = 1024
 
 
 def _warm(spec: KernelSpec) -> str:
@@ -167,7 +167,8 @@ def _median_time(fn: object, repeats: int) -> float:
 
 
 def tune_benchmark(*, quick: bool = False, seeds: int = 16,
-                   batch_sizes: tuple[int, ...] = (1, 4, 16, 64, 256)) -> dict[str, object]:
+                   batch_sizes: tuple[int, ...] = (1, 4, 16, 64, 256, 1024)
+                   ) -> dict[str, object]:
     """``srwnn bench``'s tune section: evaluations per second and Dask overhead per task.
 
     An evaluation is one candidate scored on ``seeds`` rollouts of the paper scenario (60 s,
@@ -220,6 +221,13 @@ def tune_benchmark(*, quick: bool = False, seeds: int = 16,
             t_small = _median_time(functools.partial(evaluator, runs, small), reps)
             out[f"evaluations_per_s_{workers}_workers"] = 64 / t_big
             out[f"search_generation_evaluations_per_s_{workers}_workers"] = 8 / t_small
+            # the kernel's own time per 256-rollout task with all workers busy: when it grows
+            # with the workers, the cores are shared (other load), not Dask's doing
+            Z, P = batch(256)
+            fut = client.scatter(spec, broadcast=True, hash=False)
+            inner = client.gather([client.submit(timed_batch, fut, Z, P, n, runs.T,
+                                                 pure=False) for _ in range(2 * workers)])
+            out[f"kernel_s_per_256_rollout_task_{workers}_workers"] = float(np.median(inner))
             if workers == 1:
                 out["overhead"] = _overhead(client, spec, batch, n, runs.T, batch_sizes,
                                             reps)
@@ -253,7 +261,7 @@ def _overhead(client: object, spec: KernelSpec, batch: object, n: int, T: float,
     rows = []
     for b in batch_sizes:
         Z, P = batch(b)
-        k = max(8, min(200, 4096 // b))
+        k = max(6, min(200, 4096 // b))
         walls, inner = [], []
         for _ in range(reps):
             t0 = time.perf_counter()

@@ -61,7 +61,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=2,
                         help="local worker processes without --scheduler (default 2)")
     parser.add_argument("--batch-size", type=int, default=None, metavar="N",
-                        help="most rollouts per Dask task (default 256; a generation is split "
+                        help="most rollouts per Dask task (default 1024; a generation is split "
                         "into at least one task per worker)")
     parser.add_argument("--train-seeds", type=int, default=16, metavar="S",
                         help="training seeds of the initial weights (default 16)")
