@@ -132,15 +132,28 @@ def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object
                                "status": "checked" if available else "not available"}
     if limit is None:
         return None, info
+    if not (math.isfinite(limit) and limit > 0):
+        raise ValueError(f"--max-bound must be a positive number, got {limit!r}")
     if not available:
         raise ValueError("--max-bound: not available (srwnn.verification.ultimate_bound is "
                          "not in this build)")
     from srwnn.verification import ultimate_bound as ub
 
-    def ok(design: object) -> bool:
-        res = ub.ultimate_bound(design)
-        return float(getattr(res, "bound", res)) <= limit
+    if not callable(getattr(ub, "ultimate_bound", None)):
+        raise ValueError("--max-bound: srwnn.verification.ultimate_bound has no "
+                         "ultimate_bound(design)")
+    checked: list[float] = []
 
+    def ok(design: object) -> bool:
+        # the proof machinery's bound on |E1| (a number, or a result with .bound); a design
+        # it cannot bound (None, inf) is rejected
+        res = ub.ultimate_bound(design)
+        value = getattr(res, "bound", res)
+        value = math.inf if value is None else float(value)
+        checked.append(value)
+        return value <= limit
+
+    info["bounds_checked"] = checked
     return ok, info
 
 
