@@ -281,13 +281,19 @@ def run(args: argparse.Namespace) -> int:
                          _tune_table(summary), overwrite=True)
         _report(args, summary, json_text)
         return 130
-    checks = _run_checks(tuned)
-    long = tuning.long_horizon_check(tuned, train[0], args.long_horizon,
-                                      bound_theta_u=bound_theta_u)
-    failed = [c.name for c in checks if not c.passed]
-    passed = res.feasible_found and not failed and bool(long["passed"])
-    summary["verification"] = {"checks": len(checks), "failed_checks": failed,
-                               "long_horizon": long, "passed": passed}
+    if res.feasible_found:
+        checks = _run_checks(tuned)
+        long = tuning.long_horizon_check(tuned, train[0], args.long_horizon,
+                                          bound_theta_u=bound_theta_u)
+        failed = [c.name for c in checks if not c.passed]
+        passed = not failed and bool(long["passed"])
+        summary["verification"] = {"checks": len(checks), "failed_checks": failed,
+                                   "long_horizon": long, "passed": passed}
+    else:  # nothing to verify: no candidate met the constraints, Table 1 included
+        passed = False
+        summary["verification"] = {"checks": 0, "failed_checks": [], "passed": False,
+                                   "long_horizon": {"passed": False, "detail": "not run"},
+                                   "detail": "no feasible candidate (constraints above)"}
     summary["status"] = "verified" if passed else "failed verification"
     if args.out is not None:
         target = "design.toml" if passed else "rejected-design.toml"
