@@ -21,7 +21,11 @@ starting from Table 1.
 Objective: the median over training runs (seeds 0..S-1 of the initial weights x the
 --scenarios manoeuvres) of RMS(E1) [rad] + w * rudder total variation / horizon [rad/s]
 (w = --tv-weight, s). A diverged run makes the candidate's cost infinite (recorded, never
-dropped). Held out: seeds 10000.. on the same manoeuvres, the same manoeuvres started
+dropped). Feasible: no run diverges, and over --long-horizon s (seeds 0, 1) max |A_hat|
+grows by at most 5 % from the first half to the second (theta_u_hat too with
+--modification: eq. (26) alone is monotone, so its drift is reported, not judged);
+--max-bound needs the robust-law proofs and says "not available" without them.
+Held out: seeds 10000.. on the same manoeuvres, the same manoeuvres started
 0.5 rad off the reference, and any named scenario not searched on; the tuned design and
 Table 1's are both scored there.
 
@@ -30,8 +34,8 @@ tcp://HOST:PORT (a running `dask scheduler` with `dask worker`s). One task is a 
 --batch-size rollouts of a compiled kernel with the gains as run-time inputs, built once per
 worker. The same --seed gives the same design whatever the workers.
 
-The result is verified: `srwnn verify`'s checks (quick) and a --long-horizon s rollout
-(finite, weights not growing by > 5 % from the first half to the second). Only a design
+The result is verified: `srwnn verify`'s checks (quick) and a --long-horizon s rollout of
+the product C (finite, max |A_hat| not growing by > 5 %). Only a design
 that passes is written as OUT/design.toml ([params] for --design FILE, [tune] with the
 search's settings); one that fails goes to OUT/rejected-design.toml and the exit status is
 1. Ctrl-C stops the search and writes the best design so far to OUT/best-so-far.toml
