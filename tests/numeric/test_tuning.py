@@ -177,3 +177,14 @@ def test_bounds_can_be_overridden_and_are_checked():
     for n, (lo, hi) in b.items():
         if n in res.best_gains:
             assert lo <= res.best_gains[n] <= hi
+
+
+def test_sigma_gains_join_the_search_where_the_params_have_them():
+    @dataclasses.dataclass(frozen=True)
+    class RobustParams(ControllerParams):  # stands in for the robust laws' fields
+        sigma1: float = 0.01
+        sigma2: float = 0.001
+
+    assert tuning.searched_gains(RobustParams()) == NAMES + ("sigma1", "sigma2")
+    u = tuning.to_unit(("sigma1", "sigma2"), [0.01, 0.001])
+    np.testing.assert_allclose(tuning.from_unit(("sigma1", "sigma2"), u), [0.01, 0.001])

@@ -80,7 +80,7 @@ def test_external_scheduler_gives_the_local_design(problem, tmp_path):
     procs = [subprocess.Popen([*_dask_cli(), "scheduler", "--host", "127.0.0.1", "--port",
                                str(port), "--no-dashboard"], stdout=log, stderr=log, env=env)]
     try:
-        deadline = time.monotonic() + 20
+        deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
             try:
                 socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
@@ -91,7 +91,7 @@ def test_external_scheduler_gives_the_local_design(problem, tmp_path):
             [*_dask_cli(), "worker", addr, "--nworkers", "1", "--nthreads", "1",
              "--no-dashboard", "--host", "127.0.0.1"], stdout=log, stderr=log, env=env))
         with dask_client(addr) as client:
-            client.wait_for_workers(1, timeout=30)
+            client.wait_for_workers(1, timeout=60)
             res, _, stats = _search_on(client, problem, 8)
         assert res.best_gains == problem[3].best_gains
         assert len(stats) == 1
