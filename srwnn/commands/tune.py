@@ -78,8 +78,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bounds", default=None, metavar="NAME=LOW:HIGH,...",
                         help="override search bounds, e.g. k1=0.01:20,beta=0.1:1 (defaults: "
                         "K1, K2 [0.05, 20], lambda1, lambda2 [1e-5, 1], beta [0.01, 10])")
-    parser.add_argument("--wavelets", type=int, default=1, metavar="N",
-                        help="fixed N_w (default 1)")
+    parser.add_argument("--wavelets", default="1", metavar="N[,N...]",
+                        help="N_w, fixed during a search (default 1); a list (1,2,4) runs "
+                        "one search of --budget per N_w and keeps the best training cost")
     parser.add_argument("--horizon", type=float, default=None, metavar="S",
                         help="override the manoeuvres' horizon (s), e.g. for a quick run")
     parser.add_argument("--long-horizon", type=float, default=600.0, metavar="S",
@@ -99,13 +100,23 @@ def _count(name: str, value: int, low: int = 1) -> int:
     return value
 
 
-def _base_design(args: argparse.Namespace) -> object:
+def _wavelet_list(text: str) -> list[int]:
+    try:
+        values = [int(v) for v in str(text).split(",") if v.strip()]
+    except ValueError:
+        raise ValueError(f"--wavelets must be integers N or N,N,..., got {text!r}") from None
+    if not values or any(v < 1 for v in values) or len(set(values)) != len(values):
+        raise ValueError(f"--wavelets must be distinct integers >= 1, got {text!r}")
+    return values
+
+
+def _base_design(args: argparse.Namespace, n_wavelets: int) -> object:
     from srwnn.symbolic.design import Design
     from srwnn.symbolic.params import ControllerParams
     from srwnn.symbolic.plant_library import get_plant
 
     fields = {f.name for f in dataclasses.fields(ControllerParams)}
-    kw: dict[str, object] = {"n_wavelets": args.wavelets}
+    kw: dict[str, object] = {"n_wavelets": n_wavelets}
     if args.modification is not None:
         if "modification" not in fields:
             raise ValueError(f"--modification {args.modification!r}: not available (this "
@@ -207,7 +218,8 @@ def run(args: argparse.Namespace) -> int:
     if not args.long_horizon > 0:
         raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
     bounds = tuning.parse_bounds(args.bounds)
-    base = _base_design(args)
+    wavelets = _wavelet_list(args.wavelets)
+    bases = [_base_design(args, nw) for nw in wavelets]
     train, held, train_names = _scenarios(args)
     constraint, bound_info = _max_bound_constraint(args.max_bound)
     if args.out is not None:
@@ -215,33 +227,41 @@ def run(args: argparse.Namespace) -> int:
         for name in ("design.toml", "tune.json"):
             if (args.out / name).exists() and not args.force:
                 raise FileExistsError(f"{args.out / name} exists; pass --force to overwrite it")
-    names = tuning.searched_gains(base.params)
-    runs = tuning.run_set(base, train, range(args.train_seeds), names)
+    names = tuning.searched_gains(bases[0].params)
     # feasibility: every candidate also runs each manoeuvre over the long horizon (2 seeds)
     longs = [dataclasses.replace(s, horizon=args.long_horizon) for s in train]
-    guard = tuning.run_set(base, longs, range(min(2, args.train_seeds)), names)
     bound_theta_u = args.modification is not None
     hold_seeds = list(range(tuning.HOLDOUT_SEED0, tuning.HOLDOUT_SEED0 + args.holdout_seeds))
     t0 = time.perf_counter()
     with dask_client(args.scheduler, args.workers) as client:
         n_workers = len(client.scheduler_info()["workers"])
         ev = DaskEvaluator(client, batch_size=batch)
-        ev.warm(runs)
-        ev.warm(guard)
-        bar = tqdm(total=budget, disable=args.no_progress, unit="eval", desc="tune",
-                   leave=False)
-
-        def progress(done: int, best: float) -> None:
-            bar.n = done
-            bar.set_postfix(best=f"{best:.5g}")
-
+        bar = tqdm(total=budget * len(bases), disable=args.no_progress, unit="eval",
+                   desc="tune", leave=False)
+        searches = []
         try:
-            res = tuning.search(base, runs, ev, budget=budget, seed=args.seed, tv_weight=w,
-                                popsize=args.popsize, guard=guard,
-                                bound_theta_u=bound_theta_u, constraint=constraint,
-                                bounds=bounds, progress=progress)
+            for k, base in enumerate(bases):  # the outer loop over N_w
+                runs = tuning.run_set(base, train, range(args.train_seeds), names)
+                guard = tuning.run_set(base, longs, range(min(2, args.train_seeds)), names)
+                ev.warm(runs)
+                ev.warm(guard)
+
+                def progress(done: int, best: float, k: int = k) -> None:
+                    bar.n = k * budget + done
+                    bar.set_postfix(best=f"{best:.5g}")
+
+                res = tuning.search(base, runs, ev, budget=budget, seed=args.seed,
+                                    tv_weight=w, popsize=args.popsize, guard=guard,
+                                    bound_theta_u=bound_theta_u, constraint=constraint,
+                                    bounds=bounds, progress=progress)
+                searches.append((base, runs, res))
+                if res.interrupted:
+                    break
         finally:
             bar.close()
+        feasible = [x for x in searches if x[2].feasible_found]
+        base, runs, res = min(feasible or searches[-1:], key=lambda x: x[2].best.cost)
+        res.interrupted = searches[-1][2].interrupted
         tuned = base.replace(**res.best_gains)
         paper = base  # Table 1 (the start point unless --bounds excluded it)
         # after Ctrl-C the workers got the signal too: no more work on the cluster
@@ -259,13 +279,18 @@ def run(args: argparse.Namespace) -> int:
         "plant": args.plant, "scenarios": train_names, "modification": args.modification,
         "objective": tuning.objective_text(w), "units": "RMS(E1) rad, MSE rad^2, TV rad/s",
         "tv_weight_s": w, "seed": args.seed, "budget": budget,
-        "evaluations": res.evaluations, "generations": res.generations,
+        "evaluations": sum(r.evaluations for _, _, r in searches),
+        "generations": sum(r.generations for _, _, r in searches),
         "workers": n_workers, "scheduler": args.scheduler or "LocalCluster",
         "batch_size": batch, "tasks": ev.tasks, "seconds": search_s,
         "train_seeds": args.train_seeds, "holdout_seeds": args.holdout_seeds,
         "holdout_seed0": tuning.HOLDOUT_SEED0,
         "searched": {n: list(bounds[n]) for n in names}, "scale": "log",
         "n_wavelets": base.params.n_wavelets, "max_bound": bound_info,
+        "n_wavelets_searched": [
+            {"n_wavelets": b.params.n_wavelets, "evaluations": r.evaluations,
+             "cost_train": r.best.cost, "feasible": r.feasible_found, "gains": r.best_gains}
+            for b, _, r in searches],
         "gains": res.best_gains,
         "at_bound": [n for n, u in zip(names, tuning.to_unit(names, list(
             res.best_gains.values()), bounds), strict=True) if u < 0.01 or u > 0.99],
@@ -317,6 +342,9 @@ def _tune_table(summary: dict[str, object]) -> dict[str, object]:
             "n_wavelets", "seconds", "interrupted")
     table: dict[str, object] = {k: summary.get(k) for k in keys}
     table["bounds"] = summary["searched"]
+    per = summary.get("n_wavelets_searched", [])
+    table["n_wavelets_searched"] = [row["n_wavelets"] for row in per]
+    table["cost_train_per_n_wavelets"] = [row["cost_train"] for row in per]
     tr = summary["training"]
     table["cost_train"] = tr["tuned"]["cost"]
     table["cost_train_table1"] = tr["table1"]["cost"]

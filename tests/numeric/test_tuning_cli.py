@@ -16,11 +16,15 @@ TINY = ["tune", "--budget", "8", "--train-seeds", "2", "--holdout-seeds", "2", "
 
 
 def test_tune_writes_a_verified_design_or_says_why(tmp_path, capsys):
-    rc = main([*TINY, "--out", str(tmp_path), "--json"])
+    rc = main([*TINY, "--wavelets", "1,2", "--out", str(tmp_path), "--json"])
     out = json.loads(capsys.readouterr().out)  # strict JSON: json.loads refuses NaN
     assert rc in (0, 1)
+    per = out["n_wavelets_searched"]  # the outer loop: one search per N_w, best kept
+    assert [r["n_wavelets"] for r in per] == [1, 2] and out["evaluations"] == 16
+    best = min((r for r in per if r["feasible"]), key=lambda r: r["cost_train"])
+    assert out["n_wavelets"] == best["n_wavelets"] and out["gains"] == best["gains"]
     assert out["status"] == ("verified" if rc == 0 else "failed verification")
-    assert "RMS(E1) [rad]" in out["objective"] and out["evaluations"] == 8
+    assert "RMS(E1) [rad]" in out["objective"]
     assert out["max_bound"]["status"] in ("checked", "not available")
     assert [r["set"] for r in out["held_out"]][:2] == [
         "held-out seeds", "held-out starts (psi0 +/- 0.5 rad)"]
@@ -45,6 +49,8 @@ def test_tune_writes_a_verified_design_or_says_why(tmp_path, capsys):
     (["--tv-weight", "nan"], "--tv-weight"),
     (["--scheduler", "localhost:1"], "scheduler"),
     (["--seed", "-1"], "--seed"),
+    (["--wavelets", "1,x"], "--wavelets"),
+    (["--wavelets", "0"], "--wavelets"),
 ])
 def test_bad_input_is_one_line_exit_2(extra, needle, capsys):
     assert main([*TINY, *extra]) == 2
