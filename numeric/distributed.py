@@ -210,7 +210,7 @@ def tune_benchmark(*, quick: bool = False, seeds: int = 16,
         "kernel_rollouts_per_s_1_thread": 1.0 / kernel_s,
         "kernel_evaluations_per_s_1_thread": 1.0 / (kernel_s * seeds),
     }
-    big = np.tile(gains, (64, 1)) * rng.uniform(0.5, 2.0, (64, gains.size))
+    big = np.tile(gains, (64, 1))  # Table 1 for all: the same work per rollout, no early stop
     small = big[:8]
     for workers in (1, 2):
         with dask_client(workers=workers) as client:
