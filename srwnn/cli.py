@@ -15,7 +15,7 @@ from srwnn import __version__
 from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
-SUBCOMMANDS = ("design", "derive", "verify", "simulate", "compare", "codegen",
+SUBCOMMANDS = ("design", "derive", "verify", "simulate", "compare", "tune", "codegen",
                "check-package", "bench", "reproduce")
 
 EPILOG = """\
