@@ -69,9 +69,11 @@ def objective_text(tv_weight: float) -> str:
 
 
 def searched_gains(params: ControllerParams) -> tuple[str, ...]:
-    """The gains searched for ``params``: the core five, plus sigma1/sigma2 where they exist."""
+    """The gains searched for ``params``: the core five, plus sigma1/sigma2 when the design's
+    modification uses them (sigma- and e-modification)."""
     fields = {f.name for f in dataclasses.fields(params)}
-    extra = tuple(n for n in ("sigma1", "sigma2") if n in fields)
+    uses_sigma = getattr(params, "modification", "none") in ("sigma", "e")
+    extra = tuple(n for n in ("sigma1", "sigma2") if n in fields) if uses_sigma else ()
     return CORE_GAINS + extra
 
 

@@ -120,12 +120,20 @@ def drift_run(design: Design | ControllerParams, scenario: Scenario, seeds: int,
     finite = True
     for c in range(n_chunks):
         t = (c * n_chunk + np.arange(n_chunk)) * T
+        if not finite:  # a run diverged: the C refuses its non-finite state; the rest is NaN
+            nan = np.full(seeds, np.nan)
+            thm.append(np.full((seeds, sl_t.stop - sl_t.start), np.nan))
+            am.append(nan)
+            th.append(np.full((seeds, sl_t.stop - sl_t.start), np.nan))
+            an.append(nan)
+            continue
         res = run(z, t, full=True)
         Z = res.Z  # n_seeds x n_z x n_chunk
         finite &= bool(np.all(res.n_finite == n_chunk))
         A = Z[:, sl_A, :]
-        thm.append(np.abs(Z[:, sl_t, :]).max(axis=2))
-        am.append(np.linalg.norm(A, axis=1).max(axis=1))
+        with np.errstate(invalid="ignore"):  # a diverged run's columns are NaN after it
+            thm.append(np.nanmax(np.abs(Z[:, sl_t, :]), axis=2))
+            am.append(np.nanmax(np.linalg.norm(A, axis=1), axis=1))
         z = res.z_final
         th.append(z[:, sl_t])
         an.append(np.linalg.norm(z[:, sl_A], axis=1))

@@ -52,8 +52,9 @@ def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str])
                    "sympy SRWNN", "region certificate", "attribution", "Theorem 1 verdict",
                    "sampled update", "(case a)", "(case b)", "(case c)"):
         assert any(needle in n for n in names), needle
-    assert {s["name"] for s in obj["skipped"]} == {"eq. (25) with the network's own dy_dA",
-                                                  "network dy_dA vs finite differences"}
+    assert {s["name"] for s in obj["skipped"]} == {
+        "eq. (25) with the network's own dy_dA", "network dy_dA vs finite differences",
+        "ultimate bound of the robust modification (issue 9)"}
     assert main(["verify", "--quick"]) == 0
     table = capsys.readouterr().out
     assert table.splitlines()[0].split() == ["check", "verdict", "figure"]

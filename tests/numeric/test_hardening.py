@@ -45,9 +45,13 @@ def test_non_finite_A0_is_refused_before_any_work(backend: str, bad: float) -> N
 @pytest.mark.parametrize("backend", ["casadi", "c"])
 def test_a_nan_producing_design_raises_divergence_not_a_command(backend: str) -> None:
     design = _nan_design()
-    with pytest.raises(DivergenceError, match="delta") as err:
+    # the VM logs delta = NaN at t = 0; the C step refuses its non-finite output there
+    # (status 2, rudder amidships) and the rollout stops, so the first NaN the binding
+    # finds is the state after that sample, at t = T
+    with pytest.raises(DivergenceError, match="delta" if backend == "casadi" else
+                       "NONFINITE_OUTPUT") as err:
         simulate(design, SHORT, backend=backend)
-    assert err.value.time == 0.0 and np.isnan(err.value.value)
+    assert err.value.time <= 0.1 and np.isnan(err.value.value)
     with pytest.raises(DivergenceError, match="seed 0"):
         monte_carlo(design, SHORT, seeds=2, backend=backend)
     mc = monte_carlo(design, SHORT, seeds=2, skip_diverged=True, backend=backend)

@@ -180,11 +180,11 @@ def test_bounds_can_be_overridden_and_are_checked():
 
 
 def test_sigma_gains_join_the_search_where_the_params_have_them():
-    @dataclasses.dataclass(frozen=True)
-    class RobustParams(ControllerParams):  # stands in for the robust laws' fields
-        sigma1: float = 0.01
-        sigma2: float = 0.001
-
-    assert tuning.searched_gains(RobustParams()) == NAMES + ("sigma1", "sigma2")
+    assert tuning.searched_gains(ControllerParams(modification="sigma")) == NAMES + (
+        "sigma1", "sigma2")
+    assert tuning.searched_gains(ControllerParams(modification="e")) == NAMES + (
+        "sigma1", "sigma2")
+    assert tuning.searched_gains(ControllerParams(modification="projection")) == NAMES
+    assert tuning.searched_gains(ControllerParams()) == NAMES
     u = tuning.to_unit(("sigma1", "sigma2"), [0.01, 0.001])
     np.testing.assert_allclose(tuning.from_unit(("sigma1", "sigma2"), u), [0.01, 0.001])

@@ -64,4 +64,4 @@ def test_projection_holds_the_box_and_a_flipped_one_does_not(monkeypatch):
     _flip(monkeypatch)
     bad = drift.drift_run(ControllerParams(modification="projection", theta_u_max=0.2001),
                           sc, 3)
-    assert not drift.check_bounded(bad)[0] and bad.theta_max.max() > 0.2001
+    assert not drift.check_bounded(bad)[0] and np.nanmax(bad.theta_max) > 0.2001
