@@ -230,6 +230,10 @@ def render_report(s: dict[str, object]) -> str:
             f"{_esc(_g(v['figure']))} | {_esc(v['source'])} |")
     for where, err in s.get("external_errors", {}).items():
         add(f"\n{where} raised: `{err}`")
+    for key in ("robust", "compare_6dof"):  # issue 9 and issue 10 sections
+        section = s.get("extras", {}).get(key)
+        if section:
+            add("\n" + section["markdown"].rstrip() + "\n")
     add("\n## Timings\n")
     for k, v in s["timings"].items():
         add(f"- {k}: {v:.1f} s")

@@ -63,6 +63,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="seeds of the Table 1 Monte Carlo (default 100)")
     parser.add_argument("--sweep-seeds", type=int, default=50,
                         help="seeds per point of the sensitivity sweep (default 50)")
+    parser.add_argument("--compare-seeds", type=int, default=20, metavar="N",
+                        help="seeds of the 6-DOF controller comparison (default 20)")
     parser.add_argument("--quick", action="store_true",
                         help="short verification horizons (a smoke run, not the report)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -81,14 +83,15 @@ def run(args: argparse.Namespace) -> int:
     out = Path("results") if args.out is None else args.out
     design = design_from_args(args)
     check_period(design)
-    for opt, n in (("--seeds", args.seeds), ("--sweep-seeds", args.sweep_seeds)):
+    for opt, n in (("--seeds", args.seeds), ("--sweep-seeds", args.sweep_seeds),
+                   ("--compare-seeds", args.compare_seeds)):
         try:
             check_seeds(n, design.network.n_A)
         except ValueError as exc:
             raise ValueError(str(exc).replace("--seeds", opt)) from None
     summary = reproduce(
         out, design, seeds=args.seeds, sweep_seeds=args.sweep_seeds, quick=args.quick,
-        force=args.force, progress=sys.stderr.isatty(),
+        compare_seeds=args.compare_seeds, force=args.force, progress=sys.stderr.isatty(),
         log=lambda msg: print(f"srwnn reproduce: {msg}", file=sys.stderr),
     )
     t1 = summary["table1"]
@@ -176,6 +179,7 @@ def reproduce(
     seeds: int = 100,
     sweep_seeds: int = 50,
     quick: bool = False,
+    compare_seeds: int = 20,
     force: bool = False,
     progress: bool = False,
     log: Callable[[str], None] | None = None,
@@ -193,7 +197,10 @@ def reproduce(
     sweep_seeds : int
         Seeds per point of the sensitivity sweep.
     quick : bool
-        Shorter verification horizons (for tests).
+        Shorter verification horizons (for tests); the drift study of the robust
+        modifications runs 600 s instead of 1 h.
+    compare_seeds : int
+        Seeds of the 6-DOF controller comparison (paper design only).
     progress : bool
         Progress bars on stderr.
     log : callable, optional
@@ -229,6 +236,8 @@ def reproduce(
         prepare_output(out, force, say)
         with incomplete_marker(out, "srwnn reproduce"):
             summary = _run_all(out, design, seeds, sweep_seeds, quick, progress, say)
+            summary["extras"] = _extras(out, design, seeds, compare_seeds, quick, progress,
+                                        say, summary)
             summary["elapsed"] = time.perf_counter() - t_start
             from srwnn.report import render_report
 
@@ -236,6 +245,30 @@ def reproduce(
             write_json(out / "summary.json", summary, overwrite=True)
     say(f"report: {out / 'report.md'} ({summary['elapsed']:.1f} s)")
     return summary
+
+
+def _extras(out: Path, design: Design, seeds: int, compare_seeds: int, quick: bool,
+            progress: bool, say: Callable[[str], None], summary: dict) -> dict[str, object]:
+    """The robust-modification and 6-DOF comparison sections (the paper's design only)."""
+    from srwnn.numeric.diagnostics import is_remus_plant
+    from srwnn.reproduce_extras import comparison_section, robust_stage
+
+    if not (design.is_srwnn and is_remus_plant(design)
+            and design.params.modification == "none"):
+        return {}
+    extras: dict[str, object] = {}
+    t0 = time.perf_counter()
+    md, data = robust_stage(out, design.params, horizon=600.0 if quick else 3600.0,
+                            seeds=min(seeds, 100), progress=progress)
+    extras["robust"] = {"markdown": md, **data}
+    summary["timings"]["robust modifications"] = time.perf_counter() - t0
+    say(f"robust modifications: {summary['timings']['robust modifications']:.1f} s")
+    t0 = time.perf_counter()
+    md, data = comparison_section(out, compare_seeds, progress=progress, say=say)
+    extras["compare_6dof"] = {"markdown": md, **data}
+    summary["timings"]["6-DOF comparison"] = time.perf_counter() - t0
+    say(f"6-DOF comparison: {summary['timings']['6-DOF comparison']:.1f} s")
+    return extras
 
 
 def _run_all(out: Path, design: Design, seeds: int, sweep_seeds: int, quick: bool,
