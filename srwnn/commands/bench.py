@@ -28,6 +28,17 @@ step_exponent_large over N_w >= 8), floor_rel_error (the floor against CasADi's 
 1e-12 the floor computes another step and its ratio and target are null), ratios and targets
 (issue 5's targets, true/false, null when not measured).
 
+Sections beyond the controller step (each a JSON key; --sections picks them, default all;
+--quick keeps only "modifications", shortened):
+
+  modifications     ns per step of each robust modification (issue 9) and its ratio to none
+                    (goal <= 1.3x), the fastest of interleaved rounds
+  plants            a 200 s zigzag rollout of each plant (remus-yaw, sway-yaw, 6dof), compiled
+                    and in the CasADi VM: x real time (goal >= 4000) and x VM (goal >= 100)
+  tune              srwnn tune's evaluation on Dask: kernel rollouts/s, evaluations/s with 1
+                    and 2 workers, scheduling overhead per task by batch size, and the
+                    smallest batch that keeps it under 5 % (starts two LocalClusters)
+
 The design options (--k1 ... --plant-split, --design FILE) set the SRWNN design whose N_w is
 swept (Table 1 by default; the floor is Table 1's, so other gains make it not comparable).
 bench times the SRWNN on the remus-yaw plant: a design with another plant, network or
@@ -61,7 +72,45 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="timings per figure (default 5; 3 with --quick)")
     parser.add_argument("--monte-carlo", type=int, default=None, metavar="N",
                         help="rollouts of the Monte Carlo timing (default 10000; 0 skips)")
+    parser.add_argument("--sections", type=_section_list, default=None, metavar="LIST",
+                        help="comma-separated extra sections: " + ",".join(SECTIONS)
+                        + " (default all; modifications only with --quick)")
     add_design_arguments(parser, plant=False, exclude=("--wavelets",))
+
+
+#: The extra sections of the run, in order.
+SECTIONS = ("modifications", "plants", "tune")
+
+
+def _section_list(text: str) -> list[str]:
+    values = [v.strip() for v in text.split(",") if v.strip()]
+    bad = [v for v in values if v not in SECTIONS]
+    if bad:
+        raise argparse.ArgumentTypeError(f"sections must be among {SECTIONS}, got {bad[0]!r}")
+    return values
+
+
+def run_sections(sections: list[str], design: object, quick: bool,
+                 say: object) -> dict[str, object]:
+    """The extra sections' figures, keyed by section name."""
+    out: dict[str, object] = {}
+    if "modifications" in sections:
+        from srwnn.numeric.robust_bench import modification_step_ratios
+
+        say("robust modifications: step time against none")
+        out["modifications"] = modification_step_ratios(
+            design.params, rounds=5 if quick else 15, n_iter=20_000 if quick else 200_000)
+    if "plants" in sections:
+        from srwnn.numeric.plant_bench import bench_plants
+
+        say("plants: 200 s zigzag rollouts, compiled and in the VM")
+        out["plants"] = bench_plants(repeats=3 if quick else 5)
+    if "tune" in sections:
+        from srwnn.numeric.distributed import tune_benchmark
+
+        say("tune: Dask evaluation (two LocalClusters)")
+        out["tune"] = tune_benchmark(quick=quick)
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -90,6 +139,10 @@ def run(args: argparse.Namespace) -> int:
         monte_carlo=mc, log=lambda msg: print(f"srwnn bench: {msg}", file=sys.stderr),
         params=design.params,
     )
+    sections = args.sections if args.sections is not None else (
+        ["modifications"] if args.quick else list(SECTIONS))
+    res.update(run_sections(sections, design, args.quick,
+                            lambda msg: print(f"srwnn bench: {msg}", file=sys.stderr)))
     if args.json:
         sys.stdout.write(json_text(res))
         return 0
@@ -105,4 +158,11 @@ def run(args: argparse.Namespace) -> int:
         if key == "step_within_1.5x_floor" and floor_err is not None and floor_err > FLOOR_RTOL:
             state = f"not comparable (the floor differs from the design by {floor_err:.2g})"
         print(f"target {key}: {state}")
+    for m, r in res.get("modifications", {}).items():
+        print(f"modification {m}: {r['ns_per_step']:.1f} ns, {r['ratio']:.2f}x none")
+    for r in res.get("plants", []):
+        print(f"plant {r['plant']}: {r['realtime_over_compiled']:.0f}x real time, "
+              f"{r['casadi_over_compiled']:.1f}x the CasADi VM")
+    if "tune" in res:
+        print(f"tune: {json_text(res['tune'], indent=None).strip()}")
     return 0

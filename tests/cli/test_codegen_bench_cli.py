@@ -89,3 +89,11 @@ def test_example_main_mse_equals_srwnn_simulate(tmp_path: Path,
     assert cli.main(["simulate", "--json", "--seed", "3", "--no-progress"]) == 0
     sim_mse = json.loads(capsys.readouterr().out)["mse"]
     assert c_mse == pytest.approx(sim_mse, rel=1e-12, abs=0)
+
+
+def test_bench_sections_are_named_and_checked(capsys) -> None:
+    """--sections picks the extra sections; an unknown one is one line, exit 2."""
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["bench", "--quick", "--sections", "warp"])
+    assert exc.value.code == 2
+    assert "sections" in capsys.readouterr().err
