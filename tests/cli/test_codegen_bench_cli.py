@@ -61,6 +61,9 @@ def test_bench_quick_json_has_the_issue_keys(capsys: pytest.CaptureFixture) -> N
     assert res["floor_rel_error"] < 1e-12  # the hand-fused floor computes the same step
     assert set(res["targets"]) >= {"step_within_1.5x_floor", "compile_nw64_within_10s"}
     assert res["targets"]["compile_nw64_within_10s"] is None  # N_w = 64 not run
+    mods = res["modifications"]  # the quick run keeps the robust-law section only
+    assert set(mods) == {"none", "sigma", "e", "projection", "deadzone"}
+    assert mods["none"]["ratio"] == 1.0 and "plants" not in res and "tune" not in res
 
 
 def test_bench_bad_options_exit_2(capsys: pytest.CaptureFixture) -> None:
