@@ -211,7 +211,11 @@ def attribution(
         Boundary layer, alpha exceeding delta_u, rudder saturation, sampling, and the
         monotone growth of delta_u_hat, in that order.
     """
-    params = as_design(params)
+    # the terms are of the error dynamics near the reference: a wrapped heading error is
+    # read on its chart |E1| < pi, where it is E1 (the states below reach |E1| ~ 7 rad)
+    from srwnn.verification.proofs import proof_chart
+
+    params = proof_chart(as_design(params))
     return [
         _boundary_layer(params), _alpha_excess(params), _saturation(params),
         _sampling(params), _monotone_growth(params, adaptation),

@@ -182,7 +182,7 @@ def sympy_closed_loop(
     full_outputs : tuple of str
         Names of ``extra`` outputs to translate for any A* rather than on the slice.
     """
-    params = as_design(params)
+    params = proof_chart(as_design(params))
     if closed is None:
         gains_sx = symbolic_gains(symbolic)
         cl = closed_loop(params, gains=gains_sx, adaptation=adaptation,
@@ -277,7 +277,22 @@ def _design(design: Design | ControllerParams) -> str:
     p = design.params
     if design.is_srwnn and design.plant.name.startswith("remus-yaw"):
         return f"N_w = {p.n_wavelets}, {p.gradient} gradient, {p.plant_split} split"
-    return f"{design.network.name} on {design.plant.name}"
+    chart = (" (on |E1| < pi, where the wrapped heading error is E1)"
+             if design.plant.wrap_heading else "")
+    return f"{design.network.name} on {design.plant.name}{chart}"
+
+
+def proof_chart(design: Design) -> Design:
+    """The design the symbolic proofs run on: a wrapped heading error unwrapped.
+
+    A plant that wraps the heading error to (-pi, pi] (``PlantModel.wrap_heading``) makes
+    eq. (12)'s E1 the ``atan2`` of its sine and cosine. On the chart |E1| < pi that is E1
+    itself, so the proofs, which are statements about the error dynamics near the
+    reference, are made there with the unwrapped E1; the results say so.
+    """
+    if not design.plant.wrap_heading:
+        return design
+    return design.replace(plant=design.plant.replace(wrap_heading=False))
 
 
 def weight_names(design: Design | ControllerParams) -> list[str]:

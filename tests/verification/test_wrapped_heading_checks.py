@@ -1,0 +1,30 @@
+"""Proofs on a plant that wraps the heading error: made on the chart |E1| < pi.
+
+Without :func:`srwnn.verification.proofs.proof_chart` the closed form of V3_dot held on no
+wrapping plant (sympy cannot see atan2(sin E1, cos E1) = E1) and the saturation exhibit
+picked a state 7 rad off the reference, where the wrapped error is another number.
+"""
+
+from __future__ import annotations
+
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.sway_yaw import sway_yaw_plant
+from srwnn.verification.attribution import attribution
+from srwnn.verification.proofs import cancellation_check, proof_chart
+
+
+def _design() -> Design:
+    return Design(plant=sway_yaw_plant(), name="sway-yaw")
+
+
+def test_cancellation_and_closed_form_hold_on_the_chart() -> None:
+    d = _design()
+    assert d.plant.wrap_heading and not proof_chart(d).plant.wrap_heading
+    r = cancellation_check(d.replace(beta=0.0))
+    assert r.passed, r.detail
+    assert "|E1| < pi" in r.detail
+
+
+def test_attribution_is_established_on_a_wrapping_plant() -> None:
+    terms = attribution(_design())
+    assert all(t.established for t in terms), [(t.name, t.figure) for t in terms]
