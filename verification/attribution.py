@@ -96,13 +96,18 @@ def _boundary_layer(design: Design) -> AttributionTerm:
         return AttributionTerm(
             "boundary layer (beta > 0)", False, "0 (beta = 0: sign(E2) robust term)",
             "the bound equals Theorem 1's -K1 E1^2 - K2 E2^2 exactly", extra == 0, "0")
-    # a concrete state: E1 = 0, E2 = beta/4, delta_u_hat = 1 (exact rationals)
-    pt = {E1: 0, E2: sp.Rational(params.beta) / 4, dh: 1}
-    val = b[0, 0].subs(pt)
+    # a concrete state: E1 = 0, delta_u_hat = 1 and E2 = beta/4, or smaller (beta/4^k) until
+    # the term outweighs -K2 E2^2 (it does for E2 small enough: it is ~|E2| there); exact
+    # rationals
+    for k in range(1, 12):
+        pt = {E1: 0, E2: sp.Rational(params.beta) / 4**k, dh: 1}
+        val = b[0, 0].subs(pt)
+        if val > 0:
+            break
     ok = bool(val > 0) and bool(extra.subs(pt) > 0)
     return AttributionTerm(
         "boundary layer (beta > 0)", True, f"+ {text} in the V3_dot bound",
-        f"at E1 = 0, E2 = beta/4, delta_u_hat = 1 the bound is {float(val):.4g} > 0",
+        f"at E1 = 0, E2 = beta/{4**k}, delta_u_hat = 1 the bound is {float(val):.4g} > 0",
         ok, f"bound = {float(val):.4g}")
 
 
@@ -141,10 +146,17 @@ def _saturation(params: Design) -> AttributionTerm:
     f_sat = sat_cl.function(("vdot3", "E2", "delta"))
     f_uns = unsat_cl.function(("vdot3", "E2", "delta"))
     f_slope = ca.Function("s", [*syms, u], [slope, held.E2, held.B_bar])
-    vals = _state(unsat_cl, 13, E2_target=-3.0)
-    sl, E2v, nominal_b = (float(v) for v in f_slope(*vals, 0.0))
-    vs, _, d_sat = (float(v) for v in f_sat(*vals))
-    vu, _, d_uns = (float(v) for v in f_uns(*vals))
+    # an exhibit: the first of a few states (E2 = -3 or 3, yaw rates 0.4, -0.4, 0) where the
+    # limit raises V3_dot; which sign of E2 does so depends on the gains (with a large K1 the
+    # -K1 E1_dot term of eq. (24) outweighs -K2 E2)
+    for E2_target, x2 in ((-3.0, 0.4), (3.0, -0.4), (3.0, 0.4), (-3.0, -0.4), (-3.0, 0.0),
+                          (3.0, 0.0)):
+        vals = _state(unsat_cl, 13, E2_target=E2_target, x2=x2)
+        sl, E2v, nominal_b = (float(v) for v in f_slope(*vals, 0.0))
+        vs, _, d_sat = (float(v) for v in f_sat(*vals))
+        vu, _, d_uns = (float(v) for v in f_uns(*vals))
+        if vs > vu:
+            break
     active = params.params.saturated
     ok = abs(sl - E2v * nominal_b) < 1e-9 and (not active or vs > vu)
     return AttributionTerm(

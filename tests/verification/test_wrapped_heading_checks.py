@@ -28,3 +28,14 @@ def test_cancellation_and_closed_form_hold_on_the_chart() -> None:
 def test_attribution_is_established_on_a_wrapping_plant() -> None:
     terms = attribution(_design())
     assert all(t.established for t in terms), [(t.name, t.figure) for t in terms]
+
+
+def test_attribution_exhibits_hold_for_large_gains() -> None:
+    """A tuned design (K1 ~ 20, beta ~ 9) once failed the exhibits: E2 = beta/4 was past
+    where the boundary-layer term outweighs -K2 E2^2, and at E2 = -3 the -K1 E1_dot term
+    made the limit lower V3_dot; the exhibits now search a few states."""
+    from srwnn.symbolic.design import paper_design
+
+    d = paper_design(k1=19.6, k2=0.36, lambda1=0.73, lambda2=0.93, beta=9.3)
+    terms = attribution(d)
+    assert all(t.established for t in terms), [(t.name, t.figure) for t in terms]
