@@ -25,14 +25,16 @@ def test_dir_is_the_public_api():
         assert name in srwnn.__all__, name
 
 
-def test_star_import_loads_no_heavy_library():
+def test_star_import_loads_no_heavy_library(tmp_path):
     import subprocess
     import sys
 
     code = ("import sys\nfrom srwnn import *\n"
             "print([m for m in ('sympy', 'flint', 'matplotlib', 'control') if m in sys.modules])")
+    # outside the checkout: there ``python -c`` would find the front-door folder srwnn/
+    # before the installed package (whose subpackages live in other folders)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.strip()
+                         check=True, cwd=tmp_path).stdout.strip()
     assert out == "[]"
 
 
