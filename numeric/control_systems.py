@@ -30,7 +30,7 @@ from srwnn.numeric.state import state_layout, state_names
 from srwnn.symbolic.design import Design, as_design, is_recurrent
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import Scenario, paper_scenario
+from srwnn.symbolic.scenarios import Scenario, as_scenario
 
 #: Inputs of :func:`controller_nlsys`: measured heading and reference triple.
 CONTROLLER_INPUTS = ("psi", "r", "psi_d", "psi_d_dot", "psi_d_ddot")
@@ -43,18 +43,6 @@ SAMPLED_LOOP_OUTPUTS = ("psi", "r", "delta", "E1", "E2", "Omega_hat", "delta_u_h
 CLOSED_LOOP_OUTPUTS = SAMPLED_LOOP_OUTPUTS
 
 
-def _design_arg(design: object) -> Design:
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return as_design(design)
-
-
-def _scenario_arg(scenario: object) -> Scenario:
-    if scenario is None:
-        return paper_scenario()
-    if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
-    return scenario
 
 
 def controller_nlsys(design: Design | ControllerParams | None = None
@@ -76,7 +64,7 @@ def controller_nlsys(design: Design | ControllerParams | None = None
         :func:`srwnn.numeric.evaluate.controller_step`: a non-finite or wrong-length input
         raises ``ValueError``, a non-finite signal ``NonFiniteSignalError``.
     """
-    design = _design_arg(design)
+    design = as_design(design)
     sl = dataclasses.replace(state_layout(design), n_x=0).slices  # the controller's part
     recurrent = is_recurrent(design)
     net = design.network
@@ -133,8 +121,8 @@ def sampled_loop_nlsys(
         ``ValueError``, a non-finite signal of a sample or next state a
         :class:`srwnn.symbolic.errors.DivergenceError`, each naming the entry.
     """
-    design = _design_arg(design)
-    scenario = _scenario_arg(scenario)
+    design = as_design(design)
+    scenario = as_scenario(scenario)
     step = sampled_step_function(design, scenario)
     # The outputs need the heading and the log of the sample only, not its RK4 plant steps:
     # a Function of those alone (CasADi keeps only the nodes they depend on).
@@ -182,8 +170,8 @@ def sampled_loop_initial_state(
     The plant's ``x0`` with the scenario's heading (:func:`srwnn.numeric.state.start_state`),
     ``A0`` or the network's draw for ``seed``, zero memory and estimates.
     """
-    design = _design_arg(design)
-    return initial_state(design, _scenario_arg(scenario), seed, A0)[0]
+    design = as_design(design)
+    return initial_state(design, as_scenario(scenario), seed, A0)[0]
 
 
 def sampled_loop_response(
@@ -191,8 +179,8 @@ def sampled_loop_response(
     seed: int = 0, A0: object | None = None,
 ) -> control.TimeResponseData:
     """Run :func:`sampled_loop_nlsys` with ``control.input_output_response`` over the horizon."""
-    design = _design_arg(design)
-    scenario = _scenario_arg(scenario)
+    design = as_design(design)
+    scenario = as_scenario(scenario)
     sys = sampled_loop_nlsys(design, scenario)
     t = np.arange(scenario.n_samples(design.params.T)) * design.params.T
     x0 = sampled_loop_initial_state(design, scenario, seed, A0)
@@ -201,7 +189,7 @@ def sampled_loop_response(
 
 def state_size(design: Design | ControllerParams | None = None) -> int:
     """Number of states of :func:`sampled_loop_nlsys` for ``design``."""
-    return state_layout(_design_arg(design)).size
+    return state_layout(as_design(design)).size
 
 
 #: Old names (before the sampled loop was told apart from ``error_dynamics.closed_loop``).

@@ -19,7 +19,7 @@ from srwnn.numeric.state import start_state, state_layout, state_names
 from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import Scenario, paper_scenario
+from srwnn.symbolic.scenarios import Scenario, as_scenario
 
 BACKENDS = ("casadi", "c")
 
@@ -64,18 +64,6 @@ def check_memory(rows: int, n: int, runs: int) -> None:
             f"at most {MAX_TRAJECTORY_BYTES / 2**30:.0f} GiB are allowed")
 
 
-def _design_arg(design: object) -> Design:
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return as_design(design)
-
-
-def _scenario_arg(scenario: object) -> Scenario:
-    if scenario is None:
-        return paper_scenario()
-    if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
-    return scenario
 
 
 def _check_backend(backend: str) -> str:
@@ -283,8 +271,8 @@ def simulate(
         A signal became non-finite or exceeded :data:`DIVERGENCE_BOUND`; the error names the
         first offending signal and its time.
     """
-    design = _design_arg(design)
-    scenario = _scenario_arg(scenario)
+    design = as_design(design)
+    scenario = as_scenario(scenario)
     _check_backend(backend)
     z0, A = initial_state(design, scenario, seed, A0)
     used_seed = None if A0 is not None else int(seed)
@@ -354,9 +342,9 @@ def monte_carlo(
     """
     from tqdm import tqdm
 
-    design = _design_arg(design)
+    design = as_design(design)
     params = design.params
-    scenario = _scenario_arg(scenario)
+    scenario = as_scenario(scenario)
     _check_backend(backend)
     seed_arr = _seed_list(seeds)
     n = check_samples(scenario, params.T)

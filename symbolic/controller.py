@@ -124,13 +124,6 @@ def controller_graph(
     )
 
 
-def _design_arg(design: object) -> Design:
-    """``as_design`` for the public Function builders (a clear error for a wrong type)."""
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return as_design(design)
-
-
 def _inputs(g: ControllerGraph) -> tuple[list[ca.SX], list[str]]:
     s = g.symbols
     syms = [s.x, s.ref, s.A, s.mem, s.theta_u]
@@ -171,7 +164,7 @@ def controller_step_function(design: Design | ControllerParams | None = None) ->
         gradient mode the memory sensitivity ``dmem_dA`` is a sixth input and
         ``dmem_dA_next`` a fifth output.
     """
-    g = controller_graph(_design_arg(design))
+    g = controller_graph(as_design(design))
     return _function("srwnn_controller_step", g, {
         "delta": g.law.delta, "A_next": g.A_next, "mem_next": g.mem_next,
         "theta_u_next": g.theta_u_next})
@@ -189,7 +182,7 @@ def controller_rates_function(design: Design | ControllerParams | None = None
         discrete delay by construction; a continuous-time integrator feeds ``mem_next`` back
         at its own step. The recurrent mode adds ``dmem_dA`` / ``dmem_dA_next``.
     """
-    g = controller_graph(_design_arg(design))
+    g = controller_graph(as_design(design))
     return _function("srwnn_controller_rates", g, {
         "delta": g.law.delta, "A_dot": g.A_dot, "theta_u_dot": g.theta_u_dot,
         "mem_next": g.mem_next})

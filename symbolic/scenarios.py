@@ -182,3 +182,18 @@ def get_scenario(name: str, disturbance: bool | None = None) -> Scenario:
     if disturbance is None:
         return _FACTORIES[name]()
     return _FACTORIES[name](disturbance=bool(disturbance))
+
+
+def as_scenario(scenario: object) -> Scenario:
+    """``scenario``, or the paper scenario for ``None``.
+
+    Raises
+    ------
+    ValueError
+        For anything that is not a Scenario (a name is looked up with :func:`get_scenario`).
+    """
+    if scenario is None:
+        return paper_scenario()
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
+    return scenario
