@@ -8,6 +8,8 @@ One sample: the controller reads the plant's heading at ``t_n``, the rudder comm
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import casadi as ca
 
 from srwnn.numeric.integrators import rk4
@@ -155,13 +157,28 @@ def sampled_step_function(
     plant = design.plant if plant is None else as_plant_model(plant)
     graph = controller_graph(design) if graph is None else graph
     ctrl = controller_outputs_function(graph)
-    disturbance = active_disturbance(design, scenario)
     z = ca.SX.sym("z", state_layout(design).size)
     t = ca.SX.sym("t")
+    z_next, log = close_the_loop(
+        design, scenario, plant, z, t,
+        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest), strict=True)))
+    return ca.Function("srwnn_sample", [z, t], [z_next, log], ["z", "t"], ["z_next", "log"])
+
+
+def close_the_loop(design: Design, scenario: Scenario, plant: PlantModel, z: ca.SX,
+                   t: ca.SX, signals: Callable[[ca.SX, ca.SX, list[ca.SX]], dict[str, ca.SX]]
+                   ) -> tuple[ca.SX, ca.SX]:
+    """``(z_next, log)`` of one sample: the controller's ``signals`` at the plant's heading,
+    the plant integrated over ``[t, t + T]`` with the command held.
+
+    ``signals(heading, ref, [A, mem, theta_u(, dmem_dA)])`` returns the named outputs of
+    :func:`controller_outputs_function` (the compiled tuning kernel passes one whose gains are
+    inputs).
+    """
+    disturbance = active_disturbance(design, scenario)
     x, *rest = unpack_state(z, design)
-    y = plant.heading(x)
     ref = reference_triple(t, scenario.heading)
-    sig = dict(zip(ctrl.name_out(), ctrl(y, ref, *rest), strict=True))
+    sig = signals(plant.heading(x), ref, rest)
     delta = sig["delta"]
     d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
     x_next = rk4_hold(plant, x, delta, t, design.params.T, scenario.substeps, disturbance)
@@ -169,8 +186,7 @@ def sampled_step_function(
     if "dmem_dA_next" in sig:
         parts.append(sig["dmem_dA_next"])
     log = sample_log(t, ref, sig, plant_omega(design, plant, x, delta, t, d0), design)
-    return ca.Function("srwnn_sample", [z, t], [ca.vertcat(*parts), log], ["z", "t"],
-                       ["z_next", "log"])
+    return ca.vertcat(*parts), log
 
 
 def rollout_function(design: Design | object, scenario: Scenario, n_steps: int
@@ -188,7 +204,8 @@ def rollout_function(design: Design | object, scenario: Scenario, n_steps: int
 
 
 __all__ = [
-    "LOG_FIELDS", "StateLayout", "active_disturbance", "controller_outputs_function",
+    "LOG_FIELDS", "StateLayout", "active_disturbance", "close_the_loop",
+    "controller_outputs_function",
     "plant_omega", "plant_rate", "rk4_hold", "rollout_function", "sample_log",
     "sampled_step_function", "state_layout", "state_names", "unpack_state",
 ]

@@ -29,19 +29,11 @@ import numpy as np
 
 from srwnn.numeric.codegen import CODEGEN_OPTIONS, _silence_unused_parameters, cse_function
 from srwnn.numeric.compile import cache_dir, compile_cached
-from srwnn.numeric.rollout import (
-    LOG_FIELDS,
-    active_disturbance,
-    plant_omega,
-    rk4_hold,
-    sample_log,
-    unpack_state,
-)
+from srwnn.numeric.rollout import LOG_FIELDS, close_the_loop
 from srwnn.numeric.simulate import DIVERGENCE_BOUND
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_graph
-from srwnn.symbolic.design import Design, evaluate_disturbance
-from srwnn.symbolic.reference import reference_triple
+from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios import Scenario
 
 #: Name of the generated parametric sample function.
@@ -118,21 +110,12 @@ def parametric_sample_function(design: Design, scenario: Scenario,
         sig["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
     ctrl = ca.Function("tune_controller", [*ins, p], list(sig.values()),
                        [f"i{i}" for i in range(len(ins) + 1)], list(sig))
-    plant = design.plant
-    disturbance = active_disturbance(design, scenario)
     z = ca.SX.sym("z", state_layout(design).size)
     t = ca.SX.sym("t")
-    x, *rest = unpack_state(z, design)
-    ref = reference_triple(t, scenario.heading)
-    out = dict(zip(ctrl.name_out(), ctrl(plant.heading(x), ref, *rest, p), strict=True))
-    delta = out["delta"]
-    d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
-    x_next = rk4_hold(plant, x, delta, t, design.params.T, scenario.substeps, disturbance)
-    parts = [x_next, out["A_next"], out["mem_next"], out["theta_u_next"]]
-    if "dmem_dA_next" in out:
-        parts.append(out["dmem_dA_next"])
-    log = sample_log(t, ref, out, plant_omega(design, plant, x, delta, t, d0), design)
-    f = ca.Function(SAMPLE_NAME, [z, t, p], [ca.vertcat(*parts), log], ["z", "t", "p"],
+    z_next, log = close_the_loop(
+        design, scenario, design.plant, z, t,
+        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest, p), strict=True)))
+    f = ca.Function(SAMPLE_NAME, [z, t, p], [z_next, log], ["z", "t", "p"],
                     ["z_next", "log"])
     return cse_function(f)
 
