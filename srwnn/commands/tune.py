@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib.util
-import inspect
 import math
 import sys
 import time
@@ -160,10 +159,10 @@ def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object
     checked: list[float] = []
 
     def ok(design: object) -> bool:
-        # the proof machinery's bound on |E1| (a number, or a result with .bound); a design
-        # it cannot bound (None, inf) is rejected
-        res = ub.ultimate_bound(design)
-        value = getattr(res, "bound", res)
+        # the proved bound E1_max of verification/ultimate_bound.py at its stated assumptions;
+        # a design it cannot bound (no proof: E1_max None, or "proved" false) is rejected
+        res = ub.ultimate_bound(design.params)
+        value = res.get("E1_max") if res.get("proved") else None
         value = math.inf if value is None else float(value)
         checked.append(value)
         return value <= limit
@@ -175,10 +174,7 @@ def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object
 def _run_checks(design: object) -> list:
     from srwnn.verification.checks import run_checks
 
-    first = next(iter(inspect.signature(run_checks).parameters))
-    # the Design-taking registry is landing in parallel; until then it takes the params of
-    # the paper's plant, which is what a remus-yaw design is
-    return run_checks(design if first == "design" else design.params, quick=True)
+    return run_checks(design, quick=True)
 
 
 def _held_out_sets(design: object, train: list, held: list, names: tuple, seeds: list

@@ -97,25 +97,16 @@ def test_tune_is_listed(capsys):
     assert "tune" in capsys.readouterr().out
 
 
-def test_max_bound_rejects_through_the_proof_machinery(monkeypatch, capsys, tmp_path):
-    # a stand-in for the robust-law module (not in this build): its bound is what the
-    # command compares, here always above the limit, so nothing is feasible
-    import importlib.machinery
-    import sys
-    import types
-
-    import srwnn.verification as pkg
-
-    mod = types.ModuleType("srwnn.verification.ultimate_bound")
-    mod.__spec__ = importlib.machinery.ModuleSpec(mod.__name__, None)
-    mod.ultimate_bound = lambda design: 2.0 + design.params.k1
-    monkeypatch.setitem(sys.modules, mod.__name__, mod)
-    monkeypatch.setattr(pkg, "ultimate_bound", mod, raising=False)
-    rc = main([*TINY, "--max-bound", "1.0", "--json", "--out", str(tmp_path)])
+def test_max_bound_rejects_through_the_proof_machinery(capsys, tmp_path):
+    """The paper's laws (modification none) have no proved ultimate bound (verification/
+    ultimate_bound.py): every candidate is infeasible under --max-bound, however loose."""
+    rc = main([*TINY, "--max-bound", "1e9", "--json", "--out", str(tmp_path)])
     out = json.loads(capsys.readouterr().out)
     assert rc == 1 and out["status"] == "failed verification"
     assert out["max_bound"]["status"] == "checked"
-    assert out["max_bound"]["bounds_checked"] and min(out["max_bound"]["bounds_checked"]) > 1
+    # no bound: inf, written as null in strict JSON
+    assert out["max_bound"]["bounds_checked"]
+    assert all(v is None for v in out["max_bound"]["bounds_checked"])
     assert not out["feasibility"]["feasible_found"]
     assert (tmp_path / "rejected-design.toml").exists()
     assert not (tmp_path / "design.toml").exists()
