@@ -85,8 +85,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--long-horizon", type=float, default=600.0, metavar="S",
                         help="horizon of the boundedness check (default 600 s)")
     parser.add_argument("--max-bound", type=float, default=None, metavar="X",
-                        help="require the proved ultimate bound on |E1| below X (needs the "
-                        "robust-law machinery)")
+                        help="require the proved ultimate bound E1_max on |E1| below X "
+                        "(verification/ultimate_bound.py; proved for --modification sigma "
+                        "and projection only, so other designs are infeasible)")
     parser.add_argument("--out", type=Path, default=None, help="folder for the design file")
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
