@@ -59,9 +59,8 @@ def plant_omega(design: Design, plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca
 
     The actual ``r_dot`` is the chain rule of ``heading(x)[1]`` along the plant, by AD.
     """
-    r = plant.heading(x)[1]
-    r_dot = ca.mtimes(ca.jacobian(r, x), plant_rate(plant, x, delta, t, d))
     y = plant.heading(x)
+    r_dot = ca.mtimes(ca.jacobian(y[1], x), plant_rate(plant, x, delta, t, d))
     return r_dot - plant.nominal_F(y) - plant.nominal_B(y) * delta
 
 

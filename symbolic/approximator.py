@@ -61,8 +61,8 @@ class Approximator:
             raise ValueError(f"inputs must be callable, got {self.inputs!r}")
         probe = self.inputs(ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3))
         if ca.SX(probe).numel() != n_x:
-            raise ValueError(f"inputs must give the network's {n_x} inputs, got "
-                             f"{ca.SX(probe).numel()}")
+            raise ValueError(f"inputs must give the network's {n_x} inputs (approximator "
+                             f"input x), got {ca.SX(probe).numel()}")
 
     @property
     def n_inputs(self) -> int:

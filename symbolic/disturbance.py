@@ -12,6 +12,8 @@ from collections.abc import Callable
 
 import casadi as ca
 
+from srwnn.symbolic.plant import PAPER_DISTURBANCE_OMEGA
+
 
 class PaperDisturbance:
     """The paper's yaw disturbance ``d_r = r sin(5 t)`` (Section IV), on any plant.
@@ -21,7 +23,7 @@ class PaperDisturbance:
     paper rollout 20 % faster than calling ``sin`` per stage.
     """
 
-    omega: float = 5.0
+    omega: float = PAPER_DISTURBANCE_OMEGA
 
     def __call__(self, t: object, x: object, heading: ca.Function | None = None) -> object:
         r = x[1] if heading is None else heading(x)[1]

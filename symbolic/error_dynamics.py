@@ -170,41 +170,11 @@ def _resolve_gains(params: ControllerParams | Design, gains: Mapping[str, object
     return out
 
 
-def approximator_layout_sizes(approximator: ca.Function) -> tuple[int, int, int]:
-    """Check the ``(x, mem, A) -> (y, mem_next, dy_dA)`` signature; return the sizes.
-
-    Returns
-    -------
-    n_x, n_mem, n_A : int
-
-    Raises
-    ------
-    ValueError
-        If the Function does not have that signature, or ``x`` is not the 2-vector (psi, r).
-    """
-    if approximator.n_in() != 3 or approximator.n_out() != 3:
-        raise ValueError(
-            "approximator must map (x, mem, A) -> (y, mem_next, dy_dA), got "
-            f"{approximator.n_in()} inputs and {approximator.n_out()} outputs"
-        )
-    n_x, n_mem, n_A = (approximator.numel_in(i) for i in range(3))
-    if n_x != N_INPUTS:
-        raise ValueError(f"approximator input x must have {N_INPUTS} entries, got {n_x}")
-    if approximator.numel_out(0) != 1:
-        raise ValueError(f"approximator output y must be scalar, got {approximator.numel_out(0)}")
-    if approximator.numel_out(2) != n_A:
-        raise ValueError(
-            f"approximator output dy_dA must have {n_A} entries, got {approximator.numel_out(2)}"
-        )
-    return n_x, n_mem, n_A
-
-
 def _with_approximator(design: Design, approximator: object) -> Design:
     """Fold an ``approximator`` argument (a Function or an Approximator) into the design."""
     if approximator is None:
         return design
-    if isinstance(approximator, ca.Function):
-        approximator_layout_sizes(approximator)
+    if isinstance(approximator, ca.Function):  # Approximator validates the signature
         approximator = Approximator(approximator, name=approximator.name())
     return design.replace(approximator=approximator)
 

@@ -136,8 +136,11 @@ class PlantModel:
         """Length ``n`` of the plant state."""
         return self.rhs.numel_in(0)
 
-    def disturbance_gain(self) -> np.ndarray:
+    @functools.cached_property
+    def _disturbance_column(self) -> np.ndarray:
         """The column ``g`` with which a yaw-acceleration disturbance enters ``x_dot``.
+
+        Derived once per plant (cached): the rollouts ask for it at every RK4 stage.
 
         Raises
         ------
@@ -155,6 +158,16 @@ class PlantModel:
                 "not one entry of the state"
             )
         return g
+
+    def disturbance_gain(self) -> np.ndarray:
+        """The column ``g`` with which a yaw-acceleration disturbance enters ``x_dot``.
+
+        Raises
+        ------
+        ValueError
+            If none was given and ``heading``'s yaw rate is not one entry of ``x``.
+        """
+        return self._disturbance_column.copy()
 
     def initial_state(self, psi0: float | None = None, r0: float | None = None) -> np.ndarray:
         """``x0`` with a scenario's initial heading and yaw rate written where they sit."""
