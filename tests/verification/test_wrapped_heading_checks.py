@@ -39,3 +39,13 @@ def test_attribution_exhibits_hold_for_large_gains() -> None:
     d = paper_design(k1=19.6, k2=0.36, lambda1=0.73, lambda2=0.93, beta=9.3)
     terms = attribution(d)
     assert all(t.established for t in terms), [(t.name, t.figure) for t in terms]
+
+
+def test_a_wrong_law_still_fails_on_the_chart() -> None:
+    """The chart does not make the proof lenient: a flipped eq. (25) on the wrapping plant
+    leaves every A_tilde term."""
+    from srwnn.verification.proofs import adaptation_hooks
+
+    flipped = adaptation_hooks()["flipped_sign"]
+    r = cancellation_check(_design().replace(beta=0.0), adaptation=flipped)
+    assert not r.passed and r.value == 9, r.detail
