@@ -4,7 +4,7 @@ Usage: python benchmarks/bench_6dof.py [--quick] [--scenario NAME] [--plants P1,
 
 Issue 10 item 6: the 6-DOF REMUS 100 rollout (Table 1 design, N_w = 1, rudder 15 deg, T = 0.1 s,
 10 RK4 substeps) should run >= 4000x real time on one core and >= 100x CasADi's VM. Prints a
-JSON list, one object per plant (srwnn.numeric.plant_bench.rollout_speed for the keys).
+JSON list, one object per plant (srwnn.numeric.bench.plants.rollout_speed for the keys).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from srwnn.numeric.plant_bench import bench_plants
+from srwnn.numeric.bench.plants import bench_plants
 
 
 def main() -> int:

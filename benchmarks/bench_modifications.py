@@ -12,8 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from srwnn.numeric.bench.modifications import modification_step_ratios
 from srwnn.numeric.files import json_text
-from srwnn.numeric.robust_bench import modification_step_ratios
 
 
 def main() -> int:
@@ -25,7 +25,7 @@ def main() -> int:
     args = ap.parse_args()
     out: dict[str, object] = {"step": modification_step_ratios()}
     if args.drift:
-        from srwnn.verification.drift import drift_study
+        from srwnn.verification.trajectory.drift import drift_study
 
         study = drift_study(horizon=args.horizon, seeds=args.seeds, progress=True)
         out["drift"] = {m: {k: v for k, v in d.items() if k != "run"} for m, d in study.items()}

@@ -3,7 +3,7 @@
 Usage: python benchmarks/bench_rollout.py [--quick] [--monte-carlo N]
 
 Keys: rollout_s (600 samples, 10 RK4 substeps each), python_control_s
-(control.input_output_response on srwnn.numeric.control_systems.sampled_loop_nlsys),
+(control.input_output_response on srwnn.numeric.simulate.control_systems.sampled_loop_nlsys),
 monte_carlo_s for monte_carlo_n rollouts on monte_carlo_threads (2) threads, ratios,
 targets.
 """
@@ -14,7 +14,7 @@ import argparse
 import json
 import sys
 
-from srwnn.numeric.benchmarking import run_benchmarks
+from srwnn.numeric.bench.measure import run_benchmarks
 
 
 def main() -> int:

@@ -13,7 +13,7 @@ import argparse
 import json
 import sys
 
-from srwnn.numeric.benchmarking import WAVELETS, run_benchmarks
+from srwnn.numeric.bench.measure import WAVELETS, run_benchmarks
 
 KEYS = ("step_ns", "floor_ns", "casadi_call_ns", "casadi_buffer_ns", "compile_s", "codegen_s",
         "step_exponent", "step_exponent_large", "floor_rel_error")

@@ -6,8 +6,8 @@ usage: python benchmarks/bench_tune.py [--quick]
 
 import sys
 
-from srwnn.numeric.distributed import tune_benchmark
 from srwnn.numeric.files import json_text
+from srwnn.numeric.tuning.distributed import tune_benchmark
 
 
 def main() -> int:

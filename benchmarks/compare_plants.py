@@ -4,8 +4,8 @@ SRWNN with each network input map. Tables on stderr, one JSON object on stdout.
     python benchmarks/compare_plants.py [--plants remus-yaw,sway-yaw,6dof]
         [--scenarios paper,zigzag,...] [--seeds 20] [--out DIR]
 
-Defaults: every plant of srwnn.symbolic.plant_library.PLANTS, every scenario of
-srwnn.symbolic.scenarios.SCENARIOS and of srwnn.symbolic.compare_scenarios, 20 seeds.
+Defaults: every plant of srwnn.symbolic.plants.library.PLANTS, every scenario of
+srwnn.symbolic.scenarios.catalog.SCENARIOS and of srwnn.symbolic.scenarios.compare, 20 seeds.
 A plant/scenario pair that cannot be built is reported in "skipped" with the reason.
 """
 
@@ -16,12 +16,12 @@ import sys
 import time
 from pathlib import Path
 
-from srwnn.numeric.compare import compare_rows, input_map_rows
-from srwnn.numeric.compare_report import format_input_map_table, format_table
+from srwnn.numeric.compare.report import format_input_map_table, format_table
+from srwnn.numeric.compare.tables import compare_rows, input_map_rows
 from srwnn.numeric.files import json_text, write_json
-from srwnn.symbolic.compare_scenarios import COMPARE_SCENARIOS
-from srwnn.symbolic.plant_library import PLANTS
-from srwnn.symbolic.scenarios import SCENARIOS
+from srwnn.symbolic.plants.library import PLANTS
+from srwnn.symbolic.scenarios.catalog import SCENARIOS
+from srwnn.symbolic.scenarios.compare import COMPARE_SCENARIOS
 
 
 def main() -> int:

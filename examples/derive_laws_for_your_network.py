@@ -24,7 +24,7 @@ laws = srwnn.derive_adaptation_laws(params, approximator=rbf)
 # Read the laws as sympy expressions (exact translation of the CasADi graph).
 import sympy as sp  # noqa: E402
 
-from srwnn.verification.sympy_bridge import function_to_sympy  # noqa: E402
+from srwnn.verification.proofs.sympy_bridge import function_to_sympy  # noqa: E402
 
 a_dot_sym, th_dot_sym = function_to_sympy(laws.function())
 print("A_hat_dot       =", [sp.simplify(e) for e in a_dot_sym])

@@ -11,8 +11,11 @@ Run: python examples/lyapunov_property_test.py      (or collect it with pytest)
 from hypothesis import given, settings
 
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification import controller_params, seeds
-from srwnn.verification.trajectory import check_continuous_decrease, flipped_adaptation_graph
+from srwnn.verification.trajectory.lyapunov import (
+    check_continuous_decrease,
+    flipped_adaptation_graph,
+)
+from srwnn.verification.trajectory.strategies import controller_params, seeds
 
 
 @settings(max_examples=10, deadline=None, database=None)

@@ -31,9 +31,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.design import Approximator, Design, PlantModel
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import Scenario
+from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: Nomoto time constant T_n (s), gain K (1/s) and the unknown quadratic damping alpha_q (s).
 T_N, K_GAIN, ALPHA_Q = 2.0, 1.0, 3.0
@@ -104,8 +106,8 @@ def ship_scenario(horizon: float = 60.0) -> Scenario:
 
 
 def main(out_dir: Path) -> int:
-    from srwnn.numeric.codegen import generate_c_package
-    from srwnn.numeric.simulate import simulate
+    from srwnn.numeric.codegen.package import generate_c_package
+    from srwnn.numeric.simulate.run import simulate
     from srwnn.symbolic.law_derivation import derive_adaptation_laws
     from srwnn.verification.checks import run_checks
 

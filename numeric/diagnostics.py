@@ -2,7 +2,8 @@
 
 The ideal-controller floor against the sampling period, the rudder authority against the
 cross-flow drag along the reference, the Monte Carlo band that counts diverged seeds, and
-the sensitivity sweep over lambda1, the rudder limit and the plant split. ``srwnn/report.py``
+the sensitivity sweep over lambda1, the rudder limit and the plant split.
+``srwnn/reproduction/report.py``
 renders what these return and computes nothing itself.
 """
 
@@ -14,11 +15,12 @@ from dataclasses import replace
 
 import numpy as np
 
-from srwnn.numeric.results import MonteCarloResult, percentile_band
-from srwnn.numeric.simulate import monte_carlo, simulate
-from srwnn.symbolic.design import Design, as_design, remus_yaw_plant
+from srwnn.numeric.simulate.results import MonteCarloResult, percentile_band
+from srwnn.numeric.simulate.run import monte_carlo, simulate
+from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.params import PLANT_SPLITS, ControllerParams
-from srwnn.symbolic.scenarios import Scenario, paper_scenario
+from srwnn.symbolic.plants.model import remus_yaw_plant
+from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 #: Table 1 of the paper.
 PAPER_TABLE1 = {"with": 0.0071, "without": 0.0079, "n_wavelets": 1, "T": 0.1, "beta": 0.7}
@@ -82,8 +84,8 @@ def rudder_authority(design: Design | ControllerParams,
         actual plant's ``r|r|`` coefficient), ``drag_at_peak`` (``|f_quadratic|
         peak_ref_rate^2``, rad/s^2) and ``rudder_authority`` (``B delta_max``, rad/s^2).
     """
-    from srwnn.symbolic.plant import split_plant
-    from srwnn.symbolic.reference import reference_function
+    from srwnn.symbolic.plants.remus_yaw import split_plant
+    from srwnn.symbolic.scenarios.reference import reference_function
 
     params = as_design(design).params
     t = np.arange(scenario.n_samples(params.T)) * params.T

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from srwnn.symbolic.wavelet_network import D_MIN, ParameterLayout, draw_initial_weights
+from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, draw_initial_weights
 
 
 def initial_weights(
@@ -12,7 +12,7 @@ def initial_weights(
 ) -> np.ndarray:
     """Draw an initial SRWNN parameter vector ``A`` (eq. 9 order).
 
-    See :func:`srwnn.symbolic.wavelet_network.draw_initial_weights`: ``a``, ``m``, ``w``
+    See :func:`srwnn.symbolic.networks.wavelet.draw_initial_weights`: ``a``, ``m``, ``w``
     uniform in [-1, 1], ``d`` uniform in [d_min, 1], ``theta`` 0.
     """
     return draw_initial_weights(layout, rng, d_min)

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.design import N_THETA_U, Design, as_design, is_recurrent
+from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.plants.model import N_THETA_U
 
 
 @dataclass(frozen=True)

@@ -21,10 +21,10 @@ from importlib.metadata import PackageNotFoundError, version
 from srwnn.numeric.initial import initial_weights
 from srwnn.symbolic.controller import controller_rates_function, controller_step_function
 from srwnn.symbolic.errors import CompilationError, DivergenceError, SrwnnError
+from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import Plant, YawModel, remus_yaw_model, split_plant
-from srwnn.symbolic.scenarios import Scenario, get_scenario, paper_scenario
-from srwnn.symbolic.wavelet_network import ParameterLayout, srwnn_function
+from srwnn.symbolic.plants.remus_yaw import Plant, YawModel, remus_yaw_model, split_plant
+from srwnn.symbolic.scenarios.catalog import Scenario, get_scenario, paper_scenario
 
 try:
     __version__ = version("srwnn")
@@ -35,46 +35,46 @@ except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
 _LAZY = {
     # the design as one object (issue 8)
     "Design": "srwnn.symbolic.design",
-    "PlantModel": "srwnn.symbolic.design",
-    "Approximator": "srwnn.symbolic.design",
+    "PlantModel": "srwnn.symbolic.plants.model",
+    "Approximator": "srwnn.symbolic.networks.approximator",
     "paper_design": "srwnn.symbolic.design",
     "as_design": "srwnn.symbolic.design",
-    "remus_yaw_plant": "srwnn.symbolic.design",
-    "get_plant": "srwnn.symbolic.plant_library",
+    "remus_yaw_plant": "srwnn.symbolic.plants.model",
+    "get_plant": "srwnn.symbolic.plants.library",
     "state_layout": "srwnn.numeric.state",
     # derive and verify (issue 3)
-    "vdot3_function": "srwnn.symbolic.error_dynamics",
-    "vdot3_bound_function": "srwnn.symbolic.error_dynamics",
-    "closed_loop": "srwnn.symbolic.error_dynamics",
+    "vdot3_function": "srwnn.symbolic.laws.error_dynamics",
+    "vdot3_bound_function": "srwnn.symbolic.laws.error_dynamics",
+    "closed_loop": "srwnn.symbolic.laws.error_dynamics",
     "derive_adaptation_laws": "srwnn.symbolic.law_derivation",
     "CheckResult": "srwnn.verification.checks",
     # simulate and reproduce (issue 4)
-    "simulate": "srwnn.numeric.simulate",
-    "monte_carlo": "srwnn.numeric.simulate",
-    "SimulationResult": "srwnn.numeric.simulate",
-    "MonteCarloResult": "srwnn.numeric.simulate",
-    "teacher_plant": "srwnn.symbolic.teacher",
-    "TeacherPlant": "srwnn.symbolic.teacher",
+    "simulate": "srwnn.numeric.simulate.run",
+    "monte_carlo": "srwnn.numeric.simulate.run",
+    "SimulationResult": "srwnn.numeric.simulate.results",
+    "MonteCarloResult": "srwnn.numeric.simulate.results",
+    "teacher_plant": "srwnn.symbolic.plants.matched",
+    "TeacherPlant": "srwnn.symbolic.plants.matched",
     "reproduce": "srwnn.commands.reproduce",
     # the generated C controller (issue 5)
-    "generate_c_package": "srwnn.numeric.codegen",
-    "build_controller": "srwnn.numeric.compiled",
-    "compiled_rollout": "srwnn.numeric.compiled",
-    "compiled_rollout_batch": "srwnn.numeric.compiled",
+    "generate_c_package": "srwnn.numeric.codegen.package",
+    "build_controller": "srwnn.numeric.codegen.load",
+    "compiled_rollout": "srwnn.numeric.codegen.load",
+    "compiled_rollout_batch": "srwnn.numeric.codegen.load",
     # the plant library (issue 10)
-    "sway_yaw_plant": "srwnn.symbolic.sway_yaw",
-    "remus_6dof_plant": "srwnn.symbolic.remus6dof",
-    "plant_report": "srwnn.verification.plant_checks",
+    "sway_yaw_plant": "srwnn.symbolic.plants.sway_yaw",
+    "remus_6dof_plant": "srwnn.symbolic.plants.remus6dof",
+    "plant_report": "srwnn.verification.plants.checks",
 }
 
 
 #: Public functions whose modules import sympy/flint/matplotlib/control: forwarded on call.
 _FORWARDED = {
     "run_checks": "srwnn.verification.checks",
-    "theorem1_verdict": "srwnn.verification.proofs",
-    "certify_region": "srwnn.verification.certificate",
-    "controller_nlsys": "srwnn.numeric.control_systems",
-    "closed_loop_nlsys": "srwnn.numeric.control_systems",
+    "theorem1_verdict": "srwnn.verification.proofs.theorem1",
+    "certify_region": "srwnn.verification.certificates.region",
+    "controller_nlsys": "srwnn.numeric.simulate.control_systems",
+    "closed_loop_nlsys": "srwnn.numeric.simulate.control_systems",
 }
 
 #: Lazy names left out of ``__all__``: resolving them imports sympy (their module does).

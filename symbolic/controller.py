@@ -6,11 +6,12 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.adaptation import design_adaptation, sampled_update
-from srwnn.symbolic.control_law import ControlLaw, backstepping_law
-from srwnn.symbolic.design import N_HEADING, N_THETA_U, Design, as_design, is_recurrent
+from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.laws.adaptation import design_adaptation, sampled_update
+from srwnn.symbolic.laws.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.networks.wavelet import ParameterLayout, recurrent_sensitivity
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.wavelet_network import ParameterLayout, recurrent_sensitivity
+from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 
 #: Number of measured signals of the yaw controller: x = (x1, x2) = (psi, r), Section III.
 N_INPUTS = N_HEADING

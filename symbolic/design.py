@@ -15,16 +15,16 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
-from srwnn.symbolic.approximator import Approximator, heading_inputs, srwnn_approximator
-from srwnn.symbolic.disturbance import (
+from srwnn.symbolic.laws.lyapunov import v3
+from srwnn.symbolic.networks.approximator import Approximator, heading_inputs, srwnn_approximator
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plants.disturbance import (
     PAPER_DISTURBANCE,
     PaperDisturbance,
     disturbance_stages,
     evaluate_disturbance,
 )
-from srwnn.symbolic.lyapunov import v3
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant_model import (
+from srwnn.symbolic.plants.model import (
     N_HEADING,
     N_THETA_U,
     PlantModel,

@@ -1,7 +1,7 @@
 """Derive adaptation laws from a Lyapunov candidate and any approximator (issue 3, item 4).
 
 With the weight rates ``A_hat_dot`` and ``theta_u_hat_dot`` left as unknown symbols, V3_dot
-along the closed loop (:func:`srwnn.symbolic.error_dynamics.closed_loop`) is affine in them.
+along the closed loop (:func:`srwnn.symbolic.laws.error_dynamics.closed_loop`) is affine in them.
 Assumption 4 (``|alpha| <= delta_u = theta_u*^T Lambda_u``, eq. 23) is applied by its worst
 case: V3_dot is affine in alpha, so over the admissible alphas
 
@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import casadi as ca
 
 from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.error_dynamics import ClosedLoop, LyapunovCandidate, closed_loop
 from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.laws.error_dynamics import ClosedLoop, LyapunovCandidate, closed_loop
 from srwnn.symbolic.params import ControllerParams
 
 

@@ -16,7 +16,7 @@ import numpy as np
 GRADIENT_MODES = ("truncated", "recurrent")
 PLANT_SPLITS = ("linear", "exact", "zero")
 
-#: Robust modifications of the adaptation laws (issue 9; symbolic/modification.py): the
+#: Robust modifications of the adaptation laws (issue 9; symbolic/laws/modifications.py): the
 #: paper's laws ("none"), sigma- and e-modification, smooth projection, continuous dead zone.
 MODIFICATIONS = ("none", "sigma", "e", "projection", "deadzone")
 
@@ -117,9 +117,9 @@ class ControllerParams:
         learning).
     plant_split : {"linear", "exact", "zero"}
         Which part of the yaw dynamics the controller knows as F_bar, B_bar; see
-        :func:`srwnn.symbolic.plant.split_plant`.
+        :func:`srwnn.symbolic.plants.remus_yaw.split_plant`.
     modification : {"none", "sigma", "e", "projection", "deadzone"}
-        Robust term added to the laws solved from V3 (:mod:`srwnn.symbolic.modification`);
+        Robust term added to the laws solved from V3 (:mod:`srwnn.symbolic.laws.modifications`);
         ``"none"`` is the paper's eqs. (25)-(26).
     sigma1, sigma2 : float
         Leakage gains of the sigma- and e-modification on A_hat and theta_u_hat, >= 0. The

@@ -110,7 +110,7 @@ class Check:
 
 def on_paper_plant(design: Design) -> bool:
     """The paper's SRWNN on the REMUS yaw plant of ``params.plant_split``."""
-    from srwnn.verification.matched import on_paper_plant as on_paper
+    from srwnn.verification.trajectory.matched import on_paper_plant as on_paper
 
     return on_paper(design)
 
@@ -124,7 +124,7 @@ def _user_network(design: Design) -> bool:
 
 
 def _matched(design: Design) -> bool:
-    """The matched teacher case of :mod:`srwnn.verification.trajectory` can be built: the
+    """The matched teacher case of :mod:`srwnn.verification.trajectory.lyapunov` can be built: the
     truncated gradient (no memory sensitivity carried), and teacher weights A* (the paper's
     SRWNN teacher, or a draw of the network's ``init``)."""
     from srwnn.symbolic.design import is_recurrent
@@ -168,11 +168,11 @@ def _registry() -> list[Check]:
 
 
 def _ultimate_bound_results(design: Design, quick: bool) -> list[CheckResult]:
-    """The proof steps and verdict of :mod:`srwnn.verification.ultimate_bound`."""
-    from srwnn.verification.ultimate_bound import ultimate_bound_checks
+    """The proof steps and verdict of :mod:`srwnn.verification.proofs.ultimate_bound`."""
+    from srwnn.verification.proofs.ultimate_bound import ultimate_bound_checks
 
     return [CheckResult(c.name, bool(c.passed), c.figure, c.detail,
-                        "srwnn.verification.ultimate_bound.ultimate_bound_checks")
+                        "srwnn.verification.proofs.ultimate_bound.ultimate_bound_checks")
             for c in ultimate_bound_checks(design, quick=quick)]
 
 

@@ -13,10 +13,10 @@ import numpy as np
 import sympy as sp
 
 from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.error_dynamics import symbolic_gains
 from srwnn.symbolic.law_derivation import derive_adaptation_laws
+from srwnn.symbolic.laws.error_dynamics import symbolic_gains
 from srwnn.verification.checks import CheckResult
-from srwnn.verification.proofs import (
+from srwnn.verification.proofs.theorem1 import (
     PROOF_GRADIENTS,
     PROOF_WAVELETS,
     ProofResult,
@@ -144,7 +144,7 @@ def _oracle(r: object, source: str) -> CheckResult:
 
 def srwnn_oracles(design: Design, quick: bool) -> list[CheckResult]:
     """The SRWNN against sympy (values, memory, gradients, a rollout) and FD."""
-    from srwnn.verification.gradient_oracles import (
+    from srwnn.verification.oracles.gradient import (
         finite_difference_oracle,
         sympy_gradient_oracle,
     )
@@ -162,7 +162,7 @@ def srwnn_oracles(design: Design, quick: bool) -> list[CheckResult]:
 
 def network_oracle(design: Design, quick: bool) -> list[CheckResult]:
     """A user network's ``dy_dA`` against central differences of its ``y``."""
-    from srwnn.verification.gradient_oracles import network_gradient_oracle
+    from srwnn.verification.oracles.gradient import network_gradient_oracle
 
     r = network_gradient_oracle(design.network, n_points=2 if quick else 4)
     return [_oracle(r, f"{_P}.gradient_oracles:network_gradient_oracle")]
@@ -227,7 +227,7 @@ def sampled_update_results(design: Design, quick: bool) -> list[CheckResult]:
 
 def certificate_results(design: Design, quick: bool) -> list[CheckResult]:
     """Interval certificates of the V3_dot bound (gains of the design)."""
-    from srwnn.verification.certificate import DEFAULT_BOX, certify_region
+    from srwnn.verification.certificates.region import DEFAULT_BOX, certify_region
 
     params = design.params
     src = f"{_P}.certificate:certify_region"
@@ -267,7 +267,7 @@ def certificate_results(design: Design, quick: bool) -> list[CheckResult]:
 
 def attribution_result(design: Design, quick: bool) -> list[CheckResult]:
     """Every way a real run makes V3_dot positive, with its derived evidence."""
-    from srwnn.verification.attribution import attribution
+    from srwnn.verification.proofs.attribution import attribution
 
     terms = attribution(design)
     n_active = sum(t.active for t in terms)
@@ -306,8 +306,9 @@ def _trajectory_result(check: object, fn: str) -> CheckResult:
 
 
 def trajectory_results(design: Design, quick: bool) -> list[CheckResult]:
-    """Cases (a) and (c) of :mod:`srwnn.verification.trajectory` (``quick``: 5 s for a)."""
-    from srwnn.verification import trajectory as tr
+    """Cases (a) and (c) of :mod:`srwnn.verification.trajectory.lyapunov` (``quick``: 5 s for
+    a)."""
+    from srwnn.verification.trajectory import lyapunov as tr
 
     horizon = 5.0 if quick else 20.0
     return [_trajectory_result(tr.check_continuous_decrease(design, horizon=horizon),
@@ -317,8 +318,8 @@ def trajectory_results(design: Design, quick: bool) -> list[CheckResult]:
 
 
 def boundary_layer_result(design: Design, quick: bool) -> list[CheckResult]:
-    """Case (b) of :mod:`srwnn.verification.trajectory` (beta > 0; ``quick``: 5 s)."""
-    from srwnn.verification import trajectory as tr
+    """Case (b) of :mod:`srwnn.verification.trajectory.lyapunov` (beta > 0; ``quick``: 5 s)."""
+    from srwnn.verification.trajectory import lyapunov as tr
 
     c = tr.check_boundary_layer_bound(design, horizon=5.0 if quick else 20.0)
     return [_trajectory_result(c, "check_boundary_layer_bound")]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from srwnn.commands._design import add_design_arguments, check_period, design_from_args
+from srwnn.options import add_design_arguments, check_period, design_from_args
 
 HELP = "benchmark the compiled controller"
 DESCRIPTION = """\
@@ -95,18 +95,18 @@ def run_sections(sections: list[str], design: object, quick: bool,
     """The extra sections' figures, keyed by section name."""
     out: dict[str, object] = {}
     if "modifications" in sections:
-        from srwnn.numeric.robust_bench import modification_step_ratios
+        from srwnn.numeric.bench.modifications import modification_step_ratios
 
         say("robust modifications: step time against none")
         out["modifications"] = modification_step_ratios(
             design.params, rounds=5 if quick else 15, n_iter=20_000 if quick else 200_000)
     if "plants" in sections:
-        from srwnn.numeric.plant_bench import bench_plants
+        from srwnn.numeric.bench.plants import bench_plants
 
         say("plants: 200 s zigzag rollouts, compiled and in the VM")
         out["plants"] = bench_plants(repeats=3 if quick else 5)
     if "tune" in sections:
-        from srwnn.numeric.distributed import tune_benchmark
+        from srwnn.numeric.tuning.distributed import tune_benchmark
 
         say("tune: Dask evaluation (two LocalClusters)")
         out["tune"] = tune_benchmark(quick=quick)
@@ -116,10 +116,10 @@ def run_sections(sections: list[str], design: object, quick: bool,
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks; print JSON or a table."""
     from srwnn.cli import CLIError
-    from srwnn.numeric.benchmarking import FLOOR_RTOL, WAVELETS, run_benchmarks
+    from srwnn.numeric.bench.measure import FLOOR_RTOL, WAVELETS, run_benchmarks
     from srwnn.numeric.diagnostics import is_remus_plant
     from srwnn.numeric.files import json_text
-    from srwnn.symbolic.design import PAPER_DISTURBANCE
+    from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 
     wavelets = args.wavelets or ([1, 2, 4] if args.quick else list(WAVELETS))
     repeats = args.repeats if args.repeats is not None else (3 if args.quick else 5)

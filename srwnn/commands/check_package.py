@@ -36,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Check the package; print what held and what did not."""
-    from srwnn.verification.package import check_package
+    from srwnn.verification.certificates.package import check_package
 
     rep = check_package(args.directory)
     if args.json:

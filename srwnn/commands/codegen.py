@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from srwnn.commands._design import add_design_arguments, check_period, design_from_args
+from srwnn.options import add_design_arguments, check_period, design_from_args
 
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
@@ -65,15 +65,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Generate the package; print what was written."""
-    from srwnn.numeric.codegen import generate_c_package
-    from srwnn.symbolic.scenarios import paper_scenario
+    from srwnn.numeric.codegen.package import generate_c_package
+    from srwnn.symbolic.scenarios.catalog import paper_scenario
 
     design = design_from_args(args)
     check_period(design)
     scenario = paper_scenario(not args.no_disturbance)
     cert = None
     if not args.no_certificate:
-        from srwnn.verification.package import certificate
+        from srwnn.verification.certificates.package import certificate
 
         cert = certificate(design, args.precision, scenario)
     pkg = generate_c_package(

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from srwnn.commands._design import add_design_arguments, params_from_args
+from srwnn.options import add_design_arguments, params_from_args
 
 HELP = "compare the SRWNN design with five baselines (PID, ISMC, no network, WNN, RBF)"
 DESCRIPTION = """\
@@ -72,16 +72,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the comparison and report it."""
-    from srwnn.numeric.compare import compare_rows, input_map_rows, winner
-    from srwnn.numeric.compare_report import (
+    from srwnn.numeric.compare.report import (
         format_input_map_table,
         format_table,
         write_figure,
     )
+    from srwnn.numeric.compare.tables import compare_rows, input_map_rows, winner
     from srwnn.numeric.files import json_text, refuse_overwrite, write_json
-    from srwnn.symbolic.compare_scenarios import find_scenario
-    from srwnn.symbolic.input_maps import get_input_map
-    from srwnn.symbolic.plant_library import get_plant
+    from srwnn.symbolic.networks.inputs import get_input_map
+    from srwnn.symbolic.plants.library import get_plant
+    from srwnn.symbolic.scenarios.compare import find_scenario
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")

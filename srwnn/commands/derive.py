@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from srwnn.commands._design import add_design_arguments, design_from_args
+from srwnn.options import add_design_arguments, design_from_args
 
 HELP = "derive dOmega_hat/dA_hat, V3_dot and the adaptation laws"
 DESCRIPTION = """\
@@ -29,7 +29,8 @@ JSON keys:
   theorem1         {"beta_zero", "beta_positive", "bound"}: what is proved
   symbols          each symbol's name and meaning
   ultimate_bound   with --modification: {"c", "b", "E1_max", "E2_max", "weight_error_max",
-                   "proved", "conditions", "assumptions", ...} (verification/ultimate_bound.py)
+                   "proved", "conditions", "assumptions", ...}
+                   (verification/proofs/ultimate_bound.py)
 Parse an expression back with sympy.sympify(obj["vdot3"]).
 """
 
@@ -48,7 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Derive and print; return 0."""
-    from srwnn.verification.derivation_doc import (
+    from srwnn.verification.proofs.derivation_doc import (
         derivation_json,
         derivation_markdown,
         derivation_text,
@@ -58,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     bound = None
     if design.params.modification != "none":  # issue 9: the modified loop's ultimate bound
-        from srwnn.verification import ultimate_bound as ub
+        from srwnn.verification.proofs import ultimate_bound as ub
 
         bound = ub.ultimate_bound(design.params, ub.parse_bounds(args.bounds))
         # the derivation shows the laws solved from V3; the modification is the stated term

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from srwnn.commands._design import add_design_arguments, check_period, design_from_args
+from srwnn.options import add_design_arguments, check_period, design_from_args
 
 if TYPE_CHECKING:  # heavy imports stay inside the functions (srwnn --help stays fast)
     from srwnn.symbolic.design import Design
@@ -159,11 +159,11 @@ def _external_checks(design: Design, quick: bool) -> dict[str, object]:
     except Exception as exc:  # a crash is a failure to report, not to swallow
         out["errors"]["srwnn.verification.checks.run_checks"] = _one_line(exc)
     try:
-        from srwnn.verification.proofs import theorem1_verdict
+        from srwnn.verification.proofs.theorem1 import theorem1_verdict
 
         out["theorem1"] = theorem1_verdict(target)
     except Exception as exc:
-        out["errors"]["srwnn.verification.proofs.theorem1_verdict"] = _one_line(exc)
+        out["errors"]["srwnn.verification.proofs.theorem1.theorem1_verdict"] = _one_line(exc)
     return out
 
 
@@ -239,7 +239,7 @@ def reproduce(
             summary["extras"] = _extras(out, design, seeds, compare_seeds, quick, progress,
                                         say, summary)
             summary["elapsed"] = time.perf_counter() - t_start
-            from srwnn.report import render_report
+            from srwnn.reproduction.report import render_report
 
             atomic_write_text(out / "report.md", render_report(summary), overwrite=True)
             write_json(out / "summary.json", summary, overwrite=True)
@@ -251,7 +251,7 @@ def _extras(out: Path, design: Design, seeds: int, compare_seeds: int, quick: bo
             progress: bool, say: Callable[[str], None], summary: dict) -> dict[str, object]:
     """The robust-modification and 6-DOF comparison sections (the paper's design only)."""
     from srwnn.numeric.diagnostics import is_remus_plant
-    from srwnn.reproduce_extras import comparison_section, robust_stage
+    from srwnn.reproduction.extras import comparison_section, robust_stage
 
     if not (design.is_srwnn and is_remus_plant(design)
             and design.params.modification == "none"):
@@ -283,12 +283,12 @@ def _run_all(out: Path, design: Design, seeds: int, sweep_seeds: int, quick: boo
         sensitivity_sweep,
         sweep_bands,
     )
-    from srwnn.numeric.plots import plot_section_iv, plot_sensitivity, plot_v3
-    from srwnn.numeric.simulate import monte_carlo, simulate
+    from srwnn.numeric.plots.paper import plot_section_iv, plot_sensitivity, plot_v3
+    from srwnn.numeric.simulate.run import monte_carlo, simulate
     from srwnn.symbolic.controller import controller_rates_function, controller_step_function
-    from srwnn.symbolic.error_dynamics import vdot3_function
-    from srwnn.symbolic.scenarios import paper_scenario
-    from srwnn.verification.trajectory import (
+    from srwnn.symbolic.laws.error_dynamics import vdot3_function
+    from srwnn.symbolic.scenarios.catalog import paper_scenario
+    from srwnn.verification.trajectory.lyapunov import (
         check_boundary_layer_bound,
         check_continuous_decrease,
         check_sampling_remainder,
@@ -372,18 +372,18 @@ def _run_all(out: Path, design: Design, seeds: int, sweep_seeds: int, quick: boo
     for c in ext["checks"]:
         verification.append({"source": "srwnn.verification.checks", **c})
     for c in traj_checks:
-        verification.append({**c.to_dict(), "source": "srwnn.verification.trajectory"})
+        verification.append({**c.to_dict(), "source": "srwnn.verification.trajectory.lyapunov"})
     for c in flipped:
         verification.append({
             "name": f"{c.name} rejects a flipped adaptation sign",
             "passed": not c.passed, "figure": c.figure, "detail": c.detail,
-            "source": "srwnn.verification.trajectory (wrong design)",
+            "source": "srwnn.verification.trajectory.lyapunov (wrong design)",
         })
     if ext["theorem1"] is not None:
         verification.append({"name": "Theorem 1 proofs (sympy)",
                              "passed": bool(ext["theorem1"]["proved"]), "figure": math.nan,
                              "detail": ext["theorem1"]["applies"],
-                             "source": "srwnn.verification.proofs"})
+                             "source": "srwnn.verification.proofs.theorem1"})
     for where, err in ext["errors"].items():
         verification.append({"name": f"{where} ran", "passed": False, "figure": math.nan,
                              "detail": err, "source": where})

@@ -7,7 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from srwnn.commands._design import add_design_arguments, check_period, design_from_args
+from srwnn.options import add_design_arguments, check_period, design_from_args
 
 HELP = "simulate a scenario (single seed or Monte Carlo over seeds of the initial weights)"
 DESCRIPTION = """\
@@ -45,7 +45,7 @@ a folder that cannot be written, exits 1 with one line.
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    from srwnn.symbolic.scenarios import SCENARIOS
+    from srwnn.symbolic.scenarios.catalog import SCENARIOS
 
     parser.add_argument("--scenario", default="paper", metavar="{" + ",".join(SCENARIOS) + "}",
                         help="named scenario (default: paper; the manoeuvres zigzag, steps, "
@@ -83,9 +83,9 @@ def check_seeds(n_seeds: int, n_A: int) -> None:
     ------
     ValueError
         Naming ``--seeds``, if ``n_seeds < 1`` or the output exceeds
-        :data:`srwnn.numeric.simulate.MAX_TRAJECTORY_BYTES`.
+        :data:`srwnn.numeric.simulate.run.MAX_TRAJECTORY_BYTES`.
     """
-    from srwnn.numeric.simulate import MAX_TRAJECTORY_BYTES
+    from srwnn.numeric.simulate.run import MAX_TRAJECTORY_BYTES
 
     if n_seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {n_seeds!r}")
@@ -99,7 +99,7 @@ def check_seeds(n_seeds: int, n_A: int) -> None:
 def scenario_from_args(args: argparse.Namespace, design: object) -> object:
     """The scenario of ``--scenario``, ``--no-disturbance`` and ``--horizon``, checked against
     the design's period (before any work)."""
-    from srwnn.symbolic.scenarios import get_scenario
+    from srwnn.symbolic.scenarios.catalog import get_scenario
 
     scenario = get_scenario(args.scenario, disturbance=False if args.no_disturbance else None)
     if args.horizon is not None:
@@ -116,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
     """Run one simulation or a Monte Carlo and report it."""
     from srwnn.cli import CLIError
     from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
-    from srwnn.numeric.simulate import initial_state, monte_carlo, simulate
+    from srwnn.numeric.simulate.run import initial_state, monte_carlo, simulate
 
     if args.force and args.out is None:
         raise CLIError("--force needs --out (it allows overwriting files there)")

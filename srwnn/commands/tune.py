@@ -14,7 +14,7 @@ HELP = "tune the design's gains by CMA-ES, evaluated in parallel on Dask, then v
 DESCRIPTION = """\
 Search the continuous gains K1, K2, lambda1, lambda2, beta (and sigma1, sigma2 where the
 robust laws provide them) by CMA-ES, for a fixed N_w, input map, period and rudder limit.
-Every gain is searched on a log scale inside stated bounds (numeric/tuning.py BOUNDS),
+Every gain is searched on a log scale inside stated bounds (numeric/tuning/search.py BOUNDS),
 starting from Table 1.
 
 Objective: the median over training runs (seeds 0..S-1 of the initial weights x the
@@ -86,7 +86,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="horizon of the boundedness check (default 600 s)")
     parser.add_argument("--max-bound", type=float, default=None, metavar="X",
                         help="require the proved ultimate bound E1_max on |E1| below X "
-                        "(verification/ultimate_bound.py; proved for --modification sigma "
+                        "(verification/proofs/ultimate_bound.py; proved for --modification sigma "
                         "and projection only, so other designs are infeasible)")
     parser.add_argument("--out", type=Path, default=None, help="folder for the design file")
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
@@ -113,7 +113,7 @@ def _wavelet_list(text: str) -> list[int]:
 def _base_design(args: argparse.Namespace, n_wavelets: int) -> object:
     from srwnn.symbolic.design import Design
     from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.plant_library import get_plant
+    from srwnn.symbolic.plants.library import get_plant
 
     fields = {f.name for f in dataclasses.fields(ControllerParams)}
     kw: dict[str, object] = {"n_wavelets": n_wavelets}
@@ -126,7 +126,7 @@ def _base_design(args: argparse.Namespace, n_wavelets: int) -> object:
 
 
 def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
-    from srwnn.symbolic.scenarios import SCENARIOS, get_scenario
+    from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
 
     names = [s.strip() for s in args.scenarios.split(",") if s.strip()]
     if not names:
@@ -142,7 +142,7 @@ def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
 
 
 def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object]]:
-    available = importlib.util.find_spec("srwnn.verification.ultimate_bound") is not None
+    available = importlib.util.find_spec("srwnn.verification.proofs.ultimate_bound") is not None
     info: dict[str, object] = {"requested": limit,
                                "status": "checked" if available else "not available"}
     if limit is None:
@@ -150,17 +150,18 @@ def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object
     if not (math.isfinite(limit) and limit > 0):
         raise ValueError(f"--max-bound must be a positive number, got {limit!r}")
     if not available:
-        raise ValueError("--max-bound: not available (srwnn.verification.ultimate_bound is "
+        raise ValueError("--max-bound: not available (srwnn.verification.proofs.ultimate_bound is "
                          "not in this build)")
-    from srwnn.verification import ultimate_bound as ub
+    from srwnn.verification.proofs import ultimate_bound as ub
 
     if not callable(getattr(ub, "ultimate_bound", None)):
-        raise ValueError("--max-bound: srwnn.verification.ultimate_bound has no "
+        raise ValueError("--max-bound: srwnn.verification.proofs.ultimate_bound has no "
                          "ultimate_bound(design)")
     checked: list[float] = []
 
     def ok(design: object) -> bool:
-        # the proved bound E1_max of verification/ultimate_bound.py at its stated assumptions;
+        # the proved bound E1_max of verification/proofs/ultimate_bound.py at its stated
+        # assumptions;
         # a design it cannot bound (no proof: E1_max None, or "proved" false) is rejected
         res = ub.ultimate_bound(design.params)
         value = res.get("E1_max") if res.get("proved") else None
@@ -180,7 +181,7 @@ def _run_checks(design: object) -> list:
 
 def _held_out_sets(design: object, train: list, held: list, names: tuple, seeds: list
                    ) -> list:
-    from srwnn.numeric.tuning import run_set
+    from srwnn.numeric.tuning.search import run_set
 
     sets = [("held-out seeds", run_set(design, train, seeds, names))]
     starts = [dataclasses.replace(s, psi0=s.psi0 + off) for s in train for off in (0.5, -0.5)]
@@ -196,10 +197,10 @@ def run(args: argparse.Namespace) -> int:
     """Tune, verify, report."""
     from tqdm import tqdm
 
-    from srwnn.numeric import tuning
-    from srwnn.numeric.distributed import BATCH_SIZE, DaskEvaluator, dask_client
     from srwnn.numeric.files import json_text, write_json
-    from srwnn.numeric.tuning_files import write_design
+    from srwnn.numeric.tuning import search as tuning
+    from srwnn.numeric.tuning.distributed import BATCH_SIZE, DaskEvaluator, dask_client
+    from srwnn.numeric.tuning.files import write_design
 
     budget = _count("--budget", args.budget)
     _count("--train-seeds", args.train_seeds)

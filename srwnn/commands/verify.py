@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from srwnn.commands._design import add_design_arguments, design_from_args
+from srwnn.options import add_design_arguments, design_from_args
 
 HELP = "run every verification check of the design"
 DESCRIPTION = """\

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import casadi as ca
 
-from srwnn.symbolic.design import Approximator, Design, PlantModel
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plants.model import PlantModel
 
 #: Yaw drift, quadratic damping, rudder gain and actuator time constant (s) of the test plant.
 F_LIN, F_QUAD, B_RUDDER, TAU_ACT = -0.5, -8.0, 2.0, 0.15

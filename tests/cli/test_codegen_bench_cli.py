@@ -79,7 +79,7 @@ def test_example_main_mse_equals_srwnn_simulate(tmp_path: Path,
                                                 capsys: pytest.CaptureFixture) -> None:
     import subprocess
 
-    from srwnn.numeric.compile import build_flags, run_compiler
+    from srwnn.numeric.codegen.compile import build_flags, run_compiler
 
     out = tmp_path / "c"
     assert cli.main(["codegen", "--out", str(out), "--seed", "3"]) == 0

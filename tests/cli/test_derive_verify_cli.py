@@ -65,7 +65,7 @@ def test_verify_exits_1_when_a_check_fails(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     import srwnn.verification.design_checks as checks
-    from srwnn.verification.proofs import paper_adaptation_laws
+    from srwnn.verification.proofs.theorem1 import paper_adaptation_laws
 
     # a "wrong design" that is in fact right: the rejection check must fail
     monkeypatch.setattr(checks, "adaptation_hooks", lambda: {"not_wrong": paper_adaptation_laws})

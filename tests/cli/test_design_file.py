@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from srwnn import cli
-from srwnn.commands._design import design_from_args
+from srwnn.options import design_from_args
 
 
 def _strict(text: str) -> object:
@@ -92,7 +92,7 @@ def test_file_params_and_user_plant_then_options_override(tmp_path, user_module,
 
 
 def test_simulate_runs_the_file_design(tmp_path, user_module, capsys) -> None:
-    from srwnn.numeric.simulate import simulate
+    from srwnn.numeric.simulate.run import simulate
     from srwnn.symbolic.design import paper_design
 
     path = _toml(tmp_path, f'design = "{user_module}:make_design"\n')
@@ -150,7 +150,7 @@ def test_design_without_show_is_exit_2(capsys) -> None:
 
 
 def test_bench_takes_the_design_params(tmp_path, user_module, monkeypatch, capsys) -> None:
-    from srwnn.numeric import benchmarking
+    from srwnn.numeric.bench import measure as benchmarking
 
     seen = {}
 

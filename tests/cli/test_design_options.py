@@ -4,7 +4,7 @@ import math
 import pytest
 
 from srwnn import cli
-from srwnn.commands._design import rudder_limit
+from srwnn.options import rudder_limit
 
 
 def test_rudder_limit_reads_rad_deg_and_inf():

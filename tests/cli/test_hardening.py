@@ -130,7 +130,7 @@ def test_figure_write_is_atomic(tmp_path, monkeypatch) -> None:
     import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
 
-    from srwnn.numeric import plots
+    from srwnn.numeric.plots import paper as plots
 
     target = tmp_path / "f.png"
     target.write_bytes(b"old")
@@ -197,9 +197,9 @@ def test_json_outputs_are_strict(tmp_path, capsys) -> None:
 # ---- smaller -----------------------------------------------------------------------------
 
 def test_numpy_integers_are_accepted_where_an_int_is() -> None:
-    from srwnn.numeric.simulate import monte_carlo, simulate
+    from srwnn.numeric.simulate.run import monte_carlo, simulate
     from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.scenarios import Scenario
+    from srwnn.symbolic.scenarios.catalog import Scenario
 
     assert ControllerParams(n_wavelets=np.int64(2)).n_wavelets == 2
     assert Scenario(substeps=np.int32(4)).substeps == 4

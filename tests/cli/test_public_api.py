@@ -61,12 +61,12 @@ def test_subpackages_import_only_downwards():
     }
     for sub, banned in forbidden.items():
         folder = here.parent / sub if (here.parent / sub).is_dir() else here / sub
-        files = list(folder.glob("*.py"))
+        files = list(folder.rglob("*.py"))
         assert files, folder
         for path in files:
             for mod in imported_modules(path):
-                assert mod != "srwnn" and not mod.startswith(("srwnn.cli", "srwnn.commands",
-                                                              "srwnn.report")), (path, mod)
+                assert mod != "srwnn" and not mod.startswith(
+                    ("srwnn.cli", "srwnn.commands", "srwnn.reproduction.report")), (path, mod)
                 assert not mod.startswith(banned), (path, mod)
 
 

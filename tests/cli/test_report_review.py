@@ -6,10 +6,10 @@ import sys
 
 import pytest
 
-from srwnn import report
 from srwnn.numeric import diagnostics
+from srwnn.reproduction import report
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 
 def _summary(median: float, best: float, ideal_slow: float, ideal_fast: float) -> dict:
@@ -51,13 +51,13 @@ def test_rudder_authority_follows_the_plant_and_limit() -> None:
 def test_a_verification_module_that_fails_to_import_is_a_failure(monkeypatch) -> None:
     """A broken import is reported as an error (a failed check), not as "not available"."""
     monkeypatch.setitem(sys.modules, "srwnn.verification.checks", None)
-    monkeypatch.setitem(sys.modules, "srwnn.verification.proofs", None)
+    monkeypatch.setitem(sys.modules, "srwnn.verification.proofs.theorem1", None)
     from srwnn.commands.reproduce import _external_checks
     from srwnn.symbolic.design import paper_design
 
     ext = _external_checks(paper_design(), quick=True)
     assert set(ext["errors"]) == {"srwnn.verification.checks.run_checks",
-                                  "srwnn.verification.proofs.theorem1_verdict"}
+                                  "srwnn.verification.proofs.theorem1.theorem1_verdict"}
     assert all("ImportError" in e or "ModuleNotFoundError" in e for e in ext["errors"].values())
     assert ext["checks"] == [] and ext["theorem1"] is None
 
@@ -66,7 +66,7 @@ def test_sweep_band_does_not_hide_diverged_seeds() -> None:
     """Five of six seeds diverged: the median is infinite, not the survivor's MSE."""
     import numpy as np
 
-    from srwnn.numeric.simulate import MonteCarloResult
+    from srwnn.numeric.simulate.results import MonteCarloResult
 
     mc = MonteCarloResult(
         seeds=np.array([3]), mse=np.array([0.01]), max_abs_delta=np.array([0.5]),

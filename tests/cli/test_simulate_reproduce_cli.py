@@ -10,8 +10,8 @@ import pytest
 from srwnn.cli import main
 from srwnn.commands import reproduce as report
 from srwnn.numeric import diagnostics
-from srwnn.numeric.simulate import monte_carlo, simulate
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.numeric.simulate.run import monte_carlo, simulate
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 
 def test_simulate_json_has_the_issue_keys(capsys) -> None:
@@ -129,7 +129,7 @@ def _small_reproduction_failing(tmp_path, monkeypatch) -> str:
 
 
 def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, capsys) -> None:
-    from srwnn.verification import trajectory
+    from srwnn.verification.trajectory import lyapunov as trajectory
 
     real = trajectory.check_boundary_layer_bound
 
@@ -144,7 +144,7 @@ def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, cap
 
 
 def test_reproduce_reports_a_crashing_proof_module(tmp_path, monkeypatch, capsys) -> None:
-    from srwnn.verification import proofs
+    from srwnn.verification.proofs import theorem1 as proofs
 
     def crash(params=None):
         raise RuntimeError("boom in the proofs")
@@ -174,7 +174,7 @@ def test_report_table_rows_have_their_columns(reproduced) -> None:
         assert all(len(bars.findall(ln)) == n for ln in table), table
     # check figures are numbers now (CheckResult.figure), so no table cell need hold a
     # pipe; the escaping that keeps such a cell whole:
-    from srwnn.report import _esc
+    from srwnn.reproduction.report import _esc
 
     assert _esc("|E2| <= 1") == "\\|E2\\| <= 1"
 
@@ -195,8 +195,9 @@ def test_reproduce_json_files_are_strict(reproduced) -> None:
 
 def test_reproduce_takes_a_design(tmp_path, monkeypatch) -> None:
     """Another design (not the REMUS plant object): its own numbers, no REMUS diagnostics."""
-    from srwnn.numeric.simulate import simulate
-    from srwnn.symbolic.design import paper_design, remus_yaw_plant
+    from srwnn.numeric.simulate.run import simulate
+    from srwnn.symbolic.design import paper_design
+    from srwnn.symbolic.plants.model import remus_yaw_plant
 
     monkeypatch.setattr(diagnostics, "SWEEP_LAMBDA1", (1e-3,))
     monkeypatch.setattr(report, "_external_checks",

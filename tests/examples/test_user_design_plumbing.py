@@ -11,9 +11,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _user_design import load  # noqa: E402
 
-from srwnn.numeric.simulate import simulate  # noqa: E402
+from srwnn.numeric.simulate.run import simulate  # noqa: E402
 from srwnn.numeric.state import state_names  # noqa: E402
-from srwnn.symbolic.design import PlantModel  # noqa: E402
+from srwnn.symbolic.plants.model import PlantModel
 
 
 def _actuated_ship(ex) -> PlantModel:

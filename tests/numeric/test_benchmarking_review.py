@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 from designs import actuator_design, rbf_approximator
 
-from srwnn.numeric import benchmarking, timing
-from srwnn.numeric.benchmarking import (
-    FLOOR_RTOL,
+from srwnn.numeric.bench import measure as benchmarking
+from srwnn.numeric.bench import timing
+from srwnn.numeric.bench.measure import FLOOR_RTOL
+from srwnn.numeric.bench.timing import (
     find_floor_source,
     fit_exponent,
     floor_agreement,

@@ -15,22 +15,28 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from srwnn import cli
-from srwnn.numeric import c_precision
-from srwnn.numeric.codegen import BASENAME, MANIFEST, generate_c_package, generate_sources
-from srwnn.numeric.compile import run_compiler
-from srwnn.numeric.compiled import build_controller
-from srwnn.numeric.embedded import (
+from srwnn.numeric.codegen import precision as c_precision
+from srwnn.numeric.codegen.compile import run_compiler
+from srwnn.numeric.codegen.embedded import (
     arm_toolchain,
     measure_target,
     qemu_available,
     run_host,
     run_qemu,
 )
+from srwnn.numeric.codegen.load import build_controller
+from srwnn.numeric.codegen.package import generate_c_package
+from srwnn.numeric.codegen.sources import BASENAME, MANIFEST, generate_sources
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification import rounding
-from srwnn.verification.package import certificate, check_package
-from srwnn.verification.rounding import OperatingBox, measured_error, rounding_bound, step_function
+from srwnn.verification.certificates import rounding
+from srwnn.verification.certificates.package import certificate, check_package
+from srwnn.verification.certificates.rounding import (
+    OperatingBox,
+    measured_error,
+    rounding_bound,
+    step_function,
+)
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wdouble-promotion", "-O2", "-Werror"]
 _ARM, _ARM_WHY = arm_toolchain()
@@ -54,7 +60,7 @@ def test_single_source_is_float_throughout(tmp_path: Path) -> None:
 def test_double_promotion_check_bites_without_the_rewrite(tmp_path: Path,
                                                           monkeypatch: pytest.MonkeyPatch
                                                           ) -> None:
-    from srwnn.numeric import codegen
+    from srwnn.numeric.codegen import sources as codegen
     from srwnn.symbolic.errors import CompilationError
 
     monkeypatch.setattr(codegen, "to_single", lambda s: s)
@@ -199,7 +205,7 @@ def test_check_package_fails_on_an_edited_manifest(certified: Path, tmp_path: Pa
 
 def test_check_package_fails_when_a_rerun_check_fails(certified: Path,
                                                       monkeypatch: pytest.MonkeyPatch) -> None:
-    from srwnn.verification import package
+    from srwnn.verification.certificates import package
 
     def failing(design: object) -> list[dict]:
         return [{"name": "a deliberately failing check", "passed": False}]

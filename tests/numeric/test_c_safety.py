@@ -8,10 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from srwnn.numeric.codegen import BASENAME, generate_c_package
-from srwnn.numeric.compile import run_compiler
-from srwnn.numeric.compiled import ControllerFaultError, build_controller
-from srwnn.numeric.simulate import simulate
+from srwnn.numeric.codegen.compile import run_compiler
+from srwnn.numeric.codegen.load import ControllerFaultError, build_controller
+from srwnn.numeric.codegen.package import generate_c_package
+from srwnn.numeric.codegen.sources import BASENAME
+from srwnn.numeric.simulate.run import simulate
 from srwnn.symbolic.errors import DivergenceError, SrwnnError
 from srwnn.symbolic.params import ControllerParams
 

@@ -10,13 +10,14 @@ from pathlib import Path
 
 import pytest
 
-from srwnn.numeric import codegen
-from srwnn.numeric.codegen import BASENAME, MANIFEST, PACKAGE_FILES, generate_c_package
-from srwnn.numeric.compile import build_flags, compiler, run_compiler
+from srwnn.numeric.codegen import sources as codegen
+from srwnn.numeric.codegen.compile import build_flags, compiler, run_compiler
+from srwnn.numeric.codegen.package import generate_c_package
+from srwnn.numeric.codegen.sources import BASENAME, MANIFEST, PACKAGE_FILES
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.errors import CompilationError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 #: The issue's warning contract, plus -Werror so any warning fails the build.
 ISSUE_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-O3", "-Werror"]
@@ -146,7 +147,7 @@ def _example_mse(exe: Path) -> dict:
 
 
 def test_example_main_mse_equals_simulate(built_example: Path) -> None:
-    sim = pytest.importorskip("srwnn.numeric.simulate")
+    sim = pytest.importorskip("srwnn.numeric.simulate.run")
     out = _example_mse(built_example)
     assert out["n_steps"] == 600 and out["seed"] == 0
     want = sim.simulate(ControllerParams(), paper_scenario(), seed=0).mse

@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from srwnn.numeric import compare as cmp
-from srwnn.numeric.baseline_rollout import compiled_step, generate_c_function
-from srwnn.numeric.compare_report import format_table
+from srwnn.numeric.compare import tables as cmp
+from srwnn.numeric.compare.baselines import compiled_step, generate_c_function
+from srwnn.numeric.compare.report import format_table
 from srwnn.numeric.files import json_text
-from srwnn.symbolic.autopilots import ismc_baseline, pid_baseline
-from srwnn.symbolic.compare_scenarios import COMPARE_SCENARIOS
+from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
 from srwnn.symbolic.design import paper_design
+from srwnn.symbolic.scenarios.compare import COMPARE_SCENARIOS
 
 TINY = dataclasses.replace(COMPARE_SCENARIOS["gentle-steps"], horizon=20.0)
 FIELDS = ("controller", "plant", "scenario", "rms_deg", "max_deg", "iae", "rudder_tv_deg",
@@ -90,7 +90,7 @@ def test_bad_seeds_and_names_are_refused():
 
 @pytest.mark.parametrize("make", [pid_baseline, ismc_baseline])
 def test_compiled_baseline_step_equals_the_vm(make, tmp_path):
-    from srwnn.numeric.compile import compiler
+    from srwnn.numeric.codegen.compile import compiler
     from srwnn.symbolic.errors import CompilationError
 
     try:
@@ -115,8 +115,8 @@ def test_generated_c_has_the_casadi_interface(tmp_path):
 def test_compare_on_a_wrapping_open_loop_unstable_plant():
     # a yaw plant whose nominal model is unstable (a > 0, like the sway-yaw one) and whose
     # heading wraps: the rules still place their poles, the turn passes +-pi without a jump
-    from srwnn.symbolic.design import yaw_plant_model
-    from srwnn.symbolic.plant import YawModel
+    from srwnn.symbolic.plants.model import yaw_plant_model
+    from srwnn.symbolic.plants.remus_yaw import YawModel
 
     actual = YawModel(0.3, -11.28, 1.751)
     plant = yaw_plant_model(actual, YawModel(0.3, 0.0, 1.751), name="unstable-wrapped")
@@ -136,9 +136,9 @@ def test_the_plant_split_option_reaches_the_yaw_plant():
 
 @pytest.mark.parametrize("make", ["no_network_design", "wnn_design"])
 def test_network_baselines_run_in_the_compiled_backend(make):
-    from srwnn.numeric.compile import compiler
-    from srwnn.numeric.simulate import simulate
-    from srwnn.symbolic import baselines
+    from srwnn.numeric.codegen.compile import compiler
+    from srwnn.numeric.simulate.run import simulate
+    from srwnn.symbolic.baselines import backstepping as baselines
     from srwnn.symbolic.errors import CompilationError
 
     try:

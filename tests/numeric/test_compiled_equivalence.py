@@ -12,19 +12,20 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from srwnn.numeric.compile import compile_cached
-from srwnn.numeric.compiled import (
+from srwnn.numeric.codegen.compile import compile_cached
+from srwnn.numeric.codegen.load import (
     CompiledController,
     build_controller,
     compiled_rollout,
     compiled_rollout_batch,
 )
 from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.rollout import LOG_FIELDS, rollout_function, state_layout
+from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function
+from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_layout, controller_step_function
 from srwnn.symbolic.errors import CompilationError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 ROWS = 25  # inputs per hypothesis example
 RTOL = 1e-12
@@ -193,7 +194,7 @@ def test_recurrent_rollout_equals_rollout_function() -> None:
 
 
 def test_simulate_backends_agree() -> None:
-    sim = pytest.importorskip("srwnn.numeric.simulate")
+    sim = pytest.importorskip("srwnn.numeric.simulate.run")
     for seed in (0, 5):
         a = sim.simulate(seed=seed, backend="c")
         b = sim.simulate(seed=seed, backend="casadi")
@@ -266,7 +267,7 @@ def test_library_cache_is_keyed_by_source(tmp_path: Path) -> None:
 
 def test_missing_compiler_and_source_are_reported(tmp_path: Path,
                                                   monkeypatch: pytest.MonkeyPatch) -> None:
-    from srwnn.numeric import compile as cmod
+    from srwnn.numeric.codegen import compile as cmod
 
     with pytest.raises(ValueError, match="sources"):
         compile_cached([tmp_path / "absent.c"])

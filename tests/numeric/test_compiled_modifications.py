@@ -13,11 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from srwnn.numeric.codegen import BASENAME, generate_c_package
-from srwnn.numeric.compiled import build_controller
+from srwnn.numeric.codegen.load import build_controller
+from srwnn.numeric.codegen.package import generate_c_package
+from srwnn.numeric.codegen.sources import BASENAME
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 from tests.numeric.test_codegen import ALLOWED_UNDEFINED, _object, _undefined_symbols
 from tests.numeric.test_compiled_equivalence import ROWS, _compare_batch, _run_hypothesis
 

@@ -8,8 +8,14 @@ from pathlib import Path
 
 import pytest
 
-from srwnn.numeric.codegen import BASENAME, generate_c_package
-from srwnn.numeric.compile import SANITIZE_FLAGS, build_flags, run_compiler, sanitizers_available
+from srwnn.numeric.codegen.compile import (
+    SANITIZE_FLAGS,
+    build_flags,
+    run_compiler,
+    sanitizers_available,
+)
+from srwnn.numeric.codegen.package import generate_c_package
+from srwnn.numeric.codegen.sources import BASENAME
 from srwnn.symbolic.params import ControllerParams
 
 N_INPUTS = 100_000
@@ -17,7 +23,7 @@ N_INPUTS = 100_000
 _OK, _WHY = sanitizers_available()
 pytestmark = pytest.mark.skipif(not _OK, reason=f"no sanitizer runtime: {_WHY}")
 
-FUZZ = Path(str(resources.files("srwnn.numeric").joinpath("c", "srwnn_fuzz.c")))
+FUZZ = Path(str(resources.files("srwnn.numeric.codegen").joinpath("csrc", "srwnn_fuzz.c")))
 
 
 def _build(pkg: Path, main: Path, exe: Path, defines: tuple[str, ...] = ()) -> Path:

@@ -8,13 +8,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from srwnn.numeric.continuous import continuous_step_function, rollout
-from srwnn.numeric.rollout import state_layout
-from srwnn.numeric.simulate import simulate
+from srwnn.numeric.simulate.continuous import continuous_step_function, rollout
+from srwnn.numeric.simulate.run import simulate
+from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_rates_function
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 
 def test_sampled_mode_without_hooks_is_simulate() -> None:

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from designs import actuator_design, rbf_approximator
 
-from srwnn.numeric import control_systems as cs
-from srwnn.numeric.control_systems import (
+from srwnn.numeric.simulate import control_systems as cs
+from srwnn.numeric.simulate.control_systems import (
     SAMPLED_LOOP_OUTPUTS,
     controller_nlsys,
     sampled_loop_initial_state,
@@ -18,12 +18,12 @@ from srwnn.numeric.control_systems import (
     sampled_loop_response,
     state_size,
 )
-from srwnn.numeric.simulate import simulate
+from srwnn.numeric.simulate.run import simulate
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 DESIGNS = {
     "paper": lambda: ControllerParams(),
@@ -127,7 +127,8 @@ def test_sampled_loop_refuses_a_non_finite_initial_state() -> None:
 def test_sampled_loop_raises_divergence_on_a_non_finite_next_state() -> None:
     import casadi as ca
 
-    from srwnn.symbolic.design import Approximator, Design
+    from srwnn.symbolic.design import Design
+    from srwnn.symbolic.networks.approximator import Approximator
 
     xin, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 0), ca.SX.sym("A", 1)
     y = A[0] * ca.sqrt(xin[0] - 3.0)  # NaN for psi < 3: a broken user network

@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 from designs import actuator_design, rbf_approximator
 
-from srwnn.numeric.evaluate import NonFiniteSignalError, controller_step, signals_function
+from srwnn.numeric.simulate.evaluate import NonFiniteSignalError, controller_step, signals_function
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.design import Approximator, Design
+from srwnn.symbolic.design import Design
 from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import ControllerParams
 
 NAMES = ("x", "ref", "A", "mem", "theta_u")

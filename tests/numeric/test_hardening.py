@@ -11,13 +11,14 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.numeric.simulate import initial_state, monte_carlo, simulate
+from srwnn.numeric.simulate.run import initial_state, monte_carlo, simulate
 from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.controller import controller_rates_function, controller_step_function
-from srwnn.symbolic.design import Approximator, Design, paper_design
+from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import Scenario, paper_scenario
+from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 SHORT = replace(paper_scenario(), horizon=3.0)
 
@@ -174,7 +175,7 @@ def test_lambda2_zero_holds_the_bound_estimate_at_zero(backend: str) -> None:
     ({"params": "x"}, "design must be"),
 ])
 def test_continuous_rollout_refuses_bad_arguments(kwargs: dict, match: str) -> None:
-    from srwnn.numeric.continuous import rollout
+    from srwnn.numeric.simulate.continuous import rollout
 
     with pytest.raises(ValueError, match=match):
         rollout(**kwargs, h=0.01)

@@ -2,8 +2,8 @@
 
 import dataclasses
 
-from srwnn.numeric.plant_bench import plant_design, rollout_speed
-from srwnn.symbolic.scenarios import get_scenario
+from srwnn.numeric.bench.plants import plant_design, rollout_speed
+from srwnn.symbolic.scenarios.catalog import get_scenario
 
 
 def test_rollout_speed_reports_both_backends_and_their_agreement() -> None:

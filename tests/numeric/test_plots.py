@@ -8,9 +8,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from srwnn.numeric.plots import panel_figure, plot_section_iv, plot_sensitivity, plot_v3
-from srwnn.numeric.simulate import simulate
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.numeric.plots.paper import panel_figure, plot_section_iv, plot_sensitivity, plot_v3
+from srwnn.numeric.simulate.run import simulate
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 PNG = b"\x89PNG\r\n\x1a\n"
 

@@ -2,10 +2,11 @@ import numpy as np
 import pytest
 
 from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.rollout import LOG_FIELDS, rollout_function, state_layout
+from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function
+from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_layout
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import Scenario
+from srwnn.symbolic.scenarios.catalog import Scenario
 
 from oracles import python_loop_rollout
 

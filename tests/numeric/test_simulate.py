@@ -1,4 +1,4 @@
-"""Tests of srwnn.numeric.simulate against an independent Python-loop oracle."""
+"""Tests of srwnn.numeric.simulate.run against an independent Python-loop oracle."""
 
 from __future__ import annotations
 
@@ -10,16 +10,12 @@ import numpy as np
 import pytest
 
 from srwnn.numeric.initial import initial_weights
-from srwnn.numeric.simulate import (
-    SIGNALS,
-    first_divergence,
-    monte_carlo,
-    simulate,
-)
+from srwnn.numeric.simulate.results import SIGNALS
+from srwnn.numeric.simulate.run import first_divergence, monte_carlo, simulate
 from srwnn.symbolic.controller import controller_layout
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 from oracles import python_loop_rollout
 
@@ -148,7 +144,7 @@ def test_bad_seeds_for_monte_carlo() -> None:
 
 
 def test_c_backend_when_available() -> None:
-    pytest.importorskip("srwnn.numeric.compiled")
+    pytest.importorskip("srwnn.numeric.codegen.load")
     sc = replace(paper_scenario(True), horizon=2.0)
     a = simulate(None, sc, seed=1)
     b = simulate(None, sc, seed=1, backend="c")
@@ -164,7 +160,7 @@ def test_monte_carlo_can_skip_diverged_seeds() -> None:
 
 
 def test_c_backend_monte_carlo_when_available() -> None:
-    pytest.importorskip("srwnn.numeric.compiled")
+    pytest.importorskip("srwnn.numeric.codegen.load")
     sc = replace(paper_scenario(False), horizon=3.0)
     a = monte_carlo(None, sc, [0, 3, 9])
     b = monte_carlo(None, sc, [0, 3, 9], backend="c")
@@ -187,7 +183,7 @@ def test_final_weights_are_those_at_the_horizon() -> None:
 
 
 def test_percentile_band_counts_diverged_runs_as_infinite() -> None:
-    from srwnn.numeric.simulate import percentile_band
+    from srwnn.numeric.simulate.results import percentile_band
 
     rng = np.random.default_rng(5)
     big = 1e300  # oracle: a diverged run as a huge finite MSE, percentiles by NumPy

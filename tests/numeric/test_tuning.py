@@ -7,15 +7,15 @@ import numpy as np
 import pytest
 import tomllib
 
-from srwnn.numeric import tuning
-from srwnn.numeric.compiled import build_controller
-from srwnn.numeric.rollout import LOG_FIELDS
-from srwnn.numeric.simulate import initial_state
-from srwnn.numeric.tuning_files import design_toml, read_params, toml_value
-from srwnn.numeric.tuning_kernel import OUT_FIELDS, kernel_spec, load_kernel, load_stats
+from srwnn.numeric.codegen.load import build_controller
+from srwnn.numeric.simulate.rollout import LOG_FIELDS
+from srwnn.numeric.simulate.run import initial_state
+from srwnn.numeric.tuning import search as tuning
+from srwnn.numeric.tuning.files import design_toml, read_params, toml_value
+from srwnn.numeric.tuning.kernel import OUT_FIELDS, kernel_spec, load_kernel, load_stats
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 NAMES = tuning.CORE_GAINS
 SHORT = dataclasses.replace(paper_scenario(), horizon=10.0)

@@ -7,8 +7,8 @@ import math
 import pytest
 
 from srwnn.cli import main
-from srwnn.numeric import tuning
-from srwnn.numeric.tuning_files import read_params
+from srwnn.numeric.tuning import search as tuning
+from srwnn.numeric.tuning.files import read_params
 from srwnn.symbolic.params import ControllerParams
 
 TINY = ["tune", "--budget", "8", "--train-seeds", "2", "--holdout-seeds", "2", "--horizon",
@@ -59,7 +59,7 @@ def test_bad_input_is_one_line_exit_2(extra, needle, capsys):
 
 
 def test_missing_machinery_is_said_not_faked(capsys):
-    if importlib.util.find_spec("srwnn.verification.ultimate_bound") is None:
+    if importlib.util.find_spec("srwnn.verification.proofs.ultimate_bound") is None:
         assert main([*TINY, "--max-bound", "0.5"]) == 2
         assert "not available" in capsys.readouterr().err
     if "modification" not in ControllerParams.__dataclass_fields__:

@@ -15,10 +15,10 @@ from pathlib import Path
 
 import pytest
 
-from srwnn.numeric import tuning
-from srwnn.numeric.distributed import DaskEvaluator, dask_client, worker_stats
+from srwnn.numeric.tuning import search as tuning
+from srwnn.numeric.tuning.distributed import DaskEvaluator, dask_client, worker_stats
 from srwnn.symbolic.design import paper_design
-from srwnn.symbolic.scenarios import paper_scenario
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 pytest.importorskip("distributed")
 

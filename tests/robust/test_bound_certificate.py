@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification import bound_certificate as bc
+from srwnn.verification.certificates import bound as bc
 
 
 @pytest.mark.parametrize("mod", ["sigma", "projection"])

@@ -7,11 +7,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-import srwnn.symbolic.adaptation as adaptation
-from srwnn.symbolic.modification import modify_rates
+import srwnn.symbolic.laws.adaptation as adaptation
+from srwnn.symbolic.laws.modifications import modify_rates
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
-from srwnn.verification import drift
+from srwnn.symbolic.scenarios.catalog import paper_scenario
+from srwnn.verification.trajectory import drift
 
 SHORT = dataclasses.replace(paper_scenario(), horizon=300.0)
 

@@ -2,7 +2,7 @@
 
 The oracle has its own SRWNN (tests/_support/oracles.numpy_srwnn), its own gradient by
 central finite differences, and the laws typed from the issue; the product's rates come from
-``controller_rates_function`` (laws solved from V3 plus symbolic/modification.py).
+``controller_rates_function`` (laws solved from V3 plus symbolic/laws/modifications.py).
 """
 
 from __future__ import annotations

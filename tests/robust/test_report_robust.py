@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from srwnn.report_robust import FIGURE_NAME, robust_section
+from srwnn.reproduction.robust import FIGURE_NAME, robust_section
 
 
 def test_section_markdown_and_figure(tmp_path: Path) -> None:

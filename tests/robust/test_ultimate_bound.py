@@ -6,10 +6,10 @@ import json
 
 import pytest
 
-import srwnn.symbolic.adaptation as adaptation
-from srwnn.symbolic.modification import modify_rates
+import srwnn.symbolic.laws.adaptation as adaptation
+from srwnn.symbolic.laws.modifications import modify_rates
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification import ultimate_bound as ub
+from srwnn.verification.proofs import ultimate_bound as ub
 
 
 @pytest.mark.parametrize("mod", ["none", "sigma", "e", "projection", "deadzone"])

@@ -6,31 +6,32 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.numeric.baseline_rollout import simulate_baseline
-from srwnn.numeric.compare import run_metrics
-from srwnn.numeric.simulate import simulate
-from srwnn.symbolic import autopilots
-from srwnn.symbolic.autopilots import (
+from srwnn.numeric.compare.baselines import simulate_baseline
+from srwnn.numeric.compare.tables import run_metrics
+from srwnn.numeric.simulate.run import simulate
+from srwnn.symbolic.baselines import autopilots
+from srwnn.symbolic.baselines.autopilots import (
     bandwidth,
     ismc_baseline,
     nominal_poles,
     nomoto_model,
     pid_baseline,
 )
-from srwnn.symbolic.baselines import (
+from srwnn.symbolic.baselines.backstepping import (
     no_network_design,
     rbf_approximator,
     rbf_design,
     wnn_approximator,
     wnn_design,
 )
-from srwnn.symbolic.compare_scenarios import COMPARE_SCENARIOS
-from srwnn.symbolic.control_law import backstepping_law
 from srwnn.symbolic.controller import controller_graph
-from srwnn.symbolic.design import Design, paper_design, yaw_plant_model
-from srwnn.symbolic.input_maps import SKIPPED, get_input_map, srwnn_on, with_input_map
-from srwnn.symbolic.plant import YawModel
-from srwnn.symbolic.wavelet_network import ParameterLayout, srwnn_function
+from srwnn.symbolic.design import Design, paper_design
+from srwnn.symbolic.laws.control_law import backstepping_law
+from srwnn.symbolic.networks.inputs import SKIPPED, get_input_map, srwnn_on, with_input_map
+from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
+from srwnn.symbolic.plants.model import yaw_plant_model
+from srwnn.symbolic.plants.remus_yaw import YawModel
+from srwnn.symbolic.scenarios.compare import COMPARE_SCENARIOS
 
 STEPS = COMPARE_SCENARIOS["gentle-steps"]
 
@@ -78,7 +79,7 @@ def test_a_wrong_pid_rule_is_caught(monkeypatch):
 
 def test_nomoto_of_the_remus_yaw_plant():
     nom = nomoto_model(paper_design().plant)
-    # F_bar = -0.370 r, B_bar = 1.751 (symbolic/plant.py): T_n = 2.70 s, K = 4.74 1/s
+    # F_bar = -0.370 r, B_bar = 1.751 (symbolic/plants/remus_yaw.py): T_n = 2.70 s, K = 4.74 1/s
     assert nom.T == pytest.approx(2.7045, abs=1e-3)
     assert nom.K == pytest.approx(4.7355, abs=1e-3)
 

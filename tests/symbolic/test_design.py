@@ -7,17 +7,11 @@ import numpy as np
 import pytest
 
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.design import (
-    PAPER_DISTURBANCE,
-    Approximator,
-    Design,
-    PlantModel,
-    as_design,
-    paper_design,
-    remus_yaw_plant,
-    srwnn_approximator,
-)
+from srwnn.symbolic.design import Design, as_design, paper_design
+from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
 from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
+from srwnn.symbolic.plants.model import PlantModel, remus_yaw_plant
 
 
 def _yaw_functions(n: int = 2):

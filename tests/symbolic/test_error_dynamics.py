@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.symbolic.error_dynamics import (
+from srwnn.symbolic.laws.error_dynamics import (
     closed_loop,
     symbolic_gains,
     vdot3_bound_function,

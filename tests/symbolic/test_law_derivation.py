@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from srwnn.symbolic.controller import controller_rates_function
-from srwnn.symbolic.error_dynamics import symbolic_gains, vdot3_bound_function
 from srwnn.symbolic.law_derivation import DerivationError, derive_adaptation_laws
-from srwnn.symbolic.lyapunov import v2
+from srwnn.symbolic.laws.error_dynamics import symbolic_gains, vdot3_bound_function
+from srwnn.symbolic.laws.lyapunov import v2
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.proofs import vanishes
-from srwnn.verification.sympy_bridge import sx_to_sympy
+from srwnn.verification.proofs.sympy_bridge import sx_to_sympy
+from srwnn.verification.proofs.theorem1 import vanishes
 
 
 def _args(f: ca.Function, seed: int = 0) -> list[np.ndarray]:

@@ -2,9 +2,14 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.symbolic.plant import YawModel, paper_disturbance, remus_yaw_model, split_plant
-from srwnn.symbolic.reference import reference_function
-from srwnn.symbolic.scenarios import Scenario, get_scenario, paper_scenario
+from srwnn.symbolic.plants.remus_yaw import (
+    YawModel,
+    paper_disturbance,
+    remus_yaw_model,
+    split_plant,
+)
+from srwnn.symbolic.scenarios.catalog import Scenario, get_scenario, paper_scenario
+from srwnn.symbolic.scenarios.reference import reference_function
 
 from oracles import paper_reference, remus_F
 

@@ -7,11 +7,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.symbolic.design import Design, PlantModel
+from srwnn.symbolic.design import Design
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import remus_yaw_model
-from srwnn.symbolic.plant_library import PLANTS, get_plant
-from srwnn.symbolic.remus6dof import (
+from srwnn.symbolic.plants.library import PLANTS, get_plant
+from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.remus6dof import (
     PSI_INDEX,
     R_INDEX,
     RUDDER_LIMIT,
@@ -19,9 +19,10 @@ from srwnn.symbolic.remus6dof import (
     mass_matrix,
     remus_6dof_plant,
 )
-from srwnn.symbolic.remus_coefficients import PRESTERO, remus_coefficients
-from srwnn.symbolic.scenarios import get_scenario
-from srwnn.symbolic.sway_yaw import linearisation, sway_yaw_plant
+from srwnn.symbolic.plants.remus_coefficients import PRESTERO, remus_coefficients
+from srwnn.symbolic.plants.remus_yaw import remus_yaw_model
+from srwnn.symbolic.plants.sway_yaw import linearisation, sway_yaw_plant
+from srwnn.symbolic.scenarios.catalog import get_scenario
 
 
 def _rate(plant: PlantModel, x, delta) -> np.ndarray:
@@ -161,7 +162,7 @@ def test_plants_are_pure_sx_for_the_c_export() -> None:
 
 @pytest.mark.parametrize("name", ["sway-yaw", "6dof"])
 def test_compiled_rollout_equals_casadi(name: str) -> None:
-    from srwnn.numeric.simulate import simulate
+    from srwnn.numeric.simulate.run import simulate
 
     design = Design(params=ControllerParams(delta_max=RUDDER_LIMIT), plant=get_plant(name))
     scenario = dataclasses.replace(get_scenario("steps"), horizon=8.0)

@@ -7,18 +7,18 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.symbolic.control_law import backstepping_law
 from srwnn.symbolic.design import Design
+from srwnn.symbolic.laws.control_law import backstepping_law
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.reference import (
+from srwnn.symbolic.plants.sway_yaw import sway_yaw_plant
+from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
+from srwnn.symbolic.scenarios.reference import (
     ReferenceModel,
     SteadyTurn,
     StepSequence,
     reference_function,
     third_order_step,
 )
-from srwnn.symbolic.scenarios import SCENARIOS, get_scenario
-from srwnn.symbolic.sway_yaw import sway_yaw_plant
 
 
 def _refs(heading, horizon: float, dt: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
@@ -109,7 +109,7 @@ def test_heading_error_is_wrapped_to_the_short_way() -> None:
 
 
 def test_closed_loop_takes_the_short_way_across_pi() -> None:
-    from srwnn.numeric.simulate import simulate
+    from srwnn.numeric.simulate.run import simulate
 
     # start on the reference of the steps scenario, but with the heading 2 pi lower: the same
     # compass heading. Wrapped, nothing happens; unwrapped, the vehicle turns a full circle.

@@ -9,8 +9,8 @@ import pytest
 from srwnn.numeric.initial import initial_weights
 from srwnn.symbolic.controller import controller_graph, controller_layout
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import split_plant
-from srwnn.symbolic.teacher import TeacherPlant, taylor_remainder, teacher_plant
+from srwnn.symbolic.plants.matched import TeacherPlant, taylor_remainder, teacher_plant
+from srwnn.symbolic.plants.remus_yaw import split_plant
 
 PARAMS = ControllerParams()
 LAYOUT = controller_layout(PARAMS)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from srwnn.numeric.initial import initial_weights
-from srwnn.symbolic.wavelet_network import ParameterLayout, srwnn_function
+from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
 
 from oracles import numpy_srwnn
 

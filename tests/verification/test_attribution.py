@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.attribution import attribution
+from srwnn.verification.proofs.attribution import attribution
 
 NAMES = [
     "boundary layer (beta > 0)",

@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.certificate import arb_compile, certify_region
+from srwnn.verification.certificates.region import arb_compile, certify_region
 
 P = ControllerParams()
 
@@ -123,7 +123,7 @@ def test_float_constants_keep_their_precision() -> None:
 
 
 def test_counterexample_of_a_non_rational_value_is_decided_on_a_ball() -> None:
-    from srwnn.verification.certificate import _counterexample
+    from srwnn.verification.certificates.region import _counterexample
 
     E1, E2, dh = sp.symbols("E1 E2 delta_u_hat", real=True)
     box = ((1.0, 2.0), (0.0, 1.0), (0.0, 1.0))
@@ -135,7 +135,7 @@ def test_counterexample_of_a_non_rational_value_is_decided_on_a_ball() -> None:
 
 @pytest.mark.parametrize(("lo", "hi"), [(-0.1, 0.3), (0.0, 0.3), (-0.3, 0.0), (-1e-300, 1.0)])
 def test_even_powers_of_a_ball_around_zero_keep_zero(lo: float, hi: float) -> None:
-    from srwnn.verification.certificate import _interval, _pow_int
+    from srwnn.verification.certificates.region import _interval, _pow_int
 
     for n in (2, 4):
         out = _pow_int(_interval(lo, hi), n)

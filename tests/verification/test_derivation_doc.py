@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.derivation_doc import (
+from srwnn.verification.proofs.derivation_doc import (
     derivation_json,
     derivation_markdown,
     derivation_text,
@@ -46,7 +46,7 @@ def test_two_wavelets_and_recurrent() -> None:
 
 
 def test_write_refuses_to_overwrite(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import srwnn.verification.derivation_doc as doc
+    import srwnn.verification.proofs.derivation_doc as doc
 
     monkeypatch.setattr(doc, "derivation_markdown", lambda params=None: "x\n")
     out = write_derivation_doc(tmp_path / "d.md")

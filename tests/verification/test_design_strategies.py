@@ -10,14 +10,14 @@ from designs import actuator_design, rbf_approximator
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from srwnn.numeric.evaluate import controller_step
-from srwnn.numeric.rollout import sampled_step_function
+from srwnn.numeric.simulate.evaluate import controller_step
+from srwnn.numeric.simulate.rollout import sampled_step_function
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios import paper_scenario
-from srwnn.verification import (
+from srwnn.symbolic.scenarios.catalog import paper_scenario
+from srwnn.verification.trajectory.strategies import (
     designs,
     memories,
     network_weights,

@@ -6,8 +6,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.symbolic.wavelet_network import ParameterLayout, srwnn_function
-from srwnn.verification.gradient_oracles import (
+from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
+from srwnn.verification.oracles.gradient import (
     finite_difference_oracle,
     random_points,
     sympy_gradient_oracle,

@@ -23,10 +23,14 @@ from hypothesis import strategies as st
 
 from srwnn.symbolic.controller import controller_graph, controller_layout
 from srwnn.symbolic.design import paper_design
-from srwnn.symbolic.error_dynamics import closed_loop, vdot3_function
-from srwnn.symbolic.lyapunov import v3
-from srwnn.symbolic.teacher import taylor_remainder, teacher_plant
-from srwnn.verification import (
+from srwnn.symbolic.laws.error_dynamics import closed_loop, vdot3_function
+from srwnn.symbolic.laws.lyapunov import v3
+from srwnn.symbolic.plants.matched import taylor_remainder, teacher_plant
+from srwnn.verification.trajectory.lyapunov import (
+    check_continuous_decrease,
+    flipped_adaptation_graph,
+)
+from srwnn.verification.trajectory.strategies import (
     controller_params,
     designs,
     estimator_weights,
@@ -38,7 +42,6 @@ from srwnn.verification import (
     theta_u_estimates,
     yaw_states,
 )
-from srwnn.verification.trajectory import check_continuous_decrease, flipped_adaptation_graph
 
 FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None)
 
@@ -115,7 +118,7 @@ def test_ideal_case_v3_never_increases_along_trajectories(params, dpsi, r0, seed
                                                           A_star) -> None:
     from dataclasses import replace
 
-    from srwnn.symbolic.scenarios import paper_scenario
+    from srwnn.symbolic.scenarios.catalog import paper_scenario
 
     sc = replace(paper_scenario(False), psi0=2.0 + dpsi, r0=r0)
     res = check_continuous_decrease(params, seed=seed % 10_000, A_star=A_star, scenario=sc,

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from srwnn.verification.plant_certificate import (
+from srwnn.verification.plants.certificate import (
     certify_dissipation,
     power_function,
     split_power,

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from srwnn.verification.plant_checks import (
+from srwnn.verification.plants.checks import (
     REFERENCE_ZERO_RUDDER_TURN,
     eigenvalue_check,
     energy_check,
@@ -70,7 +70,7 @@ def test_report_and_bad_names() -> None:
 def test_depth_loop_meets_its_gain_rule_and_fails_without_pitch_damping() -> None:
     modes = linear_modes()
     assert modes.passed and modes.yaw_unstable
-    from srwnn.symbolic.remus6dof import DepthLoop, remus_6dof_plant
+    from srwnn.symbolic.plants.remus6dof import DepthLoop, remus_6dof_plant
 
     assert not linear_modes(remus_6dof_plant(depth_loop=DepthLoop(k_q=0.0))).passed
 

@@ -6,9 +6,9 @@ import casadi as ca
 import pytest
 import sympy as sp
 
+from srwnn.symbolic.networks.wavelet import srwnn_function
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.wavelet_network import srwnn_function
-from srwnn.verification.proofs import (
+from srwnn.verification.proofs.theorem1 import (
     adaptation_hooks,
     alpha_lemma,
     bound_proofs,
@@ -114,7 +114,7 @@ def test_theorem1_verdict() -> None:
 
 def test_bound_proofs_fail_on_a_wrong_bound(monkeypatch: pytest.MonkeyPatch) -> None:
     """Claiming Theorem 1's bound for beta > 0 (no boundary-layer term) must not prove."""
-    import srwnn.verification.proofs as proofs
+    import srwnn.verification.proofs.theorem1 as proofs
 
     def theorem_only(params=None, *, gains=None):
         E1, E2, dh = ca.SX.sym("E1"), ca.SX.sym("E2"), ca.SX.sym("delta_u_hat")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from srwnn.verification.sympy_bridge import (
+from srwnn.verification.proofs.sympy_bridge import (
     TranslationError,
     function_to_sympy,
     input_symbols,

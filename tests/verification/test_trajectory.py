@@ -11,10 +11,10 @@ import pytest
 
 from srwnn.numeric.initial import initial_weights
 from srwnn.symbolic.controller import controller_graph, controller_layout
-from srwnn.symbolic.error_dynamics import vdot3_function
+from srwnn.symbolic.laws.error_dynamics import vdot3_function
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plant import split_plant
-from srwnn.verification.trajectory import (
+from srwnn.symbolic.plants.remus_yaw import split_plant
+from srwnn.verification.trajectory.lyapunov import (
     CAUSES,
     check_boundary_layer_bound,
     check_continuous_decrease,
@@ -196,8 +196,8 @@ def test_case_b_fails_when_the_closed_form_bound_is_wrong(
 ) -> None:
     """The derived worst-case V3_dot must equal the proved closed form along the run: a
     closed form with beta doubled (a wrong bound) makes case (b) fail."""
-    import srwnn.verification.trajectory as trajectory
-    from srwnn.symbolic.error_dynamics import vdot3_bound_function
+    import srwnn.verification.trajectory.lyapunov as trajectory
+    from srwnn.symbolic.laws.error_dynamics import vdot3_bound_function
 
     def doubled(params, *, gains=None):
         return vdot3_bound_function(params.replace(beta=2 * params.beta), gains=gains)

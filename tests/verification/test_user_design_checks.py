@@ -35,7 +35,7 @@ def test_the_users_design_passes_and_lists_what_does_not_apply(example) -> None:
 
 
 def test_the_users_trajectory_checks_fail_on_a_flipped_law(example) -> None:
-    from srwnn.verification import trajectory as tr
+    from srwnn.verification.trajectory import lyapunov as tr
 
     design = example.user_design()
     assert tr.check_continuous_decrease(design, horizon=5.0).passed
@@ -66,7 +66,7 @@ def test_designs_strategy_keeps_the_users_plant_and_network(example) -> None:
     from hypothesis import given, settings
 
     from srwnn.symbolic.controller import controller_rates_function
-    from srwnn.verification.strategies import designs
+    from srwnn.verification.trajectory.strategies import designs
 
     base = example.user_design()
 

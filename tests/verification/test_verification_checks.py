@@ -8,7 +8,7 @@ import math
 import casadi as ca
 import pytest
 
-import srwnn.verification.certificate as certificate
+import srwnn.verification.certificates.region as certificate
 import srwnn.verification.design_checks as design_checks
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
@@ -88,7 +88,7 @@ def test_sampled_update_check_fails_when_T_is_ignored(monkeypatch: pytest.Monkey
 
 
 def test_a_failing_cancellation_says_how_many_and_which() -> None:
-    from srwnn.verification.proofs import adaptation_hooks
+    from srwnn.verification.proofs.theorem1 import adaptation_hooks
 
     res = design_checks.cancellation_check(
         paper_design(), adaptation=adaptation_hooks()["dropped_component"])

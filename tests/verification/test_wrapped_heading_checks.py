@@ -1,6 +1,6 @@
 """Proofs on a plant that wraps the heading error: made on the chart |E1| < pi.
 
-Without :func:`srwnn.verification.proofs.proof_chart` the closed form of V3_dot held on no
+Without :func:`srwnn.verification.proofs.theorem1.proof_chart` the closed form of V3_dot held on no
 wrapping plant (sympy cannot see atan2(sin E1, cos E1) = E1) and the saturation exhibit
 picked a state 7 rad off the reference, where the wrapped error is another number.
 """
@@ -8,9 +8,9 @@ picked a state 7 rad off the reference, where the wrapped error is another numbe
 from __future__ import annotations
 
 from srwnn.symbolic.design import Design
-from srwnn.symbolic.sway_yaw import sway_yaw_plant
-from srwnn.verification.attribution import attribution
-from srwnn.verification.proofs import cancellation_check, proof_chart
+from srwnn.symbolic.plants.sway_yaw import sway_yaw_plant
+from srwnn.verification.proofs.attribution import attribution
+from srwnn.verification.proofs.theorem1 import cancellation_check, proof_chart
 
 
 def _design() -> Design:
@@ -44,7 +44,7 @@ def test_attribution_exhibits_hold_for_large_gains() -> None:
 def test_a_wrong_law_still_fails_on_the_chart() -> None:
     """The chart does not make the proof lenient: a flipped eq. (25) on the wrapping plant
     leaves every A_tilde term."""
-    from srwnn.verification.proofs import adaptation_hooks
+    from srwnn.verification.proofs.theorem1 import adaptation_hooks
 
     flipped = adaptation_hooks()["flipped_sign"]
     r = cancellation_check(_design().replace(beta=0.0), adaptation=flipped)

@@ -1,0 +1,1 @@
+"""The measurements of ``srwnn bench``: timers, step and rollout speed, plants, modifications."""

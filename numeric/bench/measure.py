@@ -1,0 +1,266 @@
+"""The measurements of ``srwnn bench`` in one run, and the targets they decide.
+
+Ratios are only meaningful within one run (one machine, one load), so every figure is taken
+here, interleaved in rounds. The timers themselves (medians, the C step loop, the CasADi call,
+compile times, the floor check) are :mod:`srwnn.numeric.bench.timing`; they are re-exported here.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from srwnn.numeric.bench.timing import (
+    FLOOR_NAME,
+    FLOOR_SOURCE,
+    StepTimer,
+    autorange,
+    casadi_call_seconds,
+    compile_seconds,
+    find_floor_source,
+    fit_exponent,
+    floor_agreement,
+    floor_timer,
+    initial_draw,
+    median_seconds,
+    step_timer,
+    typical_inputs,
+)
+from srwnn.numeric.state import start_state
+from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+
+#: N_w values of the step benchmark (the issue's).
+WAVELETS = (1, 2, 4, 8, 16, 32, 64)
+
+#: Largest relative difference of the floor from CasADi's VM for it to count as the same step.
+FLOOR_RTOL = 1e-12
+
+#: Threads of the Monte Carlo timing: the issue's target is stated for 2 cores.
+MC_THREADS = 2
+
+
+def _base_design(design: object) -> Design:
+    """The design whose N_w series is timed: an SRWNN design, truncated gradient."""
+    if design is not None and not isinstance(design, (Design, ControllerParams)):
+        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
+    design = as_design(design)
+    if not design.is_srwnn:
+        raise ValueError(f"design: the benchmark's N_w series needs the SRWNN, got "
+                         f"approximator {design.network.name!r}")
+    if is_recurrent(design):
+        raise ValueError("design: the step benchmark times the truncated-gradient step, got "
+                         f"gradient = {design.params.gradient!r}")
+    return design
+
+
+def run_benchmarks(
+    wavelets: Sequence[int] = WAVELETS,
+    *,
+    design: Design | ControllerParams | None = None,
+    scenario: Scenario | None = None,
+    repeats: int = 5,
+    step_iters: int = 200_000,
+    monte_carlo: int = 10_000,
+    python_control: bool = True,
+    log: Callable[[str], None] | None = None,
+    params: ControllerParams | None = None,
+) -> dict[str, object]:
+    """Measure everything ``srwnn bench`` reports, in one process.
+
+    Parameters
+    ----------
+    wavelets : sequence of int
+        N_w values of the compiled-step and compile-time series.
+    design : Design or ControllerParams, optional
+        The design timed, ``paper_design()`` by default; each series point is
+        ``design.replace(n_wavelets=N_w)``, the rollout and Monte Carlo figures its N_w = 1
+        point. An SRWNN design with the truncated gradient (the C timing loop's signature).
+    scenario : Scenario, optional
+        The closed loop of the rollout timings; the paper scenario by default.
+    repeats : int
+        Independent timings per figure (the median is reported).
+    step_iters : int
+        Steps per C timing at N_w = 1 (scaled down as 1/N_w for larger networks).
+    monte_carlo : int
+        Rollouts of the Monte Carlo timing (0 skips it).
+    python_control : bool
+        Time ``control.input_output_response`` on the closed loop (the slow part).
+    log : callable, optional
+        Progress messages (e.g. to stderr).
+    params : ControllerParams, optional
+        Older spelling of ``design`` (a bare ControllerParams); the floor is Table 1's
+        N_w = 1 step, so other gains make it not comparable (``floor_rel_error`` says so).
+
+    Returns
+    -------
+    dict
+        ``step_ns`` and ``compile_s`` keyed by N_w (str), ``floor_ns``, ``casadi_call_ns``,
+        ``casadi_buffer_ns``, ``rollout_s``, ``python_control_s``, plus ``codegen_s``,
+        ``monte_carlo_s`` / ``monte_carlo_n`` / ``monte_carlo_threads``, ``step_exponent``
+        (all N_w) and ``step_exponent_large`` (N_w >= 8), ``floor_rel_error``, ``ratios`` and
+        ``targets`` (bool per target of issue 5, ``None`` when not measured; the floor ratio
+        and its target only when ``floor_rel_error <= FLOOR_RTOL``).
+    """
+    from srwnn.numeric.codegen.load import build_controller
+
+    say = log or (lambda _msg: None)
+    base = _base_design(design)
+    scenario = paper_scenario() if scenario is None else scenario
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
+    repeats = require_count("repeats", repeats)
+    step_iters = require_count("step_iters", step_iters)
+    if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
+        raise ValueError(f"monte_carlo must be an integer >= 0, got {monte_carlo!r}")
+    wavelets = [require_count("wavelets", int(n)) for n in wavelets]
+    if params is not None:  # the older keyword: a bare ControllerParams is the paper design
+        base = _base_design(params)
+    out: dict[str, object] = {}
+    step_ns: dict[str, float] = {}
+    compile_s: dict[str, float] = {}
+    codegen_s: dict[str, float] = {}
+    # Build every timer first, then time in rounds over all of them (the floor included):
+    # a burst of load from another process then hits one round of every series alike
+    # instead of one N_w, and the medians over rounds discard it.
+    timers: dict[str, tuple[StepTimer, list[np.ndarray], int]] = {}
+    for nw in wavelets:
+        point = base.replace(n_wavelets=nw)
+        say(f"compile N_w = {nw}")
+        cg, cc = compile_seconds(point, scenario)
+        codegen_s[str(nw)], compile_s[str(nw)] = cg, cc
+        timer = step_timer(point, scenario)
+        inputs = typical_inputs(point)
+        iters = max(1000, step_iters // nw)
+        timer.ns_per_step(inputs, iters // 10)  # warm caches and clocks
+        timers[str(nw)] = (timer, inputs, iters)
+    p1 = base.replace(n_wavelets=1)
+    floor = floor_timer()
+    floor_ns = floor_err = None
+    if floor is not None:
+        floor_err = floor_agreement(floor, p1)
+        timers["floor"] = (floor, typical_inputs(p1), step_iters)
+        floor.ns_per_step(typical_inputs(p1), step_iters // 10)
+    rounds: dict[str, list[float]] = {key: [] for key in timers}
+    for r in range(repeats):
+        say(f"step timings, round {r + 1} of {repeats}")
+        for key, (timer, inputs, iters) in timers.items():
+            rounds[key].append(timer.ns_per_step(inputs, iters))
+    for key, values in rounds.items():
+        if key == "floor":
+            floor_ns = statistics.median(values)
+        else:
+            step_ns[key] = statistics.median(values)
+    say("CasADi call and buffer")
+    call_s, buffer_s = casadi_call_seconds(p1, repeats)
+    T = p1.params.T
+    n = scenario.n_samples(T)
+    t = np.arange(n) * T
+    ctrl = build_controller(p1, scenario)
+    z0 = start_state(p1, scenario, initial_draw(p1, 0))
+    say("compiled rollout")
+    n_roll = autorange(lambda: ctrl.rollout(z0, t))
+    python_control_s = None
+    if python_control:
+        say("python-control input_output_response")
+        pc = _python_control_runner(p1, scenario, t, z0)
+        # Interleaved, as the floor: one python-control run, then one batch of rollouts.
+        pairs = [(median_seconds(pc, number=1, repeats=1),
+                  median_seconds(lambda: ctrl.rollout(z0, t), number=n_roll, repeats=1))
+                 for _ in range(repeats)]
+        python_control_s = statistics.median(a for a, _ in pairs)
+        rollout_s = statistics.median(b for _, b in pairs)
+    else:
+        rollout_s = median_seconds(lambda: ctrl.rollout(z0, t), number=n_roll, repeats=repeats)
+    mc_s = None
+    if monte_carlo:
+        say(f"Monte Carlo of {monte_carlo} rollouts")
+        rng = np.random.default_rng(0)
+        Z0 = np.array([start_state(p1, scenario, initial_draw(p1, rng))
+                       for _ in range(monte_carlo)])
+        mc_s = median_seconds(lambda: ctrl.rollout_batch(Z0, t, threads=MC_THREADS),
+                              number=1, repeats=max(1, repeats // 2))
+    out["step_ns"] = step_ns
+    out["floor_ns"] = floor_ns
+    out["casadi_call_ns"] = call_s * 1e9
+    out["casadi_buffer_ns"] = buffer_s * 1e9
+    out["rollout_s"] = rollout_s
+    out["python_control_s"] = python_control_s
+    out["compile_s"] = compile_s
+    out["codegen_s"] = codegen_s
+    out["monte_carlo_s"] = mc_s
+    out["monte_carlo_n"] = monte_carlo
+    out["monte_carlo_threads"] = MC_THREADS
+    out["step_exponent"] = _exponent(step_ns, 1)
+    # Fixed per-call costs (argument set-up, the plant-free control law) flatten the small
+    # end; the exponent over N_w >= 8 is the one the linearity target reads.
+    out["step_exponent_large"] = _exponent(step_ns, 8)
+    out["floor_rel_error"] = floor_err
+    out.update(_targets(out))
+    return out
+
+
+def _exponent(step_ns: dict[str, float], n_min: int) -> float | None:
+    keys = [k for k in step_ns if int(k) >= n_min]
+    if len(keys) < 2:
+        return None
+    return fit_exponent([int(k) for k in keys], [step_ns[k] for k in keys])
+
+
+def _python_control_runner(design: Design, scenario: Scenario, t: np.ndarray,
+                           z0: np.ndarray) -> Callable[[], object]:
+    """``control.input_output_response`` over ``t`` on the sampled loop, as a thunk."""
+    import control
+
+    from srwnn.numeric.simulate.control_systems import sampled_loop_nlsys
+
+    sys = sampled_loop_nlsys(design, scenario)
+    return lambda: control.input_output_response(sys, t, 0, z0)
+
+
+def _targets(res: dict[str, object]) -> dict[str, object]:
+    step = res["step_ns"]
+    s1 = step.get("1") if isinstance(step, dict) else None
+    # A floor that computes another step is no floor: its ratio is not reported.
+    floor_ok = res.get("floor_rel_error") is not None and res["floor_rel_error"] <= FLOOR_RTOL
+    ratios: dict[str, float | None] = {
+        "step_over_floor": (s1 / res["floor_ns"]) if s1 and res["floor_ns"] and floor_ok
+        else None,
+        "casadi_call_over_step": (res["casadi_call_ns"] / s1) if s1 else None,
+        "python_control_over_rollout": (res["python_control_s"] / res["rollout_s"])
+        if res["python_control_s"] else None,
+    }
+    c64 = res["compile_s"].get("64") if isinstance(res["compile_s"], dict) else None
+    mc = res["monte_carlo_s"]
+    n_mc = res["monte_carlo_n"]
+    expo = res["step_exponent_large"]
+
+    def ok(cond: object) -> bool | None:
+        return None if cond is None else bool(cond)
+
+    targets = {
+        "step_within_1.5x_floor": ok(None if ratios["step_over_floor"] is None
+                                     else ratios["step_over_floor"] <= 1.5),
+        "step_1000x_casadi_call": ok(None if ratios["casadi_call_over_step"] is None
+                                     else ratios["casadi_call_over_step"] >= 1000),
+        "rollout_200x_python_control": ok(None if ratios["python_control_over_rollout"] is None
+                                          else ratios["python_control_over_rollout"] >= 200),
+        "monte_carlo_10k_within_10s": ok(None if not mc or not n_mc
+                                         else mc * 10_000 / n_mc <= 10.0),
+        "step_linear_in_nw": ok(None if expo is None or math.isnan(expo)
+                                else 0.8 <= expo <= 1.2),
+        "compile_nw64_within_10s": ok(None if c64 is None else c64 <= 10.0),
+    }
+    return {"ratios": ratios, "targets": targets}
+
+
+__all__ = [
+    "FLOOR_NAME", "FLOOR_RTOL", "FLOOR_SOURCE", "MC_THREADS", "WAVELETS", "StepTimer",
+    "autorange", "casadi_call_seconds", "compile_seconds", "find_floor_source", "fit_exponent",
+    "floor_agreement", "floor_timer", "median_seconds", "run_benchmarks", "step_timer",
+    "typical_inputs",
+]

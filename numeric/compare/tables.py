@@ -1,0 +1,271 @@
+"""Every controller on the same plant, scenario and seeds: the ``srwnn compare`` tables.
+
+Controllers (:data:`CONTROLLERS`), all with the Table 1 parameters (untuned) or gains from
+the stated rules of :mod:`srwnn.symbolic.baselines.autopilots` /
+:mod:`srwnn.symbolic.baselines.backstepping`:
+
+``srwnn``         the paper's SRWNN adaptive backstepping design as it is;
+``backstepping``  the same law with ``Omega_hat = 0`` and ``lambda1 = 0``;
+``wnn``           the same law with the WNN (theta = 0);
+``rbf``           the same law with a Gaussian RBF network (5 x 5 centres, w(0) = 0);
+``pid``           PID heading autopilot with anti-windup (Nomoto pole placement);
+``ismc``          Fossen's integral sliding-mode heading autopilot.
+
+Metrics after the settling time (:func:`settling_time`: 10 s, or a quarter of a horizon
+shorter than 40 s): RMS and maximum of the wrapped heading error |E1| (deg), IAE (deg s),
+rudder total variation ``sum |delta_{n+1} - delta_n|`` (deg) and the fraction of samples at
+the rudder limit. Where the initial weights are random (``srwnn``, ``wnn``) the row is the
+median with the 5 % and 95 % percentiles over the seeds; the other controllers are
+deterministic and run once. A diverged run counts as an infinite error (``null`` in JSON).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from srwnn.numeric.compare.baselines import simulate_baseline
+from srwnn.numeric.simulate.results import percentile_band
+from srwnn.numeric.simulate.run import simulate
+from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
+from srwnn.symbolic.baselines.backstepping import no_network_design, rbf_design, wnn_design
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.networks.inputs import INPUT_MAPS, get_input_map, with_input_map
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.scenarios.catalog import Scenario
+from srwnn.symbolic.scenarios.reference import reference_function
+
+#: Controller keys, in table order, with their labels.
+CONTROLLERS: dict[str, str] = {
+    "srwnn": "SRWNN backstepping (paper, Table 1)",
+    "backstepping": "backstepping, no network",
+    "wnn": "WNN backstepping (theta = 0)",
+    "rbf": "Gaussian RBF backstepping",
+    "pid": "PID autopilot (anti-windup)",
+    "ismc": "integral SMC (Fossen)",
+}
+
+#: Controllers whose initial weights are drawn per seed.
+RANDOM = ("srwnn", "wnn")
+
+#: Metrics of a row, in table order, with units.
+METRICS: dict[str, str] = {
+    "rms_deg": "RMS |E1| (deg)", "max_deg": "max |E1| (deg)", "iae": "IAE (deg s)",
+    "rudder_tv_deg": "rudder TV (deg)", "saturated_fraction": "saturated",
+}
+
+#: Default settling time (s) and the horizon below which a quarter of it is used.
+SETTLE_S = 10.0
+
+
+def settling_time(scenario: Scenario) -> float:
+    """The stated settling time: 10 s, or a quarter of a horizon shorter than 40 s."""
+    return min(SETTLE_S, scenario.horizon / 4)
+
+
+def run_metrics(t: np.ndarray, E1: np.ndarray, delta: np.ndarray, saturated: np.ndarray,
+                settle: float) -> dict[str, float]:
+    """The :data:`METRICS` of one run after ``settle`` seconds (E1 wrapped to (-pi, pi])."""
+    keep = np.asarray(t) >= settle - 1e-12
+    if not keep.any():
+        raise ValueError(f"settle must be below the horizon, got {settle!r}")
+    e = np.degrees(np.abs(np.angle(np.exp(1j * np.asarray(E1)[keep]))))
+    d = np.degrees(np.asarray(delta)[keep])
+    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    return {"rms_deg": float(np.sqrt(np.mean(e**2))), "max_deg": float(np.max(e)),
+            "iae": float(np.sum(e) * dt), "rudder_tv_deg": float(np.sum(np.abs(np.diff(d)))),
+            "saturated_fraction": float(np.mean(np.asarray(saturated)[keep]))}
+
+
+def reference_envelope(scenario: Scenario, T: float) -> tuple[float, float, float]:
+    """``(min psi_d, max psi_d, max |psi_d_dot|)`` over the horizon at the sampling grid."""
+    t = np.arange(scenario.n_samples(T)) * T
+    ref = np.asarray(reference_function(scenario.heading).map(t.size)(t[None, :]))
+    return float(ref[0].min()), float(ref[0].max()), max(float(np.abs(ref[1]).max()), 0.1)
+
+
+def controllers(design: Design, scenario: Scenario, input_map: str = "psi-r"
+                ) -> dict[str, object]:
+    """Each controller of :data:`CONTROLLERS` for ``design``'s plant (a Design or Baseline).
+
+    The network designs read ``input_map``; the RBF box is that map's box over the
+    scenario's reference envelope.
+    """
+    net = with_input_map(design, input_map)
+    lo, hi, rate = reference_envelope(scenario, design.params.T)
+    box = get_input_map(input_map).box(design.params, design.plant, lo, hi, rate)
+    return {"srwnn": net, "backstepping": no_network_design(design), "wnn": wnn_design(net),
+            "rbf": rbf_design(net, box), "pid": pid_baseline(design),
+            "ismc": ismc_baseline(design)}
+
+
+@dataclass(frozen=True)
+class Trace:
+    """What a figure shows of one run."""
+
+    t: np.ndarray
+    psi: np.ndarray
+    psi_d: np.ndarray
+    delta: np.ndarray
+
+
+def run_one(ctrl: object, scenario: Scenario, seed: int, backend: str = "casadi"
+            ) -> tuple[dict[str, float] | None, Trace | None]:
+    """Metrics and trace of one run; ``(None, None)`` if it diverged."""
+    try:
+        if isinstance(ctrl, Design):
+            res = simulate(ctrl, scenario, seed=seed, backend=backend)
+        else:
+            res = simulate_baseline(ctrl, scenario)
+    except DivergenceError:
+        return None, None
+    m = run_metrics(res.t, res.E1, res.delta, res.saturated, settling_time(scenario))
+    return m, Trace(res.t, res.psi, res.psi_d, res.delta)
+
+
+def aggregate(runs: Sequence[dict[str, float] | None]) -> dict[str, float]:
+    """Median and 5/95 % band of each metric over ``runs`` (``None`` = diverged = inf)."""
+    done = [r for r in runs if r is not None]
+    n_div = len(runs) - len(done)
+    out: dict[str, float] = {}
+    for key in METRICS:
+        vals = np.array([r[key] for r in done], dtype=float)
+        # a diverged run's errors and rudder activity are unbounded; its saturation is
+        # undefined and left out
+        p05, med, p95 = percentile_band(vals, 0 if key == "saturated_fraction" else n_div)
+        out[key], out[f"{key}_p05"], out[f"{key}_p95"] = med, p05, p95
+    out["n_diverged"] = n_div
+    return out
+
+
+def _plant_label(plant: str | PlantModel) -> str:
+    return plant.name if isinstance(plant, PlantModel) else plant
+
+
+def _scenario(scenario: str | Scenario) -> Scenario:
+    if isinstance(scenario, Scenario):
+        return scenario
+    from srwnn.symbolic.scenarios.compare import find_scenario
+
+    return find_scenario(scenario)
+
+
+def base_design(plant_name: str | PlantModel, params: ControllerParams | None = None
+                ) -> Design:
+    """The paper's design (Table 1 unless ``params``) on the named plant.
+
+    With the paper's disturbance ``r sin(5 t)`` where the plant says where a yaw
+    acceleration enters (``PlantModel.disturbance_gain``), else with none.
+    """
+    from srwnn.symbolic.plants.library import PLANTS, get_plant
+
+    params = ControllerParams() if params is None else params
+    if isinstance(plant_name, PlantModel):
+        plant = plant_name
+    else:
+        import inspect
+
+        factory = PLANTS.get(plant_name)
+        takes_split = (params.plant_split != ControllerParams().plant_split
+                       and factory is not None
+                       and "plant_split" in inspect.signature(factory).parameters)
+        # the yaw plant's split is a design option (--plant-split): honour a non-default one
+        plant = (get_plant(plant_name, plant_split=params.plant_split) if takes_split
+                 else get_plant(plant_name))
+    try:
+        return Design(params=params, plant=plant, name="paper")
+    except ValueError:  # a plant the paper's yaw disturbance r sin(5 t) cannot act on
+        return Design(params=params, plant=plant, disturbance=None, name="paper")
+
+
+def compare_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
+                 seeds: int | Sequence[int] = 10,
+                 *, params: ControllerParams | None = None, input_map: str = "psi-r",
+                 backend: str = "casadi", progress: bool = False,
+                 traces: dict[str, Trace] | None = None) -> list[dict[str, object]]:
+    """One row per controller: the metrics on ``plant_name`` and ``scenario_name``.
+
+    Parameters
+    ----------
+    plant_name : str or PlantModel
+        A name of :data:`srwnn.symbolic.plants.library.PLANTS` (or a PlantModel).
+    scenario_name : str or Scenario
+        A name for :func:`srwnn.symbolic.scenarios.catalog.get_scenario`, or a Scenario.
+    seeds : int or sequence of int
+        ``N`` for seeds ``0..N-1`` (initial weights of the random networks).
+    params : ControllerParams, optional
+        Table 1 by default (the comparison is of the untuned design).
+    input_map : str
+        Inputs of the network designs (:data:`srwnn.symbolic.networks.inputs.INPUT_MAPS`).
+    traces : dict, optional
+        Filled with the first seed's :class:`Trace` per controller (for figures).
+
+    Returns
+    -------
+    list of dict
+        ``controller``, ``label``, ``plant``, ``scenario``, every metric with ``_p05`` /
+        ``_p95``, ``n_seeds``, ``n_diverged``, ``settle_s``.
+    """
+    from tqdm import tqdm
+
+    seed_list = list(range(seeds)) if isinstance(seeds, (int, np.integer)) else list(seeds)
+    if not seed_list or any(isinstance(s, bool) or int(s) != s or s < 0 for s in seed_list):
+        raise ValueError(f"seeds must be >= 1 or a list of integers >= 0, got {seeds!r}")
+    scenario = _scenario(scenario_name)
+    design = base_design(plant_name, params)
+    ctrls = controllers(design, scenario, input_map)
+    total = sum(len(seed_list) if k in RANDOM else 1 for k in ctrls)
+    rows = []
+    with tqdm(total=total, disable=not progress, desc="compare", unit="run",
+              leave=False) as bar:
+        for key, ctrl in ctrls.items():
+            runs = []
+            for i, seed in enumerate(seed_list if key in RANDOM else seed_list[:1]):
+                m, tr = run_one(ctrl, scenario, int(seed), backend)
+                runs.append(m)
+                if traces is not None and i == 0 and tr is not None:
+                    traces[key] = tr
+                bar.update()
+            rows.append({"controller": key, "label": CONTROLLERS[key],
+                         "plant": _plant_label(plant_name),
+                         "scenario": scenario.name, **aggregate(runs), "n_seeds": len(runs),
+                         "settle_s": settling_time(scenario), "input_map": input_map})
+    return rows
+
+
+def winner(rows: Sequence[dict[str, object]], metric: str = "rms_deg") -> str | None:
+    """The controller with the lowest median ``metric`` (``None`` if all diverged)."""
+    finite = [r for r in rows if r[metric] is not None and math.isfinite(r[metric])]
+    return min(finite, key=lambda r: r[metric])["controller"] if finite else None
+
+
+def input_map_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
+                   seeds: int | Sequence[int] = 10, *, params: ControllerParams | None = None,
+                   backend: str = "casadi") -> list[dict[str, object]]:
+    """The SRWNN design with each input map of :data:`INPUT_MAPS`: MSE(E1) and RMS bands."""
+    seed_list = list(range(seeds)) if isinstance(seeds, (int, np.integer)) else list(seeds)
+    scenario = _scenario(scenario_name)
+    design = base_design(plant_name, params)
+    rows = []
+    for name in INPUT_MAPS:
+        d = with_input_map(design, name)
+        runs, mses = [], []
+        for s in seed_list:
+            m, tr = run_one(d, scenario, int(s), backend)
+            runs.append(m)
+            if m is not None:
+                mses.append((np.radians(m["rms_deg"])) ** 2)
+        agg = aggregate(runs)
+        p05, med, p95 = percentile_band(np.array(mses), agg["n_diverged"])
+        rows.append({"input_map": name, "plant": _plant_label(plant_name),
+                     "scenario": scenario.name,
+                     "mse_after_settle": med, "mse_p05": p05, "mse_p95": p95,
+                     **{k: agg[k] for k in ("rms_deg", "rms_deg_p05", "rms_deg_p95",
+                                            "n_diverged")},
+                     "n_seeds": len(seed_list)})
+    return rows

@@ -1,0 +1,1 @@
+"""Figures (matplotlib Agg): Section IV's figures and the robust-modification figure."""

@@ -1,0 +1,205 @@
+"""The sampled-data closed loop as CasADi graphs: one sample, and N samples by ``mapaccum``.
+
+One sample: the controller reads the plant's heading at ``t_n``, the rudder command is held
+(zero-order hold) while the design's plant is integrated over ``[t_n, t_n + T]`` by
+``substeps`` fixed RK4 steps, with the design's disturbance acting along
+``plant.disturbance_gain()``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import casadi as ca
+
+from srwnn.numeric.integrators import rk4
+from srwnn.numeric.state import StateLayout, state_layout, state_names
+from srwnn.symbolic.controller import ControllerGraph, controller_graph
+from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.plants.disturbance import disturbance_stages, evaluate_disturbance
+from srwnn.symbolic.plants.model import PlantModel, as_plant_model
+from srwnn.symbolic.scenarios.catalog import Scenario
+from srwnn.symbolic.scenarios.reference import reference_triple
+
+#: Rows of the per-sample log, in order.
+LOG_FIELDS = (
+    "t", "psi_d", "delta", "delta_unsat", "E1", "E2", "Omega", "Omega_hat", "delta_u_hat",
+    "saturated",
+)
+
+
+def active_disturbance(design: Design, scenario: Scenario) -> object | None:
+    """The disturbance that acts in ``scenario``: the design's, unless the scenario is off."""
+    return design.disturbance if scenario.disturbance else None
+
+
+def plant_rate(plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca.SX, d: object) -> ca.SX:
+    """``x_dot = rhs(x, delta, t) + g d`` (``g`` the plant's disturbance gain).
+
+    ``d`` is added only on the rows where ``g`` is non-zero, so the paper's plant keeps its
+    graph (``F + B delta + d_r``) operation for operation.
+    """
+    xdot = plant.rhs(x, delta, t)
+    if isinstance(d, (int, float)) and d == 0:
+        return xdot
+    g = plant.disturbance_gain()
+    rows = [xdot[i] + (d if g[i] == 1.0 else g[i] * d) if g[i] != 0 else xdot[i]
+            for i in range(g.size)]
+    return ca.vertcat(*rows)
+
+
+def plant_omega(design: Design, plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca.SX,
+                d: object) -> ca.SX:
+    """Omega of eq. (5): the actual yaw acceleration minus ``F_bar + B_bar delta``.
+
+    The actual ``r_dot`` is the chain rule of ``heading(x)[1]`` along the plant, by AD.
+    """
+    y = plant.heading(x)
+    r_dot = ca.mtimes(ca.jacobian(y[1], x), plant_rate(plant, x, delta, t, d))
+    return r_dot - plant.nominal_F(y) - plant.nominal_B(y) * delta
+
+
+def rk4_hold(plant: PlantModel, x: ca.SX, delta: ca.SX, t0: ca.SX, T: float, substeps: int,
+             disturbance: object | None) -> ca.SX:
+    """Integrate the plant over ``[t0, t0 + T]`` with ``delta`` held, by fixed RK4.
+
+    The stage times are ``t0 + j h / 2``; the disturbance's values there come from
+    :func:`srwnn.symbolic.design.disturbance_stages` (rotated sines for the paper's).
+    """
+    h = T / substeps
+    stages = (disturbance_stages(disturbance, plant.heading, t0, h / 2, 2 * substeps)
+              if disturbance is not None else None)
+
+    def f(j: int, xs: ca.SX) -> ca.SX:  # the rate at stage time t0 + j h/2
+        d = stages[j](xs) if stages is not None else 0
+        return plant_rate(plant, xs, delta, t0 + j * h / 2, d)
+
+    return rk4(f, x, h, substeps)
+
+
+def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
+    """Every signal of one controller evaluation as one Function of the graph's symbols.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x, ref, A, mem, theta_u[, dmem_dA])`` to ``delta, delta_unsat, A_dot,
+        theta_u_dot, mem_next, Omega_hat, E1, E2, delta_u_hat, A_next, theta_u_next[,
+        vec(dmem_dA_next)]`` (the names are the Function's output names).
+    """
+    s = graph.symbols
+    law = graph.law
+    ins = [s.x, s.ref, s.A, s.mem, s.theta_u]
+    outs = {
+        "delta": law.delta, "delta_unsat": law.delta_unsat, "A_dot": graph.A_dot,
+        "theta_u_dot": graph.theta_u_dot, "mem_next": graph.mem_next,
+        "Omega_hat": graph.omega_hat, "E1": law.E1, "E2": law.E2,
+        "delta_u_hat": law.delta_u_hat, "A_next": graph.A_next,
+        "theta_u_next": graph.theta_u_next,
+    }
+    if s.dmem_dA is not None:
+        ins.append(s.dmem_dA)
+        outs["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
+    # cse: the derived adaptation laws re-evaluate the network inside their own graph
+    return ca.Function("controller_signals", ins, ca.cse(list(outs.values())),
+                       ["x", "ref", "A", "mem", "theta_u", "dmem_dA"][: len(ins)], list(outs))
+
+
+def unpack_state(z: ca.SX, design: Design | object) -> list[ca.SX]:
+    """Split ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix, recurrent)."""
+    return state_layout(design).unpack(z)
+
+
+def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
+               design: Design | object) -> ca.SX:
+    """The :data:`LOG_FIELDS` column of one controller evaluation at time ``t``."""
+    params = as_design(design).params
+    unsat = signals["delta_unsat"]
+    saturated = ca.fabs(unsat) > params.delta_max if params.saturated else 0
+    return ca.vertcat(
+        t, ref[0], signals["delta"], unsat, signals["E1"], signals["E2"], omega,
+        signals["Omega_hat"], signals["delta_u_hat"], saturated,
+    )
+
+
+def sampled_step_function(
+    design: Design | object,
+    scenario: Scenario,
+    *,
+    plant: PlantModel | None = None,
+    graph: ControllerGraph | None = None,
+) -> ca.Function:
+    """One controller sample plus the plant over one period, as a CasADi Function.
+
+    Parameters
+    ----------
+    design : Design or ControllerParams
+    scenario : Scenario
+    plant : PlantModel, optional
+        The plant to integrate instead of ``design.plant`` (the matched case passes a
+        teacher plant); the controller keeps the design's nominal model.
+    graph : ControllerGraph, optional
+        The controller; the design's by default (tests pass a wrong one).
+
+    Returns
+    -------
+    casadi.Function
+        ``(z, t) -> (z_next, log)``; ``z`` as :class:`StateLayout`, ``log`` the column
+        :data:`LOG_FIELDS` at time ``t``.
+    """
+    design = as_design(design)
+    plant = design.plant if plant is None else as_plant_model(plant)
+    graph = controller_graph(design) if graph is None else graph
+    ctrl = controller_outputs_function(graph)
+    z = ca.SX.sym("z", state_layout(design).size)
+    t = ca.SX.sym("t")
+    z_next, log = close_the_loop(
+        design, scenario, plant, z, t,
+        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest), strict=True)))
+    return ca.Function("srwnn_sample", [z, t], [z_next, log], ["z", "t"], ["z_next", "log"])
+
+
+def close_the_loop(design: Design, scenario: Scenario, plant: PlantModel, z: ca.SX,
+                   t: ca.SX, signals: Callable[[ca.SX, ca.SX, list[ca.SX]], dict[str, ca.SX]]
+                   ) -> tuple[ca.SX, ca.SX]:
+    """``(z_next, log)`` of one sample: the controller's ``signals`` at the plant's heading,
+    the plant integrated over ``[t, t + T]`` with the command held.
+
+    ``signals(heading, ref, [A, mem, theta_u(, dmem_dA)])`` returns the named outputs of
+    :func:`controller_outputs_function` (the compiled tuning kernel passes one whose gains are
+    inputs).
+    """
+    disturbance = active_disturbance(design, scenario)
+    x, *rest = unpack_state(z, design)
+    ref = reference_triple(t, scenario.heading)
+    sig = signals(plant.heading(x), ref, rest)
+    delta = sig["delta"]
+    d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
+    x_next = rk4_hold(plant, x, delta, t, design.params.T, scenario.substeps, disturbance)
+    parts = [x_next, sig["A_next"], sig["mem_next"], sig["theta_u_next"]]
+    if "dmem_dA_next" in sig:
+        parts.append(sig["dmem_dA_next"])
+    log = sample_log(t, ref, sig, plant_omega(design, plant, x, delta, t, d0), design)
+    return ca.vertcat(*parts), log
+
+
+def rollout_function(design: Design | object, scenario: Scenario, n_steps: int
+                     ) -> ca.Function:
+    """``n_steps`` samples of the closed loop, rolled out with ``mapaccum``.
+
+    Returns
+    -------
+    casadi.Function
+        ``(z0, t) -> (Z, LOG)``: ``t`` is the ``1 x n_steps`` row of sample times, ``Z`` the
+        ``n_z x n_steps`` states after each sample, ``LOG`` the logs at each sample time.
+    """
+    step = sampled_step_function(design, scenario)
+    return step.mapaccum("srwnn_rollout", n_steps)
+
+
+__all__ = [
+    "LOG_FIELDS", "StateLayout", "active_disturbance", "close_the_loop",
+    "controller_outputs_function",
+    "plant_omega", "plant_rate", "rk4_hold", "rollout_function", "sample_log",
+    "sampled_step_function", "state_layout", "state_names", "unpack_state",
+]

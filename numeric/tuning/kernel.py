@@ -1,0 +1,233 @@
+"""The compiled kernel of ``srwnn tune``: batched rollouts with the gains as run-time inputs.
+
+The product C of :mod:`srwnn.numeric.codegen.sources` bakes the gains into the code, so every
+candidate of a search would cost a code generation and a compile (0.5-0.9 s at N_w = 1,
+measured) against about a millisecond of rollouts. This kernel is the same closed-loop sample
+(:func:`srwnn.numeric.simulate.rollout.sampled_step_function`: controller, eq. (24), the derived
+laws
+(25)-(26), ``substeps`` RK4 plant steps) with the searched gains kept as CasADi symbols and
+made an input ``p``; one library then serves every candidate, and a Dask worker builds it
+once (:func:`load_kernel`, a per-process dict keyed by the source hash on top of the
+on-disk compile cache). A test proves the kernel equal to the product sample at fixed gains.
+
+The C source travels as text inside a :class:`KernelSpec` (about 40 kB at N_w = 1), so a
+worker on another machine compiles it itself; a ``ctypes`` library cannot be pickled.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import hashlib
+import os
+import tempfile
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from srwnn.numeric.codegen.compile import cache_dir, compile_cached
+from srwnn.numeric.codegen.sources import CODEGEN_OPTIONS, _silence_unused_parameters, cse_function
+from srwnn.numeric.simulate.rollout import LOG_FIELDS, close_the_loop
+from srwnn.numeric.simulate.run import DIVERGENCE_BOUND
+from srwnn.numeric.state import state_layout
+from srwnn.symbolic.controller import controller_graph
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.scenarios.catalog import Scenario
+
+#: Name of the generated parametric sample function.
+SAMPLE_NAME = "srwnn_tune_sample"
+
+#: Columns of the kernel's per-run output.
+OUT_FIELDS = ("sum_E1_sq", "rudder_tv", "n_finite", "max_abs_delta", "max_abs_A_first_half",
+              "max_abs_A_second_half", "max_abs_theta_u_first_half",
+              "max_abs_theta_u_second_half")
+
+
+@dataclass(frozen=True)
+class KernelSpec:
+    """Everything a worker needs to build the kernel: picklable, no ctypes inside.
+
+    Attributes
+    ----------
+    digest : str
+        SHA-256 of ``source`` (the per-process and on-disk cache key).
+    source : str
+        The complete C file (CasADi's sample and the batch driver).
+    names : tuple of str
+        The gains in ``p``, in order.
+    n_z : int
+        Length of the closed-loop state.
+    """
+
+    digest: str
+    source: str
+    names: tuple[str, ...]
+    n_z: int
+
+    @property
+    def n_p(self) -> int:
+        """Number of run-time gains."""
+        return len(self.names)
+
+
+def symbolic_params_design(design: Design, names: tuple[str, ...]) -> tuple[Design, ca.SX]:
+    """``design`` with the gains ``names`` replaced by CasADi symbols; and those symbols.
+
+    The controller graph, the law (eq. 24) and the derivation of eqs. (25)-(26) take symbolic
+    gains (the proofs use them); :class:`ControllerParams` validates numbers, so the symbols
+    are written into a validated copy past its frozen guard. The object never leaves this
+    module: it only builds a graph.
+    """
+    params = dataclasses.replace(design.params)
+    syms = []
+    for name in names:
+        if not hasattr(params, name):
+            raise ValueError(f"names: {name!r} is not a ControllerParams field")
+        sym = ca.SX.sym(name)
+        object.__setattr__(params, name, sym)  # a graph-only copy (see the docstring)
+        syms.append(sym)
+    return dataclasses.replace(design, params=params), ca.vertcat(*syms)
+
+
+def parametric_sample_function(design: Design, scenario: Scenario,
+                               names: tuple[str, ...]) -> ca.Function:
+    """``(z, t, p) -> (z_next, log)``: one closed-loop sample with the gains ``p`` as input.
+
+    The same composition as :func:`srwnn.numeric.simulate.rollout.sampled_step_function` (which
+    declares only ``z``, ``t`` as inputs and so cannot keep a gain free).
+    """
+    sym_design, p = symbolic_params_design(design, names)
+    graph = controller_graph(sym_design)
+    s, law = graph.symbols, graph.law
+    sig = {"delta": law.delta, "delta_unsat": law.delta_unsat, "mem_next": graph.mem_next,
+           "Omega_hat": graph.omega_hat, "E1": law.E1, "E2": law.E2,
+           "delta_u_hat": law.delta_u_hat, "A_next": graph.A_next,
+           "theta_u_next": graph.theta_u_next}
+    ins = [s.x, s.ref, s.A, s.mem, s.theta_u] + ([s.dmem_dA] if s.dmem_dA is not None else [])
+    if s.dmem_dA is not None:
+        sig["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
+    ctrl = ca.Function("tune_controller", [*ins, p], list(sig.values()),
+                       [f"i{i}" for i in range(len(ins) + 1)], list(sig))
+    z = ca.SX.sym("z", state_layout(design).size)
+    t = ca.SX.sym("t")
+    z_next, log = close_the_loop(
+        design, scenario, design.plant, z, t,
+        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest, p), strict=True)))
+    f = ca.Function(SAMPLE_NAME, [z, t, p], [z_next, log], ["z", "t", "p"],
+                    ["z_next", "log"])
+    return cse_function(f)
+
+
+def _work_defines(f: ca.Function) -> str:
+    # C has no zero-length arrays: every work size is at least 1.
+    sizes = {"SZ_ARG": f.sz_arg(), "SZ_RES": f.sz_res(), "SZ_IW": f.sz_iw(), "SZ_W": f.sz_w()}
+    return "\n".join(f"#define TUNE_{k} {max(int(v), 1)}" for k, v in sizes.items())
+
+
+def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...]) -> KernelSpec:
+    """Generate the kernel's C source for ``design`` and ``scenario`` (gains ``names`` free).
+
+    Returns
+    -------
+    KernelSpec
+    """
+    names = tuple(names)
+    f = parametric_sample_function(design, scenario, names)
+    with tempfile.TemporaryDirectory(prefix="srwnn-tune-") as tmp:
+        opts = dict(CODEGEN_OPTIONS, with_header=False)
+        gen = ca.CodeGenerator("srwnn_tune.c", opts)
+        gen.add(f)
+        gen.generate(str(tmp) + "/")
+        casadi_c = (Path(tmp) / "srwnn_tune.c").read_text()
+    layout = state_layout(design)
+    n_z, sl = layout.size, layout.slices
+    defines = "\n".join([
+        f"#define TUNE_N_OUT {len(OUT_FIELDS)}",
+        f"#define TUNE_A_LO {sl['A'].start}", f"#define TUNE_A_HI {sl['A'].stop}",
+        f"#define TUNE_TH_LO {sl['theta_u'].start}", f"#define TUNE_TH_HI {sl['theta_u'].stop}",
+        f"#define TUNE_N_Z {n_z}", f"#define TUNE_N_LOG {len(LOG_FIELDS)}",
+        f"#define TUNE_N_P {len(names)}",
+        f"#define TUNE_LOG_E1 {LOG_FIELDS.index('E1')}",
+        f"#define TUNE_LOG_DELTA {LOG_FIELDS.index('delta')}", _work_defines(f)])
+    driver = resources.files("srwnn.numeric.codegen").joinpath("csrc",
+    "srwnn_tune_driver.c").read_text()
+    source = "\n".join([_silence_unused_parameters(casadi_c), defines, driver])
+    digest = hashlib.sha256(source.encode()).hexdigest()
+    return KernelSpec(digest=digest, source=source, names=names, n_z=n_z)
+
+
+class Kernel:
+    """A loaded kernel library (one per process per digest: see :func:`load_kernel`)."""
+
+    def __init__(self, spec: KernelSpec, library: Path) -> None:
+        self.spec = spec
+        self.library = library
+        lib = ctypes.CDLL(str(library))
+        vp = ctypes.c_void_p
+        lib.srwnn_tune_batch.argtypes = [ctypes.c_int, vp, vp, vp, ctypes.c_int,
+                                         ctypes.c_double, vp]
+        lib.srwnn_tune_batch.restype = ctypes.c_int
+        self._lib = lib
+
+    def run(self, z0: np.ndarray, p: np.ndarray, t: np.ndarray,
+            bound: float = DIVERGENCE_BOUND) -> np.ndarray:
+        """Roll out each row of ``z0`` with the gains of the same row of ``p``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``n_batch x len(OUT_FIELDS)``: the :data:`OUT_FIELDS` of each run.
+        """
+        Z0 = np.ascontiguousarray(z0, dtype=float)
+        P = np.ascontiguousarray(p, dtype=float)
+        tv = np.ascontiguousarray(t, dtype=float).reshape(-1)
+        if Z0.ndim != 2 or Z0.shape[1] != self.spec.n_z:
+            raise ValueError(f"z0 must be n_batch x {self.spec.n_z}, got shape {Z0.shape}")
+        if P.shape != (Z0.shape[0], self.spec.n_p):
+            raise ValueError(f"p must be {Z0.shape[0]} x {self.spec.n_p}, got {P.shape}")
+        if not (np.isfinite(P).all() and np.isfinite(Z0).all()):
+            raise ValueError("z0 and p must be finite")
+        out = np.zeros((Z0.shape[0], len(OUT_FIELDS)))
+        rc = self._lib.srwnn_tune_batch(Z0.shape[0], Z0.ctypes.data, P.ctypes.data,
+                                        tv.ctypes.data, tv.size, float(bound), out.ctypes.data)
+        if rc != 0:  # pragma: no cover - the arguments were checked above
+            raise RuntimeError(f"srwnn_tune_batch returned {rc}")
+        return out
+
+
+#: Kernels loaded in this process, by source digest (a Dask worker keeps its own).
+_LOADED: dict[str, Kernel] = {}
+
+#: ``load_kernel`` calls and library loads in this process (a test reads them on workers).
+_STATS = {"calls": 0, "loads": 0}
+
+
+def load_kernel(spec: KernelSpec) -> Kernel:
+    """The loaded kernel of ``spec``: compiled (disk-cached) and loaded once per process."""
+    _STATS["calls"] += 1
+    kern = _LOADED.get(spec.digest)
+    if kern is not None:
+        return kern
+    src_dir = cache_dir() / f"tune-src-{spec.digest[:16]}"
+    src_dir.mkdir(parents=True, exist_ok=True)
+    path = src_dir / "srwnn_tune.c"
+    if not path.is_file() or path.read_text() != spec.source:
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(spec.source)
+        os.replace(tmp, path)
+    library = compile_cached([path], name="srwnn_tune")
+    kern = Kernel(spec, library)
+    _STATS["loads"] += 1
+    _LOADED[spec.digest] = kern
+    return kern
+
+
+def load_stats() -> dict[str, object]:
+    """This process's kernels: digests loaded, ``load_kernel`` calls, library loads.
+
+    How a test sees that a worker builds each kernel once however many tasks it runs.
+    """
+    return {"digests": sorted(_LOADED), **_STATS}

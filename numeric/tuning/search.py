@@ -1,0 +1,420 @@
+"""Design by search: CMA-ES over a design's continuous gains, evaluated in batches.
+
+The objective (stated in every output): for one candidate, each training run ``i`` (a seed
+of the initial weights on a training manoeuvre) scores
+
+    J_i = RMS(E1)_i [rad] + w * TV(delta)_i / horizon [rad/s],
+
+the RMS heading error over the horizon plus ``w`` (s) times the rudder's total variation per
+second; the candidate's cost is the median of ``J_i`` over the runs. A run that diverges
+(non-finite, or a signal above :data:`srwnn.numeric.simulate.run.DIVERGENCE_BOUND`) makes the
+candidate infeasible: its cost is ``inf`` and it is recorded as diverged, never dropped;
+CMA-ES is shown a finite penalty, graded by the share of diverged runs, so it moves back
+into the stable region.
+
+The search runs in normalised coordinates ``u`` in [0, 1]^d (log scale for every gain:
+they span decades), started at the base design, with a NumPy Generator of ``seed`` as
+CMA-ES's only source of randomness; candidates are evaluated by an ``evaluate`` callable
+(:mod:`srwnn.numeric.tuning.distributed` on Dask, or :func:`local_evaluator` in process), whose
+results come back in submission order, so the same seed gives the same design whatever the
+worker count.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from srwnn.numeric.simulate.run import initial_state
+from srwnn.numeric.tuning.kernel import KernelSpec, kernel_spec, load_kernel
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.scenarios.catalog import Scenario
+
+#: Searched gains and their bounds (low, high); all on a log scale.
+BOUNDS: dict[str, tuple[float, float]] = {
+    "k1": (0.05, 20.0),
+    "k2": (0.05, 20.0),
+    "lambda1": (1e-5, 1.0),
+    "lambda2": (1e-5, 1.0),
+    "beta": (0.01, 10.0),
+    # searched only where ControllerParams has them (the robust laws' sigma modification)
+    "sigma1": (1e-6, 1.0),
+    "sigma2": (1e-6, 1.0),
+}
+
+#: Base gains the search always covers.
+CORE_GAINS = ("k1", "k2", "lambda1", "lambda2", "beta")
+
+#: What CMA-ES sees for an infeasible candidate: above any feasible cost, plus the share of
+#: diverged runs so the penalty still points back to the stable region.
+PENALTY = 1e3
+
+#: Default weight w (s) of the rudder total variation per second in the objective.
+TV_WEIGHT = 0.1
+
+#: Training seeds start at 0; held-out seeds start here (disjoint by construction).
+HOLDOUT_SEED0 = 10_000
+
+
+def objective_text(tv_weight: float) -> str:
+    """The objective in words (written into every output)."""
+    return (f"median over training runs (seeds x manoeuvres) of RMS(E1) [rad] + {tv_weight:g} s"
+            " x rudder total variation / horizon [rad/s]; any diverged run makes the cost inf")
+
+
+def searched_gains(params: ControllerParams) -> tuple[str, ...]:
+    """The gains searched for ``params``: the core five, plus sigma1/sigma2 when the design's
+    modification uses them (sigma- and e-modification)."""
+    fields = {f.name for f in dataclasses.fields(params)}
+    uses_sigma = getattr(params, "modification", "none") in ("sigma", "e")
+    extra = tuple(n for n in ("sigma1", "sigma2") if n in fields) if uses_sigma else ()
+    return CORE_GAINS + extra
+
+
+def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
+    """:data:`BOUNDS` with the overrides of ``"k1=0.01:20,beta=0.1:1"`` applied.
+
+    Raises
+    ------
+    ValueError
+        Naming the entry: an unknown gain, or bounds that are not ``0 < low < high`` finite.
+    """
+    bounds = dict(BOUNDS)
+    for item in (text or "").split(","):
+        if not item.strip():
+            continue
+        name, _, rng = item.partition("=")
+        name = name.strip()
+        if name not in BOUNDS:
+            raise ValueError(f"bounds: unknown gain {name!r} (one of {tuple(BOUNDS)})")
+        try:
+            lo, hi = (float(v) for v in rng.split(":"))
+        except ValueError:
+            raise ValueError(f"bounds: {item.strip()!r} must read NAME=LOW:HIGH") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+            raise ValueError(f"bounds: {name} needs finite 0 < low < high, got {lo!r}:{hi!r}")
+        bounds[name] = (lo, hi)
+    return bounds
+
+
+def to_unit(names: Sequence[str], values: Sequence[float],
+            bounds: dict[str, tuple[float, float]] | None = None) -> np.ndarray:
+    """Gains to the normalised coordinates ``u`` (log scale), clipped into [0, 1]."""
+    bounds = BOUNDS if bounds is None else bounds
+    out = []
+    for n, v in zip(names, values, strict=True):
+        lo, hi = bounds[n]
+        out.append((math.log(max(v, lo)) - math.log(lo)) / (math.log(hi) - math.log(lo)))
+    return np.clip(np.asarray(out), 0.0, 1.0)
+
+
+def from_unit(names: Sequence[str], u: Sequence[float],
+              bounds: dict[str, tuple[float, float]] | None = None) -> np.ndarray:
+    """Normalised coordinates to gains, ``lo (hi / lo)^u`` with ``u`` clipped into [0, 1]."""
+    bounds = BOUNDS if bounds is None else bounds
+    u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
+    lo = np.array([bounds[n][0] for n in names])
+    hi = np.array([bounds[n][1] for n in names])
+    g = np.clip(np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo))), lo, hi)
+    return np.where(u <= 0.0, lo, np.where(u >= 1.0, hi, g))  # the bounds exactly
+
+
+@dataclass(frozen=True)
+class RunSet:
+    """The runs a candidate is scored on: per manoeuvre, the kernel, times and start states.
+
+    Attributes
+    ----------
+    labels : tuple of str
+        One per manoeuvre.
+    specs : tuple of KernelSpec
+    n_steps : tuple of int
+    T : float
+    z0 : tuple of numpy.ndarray
+        ``n_seeds x n_z`` start states per manoeuvre.
+    seeds : tuple of int
+    """
+
+    labels: tuple[str, ...]
+    specs: tuple[KernelSpec, ...]
+    n_steps: tuple[int, ...]
+    T: float
+    z0: tuple[np.ndarray, ...]
+    seeds: tuple[int, ...]
+
+    @property
+    def n_runs(self) -> int:
+        """Runs per candidate."""
+        return len(self.labels) * len(self.seeds)
+
+
+def run_set(design: Design, scenarios: Sequence[Scenario], seeds: Sequence[int],
+            names: tuple[str, ...], labels: Sequence[str] | None = None) -> RunSet:
+    """Kernels and start states of ``scenarios`` x ``seeds`` for ``design``."""
+    T = design.params.T
+    specs, steps, z0s = [], [], []
+    for sc in scenarios:
+        specs.append(kernel_spec(design, sc, names))
+        steps.append(sc.n_samples(T))
+        z0s.append(np.vstack([initial_state(design, sc, int(s))[0] for s in seeds]))
+    labels = tuple(labels) if labels is not None else tuple(sc.name for sc in scenarios)
+    return RunSet(labels=labels, specs=tuple(specs), n_steps=tuple(steps), T=T,
+                  z0=tuple(z0s), seeds=tuple(int(s) for s in seeds))
+
+
+#: ``evaluate(runs, P) -> out``: ``P`` is ``n_candidates x n_p``; ``out`` is
+#: ``n_candidates x n_runs x len(OUT_FIELDS)`` (:mod:`srwnn.numeric.tuning.kernel`), runs
+#: in manoeuvre-major, seed-minor order.
+Evaluate = Callable[[RunSet, np.ndarray], np.ndarray]
+
+
+def local_evaluator(runs: RunSet, P: np.ndarray) -> np.ndarray:
+    """Evaluate in this process (the reference the distributed evaluator must equal)."""
+    P = np.atleast_2d(P)
+    blocks = []
+    for spec, n, z0 in zip(runs.specs, runs.n_steps, runs.z0, strict=True):
+        kern = load_kernel(spec)
+        Z = np.tile(z0, (P.shape[0], 1))
+        PP = np.repeat(P, z0.shape[0], axis=0)
+        out = kern.run(Z, PP, np.arange(n) * runs.T)
+        blocks.append(out.reshape(P.shape[0], z0.shape[0], -1))
+    return np.concatenate(blocks, axis=1)
+
+
+@dataclass(frozen=True)
+class Score:
+    """A candidate's figures over one run set."""
+
+    cost: float
+    diverged: int
+    n_runs: int
+    rms_median: float
+    tv_rate_median: float
+    mse_median: float
+    per_run_mse: tuple[float, ...] = field(repr=False, default=())
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-friendly (``inf`` becomes null in strict JSON)."""
+        d = dataclasses.asdict(self)
+        d.pop("per_run_mse")
+        return d
+
+
+def score(runs: RunSet, out: np.ndarray, tv_weight: float) -> Score:
+    """Score one candidate's ``n_runs x 4`` kernel output (see the module docstring)."""
+    n = np.concatenate([np.full(len(runs.seeds), k) for k in runs.n_steps]).astype(float)
+    good = out[:, 2] >= n
+    horizon = n * runs.T
+    mse = out[:, 0] / n
+    rms = np.sqrt(mse)
+    tv_rate = out[:, 1] / horizon
+    J = rms + tv_weight * tv_rate
+    n_div = int(np.count_nonzero(~good))
+    cost = float(np.median(J)) if n_div == 0 else math.inf
+    with np.errstate(invalid="ignore"):
+        return Score(cost=cost, diverged=n_div, n_runs=int(out.shape[0]),
+                     rms_median=float(np.median(np.where(good, rms, np.inf))),
+                     tv_rate_median=float(np.median(np.where(good, tv_rate, np.inf))),
+                     mse_median=float(np.median(np.where(good, mse, np.inf))),
+                     per_run_mse=tuple(float(v) for v in np.where(good, mse, np.inf)))
+
+
+def bounded(runs: RunSet, out: np.ndarray, tolerance: float = 0.05,
+            bound_theta_u: bool = False) -> np.ndarray:
+    """Per run of ``out`` (``n_runs x len(OUT_FIELDS)``): finite and weights not growing.
+
+    ``max |A_hat|`` over the second half of a run may exceed the first half's by at most
+    ``tolerance``; ``theta_u_hat`` too with ``bound_theta_u`` (see :func:`long_horizon_check`).
+    """
+    n = np.concatenate([np.full(len(runs.seeds), k) for k in runs.n_steps])
+    ok = (out[:, 2] >= n) & (out[:, 5] <= out[:, 4] * (1.0 + tolerance))
+    if bound_theta_u:
+        ok &= out[:, 7] <= out[:, 6] * (1.0 + tolerance)
+    return ok
+
+
+@dataclass
+class SearchResult:
+    """What :func:`search` found (``best`` is ``None`` when no candidate was feasible)."""
+
+    names: tuple[str, ...]
+    best_gains: dict[str, float]
+    best: Score
+    start: Score
+    start_feasible: bool
+    evaluations: int
+    generations: int
+    interrupted: bool
+    history: list[float]
+    seconds: float
+    feasible_found: bool
+    rejected_unbounded: int
+
+
+def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed: int,
+           tv_weight: float = TV_WEIGHT, popsize: int | None = None, sigma0: float = 0.25,
+           guard: RunSet | None = None, bound_theta_u: bool = False,
+           constraint: Callable[[Design], bool] | None = None,
+           bounds: dict[str, tuple[float, float]] | None = None,
+           progress: Callable[[int, float], None] | None = None) -> SearchResult:
+    """CMA-ES over the gains ``runs.specs[0].names`` of ``base``, ``budget`` evaluations.
+
+    Parameters
+    ----------
+    base : Design
+        Start point and every fixed setting (N_w, input map, T, rudder limit, plant).
+    runs : RunSet
+        Training runs.
+    evaluate : callable
+        See :data:`Evaluate`.
+    budget : int
+        Candidate evaluations (the start point's is extra); whole generations only.
+    seed : int
+        Seeds CMA-ES's sampling (a NumPy Generator; nothing else is random).
+    guard : RunSet, optional
+        Long-horizon runs every candidate must pass :func:`bounded` on (feasibility).
+    bound_theta_u : bool
+        Whether :func:`bounded` also judges theta_u_hat.
+    constraint : callable, optional
+        ``design -> bool``, checked for each feasible candidate that would become the best
+        (e.g. a proved ultimate bound: too costly for every candidate); a rejected one counts
+        as infeasible.
+    bounds : dict, optional
+        ``name -> (low, high)``; :data:`BOUNDS` by default (:func:`parse_bounds`).
+    progress : callable, optional
+        ``(evaluations_done, best_cost)`` after each generation.
+    """
+    import cma
+
+    names = runs.specs[0].names
+    rng = np.random.default_rng(seed)
+    b = BOUNDS if bounds is None else bounds
+    # the start point: the base design's gains, clipped into the bounds
+    g0 = np.array([min(max(float(getattr(base.params, n)), b[n][0]), b[n][1]) for n in names])
+    x0 = to_unit(names, g0, bounds)
+    opts = {"bounds": [0.0, 1.0], "seed": np.nan, "verbose": -9, "verb_log": 0,
+            "verb_disp": 0, "randn": lambda lam, n: rng.standard_normal((lam, n)),
+            "tolfun": 0.0, "tolx": 0.0, "tolflatfitness": 10**9, "tolstagnation": 10**9}
+    if popsize is not None:
+        opts["popsize"] = popsize
+    es = cma.CMAEvolutionStrategy(list(x0), sigma0, opts)
+    n_gen = max(1, budget // es.popsize)
+    t0 = time.perf_counter()
+    state = {"best_u": None, "best": None, "rejected": 0}
+
+    def judge(U: np.ndarray, G: np.ndarray) -> tuple[list[Score], list[float]]:
+        outs = evaluate(runs, G)
+        safe = (np.ones(len(G), bool) if guard is None else np.array(
+            [bool(bounded(guard, o, bound_theta_u=bound_theta_u).all())
+             for o in evaluate(guard, G)]))
+        scores, fit = [], []
+        for u, g, o, ok_b in zip(U, G, outs, safe, strict=True):
+            s = score(runs, o, tv_weight)
+            best = state["best"]
+            ok = math.isfinite(s.cost) and bool(ok_b)
+            state["rejected"] += int(math.isfinite(s.cost) and not ok_b)
+            if ok and constraint is not None and (best is None or s.cost < best.cost):
+                gains = dict(zip(names, map(float, g), strict=True))
+                ok = bool(constraint(base.replace(**gains)))
+            if ok and (best is None or s.cost < best.cost):
+                state["best_u"], state["best"] = u, s
+            scores.append(s)
+            fit.append(s.cost if ok else PENALTY * (1.0 + s.diverged / s.n_runs + (not ok_b)))
+        return scores, fit
+
+    (start,), _ = judge(x0[None, :], g0[None, :])
+    start_feasible = state["best"] is start
+    history: list[float] = []
+    evals, gens, interrupted = 0, 0, False
+    try:
+        for _ in range(n_gen):
+            U = np.asarray(es.ask(), dtype=float)
+            _, fit = judge(U, from_unit(names, U, bounds))
+            es.tell(list(U), fit)
+            evals += len(U)
+            gens += 1
+            history.append(math.inf if state["best"] is None else state["best"].cost)
+            if progress is not None:
+                progress(evals, history[-1])
+    except KeyboardInterrupt:
+        interrupted = True
+    best = state["best"]
+    if best is None or best is start:  # keep the start point's exact values
+        gains = {n: float(v) for n, v in zip(names, g0, strict=True)}
+    else:
+        gains = dict(zip(names, (float(v) for v in from_unit(names, state["best_u"], bounds)),
+                         strict=True))
+    return SearchResult(names=names, best_gains=gains, best=start if best is None else best,
+                        start=start, start_feasible=start_feasible, evaluations=evals,
+                        generations=gens, interrupted=interrupted, history=history,
+                        seconds=time.perf_counter() - t0, feasible_found=best is not None,
+                        rejected_unbounded=state["rejected"])
+
+
+def evaluate_design(design: Design, runs: RunSet, evaluate: Evaluate,
+                    tv_weight: float = TV_WEIGHT) -> Score:
+    """Score ``design``'s gains on ``runs`` (held out, or the paper's on the same runs)."""
+    names = runs.specs[0].names
+    g = np.array([[float(getattr(design.params, n)) for n in names]])
+    return score(runs, evaluate(runs, g)[0], tv_weight)
+
+
+def long_horizon_check(design: Design, scenario: Scenario, horizon: float = 600.0,
+                       seed: int = 0, tolerance: float = 0.05,
+                       bound_theta_u: bool = False) -> dict[str, object]:
+    """Boundedness over a long horizon: no divergence, network weights not growing.
+
+    The compiled rollout of ``scenario`` stretched to ``horizon`` s passes when it stays
+    finite and ``max |A_hat|`` over the second half exceeds that of the first half by at
+    most ``tolerance`` (relative). The error-bound estimate ``theta_u_hat`` is measured the
+    same way; it joins the verdict only with ``bound_theta_u`` (a robust modification): the
+    paper's eq. (26) is monotone (``theta_u_hat_dot >= 0``, proved in
+    :mod:`srwnn.verification.proofs.attribution`), so under any persistent error it grows about
+    linearly whatever the gains, which no search over them can cure.
+
+    Returns
+    -------
+    dict
+        ``passed``, ``detail`` and the figures.
+    """
+    from srwnn.numeric.codegen.load import build_controller
+    from srwnn.numeric.state import state_layout
+
+    sc = dataclasses.replace(scenario, horizon=float(horizon))
+    n = sc.n_samples(design.params.T)
+    ctrl = build_controller(design, sc)
+    z0 = initial_state(design, sc, seed)[0]
+    batch = ctrl.rollout_batch(z0[None, :], np.arange(n) * design.params.T, full=True,
+                               threads=1)
+    sl = state_layout(design).slices
+    Z = batch.Z[0]
+    out: dict[str, object] = {"horizon_s": float(horizon), "seed": seed,
+                              "tolerance": tolerance, "bound_theta_u": bound_theta_u}
+    if int(batch.n_finite[0]) < n or not np.all(np.abs(Z) < 1e8):
+        out.update(passed=False, detail=f"diverged after {int(batch.n_finite[0])} of {n} "
+                   "samples")
+        return out
+    half = n // 2
+    growth = {}
+    for key in ("A", "theta_u"):
+        first = float(np.max(np.abs(Z[sl[key], :half])))
+        second = float(np.max(np.abs(Z[sl[key], half:])))
+        growth[key] = second / first - 1.0 if first > 0 else (0.0 if second == 0 else math.inf)
+        out[f"max_abs_{key}_first_half"] = first
+        out[f"max_abs_{key}_second_half"] = second
+        out[f"growth_{key}"] = growth[key]
+    judged = ("A", "theta_u") if bound_theta_u else ("A",)
+    ok = all(growth[k] <= tolerance for k in judged)
+    out["passed"] = bool(ok)
+    detail = (f"finite over {horizon:g} s; max |A_hat| grew {100 * growth['A']:.2g} % from "
+              f"the first half to the second (limit {100 * tolerance:g} %)")
+    detail += (f"; theta_u_hat grew {100 * growth['theta_u']:.3g} %"
+               + ("" if bound_theta_u else " (eq. 26 has no leakage: reported, not judged)"))
+    out["detail"] = detail if ok else "NOT bounded: " + detail
+    return out

@@ -1,0 +1,1 @@
+"""``srwnn reproduce``: the run, and the rendering of its report."""

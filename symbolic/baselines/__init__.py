@@ -1,0 +1,1 @@
+"""Baseline controllers: backstepping without (or with other) networks, PID and ISMC."""

@@ -1,0 +1,31 @@
+"""References, manoeuvres and named scenarios: what the plant meets.
+
+This room's package is also a contract path (issue 8): ``from srwnn.symbolic.scenarios import
+Scenario`` works.
+The names load their module on first use, so importing one module of the room does not
+import the others (and no import cycle runs through this file).
+"""
+
+from importlib import import_module
+
+#: Public name -> the module of this room that holds it.
+_PUBLIC = {
+    "Scenario": "srwnn.symbolic.scenarios.catalog",
+    "get_scenario": "srwnn.symbolic.scenarios.catalog",
+    "paper_scenario": "srwnn.symbolic.scenarios.catalog",
+    "as_scenario": "srwnn.symbolic.scenarios.catalog",
+    "SCENARIOS": "srwnn.symbolic.scenarios.catalog",
+}
+
+
+def __getattr__(name: str) -> object:
+    if name in _PUBLIC:
+        return getattr(import_module(_PUBLIC[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(_PUBLIC)
+
+
+__all__ = sorted(_PUBLIC)

@@ -1,0 +1,1 @@
+"""Independent oracles of the network gradient (sympy, finite differences)."""
