@@ -22,11 +22,22 @@ import numpy as np
 
 from srwnn.numeric.codegen.compile import OPT_FLAGS, cache_dir, compile_cached
 from srwnn.numeric.codegen.precision import check_precision
-from srwnn.numeric.codegen.sources import BASENAME, generate_sources, source_hash
+from srwnn.numeric.codegen.sources import (
+    BASENAME,
+    INPUT_MAX,
+    check_input_max,
+    generate_sources,
+    source_hash,
+)
+from srwnn.numeric.codegen.status import (
+    SRWNN_ERR_NONFINITE_OUTPUT,
+    ControllerFaultError,
+    check_status,
+)
 from srwnn.numeric.simulate.rollout import LOG_FIELDS
 from srwnn.numeric.state import state_names
 from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.errors import DivergenceError, SrwnnError
+from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams, require_count
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
@@ -34,18 +45,6 @@ from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 # fraction of ``data_as(POINTER(c_double))``, which matters for the per-call overhead.
 _DP = ctypes.c_void_p
 _IP = ctypes.c_void_p
-
-
-#: Status codes of the generated functions (srwnn_controller.h).
-SRWNN_OK, SRWNN_ERR_ARGUMENT, SRWNN_ERR_NONFINITE_INPUT, SRWNN_ERR_NONFINITE_OUTPUT = 0, -1, 1, 2
-
-
-class ControllerFaultError(SrwnnError):
-    """The compiled controller refused a step: finite inputs gave a non-finite result.
-
-    The C function returned ``SRWNN_ERR_NONFINITE_OUTPUT`` and wrote its safe output
-    (``delta = 0``, the state held); the binding raises instead of returning that.
-    """
 
 
 def _ptr(arr: np.ndarray | None) -> int | None:
@@ -57,40 +56,6 @@ def _vector(name: str, value: object, size: int, dtype: type = np.float64) -> np
     if arr.size != size:
         raise ValueError(f"{name} must have {size} entries, got {arr.size}")
     return np.ascontiguousarray(arr, dtype=dtype)
-
-
-def _nonfinite(named: Sequence[tuple[str, np.ndarray]]) -> str:
-    """``"x[1] = nan"`` for the first non-finite entry of the named buffers."""
-    for name, arr in named:
-        arr = np.asarray(arr).reshape(-1)
-        bad = np.flatnonzero(~np.isfinite(arr))
-        if bad.size:
-            return f"{name}[{int(bad[0])}] = {float(arr[bad[0]])!r}"
-    return "an input"  # pragma: no cover - the C saw one
-
-
-def _check_status(status: int, what: str, named: Sequence[tuple[str, np.ndarray]]) -> None:
-    """Raise for a non-zero status of a generated function.
-
-    Raises
-    ------
-    ValueError
-        ``SRWNN_ERR_NONFINITE_INPUT`` (naming the entry) or ``SRWNN_ERR_ARGUMENT``.
-    ControllerFaultError
-        ``SRWNN_ERR_NONFINITE_OUTPUT``.
-    """
-    if status == SRWNN_OK:
-        return
-    if status == SRWNN_ERR_NONFINITE_INPUT:
-        raise ValueError(f"{what}: inputs must be finite, got {_nonfinite(named)} "
-                         "(the C returned SRWNN_ERR_NONFINITE_INPUT, delta = 0)")
-    if status == SRWNN_ERR_ARGUMENT:
-        raise ValueError(f"{what}: the C refused its arguments (SRWNN_ERR_ARGUMENT)")
-    if status == SRWNN_ERR_NONFINITE_OUTPUT:
-        raise ControllerFaultError(
-            f"{what}: finite inputs gave a non-finite result (overflow); the C returned "
-            "SRWNN_ERR_NONFINITE_OUTPUT and its safe output delta = 0")
-    raise ControllerFaultError(f"{what}: unknown status {status} from the C")
 
 
 @dataclass(frozen=True)
@@ -141,12 +106,17 @@ class CompiledController:
     scenario : Scenario
     digest : str
         Source hash the library was built from.
+    design : Design, optional
+    precision : {"double", "single"}
+    input_max : float
+        The input range the library was generated with (``SRWNN_INPUT_MAX``).
     """
 
     def __init__(self, library: Path, sizes: dict[str, int], params: ControllerParams,
                  scenario: Scenario, digest: str, design: Design | None = None,
-                 precision: str = "double") -> None:
+                 precision: str = "double", input_max: float = INPUT_MAX) -> None:
         self.library = Path(library)
+        self.input_max = float(input_max)
         self.precision = check_precision(precision)
         #: NumPy type of every buffer the C reads and writes.
         self.dtype = np.float32 if precision == "single" else np.float64
@@ -204,7 +174,7 @@ class CompiledController:
         if self.recurrent:
             outs.append(np.zeros(s["N_SENS"], dt))
         status = self._lib.srwnn_step(*map(_ptr, ins), *map(_ptr, outs))
-        _check_status(status, "srwnn_step", list(zip(names, ins, strict=True)))
+        check_status(status, "srwnn_step", list(zip(names, ins, strict=True)), self.input_max)
         result: list[object] = [float(outs[0][0]), *outs[1:4]]
         if self.recurrent:
             result.append(outs[4].reshape(s["N_A"], s["N_MEM"]).T.copy())
@@ -217,7 +187,7 @@ class CompiledController:
         z_next = np.zeros(self.n_z, self.dtype)
         log = np.zeros(self.sizes["N_LOG"], self.dtype)
         status = self._lib.srwnn_sample(_ptr(zv), tv[0], _ptr(z_next), _ptr(log))
-        _check_status(status, "srwnn_sample", [("z", zv), ("t", tv)])
+        check_status(status, "srwnn_sample", [("z", zv), ("t", tv)])
         return z_next, log
 
     def _times(self, t: object) -> np.ndarray:
@@ -241,7 +211,7 @@ class CompiledController:
             name = state_names(self.design)[i] if i < len(state_names(self.design)) else f"z[{i}]"
             raise DivergenceError(name, float(tv[k]) + self.params.T, float(Z[k, i]),
                                   "compiled rollout: SRWNN_ERR_NONFINITE_OUTPUT")
-        _check_status(status, "srwnn_rollout", [("z0", zv), ("t", tv)])
+        check_status(status, "srwnn_rollout", [("z0", zv), ("t", tv)])
         # C writes column n contiguously; the transposes are views (Fortran-ordered).
         return Z.T, LOG.T
 
@@ -295,7 +265,7 @@ class CompiledController:
             with ThreadPoolExecutor(len(chunks)) as pool:
                 statuses = list(pool.map(lambda c: run(*c), chunks))
         for status in statuses:
-            _check_status(status, "srwnn_rollout_batch", [("z0", Z0), ("t", tv)])
+            check_status(status, "srwnn_rollout_batch", [("z0", Z0), ("t", tv)])
         return BatchRollout(
             z_final=z_final, log_ms=sumsq / max(n, 1), n_finite=n_fin.astype(int),
             Z=None if Z is None else Z.transpose(0, 2, 1).copy(),
@@ -312,14 +282,15 @@ class CompiledController:
 
 
 def write_sources(params: Design | ControllerParams, scenario: Scenario,
-                  precision: str = "double") -> tuple[Path, dict, str]:
+                  precision: str = "double", input_max: float = INPUT_MAX
+                  ) -> tuple[Path, dict, str]:
     """Write the controller source and header under the cache, keyed by their hash.
 
     Returns
     -------
     (directory, sizes, digest)
     """
-    source, header, sizes, _ = generate_sources(params, scenario, precision)
+    source, header, sizes, _ = generate_sources(params, scenario, precision, input_max)
     digest = source_hash(source, header)
     src_dir = cache_dir() / f"src-{digest[:16]}"
     src_dir.mkdir(parents=True, exist_ok=True)
@@ -338,10 +309,11 @@ _BUILT: dict[tuple, tuple[CompiledController, Design, object]] = {}
 
 
 def _build_cached(design: Design, scenario: Scenario, opt: tuple[str, ...],
-                  precision: str = "double") -> CompiledController:
-    key = (design.key(), scenario, id(scenario.heading), opt, precision)
+                  precision: str = "double", input_max: float = INPUT_MAX
+                  ) -> CompiledController:
+    key = (design.key(), scenario, id(scenario.heading), opt, precision, input_max)
     if key not in _BUILT:
-        src_dir, sizes, digest = write_sources(design, scenario, precision)
+        src_dir, sizes, digest = write_sources(design, scenario, precision, input_max)
         lib = compile_cached(
             [src_dir / f"{BASENAME}.c", src_dir / f"{BASENAME}.h"], opt=opt,
             name=f"{BASENAME}-nw{design.params.n_wavelets}-{precision}",
@@ -349,7 +321,8 @@ def _build_cached(design: Design, scenario: Scenario, opt: tuple[str, ...],
         if len(_BUILT) >= 32:
             _BUILT.pop(next(iter(_BUILT)))
         _BUILT[key] = (CompiledController(lib, sizes, design.params, scenario, digest,
-                                          design=design, precision=precision),
+                                          design=design, precision=precision,
+                                          input_max=input_max),
                        design, scenario.heading)
     return _BUILT[key][0]
 
@@ -357,7 +330,8 @@ def _build_cached(design: Design, scenario: Scenario, opt: tuple[str, ...],
 def build_controller(params: Design | ControllerParams | None = None,
                      scenario: Scenario | None = None,
                      *, opt: Sequence[str] = OPT_FLAGS,
-                     precision: str = "double") -> CompiledController:
+                     precision: str = "double", input_max: float = INPUT_MAX
+                     ) -> CompiledController:
     """Generate, compile (cached) and load the C controller of ``params`` and ``scenario``.
 
     Parameters
@@ -370,6 +344,8 @@ def build_controller(params: Design | ControllerParams | None = None,
         Optimisation flags (:data:`srwnn.numeric.codegen.compile.OPT_FLAGS` by default).
     precision : {"double", "single"}
         Arithmetic of the C; buffers are ``float32`` in single precision.
+    input_max : float
+        The input range of the step (:data:`srwnn.numeric.codegen.sources.INPUT_MAX`).
 
     Returns
     -------
@@ -381,7 +357,9 @@ def build_controller(params: Design | ControllerParams | None = None,
         If the compiler is missing or fails.
     """
     scenario = paper_scenario() if scenario is None else scenario
-    return _build_cached(as_design(params), scenario, tuple(opt), check_precision(precision))
+    precision = check_precision(precision)
+    return _build_cached(as_design(params), scenario, tuple(opt), precision,
+                         check_input_max(input_max, precision))
 
 
 def compiled_rollout(
@@ -428,3 +406,7 @@ def compiled_rollout_batch(
         return ctrl.rollout_batch(z0, tv, full=full, threads=threads)
 
     return rollout_batch
+
+
+__all__ = ["BatchRollout", "CompiledController", "ControllerFaultError", "build_controller",
+           "compiled_rollout", "compiled_rollout_batch", "write_sources"]

@@ -1,9 +1,10 @@
 """Write the C controller package: the files, the Cortex-M4 extras, the manifest.
 
-:func:`generate_c_package` (re-exported by :mod:`srwnn.numeric.codegen.sources`) renders every file
-of the package from the sources of :func:`srwnn.numeric.codegen.sources.generate_sources` and the
-templates, refuses to overwrite what srwnn did not write, measures the target build when
-``target`` is given, and records the manifest (with the caller's certificate).
+:func:`generate_c_package` renders every file of the package from the design's
+:class:`~srwnn.numeric.codegen.spec.PackageSpec` (:mod:`srwnn.numeric.codegen.spec`), refuses
+to overwrite what srwnn did not write, measures the target build when ``target`` is given,
+and records the manifest: the caller's certificate, and the serialized step and sample
+Functions, from which ``srwnn check-package`` regenerates the C of any design.
 """
 
 from __future__ import annotations
@@ -18,33 +19,39 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.codegen.embedded import (
-    N_ROLL,
     TARGET_FILES,
     arm_toolchain,
     check_target,
     count_flops,
     measure_target,
 )
-from srwnn.numeric.codegen.precision import C_TYPE, check_precision
+from srwnn.numeric.codegen.precision import check_precision
 from srwnn.numeric.codegen.readme import readme_sections
 from srwnn.numeric.codegen.sources import (
-    BASENAME,
+    INPUT_MAX,
     MANIFEST,
     PACKAGE_FILES,
-    _sample_function,
-    _scenario_dict,
-    _template,
-    cse_function,
+    check_input_max,
+    controller_graphs,
     design_summary,
-    generate_sources,
-    source_hash,
+    scenario_dict,
+)
+from srwnn.numeric.codegen.spec import (
+    GRAPH_ENCODING,
+    PackageSpec,
+    encode_graph,
+    encode_text,
+    graph_digest,
+    render_package,
+    spec_from_design,
 )
 from srwnn.numeric.files import atomic_write_text, write_json
-from srwnn.numeric.simulate.rollout import LOG_FIELDS
-from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+
+#: The manifest's ``generator``.
+GENERATOR = "srwnn codegen"
 
 
 @dataclass(frozen=True)
@@ -71,15 +78,6 @@ class CPackage:
     source_hash: str
     sizes: dict[str, int]
     sample_graph: str
-
-
-def _hex_array(values: np.ndarray, precision: str = "double") -> str:
-    # Hex floats (C99) are exact, so example_main starts from bit-identical weights (in
-    # single precision: from the weights rounded to float, with the f suffix).
-    flat = np.asarray(values, dtype=float).reshape(-1)
-    if precision == "single":
-        return ",\n  ".join(float(np.float32(v)).hex() + "f" for v in flat)
-    return ",\n  ".join(float(v).hex() for v in flat)
 
 
 def _sha256(path: Path) -> str:
@@ -139,6 +137,7 @@ def generate_c_package(
     precision: str = "double",
     target: str | None = None,
     certificate: dict | None = None,
+    input_max: float = INPUT_MAX,
 ) -> CPackage:
     """Write the C controller package of ``design`` into ``out``.
 
@@ -171,6 +170,10 @@ def generate_c_package(
         built by :func:`srwnn.verification.certificates.package.certificate`), recorded in the
         manifest
         and the README.
+    input_max : float
+        The input range of ``srwnn_step``: every input and state entry within
+        ``+-input_max`` (default :data:`~srwnn.numeric.codegen.sources.INPUT_MAX`), else the
+        step is refused (docs/c-controller.md, "Input range").
 
     Returns
     -------
@@ -182,106 +185,76 @@ def generate_c_package(
         ``out`` is a file, a non-empty foreign directory, or holds an edited generated file,
         and ``force`` is not set.
     ValueError
-        ``seed`` is not an integer >= 0.
+        ``seed`` is not an integer >= 0, or ``input_max`` not a finite number > 0.
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
     precision = check_precision(precision)
+    input_max = check_input_max(input_max, precision)
     out, design = _package_args(design, out)
-    params = design.params
     target = check_target(target)
     _check_target(out, force)
-    texts, digest, sizes, graph = package_texts(design, scenario, seed=int(seed),
-                                                precision=precision, target=target)
-    names = [*PACKAGE_FILES, *(TARGET_FILES if target else ())]
+    scenario = paper_scenario() if scenario is None else scenario
+    spec = spec_from_design(design, scenario, seed=int(seed), precision=precision,
+                            target=target, input_max=input_max)
+    texts, digest, sizes, graph = render_package(spec)
     readme = texts.pop("README.md")
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    for name in names:
+    for name in spec.files:
         if name == "README.md":
             continue
         atomic_write_text(out / name, texts[name], overwrite=True)  # _check_target decided
         written.append(out / name)
     figures = None
     if target is not None:
-        figures = _target_figures(design, out, texts)
+        figures = target_figures(spec, out, texts)
     extra = {"target": target, "target_figures": figures, "certificate": certificate}
     atomic_write_text(out / "README.md", readme + readme_sections(extra), overwrite=True)
     written.append(out / "README.md")
-    scenario = paper_scenario() if scenario is None else scenario
     manifest = {
-        "generator": "srwnn codegen", "casadi": ca.__version__, "files": names,
+        "generator": GENERATOR, "casadi": ca.__version__, "files": spec.files,
         "source_sha256": digest, "seed": int(seed), "precision": precision, "target": target,
-        "sizes": sizes, "sample_graph": graph, "params": params.to_dict(),
-        "scenario": _scenario_dict(scenario), "design": design_summary(design),
-        "graph_sha256": graph_hash(design, scenario), "target_figures": figures,
+        "input_max": spec.input_max, "sizes": sizes, "sample_graph": graph,
+        "params": design.params.to_dict(), "scenario": scenario_dict(scenario),
+        "design": design_summary(design), "n_steps": spec.n_steps, "z0": list(spec.z0),
+        "graphs": {"encoding": GRAPH_ENCODING, "step": encode_graph(spec.step),
+                   "sample": encode_graph(spec.sample)},
+        "graph_sha256": spec.graph_sha256, "target_figures": figures,
         "certificate": certificate,
         "sha256": {p.name: _sha256(p) for p in written},
     }
+    if callable(getattr(design, "serialize", None)):
+        # the lead's Design.serialize() (NEW_API.md): what design_from_manifest rebuilds from
+        manifest["design_serialized"] = design_text(design)
     write_json(out / MANIFEST, manifest, overwrite=True)
     written.append(out / MANIFEST)
     return CPackage(out, tuple(written), digest, sizes, graph)
 
 
+def design_text(design: Design) -> str:
+    """``design.serialize()`` compressed as the graphs are (the manifest's
+    ``design_serialized``)."""
+    return encode_text(design.serialize())
+
+
 def package_texts(design: Design, scenario: Scenario | None, *, seed: int = 0,
-                  precision: str = "double", target: str | None = None
+                  precision: str = "double", target: str | None = None,
+                  input_max: float = INPUT_MAX
                   ) -> tuple[dict[str, str], str, dict[str, int], str]:
     """Every generated file's text (README without its measured sections), as strings.
-
-    ``srwnn check-package`` regenerates these and compares them with the files on disk.
 
     Returns
     -------
     (texts, source_hash, sizes, sample_graph)
     """
-    from srwnn.numeric.simulate.run import check_samples, initial_state
-
-    params = design.params
-    scenario = paper_scenario() if scenario is None else scenario
-    n_steps = require_count("n_steps", check_samples(scenario, params.T))
-    source, header, sizes, graph = generate_sources(design, scenario, precision)
-    z0, _ = initial_state(design, scenario, int(seed))
-    fields = {
-        "Z0": _hex_array(z0, precision), "PRECISION": precision, "REAL": C_TYPE[precision],
-        "N_STEPS": n_steps, "T_HEX": float(params.T).hex(), "N_ROLL": N_ROLL,
-        "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
-        "BASENAME": BASENAME, "PARAMS": json.dumps(params.to_dict()),
-        "SCENARIO": json.dumps(_scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
-        "CASADI_VERSION": ca.__version__, "SAMPLE_GRAPH": graph,
-        **{k: v for k, v in sizes.items()},
-    }
-    fields.update(_target_fields(target, fields))
-    texts = {
-        f"{BASENAME}.c": source,
-        f"{BASENAME}.h": header,
-        "example_main.c": _template("example_main.c.tmpl").substitute(fields),
-        "Makefile": _template("Makefile.tmpl").substitute(fields),
-        "README.md": _template("README.md.tmpl").substitute(fields),
-    }
-    if target is not None:
-        for name in TARGET_FILES:
-            texts[name] = _template(name + ".tmpl").substitute(fields)
-    return texts, source_hash(source, header), sizes, graph
+    return render_package(spec_from_design(design, scenario, seed=seed, precision=precision,
+                                           target=target, input_max=input_max))
 
 
-def _target_fields(target: str | None, fields: dict[str, object]) -> dict[str, object]:
-    if target is None:
-        return dict.fromkeys(("TARGET_HELP", "TARGET_RULES", "TARGET_CLEAN", "TARGET_PHONY"),
-                             "")
-    return {
-        "TARGET_HELP": "\n# Cortex-M4F: cortex-m4 (object + QEMU program), size, qemu, "
-                       "target_main_host.",
-        "TARGET_RULES": _template("Makefile_cm4.tmpl").substitute(fields),
-        "TARGET_CLEAN": f" {BASENAME}_cm4.o {BASENAME}_cm4.su target_main.elf "
-                        "target_main_host",
-        "TARGET_PHONY": " cortex-m4 size qemu",
-    }
-
-
-def _target_figures(design: Design, out: Path, texts: dict[str, str]) -> dict[str, object]:
+def target_figures(spec: PackageSpec, out: Path, texts: dict[str, str]) -> dict[str, object]:
     """Size, stack (measured in a scratch copy, if the toolchain is here) and flops."""
-    figures: dict[str, object] = {"flops_per_step": count_flops(
-        cse_function(controller_step_function(design), "srwnn_casadi_step"))}
+    figures: dict[str, object] = {"flops_per_step": count_flops(spec.step)}
     ok, why = arm_toolchain()
     if not ok:
         figures["not_measured"] = why
@@ -295,10 +268,5 @@ def _target_figures(design: Design, out: Path, texts: dict[str, str]) -> dict[st
 
 def graph_hash(design: Design, scenario: Scenario | None = None) -> str:
     """SHA-256 of the serialized CasADi step and sample Functions the C is generated from."""
-    scenario = paper_scenario() if scenario is None else scenario
-    h = hashlib.sha256()
-    h.update(cse_function(controller_step_function(design), "srwnn_casadi_step")
-             .serialize().encode())
-    h.update(b"\0")
-    h.update(_sample_function(design, scenario)[0].serialize().encode())
-    return h.hexdigest()
+    step, sample = controller_graphs(design, paper_scenario() if scenario is None else scenario)
+    return graph_digest(step.serialize(), sample.serialize())

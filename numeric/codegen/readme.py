@@ -39,7 +39,13 @@ def readme_sections(extra: dict[str, object]) -> str:
         lines = ["", "## Certificate (verified by srwnn; `srwnn check-package DIR` re-checks)",
                  ""]
         rb = cert.get("rounding")
-        if isinstance(rb, dict):
+        if isinstance(rb, dict) and "not_derived" in rb:
+            lines += [f"Rounding error: no rigorous bound for this design ({rb['not_derived']}); "
+                      "the error measured against CasADi's double VM on "
+                      f"{cert.get('measured_n', 0)} points of the operating box, per output: "
+                      + ", ".join(f"{k} {_fmt(max(v, default=0))}"
+                                  for k, v in cert.get("measured_error", {}).items()) + ".", ""]
+        elif isinstance(rb, dict):
             lines += [f"Rounding error of the {rb['precision']} step over the operating box "
                       f"`{json.dumps(rb['box'])}` (rigorous bound: {rb['method']}; unit "
                       f"roundoff {rb['unit_roundoff']:.3g}, libm within {rb['ulp_libm']} ulp) "
@@ -60,6 +66,13 @@ def readme_sections(extra: dict[str, object]) -> str:
             n_ok = sum(1 for c in checks if c.get("passed"))
             lines.append(f"Checks (`run_checks(design, quick=True)`): {n_ok} of {len(checks)} "
                          "passed; the list is in srwnn_manifest.json.")
+        ub = cert.get("ultimate_bound")
+        if isinstance(ub, dict):
+            lines.append(f"Robust modification ({ub.get('modification')}): "
+                         + (f"ultimate bound V3_dot <= -c V3 + b proved, c = {ub.get('c')}, "
+                            f"b = {ub.get('b')}, E1_max = {ub.get('E1_max')}"
+                            if ub.get("proved") else f"no bound proved: {ub.get('text')}")
+                         + " (`srwnn derive --modification ...`).")
         lines.append(f"Graph hash (sha256 of the serialized step and sample): "
                      f"`{cert.get('graph_sha256', '')}`.")
         parts.append("\n".join(lines))

@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.codegen.compile import cache_dir, compile_cached
-from srwnn.numeric.codegen.sources import CODEGEN_OPTIONS, _silence_unused_parameters, cse_function
+from srwnn.numeric.codegen.sources import CODEGEN_OPTIONS, cse_function, silence_unused_parameters
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, close_the_loop
 from srwnn.numeric.simulate.run import DIVERGENCE_BOUND
 from srwnn.numeric.state import state_layout
@@ -154,7 +154,7 @@ def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...]) -> K
         f"#define TUNE_LOG_DELTA {LOG_FIELDS.index('delta')}", _work_defines(f)])
     driver = resources.files("srwnn.numeric.codegen").joinpath("csrc",
     "srwnn_tune_driver.c").read_text()
-    source = "\n".join([_silence_unused_parameters(casadi_c), defines, driver])
+    source = "\n".join([silence_unused_parameters(casadi_c), defines, driver])
     digest = hashlib.sha256(source.encode()).hexdigest()
     return KernelSpec(digest=digest, source=source, names=names, n_z=n_z)
 

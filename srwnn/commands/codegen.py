@@ -19,10 +19,16 @@ eliminated, double precision, no malloc, no CasADi runtime):
   example_main.c         runs the paper scenario and prints {"mse": ...}; the same number
                          as `srwnn simulate --json` with the same --seed
   Makefile, README.md    build rules; the C API (argument order, sizes, units, rudder sign)
-  srwnn_manifest.json    what was generated (sizes, params, source hash) and the design's
-                         certificate: design.describe(), the CasADi graph hash, the
-                         rounding-error bound and measured error, the checks' results and
-                         the Theorem 1 verdict (`srwnn check-package DIR` re-derives it)
+  srwnn_manifest.json    what was generated (sizes, params, source hash, the serialized
+                         step and sample Functions) and the design's certificate:
+                         design.describe(), the CasADi graph hash, the rounding-error bound
+                         and measured error, the checks' results, the Theorem 1 verdict and
+                         the robust modification's ultimate bound (`srwnn check-package DIR`
+                         re-derives all of it)
+
+srwnn_step refuses (status 3, rudder amidships, state held) any input entry outside
+|v| <= --input-max (default 1e6), and NaN or Inf (status 1); a state output outside it gives
+status 4, a non-finite one 2. The header refuses -ffast-math builds (#error).
 
 --precision single writes float C (float literals, expf/fminf..., clean under
 -Wdouble-promotion); --target cortex-m4 adds `make cortex-m4`/`size`/`qemu` (arm-none-eabi-gcc
@@ -57,6 +63,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="arithmetic of the C (default double)")
     parser.add_argument("--target", choices=("cortex-m4",), default=None,
                         help="add the Cortex-M4F build, its size/stack figures and QEMU run")
+    parser.add_argument("--input-max", type=float, default=None, metavar="X",
+                        help="input range of srwnn_step: every input and state entry within "
+                             "+-X (default 1e6; docs/c-controller.md)")
     parser.add_argument("--no-certificate", action="store_true",
                         help="skip the rounding bound, checks and verdict in the manifest")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -66,10 +75,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Generate the package; print what was written."""
     from srwnn.numeric.codegen.package import generate_c_package
+    from srwnn.numeric.codegen.sources import INPUT_MAX, check_input_max
     from srwnn.symbolic.scenarios.catalog import paper_scenario
 
     design = design_from_args(args)
     check_period(design)
+    try:
+        input_max = check_input_max(INPUT_MAX if args.input_max is None else args.input_max,
+                                    args.precision)
+    except ValueError as exc:
+        raise ValueError(f"--input-max: {exc}") from None
     scenario = paper_scenario(not args.no_disturbance)
     cert = None
     if not args.no_certificate:
@@ -78,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
         cert = certificate(design, args.precision, scenario)
     pkg = generate_c_package(
         design, args.out, scenario, seed=args.seed, force=args.force,
-        precision=args.precision, target=args.target, certificate=cert,
+        precision=args.precision, target=args.target, certificate=cert, input_max=input_max,
     )
     if args.json:
         man = json.loads((pkg.directory / "srwnn_manifest.json").read_text())

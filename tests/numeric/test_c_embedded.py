@@ -5,7 +5,6 @@ from __future__ import annotations
 import functools
 import json
 import re
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -30,7 +29,6 @@ from srwnn.numeric.codegen.sources import BASENAME, MANIFEST, generate_sources
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
 from srwnn.verification.certificates import rounding
-from srwnn.verification.certificates.package import certificate, check_package
 from srwnn.verification.certificates.rounding import (
     OperatingBox,
     measured_error,
@@ -158,73 +156,6 @@ def test_qemu_output_equals_the_host_bit_for_bit(tmp_path: Path) -> None:
     assert "srwnn_target: ok" in target
     for name in ("nan_x", "nan_ref", "nan_A", "nan_mem", "nan_theta_u"):
         assert f"{name} 1 00000000" in target  # status 1, delta = +0.0 on the target
-
-
-@pytest.fixture(scope="module")
-def certified(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("cert") / "pkg"
-    cert = certificate(DESIGN, "single", n_measure=2000, checks=False)
-    assert cert["bound_holds"]
-    generate_c_package(DESIGN, out, precision="single", target="cortex-m4", certificate=cert)
-    return out
-
-
-def test_check_package_passes_on_a_fresh_package(certified: Path) -> None:
-    rep = check_package(certified, checks=False, n_equivalence=500)
-    assert rep.ok, rep.failures
-
-
-def test_check_package_fails_on_an_edited_coefficient(certified: Path, tmp_path: Path) -> None:
-    pkg = tmp_path / "p"
-    shutil.copytree(certified, pkg)
-    src = (pkg / f"{BASENAME}.c").read_text()
-    lit = re.search(r"=(-?\d\.\d{4,}f);", src).group(1)
-    (pkg / f"{BASENAME}.c").write_text(src.replace(lit, "1.5f", 1))
-    rep = check_package(pkg, checks=False, n_equivalence=200)
-    assert not rep.ok
-    assert any(f"{BASENAME}.c differs" in f for f in rep.failures)
-
-
-def test_check_package_fails_on_an_edited_manifest(certified: Path, tmp_path: Path) -> None:
-    wants = {"k1": "differs", "bound": "rounding bound differs", "hash": "graph hash differs"}
-    for edit, want in wants.items():
-        pkg = tmp_path / edit
-        shutil.copytree(certified, pkg)
-        man = json.loads((pkg / MANIFEST).read_text())
-        if edit == "k1":
-            man["params"]["k1"] = 0.6
-        elif edit == "bound":
-            man["certificate"]["rounding"]["outputs"]["delta"][0] /= 10
-        else:
-            man["certificate"]["graph_sha256"] = "0" * 64
-        (pkg / MANIFEST).write_text(json.dumps(man))
-        rep = check_package(pkg, checks=False, n_equivalence=200)
-        assert not rep.ok, edit
-        assert any(want in f for f in rep.failures), (edit, rep.failures)
-
-
-def test_check_package_fails_when_a_rerun_check_fails(certified: Path,
-                                                      monkeypatch: pytest.MonkeyPatch) -> None:
-    from srwnn.verification.certificates import package
-
-    def failing(design: object) -> list[dict]:
-        return [{"name": "a deliberately failing check", "passed": False}]
-
-    monkeypatch.setattr(package, "design_checks", failing)
-    rep = check_package(certified, checks=True, n_equivalence=200)
-    assert not rep.ok
-    assert any("failing: a deliberately failing check" in f for f in rep.failures)
-
-
-def test_check_package_cli(certified: Path, tmp_path: Path, capsys: pytest.CaptureFixture
-                           ) -> None:
-    assert cli.main(["check-package", str(tmp_path / "nothing")]) == 2
-    pkg = tmp_path / "p"
-    shutil.copytree(certified, pkg)
-    (pkg / "Makefile").write_text((pkg / "Makefile").read_text() + "# edit\n")
-    assert cli.main(["check-package", str(pkg), "--json"]) == 1
-    rep = json.loads(capsys.readouterr().out)
-    assert not rep["ok"] and any("Makefile differs" in f for f in rep["failures"])
 
 
 @needs_arm

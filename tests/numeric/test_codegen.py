@@ -90,7 +90,7 @@ def test_recurrent_package_compiles_without_warning(tmp_path: Path) -> None:
 def test_warning_check_fails_on_raw_casadi_output(tmp_path: Path,
                                                   monkeypatch: pytest.MonkeyPatch) -> None:
     """Without the wrapper's fix CasADi's code warns (unused parameters): the check bites."""
-    monkeypatch.setattr(codegen, "_silence_unused_parameters", lambda s: s)
+    monkeypatch.setattr(codegen, "silence_unused_parameters", lambda s: s)
     source, header, _, _ = codegen.generate_sources(ControllerParams(), paper_scenario())
     (tmp_path / f"{BASENAME}.c").write_text(source)
     (tmp_path / f"{BASENAME}.h").write_text(header)

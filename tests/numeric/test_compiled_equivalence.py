@@ -15,6 +15,7 @@ from hypothesis.extra.numpy import arrays
 from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.load import (
     CompiledController,
+    ControllerFaultError,
     build_controller,
     compiled_rollout,
     compiled_rollout_batch,
@@ -101,11 +102,15 @@ def _compare_batch(c: CompiledController, f_map: ca.Function, cols: list[np.ndar
     want = [np.asarray(v, dtype=float) for v in f_map(*vm_in)]
     bad = 0
     for j in range(rows):
+        vm = [w[:, j * (w.shape[1] // rows):(j + 1) * (w.shape[1] // rows)] for w in want]
+        if not all(np.all(np.abs(v) <= c.input_max) for v in vm[1:]):
+            # the VM's state left the input range: the C's contract is to refuse the step
+            with pytest.raises(ControllerFaultError, match="SRWNN_ERR_(OUTPUT_RANGE|NONFINITE)"):
+                c.step(*[col[:, j] for col in cols])
+            continue
         got = c.step(*[col[:, j] for col in cols])
-        for g, w in zip(got, want, strict=True):
-            width = w.shape[1] // rows
-            bad += relative_violations(np.asarray(g, dtype=float).reshape(w.shape[0], width),
-                                       w[:, j * width:(j + 1) * width])
+        for g, w in zip(got, vm, strict=True):
+            bad += relative_violations(np.asarray(g, dtype=float).reshape(w.shape), w)
     return bad
 
 

@@ -1,13 +1,25 @@
 """The certificate a generated C package carries, and the check that it still holds.
 
 :func:`certificate` collects what srwnn verified of a design for its C: the rounding bound of
-the step (:mod:`srwnn.verification.certificates.rounding`) and the error measured against CasADi's
-VM, the
-results of ``run_checks(design, quick=True)``, the Theorem 1 verdict, ``design.describe()``
-and the hash of the CasADi graph the C came from. :func:`check_package` re-derives all of it
-from the manifest: it regenerates every file and proves them identical to the ones on disk,
-recomputes the graph hash and the bound, reruns the checks, and runs the package's own C
-(compiled from the files on disk) against the VM. Any difference is a named failure.
+the step (:mod:`srwnn.verification.certificates.rounding`) and the error measured against
+CasADi's VM, the results of ``run_checks(design, quick=True)``, the Theorem 1 verdict, the
+robust modification's ultimate bound (:mod:`srwnn.verification.proofs.ultimate_bound`),
+``design.describe()`` and the hash of the CasADi graphs the C came from.
+
+:func:`check_package` re-derives every field of the manifest, in two halves:
+
+1. **without the design**, from the serialized step and sample the manifest carries: every
+   file regenerated and compared byte for byte (the README with its certificate sections),
+   every other file in the folder accounted for (:mod:`.package_files`), the digests, sizes
+   and target figures recomputed, and the C step's safety contract exercised
+   (:mod:`.step_contract`). This works for any design;
+2. **with the design** (:func:`design_from_manifest`, or given by the caller): its graphs,
+   initial state and description equal to the manifest's, the rounding bound, the measured
+   error (re-measured on the package's own compiled C), ``bound_holds``, the checks (rerun),
+   the Theorem 1 verdict and the robust bound recomputed, and the compiled C run against the
+   VM within the bound.
+
+Any difference is a named failure; a manifest that is not well-formed is a ``ValueError``.
 """
 
 from __future__ import annotations
@@ -19,21 +31,58 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 
 from srwnn.numeric.codegen.compile import compile_cached
+from srwnn.numeric.codegen.embedded import arm_toolchain, count_flops, measure_target
 from srwnn.numeric.codegen.load import CompiledController
-from srwnn.numeric.codegen.package import graph_hash, package_texts
-from srwnn.numeric.codegen.sources import BASENAME, MANIFEST
-from srwnn.symbolic.design import Design, paper_design
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
-from srwnn.verification.certificates.rounding import OperatingBox, measured_error, rounding_bound
+from srwnn.numeric.codegen.manifest import (
+    FIELDS,
+    OPTIONAL,
+    read_manifest,
+    spec_from_manifest,
+    validate_manifest,
+)
+from srwnn.numeric.codegen.package import GENERATOR, graph_hash
+from srwnn.numeric.codegen.readme import readme_sections
+from srwnn.numeric.codegen.sources import BASENAME
+from srwnn.numeric.codegen.spec import (
+    PackageSpec,
+    graph_digest,
+    graph_text,
+    render_package,
+    spec_from_design,
+)
+from srwnn.numeric.diagnostics import is_remus_plant
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.scenarios.catalog import Scenario
+from srwnn.verification.certificates.certificate_schema import (
+    CERTIFICATE_KEYS,
+    validate_certificate,
+)
+from srwnn.verification.certificates.package_files import check_files
+from srwnn.verification.certificates.rebuild import (
+    DesignUnavailableError,
+    design_from_manifest,
+    scenario_from_manifest,
+)
+from srwnn.verification.certificates.rounding import (
+    OperatingBox,
+    RoundingBoundError,
+    measured_error,
+    rounding_bound,
+)
+from srwnn.verification.certificates.step_contract import check_step_contract
 
 #: Points of the box the certificate's measured error and the equivalence test use.
 N_MEASURE = 10_000
 N_EQUIVALENCE = 2_000
 _CHECKS: dict[tuple, list[dict]] = {}
+
+__all__ = ["N_EQUIVALENCE", "N_MEASURE", "DesignUnavailableError", "PackageReport",
+           "certificate", "check_package", "design_checks", "design_from_manifest",
+           "robust_bound"]
 
 
 def _jsonable(obj: object) -> object:
@@ -48,18 +97,34 @@ def design_checks(design: Design) -> list[dict]:
 
     key = design.key()
     if key not in _CHECKS:
-        try:
-            results = run_checks(design, quick=True)
-        except (TypeError, AttributeError):  # a registry that still takes ControllerParams
-            results = run_checks(design.params, quick=True)
-        _CHECKS[key] = [_jsonable(r.to_dict()) for r in results]
+        _CHECKS[key] = [_jsonable(r.to_dict()) for r in run_checks(design, quick=True)]
     return _CHECKS[key]
 
 
 def _verdict(design: Design) -> object:
     from srwnn.verification.proofs.theorem1 import theorem1_verdict
 
-    return _jsonable(theorem1_verdict(design.params))
+    return _jsonable(theorem1_verdict(design))
+
+
+def robust_bound(design: Design) -> dict | None:
+    """The robust modification's ultimate bound as ``srwnn derive --json`` gives it, or None.
+
+    None for the paper's laws (no modification: Theorem 1's verdict covers them). The proof
+    module (:mod:`srwnn.verification.proofs.ultimate_bound`) is about the SRWNN on the REMUS
+    yaw plant; for another design the entry says that nothing was proved.
+    """
+    mod = design.params.modification
+    if mod == "none":
+        return None
+    if not (getattr(design, "is_srwnn", True) and is_remus_plant(design)):
+        return {"modification": mod, "proved": False,
+                "text": "not derived: the ultimate-bound proof covers the SRWNN on the REMUS "
+                        "yaw plant only"}
+    from srwnn.verification.proofs.ultimate_bound import ultimate_bound, ultimate_bound_json
+
+    res = ultimate_bound(design.params, wavelets=(design.params.n_wavelets,))
+    return _jsonable(ultimate_bound_json(res))
 
 
 def certificate(design: Design, precision: str = "double", scenario: Scenario | None = None,
@@ -74,39 +139,58 @@ def certificate(design: Design, precision: str = "double", scenario: Scenario | 
     n_measure : int
         Box points of the measured error.
     checks : bool
-        Run ``run_checks`` (about 20 s); without, the certificate says so.
+        Run ``run_checks`` (about 20 s); without, the certificate says so (``None``) and
+        ``srwnn check-package`` fails on it.
     """
-    bound = rounding_bound(design, precision)
     meas = measured_error(design, precision, n_measure)
+    rounding, holds = _rounding(design, precision, meas)
     return {
         "design": _jsonable(design.describe()),
         "graph_sha256": graph_hash(design, scenario),
         "precision": precision,
-        "rounding": bound.to_dict(),
+        "rounding": rounding,
         "measured_error": meas, "measured_n": n_measure,
-        "bound_holds": _bound_holds(bound.outputs, meas, rounding_bound(design, "double")
-                                    .outputs if precision == "single" else None),
+        "bound_holds": holds,
         "checks": design_checks(design) if checks else None,
         "theorem1": _verdict(design),
+        "ultimate_bound": robust_bound(design),
     }
+
+
+def _rounding(design: Design, precision: str, meas: dict) -> tuple[dict, bool | None]:
+    """The rounding bound's record and whether the measured error is within it.
+
+    ``({"not_derived": reason}, None)`` for a step with an op the analysis has no rule for
+    (the heading wrap's ``atan2`` of the sway-yaw and 6-DOF plants).
+    """
+    try:
+        bound = rounding_bound(design, precision)
+        vm = rounding_bound(design, "double").outputs if precision == "single" else None
+    except RoundingBoundError as exc:
+        return {"not_derived": str(exc)}, None
+    return bound.to_dict(), _bound_holds(bound.outputs, meas, vm)
 
 
 def _bound_holds(bound: dict, meas: dict, vm_bound: dict | None) -> bool:
     # measured = |C - VM| <= |C - exact| + |VM - exact|: the VM's own (double) bound is added.
     for k, b in bound.items():
         extra = vm_bound[k] if vm_bound else [0.0] * len(b)
-        if any(m > x + y for m, x, y in zip(meas[k], b, extra, strict=True)):
+        if any(m > x + y for m, x, y in zip(meas.get(k, []), b, extra, strict=False)):
             return False
-    return True
+    return set(bound) == set(meas)
 
 
 @dataclass
 class PackageReport:
-    """What :func:`check_package` found: ``ok`` only if every item holds."""
+    """What :func:`check_package` found: ``ok`` only if every item holds.
+
+    ``skipped`` names what the caller chose not to re-derive (``checks=False``).
+    """
 
     directory: str
     failures: list[str] = field(default_factory=list)
     passed: list[str] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
     seconds: float = 0.0
 
     @property
@@ -117,116 +201,186 @@ class PackageReport:
     def to_dict(self) -> dict[str, object]:
         """Strict-JSON form."""
         return {"directory": self.directory, "ok": self.ok, "failures": self.failures,
-                "passed": self.passed, "seconds": self.seconds}
+                "passed": self.passed, "skipped": self.skipped, "seconds": self.seconds}
 
-
-def _read_manifest(directory: Path) -> dict:
-    path = directory / MANIFEST
-    if not path.is_file():
-        raise ValueError(f"{str(directory)!r} holds no {MANIFEST}: not an srwnn package")
-    try:
-        man = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"{path}: unreadable manifest ({exc})") from None
-    if not isinstance(man, dict):
-        raise ValueError(f"{path}: the manifest is not a JSON object")
-    return man
-
-
-def design_from_manifest(man: dict) -> tuple[Design, Scenario]:
-    """The design and scenario a manifest names (designs built from ControllerParams).
-
-    Raises
-    ------
-    ValueError
-        The manifest's params or scenario cannot be rebuilt.
-    """
-    raw = dict(man.get("params") or {})
-    if raw.get("delta_max") == "inf":
-        raw["delta_max"] = math.inf
-    try:
-        params = ControllerParams(**raw)
-    except TypeError as exc:
-        raise ValueError(f"manifest params: {exc}") from None
-    sc = man.get("scenario") or {}
-    scenario = paper_scenario(bool(sc.get("disturbance", True)))
-    return paper_design(params=params), scenario
-
-
-def _first_difference(a: str, b: str) -> str:
-    for i, (x, y) in enumerate(zip(a.splitlines(), b.splitlines(), strict=False), start=1):
-        if x != y:
-            return f"line {i}: {x.strip()[:80]!r} != regenerated {y.strip()[:80]!r}"
-    return "length differs"
+    def compare(self, what: str, recorded: object, fresh: object) -> bool:
+        """Record whether the manifest's ``what`` equals its recomputation."""
+        same = _jsonable(recorded) == _jsonable(fresh)
+        (self.passed if same else self.failures).append(
+            f"{what}: {'equals' if same else 'differs from'} its recomputation")
+        return same
 
 
 def check_package(directory: str | Path, *, checks: bool = True,
-                  n_equivalence: int = N_EQUIVALENCE) -> PackageReport:
+                  n_equivalence: int = N_EQUIVALENCE, design: Design | None = None,
+                  scenario: Scenario | None = None) -> PackageReport:
     """Prove that the package in ``directory`` is the verified design's, or say why not.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+    checks : bool
+        Rerun the design's checks (about 20 s); ``False`` lists them as skipped.
+    n_equivalence : int
+        Box points of the compiled-C-against-VM run.
+    design, scenario : optional
+        The design (and scenario) the package claims to be of, when
+        :func:`design_from_manifest` cannot rebuild it (a user's own objects); it is then
+        proved equal to the manifest's graphs like a rebuilt one.
 
     Raises
     ------
     ValueError
-        No readable manifest, or one whose design cannot be rebuilt.
+        No manifest, or one that is not well-formed (a field missing or of the wrong type,
+        a graph CasADi cannot read).
     """
     t0 = time.perf_counter()
     directory = Path(directory)
-    man = _read_manifest(directory)
-    design, scenario = design_from_manifest(man)
+    man = read_manifest(directory)
+    validate_manifest(man)
+    spec = spec_from_manifest(man)
+    cert = man["certificate"]
+    if cert is not None:
+        validate_certificate(cert)
     rep = PackageReport(str(directory))
-    precision, target = man.get("precision", "double"), man.get("target")
-    texts, _, _, _ = package_texts(design, scenario, seed=int(man.get("seed", 0)),
-                                   precision=precision, target=target)
-    texts.pop("README.md")
-    for name, text in texts.items():
-        path = directory / name
-        if not path.is_file():
-            rep.failures.append(f"{name} is missing")
-        elif path.read_text() != text:
-            rep.failures.append(f"{name} differs from the regeneration from the manifest: "
-                                f"{_first_difference(path.read_text(), text)}")
-    if not rep.failures:
-        rep.passed.append(f"{len(texts)} generated files identical to the regeneration")
-    cert = man.get("certificate")
-    if not isinstance(cert, dict):
-        rep.failures.append("the manifest carries no certificate (generated with "
-                            "--no-certificate?)")
-        rep.seconds = time.perf_counter() - t0
-        return rep
-    gh = graph_hash(design, scenario)
-    for what, recorded, fresh in (
-            ("graph hash", cert.get("graph_sha256"), gh),
-            ("graph hash (top level)", man.get("graph_sha256"), gh),
-            ("design", cert.get("design"), _jsonable(design.describe())),
-            ("rounding bound", cert.get("rounding"), _jsonable(
-                rounding_bound(design, precision).to_dict())),
-            ("Theorem 1 verdict", cert.get("theorem1"), _verdict(design))):
-        (rep.passed if recorded == fresh else rep.failures).append(
-            f"{what} {'matches' if recorded == fresh else 'differs from'} the recomputation")
-    if checks:
-        fresh_checks = design_checks(design)
-        if cert.get("checks") != fresh_checks:
-            rep.failures.append("the recorded check results differ from a rerun")
-        failed = [c["name"] for c in fresh_checks if not c.get("passed")]
-        (rep.failures if failed else rep.passed).append(
-            f"checks rerun: {len(fresh_checks) - len(failed)} of {len(fresh_checks)} pass"
-            + (f"; failing: {', '.join(failed)}" if failed else ""))
-    _equivalence(directory, design, scenario, man, cert, rep, n_equivalence)
+    for name in sorted(set(man) - set(FIELDS) - set(OPTIONAL)):
+        rep.failures.append(f"manifest field {name!r} is not one srwnn codegen writes: "
+                            "nothing recomputes it, so nothing vouches for it")
+    texts = _design_free(man, spec, rep)
+    check_files(directory, texts, man["sha256"], spec.target, rep.failures, rep.passed)
+    check_step_contract(texts[f"{BASENAME}.c"], texts[f"{BASENAME}.h"], spec, rep.failures,
+                        rep.passed)
+    try:
+        if design is None:
+            design, scenario = design_from_manifest(man)
+        elif scenario is None:
+            scenario = scenario_from_manifest(man)
+    except DesignUnavailableError as exc:
+        rep.failures.append(f"the design was not re-derived: {exc}; so its graphs, checks, "
+                            "rounding bound, measured error, Theorem 1 verdict and robust "
+                            "bound are not re-checked (pass the design: --design FILE, or "
+                            "check_package(..., design=...))")
+    else:
+        _with_design(directory, man, spec, design, scenario, rep, checks, n_equivalence)
     rep.seconds = time.perf_counter() - t0
     return rep
 
 
-def _equivalence(directory: Path, design: Design, scenario: Scenario, man: dict, cert: dict,
-                 rep: PackageReport, n: int) -> None:
-    """The package's own C (from the files on disk) against the CasADi VM on box points."""
-    precision = man.get("precision", "double")
+def _design_free(man: dict, spec: PackageSpec, rep: PackageReport) -> dict[str, str]:
+    """The fields recomputed from the serialized graphs alone; returns the full texts."""
+    rep.compare("generator", man["generator"], GENERATOR)
+    if man["casadi"] != ca.__version__:
+        rep.failures.append(f"the package was generated with CasADi {man['casadi']}, this "
+                            f"srwnn runs {ca.__version__}: the regeneration may differ for that "
+                            "reason alone (check it with the same CasADi)")
+    texts, digest, sizes, graph = render_package(spec)
+    rep.compare("files", man["files"], spec.files)
+    rep.compare("source_sha256", man["source_sha256"], digest)
+    rep.compare("sizes", man["sizes"], sizes)
+    rep.compare("sample_graph", man["sample_graph"], graph)
+    rep.compare("graph_sha256 of the serialized graphs", man["graph_sha256"], graph_digest(
+        graph_text(man["graphs"]["step"], "graphs.step"),
+        graph_text(man["graphs"]["sample"], "graphs.sample")))
+    figures = man["target_figures"]
+    if (figures is None) != (spec.target is None):
+        rep.failures.append("target_figures do not fit the target")
+    elif figures is not None:
+        _target_figures(figures, spec, texts, rep)
+    texts["README.md"] += readme_sections(
+        {"target": spec.target, "target_figures": figures, "certificate": man["certificate"]})
+    return texts
+
+
+def _target_figures(recorded: dict, spec: PackageSpec, texts: dict[str, str],
+                    rep: PackageReport) -> None:
+    fresh: dict[str, object] = {"flops_per_step": count_flops(spec.step)}
+    ok, why = arm_toolchain()
+    if ok:
+        with tempfile.TemporaryDirectory(prefix="srwnn-cm4-") as tmp:
+            for name, text in texts.items():
+                (Path(tmp) / name).write_text(text)
+            fresh.update(measure_target(tmp))
+    elif "not_measured" in recorded:
+        fresh["not_measured"] = recorded["not_measured"]  # nothing to re-measure either way
+    else:
+        rep.failures.append(f"target_figures cannot be re-measured here ({why})")
+        return
+    rep.compare("target_figures (flops, size and stack re-measured)", recorded, fresh)
+
+
+def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
+                 scenario: Scenario, rep: PackageReport, checks: bool, n_equivalence: int
+                 ) -> None:
+    """The fields only the design can recompute."""
+    fresh = spec_from_design(design, scenario, seed=spec.seed, precision=spec.precision,
+                             target=spec.target, input_max=spec.input_max)
+    rep.compare("the serialized graphs (graph hash of the design's own)", man["graph_sha256"],
+                fresh.graph_sha256)
+    rep.compare("z0 (the seed's initial state)", man["z0"], list(fresh.z0))
+    rep.compare("n_steps", man["n_steps"], fresh.n_steps)
+    rep.compare("params", man["params"], fresh.info.params)
+    rep.compare("scenario", man["scenario"], fresh.info.scenario)
+    rep.compare("design", man["design"], fresh.info.design)
+    if "design_serialized" in man:
+        serialize = getattr(design, "serialize", None)
+        rep.compare("design_serialized", graph_text(man["design_serialized"],
+                                                    "design_serialized"),
+                    serialize() if callable(serialize) else None)
+    cert = man["certificate"]
+    if cert is None:
+        rep.failures.append("the manifest carries no certificate (generated with "
+                            "--no-certificate?)")
+        return
+    for name in sorted(set(cert) - set(CERTIFICATE_KEYS)):
+        rep.failures.append(f"certificate field {name!r} is not one srwnn writes")
+    precision = spec.precision
+    rep.compare("certificate.design", cert["design"], design.describe())
+    rep.compare("certificate.graph_sha256", cert["graph_sha256"], fresh.graph_sha256)
+    rep.compare("certificate.precision", cert["precision"], precision)
+    rep.compare("certificate.theorem1 (the Theorem 1 verdict)", cert["theorem1"],
+                _verdict(design))
+    rep.compare("certificate.ultimate_bound (the robust modification's bound)",
+                cert["ultimate_bound"], robust_bound(design))
+    if checks:
+        fresh_checks = design_checks(design)
+        rep.compare("certificate.checks (rerun)", cert["checks"], fresh_checks)
+        failed = [c["name"] for c in fresh_checks if not c.get("passed")]
+        (rep.failures if failed else rep.passed).append(
+            f"checks rerun: {len(fresh_checks) - len(failed)} of {len(fresh_checks)} pass"
+            + (f"; failing: {', '.join(failed)}" if failed else ""))
+    else:
+        rep.skipped.append("certificate.checks: the design's checks were not rerun "
+                           "(checks=False)")
+    ctrl = _package_controller(directory, man, design, scenario)
+    meas = measured_error(design, precision, cert["measured_n"], ctrl=ctrl)
+    rep.compare(f"certificate.measured_error (re-measured on the package's C, "
+                f"{cert['measured_n']} points)", cert["measured_error"], meas)
+    rounding, holds = _rounding(design, precision, meas)
+    rep.compare("certificate.rounding (the rounding bound)", cert["rounding"], rounding)
+    rep.compare("certificate.bound_holds", cert["bound_holds"], holds)
+    if "not_derived" in rounding:
+        rep.skipped.append(f"rounding bound: not derived for this design "
+                           f"({rounding['not_derived']}); the measured error is re-measured, "
+                           "nothing bounds it")
+    else:
+        _equivalence(design, ctrl, precision, rep, n_equivalence)
+
+
+def _package_controller(directory: Path, man: dict, design: Design, scenario: Scenario
+                        ) -> CompiledController:
+    """The package's own C, compiled from the files on disk."""
     with tempfile.TemporaryDirectory(prefix="srwnn-chk-") as tmp:
         lib = compile_cached([directory / f"{BASENAME}.c", directory / f"{BASENAME}.h"],
-                             name=f"{BASENAME}-check-{precision}", include_dirs=[tmp])
-    ctrl = CompiledController(lib, man["sizes"], design.params, scenario,
-                              man.get("source_sha256", ""), design=design,
-                              precision=precision)
-    box = OperatingBox(**cert["rounding"]["box"])
+                             name=f"{BASENAME}-check-{man['precision']}", include_dirs=[tmp])
+    return CompiledController(lib, man["sizes"], design.params, scenario, man["source_sha256"],
+                              design=design, precision=man["precision"],
+                              input_max=man["input_max"])
+
+
+def _equivalence(design: Design, ctrl: CompiledController, precision: str,
+                 rep: PackageReport, n: int) -> None:
+    """The package's own C against the CasADi VM on fresh box points, within the bound."""
+    box = OperatingBox()
     pts = box.sample(design, n, np.random.default_rng(12345))
     meas = measured_error(design, precision, n, inputs=pts, ctrl=ctrl)
     bound = rounding_bound(design, precision, box).outputs
@@ -235,6 +389,7 @@ def _equivalence(directory: Path, design: Design, scenario: Scenario, man: dict,
         bound = {k: [2 * b for b in v] for k, v in bound.items()}
     ok = _bound_holds(bound, meas, vm if precision == "single" else None)
     worst = {k: max(v, default=0.0) for k, v in meas.items()}
+    worst = {k: float(f"{v:.3g}") if math.isfinite(v) else v for k, v in worst.items()}
     (rep.passed if ok else rep.failures).append(
         f"compiled package vs CasADi VM on {n} box points: max error {worst} "
         f"{'within' if ok else 'EXCEEDS'} the rounding bound")
