@@ -104,7 +104,9 @@ def run_benchmarks(
         ``monte_carlo_s`` / ``monte_carlo_n`` / ``monte_carlo_threads``, ``step_exponent``
         (all N_w) and ``step_exponent_large`` (N_w >= 8), ``floor_rel_error``, ``ratios`` and
         ``targets`` (bool per target of issue 5, ``None`` when not measured; the floor ratio
-        and its target only when ``floor_rel_error <= FLOOR_RTOL``).
+        and its target only when ``floor_rel_error <= FLOOR_RTOL``), and
+        ``step_instructions`` (callgrind's instructions per N_w = 1 step and per floor step,
+        :mod:`srwnn.numeric.bench.instructions`; ``not_measured`` without valgrind).
     """
     from srwnn.numeric.codegen.load import build_controller
 
@@ -200,8 +202,24 @@ def run_benchmarks(
     # end; the exponent over N_w >= 8 is the one the linearity target reads.
     out["step_exponent_large"] = _exponent(step_ns, 8)
     out["floor_rel_error"] = floor_err
+    out["step_instructions"] = _instructions(p1, say)
     out.update(_targets(out))
     return out
+
+
+def _instructions(design: Design, say: Callable[[str], None]) -> dict[str, object]:
+    """Callgrind's instructions per N_w = 1 step and per floor step (stable across runs)."""
+    from srwnn.numeric.bench.instructions import callgrind_available, instructions_per_step
+
+    ok, why = callgrind_available()
+    floor = find_floor_source()
+    if not ok or floor is None:
+        return {"not_measured": why or "the floor source is not here"}
+    say("instruction counts (callgrind)")
+    inputs = typical_inputs(design)
+    step = instructions_per_step(design, inputs)
+    floor_ir = instructions_per_step(design, inputs, floor)
+    return {"step": step, "floor": floor_ir, "step_over_floor": step / floor_ir}
 
 
 def _exponent(step_ns: dict[str, float], n_min: int) -> float | None:
@@ -245,6 +263,9 @@ def _targets(res: dict[str, object]) -> dict[str, object]:
     targets = {
         "step_within_1.5x_floor": ok(None if ratios["step_over_floor"] is None
                                      else ratios["step_over_floor"] <= 1.5),
+        # issue 16 item 6: the checked step within 1.3x the unchecked floor
+        "step_within_1.3x_floor": ok(None if ratios["step_over_floor"] is None
+                                     else ratios["step_over_floor"] <= 1.3),
         "step_1000x_casadi_call": ok(None if ratios["casadi_call_over_step"] is None
                                      else ratios["casadi_call_over_step"] >= 1000),
         "rollout_200x_python_control": ok(None if ratios["python_control_over_rollout"] is None

@@ -103,9 +103,9 @@ def _make(pkg: Path, target: str, timeout: float = 300) -> str:
 
 
 #: Functions of the step's call tree in the generated C (CasADi's helpers are prefixed).
-_STEP_TREE = ("srwnn_step", "srwnn_casadi_step", "srwnn_controller_f0", "srwnn_all_finite",
-              "srwnn_copy", "srwnn_controller_fmin", "srwnn_controller_fmax",
-              "srwnn_controller_fabs", "srwnn_controller_sq")
+_STEP_TREE = ("srwnn_step", "srwnn_casadi_step", "srwnn_controller_f0", "srwnn_within",
+              "srwnn_all_finite", "srwnn_copy", "srwnn_controller_fmin",
+              "srwnn_controller_fmax", "srwnn_controller_fabs", "srwnn_controller_sq")
 
 
 def measure_target(pkg: str | Path) -> dict[str, object]:

@@ -84,8 +84,14 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _check_target(out: Path, force: bool) -> None:
-    """Refuse to write where it would destroy something srwnn did not write."""
+def check_output_dir(out: Path, force: bool) -> None:
+    """Refuse to write where it would destroy something srwnn did not write.
+
+    Raises
+    ------
+    FileExistsError
+        As :func:`generate_c_package` says.
+    """
     if out.exists() and not out.is_dir():
         raise FileExistsError(f"out {str(out)!r} exists and is not a directory")
     if force or not out.is_dir() or not any(out.iterdir()):
@@ -116,11 +122,24 @@ def _check_target(out: Path, force: bool) -> None:
             )
 
 
+def check_seed(seed: object) -> int:
+    """The seed of ``example_main``'s initial weights.
+
+    Raises
+    ------
+    ValueError
+        Unless an integer >= 0.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    return int(seed)
+
+
 def _package_args(design: object, out: object) -> tuple[Path, Design]:
     """Accept ``(design, out)`` (the contract) and the older ``(out, params)``."""
     if isinstance(design, (str, Path)) and not isinstance(out, (str, Path)):
         design, out = out, design
-    if not isinstance(out, (str, Path)):
+    if not isinstance(out, (str, Path)) or not str(out).strip():
         raise ValueError(f"out must be a folder path, got {out!r}")
     if design is not None and not isinstance(design, (Design, ControllerParams)):
         raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
@@ -187,13 +206,14 @@ def generate_c_package(
     ValueError
         ``seed`` is not an integer >= 0, or ``input_max`` not a finite number > 0.
     """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    seed = check_seed(seed)
+    if scenario is not None and not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario or None, got {scenario!r}")
     precision = check_precision(precision)
     input_max = check_input_max(input_max, precision)
     out, design = _package_args(design, out)
     target = check_target(target)
-    _check_target(out, force)
+    check_output_dir(out, force)
     scenario = paper_scenario() if scenario is None else scenario
     spec = spec_from_design(design, scenario, seed=int(seed), precision=precision,
                             target=target, input_max=input_max)
@@ -204,7 +224,7 @@ def generate_c_package(
     for name in spec.files:
         if name == "README.md":
             continue
-        atomic_write_text(out / name, texts[name], overwrite=True)  # _check_target decided
+        atomic_write_text(out / name, texts[name], overwrite=True)  # check_output_dir decided
         written.append(out / name)
     figures = None
     if target is not None:

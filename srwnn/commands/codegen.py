@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from srwnn.options import add_design_arguments, check_period, design_from_args
 
@@ -74,12 +75,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Generate the package; print what was written."""
-    from srwnn.numeric.codegen.package import generate_c_package
+    from srwnn.numeric.codegen.package import check_output_dir, check_seed, generate_c_package
     from srwnn.numeric.codegen.sources import INPUT_MAX, check_input_max
     from srwnn.symbolic.scenarios.catalog import paper_scenario
 
     design = design_from_args(args)
     check_period(design)
+    # the bad-input checks of generate_c_package, before the certificate's 20 s of work
+    try:
+        check_seed(args.seed)
+    except ValueError as exc:
+        raise ValueError(f"--seed: {exc}") from None
+    if not args.out.strip():
+        raise ValueError(f"--out: must be a folder path, got {args.out!r}")
+    check_output_dir(Path(args.out), args.force)
     try:
         input_max = check_input_max(INPUT_MAX if args.input_max is None else args.input_max,
                                     args.precision)

@@ -50,6 +50,28 @@ def test_codegen_bad_wavelets_is_one_line_exit_2(tmp_path: Path,
     assert len(err.splitlines()) == 1 and "n_wavelets" in err and "0" in err
 
 
+@pytest.mark.parametrize(("argv", "needle"), [
+    (["--input-max", "-1"], "--input-max"), (["--input-max", "nan"], "--input-max"),
+    (["--seed", "-1"], "--seed"), (["--out", ""], "--out"),
+])
+def test_codegen_bad_options_fail_before_any_work(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                  monkeypatch: pytest.MonkeyPatch,
+                                                  argv: list[str], needle: str) -> None:
+    from srwnn.verification.certificates import package
+
+    def no_work(*args: object, **kw: object) -> None:
+        raise AssertionError("the certificate (20 s) ran before the bad option was refused")
+
+    monkeypatch.setattr(package, "certificate", no_work)
+    base = ["codegen", "--out", str(tmp_path / "c")]
+    assert cli.main(base + argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0], err
+    (tmp_path / "afile").write_text("x")
+    assert cli.main(["codegen", "--out", str(tmp_path / "afile")]) == 2
+    assert "not a directory" in capsys.readouterr().err
+
+
 def test_bench_quick_json_has_the_issue_keys(capsys: pytest.CaptureFixture) -> None:
     assert cli.main(["bench", "--quick", "--json"]) == 0
     res = json.loads(capsys.readouterr().out)
@@ -59,7 +81,10 @@ def test_bench_quick_json_has_the_issue_keys(capsys: pytest.CaptureFixture) -> N
     assert all(v > 0 for v in res["step_ns"].values())
     assert res["floor_ns"] > 0 and res["rollout_s"] > 0 and res["python_control_s"] > 0
     assert res["floor_rel_error"] < 1e-12  # the hand-fused floor computes the same step
-    assert set(res["targets"]) >= {"step_within_1.5x_floor", "compile_nw64_within_10s"}
+    assert set(res["targets"]) >= {"step_within_1.5x_floor", "step_within_1.3x_floor",
+                                   "compile_nw64_within_10s"}
+    ir = res["step_instructions"]  # callgrind's counts, or why they are not there
+    assert "not_measured" in ir or ir["step"] > ir["floor"] > 0
     assert res["targets"]["compile_nw64_within_10s"] is None  # N_w = 64 not run
     mods = res["modifications"]  # the quick run keeps the robust-law section only
     assert set(mods) == {"none", "sigma", "e", "projection", "deadzone"}
