@@ -4,7 +4,8 @@ Usage: python benchmarks/bench_step.py [--quick]
 
 Keys: step_ns and compile_s / codegen_s by N_w, floor_ns (benchmarks/floor_step_nw1.c through
 the same C loop), casadi_call_ns, casadi_buffer_ns, step_exponent(_large), floor_rel_error,
-ratios, targets. Medians of 5 timings (3 with --quick).
+ratios, targets, step_instructions (callgrind's instructions per N_w = 1 step and per floor
+step: stable where the timings move). Medians of 5 timings (3 with --quick).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import sys
 from srwnn.numeric.bench.measure import WAVELETS, run_benchmarks
 
 KEYS = ("step_ns", "floor_ns", "casadi_call_ns", "casadi_buffer_ns", "compile_s", "codegen_s",
-        "step_exponent", "step_exponent_large", "floor_rel_error")
+        "step_exponent", "step_exponent_large", "floor_rel_error", "step_instructions")
 
 
 def main() -> int:
@@ -30,7 +31,7 @@ def main() -> int:
     out = {k: res[k] for k in KEYS}
     out["ratios"] = {k: res["ratios"][k] for k in ("step_over_floor", "casadi_call_over_step")}
     out["targets"] = {k: res["targets"][k] for k in (
-        "step_within_1.5x_floor", "step_1000x_casadi_call", "step_linear_in_nw",
+        "step_within_1.5x_floor", "step_within_1.3x_floor", "step_1000x_casadi_call", "step_linear_in_nw",
         "compile_nw64_within_10s")}
     print(json.dumps(out, indent=1))
     return 0

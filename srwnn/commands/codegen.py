@@ -99,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_certificate:
         from srwnn.verification.certificates.package import certificate
 
-        cert = certificate(design, args.precision, scenario)
+        cert = certificate(design, args.precision, scenario, input_max=input_max)
     pkg = generate_c_package(
         design, args.out, scenario, seed=args.seed, force=args.force,
         precision=args.precision, target=args.target, certificate=cert, input_max=input_max,

@@ -25,6 +25,7 @@ from srwnn.numeric.codegen.readme import readme_sections
 from srwnn.numeric.codegen.sources import BASENAME, MANIFEST
 from srwnn.numeric.codegen.spec import encode_graph, render_package, spec_from_design
 from srwnn.symbolic.design import paper_design
+from srwnn.verification.certificates import c_certificate
 from srwnn.verification.certificates import package as package_module
 from srwnn.verification.certificates.package import certificate, check_package
 from srwnn.verification.certificates.package_files import sha256_bytes
@@ -348,7 +349,8 @@ def test_the_robust_bound_is_recorded_and_rechecked(tmp_path: Path) -> None:
 def quick_checks(monkeypatch: pytest.MonkeyPatch) -> list[dict]:
     """The CLI reruns the design's checks (20 s); a fixed list stands in for them here."""
     fake = [{"name": "a stand-in check", "passed": True}]
-    monkeypatch.setattr(package_module, "design_checks", lambda design: fake)
+    for module in (package_module, c_certificate):  # the certificate and its recheck
+        monkeypatch.setattr(module, "design_checks", lambda design: fake)
     return fake
 
 

@@ -1,11 +1,7 @@
-"""The certificate a generated C package carries, and the check that it still holds.
+"""The check that a generated C package still holds its certificate (``srwnn check-package``).
 
-:func:`certificate` collects what srwnn verified of a design for its C: the rounding bound of
-the step (:mod:`srwnn.verification.certificates.rounding`) and the error measured against
-CasADi's VM, the results of ``run_checks(design, quick=True)``, the Theorem 1 verdict, the
-robust modification's ultimate bound (:mod:`srwnn.verification.proofs.ultimate_bound`),
-``design.describe()`` and the hash of the CasADi graphs the C came from.
-
+The certificate is :func:`srwnn.verification.certificates.c_certificate.certificate`
+(re-exported here).
 :func:`check_package` re-derives every field of the manifest, in two halves:
 
 1. **without the design**, from the serialized step and sample the manifest carries: every
@@ -24,7 +20,6 @@ Any difference is a named failure; a manifest that is not well-formed is a ``Val
 
 from __future__ import annotations
 
-import json
 import math
 import tempfile
 import time
@@ -44,7 +39,7 @@ from srwnn.numeric.codegen.manifest import (
     spec_from_manifest,
     validate_manifest,
 )
-from srwnn.numeric.codegen.package import GENERATOR, graph_hash
+from srwnn.numeric.codegen.package import GENERATOR
 from srwnn.numeric.codegen.readme import readme_sections
 from srwnn.numeric.codegen.sources import BASENAME
 from srwnn.numeric.codegen.spec import (
@@ -54,9 +49,18 @@ from srwnn.numeric.codegen.spec import (
     render_package,
     spec_from_design,
 )
-from srwnn.numeric.diagnostics import is_remus_plant
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios.catalog import Scenario
+from srwnn.verification.certificates.c_certificate import (
+    N_MEASURE,
+    bound_holds,
+    certificate,
+    design_checks,
+    jsonable,
+    robust_bound,
+    rounding_record,
+    verdict,
+)
 from srwnn.verification.certificates.certificate_schema import (
     CERTIFICATE_KEYS,
     validate_certificate,
@@ -69,115 +73,17 @@ from srwnn.verification.certificates.rebuild import (
 )
 from srwnn.verification.certificates.rounding import (
     OperatingBox,
-    RoundingBoundError,
     measured_error,
     rounding_bound,
 )
 from srwnn.verification.certificates.step_contract import check_step_contract
 
-#: Points of the box the certificate's measured error and the equivalence test use.
-N_MEASURE = 10_000
+#: Points of the box of the compiled-C-against-VM run.
 N_EQUIVALENCE = 2_000
-_CHECKS: dict[tuple, list[dict]] = {}
 
 __all__ = ["N_EQUIVALENCE", "N_MEASURE", "DesignUnavailableError", "PackageReport",
            "certificate", "check_package", "design_checks", "design_from_manifest",
            "robust_bound"]
-
-
-def _jsonable(obj: object) -> object:
-    # describe() and verdicts may hold tuples or numpy scalars; JSON-normalise them once so
-    # the manifest and a fresh computation compare equal.
-    return json.loads(json.dumps(obj, default=str))
-
-
-def design_checks(design: Design) -> list[dict]:
-    """``run_checks(design, quick=True)`` as dicts (cached per design in this process)."""
-    from srwnn.verification.checks import run_checks
-
-    key = design.key()
-    if key not in _CHECKS:
-        _CHECKS[key] = [_jsonable(r.to_dict()) for r in run_checks(design, quick=True)]
-    return _CHECKS[key]
-
-
-def _verdict(design: Design) -> object:
-    from srwnn.verification.proofs.theorem1 import theorem1_verdict
-
-    return _jsonable(theorem1_verdict(design))
-
-
-def robust_bound(design: Design) -> dict | None:
-    """The robust modification's ultimate bound as ``srwnn derive --json`` gives it, or None.
-
-    None for the paper's laws (no modification: Theorem 1's verdict covers them). The proof
-    module (:mod:`srwnn.verification.proofs.ultimate_bound`) is about the SRWNN on the REMUS
-    yaw plant; for another design the entry says that nothing was proved.
-    """
-    mod = design.params.modification
-    if mod == "none":
-        return None
-    if not (getattr(design, "is_srwnn", True) and is_remus_plant(design)):
-        return {"modification": mod, "proved": False,
-                "text": "not derived: the ultimate-bound proof covers the SRWNN on the REMUS "
-                        "yaw plant only"}
-    from srwnn.verification.proofs.ultimate_bound import ultimate_bound, ultimate_bound_json
-
-    res = ultimate_bound(design.params, wavelets=(design.params.n_wavelets,))
-    return _jsonable(ultimate_bound_json(res))
-
-
-def certificate(design: Design, precision: str = "double", scenario: Scenario | None = None,
-                *, n_measure: int = N_MEASURE, checks: bool = True) -> dict[str, object]:
-    """Everything the manifest records of the design's verification.
-
-    Parameters
-    ----------
-    design : Design
-    precision : {"double", "single"}
-    scenario : Scenario, optional
-    n_measure : int
-        Box points of the measured error.
-    checks : bool
-        Run ``run_checks`` (about 20 s); without, the certificate says so (``None``) and
-        ``srwnn check-package`` fails on it.
-    """
-    meas = measured_error(design, precision, n_measure)
-    rounding, holds = _rounding(design, precision, meas)
-    return {
-        "design": _jsonable(design.describe()),
-        "graph_sha256": graph_hash(design, scenario),
-        "precision": precision,
-        "rounding": rounding,
-        "measured_error": meas, "measured_n": n_measure,
-        "bound_holds": holds,
-        "checks": design_checks(design) if checks else None,
-        "theorem1": _verdict(design),
-        "ultimate_bound": robust_bound(design),
-    }
-
-
-def _rounding(design: Design, precision: str, meas: dict) -> tuple[dict, bool | None]:
-    """The rounding bound's record and whether the measured error is within it.
-
-    ``({"not_derived": reason}, None)`` for a step with an op the analysis has no rule for
-    (the heading wrap's ``atan2`` of the sway-yaw and 6-DOF plants).
-    """
-    try:
-        bound = rounding_bound(design, precision)
-        vm = rounding_bound(design, "double").outputs if precision == "single" else None
-    except RoundingBoundError as exc:
-        return {"not_derived": str(exc)}, None
-    return bound.to_dict(), _bound_holds(bound.outputs, meas, vm)
-
-
-def _bound_holds(bound: dict, meas: dict, vm_bound: dict | None) -> bool:
-    # measured = |C - VM| <= |C - exact| + |VM - exact|: the VM's own (double) bound is added.
-    for k, b in bound.items():
-        extra = vm_bound[k] if vm_bound else [0.0] * len(b)
-        if any(m > x + y for m, x, y in zip(meas.get(k, []), b, extra, strict=False)):
-            return False
-    return set(bound) == set(meas)
 
 
 @dataclass
@@ -205,7 +111,7 @@ class PackageReport:
 
     def compare(self, what: str, recorded: object, fresh: object) -> bool:
         """Record whether the manifest's ``what`` equals its recomputation."""
-        same = _jsonable(recorded) == _jsonable(fresh)
+        same = jsonable(recorded) == jsonable(fresh)
         (self.passed if same else self.failures).append(
             f"{what}: {'equals' if same else 'differs from'} its recomputation")
         return same
@@ -338,7 +244,7 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
     rep.compare("certificate.graph_sha256", cert["graph_sha256"], fresh.graph_sha256)
     rep.compare("certificate.precision", cert["precision"], precision)
     rep.compare("certificate.theorem1 (the Theorem 1 verdict)", cert["theorem1"],
-                _verdict(design))
+                verdict(design))
     rep.compare("certificate.ultimate_bound (the robust modification's bound)",
                 cert["ultimate_bound"], robust_bound(design))
     if checks:
@@ -355,7 +261,7 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
     meas = measured_error(design, precision, cert["measured_n"], ctrl=ctrl)
     rep.compare(f"certificate.measured_error (re-measured on the package's C, "
                 f"{cert['measured_n']} points)", cert["measured_error"], meas)
-    rounding, holds = _rounding(design, precision, meas)
+    rounding, holds = rounding_record(design, precision, meas)
     rep.compare("certificate.rounding (the rounding bound)", cert["rounding"], rounding)
     rep.compare("certificate.bound_holds", cert["bound_holds"], holds)
     if "not_derived" in rounding:
@@ -387,7 +293,7 @@ def _equivalence(design: Design, ctrl: CompiledController, precision: str,
     vm = rounding_bound(design, "double", box).outputs
     if precision == "double":
         bound = {k: [2 * b for b in v] for k, v in bound.items()}
-    ok = _bound_holds(bound, meas, vm if precision == "single" else None)
+    ok = bound_holds(bound, meas, vm if precision == "single" else None)
     worst = {k: max(v, default=0.0) for k, v in meas.items()}
     worst = {k: float(f"{v:.3g}") if math.isfinite(v) else v for k, v in worst.items()}
     (rep.passed if ok else rep.failures).append(
