@@ -53,8 +53,8 @@ def read_manifest(directory: str | Path) -> dict:
                          f"{MAX_MANIFEST_BYTES}")
     try:
         man = json.loads(path.read_bytes().decode("utf-8"), parse_constant=_refuse_constant)
-    except (UnicodeError, ValueError) as exc:
-        raise ValueError(f"{path}: unreadable manifest ({exc})") from None
+    except (UnicodeError, ValueError, RecursionError) as exc:
+        raise ValueError(f"{path}: unreadable manifest ({str(exc)[:120]})") from None
     if not isinstance(man, dict):
         raise ValueError(f"{path}: the manifest is not a JSON object")
     return man

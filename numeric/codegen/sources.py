@@ -158,10 +158,10 @@ def check_input_max(value: object, precision: str = "double") -> float:
     if not (math.isfinite(out) and out > 0):
         raise ValueError(f"input_max must be a finite number > 0, got {value!r}")
     if check_precision(precision) == "single":
-        rounded = float(np.float32(out))
-        if not (math.isfinite(rounded) and rounded > 0):
+        tiny, huge = float(np.finfo(np.float32).tiny), float(np.finfo(np.float32).max)
+        if not tiny <= out <= huge:
             raise ValueError(f"input_max must be within single precision's range, got {value!r}")
-        out = rounded
+        out = float(np.float32(out))
     return out
 
 
