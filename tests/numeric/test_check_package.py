@@ -19,7 +19,6 @@ import pytest
 
 from srwnn import cli
 from srwnn.numeric.codegen import sources
-from srwnn.numeric.codegen.embedded import arm_toolchain
 from srwnn.numeric.codegen.package import generate_c_package
 from srwnn.numeric.codegen.readme import readme_sections
 from srwnn.numeric.codegen.sources import BASENAME, MANIFEST
@@ -32,7 +31,10 @@ from srwnn.verification.certificates.package_files import sha256_bytes
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 DESIGN = paper_design()
-_ARM, _ARM_WHY = arm_toolchain()
+_MAKE = shutil.which("make") is not None
+needs_make = pytest.mark.skipif(not _MAKE, reason="make is not installed")
+#: Tampers that build with the package's Makefile first.
+_BUILDS = {"replaced prebuilt .so", ".so built with other flags"}
 
 
 def _check(pkg: Path, **kw: object) -> package_module.PackageReport:
@@ -161,6 +163,8 @@ TAMPERS = {
 @pytest.mark.parametrize("name", list(TAMPERS))
 def test_each_tamper_fails_with_its_reason(pkg: Path, tmp_path: Path, name: str) -> None:
     edit, want = TAMPERS[name]
+    if name in _BUILDS and not _MAKE:
+        pytest.skip("make is not installed")
     p = _copy(pkg, tmp_path)
     edit(p)
     rep = _check(p)
@@ -175,6 +179,7 @@ def test_target_figures_are_re_measured(m4_pkg: Path, tmp_path: Path) -> None:
     assert any("target_figures" in f for f in rep.failures), rep.failures
 
 
+@needs_make
 def test_build_products_of_the_makefile_are_accounted_for(pkg: Path, tmp_path: Path) -> None:
     p = _copy(pkg, tmp_path)
     subprocess.run(["make", "-s", "-C", str(p), "all"], check=True)
