@@ -31,8 +31,8 @@ def main() -> int:
     out = {k: res[k] for k in KEYS}
     out["ratios"] = {k: res["ratios"][k] for k in ("step_over_floor", "casadi_call_over_step")}
     out["targets"] = {k: res["targets"][k] for k in (
-        "step_within_1.5x_floor", "step_within_1.3x_floor", "step_1000x_casadi_call", "step_linear_in_nw",
-        "compile_nw64_within_10s")}
+        "step_within_1.5x_floor", "step_within_1.3x_floor", "step_1000x_casadi_call",
+        "step_linear_in_nw", "compile_nw64_within_10s")}
     print(json.dumps(out, indent=1))
     return 0
 
