@@ -6,15 +6,11 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.adaptation import design_adaptation, sampled_update
 from srwnn.symbolic.laws.control_law import ControlLaw, backstepping_law
-from srwnn.symbolic.networks.wavelet import ParameterLayout, recurrent_sensitivity
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.networks.wavelet import recurrent_sensitivity
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
-
-#: Number of measured signals of the yaw controller: x = (x1, x2) = (psi, r), Section III.
-N_INPUTS = N_HEADING
 
 
 @dataclass(frozen=True)
@@ -48,20 +44,12 @@ class ControllerGraph:
     theta_u_next: ca.SX
 
 
-def controller_layout(params: ControllerParams) -> ParameterLayout:
-    """The SRWNN parameter layout of the yaw controller (2 inputs, ``params.n_wavelets``)."""
-    if isinstance(params, Design):
-        params = params.params
-    return ParameterLayout(N_INPUTS, params.n_wavelets)
-
-
-def controller_symbols(design: Design | ControllerParams) -> ControllerSymbols:
+def controller_symbols(design: Design) -> ControllerSymbols:
     """Fresh input symbols for the controller of ``design``."""
-    design = as_design(design)
-    net = design.network
-    recurrent = is_recurrent(design)
+    net = require_design(design).approximator
+    recurrent = net.recurrent
     return ControllerSymbols(
-        x=ca.SX.sym("x", N_INPUTS),
+        x=ca.SX.sym("x", N_HEADING),
         ref=ca.SX.sym("ref", 3),
         A=ca.SX.sym("A", net.n_A),
         mem=ca.SX.sym("mem", net.n_mem),
@@ -76,20 +64,18 @@ def network_signals(design: Design, x: ca.SX, ref: ca.SX, mem: ca.SX, A: ca.SX
 
     The design's input map chooses what feeds the network (``(psi, r)`` for the paper).
     """
-    net = design.network
+    net = design.approximator
     y, mem_next, _ = net.function(net.inputs(x, ref), mem, A)
     return y, mem_next
 
 
-def controller_graph(
-    design: Design | ControllerParams, symbols: ControllerSymbols | None = None
-) -> ControllerGraph:
+def controller_graph(design: Design, symbols: ControllerSymbols | None = None
+                     ) -> ControllerGraph:
     """Build the controller's signals: network observer, eq. (24), eqs. (25)-(26).
 
     Parameters
     ----------
-    design : Design or ControllerParams
-        A bare ControllerParams means ``paper_design`` with those params.
+    design : Design
     symbols : ControllerSymbols, optional
         Input symbols; fresh ones by default.
 
@@ -97,7 +83,7 @@ def controller_graph(
     -------
     ControllerGraph
     """
-    design = as_design(design)
+    design = require_design(design)
     params = design.params
     sym = controller_symbols(design) if symbols is None else symbols
     omega_hat, mem_next = network_signals(design, sym.x, sym.ref, sym.mem, sym.A)
@@ -145,7 +131,7 @@ def _function(name: str, g: ControllerGraph, outputs: dict[str, ca.SX]) -> ca.Fu
     return ca.Function(name, syms, exprs, names, list(outputs))
 
 
-def controller_step_function(design: Design | ControllerParams | None = None) -> ca.Function:
+def controller_step_function(design: Design) -> ca.Function:
     """Return one sample of the discrete controller as a CasADi Function.
 
     At sample ``n`` the controller reads ``x``, evaluates the SRWNN with the stored memory,
@@ -154,8 +140,7 @@ def controller_step_function(design: Design | ControllerParams | None = None) ->
 
     Parameters
     ----------
-    design : Design or ControllerParams, optional
-        Defaults to ``paper_design()`` (Section IV / Table 1).
+    design : Design
 
     Returns
     -------
@@ -165,14 +150,13 @@ def controller_step_function(design: Design | ControllerParams | None = None) ->
         gradient mode the memory sensitivity ``dmem_dA`` is a sixth input and
         ``dmem_dA_next`` a fifth output.
     """
-    g = controller_graph(as_design(design))
+    g = controller_graph(design)
     return _function("srwnn_controller_step", g, {
         "delta": g.law.delta, "A_next": g.A_next, "mem_next": g.mem_next,
         "theta_u_next": g.theta_u_next})
 
 
-def controller_rates_function(design: Design | ControllerParams | None = None
-                              ) -> ca.Function:
+def controller_rates_function(design: Design) -> ca.Function:
     """Return the continuous-time controller (for verification) as a CasADi Function.
 
     Returns
@@ -183,7 +167,7 @@ def controller_rates_function(design: Design | ControllerParams | None = None
         discrete delay by construction; a continuous-time integrator feeds ``mem_next`` back
         at its own step. The recurrent mode adds ``dmem_dA`` / ``dmem_dA_next``.
     """
-    g = controller_graph(as_design(design))
+    g = controller_graph(design)
     return _function("srwnn_controller_rates", g, {
         "delta": g.law.delta, "A_dot": g.A_dot, "theta_u_dot": g.theta_u_dot,
         "mem_next": g.mem_next})

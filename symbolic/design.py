@@ -1,37 +1,37 @@
-"""The design as one object: params, plant, approximator, disturbance, Lyapunov candidate.
+"""The design as one object: params, plant, approximator, modification, disturbance, Lyapunov.
 
 Every consumer (controller graph, closed loop, derivation, checks, simulation, codegen, the
-report) takes a :class:`Design`. ``paper_design()`` is the paper's: the REMUS 100 yaw plant
-split as ``plant_split`` says, the SRWNN observing Omega from ``(psi, r)``, the disturbance
-``d_r = r sin(5 t)`` and V3 of eq. (27). A bare :class:`ControllerParams` still works
-wherever a design is taken; :func:`as_design` reads it as ``paper_design`` with those params.
+report) takes a :class:`Design` named ``design``; options, params or a design file become
+one once, at the public edge (``srwnn/__init__`` and ``srwnn/commands/``, via
+:func:`as_design`). Each part owns its properties: N_w and the gradient mode the SRWNN
+approximator, the split the REMUS yaw plant, the modification's settings the modification.
+``paper_design()`` is the paper's: the REMUS 100 yaw plant, the SRWNN observing Omega from
+``(psi, r)``, the disturbance ``d_r = r sin(5 t)``, V3 of eq. (27), no modification.
+
+:meth:`Design.fingerprint` names a design in every output: a hash of its description and of
+its CasADi graphs, so two designs that differ anywhere that matters differ in it.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import casadi as ca
 
 from srwnn.symbolic.laws.lyapunov import v3
-from srwnn.symbolic.networks.approximator import Approximator, heading_inputs, srwnn_approximator
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.disturbance import (
-    PAPER_DISTURBANCE,
-    PaperDisturbance,
-    disturbance_stages,
-    evaluate_disturbance,
-)
-from srwnn.symbolic.plants.model import (
-    N_HEADING,
-    N_THETA_U,
-    PlantModel,
-    as_plant_model,
-    remus_yaw_plant,
-    yaw_plant_model,
-)
+from srwnn.symbolic.laws.modifications import Modification, as_modification
+from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
+from srwnn.symbolic.params import FIELDS, ControllerParams
+from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE, evaluate_disturbance
+from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U, PlantModel
+from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
+
+#: Bumped when the fingerprint's recipe changes (old fingerprints then never match).
+FINGERPRINT_VERSION = 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,12 +41,15 @@ class Design:
     Parameters
     ----------
     params : ControllerParams
-        Gains, T, beta, rudder limit, N_w, gradient mode.
+        Gains, T, beta, rudder limit.
     plant : PlantModel
         The actual plant and the nominal ``F_bar``, ``B_bar`` of the control law.
-    approximator : Approximator, optional
-        The network observing Omega; ``None``: the SRWNN of ``params.n_wavelets`` on
-        ``(psi, r)``.
+    approximator : Approximator or casadi.Function
+        The network observing Omega; a bare ``(x, mem, A) -> (y, mem_next, dy_dA)`` Function
+        is wrapped with the default inputs. The SRWNN (N_w = 1) by default; never None.
+    modification : Modification or str
+        The robust term on the laws solved from V3 (a name of
+        :data:`srwnn.symbolic.laws.modifications.MODIFICATIONS` gets its defaults).
     disturbance : callable or None
         ``(t, x) -> d``, a yaw acceleration (rad/s^2) added to the plant along
         ``plant.disturbance_gain()``; ``None`` for none.
@@ -54,11 +57,17 @@ class Design:
         ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; V3 of eq. (27).
     name : str
         Label for reports.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, for a part of the wrong type.
     """
 
     params: ControllerParams = field(default_factory=ControllerParams)
     plant: PlantModel = field(default_factory=remus_yaw_plant)
-    approximator: Approximator | None = None
+    approximator: Approximator = field(default_factory=srwnn_approximator)
+    modification: Modification = field(default_factory=as_modification)
     disturbance: Callable[..., object] | None = PAPER_DISTURBANCE
     lyapunov: Callable[..., ca.SX] = v3
     name: str = "design"
@@ -68,9 +77,11 @@ class Design:
             raise ValueError(f"params must be a ControllerParams, got {self.params!r}")
         if not isinstance(self.plant, PlantModel):
             raise ValueError(f"plant must be a PlantModel, got {type(self.plant).__name__}")
-        if self.approximator is not None and not isinstance(self.approximator, Approximator):
-            raise ValueError(
-                f"approximator must be an Approximator or None, got {self.approximator!r}")
+        if self.approximator is None:
+            raise ValueError("approximator must be an Approximator or a casadi.Function, "
+                             "got None (the SRWNN is the default: leave it out)")
+        object.__setattr__(self, "approximator", Approximator.of(self.approximator))
+        object.__setattr__(self, "modification", as_modification(self.modification))
         if self.disturbance is not None:
             if not callable(self.disturbance):
                 raise ValueError(f"disturbance must be callable or None, got "
@@ -78,79 +89,136 @@ class Design:
             self.plant.disturbance_gain()  # refuses a plant it cannot act on
         if not callable(self.lyapunov):
             raise ValueError(f"lyapunov must be callable, got {self.lyapunov!r}")
-
-    @property
-    def network(self) -> Approximator:
-        """The approximator in use (the SRWNN of ``params`` when none was given)."""
-        if self.approximator is not None:
-            return self.approximator
-        return srwnn_approximator(self.params.n_wavelets)
-
-    @property
-    def is_srwnn(self) -> bool:
-        """Whether the network is the paper's SRWNN (no user approximator)."""
-        return self.approximator is None
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
 
     def replace(self, **changes: object) -> Design:
         """Return a copy with ``changes`` applied (and validated).
 
-        ``params`` fields may be given directly (``design.replace(k1=2.0)``).
+        ``params`` fields may be given directly (``design.replace(k1=2.0)``), and so may the
+        modification's settings (``design.replace(sigma1=0.2)``).
+
+        Raises
+        ------
+        ValueError
+            For a name that is neither a part, a params field nor a modification setting.
         """
         own = {f.name for f in dataclasses.fields(self)}
-        param_changes = {k: changes.pop(k) for k in list(changes) if k not in own}
+        changes = dict(changes)
+        param_changes = {k: changes.pop(k) for k in list(changes) if k in FIELDS}
         if param_changes:
             changes["params"] = changes.get("params", self.params).replace(**param_changes)
+        mod = changes.get("modification", self.modification)
+        extra = {k: changes.pop(k) for k in list(changes) if k not in own}
+        if extra:
+            changes["modification"] = as_modification(mod, **extra)
         return dataclasses.replace(self, **changes)
 
     def key(self) -> tuple:
-        """A hashable identity of the design's content (for caches)."""
-        return (self.params, id(self.plant), id(self.approximator), id(self.disturbance),
-                id(self.lyapunov))
+        """A cheap hashable identity of the design's content (for in-process caches)."""
+        return (self.params, id(self.plant), id(self.approximator), self.modification,
+                id(self.disturbance), id(self.lyapunov))
 
     def describe(self) -> dict[str, object]:
         """JSON-friendly description (``srwnn design --show``)."""
         return {
             "name": self.name,
             "params": self.params.to_dict(),
-            "plant": {"name": self.plant.name, "n_states": self.plant.n_states,
-                      "x0": list(self.plant.x0), "wrap_heading": self.plant.wrap_heading},
-            "approximator": {"name": self.network.name, "n_inputs": self.network.n_inputs,
-                             "n_mem": self.network.n_mem, "n_A": self.network.n_A,
-                             "inputs": getattr(self.network.inputs, "__name__",
-                                               repr(self.network.inputs))},
+            "plant": self.plant.describe(),
+            "approximator": self.approximator.describe(),
+            "modification": self.modification.describe(),
             "disturbance": None if self.disturbance is None else repr(self.disturbance),
             "lyapunov": getattr(self.lyapunov, "__name__", repr(self.lyapunov)),
         }
 
+    def graphs(self) -> dict[str, ca.Function]:
+        """The design's parts as CasADi Functions (what the fingerprint hashes).
 
-def is_recurrent(design: Design) -> bool:
-    """Whether the design carries the memory sensitivity ``dmem_dA`` (RTRL gradient)."""
-    return design.params.gradient == "recurrent" and design.network.n_mem > 0
+        The plant (``rhs``, ``heading``, ``nominal_F``, ``nominal_B``), the network and its
+        input map, the disturbance (``(t, x) -> d``) and the Lyapunov candidate at symbolic
+        gains.
+        """
+        plant, net = self.plant, self.approximator
+        h, ref = ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3)
+        out = {"rhs": plant.rhs, "heading": plant.heading, "nominal_F": plant.nominal_F,
+               "nominal_B": plant.nominal_B, "network": net.function,
+               "inputs": ca.Function("inputs", [h, ref], [ca.SX(net.inputs(h, ref))])}
+        if self.disturbance is not None:
+            t, x = ca.SX.sym("t"), ca.SX.sym("x", plant.n_states)
+            d = evaluate_disturbance(self.disturbance, t, x, plant.heading)
+            out["disturbance"] = ca.Function("disturbance", [t, x], [ca.SX(d)])
+        E = ca.SX.sym("E", 2)
+        At, tt = ca.SX.sym("A_tilde", net.n_A), ca.SX.sym("theta_tilde", N_THETA_U)
+        l1, l2 = ca.SX.sym("lambda1"), ca.SX.sym("lambda2")
+        V = self.lyapunov(E[0], E[1], At, tt, lambda1=l1, lambda2=l2)
+        out["lyapunov"] = ca.Function("lyapunov", [E, At, tt, l1, l2], [ca.SX(V)])
+        return out
+
+    def fingerprint(self) -> str:
+        """A stable hash of the design's description and its CasADi graphs (sha256 hex).
+
+        Equal for two designs built the same way in any process; different when a gain, a
+        part's option or any graph differs. Every JSON output of srwnn names its design by
+        it (``"design": {"fingerprint": ...}``).
+        """
+        cached = self.__dict__.get("_fingerprint")
+        if cached is not None:
+            return cached
+        h = hashlib.sha256(f"srwnn-design-v{FINGERPRINT_VERSION}\0".encode())
+        desc = self.describe()
+        desc.pop("name")  # a label: renaming a design does not change what it is
+        h.update(json.dumps(desc, sort_keys=True, default=str).encode())
+        for key, f in sorted(self.graphs().items()):
+            h.update(f"\0{key}\0".encode())
+            h.update(f.serialize().encode())
+        digest = h.hexdigest()
+        object.__setattr__(self, "_fingerprint", digest)
+        return digest
+
+    def identity(self) -> dict[str, str]:
+        """The top-level ``"design"`` object of every JSON output: fingerprint and name."""
+        return {"fingerprint": self.fingerprint(), "name": self.name}
 
 
-def paper_design(plant_split: str | None = None, params: ControllerParams | None = None,
-                 **param_changes: object) -> Design:
+def paper_design(plant_split: str = "linear", *, n_wavelets: int = 1,
+                 gradient: str = "truncated", modification: object = "none",
+                 params: ControllerParams | None = None, **changes: object) -> Design:
     """The paper's design: REMUS 100 yaw plant, SRWNN on (psi, r), ``r sin(5 t)``, V3.
 
     Parameters
     ----------
-    plant_split : {"linear", "exact", "zero"}, optional
-        What the controller knows of the plant; ``params.plant_split`` by default.
+    plant_split : {"linear", "exact", "zero"}
+        What the controller knows of the REMUS yaw plant (docs/paper-notes.md section 1).
+    n_wavelets, gradient
+        The SRWNN's N_w and gradient mode (Table 1: 1, truncated).
+    modification : str or Modification
+        The robust term (``"none"``: the paper's eqs. 25-26).
     params : ControllerParams, optional
-        Section IV / Table 1 by default; ``param_changes`` are applied on top.
+        Section IV / Table 1 by default.
+    **changes
+        ControllerParams fields or settings of the modification, applied on top.
+
+    Raises
+    ------
+    ValueError
+        Naming any argument that is unknown or out of range.
     """
     params = ControllerParams() if params is None else params
     if not isinstance(params, ControllerParams):
         raise ValueError(f"params must be a ControllerParams, got {params!r}")
-    if plant_split is not None:
-        param_changes["plant_split"] = plant_split
+    param_changes = {k: changes.pop(k) for k in list(changes) if k in FIELDS}
     if param_changes:
         params = params.replace(**param_changes)
-    return Design(params=params, plant=remus_yaw_plant(params.plant_split), name="paper")
+    return Design(params=params, plant=remus_yaw_plant(plant_split),
+                  approximator=srwnn_approximator(n_wavelets, gradient),
+                  modification=as_modification(modification, **changes), name="paper")
 
 
 def as_design(design: object = None) -> Design:
     """A :class:`Design` from a Design, a bare ControllerParams (the paper's) or None.
+
+    Only the public edge calls this (``srwnn/__init__`` and ``srwnn/commands/``); everything
+    below takes a Design.
 
     Raises
     ------
@@ -166,9 +234,16 @@ def as_design(design: object = None) -> Design:
     raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
 
 
-__all__ = [
-    "N_HEADING", "N_THETA_U", "PAPER_DISTURBANCE", "Approximator", "Design", "PaperDisturbance",
-    "PlantModel", "as_design", "as_plant_model", "disturbance_stages", "evaluate_disturbance",
-    "heading_inputs", "is_recurrent", "paper_design", "remus_yaw_plant", "srwnn_approximator",
-    "yaw_plant_model",
-]
+def require_design(design: object, what: str = "design") -> Design:
+    """``design`` if it is a :class:`Design`; else ``ValueError`` saying how to build one.
+
+    The layers below the public edge call this: they never read a ControllerParams as the
+    paper's design.
+    """
+    if isinstance(design, Design):
+        return design
+    raise ValueError(f"{what} must be a Design, got {type(design).__name__} (build one with "
+                     "srwnn.paper_design(params=...) or srwnn.Design(...))")
+
+
+__all__ = ["FINGERPRINT_VERSION", "Design", "as_design", "paper_design", "require_design"]

@@ -21,10 +21,14 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.laws.error_dynamics import ClosedLoop, LyapunovCandidate, closed_loop
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.laws.error_dynamics import (
+    ClosedLoop,
+    LyapunovCandidate,
+    build_closed_loop,
+    hook_rates,
+)
 
 
 class DerivationError(SrwnnError):
@@ -95,24 +99,20 @@ def _solve_affine(coef: ca.SX, unknown: ca.SX, what: str) -> ca.SX:
 
 
 def derive_adaptation_laws(
-    params: Design | ControllerParams | None = None,
+    design: Design,
     *,
     lyapunov: LyapunovCandidate | None = None,
-    approximator: ca.Function | None = None,
     gains: Mapping[str, object] | None = None,
 ) -> DerivedLaws:
     """Derive the adaptation laws that cancel the parameter-error terms of V_dot.
 
     Parameters
     ----------
-    params : Design or ControllerParams, optional
-        The design (``paper_design()`` by default; a bare ControllerParams is the paper's
-        design with those params).
+    design : Design
+        The design: its network, nominal model and Lyapunov candidate.
     lyapunov : callable, optional
-        ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; the design's
-        (eq. 27 by default).
-    approximator : casadi.Function, optional
-        Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network; the design's by default.
+        ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V`` instead of the
+        design's (eq. 27 by default).
     gains : mapping, optional
         Gain overrides, possibly SX symbols (see :func:`closed_loop`).
 
@@ -126,7 +126,7 @@ def derive_adaptation_laws(
         If the candidate leaves no unique rate (e.g. it has no A_tilde term), if the law
         would need the unknown A* or theta_u*, or if V_dot is not affine in alpha.
     """
-    params = as_design(params)
+    design = require_design(design)
     holder: dict[str, ca.SX] = {}
 
     def unknown_rates(grad, E2, lam, *, lambda1, lambda2):
@@ -134,8 +134,7 @@ def derive_adaptation_laws(
         holder["theta"] = ca.SX.sym("theta_u_hat_dot", lam.numel())
         return holder["A"], holder["theta"]
 
-    cl = closed_loop(params, gains=gains, approximator=approximator,
-                     adaptation=unknown_rates, lyapunov=lyapunov)
+    cl = build_closed_loop(design, hook_rates(unknown_rates), gains=gains, lyapunov=lyapunov)
     U, W = holder["A"], holder["theta"]
     s = cl.symbols
     c_alpha = ca.jacobian(cl.vdot3, s.alpha)

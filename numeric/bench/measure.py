@@ -31,8 +31,9 @@ from srwnn.numeric.bench.timing import (
 )
 from srwnn.numeric.state import start_state
 from srwnn.symbolic.design import Design, as_design, is_recurrent
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.validate import require_count
 
 #: N_w values of the step benchmark (the issue's).
 WAVELETS = (1, 2, 4, 8, 16, 32, 64)

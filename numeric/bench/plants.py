@@ -21,9 +21,10 @@ from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.simulate.rollout import rollout_function
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.symbolic.design import Design
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.library import get_plant
 from srwnn.symbolic.scenarios.catalog import Scenario, get_scenario
+from srwnn.symbolic.validate import require_count
 
 #: The issue's goals.
 REALTIME_GOAL = 4000.0

@@ -27,8 +27,9 @@ from srwnn.numeric.codegen.sources import BASENAME, generate_sources
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, as_design, is_recurrent, paper_design
 from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.validate import require_count
 
 #: File name of the hand-fused floor, kept in the checkout's ``benchmarks/``.
 FLOOR_NAME = "floor_step_nw1.c"

@@ -27,8 +27,9 @@ from srwnn.numeric.simulate.rollout import LOG_FIELDS
 from srwnn.numeric.state import state_names
 from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.errors import DivergenceError, SrwnnError
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.validate import require_count
 
 # Buffers travel as plain addresses: ``c_void_p`` from ``ndarray.ctypes.data`` costs a
 # fraction of ``data_as(POINTER(c_double))``, which matters for the per-call overhead.

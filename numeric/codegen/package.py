@@ -43,8 +43,9 @@ from srwnn.numeric.files import atomic_write_text, write_json
 from srwnn.numeric.simulate.rollout import LOG_FIELDS
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.params import ControllerParams, require_count
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.validate import require_count
 
 
 @dataclass(frozen=True)

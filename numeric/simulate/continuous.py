@@ -35,11 +35,12 @@ from srwnn.numeric.simulate.run import check_rollout, initial_state
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.params import ControllerParams, require_count, require_positive
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.disturbance import evaluate_disturbance
 from srwnn.symbolic.plants.model import as_plant_model
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 from srwnn.symbolic.scenarios.reference import reference_triple
+from srwnn.symbolic.validate import require_count, require_positive
 
 MODES = ("continuous", "sampled")
 

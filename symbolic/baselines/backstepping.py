@@ -127,13 +127,14 @@ def no_network_design(design: Design) -> Design:
 
 def wnn_design(design: Design) -> Design:
     """``design`` with the WNN (theta = 0) of the same N_w and the same inputs."""
-    net = wnn_approximator(design.params.n_wavelets)
-    return design.replace(approximator=net.replace(inputs=design.network.inputs),
+    n_wavelets = int(design.approximator.options.get("n_wavelets", 1))
+    net = wnn_approximator(n_wavelets)
+    return design.replace(approximator=net.replace(inputs=design.approximator.inputs),
                           name="WNN (theta = 0)")
 
 
 def rbf_design(design: Design, box: tuple[tuple[float, float], ...],
                grid: int = RBF_GRID) -> Design:
     """``design`` with a Gaussian RBF network over ``box`` on the design's inputs."""
-    return design.replace(approximator=rbf_approximator(box, design.network.inputs, grid),
+    return design.replace(approximator=rbf_approximator(box, design.approximator.inputs, grid),
                           name="adaptive backstepping, RBF")

@@ -9,8 +9,10 @@ The laws are not typed here. :func:`design_adaptation` solves them from the Lyap
 `srwnn verify` proves this equality against the paper's printed formulas, with every gain
 symbolic.
 
-A robust modification (``params.modification``, :mod:`srwnn.symbolic.laws.modifications`) is a
-stated term added to the solved laws; the solve itself is the same.
+The design's robust modification (``design.modification``, an object of
+:mod:`srwnn.symbolic.laws.modifications`) is a stated term on the solved laws; the solve
+itself is the same. Its E2 is the control law's (:func:`tracking_errors`), the one place the
+heading error is formed and wrapped.
 """
 
 from __future__ import annotations
@@ -19,13 +21,14 @@ from collections.abc import Mapping
 
 import casadi as ca
 
-from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.laws.modifications import modify_rates, tracking_errors
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.law_derivation import derive_adaptation_laws
+from srwnn.symbolic.laws.control_law import tracking_errors
+from srwnn.symbolic.laws.modifications import RateContext
 
 
 def design_adaptation(
-    design: Design | ControllerParams,
+    design: Design,
     x: ca.SX,
     ref: ca.SX,
     A: ca.SX,
@@ -34,14 +37,13 @@ def design_adaptation(
     dmem_dA: ca.SX | None = None,
     *,
     gains: Mapping[str, object] | None = None,
-    approximator: ca.Function | None = None,
 ) -> tuple[ca.SX, ca.SX]:
     """The design's adaptation laws, derived from V3 (eq. 27), at the given symbols.
 
     Parameters
     ----------
-    design : Design or ControllerParams
-        The design: gains, network, nominal model, Lyapunov candidate.
+    design : Design
+        The design: gains, network, nominal model, Lyapunov candidate, modification.
     x, ref, A, mem, theta_u : casadi.SX
         Where to evaluate the laws: state ``[psi, r]``, reference triple, weights, memory and
         error-bound weights of the caller's graph.
@@ -49,9 +51,8 @@ def design_adaptation(
         Memory sensitivity, in the recurrent gradient mode.
     gains : mapping, optional
         Gain overrides, possibly SX symbols (as
-        :func:`srwnn.symbolic.laws.error_dynamics.closed_loop` takes them).
-    approximator : casadi.Function, optional
-        A user's ``(x, mem, A) -> (y, mem_next, dy_dA)`` network instead of the design's.
+        :func:`srwnn.symbolic.laws.closed_loop.closed_loop` takes them); the modification's
+        settings may be overridden too.
 
     Returns
     -------
@@ -69,14 +70,11 @@ def design_adaptation(
     srwnn.symbolic.law_derivation.DerivationError
         If V3 admits no implementable law for this approximator.
     """
-    # imported here: the derivation builds the closed loop, whose default law is this one
-    from srwnn.symbolic.law_derivation import derive_adaptation_laws
-
-    design = as_design(design)
+    design = require_design(design)
     gains = dict(gains or {})
-    # the robust modification's own gains are not part of the solve
-    # (symbolic/laws/modifications.py)
-    mod_gains = {k: gains.pop(k) for k in ("sigma1", "sigma2") if k in gains}
+    settings = tuple(design.modification.settings())
+    # the modification's own settings are not part of the solve
+    overrides = {k: gains.pop(k) for k in settings if k in gains}
     given = dict(gains)
     zeroed = {}
     for name in ("lambda1", "lambda2"):
@@ -84,7 +82,7 @@ def design_adaptation(
         if isinstance(value, (int, float)) and value == 0:
             zeroed[name] = ca.SX.sym(name)
             gains[name] = zeroed[name]
-    laws = derive_adaptation_laws(design, approximator=approximator, gains=gains or None)
+    laws = derive_adaptation_laws(design, gains=gains or None)
     f = laws.function()
     args = [x, ref, A, mem, theta_u]
     if laws.closed.symbols.dmem_dA is not None:
@@ -93,13 +91,13 @@ def design_adaptation(
     # a switched-off gain is a free input of the law; 0 goes in there
     free = [ca.SX(0) if any(v is z for z in zeroed.values()) else v for v in free]
     A_dot, theta_u_dot = f(*args, *free)
-    if design.params.modification == "none":
-        return A_dot, theta_u_dot
-    # the stated robust term, added to the law solved from V3 (issue 9)
-    E2 = tracking_errors(x, ref, given.get("k1", design.params.k1), design.plant.wrap_heading)
     lam = {k: given.get(k, getattr(design.params, k)) for k in ("lambda1", "lambda2")}
-    return modify_rates(design.params, A_dot, theta_u_dot, A, theta_u, E2,
-                        gains={**lam, **mod_gains}, is_srwnn=design.is_srwnn)
+    _, E2 = tracking_errors(x, ref, given.get("k1", design.params.k1),
+                            design.plant.wrap_heading)
+    ctx = RateContext(A_hat=A, theta_u_hat=theta_u, E2=E2, lambda1=lam["lambda1"],
+                      lambda2=lam["lambda2"], positive=design.approximator.positive,
+                      overrides=overrides)
+    return design.modification.rates(A_dot, theta_u_dot, ctx)
 
 
 def sampled_update(value: ca.SX, rate: ca.SX, T: float) -> ca.SX:

@@ -58,6 +58,21 @@ def saturate(delta: ca.SX, delta_max: float) -> ca.SX:
     return ca.fmin(ca.fmax(delta, -delta_max), delta_max)
 
 
+def tracking_errors(x: ca.SX, ref: ca.SX, k1: object, wrap: bool = False
+                    ) -> tuple[ca.SX, ca.SX]:
+    """``E1 = x1 - psi_d`` (eq. 12; wrapped to (-pi, pi] if ``wrap``) and ``E2 = x2 - s``
+    with ``s = -K1 E1 + psi_d_dot`` (eq. 14).
+
+    The one place the heading error is formed: the control law and the robust
+    modifications both take it from here.
+    """
+    E1 = x[0] - ref[0]  # eq. (12)
+    if wrap:  # the shortest turn: atan2 of the error's sine and cosine
+        E1 = ca.atan2(ca.sin(E1), ca.cos(E1))
+    s = -k1 * E1 + ref[1]  # eq. (14)
+    return E1, x[1] - s
+
+
 def backstepping_law(
     x: ca.SX,
     ref: ca.SX,
@@ -103,13 +118,10 @@ def backstepping_law(
     -------
     ControlLaw
     """
-    psi_d, dpsi_d, ddpsi_d = ref[0], ref[1], ref[2]
-    E1 = x[0] - psi_d  # eq. (12)
-    if wrap:  # the shortest turn: atan2 of the error's sine and cosine
-        E1 = ca.atan2(ca.sin(E1), ca.cos(E1))
+    dpsi_d, ddpsi_d = ref[1], ref[2]
+    E1, E2 = tracking_errors(x, ref, k1, wrap)  # eqs. (12), (14)
     E1_dot = x[1] - dpsi_d  # eq. (13), v = x2
     s = -k1 * E1 + dpsi_d  # eq. (14)
-    E2 = x[1] - s
     Lambda_u = regressor(x)
     delta_u_hat = ca.dot(theta_u, Lambda_u)
     robust = delta_u_hat * boundary_layer(E2, beta)

@@ -24,26 +24,25 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.controller import N_INPUTS
-from srwnn.symbolic.design import Design, as_design, is_recurrent
-from srwnn.symbolic.laws.adaptation import design_adaptation
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.control_law import ControlLaw, backstepping_law
 from srwnn.symbolic.laws.lyapunov import v1, v2
-from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.networks.wavelet import recurrent_sensitivity
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.model import N_THETA_U
+from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 
 #: Names of the gains that may be given as CasADi symbols.
 GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
 
-#: Leakage gains of the robust modifications (symbolic/laws/modifications.py), accepted as gain
-#: overrides too so that a proof can keep them symbolic.
-MODIFICATION_GAINS = ("sigma1", "sigma2")
 
 #: Signature of an adaptation hook: ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=)`` ->
-#: ``(A_hat_dot, theta_u_hat_dot)``; the default is the law derived from V3 (eqs. 25-26).
+#: ``(A_hat_dot, theta_u_hat_dot)``; a wrong law here is how the checks are made to fail.
 AdaptationHook = Callable[..., tuple[ca.SX, ca.SX]]
+
+#: What the builder is given: ``(symbols, law, domega_dA, gains) -> (A_hat_dot,
+#: theta_u_hat_dot)``, the laws at the closed loop's symbols (:func:`hook_rates` turns an
+#: :data:`AdaptationHook` into one).
+Rates = Callable[..., tuple[ca.SX, ca.SX]]
 
 #: Signature of a Lyapunov candidate: ``(E1, E2, A_tilde, theta_u_tilde, lambda1=,
 #: lambda2=) -> V``; the default is V3 of eq. (27).
@@ -160,33 +159,43 @@ def symbolic_gains(names: tuple[str, ...] = GAIN_NAMES) -> dict[str, ca.SX]:
     return {name: ca.SX.sym(name) for name in names}
 
 
-def _resolve_gains(params: ControllerParams | Design, gains: Mapping[str, object] | None) -> dict:
-    if isinstance(params, Design):
-        params = params.params
+def resolve_gains(params: ControllerParams, gains: Mapping[str, object] | None,
+                  settings: tuple[str, ...] = ()) -> dict[str, object]:
+    """The law's gains of ``params`` with ``gains`` overrides (numbers or SX symbols).
+
+    ``settings`` names the modification's settings that may be overridden as well (the
+    proofs keep them symbolic); they are passed through, not read from ``params``.
+
+    Raises
+    ------
+    ValueError
+        For an override that is neither a gain nor one of ``settings``.
+    """
     out: dict[str, object] = {name: getattr(params, name) for name in GAIN_NAMES}
     for name, value in (gains or {}).items():
-        if name not in GAIN_NAMES + MODIFICATION_GAINS:
-            raise ValueError(f"gain name must be one of {GAIN_NAMES + MODIFICATION_GAINS}, "
+        if name not in GAIN_NAMES + tuple(settings):
+            raise ValueError(f"gain name must be one of {GAIN_NAMES + tuple(settings)}, "
                              f"got {name!r}")
         out[name] = value
     return out
 
 
-def _with_approximator(design: Design, approximator: object) -> Design:
-    """Fold an ``approximator`` argument (a Function or an Approximator) into the design."""
-    if approximator is None:
-        return design
-    if isinstance(approximator, ca.Function):  # Approximator validates the signature
-        approximator = Approximator(approximator, name=approximator.name())
-    return design.replace(approximator=approximator)
+def hook_rates(hook: AdaptationHook) -> Rates:
+    """An :data:`AdaptationHook` as the builder's :data:`Rates`."""
+
+    def rates(sym: ClosedLoopSymbols, law: ControlLaw, domega_dA: ca.SX, g: dict
+              ) -> tuple[ca.SX, ca.SX]:
+        return hook(domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"],
+                    lambda2=g["lambda2"])
+
+    return rates
 
 
-def closed_loop(
-    params: Design | ControllerParams | None = None,
+def build_closed_loop(
+    design: Design,
+    rates: Rates,
     *,
     gains: Mapping[str, object] | None = None,
-    approximator: ca.Function | None = None,
-    adaptation: AdaptationHook | None = None,
     saturated: bool = False,
     held_delta: ca.SX | None = None,
     lyapunov: LyapunovCandidate | None = None,
@@ -199,25 +208,21 @@ def closed_loop(
     ``simulate`` runs is :func:`srwnn.numeric.simulate.rollout.sampled_step_function`, as a
     python-control system :func:`srwnn.numeric.simulate.control_systems.sampled_loop_nlsys`.
 
+    This is the builder; :func:`srwnn.symbolic.laws.closed_loop.closed_loop` gives it the
+    design's own laws (the laws solved from V3 plus the modification), and
+    :func:`srwnn.symbolic.law_derivation.derive_adaptation_laws` unknown rates to solve for.
+
     Parameters
     ----------
-    params : Design or ControllerParams, optional
-        The design (``paper_design()`` by default; a bare ControllerParams means the paper's
-        design with those params): gains, network, nominal model, Lyapunov candidate.
+    design : Design
+        Gains, network, nominal model, Lyapunov candidate.
+    rates : callable
+        :data:`Rates`: ``(symbols, law, domega_dA, gains) -> (A_hat_dot,
+        theta_u_hat_dot)``.
     gains : mapping, optional
         Overrides for ``k1, k2, lambda1, lambda2, beta``; values may be SX symbols
         (:func:`symbolic_gains`) so that a proof covers every value. ``beta`` as the number
         0 gives the ``sign(E2)`` robust term.
-    approximator : casadi.Function or Approximator, optional
-        Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` network observing Omega; the SRWNN of
-        ``params`` by default (in the recurrent mode the memory sensitivity ``dmem_dA`` is
-        an extra free symbol, held like the memory). Its ``dy_dA`` feeds the adaptation
-        law only; eq. (22) uses CasADi's Jacobian of ``y``.
-    adaptation : callable, optional
-        ``(domega_dA, E2, Lambda_u, lambda1=, lambda2=) -> (A_hat_dot, theta_u_hat_dot)``;
-        by default the design's laws, derived from V3 (eq. 27) by
-        :func:`srwnn.symbolic.laws.adaptation.design_adaptation` (eqs. 25-26 for the SRWNN). A
-        wrong law here is how the checks are made to fail.
     saturated : bool
         Feed the plant the clipped command (``params.delta_max``) instead of eq. (24)
         unsaturated (the proof's assumption).
@@ -238,14 +243,14 @@ def closed_loop(
     samples it is held, so its rate is zero here (as is ``dmem_dA``'s). The reference's third
     derivative never enters: E1, E2 depend on ``psi_d`` and ``psi_d_dot`` only.
     """
-    design = _with_approximator(as_design(params), approximator)
+    design = require_design(design)
     params = design.params
-    g = _resolve_gains(params, gains)
-    net = design.network
-    recurrent = is_recurrent(design)
+    g = resolve_gains(params, gains, tuple(design.modification.settings()))
+    net = design.approximator
+    recurrent = net.recurrent
     n_mem, n_A = net.n_mem, net.n_A
     sym = ClosedLoopSymbols(
-        x=ca.SX.sym("x", N_INPUTS),
+        x=ca.SX.sym("x", N_HEADING),
         ref=ca.SX.sym("ref", 3),
         A_hat=ca.SX.sym("A_hat", n_A),
         mem=ca.SX.sym("mem", n_mem),
@@ -266,7 +271,8 @@ def closed_loop(
     # network here rather than trust a user's dy_dA output, which only the adaptation hook
     # is given, so that a wrong dy_dA leaves A_tilde terms in V3_dot (in the recurrent mode
     # the expansion uses the total derivative, docs/paper-notes.md 6)
-    domega_dA = taylor if (design.is_srwnn or recurrent) else ca.reshape(own_grad, n_A, 1)
+    domega_dA = (taylor if (net.law_gradient == "ad" or recurrent)
+                 else ca.reshape(own_grad, n_A, 1))
     F_bar = design.plant.nominal_F(sym.x)
     B_bar = design.plant.nominal_B(sym.x)
     lyapunov = design.lyapunov if lyapunov is None else lyapunov
@@ -281,15 +287,7 @@ def closed_loop(
     theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
     omega = omega_hat + ca.dot(A_tilde, taylor) + sym.alpha  # eq. (22)
     x_dot = ca.vertcat(sym.x[1], F_bar + B_bar * delta + omega)  # eq. (11)
-    if adaptation is None:  # the design's laws, derived from V3 (eq. 27)
-        A_hat_dot, theta_u_hat_dot = design_adaptation(
-            design, sym.x, sym.ref, sym.A_hat, sym.mem, sym.theta_u_hat, sym.dmem_dA,
-            gains=gains,
-        )
-    else:
-        A_hat_dot, theta_u_hat_dot = adaptation(
-            domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"], lambda2=g["lambda2"]
-        )
+    A_hat_dot, theta_u_hat_dot = rates(sym, law, domega_dA, g)
     # psi_d's third derivative never matters: no error state depends on ref[2] (= psi_d_ddot),
     # so whatever its rate, it meets a zero Jacobian column.
     ref_dot = ca.vertcat(sym.ref[1], sym.ref[2], 0)
@@ -317,26 +315,6 @@ def closed_loop(
     )
 
 
-def vdot3_function(params: ControllerParams | None = None) -> ca.Function:
-    """V3 (eq. 27) and V3_dot along the continuous closed loop, derived by AD.
-
-    Parameters
-    ----------
-    params : ControllerParams, optional
-        Table 1 by default.
-
-    Returns
-    -------
-    casadi.Function
-        ``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star, alpha) -> (v3, vdot3)``,
-        with ``x = [psi, r]``, ``ref = [psi_d, psi_d_dot, psi_d_ddot]``, A_tilde =
-        A_star - A_hat, theta_u_tilde = theta_u_hat - theta_u_star, the law (24)
-        unsaturated and Omega given by its error model (22) with ``alpha`` free. In the
-        recurrent gradient mode ``dmem_dA`` is a ninth input.
-    """
-    return closed_loop(params).function(("v3", "vdot3"))
-
-
 def vdot3_bound_expression(
     E1: object, E2: object, delta_u_hat: object, *, k1: object, k2: object, beta: object
 ) -> object:
@@ -353,9 +331,9 @@ def vdot3_bound_expression(
 
 
 def vdot3_bound_function(
-    params: ControllerParams | None = None, *, gains: Mapping[str, object] | None = None
+    design: Design, *, gains: Mapping[str, object] | None = None
 ) -> ca.Function:
-    """The proved upper bound of V3_dot as a CasADi Function.
+    """The proved upper bound of V3_dot at the design's gains, as a CasADi Function.
 
     Returns
     -------
@@ -363,8 +341,7 @@ def vdot3_bound_function(
         ``(E1, E2, delta_u_hat) -> bound`` with
         ``bound = -K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2| / (|E2| + beta)``.
     """
-    params = ControllerParams() if params is None else params
-    g = _resolve_gains(params, gains)
+    g = resolve_gains(require_design(design).params, gains)
     E1, E2, dh = ca.SX.sym("E1"), ca.SX.sym("E2"), ca.SX.sym("delta_u_hat")
     bound = vdot3_bound_expression(E1, E2, dh, k1=g["k1"], k2=g["k2"], beta=g["beta"])
     free = [v for v in (g[n] for n in ("k1", "k2", "beta")) if isinstance(v, ca.SX)]

@@ -1,20 +1,37 @@
 """The network of a design: any ``(x, mem, A) -> (y, mem_next, dy_dA)`` Function and its inputs.
 
 :class:`Approximator` wraps a user's network; :func:`srwnn_approximator` is the paper's SRWNN
-(eqs. 6-9) on ``(psi, r)``.
+(eqs. 6-9) on ``(psi, r)``. What belongs to a network belongs here: how the law forms
+dOmega_hat/dA_hat (``gradient``: the paper's truncated one, or the recurrent one that carries
+the memory's sensitivity), which weights a projection keeps positive (``positive``: the
+SRWNN's dilations), and the network's size options (``options``: N_w for the SRWNN).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.plants.model import N_HEADING, _require_function
+from srwnn.symbolic.networks.wavelet import (
+    GRADIENT_MODES,
+    MAX_WAVELETS,
+    ParameterLayout,
+    draw_initial_weights,
+    srwnn_function,
+)
+from srwnn.symbolic.plants.model import N_HEADING, require_function
+from srwnn.symbolic.validate import require_count
+
+#: Where the adaptation law takes dOmega_hat/dA_hat from: ``"ad"``, CasADi's Jacobian of
+#: ``y`` (the SRWNN, whose ``dy_dA`` is that Jacobian); ``"own"``, the network's ``dy_dA``
+#: output (a user's network: a wrong ``dy_dA`` then leaves A_tilde terms in V3_dot).
+LAW_GRADIENTS = ("ad", "own")
 
 
 def heading_inputs(heading: ca.SX, ref: ca.SX) -> ca.SX:
@@ -30,8 +47,7 @@ class Approximator:
     ----------
     function : casadi.Function
         ``(x, mem, A) -> (y, mem_next, dy_dA)``; ``y`` scalar, ``dy_dA`` the gradient of
-        ``y`` in ``A`` (the laws use CasADi's own Jacobian; the network's ``dy_dA`` is
-        checked against it).
+        ``y`` in ``A``.
     inputs : callable
         ``(heading [psi, r], ref [psi_d, psi_d_dot, psi_d_ddot]) -> network input``; the
         paper's ``(psi, r)`` by default.
@@ -39,15 +55,38 @@ class Approximator:
         ``numpy.random.Generator -> A0``: the initial-weight draw; without one a run needs
         ``A0``.
     name : str
+    gradient : {"truncated", "recurrent"}
+        How the law forms dOmega_hat/dA_hat: holding the memory constant (the paper's), or
+        carrying the memory sensitivity ``dmem_dA`` as controller state (real-time recurrent
+        learning). Without memory the two coincide.
+    law_gradient : {"own", "ad"}
+        Where the law takes that gradient from (:data:`LAW_GRADIENTS`).
+    family : str
+        What kind of network this is, for the checks' declarations of what they apply to
+        (``"srwnn"`` for the paper's; ``"user"`` by default).
+    options : mapping
+        The network's size options, for reports (``{"n_wavelets": 1}`` for the SRWNN).
+    positive : tuple of int
+        Entries of ``A`` a projection keeps positive (the SRWNN's dilations ``d_jk``).
+
+    Raises
+    ------
+    ValueError
+        Naming the field, for a Function of the wrong signature or sizes, or a bad option.
     """
 
     function: ca.Function
     inputs: Callable[[ca.SX, ca.SX], ca.SX] = heading_inputs
     init: Callable[[np.random.Generator], np.ndarray] | None = None
     name: str = "network"
+    gradient: str = "truncated"
+    law_gradient: str = "own"
+    family: str = "user"
+    options: Mapping[str, object] = field(default_factory=dict)
+    positive: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
-        f = _require_function("approximator", self.function, 3, 3)
+        f = require_function("approximator", self.function, 3, 3)
         n_x, n_mem, n_A = (f.numel_in(i) for i in range(3))
         if f.numel_out(0) != 1:
             raise ValueError(f"approximator output y must be scalar, got {f.numel_out(0)}")
@@ -59,10 +98,51 @@ class Approximator:
                 f"approximator output dy_dA must have {n_A} entries, got {f.numel_out(2)}")
         if not callable(self.inputs):
             raise ValueError(f"inputs must be callable, got {self.inputs!r}")
-        probe = self.inputs(ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3))
-        if ca.SX(probe).numel() != n_x:
+        if self.init is not None and not callable(self.init):
+            raise ValueError(f"init must be callable or None, got {self.init!r}")
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+        if self.gradient not in GRADIENT_MODES:
+            raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {self.gradient!r}")
+        if self.law_gradient not in LAW_GRADIENTS:
+            raise ValueError(f"law_gradient must be one of {LAW_GRADIENTS}, got "
+                             f"{self.law_gradient!r}")
+        if not isinstance(self.family, str) or not self.family:
+            raise ValueError(f"family must be a non-empty string, got {self.family!r}")
+        if not isinstance(self.options, Mapping):
+            raise ValueError(f"options must be a mapping, got {self.options!r}")
+        object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
+        pos = tuple(self.positive)
+        if not all(isinstance(i, (int, np.integer)) and 0 <= i < n_A for i in pos):
+            raise ValueError(f"positive must be indices into the {n_A} weights, got "
+                             f"{self.positive!r}")
+        object.__setattr__(self, "positive", tuple(int(i) for i in pos))
+        try:
+            probe = self.inputs(ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3))
+            n_probe = ca.SX(probe).numel()
+        except Exception as exc:  # a user's callable may fail in any way: name it
+            raise ValueError(f"inputs must map (heading[2], ref[3]) to the network input; "
+                             f"calling it raised {type(exc).__name__}: {exc}") from None
+        if n_probe != n_x:
             raise ValueError(f"inputs must give the network's {n_x} inputs (approximator "
-                             f"input x), got {ca.SX(probe).numel()}")
+                             f"input x), got {n_probe}")
+
+    @classmethod
+    def of(cls, network: object) -> Approximator:
+        """An Approximator from one, or from a bare ``(x, mem, A) -> (y, mem_next, dy_dA)``
+        CasADi Function (wrapped with the default inputs, named after the Function).
+
+        Raises
+        ------
+        ValueError
+            For anything else.
+        """
+        if isinstance(network, Approximator):
+            return network
+        if isinstance(network, ca.Function):
+            return cls(network, name=network.name())
+        raise ValueError(f"approximator must be an Approximator or a casadi.Function "
+                         f"(x, mem, A) -> (y, mem_next, dy_dA), got {type(network).__name__}")
 
     @property
     def n_inputs(self) -> int:
@@ -79,24 +159,73 @@ class Approximator:
         """Number of adapted weights."""
         return self.function.numel_in(2)
 
+    @property
+    def recurrent(self) -> bool:
+        """Whether the law carries the memory sensitivity ``dmem_dA`` (RTRL gradient)."""
+        return self.gradient == "recurrent" and self.n_mem > 0
+
+    def describe(self) -> dict[str, object]:
+        """JSON-friendly description."""
+        return {"name": self.name, "family": self.family, "n_inputs": self.n_inputs,
+                "n_mem": self.n_mem, "n_A": self.n_A, "gradient": self.gradient,
+                "law_gradient": self.law_gradient, "options": dict(self.options),
+                "inputs": getattr(self.inputs, "__name__", repr(self.inputs))}
+
     def replace(self, **changes: object) -> Approximator:
         """Return a copy with ``changes`` applied (and validated)."""
         return dataclasses.replace(self, **changes)
 
 
-@functools.cache
-def srwnn_approximator(n_wavelets: int = 1, n_inputs: int = N_HEADING) -> Approximator:
-    """The SRWNN of eqs. (6)-(9) on ``(psi, r)`` as an :class:`Approximator`."""
-    from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
+def srwnn_layout(n_wavelets: int, n_inputs: int = N_HEADING) -> ParameterLayout:
+    """The SRWNN's parameter layout (eq. 9) of ``n_wavelets``, validated.
 
-    layout = ParameterLayout(n_inputs, n_wavelets)
+    Raises
+    ------
+    ValueError
+        Naming ``n_wavelets`` outside ``[1, MAX_WAVELETS]``.
+    """
+    n_wavelets = require_count("n_wavelets", n_wavelets)
+    if n_wavelets > MAX_WAVELETS:
+        raise ValueError(f"n_wavelets must be at most {MAX_WAVELETS}, got {n_wavelets!r}")
+    return ParameterLayout(n_inputs, n_wavelets)
+
+
+@functools.cache
+def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
+                       n_inputs: int = N_HEADING) -> Approximator:
+    """The SRWNN of eqs. (6)-(9) on ``(psi, r)`` as an :class:`Approximator`.
+
+    Parameters
+    ----------
+    n_wavelets : int
+        N_w, in ``[1, MAX_WAVELETS]`` (Table 1: 1).
+    gradient : {"truncated", "recurrent"}
+        The paper's truncated dOmega_hat/dA_hat, or the recurrent one.
+    """
+    layout = srwnn_layout(n_wavelets, n_inputs)
+    if gradient not in GRADIENT_MODES:
+        raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {gradient!r}")
 
     def init(rng: np.random.Generator) -> np.ndarray:
-        from srwnn.symbolic.networks.wavelet import draw_initial_weights
-
         return draw_initial_weights(layout, rng)
 
-    return Approximator(srwnn_function(n_inputs, n_wavelets), init=init,
-                        name=f"SRWNN (N_w = {n_wavelets})")
+    d = layout.slices["d"]
+    return Approximator(srwnn_function(n_inputs, layout.n_wavelets), init=init,
+                        name=f"SRWNN (N_w = {layout.n_wavelets})", gradient=gradient,
+                        law_gradient="ad", family="srwnn",
+                        options={"n_wavelets": layout.n_wavelets},
+                        positive=tuple(range(layout.size))[d])
 
 
+def srwnn_parameter_layout(approximator: Approximator) -> ParameterLayout:
+    """The eq. (9) layout of an SRWNN approximator (``family == "srwnn"``).
+
+    Raises
+    ------
+    ValueError
+        If the approximator is not the SRWNN.
+    """
+    if approximator.family != "srwnn":
+        raise ValueError(f"approximator must be the SRWNN (family 'srwnn'), got "
+                         f"{approximator.family!r} ({approximator.name})")
+    return ParameterLayout(approximator.n_inputs, int(approximator.options["n_wavelets"]))

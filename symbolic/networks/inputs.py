@@ -28,7 +28,11 @@ from dataclasses import dataclass
 import casadi as ca
 
 from srwnn.symbolic.design import Design
-from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
+from srwnn.symbolic.networks.approximator import (
+    Approximator,
+    heading_inputs,
+    srwnn_approximator,
+)
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.model import PlantModel
 
@@ -195,26 +199,32 @@ def srwnn_on(input_map: str, params: ControllerParams, plant: PlantModel,
     input_map : str
         A name of :data:`INPUT_MAPS`.
     params : ControllerParams
-        Gives K1 (for ``e1-e2``) and N_w (unless ``n_wavelets``).
+        Gives K1 (for ``e1-e2``).
+    n_wavelets : int, optional
+        N_w of the SRWNN (1 by default).
     plant : PlantModel
         Gives ``wrap_heading``.
     """
     imap = get_input_map(input_map)
-    base = srwnn_approximator(params.n_wavelets if n_wavelets is None else n_wavelets)
+    base = srwnn_approximator(1 if n_wavelets is None else n_wavelets)
     return base.replace(inputs=imap.inputs(params, plant),
                         name=f"{base.name}, inputs ({', '.join(imap.labels)})")
 
 
 def with_input_map(design: Design, input_map: str) -> Design:
-    """``design`` with its SRWNN fed by ``input_map``.
+    """``design`` with its SRWNN (of the same N_w and gradient) fed by ``input_map``.
 
-    ``psi-r`` on a design without its own approximator returns the design itself (the
-    paper's, bit for bit). Set the gains first: ``e1-e2`` freezes the design's K1.
+    ``psi-r`` on the paper's SRWNN returns the design itself (the paper's, bit for bit). Set
+    the gains first: ``e1-e2`` freezes the design's K1.
     """
     if not isinstance(design, Design):
         raise ValueError(f"design must be a Design, got {design!r}")
     get_input_map(input_map)
-    if input_map == "psi-r" and design.approximator is None:
+    net = design.approximator
+    if input_map == "psi-r" and net.family == "srwnn" and net.inputs is heading_inputs:
         return design
-    return design.replace(approximator=srwnn_on(input_map, design.params, design.plant),
+    n_wavelets = int(net.options.get("n_wavelets", 1)) if net.family == "srwnn" else 1
+    new = srwnn_on(input_map, design.params, design.plant, n_wavelets)
+    return design.replace(approximator=new.replace(gradient=net.gradient if net.family ==
+                                                   "srwnn" else new.gradient),
                           name=f"{design.name} [{input_map}]")

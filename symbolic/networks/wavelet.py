@@ -20,7 +20,15 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.params import GRADIENT_MODES, require_count
+from srwnn.symbolic.validate import require_count
+
+#: How dOmega_hat/dA_hat is formed: the paper's truncated gradient (memory held), or the
+#: recurrent one (real-time recurrent learning, the memory's sensitivity carried).
+GRADIENT_MODES = ("truncated", "recurrent")
+
+#: Largest number of wavelets a design may have: the generated C grows linearly and the
+#: compile at N_w = 64 takes about 4 s; past this a typo (``--wavelets 100000``) would hang.
+MAX_WAVELETS = 256
 
 
 @dataclass(frozen=True)

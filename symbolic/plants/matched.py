@@ -1,128 +1,77 @@
-"""The matched case: a plant whose uncertainty is itself an SRWNN (a "teacher").
+"""The matched case: a plant whose uncertainty is the design's own network (a "teacher").
 
-With ``Omega(x) = Omega_hat(x | A*)``, ``theta* = 0`` (a static wavelet network, so Omega is a
-function of ``x`` alone as eq. (21) assumes) and an exact nominal model (``F_bar = F``,
-``B_bar = B``: the plant is the controller's nominal model plus the teacher), the optimal
-weights ``A*`` of eq. (21) are known, so ``A~ = A* - A_hat``, the remainder ``alpha`` of
-eq. (22) and ``V3`` of eq. (27) can be computed along any trajectory.
+With ``Omega = y(inputs(x, ref), 0, A*)`` (the design's network with weights A* and zero
+memory, so that Omega is a function of the state and the reference alone, as eq. (21)
+assumes) and the design's nominal model as the known part (``F = F_bar``, ``B = B_bar``), the
+optimal weights ``A*`` of eq. (21) are known, so ``A~ = A* - A_hat``, the remainder ``alpha``
+of eq. (22) and ``V3`` of eq. (27) can be computed along any trajectory. For the paper's
+design the teacher is a static SRWNN (its self-feedback theta acts on the memory, which is
+held at zero). This is the one matched-plant concept; the trajectory checks
+(:mod:`srwnn.verification.trajectory`) run on it.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
 
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.controller import controller_layout
-from srwnn.symbolic.design import as_design
-from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_expressions
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.model import PlantModel
-from srwnn.symbolic.plants.remus_yaw import YawModel, split_plant
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.plants.model import N_HEADING, PlantModel
+from srwnn.symbolic.scenarios.reference import paper_reference, reference_triple
+from srwnn.symbolic.validate import finite_vector
 
 
-@dataclass(frozen=True)
-class TeacherPlant:
-    """Yaw plant ``r_dot = F_bar(r) + B_bar delta + Omega_hat(x | A*) + d_r``.
-
-    Duck-types :class:`srwnn.symbolic.plants.remus_yaw.Plant` (``actual``, ``nominal``, ``rhs``,
-    ``uncertainty``) so the rollout machinery integrates it unchanged.
+def matched_omega(design: Design, A_star: object, x: object, t: object,
+                  heading: Callable[[ca.SX], ca.SX] = paper_reference) -> object:
+    """The teacher's output ``Omega = y(inputs(x, ref(t)), 0, A*)`` at the heading ``x``.
 
     Parameters
     ----------
-    nominal : YawModel
-        The controller's model, which here is also the plant's known part.
-    A_star : tuple of float
-        Teacher weights in the order of eq. (9); their ``theta`` block must be 0.
-    layout : ParameterLayout
-        Layout of ``A_star``.
+    design : Design
+        Its network and input map are the teacher's.
+    A_star : array_like
+        Teacher weights.
+    x : casadi.SX or array_like
+        ``[psi, r]``.
+    t : casadi.SX or float
+        Time (the reference's, for input maps that read it).
+    heading : callable
+        The reference heading ``psi_d(t)``.
+    """
+    net = require_design(design).approximator
+    x = x if isinstance(x, (ca.SX, ca.MX)) else ca.vertcat(x[0], x[1])
+    ref = reference_triple(t, heading)
+    y, _, _ = net.function(net.inputs(x, ref), ca.DM.zeros(net.n_mem), ca.DM(list(A_star)))
+    return y
+
+
+def matched_plant(design: Design, A_star: object,
+                  heading: Callable[[ca.SX], ca.SX] = paper_reference) -> PlantModel:
+    """The matched-case plant of ``design``: its nominal model plus its network with ``A*``.
+
+    ``psi_dot = r``, ``r_dot = F_bar + B_bar delta + Omega`` with :func:`matched_omega`.
 
     Raises
     ------
     ValueError
-        If ``A_star`` has the wrong length, is not finite, has a non-zero ``theta_jk`` or a
-        zero dilation ``d_jk``.
+        If ``A_star`` is not ``n_A`` finite numbers.
     """
-
-    nominal: YawModel
-    A_star: tuple[float, ...]
-    layout: ParameterLayout
-
-    def __post_init__(self) -> None:
-        A = np.asarray(self.A_star, dtype=float).reshape(-1)
-        if A.size != self.layout.size or not np.all(np.isfinite(A)):
-            raise ValueError(
-                f"A_star must be {self.layout.size} finite numbers, got {list(self.A_star)!r}"
-            )
-        groups = self.layout.unpack(A)
-        if np.any(groups["theta"] != 0):
-            raise ValueError(
-                f"A_star theta must be 0 (a static teacher), got {groups['theta'].tolist()!r}"
-            )
-        if np.any(groups["d"] == 0):
-            raise ValueError(f"A_star d must be non-zero, got {groups['d'].tolist()!r}")
-        object.__setattr__(self, "A_star", tuple(float(v) for v in A))
-
-    @property
-    def actual(self) -> YawModel:
-        """The known part of the plant (equal to the nominal model: F_bar = F, B_bar = B)."""
-        return self.nominal
-
-    def omega(self, x: object) -> object:
-        """The teacher's output ``Omega_hat(x | A*)`` (eqs. 6-8 with zero memory)."""
-        x = ca.vertcat(x[0], x[1]) if not isinstance(x, (ca.SX, ca.MX)) else x
-        mem = ca.DM.zeros(self.layout.n_pairs)
-        y, _ = srwnn_expressions(x, mem, ca.DM(self.A_star), self.layout)
-        return y
-
-    def rhs(self, x: object, delta: object, d_r: object = 0) -> object:
-        """State derivative ``[r, F_bar + B_bar delta + Omega(x) + d_r]``."""
-        r = x[1]
-        return ca.vertcat(r, self.nominal.F(r) + self.nominal.b * delta + self.omega(x) + d_r)
-
-    def uncertainty(self, x: object, delta: object, d_r: object = 0) -> object:
-        """``Omega = Omega_hat(x | A*) + d_r`` (eq. 5 with dF = dB = 0 beyond the teacher)."""
-        return self.omega(x) + d_r
-
-    def plant_model(self) -> PlantModel:
-        """This plant as a :class:`srwnn.symbolic.design.PlantModel` (what rollouts take)."""
-        x = ca.SX.sym("x", 2)
-        delta = ca.SX.sym("delta")
-        t = ca.SX.sym("t")
-        rhs = ca.Function("teacher_rhs", [x, delta, t], [self.rhs(x, delta)],
-                          ["x", "delta", "t"], ["x_dot"])
-        heading = ca.Function("heading", [x], [x], ["x"], ["heading"])
-        nominal_F = ca.Function("nominal_F", [x], [self.nominal.F(x[1])], ["heading"],
-                                ["F_bar"])
-        nominal_B = ca.Function("nominal_B", [x], [ca.SX(self.nominal.b)], ["heading"],
-                                ["B_bar"])
-        return PlantModel(rhs=rhs, heading=heading, nominal_F=nominal_F, nominal_B=nominal_B,
-                          x0=(0.0, 0.0), name="teacher", disturbance_input=(0.0, 1.0),
-                          heading_index=(0, 1))
-
-
-def teacher_plant(params: ControllerParams, A_star: object) -> TeacherPlant:
-    """The matched-case plant for the controller of ``params``.
-
-    Parameters
-    ----------
-    params : ControllerParams
-        Its ``plant_split`` fixes the nominal model the controller (and so the plant) uses;
-        its ``n_wavelets`` the teacher's size.
-    A_star : array_like
-        Teacher weights (eq. 9 order), ``theta`` block zero.
-
-    Returns
-    -------
-    TeacherPlant
-    """
-    design = as_design(params)
-    if not design.is_srwnn or design.plant.n_states != 2:
-        raise ValueError("teacher_plant needs a design with the SRWNN on the yaw plant")
-    nominal = split_plant(design.params.plant_split).nominal
-    layout = controller_layout(design.params)
-    return TeacherPlant(nominal, tuple(np.asarray(A_star, dtype=float).reshape(-1)), layout)
+    design = require_design(design)
+    net, plant = design.approximator, design.plant
+    A = finite_vector("A_star", A_star, net.n_A)
+    x, delta, t = ca.SX.sym("x", N_HEADING), ca.SX.sym("delta"), ca.SX.sym("t")
+    r_dot = (plant.nominal_F(x) + plant.nominal_B(x) * delta
+             + matched_omega(design, A, x, t, heading))
+    rhs = ca.Function("matched_rhs", [x, delta, t], [ca.vertcat(x[1], r_dot)],
+                      ["x", "delta", "t"], ["x_dot"])
+    h = ca.Function("heading", [x], [x], ["x"], ["heading"])
+    return PlantModel(rhs=rhs, heading=h, nominal_F=plant.nominal_F, nominal_B=plant.nominal_B,
+                      x0=(0.0, 0.0), name=f"matched teacher ({net.name})",
+                      disturbance_input=(0.0, 1.0), heading_index=(0, 1),
+                      wrap_heading=plant.wrap_heading, kind="matched",
+                      options={"teacher": net.name, "A_star": list(A)})
 
 
 def taylor_remainder(
@@ -134,3 +83,18 @@ def taylor_remainder(
     high-order term ``H(A*, A_hat)`` of the Taylor expansion (plus the memory's effect).
     """
     return omega - omega_hat - ca.dot(A_star - A_hat, domega_dA)
+
+
+def teacher_weights(design: Design, seed: int) -> np.ndarray:
+    """Teacher weights ``A*``: the network's own initial-weight draw from ``seed``.
+
+    Raises
+    ------
+    ValueError
+        If the network has no draw (``init``): then ``A*`` must be given.
+    """
+    net = require_design(design).approximator
+    if net.init is None:
+        raise ValueError(f"A_star must be given: approximator {net.name!r} has no initial "
+                         "weight draw (init)")
+    return np.asarray(net.init(np.random.default_rng(seed)), dtype=float).reshape(-1)

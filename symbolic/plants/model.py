@@ -8,44 +8,20 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.params import PLANT_SPLITS
+from srwnn.symbolic.validate import finite_vector, require_function
 
 #: What the controller measures: heading psi (rad) and yaw rate r (rad/s).
 N_HEADING = 2
 
 #: Number of entries of the bounding regressor Lambda_u = [1, |psi|, |r|] (eq. 23).
 N_THETA_U = 3
-
-
-def _require_function(name: str, f: object, n_in: int, n_out: int) -> ca.Function:
-    if not isinstance(f, ca.Function):
-        raise ValueError(f"{name} must be a casadi.Function, got {type(f).__name__}")
-    if f.n_in() != n_in or f.n_out() != n_out:
-        raise ValueError(
-            f"{name} must have {n_in} input(s) and {n_out} output(s), got "
-            f"{f.n_in()} and {f.n_out()}"
-        )
-    if f.has_free():
-        raise ValueError(f"{name} has free variables {f.get_free()!r}")
-    return f
-
-
-def _finite_vector(name: str, value: object, size: int | None = None) -> tuple[float, ...]:
-    try:
-        arr = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a vector of numbers, got {value!r}") from None
-    if size is not None and arr.size != size:
-        raise ValueError(f"{name} must have {size} entries, got {arr.size}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {arr.tolist()!r}")
-    return tuple(float(v) for v in arr)
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,6 +51,12 @@ class PlantModel:
     wrap_heading : bool
         Whether heading errors are wrapped to (-pi, pi] for this plant (the paper's plant
         keeps the unwrapped error).
+    kind : str
+        What plant this is, for the checks' declarations of what they apply to
+        (``"remus-yaw"``, ``"sway-yaw"``, ``"remus-6dof"``, ``"matched"``; ``"user"`` by
+        default). The one test of "is this the paper's plant" is ``kind == "remus-yaw"``.
+    options : mapping
+        The options it was built with, for reports (``{"split": "linear"}`` for REMUS yaw).
 
     Raises
     ------
@@ -92,9 +74,11 @@ class PlantModel:
     disturbance_input: tuple[float, ...] | None = None
     heading_index: tuple[int, int] | None = None
     wrap_heading: bool = False
+    kind: str = "user"
+    options: Mapping[str, object] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        rhs = _require_function("rhs", self.rhs, 3, 1)
+        rhs = require_function("rhs", self.rhs, 3, 1)
         n = rhs.numel_in(0)
         if rhs.numel_in(1) != 1 or rhs.numel_in(2) != 1:
             raise ValueError(
@@ -104,25 +88,30 @@ class PlantModel:
         if rhs.numel_out(0) != n:
             raise ValueError(f"rhs must return {n} entries (the state size), got "
                              f"{rhs.numel_out(0)}")
-        hd = _require_function("heading", self.heading, 1, 1)
+        hd = require_function("heading", self.heading, 1, 1)
         if hd.numel_in(0) != n or hd.numel_out(0) != N_HEADING:
             raise ValueError(
                 f"heading must map the {n}-state to [psi, r], got {hd.numel_in(0)} -> "
                 f"{hd.numel_out(0)}"
             )
         for name in ("nominal_F", "nominal_B"):
-            f = _require_function(name, getattr(self, name), 1, 1)
+            f = require_function(name, getattr(self, name), 1, 1)
             if f.numel_in(0) != N_HEADING or f.numel_out(0) != 1:
                 raise ValueError(
                     f"{name} must map [psi, r] to a scalar, got {f.numel_in(0)} -> "
                     f"{f.numel_out(0)}"
                 )
-        object.__setattr__(self, "x0", _finite_vector("x0", self.x0, n))
+        object.__setattr__(self, "x0", finite_vector("x0", self.x0, n))
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.kind, str) or not self.kind:
+            raise ValueError(f"kind must be a non-empty string, got {self.kind!r}")
+        if not isinstance(self.options, Mapping):
+            raise ValueError(f"options must be a mapping, got {self.options!r}")
+        object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
         if self.disturbance_input is not None:
             object.__setattr__(self, "disturbance_input",
-                               _finite_vector("disturbance_input", self.disturbance_input, n))
+                               finite_vector("disturbance_input", self.disturbance_input, n))
         if self.heading_index is not None:
             idx = tuple(self.heading_index)
             if len(idx) != 2 or not all(
@@ -183,9 +172,16 @@ class PlantModel:
         """Return a copy with ``changes`` applied (and validated)."""
         return dataclasses.replace(self, **changes)
 
+    def describe(self) -> dict[str, object]:
+        """JSON-friendly description."""
+        return {"name": self.name, "kind": self.kind, "n_states": self.n_states,
+                "x0": list(self.x0), "wrap_heading": self.wrap_heading,
+                "options": {k: v for k, v in self.options.items()}}
+
 
 def yaw_plant_model(actual: object, nominal: object, *, name: str = "remus-yaw",
-                    x0: Sequence[float] = (0.0, 0.0)) -> PlantModel:
+                    x0: Sequence[float] = (0.0, 0.0), kind: str = "user",
+                    options: Mapping[str, object] | None = None) -> PlantModel:
     """A :class:`PlantModel` of the yaw-only model ``x = [psi, r]`` (eqs. 2-3).
 
     Parameters
@@ -205,36 +201,4 @@ def yaw_plant_model(actual: object, nominal: object, *, name: str = "remus-yaw",
     nominal_B = ca.Function("nominal_B", [y], [ca.SX(nominal.b)], ["heading"], ["B_bar"])
     return PlantModel(rhs=rhs, heading=heading, nominal_F=nominal_F, nominal_B=nominal_B,
                       x0=tuple(x0), name=name, disturbance_input=(0.0, 1.0),
-                      heading_index=(0, 1))
-
-
-@functools.cache
-def remus_yaw_plant(plant_split: str = "linear", u0: float | None = None) -> PlantModel:
-    """The REMUS 100 yaw-only plant (eq. 3 from Prestero's coefficients) as a PlantModel.
-
-    Parameters
-    ----------
-    plant_split : {"linear", "exact", "zero"}
-        What the controller knows as F_bar, B_bar
-        (:func:`srwnn.symbolic.plants.remus_yaw.split_plant`).
-    u0 : float, optional
-        Surge speed (m/s); REMUS 100's cruise speed 1.54 by default.
-    """
-    from srwnn.symbolic.plants.remus_yaw import remus_yaw_model, split_plant
-
-    if plant_split not in PLANT_SPLITS:
-        raise ValueError(f"plant_split must be one of {PLANT_SPLITS}, got {plant_split!r}")
-    split = split_plant(plant_split, None if u0 is None else remus_yaw_model(u0))
-    return yaw_plant_model(split.actual, split.nominal, name=f"remus-yaw ({plant_split})",
-                           x0=(2.0, 0.0))
-
-
-def as_plant_model(plant: object) -> PlantModel:
-    """A :class:`PlantModel` from one, or from an object with ``plant_model()`` (the teacher)."""
-    if isinstance(plant, PlantModel):
-        return plant
-    if hasattr(plant, "plant_model"):
-        return plant.plant_model()
-    raise ValueError(f"plant must be a PlantModel, got {type(plant).__name__}")
-
-
+                      heading_index=(0, 1), kind=kind, options=options or {})

@@ -32,10 +32,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.params import require_positive
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.plants.remus_coefficients import remus_coefficients
 from srwnn.symbolic.plants.sway_yaw import U0, compass_heading, yaw_nominal
+from srwnn.symbolic.validate import require_positive
 
 #: Names of the 13 state entries.
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "x_n", "y_e", "z_d", "phi", "theta", "psi",

@@ -14,12 +14,18 @@ command used throughout srwnn is ``delta = -dr`` (a positive command raises the 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import casadi as ca
 
-from srwnn.symbolic.params import PLANT_SPLITS, require_positive
+from srwnn.symbolic.plants.model import PlantModel, yaw_plant_model
+from srwnn.symbolic.validate import require_positive
+
+#: What the controller may know of the REMUS yaw plant (:func:`split_plant`); the REMUS
+#: plant owns its split (``remus_yaw_plant(split)``), no other part of a design does.
+PLANT_SPLITS = ("linear", "exact", "zero")
 
 #: Prestero (2001) REMUS 100 yaw coefficients, SI units (see the reference file).
 REMUS_COEFFICIENTS: dict[str, float] = {
@@ -95,18 +101,6 @@ class Plant:
     actual: YawModel
     nominal: YawModel
 
-    def rhs(self, x: object, delta: object, d_r: object = 0) -> object:
-        """State derivative ``[r, F + B delta + d_r]`` of eqs. (2)-(3)."""
-        r = x[1]
-        return ca.vertcat(r, self.actual.F(r) + self.actual.b * delta + d_r)
-
-    def uncertainty(self, x: object, delta: object, d_r: object = 0) -> object:
-        """``Omega = dF + dB delta + d_r`` of eq. (5)."""
-        r = x[1]
-        dF = self.actual.F(r) - self.nominal.F(r)
-        dB = self.actual.b - self.nominal.b
-        return dF + dB * delta + d_r
-
 
 def split_plant(name: str = "linear", actual: YawModel | None = None) -> Plant:
     """Split the actual model into the nominal part the controller knows and the rest.
@@ -134,6 +128,45 @@ def split_plant(name: str = "linear", actual: YawModel | None = None) -> Plant:
     else:
         raise ValueError(f"plant_split must be one of {PLANT_SPLITS}, got {name!r}")
     return Plant(actual=actual, nominal=nominal)
+
+
+@functools.cache
+def remus_yaw_plant(plant_split: str = "linear", u0: float | None = None) -> PlantModel:
+    """The REMUS 100 yaw-only plant (eq. 3 from Prestero's coefficients) as a PlantModel.
+
+    Parameters
+    ----------
+    plant_split : {"linear", "exact", "zero"}
+        What the controller knows as F_bar, B_bar (:func:`split_plant`).
+    u0 : float, optional
+        Surge speed (m/s); REMUS 100's cruise speed 1.54 by default.
+
+    Returns
+    -------
+    PlantModel
+        ``kind = "remus-yaw"``, ``options = {"split": plant_split, "u0": u0}``.
+    """
+    if plant_split not in PLANT_SPLITS:
+        raise ValueError(f"plant_split must be one of {PLANT_SPLITS}, got {plant_split!r}")
+    split = split_plant(plant_split, None if u0 is None else remus_yaw_model(u0))
+    return yaw_plant_model(split.actual, split.nominal, name=f"remus-yaw ({plant_split})",
+                           x0=(2.0, 0.0), kind="remus-yaw",
+                           options={"split": plant_split,
+                                    "u0": REMUS_U0 if u0 is None else float(u0)})
+
+
+def remus_split(plant: PlantModel) -> Plant:
+    """The actual and nominal yaw models of a REMUS yaw plant (``kind == "remus-yaw"``).
+
+    Raises
+    ------
+    ValueError
+        For any other plant.
+    """
+    if plant.kind != "remus-yaw":
+        raise ValueError(f"plant must be the REMUS yaw plant (kind 'remus-yaw'), got "
+                         f"{plant.kind!r} ({plant.name})")
+    return split_plant(str(plant.options["split"]), remus_yaw_model(float(plant.options["u0"])))
 
 
 #: Angular frequency of the paper's disturbance ``d_r = r sin(5 t)``, rad/s.

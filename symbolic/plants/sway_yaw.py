@@ -23,9 +23,9 @@ from collections.abc import Mapping
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.params import require_positive
 from srwnn.symbolic.plants.model import N_HEADING, PlantModel
 from srwnn.symbolic.plants.remus_coefficients import remus_coefficients
+from srwnn.symbolic.validate import require_positive
 
 #: REMUS 100 cruise speed, m/s.
 U0 = 1.54

@@ -29,7 +29,6 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.params import require_count, require_positive
 from srwnn.symbolic.scenarios.reference import (
     ReferenceModel,
     Sinusoid,
@@ -37,6 +36,7 @@ from srwnn.symbolic.scenarios.reference import (
     StepSequence,
     paper_reference,
 )
+from srwnn.symbolic.validate import require_count, require_positive
 
 #: Scenario names :func:`get_scenario` knows.
 SCENARIOS = ("paper", "zigzag", "steps", "sweep", "turn")
