@@ -24,7 +24,11 @@ import casadi as ca
 
 from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import Modification, as_modification
-from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
+from srwnn.symbolic.networks.approximator import (
+    Approximator,
+    heading_inputs,
+    srwnn_approximator,
+)
 from srwnn.symbolic.params import FIELDS, ControllerParams
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE, evaluate_disturbance
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U, PlantModel
@@ -178,6 +182,133 @@ class Design:
     def identity(self) -> dict[str, str]:
         """The top-level ``"design"`` object of every JSON output: fingerprint and name."""
         return {"fingerprint": self.fingerprint(), "name": self.name}
+
+    def serialize(self) -> str:
+        """The design as JSON text: its description and its graphs (``Function.serialize``).
+
+        Enough to rebuild it with :meth:`deserialize` in another process, with the same
+        fingerprint: the C manifest carries it, so ``srwnn check-package`` can re-check any
+        design, not only the paper's. The network's initial-weight draw is Python code and
+        is not carried (except the SRWNN's, which is rebuilt from its options).
+        """
+        plant = self.plant
+        return json.dumps({
+            "format": f"srwnn-design-v{FINGERPRINT_VERSION}",
+            "fingerprint": self.fingerprint(),
+            "description": self.describe(),
+            "plant": {"x0": list(plant.x0), "name": plant.name, "kind": plant.kind,
+                      "options": dict(plant.options), "wrap_heading": plant.wrap_heading,
+                      "disturbance_input": (None if plant.disturbance_input is None
+                                            else list(plant.disturbance_input)),
+                      "heading_index": (None if plant.heading_index is None
+                                        else list(plant.heading_index))},
+            "graphs": {k: f.serialize() for k, f in self.graphs().items()},
+        }, sort_keys=True, default=str)
+
+    @classmethod
+    def deserialize(cls, text: str,
+                    init: Callable[[object], object] | None = None) -> Design:
+        """Rebuild a design from :meth:`serialize`'s text.
+
+        Parameters
+        ----------
+        text : str
+        init : callable, optional
+            The network's initial-weight draw (not carried in the text).
+
+        Raises
+        ------
+        ValueError
+            Malformed text, or a rebuilt design whose fingerprint differs from the one
+            recorded (the text was edited, or this srwnn builds the parts differently).
+        """
+        try:
+            data = json.loads(text)
+            desc, graphs, pl = data["description"], data["graphs"], data["plant"]
+            fn = {k: ca.Function.deserialize(v) for k, v in graphs.items()}
+            params = dict(desc["params"])
+            if params.get("delta_max") == "inf":
+                params["delta_max"] = float("inf")
+            plant = PlantModel(
+                rhs=fn["rhs"], heading=fn["heading"], nominal_F=fn["nominal_F"],
+                nominal_B=fn["nominal_B"], x0=tuple(pl["x0"]), name=pl["name"],
+                disturbance_input=(None if pl["disturbance_input"] is None
+                                   else tuple(pl["disturbance_input"])),
+                heading_index=(None if pl["heading_index"] is None
+                               else tuple(pl["heading_index"])),
+                wrap_heading=bool(pl["wrap_heading"]), kind=pl["kind"], options=pl["options"])
+            net_desc = desc["approximator"]
+            approximator = _rebuilt_network(fn, net_desc, init)
+            mod = dict(desc["modification"])
+            design = cls(
+                params=ControllerParams(**params), plant=plant, approximator=approximator,
+                modification=as_modification(mod.pop("name"), **mod),
+                disturbance=_rebuilt_disturbance(fn, desc["disturbance"]),
+                lyapunov=_rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
+                name=desc["name"])
+            recorded = data["fingerprint"]
+        except (KeyError, TypeError, ValueError, RuntimeError) as exc:
+            raise ValueError(f"serialized design: malformed ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:200]})") from None
+        if design.fingerprint() != recorded:
+            raise ValueError(f"serialized design: the rebuilt design's fingerprint "
+                             f"{design.fingerprint()[:16]} differs from the recorded "
+                             f"{str(recorded)[:16]}")
+        return design
+
+
+class _Named:
+    """A rebuilt callable part: a CasADi Function with the name the original reported."""
+
+    def __init__(self, function: ca.Function, label: str) -> None:
+        self.function = function
+        self.__name__ = label
+        self.label = label
+
+    def __repr__(self) -> str:
+        return self.label
+
+
+class _Inputs(_Named):
+    def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
+        return self.function(heading, ref)
+
+
+class _Disturbance(_Named):
+    def __call__(self, t: object, x: object) -> object:
+        return self.function(t, x)
+
+
+class _Lyapunov(_Named):
+    def __call__(self, E1: ca.SX, E2: ca.SX, A_tilde: ca.SX, theta_u_tilde: ca.SX, *,
+                 lambda1: object, lambda2: object) -> ca.SX:
+        return self.function(ca.vertcat(E1, E2), A_tilde, theta_u_tilde, lambda1, lambda2)
+
+
+def _rebuilt_network(fn: dict[str, ca.Function], desc: dict,
+                     init: Callable[[object], object] | None) -> Approximator:
+    """The network of a serialized design; the SRWNN's initial draw rebuilt from N_w."""
+    options = dict(desc.get("options") or {})
+    if desc.get("family") == "srwnn" and init is None:
+        init = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"]).init
+    inputs = (heading_inputs if desc["inputs"] == heading_inputs.__name__
+              else _Inputs(fn["inputs"], desc["inputs"]))
+    return Approximator(fn["network"], inputs=inputs, init=init, name=desc["name"],
+                        gradient=desc["gradient"], law_gradient=desc["law_gradient"],
+                        family=desc["family"], options=options,
+                        positive=tuple(desc.get("positive", ())))
+
+
+def _rebuilt_disturbance(fn: dict[str, ca.Function], label: str | None) -> object:
+    if label is None:
+        return None
+    if label == repr(PAPER_DISTURBANCE):  # its rotated sines shape the rollout graph
+        return PAPER_DISTURBANCE
+    return _Disturbance(fn["disturbance"], label)
+
+
+def _rebuilt_lyapunov(function: ca.Function, label: str) -> Callable[..., ca.SX]:
+    return v3 if label == v3.__name__ else _Lyapunov(function, label)
 
 
 def paper_design(plant_split: str = "linear", *, n_wavelets: int = 1,

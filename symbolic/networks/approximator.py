@@ -169,6 +169,7 @@ class Approximator:
         return {"name": self.name, "family": self.family, "n_inputs": self.n_inputs,
                 "n_mem": self.n_mem, "n_A": self.n_A, "gradient": self.gradient,
                 "law_gradient": self.law_gradient, "options": dict(self.options),
+                "positive": list(self.positive),
                 "inputs": getattr(self.inputs, "__name__", repr(self.inputs))}
 
     def replace(self, **changes: object) -> Approximator:
