@@ -68,6 +68,9 @@ class Approximator:
         The network's size options, for reports (``{"n_wavelets": 1}`` for the SRWNN).
     positive : tuple of int
         Entries of ``A`` a projection keeps positive (the SRWNN's dilations ``d_jk``).
+    labels : tuple of str
+        A name for each weight (``a_1, m_11, ...`` for the SRWNN); ``A_0, A_1, ...`` if
+        none are given (:attr:`weight_names`).
 
     Raises
     ------
@@ -84,6 +87,7 @@ class Approximator:
     family: str = "user"
     options: Mapping[str, object] = field(default_factory=dict)
     positive: tuple[int, ...] = ()
+    labels: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         f = require_function("approximator", self.function, 3, 3)
@@ -117,6 +121,11 @@ class Approximator:
             raise ValueError(f"positive must be indices into the {n_A} weights, got "
                              f"{self.positive!r}")
         object.__setattr__(self, "positive", tuple(int(i) for i in pos))
+        labels = tuple(self.labels)
+        if labels and (len(labels) != n_A or not all(isinstance(x, str) for x in labels)):
+            raise ValueError(f"labels must be {n_A} strings (one per weight), got "
+                             f"{self.labels!r}")
+        object.__setattr__(self, "labels", labels)
         try:
             probe = self.inputs(ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3))
             n_probe = ca.SX(probe).numel()
@@ -158,6 +167,11 @@ class Approximator:
     def n_A(self) -> int:
         """Number of adapted weights."""
         return self.function.numel_in(2)
+
+    @property
+    def weight_names(self) -> tuple[str, ...]:
+        """A name for each weight: :attr:`labels`, or ``A_0, A_1, ...``."""
+        return self.labels or tuple(f"A_{i}" for i in range(self.n_A))
 
     @property
     def recurrent(self) -> bool:
@@ -215,7 +229,7 @@ def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
                         name=f"SRWNN (N_w = {layout.n_wavelets})", gradient=gradient,
                         law_gradient="ad", family="srwnn",
                         options={"n_wavelets": layout.n_wavelets},
-                        positive=tuple(range(layout.size))[d])
+                        positive=tuple(range(layout.size))[d], labels=tuple(layout.names()))
 
 
 def srwnn_parameter_layout(approximator: Approximator) -> ParameterLayout:

@@ -15,8 +15,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from srwnn.symbolic.plants.model import PlantModel, remus_yaw_plant
+from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.plants.remus6dof import remus_6dof_plant
+from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 from srwnn.symbolic.plants.sway_yaw import sway_yaw_plant
 
 #: Factories by CLI name; each returns a PlantModel (keyword options allowed).

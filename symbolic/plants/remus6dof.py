@@ -287,7 +287,11 @@ def _plant(current_ned: tuple[float, float], key: tuple | None, loop: DepthLoop,
         f"6dof (current {math.hypot(*current_ned):g} m/s)")
     return PlantModel(rhs=rhs, heading=heading, nominal_F=F, nominal_B=B, x0=tuple(x0),
                       name=label, disturbance_input=tuple(g),
-                      heading_index=(PSI_INDEX, R_INDEX), wrap_heading=True)
+                      heading_index=(PSI_INDEX, R_INDEX), wrap_heading=True, kind="remus-6dof",
+                      options={"current_ned": list(current_ned), "rudder_limit": rudder_limit,
+                               "actuator_tau": tau, "nominal": nominal, "compass": compass,
+                               "coefficients": dict(key) if key else None,
+                               "depth_loop": repr(loop)})
 
 
 @functools.cache

@@ -125,7 +125,9 @@ def _sway_yaw_plant(u0: float, key: tuple | None, nominal: str, compass: bool) -
     F, B = yaw_nominal(c, u0, nominal)
     return PlantModel(rhs=rhs, heading=heading, nominal_F=F, nominal_B=B, x0=(0.0, 0.0, 0.0),
                       name=f"sway-yaw (u0 = {u0:g} m/s)", disturbance_input=(0.0, 1.0, 0.0),
-                      heading_index=(2, 1), wrap_heading=True)
+                      heading_index=(2, 1), wrap_heading=True, kind="sway-yaw",
+                      options={"u0": u0, "nominal": nominal, "compass": compass,
+                               "coefficients": dict(key) if key else None})
 
 
 def linearisation(plant: PlantModel, x: object = (0.0, 0.0, 0.0), delta: float = 0.0
