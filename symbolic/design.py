@@ -131,8 +131,8 @@ class Design:
             "plant": self.plant.describe(),
             "approximator": self.approximator.describe(),
             "modification": self.modification.describe(),
-            "disturbance": None if self.disturbance is None else repr(self.disturbance),
-            "lyapunov": getattr(self.lyapunov, "__name__", repr(self.lyapunov)),
+            "disturbance": callable_label(self.disturbance),
+            "lyapunov": getattr(self.lyapunov, "__name__", callable_label(self.lyapunov)),
         }
 
     def graphs(self) -> dict[str, ca.Function]:
@@ -255,6 +255,22 @@ class Design:
                              f"{design.fingerprint()[:16]} differs from the recorded "
                              f"{str(recorded)[:16]}")
         return design
+
+
+def callable_label(part: object) -> str | None:
+    """A stable name of a callable part: its ``repr`` if that is free of memory addresses
+    (the library's parts define one), else ``module.qualname`` (a plain function's
+    ``repr`` holds its address, which would make the fingerprint differ between
+    processes)."""
+    if part is None:
+        return None
+    text = repr(part)
+    if " at 0x" not in text and "object at" not in text:
+        return text
+    target = getattr(part, "func", part)  # a functools.partial names its function
+    mod = getattr(target, "__module__", None) or type(target).__module__
+    name = getattr(target, "__qualname__", None) or type(target).__qualname__
+    return f"{mod}.{name}" + (" (partial)" if target is not part else "")
 
 
 class _Named:

@@ -205,7 +205,6 @@ def srwnn_layout(n_wavelets: int, n_inputs: int = N_HEADING) -> ParameterLayout:
     return ParameterLayout(n_inputs, n_wavelets)
 
 
-@functools.cache
 def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
                        n_inputs: int = N_HEADING) -> Approximator:
     """The SRWNN of eqs. (6)-(9) on ``(psi, r)`` as an :class:`Approximator`.
@@ -216,10 +215,22 @@ def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
         N_w, in ``[1, MAX_WAVELETS]`` (Table 1: 1).
     gradient : {"truncated", "recurrent"}
         The paper's truncated dOmega_hat/dA_hat, or the recurrent one.
+
+    Raises
+    ------
+    ValueError
+        Naming ``n_wavelets`` (not an integer in range) or ``gradient``.
     """
-    layout = srwnn_layout(n_wavelets, n_inputs)
-    if gradient not in GRADIENT_MODES:
+    # validated before the cache: 2.0 or True must not hit the entry of 2 or 1
+    layout = srwnn_layout(n_wavelets, require_count("n_inputs", n_inputs))
+    if not isinstance(gradient, str) or gradient not in GRADIENT_MODES:
         raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {gradient!r}")
+    return _srwnn_approximator(layout.n_wavelets, gradient, layout.n_inputs)
+
+
+@functools.cache
+def _srwnn_approximator(n_wavelets: int, gradient: str, n_inputs: int) -> Approximator:
+    layout = ParameterLayout(n_inputs, n_wavelets)
 
     def init(rng: np.random.Generator) -> np.ndarray:
         return draw_initial_weights(layout, rng)
