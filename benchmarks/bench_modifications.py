@@ -2,9 +2,10 @@
 
 Usage: python benchmarks/bench_modifications.py [--drift] [--seeds N] [--horizon S]
 
-Keys: ``step`` (modification -> ns_per_step, ns_median, ratio, meets_goal; fastest of 15
-interleaved rounds, goal <= 1.3x) and, with ``--drift``, ``drift`` (modification -> growth,
-bounded, theta_slope, theta_final, A_norm_final, mse) over the paper scenario with d_r.
+Keys: ``design`` (the paper design's identity), ``step`` (modification -> ns_per_step, ns_median,
+ratio, meets_goal; fastest of 15 interleaved rounds, goal <= 1.3x) and, with ``--drift``, ``drift``
+(modification -> growth, bounded, theta_slope, theta_final, A_norm_final, mse) over the paper
+scenario with d_r.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import sys
 
 from srwnn.numeric.bench.modifications import modification_step_ratios
 from srwnn.numeric.files import json_text
+from srwnn.symbolic.design import paper_design
 
 
 def main() -> int:
@@ -23,7 +25,9 @@ def main() -> int:
     ap.add_argument("--seeds", type=int, default=100, help="drift seeds (default 100)")
     ap.add_argument("--horizon", type=float, default=3600.0, help="drift horizon, s (3600)")
     args = ap.parse_args()
-    out: dict[str, object] = {"step": modification_step_ratios()}
+    design = paper_design()
+    out: dict[str, object] = {"design": design.identity(),
+                              "step": modification_step_ratios(design)}
     if args.drift:
         from srwnn.verification.trajectory.drift import drift_study
 

@@ -2,19 +2,20 @@
 
 Usage: python benchmarks/bench_rollout.py [--quick] [--monte-carlo N]
 
-Keys: rollout_s (600 samples, 10 RK4 substeps each), python_control_s
-(control.input_output_response on srwnn.numeric.simulate.control_systems.sampled_loop_nlsys),
-monte_carlo_s for monte_carlo_n rollouts on monte_carlo_threads (2) threads, ratios,
-targets.
+Keys: design (the paper design's identity), rollout_s (600 samples, 10 RK4 substeps each),
+python_control_s (control.input_output_response on
+srwnn.numeric.simulate.control_systems.sampled_loop_nlsys), monte_carlo_s for monte_carlo_n
+rollouts on monte_carlo_threads (2) threads, ratios, targets.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from srwnn.numeric.bench.measure import run_benchmarks
+from srwnn.numeric.files import json_text
+from srwnn.symbolic.design import paper_design
 
 
 def main() -> int:
@@ -25,14 +26,15 @@ def main() -> int:
                     help="rollouts of the Monte Carlo timing (default 10000)")
     args = ap.parse_args()
     mc = args.monte_carlo if args.monte_carlo is not None else (200 if args.quick else 10_000)
-    res = run_benchmarks((1,), repeats=3 if args.quick else 5, step_iters=10_000,
+    res = run_benchmarks((1,), design=paper_design(), repeats=3 if args.quick else 5,
+                         step_iters=10_000,
                          monte_carlo=mc, log=lambda m: print(m, file=sys.stderr))
-    out = {k: res[k] for k in ("rollout_s", "python_control_s", "monte_carlo_s",
+    out = {k: res[k] for k in ("design", "rollout_s", "python_control_s", "monte_carlo_s",
                                "monte_carlo_n", "monte_carlo_threads")}
     out["ratios"] = {"python_control_over_rollout": res["ratios"]["python_control_over_rollout"]}
     out["targets"] = {k: res["targets"][k] for k in ("rollout_200x_python_control",
                                                       "monte_carlo_10k_within_10s")}
-    print(json.dumps(out, indent=1))
+    sys.stdout.write(json_text(out))
     return 0
 
 

@@ -1,8 +1,9 @@
 """The tuning study of docs/tuning.md: `srwnn tune` on the yaw plant, paper scenario.
 
 Runs the search twice with the same seed (1 and 2 local workers), checks that both give the
-same design, and prints one JSON object: budget, wall time and workers of each run, the
-training and held-out figures of the tuned design against Table 1's.
+same design, and prints one JSON object: the tuned design's identity (as `srwnn tune` reports
+it), budget, wall time and workers of each run, the training and held-out figures of the
+tuned design against Table 1's.
 
 usage: python benchmarks/tune_yaw_study.py OUT_DIR [--budget N] [--seed K]
 """
@@ -41,6 +42,7 @@ def main() -> int:
     runs = {w: run(a.out / f"workers{w}", w, a.budget, a.seed) for w in (1, 2)}
     one, two = runs[1], runs[2]
     summary = {
+        "design": two.get("design"),
         "runs": [{k: r[k] for k in ("workers", "budget", "evaluations", "seconds", "wall_s",
                                     "status", "exit_status")} for r in runs.values()],
         "same_design": one["gains"] == two["gains"],

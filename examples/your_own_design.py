@@ -17,6 +17,9 @@ output weights. The script
 
 Run: python examples/your_own_design.py [OUT_DIR]
 (OUT_DIR receives the C package; a temporary folder by default.)
+
+The same design from the command line: ``examples/nomoto.toml`` names ``user_design`` below
+(``srwnn verify --quick --design examples/nomoto.toml``).
 """
 
 from __future__ import annotations
@@ -120,7 +123,7 @@ def main(out_dir: Path) -> int:
     A = np.linspace(-0.1, 0.1, CENTRES.size)
     a_dot, _ = f(xv, ref, A, np.zeros(0), np.zeros(3))
     E2 = xv[1] + design.params.k1 * (xv[0] - ref[0]) - ref[1]
-    phi = np.asarray(design.network.function(xv[1], np.zeros(0), A)[2]).ravel()
+    phi = np.asarray(design.approximator.function(xv[1], np.zeros(0), A)[2]).ravel()
     err = float(np.max(np.abs(np.asarray(a_dot).ravel() - design.params.lambda1 * E2 * phi)))
     print(f"derived law = lambda1 E2 dy/dA at a test point: max |difference| {err:.1e}")
     assert err < 1e-12
@@ -133,7 +136,7 @@ def main(out_dir: Path) -> int:
         print(f"  skipped: {name} ({why})")
     assert all(r.passed for r in results), [r.name for r in results if not r.passed]
 
-    A0 = design.network.init(np.random.default_rng(0))
+    A0 = design.approximator.init(np.random.default_rng(0))
     vm = simulate(design, scenario, A0=A0, backend="casadi")
     c = simulate(design, scenario, A0=A0, backend="c")
     diff = float(np.max(np.abs(vm.psi - c.psi)))

@@ -12,8 +12,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.networks.approximator import Approximator, srwnn_parameter_layout
 from srwnn.symbolic.plants.model import N_THETA_U
+from srwnn.symbolic.scenarios.catalog import Scenario
 
 
 @dataclass(frozen=True)
@@ -90,40 +92,45 @@ class StateLayout:
         return parts
 
 
-def state_layout(design: Design | object) -> StateLayout:
-    """The closed-loop state layout of ``design`` (a Design or a bare ControllerParams)."""
-    design = as_design(design)
-    net = design.network
-    return StateLayout(net.n_A, net.n_mem, is_recurrent(design), design.plant.n_states)
+def state_layout(design: Design) -> StateLayout:
+    """The closed-loop state layout of ``design``."""
+    design = require_design(design)
+    net = design.approximator
+    return StateLayout(net.n_A, net.n_mem, net.recurrent, design.plant.n_states)
 
 
-def start_state(design: Design | object, scenario: object, A: np.ndarray,
+def start_state(design: Design, scenario: Scenario, A: np.ndarray,
                 theta_u: np.ndarray | None = None) -> np.ndarray:
     """``z0``: the plant's initial state (with the scenario's heading), ``A``, zero memory."""
-    design = as_design(design)
+    design = require_design(design)
     x0 = design.plant.initial_state(scenario.psi0, scenario.r0)
     return state_layout(design).pack(x0, A, theta_u=theta_u)
 
 
-def state_names(design: Design | object) -> list[str]:
+def weight_names(approximator: Approximator) -> list[str]:
+    """Name of each adapted weight: the SRWNN's eq. (9) names, else the indices.
+
+    Names only (CSV columns, the entry a divergence names): the SRWNN declares its layout
+    (:func:`srwnn.symbolic.networks.approximator.srwnn_parameter_layout`), another network
+    has none.
+    """
+    if approximator.family != "srwnn":
+        return [str(i) for i in range(approximator.n_A)]
+    return srwnn_parameter_layout(approximator).names()
+
+
+def state_names(design: Design) -> list[str]:
     """Name of each entry of ``z`` (:class:`StateLayout` order).
 
     ``x[i]`` (``psi``, ``r`` at the plant's ``heading_index``), ``A_hat[<weight>]``, ``mem[q]``,
     ``theta_u_hat[1..3]`` and, in the recurrent gradient mode, ``dmem_dA[q]``.
     """
-    design = as_design(design)
     sl = state_layout(design)
     xs = [f"x[{i}]" for i in range(sl.n_x)]
     if design.plant.heading_index is not None:  # where psi and r sit, whatever the plant
         for i, name in zip(design.plant.heading_index, ("psi", "r"), strict=True):
             xs[i] = name
-    if design.is_srwnn:
-        from srwnn.symbolic.controller import controller_layout
-
-        weights = controller_layout(design.params).names()
-    else:
-        weights = [str(i) for i in range(sl.n_A)]
-    names = [*xs, *(f"A_hat[{n}]" for n in weights),
+    names = [*xs, *(f"A_hat[{n}]" for n in weight_names(design.approximator)),
              *(f"mem[{q}]" for q in range(sl.n_mem)), "theta_u_hat[1]",
              "theta_u_hat[2]", "theta_u_hat[3]"]
     names += [f"dmem_dA[{q}]" for q in range(sl.size - len(names))]

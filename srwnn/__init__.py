@@ -1,29 +1,64 @@
-"""srwnn: design, verify and export SRWNN adaptive backstepping controllers.
+"""srwnn: design, verify and export neural-network adaptive backstepping controllers.
 
 The reference design is the controller of the ICROS journal paper (2007): a self-recurrent
 wavelet neural network observes the unknown part of an AUV's yaw dynamics and an adaptive
 backstepping law steers the vehicle.
 
-The symbolic core is imported eagerly (CasADi only). Every other public name loads its
-module on first use; the few whose modules import sympy, python-flint, matplotlib or
-python-control are thin forwarding functions here, so that ``from srwnn import *`` loads
-none of those. ``dir(srwnn)`` lists :data:`__all__`, the public API.
-
-The design contract: ``simulate(design, scenario, A0=...)``, ``simulate(..., backend="c")``,
+The design is one object, :class:`Design` (params, plant, approximator, modification,
+disturbance, Lyapunov candidate); :func:`paper_design` is the paper's. Every public function
+that takes a design (:mod:`srwnn.public`) accepts a Design, a bare :class:`ControllerParams`
+(read as ``paper_design(params=...)``) or nothing (the paper's), and turns it into a Design
+once. The contract: ``simulate(design, scenario, A0=...)``, ``simulate(..., backend="c")``,
 ``derive_adaptation_laws(design)``, ``run_checks(design)``, ``generate_c_package(design,
-out_dir)``, with a :class:`Design` of a :class:`PlantModel` and an :class:`Approximator`.
+out_dir)``.
+
+The symbolic core is imported eagerly (CasADi only); the other names load their module on
+first use, so ``from srwnn import *`` loads neither sympy, python-flint, matplotlib nor
+python-control. ``dir(srwnn)`` lists :data:`__all__`, the public API.
 """
 
-from collections.abc import Callable
 from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
-from srwnn.numeric.initial import initial_weights
-from srwnn.symbolic.controller import controller_rates_function, controller_step_function
+from srwnn.public import (
+    build_controller,
+    certify_region,
+    closed_loop,
+    compiled_rollout,
+    compiled_rollout_batch,
+    controller_nlsys,
+    controller_rates_function,
+    controller_step_function,
+    derive_adaptation_laws,
+    generate_c_package,
+    matched_plant,
+    monte_carlo,
+    plant_report,
+    reproduce,
+    run_checks,
+    sampled_loop_nlsys,
+    simulate,
+    state_layout,
+    theorem1_verdict,
+    vdot3_bound_function,
+    vdot3_function,
+)
+from srwnn.step import CheckedStep
+from srwnn.symbolic.design import Design, as_design, paper_design
 from srwnn.symbolic.errors import CompilationError, DivergenceError, SrwnnError
+from srwnn.symbolic.laws.modifications import MODIFICATIONS, Modification, as_modification
+from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
 from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
 from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.remus_yaw import Plant, YawModel, remus_yaw_model, split_plant
+from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.remus_yaw import (
+    Plant,
+    YawModel,
+    remus_split,
+    remus_yaw_model,
+    remus_yaw_plant,
+    split_plant,
+)
 from srwnn.symbolic.scenarios.catalog import Scenario, get_scenario, paper_scenario
 
 try:
@@ -31,69 +66,18 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
     __version__ = "0.0.0"
 
-#: Public names loaded on first use, by the module that holds them.
+#: Public names (classes and design-free functions) loaded on first use, by their module.
 _LAZY = {
-    # the design as one object (issue 8)
-    "Design": "srwnn.symbolic.design",
-    "PlantModel": "srwnn.symbolic.plants.model",
-    "Approximator": "srwnn.symbolic.networks.approximator",
-    "paper_design": "srwnn.symbolic.design",
-    "as_design": "srwnn.symbolic.design",
-    "remus_yaw_plant": "srwnn.symbolic.plants.model",
     "get_plant": "srwnn.symbolic.plants.library",
-    "state_layout": "srwnn.numeric.state",
-    # derive and verify (issue 3)
-    "vdot3_function": "srwnn.symbolic.laws.error_dynamics",
-    "vdot3_bound_function": "srwnn.symbolic.laws.error_dynamics",
-    "closed_loop": "srwnn.symbolic.laws.error_dynamics",
-    "derive_adaptation_laws": "srwnn.symbolic.law_derivation",
-    "CheckResult": "srwnn.verification.checks",
-    # simulate and reproduce (issue 4)
-    "simulate": "srwnn.numeric.simulate.run",
-    "monte_carlo": "srwnn.numeric.simulate.run",
-    "SimulationResult": "srwnn.numeric.simulate.results",
-    "MonteCarloResult": "srwnn.numeric.simulate.results",
-    "teacher_plant": "srwnn.symbolic.plants.matched",
-    "TeacherPlant": "srwnn.symbolic.plants.matched",
-    "reproduce": "srwnn.commands.reproduce",
-    # the generated C controller (issue 5)
-    "generate_c_package": "srwnn.numeric.codegen.package",
-    "build_controller": "srwnn.numeric.codegen.load",
-    "compiled_rollout": "srwnn.numeric.codegen.load",
-    "compiled_rollout_batch": "srwnn.numeric.codegen.load",
-    # the plant library (issue 10)
     "sway_yaw_plant": "srwnn.symbolic.plants.sway_yaw",
     "remus_6dof_plant": "srwnn.symbolic.plants.remus6dof",
-    "plant_report": "srwnn.verification.plants.checks",
-}
-
-
-#: Public functions whose modules import sympy/flint/matplotlib/control: forwarded on call.
-_FORWARDED = {
-    "run_checks": "srwnn.verification.checks",
-    "theorem1_verdict": "srwnn.verification.proofs.theorem1",
-    "certify_region": "srwnn.verification.certificates.region",
-    "controller_nlsys": "srwnn.numeric.simulate.control_systems",
-    "closed_loop_nlsys": "srwnn.numeric.simulate.control_systems",
+    "SimulationResult": "srwnn.numeric.simulate.results",
+    "MonteCarloResult": "srwnn.numeric.simulate.results",
+    "CheckResult": "srwnn.verification.checks",
 }
 
 #: Lazy names left out of ``__all__``: resolving them imports sympy (their module does).
 _NOT_STARRED = ("CheckResult",)
-
-
-def _forwarder(name: str, module: str) -> Callable[..., object]:
-    def forward(*args: object, **kwargs: object) -> object:
-        return getattr(import_module(module), name)(*args, **kwargs)
-
-    forward.__name__ = forward.__qualname__ = name
-    forward.__module__ = __name__
-    forward.__doc__ = (f"Forward to :func:`{module}.{name}` (imported on the first call; "
-                       f"``help({module}.{name})`` for its parameters).")
-    forward.__srwnn_target__ = f"{module}:{name}"  # type: ignore[attr-defined]
-    return forward
-
-
-globals().update({name: _forwarder(name, mod) for name, mod in _FORWARDED.items()})
 
 
 def __getattr__(name: str) -> object:
@@ -107,23 +91,52 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "MODIFICATIONS",
+    "Approximator",
+    "CheckedStep",
     "CompilationError",
     "ControllerParams",
+    "Design",
     "DivergenceError",
+    "Modification",
     "ParameterLayout",
     "Plant",
+    "PlantModel",
     "Scenario",
     "SrwnnError",
     "YawModel",
     "__version__",
+    "as_design",
+    "as_modification",
+    "build_controller",
+    "certify_region",
+    "closed_loop",
+    "compiled_rollout",
+    "compiled_rollout_batch",
+    "controller_nlsys",
     "controller_rates_function",
     "controller_step_function",
+    "derive_adaptation_laws",
+    "generate_c_package",
     "get_scenario",
-    "initial_weights",
+    "matched_plant",
+    "monte_carlo",
+    "paper_design",
     "paper_scenario",
+    "plant_report",
+    "remus_split",
     "remus_yaw_model",
+    "remus_yaw_plant",
+    "reproduce",
+    "run_checks",
+    "sampled_loop_nlsys",
+    "simulate",
     "split_plant",
+    "srwnn_approximator",
     "srwnn_function",
-    *_FORWARDED,
+    "state_layout",
+    "theorem1_verdict",
+    "vdot3_bound_function",
+    "vdot3_function",
     *(name for name in _LAZY if name not in _NOT_STARRED),
 ]

@@ -12,6 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from srwnn import __version__
+from srwnn.cli_errors import CLIError
 from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
@@ -20,7 +21,8 @@ SUBCOMMANDS = ("design", "derive", "verify", "simulate", "compare", "tune", "cod
 
 EPILOG = """\
 typical session:
-  srwnn design --show      print the resolved design (--design FILE and options applied)
+  srwnn design --show      print the resolved design and its fingerprint (--design FILE and
+                           options applied; every --json output names it the same way)
   srwnn derive             print dOmega_hat/dA_hat, V3_dot and the derived adaptation laws
   srwnn verify             run every check (exact proofs, certificates, oracles)
   srwnn simulate --json    run the paper scenario and print its figures as JSON
@@ -29,10 +31,6 @@ typical session:
 
 Bad input exits with status 2 and a one-line message; `srwnn COMMAND --help` for details.
 """
-
-
-class CLIError(Exception):
-    """A user error found by a subcommand: printed as one line, exit status 2."""
 
 
 class _Parser(argparse.ArgumentParser):

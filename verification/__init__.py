@@ -1,7 +1,10 @@
-"""Checks that can fail: exact proofs, interval certificates, Lyapunov checks along
+"""Checks that can fail: exact proofs, interval certificates, oracles, Lyapunov checks along
 trajectories and hypothesis strategies for property tests.
 
-The registry of checks and their one result type are :mod:`srwnn.verification.checks`;
-the rooms are ``proofs/``, ``certificates/``, ``trajectory/``, ``oracles/`` and ``plants/``
+The one result type is :mod:`srwnn.verification.result` (``CheckResult``); the registry that
+declares which checks apply to a design, in terms of its parts, is
+:mod:`srwnn.verification.checks`. The rooms: ``proofs/`` (sympy), ``certificates/`` (interval
+arithmetic, the C package's certificate), ``oracles/`` (independent computations the graphs
+must meet), ``trajectory/`` (the matched case along runs, drift, strategies) and ``plants/``
 (docs/architecture.md).
 """

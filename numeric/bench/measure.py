@@ -2,7 +2,7 @@
 
 Ratios are only meaningful within one run (one machine, one load), so every figure is taken
 here, interleaved in rounds. The timers themselves (medians, the C step loop, the CasADi call,
-compile times, the floor check) are :mod:`srwnn.numeric.bench.timing`; they are re-exported here.
+compile times, the floor check) are :mod:`srwnn.numeric.bench.timing`.
 """
 
 from __future__ import annotations
@@ -11,16 +11,14 @@ import math
 import statistics
 from collections.abc import Callable, Sequence
 
+import control
 import numpy as np
 
 from srwnn.numeric.bench.timing import (
-    FLOOR_NAME,
-    FLOOR_SOURCE,
     StepTimer,
     autorange,
     casadi_call_seconds,
     compile_seconds,
-    find_floor_source,
     fit_exponent,
     floor_agreement,
     floor_timer,
@@ -29,10 +27,12 @@ from srwnn.numeric.bench.timing import (
     step_timer,
     typical_inputs,
 )
+from srwnn.numeric.codegen.load import build_controller
+from srwnn.numeric.simulate.control_systems import sampled_loop_nlsys
 from srwnn.numeric.state import start_state
-from srwnn.symbolic.design import Design, as_design, is_recurrent
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.networks.approximator import srwnn_approximator, srwnn_parameter_layout
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 from srwnn.symbolic.validate import require_count
 
 #: N_w values of the step benchmark (the issue's).
@@ -47,29 +47,34 @@ MC_THREADS = 2
 
 def _base_design(design: object) -> Design:
     """The design whose N_w series is timed: an SRWNN design, truncated gradient."""
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    design = as_design(design)
-    if not design.is_srwnn:
+    net = require_design(design).approximator
+    try:
+        srwnn_parameter_layout(net)
+    except ValueError:
         raise ValueError(f"design: the benchmark's N_w series needs the SRWNN, got "
-                         f"approximator {design.network.name!r}")
-    if is_recurrent(design):
+                         f"approximator {net.name!r}") from None
+    if net.gradient != "truncated":
         raise ValueError("design: the step benchmark times the truncated-gradient step, got "
-                         f"gradient = {design.params.gradient!r}")
+                         f"gradient = {net.gradient!r}")
     return design
+
+
+def with_wavelets(design: Design, n_wavelets: int) -> Design:
+    """``design`` with an SRWNN of ``n_wavelets`` (its gradient mode kept)."""
+    return design.replace(approximator=srwnn_approximator(n_wavelets,
+                                                          design.approximator.gradient))
 
 
 def run_benchmarks(
     wavelets: Sequence[int] = WAVELETS,
     *,
-    design: Design | ControllerParams | None = None,
+    design: Design,
     scenario: Scenario | None = None,
     repeats: int = 5,
     step_iters: int = 200_000,
     monte_carlo: int = 10_000,
     python_control: bool = True,
     log: Callable[[str], None] | None = None,
-    params: ControllerParams | None = None,
 ) -> dict[str, object]:
     """Measure everything ``srwnn bench`` reports, in one process.
 
@@ -77,10 +82,10 @@ def run_benchmarks(
     ----------
     wavelets : sequence of int
         N_w values of the compiled-step and compile-time series.
-    design : Design or ControllerParams, optional
-        The design timed, ``paper_design()`` by default; each series point is
-        ``design.replace(n_wavelets=N_w)``, the rollout and Monte Carlo figures its N_w = 1
-        point. An SRWNN design with the truncated gradient (the C timing loop's signature).
+    design : Design
+        The design timed; each series point is the design with an SRWNN of that N_w
+        (:func:`with_wavelets`), the rollout and Monte Carlo figures its N_w = 1 point. An
+        SRWNN design with the truncated gradient (the C timing loop's signature).
     scenario : Scenario, optional
         The closed loop of the rollout timings; the paper scenario by default.
     repeats : int
@@ -93,35 +98,27 @@ def run_benchmarks(
         Time ``control.input_output_response`` on the closed loop (the slow part).
     log : callable, optional
         Progress messages (e.g. to stderr).
-    params : ControllerParams, optional
-        Older spelling of ``design`` (a bare ControllerParams); the floor is Table 1's
-        N_w = 1 step, so other gains make it not comparable (``floor_rel_error`` says so).
 
     Returns
     -------
     dict
-        ``step_ns`` and ``compile_s`` keyed by N_w (str), ``floor_ns``, ``casadi_call_ns``,
-        ``casadi_buffer_ns``, ``rollout_s``, ``python_control_s``, plus ``codegen_s``,
-        ``monte_carlo_s`` / ``monte_carlo_n`` / ``monte_carlo_threads``, ``step_exponent``
-        (all N_w) and ``step_exponent_large`` (N_w >= 8), ``floor_rel_error``, ``ratios`` and
-        ``targets`` (bool per target of issue 5, ``None`` when not measured; the floor ratio
-        and its target only when ``floor_rel_error <= FLOOR_RTOL``).
+        ``design`` (the design's identity), ``step_ns`` and ``compile_s`` keyed by N_w (str),
+        ``floor_ns``, ``casadi_call_ns``, ``casadi_buffer_ns``, ``rollout_s``,
+        ``python_control_s``, plus ``codegen_s``, ``monte_carlo_s`` / ``monte_carlo_n`` /
+        ``monte_carlo_threads``, ``step_exponent`` (all N_w) and ``step_exponent_large`` (N_w >=
+        8), ``floor_rel_error``, ``ratios`` and ``targets`` (bool per target of issue 5, ``None``
+        when not measured; the floor ratio and its target only when ``floor_rel_error <=
+        FLOOR_RTOL``; the floor is Table 1's N_w = 1 step, so other gains make it not comparable).
     """
-    from srwnn.numeric.codegen.load import build_controller
-
     say = log or (lambda _msg: None)
     base = _base_design(design)
-    scenario = paper_scenario() if scenario is None else scenario
-    if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
+    scenario = as_scenario(scenario)
     repeats = require_count("repeats", repeats)
     step_iters = require_count("step_iters", step_iters)
     if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
         raise ValueError(f"monte_carlo must be an integer >= 0, got {monte_carlo!r}")
     wavelets = [require_count("wavelets", int(n)) for n in wavelets]
-    if params is not None:  # the older keyword: a bare ControllerParams is the paper design
-        base = _base_design(params)
-    out: dict[str, object] = {}
+    out: dict[str, object] = {"design": base.identity()}
     step_ns: dict[str, float] = {}
     compile_s: dict[str, float] = {}
     codegen_s: dict[str, float] = {}
@@ -130,7 +127,7 @@ def run_benchmarks(
     # instead of one N_w, and the medians over rounds discard it.
     timers: dict[str, tuple[StepTimer, list[np.ndarray], int]] = {}
     for nw in wavelets:
-        point = base.replace(n_wavelets=nw)
+        point = with_wavelets(base, nw)
         say(f"compile N_w = {nw}")
         cg, cc = compile_seconds(point, scenario)
         codegen_s[str(nw)], compile_s[str(nw)] = cg, cc
@@ -139,13 +136,12 @@ def run_benchmarks(
         iters = max(1000, step_iters // nw)
         timer.ns_per_step(inputs, iters // 10)  # warm caches and clocks
         timers[str(nw)] = (timer, inputs, iters)
-    p1 = base.replace(n_wavelets=1)
+    p1 = with_wavelets(base, 1)
     floor = floor_timer()
-    floor_ns = floor_err = None
-    if floor is not None:
-        floor_err = floor_agreement(floor, p1)
-        timers["floor"] = (floor, typical_inputs(p1), step_iters)
-        floor.ns_per_step(typical_inputs(p1), step_iters // 10)
+    floor_err = floor_agreement(floor, p1)
+    timers["floor"] = (floor, typical_inputs(p1), step_iters)
+    floor.ns_per_step(typical_inputs(p1), step_iters // 10)
+    floor_ns = None
     rounds: dict[str, list[float]] = {key: [] for key in timers}
     for r in range(repeats):
         say(f"step timings, round {r + 1} of {repeats}")
@@ -201,7 +197,7 @@ def run_benchmarks(
     # end; the exponent over N_w >= 8 is the one the linearity target reads.
     out["step_exponent_large"] = _exponent(step_ns, 8)
     out["floor_rel_error"] = floor_err
-    out.update(_targets(out))
+    out.update(decide_targets(out))
     return out
 
 
@@ -215,15 +211,16 @@ def _exponent(step_ns: dict[str, float], n_min: int) -> float | None:
 def _python_control_runner(design: Design, scenario: Scenario, t: np.ndarray,
                            z0: np.ndarray) -> Callable[[], object]:
     """``control.input_output_response`` over ``t`` on the sampled loop, as a thunk."""
-    import control
-
-    from srwnn.numeric.simulate.control_systems import sampled_loop_nlsys
-
     sys = sampled_loop_nlsys(design, scenario)
     return lambda: control.input_output_response(sys, t, 0, z0)
 
 
-def _targets(res: dict[str, object]) -> dict[str, object]:
+def decide_targets(res: dict[str, object]) -> dict[str, object]:
+    """``ratios`` and ``targets`` (issue 5) from the figures of :func:`run_benchmarks`.
+
+    A target is ``None`` when its figures were not measured; the floor's ratio and target
+    only when ``floor_rel_error <= FLOOR_RTOL`` (a floor computing another step is no floor).
+    """
     step = res["step_ns"]
     s1 = step.get("1") if isinstance(step, dict) else None
     # A floor that computes another step is no floor: its ratio is not reported.
@@ -259,9 +256,5 @@ def _targets(res: dict[str, object]) -> dict[str, object]:
     return {"ratios": ratios, "targets": targets}
 
 
-__all__ = [
-    "FLOOR_NAME", "FLOOR_RTOL", "FLOOR_SOURCE", "MC_THREADS", "WAVELETS", "StepTimer",
-    "autorange", "casadi_call_seconds", "compile_seconds", "find_floor_source", "fit_exponent",
-    "floor_agreement", "floor_timer", "median_seconds", "run_benchmarks", "step_timer",
-    "typical_inputs",
-]
+__all__ = ["FLOOR_RTOL", "MC_THREADS", "WAVELETS", "decide_targets", "run_benchmarks",
+           "with_wavelets"]

@@ -3,55 +3,47 @@
 Speeds are measured, never asserted: tests do not time anything. Each figure is the median of
 ``repeats`` independent timings. The compiled step is timed by a C loop
 (``numeric/codegen/csrc/srwnn_bench.c``), so the figure excludes Python; the CasADi figures
-include the
-Python call, which is their point. Every timer takes a :class:`srwnn.symbolic.design.Design`
-(a bare ControllerParams is the paper's design); the report that combines them is
+include the Python call, which is their point. The hand-fused floor
+(``numeric/codegen/csrc/floor_step_nw1.c``) ships with the package and is read through
+:mod:`importlib.resources`, so an installed copy has it. Every timer takes a
+:class:`srwnn.symbolic.design.Design`; the report that combines them is
 :mod:`srwnn.numeric.bench.measure`.
 """
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
-import os
 import statistics
 import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from srwnn.numeric.codegen.compile import build_flags, compile_cached, run_compiler
-from srwnn.numeric.codegen.sources import BASENAME, generate_sources
+from srwnn.numeric.codegen.sources import BASENAME, generate_sources, n_wavelets_of
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.design import Design, as_design, is_recurrent, paper_design
+from srwnn.symbolic.design import Design, paper_design, require_design
 from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 from srwnn.symbolic.validate import require_count
 
-#: File name of the hand-fused floor, kept in the checkout's ``benchmarks/``.
+#: File name of the hand-fused floor in the package's ``numeric/codegen/csrc/``.
 FLOOR_NAME = "floor_step_nw1.c"
-
-#: Where the hand-fused floor lives in a source checkout (an editable install).
-FLOOR_SOURCE = Path(__file__).resolve().parents[1] / "benchmarks" / FLOOR_NAME
 
 _DP = ctypes.POINTER(ctypes.c_double)
 
 
-def find_floor_source() -> Path | None:
-    """Locate the hand-fused floor: ``$SRWNN_FLOOR_SOURCE``, ``./benchmarks/``, the checkout.
-
-    The floor is benchmark material, not part of the installed package, so a wheel install
-    finds it only when run from a checkout (or pointed at it).
-    """
-    env = os.environ.get("SRWNN_FLOOR_SOURCE")
-    for cand in ([Path(env)] if env else []) + [Path.cwd() / "benchmarks" / FLOOR_NAME,
-                                                  FLOOR_SOURCE]:
-        if cand.is_file():
-            return cand
-    return None
+@contextlib.contextmanager
+def csrc_file(name: str) -> Iterator[Path]:
+    """A file path of the packaged C source ``name`` (``numeric/codegen/csrc/``)."""
+    ref = resources.files("srwnn.numeric.codegen").joinpath("csrc", name)
+    with resources.as_file(ref) as path:
+        yield Path(path)
 
 
 def median_seconds(fn: Callable[[], object], *, number: int, repeats: int = 5) -> float:
@@ -98,14 +90,7 @@ def fit_exponent(sizes: Sequence[float], costs: Sequence[float]) -> float:
     return float(slope)
 
 
-def _design_arg(design: object) -> Design:
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return as_design(design)
-
-
-def initial_draw(design: Design | ControllerParams, rng: np.random.Generator | int
-                 ) -> np.ndarray:
+def initial_draw(design: Design, rng: np.random.Generator | int) -> np.ndarray:
     """The network's initial weights for ``rng`` (a Generator or a seed).
 
     Raises
@@ -113,7 +98,7 @@ def initial_draw(design: Design | ControllerParams, rng: np.random.Generator | i
     ValueError
         If the network has no initial draw (``Approximator.init``).
     """
-    net = _design_arg(design).network
+    net = require_design(design).approximator
     if net.init is None:
         raise ValueError(f"approximator {net.name!r} has no initial weight draw (init): "
                          "benchmarks need one")
@@ -121,24 +106,18 @@ def initial_draw(design: Design | ControllerParams, rng: np.random.Generator | i
     return np.asarray(net.init(rng), dtype=float).reshape(-1)
 
 
-def typical_inputs(design: Design | ControllerParams | None = None, seed: int = 0
-                   ) -> list[np.ndarray]:
+def typical_inputs(design: Design, seed: int = 0) -> list[np.ndarray]:
     """A representative step input: the network's draw for ``seed``, the reference at 1 s.
 
     ``[x, ref, A, mem, theta_u]`` (plus a zero ``dmem_dA`` in the recurrent mode), the
     arguments of ``controller_step_function(design)``.
     """
-    design = _design_arg(design)
-    net = design.network
+    net = require_design(design).approximator
     ins = [np.array([1.9, 0.2]), np.array([2.0, 0.6, -0.4]), initial_draw(design, seed),
            np.full(net.n_mem, 0.1), np.array([0.05, 0.01, 0.02])]
-    if is_recurrent(design):
+    if net.recurrent:
         ins.append(np.zeros((net.n_mem, net.n_A)))
     return ins
-
-
-def _bench_source() -> Path:
-    return Path(str(resources.files("srwnn.numeric.codegen").joinpath("csrc", "srwnn_bench.c")))
 
 
 class StepTimer:
@@ -181,13 +160,7 @@ def _write_sources(design: Design, scenario: Scenario, directory: Path) -> Path:
     return directory / f"{BASENAME}.c"
 
 
-def _cache_name(design: Design) -> str:
-    # the compile cache keys on the sources; the name only labels the library
-    return f"srwnn_bench-nw{design.params.n_wavelets}" if design.is_srwnn else "srwnn_bench"
-
-
-def step_timer(design: Design | ControllerParams | None = None,
-               scenario: Scenario | None = None) -> StepTimer:
+def step_timer(design: Design, scenario: Scenario | None = None) -> StepTimer:
     """Compile (cached) the generated step of ``design`` with the C timing loop.
 
     Raises
@@ -195,37 +168,47 @@ def step_timer(design: Design | ControllerParams | None = None,
     ValueError
         For a recurrent-gradient design (the C loop times the truncated step's signature).
     """
-    design = _design_arg(design)
-    if is_recurrent(design):
+    design = require_design(design)
+    net = design.approximator
+    if net.recurrent:
         raise ValueError("design: the step benchmark times the truncated-gradient step, got "
-                         f"gradient = {design.params.gradient!r}")
-    scenario = paper_scenario() if scenario is None else scenario
-    with tempfile.TemporaryDirectory(prefix="srwnn-bench-") as name:
+                         f"gradient = {net.gradient!r}")
+    scenario = as_scenario(scenario)
+    # the compile cache keys on the sources; the name only labels the library
+    label = f"srwnn_bench-nw{n_wavelets_of(design)}"
+    with tempfile.TemporaryDirectory(prefix="srwnn-bench-") as name, \
+            csrc_file("srwnn_bench.c") as bench:
         tmp = Path(name)
         src = _write_sources(design, scenario, tmp)
-        lib = compile_cached([src, _bench_source(), tmp / f"{BASENAME}.h"],
-                             include_dirs=[tmp], name=_cache_name(design))
+        lib = compile_cached([src, bench, tmp / f"{BASENAME}.h"], include_dirs=[tmp],
+                             name=label)
     return StepTimer(lib)
 
 
-def floor_timer(floor_source: Path | None = None) -> StepTimer | None:
-    """Compile (cached) the hand-fused N_w = 1 step with the same loop; None if absent."""
-    floor_source = find_floor_source() if floor_source is None else floor_source
-    if floor_source is None or not floor_source.is_file():
-        return None
-    with tempfile.TemporaryDirectory(prefix="srwnn-floor-") as name:
-        tmp = Path(name)
-        _write_sources(paper_design(n_wavelets=1), paper_scenario(), tmp)
-        lib = compile_cached([floor_source, _bench_source(), tmp / f"{BASENAME}.h"],
-                             include_dirs=[tmp], name="srwnn_floor")
+def floor_timer(floor_source: Path | None = None) -> StepTimer:
+    """Compile (cached) the hand-fused N_w = 1 step with the same loop.
+
+    Parameters
+    ----------
+    floor_source : pathlib.Path, optional
+        Another floor (a test passes a wrong one); the packaged :data:`FLOOR_NAME` by default.
+        The floor is Table 1's N_w = 1 step, compiled against that design's header.
+    """
+    with contextlib.ExitStack() as stack:
+        tmp = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="srwnn-floor-")))
+        src = (Path(floor_source) if floor_source is not None
+               else stack.enter_context(csrc_file(FLOOR_NAME)))
+        bench = stack.enter_context(csrc_file("srwnn_bench.c"))
+        _write_sources(paper_design(n_wavelets=1), as_scenario(None), tmp)
+        lib = compile_cached([src, bench, tmp / f"{BASENAME}.h"], include_dirs=[tmp],
+                             name="srwnn_floor")
     return StepTimer(lib)
 
 
-def compile_seconds(design: Design | ControllerParams | None = None,
-                    scenario: Scenario | None = None) -> tuple[float, float]:
+def compile_seconds(design: Design, scenario: Scenario | None = None) -> tuple[float, float]:
     """Uncached cost of one controller: ``(codegen_s, compile_s)`` with the product flags."""
-    design = _design_arg(design)
-    scenario = paper_scenario() if scenario is None else scenario
+    design = require_design(design)
+    scenario = as_scenario(scenario)
     with tempfile.TemporaryDirectory(prefix="srwnn-ct-") as tmp:
         t0 = time.perf_counter()
         src = _write_sources(design, scenario, Path(tmp))
@@ -235,12 +218,10 @@ def compile_seconds(design: Design | ControllerParams | None = None,
     return t1 - t0, t2 - t1
 
 
-def casadi_call_seconds(design: Design | ControllerParams | None = None, repeats: int = 5
-                        ) -> tuple[float, float]:
+def casadi_call_seconds(design: Design, repeats: int = 5) -> tuple[float, float]:
     """``(call_s, buffer_s)``: the CasADi step Function called from Python, and through
     ``Function.buffer()`` (CasADi's VM with preset argument buffers)."""
-    design = _design_arg(design)
-    f = controller_step_function(design)
+    f = controller_step_function(require_design(design))
     inputs = typical_inputs(design)
     n_call = autorange(lambda: f(*inputs))
     call_s = median_seconds(lambda: f(*inputs), number=n_call, repeats=repeats)
@@ -256,25 +237,25 @@ def casadi_call_seconds(design: Design | ControllerParams | None = None, repeats
     return call_s, buffer_s
 
 
-def floor_agreement(timer: StepTimer, design: Design | ControllerParams | None = None,
-                    n: int = 200) -> float:
+def floor_agreement(timer: StepTimer, design: Design, n: int = 200) -> float:
     """Largest relative difference of a timer's step from CasADi's VM on random inputs.
 
-    Inputs: the network's draw with random self-feedback (SRWNN) and random measurements,
-    reference, memory and bound estimates.
+    Inputs: the SRWNN's draw with random self-feedback, and random measurements, reference,
+    memory and bound estimates.
+
+    Raises
+    ------
+    ValueError
+        If the design's network is not the SRWNN (the floor is an SRWNN step).
     """
-    design = _design_arg(design)
-    net = design.network
+    net = require_design(design).approximator
+    lay = srwnn_parameter_layout(net)
     f = controller_step_function(design)
     rng = np.random.default_rng(7)
     worst = 0.0
     for _ in range(n):
         A = initial_draw(design, rng)
-        if design.is_srwnn:
-            from srwnn.symbolic.controller import controller_layout
-
-            lay = controller_layout(design.params)
-            A[lay.slices["theta"]] = rng.uniform(-1, 1, lay.n_pairs)
+        A[lay.slices["theta"]] = rng.uniform(-1, 1, lay.n_pairs)
         inputs = [rng.uniform(-3, 3, 2), rng.uniform(-3, 3, 3), A,
                   rng.uniform(-0.6, 0.6, net.n_mem), rng.uniform(0, 1, 3)]
         got = np.concatenate(timer.step(inputs, net.n_A, net.n_mem))
@@ -284,7 +265,7 @@ def floor_agreement(timer: StepTimer, design: Design | ControllerParams | None =
 
 
 __all__ = [
-    "FLOOR_NAME", "FLOOR_SOURCE", "StepTimer", "autorange", "casadi_call_seconds",
-    "compile_seconds", "find_floor_source", "fit_exponent", "floor_agreement", "floor_timer",
-    "initial_draw", "median_seconds", "step_timer", "typical_inputs",
+    "FLOOR_NAME", "StepTimer", "autorange", "casadi_call_seconds", "compile_seconds",
+    "csrc_file", "fit_exponent", "floor_agreement", "floor_timer", "initial_draw",
+    "median_seconds", "step_timer", "typical_inputs",
 ]

@@ -1,6 +1,6 @@
 """Write the C controller package: the files, the Cortex-M4 extras, the manifest.
 
-:func:`generate_c_package` (re-exported by :mod:`srwnn.numeric.codegen.sources`) renders every file
+:func:`generate_c_package` renders every file
 of the package from the sources of :func:`srwnn.numeric.codegen.sources.generate_sources` and the
 templates, refuses to overwrite what srwnn did not write, measures the target build when
 ``target`` is given, and records the manifest (with the caller's certificate).
@@ -31,20 +31,22 @@ from srwnn.numeric.codegen.sources import (
     BASENAME,
     MANIFEST,
     PACKAGE_FILES,
-    _sample_function,
-    _scenario_dict,
-    _template,
     cse_function,
+    design_parts,
     design_summary,
     generate_sources,
+    n_wavelets_of,
+    sample_function,
+    scenario_dict,
     source_hash,
+    template,
 )
 from srwnn.numeric.files import atomic_write_text, write_json
 from srwnn.numeric.simulate.rollout import LOG_FIELDS
+from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 from srwnn.symbolic.validate import require_count
 
 
@@ -119,20 +121,9 @@ def _check_target(out: Path, force: bool) -> None:
             )
 
 
-def _package_args(design: object, out: object) -> tuple[Path, Design]:
-    """Accept ``(design, out)`` (the contract) and the older ``(out, params)``."""
-    if isinstance(design, (str, Path)) and not isinstance(out, (str, Path)):
-        design, out = out, design
-    if not isinstance(out, (str, Path)):
-        raise ValueError(f"out must be a folder path, got {out!r}")
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return Path(out), as_design(design)
-
-
 def generate_c_package(
-    design: Design | ControllerParams | str | Path | None,
-    out: str | Path | Design | ControllerParams | None = None,
+    design: Design,
+    out: str | Path,
     scenario: Scenario | None = None,
     *,
     seed: int = 0,
@@ -145,9 +136,7 @@ def generate_c_package(
 
     Parameters
     ----------
-    design : Design or ControllerParams
-        The design (``generate_c_package(design, out)``); the older order
-        ``generate_c_package(out, params)`` is accepted too.
+    design : Design
     out : str or pathlib.Path
         Target directory; created if missing. A non-empty directory is refused unless it
         holds the marker :data:`MANIFEST` of an earlier run and none of the files that run
@@ -155,9 +144,8 @@ def generate_c_package(
     scenario : Scenario, optional
         Closed loop of the sample, rollout and example; the paper scenario by default.
     seed : int
-        Seed of the initial weights that ``example_main.c`` starts from
-        (:func:`srwnn.numeric.initial.initial_weights`), the same draw as
-        ``srwnn simulate --seed``.
+        Seed of the initial weights that ``example_main.c`` starts from (the network's
+        draw, ``design.approximator.init``), the same draw as ``srwnn simulate --seed``.
     force : bool
         Write into a non-empty directory srwnn did not write.
     precision : {"double", "single"}
@@ -183,12 +171,17 @@ def generate_c_package(
         ``out`` is a file, a non-empty foreign directory, or holds an edited generated file,
         and ``force`` is not set.
     ValueError
-        ``seed`` is not an integer >= 0.
+        Not a Design, ``out`` not a path, a scenario that is not a Scenario, or ``seed``
+        not an integer >= 0.
     """
+    design = require_design(design)
+    if not isinstance(out, (str, Path)) or not str(out):
+        raise ValueError(f"out must be a folder path, got {out!r}")
+    out = Path(out)
+    scenario = as_scenario(scenario)
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
     precision = check_precision(precision)
-    out, design = _package_args(design, out)
     params = design.params
     target = check_target(target)
     _check_target(out, force)
@@ -209,12 +202,12 @@ def generate_c_package(
     extra = {"target": target, "target_figures": figures, "certificate": certificate}
     atomic_write_text(out / "README.md", readme + readme_sections(extra), overwrite=True)
     written.append(out / "README.md")
-    scenario = paper_scenario() if scenario is None else scenario
     manifest = {
+        "design": design.identity(),
         "generator": "srwnn codegen", "casadi": ca.__version__, "files": names,
         "source_sha256": digest, "seed": int(seed), "precision": precision, "target": target,
         "sizes": sizes, "sample_graph": graph, "params": params.to_dict(),
-        "scenario": _scenario_dict(scenario), "design": design_summary(design),
+        "scenario": scenario_dict(scenario), "design_summary": design_summary(design),
         "graph_sha256": graph_hash(design, scenario), "target_figures": figures,
         "certificate": certificate,
         "sha256": {p.name: _sha256(p) for p in written},
@@ -235,19 +228,19 @@ def package_texts(design: Design, scenario: Scenario | None, *, seed: int = 0,
     -------
     (texts, source_hash, sizes, sample_graph)
     """
-    from srwnn.numeric.simulate.run import check_samples, initial_state
-
+    design = require_design(design)
     params = design.params
-    scenario = paper_scenario() if scenario is None else scenario
+    scenario = as_scenario(scenario)
     n_steps = require_count("n_steps", check_samples(scenario, params.T))
     source, header, sizes, graph = generate_sources(design, scenario, precision)
     z0, _ = initial_state(design, scenario, int(seed))
     fields = {
         "Z0": _hex_array(z0, precision), "PRECISION": precision, "REAL": C_TYPE[precision],
         "N_STEPS": n_steps, "T_HEX": float(params.T).hex(), "N_ROLL": N_ROLL,
-        "T": repr(params.T), "SEED": int(seed), "N_W": params.n_wavelets,
+        "T": repr(params.T), "SEED": int(seed), "N_W": n_wavelets_of(design),
         "BASENAME": BASENAME, "PARAMS": json.dumps(params.to_dict()),
-        "SCENARIO": json.dumps(_scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
+        "DESIGN": json.dumps(design_parts(design)),
+        "SCENARIO": json.dumps(scenario_dict(scenario)), "LOG_FIELDS": ", ".join(LOG_FIELDS),
         "CASADI_VERSION": ca.__version__, "SAMPLE_GRAPH": graph,
         **{k: v for k, v in sizes.items()},
     }
@@ -255,13 +248,13 @@ def package_texts(design: Design, scenario: Scenario | None, *, seed: int = 0,
     texts = {
         f"{BASENAME}.c": source,
         f"{BASENAME}.h": header,
-        "example_main.c": _template("example_main.c.tmpl").substitute(fields),
-        "Makefile": _template("Makefile.tmpl").substitute(fields),
-        "README.md": _template("README.md.tmpl").substitute(fields),
+        "example_main.c": template("example_main.c.tmpl").substitute(fields),
+        "Makefile": template("Makefile.tmpl").substitute(fields),
+        "README.md": template("README.md.tmpl").substitute(fields),
     }
     if target is not None:
         for name in TARGET_FILES:
-            texts[name] = _template(name + ".tmpl").substitute(fields)
+            texts[name] = template(name + ".tmpl").substitute(fields)
     return texts, source_hash(source, header), sizes, graph
 
 
@@ -272,7 +265,7 @@ def _target_fields(target: str | None, fields: dict[str, object]) -> dict[str, o
     return {
         "TARGET_HELP": "\n# Cortex-M4F: cortex-m4 (object + QEMU program), size, qemu, "
                        "target_main_host.",
-        "TARGET_RULES": _template("Makefile_cm4.tmpl").substitute(fields),
+        "TARGET_RULES": template("Makefile_cm4.tmpl").substitute(fields),
         "TARGET_CLEAN": f" {BASENAME}_cm4.o {BASENAME}_cm4.su target_main.elf "
                         "target_main_host",
         "TARGET_PHONY": " cortex-m4 size qemu",
@@ -296,10 +289,10 @@ def _target_figures(design: Design, out: Path, texts: dict[str, str]) -> dict[st
 
 def graph_hash(design: Design, scenario: Scenario | None = None) -> str:
     """SHA-256 of the serialized CasADi step and sample Functions the C is generated from."""
-    scenario = paper_scenario() if scenario is None else scenario
+    scenario = as_scenario(scenario)
     h = hashlib.sha256()
     h.update(cse_function(controller_step_function(design), "srwnn_casadi_step")
              .serialize().encode())
     h.update(b"\0")
-    h.update(_sample_function(design, scenario)[0].serialize().encode())
+    h.update(sample_function(design, scenario)[0].serialize().encode())
     return h.hexdigest()

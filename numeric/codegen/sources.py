@@ -31,12 +31,11 @@ import casadi as ca
 from srwnn.numeric.codegen.precision import C_TYPE, check_precision, to_single
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.controller import N_INPUTS, controller_step_function
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.controller import controller_step_function
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import CompilationError
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.model import N_THETA_U
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 #: Base name of the generated controller source and header.
 BASENAME = "srwnn_controller"
@@ -76,14 +75,17 @@ def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
     )
 
 
-def _sample_function(design: Design, scenario: Scenario) -> tuple[ca.Function, str]:
-    # The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
-    # is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
+def sample_function(design: Design, scenario: Scenario) -> tuple[ca.Function, str]:
+    """The closed-loop sample the C is generated from, and how it is built (``"SX"``).
+
+    The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
+    is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
+    """
     sample = cse_function(sampled_step_function(design, scenario), "srwnn_casadi_sample")
     return sample, "SX"
 
 
-def _silence_unused_parameters(source: str) -> str:
+def silence_unused_parameters(source: str) -> str:
     """Reference every parameter of every multi-line function definition once.
 
     CasADi's generated bodies ignore some of their standard arguments (``iw``, ``w``,
@@ -124,21 +126,25 @@ def _work_sizes(casadi_h: str, name: str) -> tuple[int, int]:
     return sizes[0], sizes[1]
 
 
-def _template(name: str) -> Template:
+def template(name: str) -> Template:
+    """The package template ``name`` (``numeric/codegen/templates/``) as a ``Template``."""
     text = resources.files("srwnn.numeric.codegen").joinpath("templates", name).read_text()
     return Template(text)
 
 
+def n_wavelets_of(design: Design) -> int:
+    """N_w of the design's SRWNN for the C's ``SRWNN_N_W`` and labels; 0 for another network."""
+    return int(design.approximator.options.get("n_wavelets", 0))
+
+
 def generate_sources(
-    params: Design | ControllerParams | None = None, scenario: Scenario | None = None,
-    precision: str = "double",
+    design: Design, scenario: Scenario | None = None, precision: str = "double",
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
     Parameters
     ----------
-    params : Design or ControllerParams, optional
-        The design; ``paper_design()`` by default.
+    design : Design
     scenario : Scenario, optional
         The closed loop the sample and rollout integrate; the paper scenario by default.
     precision : {"double", "single"}
@@ -152,16 +158,16 @@ def generate_sources(
     sample_graph : {"SX", "MX"}
     """
     precision = check_precision(precision)
-    design = as_design(params)
+    design = require_design(design)
     params = design.params
-    scenario = paper_scenario() if scenario is None else scenario
+    scenario = as_scenario(scenario)
     real = C_TYPE[precision]
     step = cse_function(controller_step_function(design), "srwnn_casadi_step")
-    sample, graph = _sample_function(design, scenario)
+    sample, graph = sample_function(design, scenario)
     sl = state_layout(design)
     recurrent = sl.recurrent
     sizes = {
-        "N_X": N_INPUTS, "N_REF": 3, "N_A": sl.n_A, "N_MEM": sl.n_mem, "N_THETA_U": N_THETA_U,
+        "N_X": N_HEADING, "N_REF": 3, "N_A": sl.n_A, "N_MEM": sl.n_mem, "N_THETA_U": N_THETA_U,
         "N_SENS": sl.n_mem * sl.n_A if recurrent else 0, "N_Z": sl.size,
         "N_LOG": len(LOG_FIELDS), "N_PLANT": sl.n_x,
     }
@@ -182,21 +188,21 @@ def generate_sources(
         work[f"{key}_SZ_IW"], work[f"{key}_SZ_W"] = _work_sizes(casadi_h, f.name())
     fields = dict(sizes)
     fields.update(work)
-    fields["N_W"] = params.n_wavelets
+    fields["N_W"] = n_wavelets_of(design)
     fields["RECURRENT"] = int(recurrent)
     fields["LOG_DEFINES"] = "\n".join(
         f"#define SRWNN_LOG_{name.upper()} {i}" for i, name in enumerate(LOG_FIELDS)
     )
     fields["LOG_FIELDS"] = ", ".join(LOG_FIELDS)
     fields["PARAMS"] = json.dumps(params.to_dict())
-    fields["SCENARIO"] = json.dumps(_scenario_dict(scenario))
-    fields["DESIGN"] = json.dumps(design_summary(design))
+    fields["SCENARIO"] = json.dumps(scenario_dict(scenario))
+    fields["DESIGN"] = json.dumps(design_parts(design))
     fields.update(_precision_fields(precision, recurrent))
-    api_h = _template("api.h.tmpl").substitute(fields)
-    api_c = _template("api.c.tmpl").substitute(fields)
+    api_h = template("api.h.tmpl").substitute(fields)
+    api_c = template("api.c.tmpl").substitute(fields)
     header = api_h.replace("/*@CASADI_HEADER@*/", casadi_h)
     source = (
-        _silence_unused_parameters(casadi_c)
+        silence_unused_parameters(casadi_c)
         + f'\n#include "{BASENAME}.h"\n'
         + api_c
     )
@@ -224,7 +230,8 @@ def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
     return fields
 
 
-def _scenario_dict(scenario: Scenario) -> dict[str, object]:
+def scenario_dict(scenario: Scenario) -> dict[str, object]:
+    """What the header, README and manifest record of the scenario (names, not code)."""
     heading = getattr(scenario.heading, "__qualname__", repr(scenario.heading))
     return {
         "name": scenario.name, "disturbance": scenario.disturbance,
@@ -242,9 +249,19 @@ def source_hash(source: str, header: str) -> str:
     return h.hexdigest()
 
 
+def design_parts(design: Design) -> dict[str, object]:
+    """What the header and README of the C record of the design: the plant, the network, its
+    gradient mode and the modification with its settings (stable names and numbers: the
+    generated text must not change from one process to the next)."""
+    return {"plant": design.plant.name, "approximator": design.approximator.name,
+            "gradient": design.approximator.gradient,
+            "modification": design.modification.describe()}
+
+
 def design_summary(design: Design) -> dict[str, object]:
     """What the manifest and the header record of the design (names, not code)."""
     d = design.describe()
     return {"name": d["name"], "plant": d["plant"]["name"],
             "approximator": d["approximator"]["name"], "inputs": d["approximator"]["inputs"],
+            "gradient": d["approximator"]["gradient"], "modification": d["modification"],
             "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}

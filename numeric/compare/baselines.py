@@ -23,7 +23,7 @@ import numpy as np
 from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.sources import CODEGEN_OPTIONS
 from srwnn.numeric.simulate.rollout import rk4_hold
-from srwnn.numeric.simulate.run import DIVERGENCE_BOUND, check_samples, first_divergence
+from srwnn.numeric.simulate.run import check_samples, first_divergence
 from srwnn.symbolic.baselines.autopilots import Baseline
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.scenarios.catalog import Scenario
@@ -71,7 +71,8 @@ def simulate_baseline(baseline: Baseline, scenario: Scenario) -> BaselineRun:
     Raises
     ------
     DivergenceError
-        At the first non-finite or runaway (> :data:`DIVERGENCE_BOUND`) signal.
+        At the first non-finite or runaway signal (above
+        :data:`srwnn.numeric.simulate.run.DIVERGENCE_BOUND`).
     """
     if not isinstance(baseline, Baseline):
         raise ValueError(f"baseline must be a Baseline, got {baseline!r}")
@@ -122,5 +123,5 @@ def compiled_step(step: ca.Function, build_dir: str | Path) -> ca.Function:
     return ca.external(step.name(), str(lib))
 
 
-__all__ = ["BASELINE_LOG", "DIVERGENCE_BOUND", "BaselineRun", "baseline_sample_function",
+__all__ = ["BASELINE_LOG", "BaselineRun", "baseline_sample_function",
            "compiled_step", "generate_c_function", "simulate_baseline"]

@@ -1,4 +1,4 @@
-"""Tables and figures of ``srwnn compare`` (text, strict JSON, PNG)."""
+"""Tables, the JSON report and figures of ``srwnn compare`` (text, strict JSON, PNG)."""
 
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ import numpy as np  # noqa: E402
 
 from srwnn.numeric.compare.tables import METRICS, Trace, winner  # noqa: E402
 from srwnn.numeric.files import atomic_path  # noqa: E402
+from srwnn.symbolic.design import Design, require_design  # noqa: E402
 
 
 def _cell(row: Mapping[str, object], key: str) -> str:
@@ -69,6 +70,38 @@ def format_input_map_table(rows: Sequence[Mapping[str, object]]) -> str:
     if finite:
         out.append(f"  best: {min(finite, key=lambda r: r['rms_deg'])['input_map']}")
     return "\n".join(out) + "\n"
+
+
+def compare_report(design: Design, rows: Sequence[Mapping[str, object]],
+                   seeds: int | Sequence[int], *,
+                   input_maps: Sequence[Mapping[str, object]] | None = None
+                   ) -> dict[str, object]:
+    """The JSON object of ``srwnn compare``: the design's identity, its params, the rows,
+    the winner per scenario (lowest median RMS heading error) and the input-map rows.
+
+    Parameters
+    ----------
+    design : Design
+        The design compared (:func:`srwnn.numeric.compare.tables.compare_rows`).
+    rows : sequence of dict
+        Every scenario's rows.
+    seeds : int or sequence of int
+        As given to ``compare_rows``.
+    input_maps : sequence of dict, optional
+        :func:`srwnn.numeric.compare.tables.input_map_rows`; left out when ``None``.
+    """
+    design = require_design(design)
+    by_scenario: dict[str, list[Mapping[str, object]]] = {}
+    for row in rows:
+        by_scenario.setdefault(str(row["scenario"]), []).append(row)
+    out: dict[str, object] = {
+        "design": design.identity(), "params": design.params.to_dict(),
+        "rows": list(rows), "winners": {k: winner(v) for k, v in by_scenario.items()},
+        "seeds": seeds if isinstance(seeds, int) else list(seeds),
+    }
+    if input_maps is not None:
+        out["input_maps"] = list(input_maps)
+    return out
 
 
 def compare_figure(traces: Mapping[str, Trace], title: str) -> plt.Figure:

@@ -1,10 +1,10 @@
 """Every controller on the same plant, scenario and seeds: the ``srwnn compare`` tables.
 
-Controllers (:data:`CONTROLLERS`), all with the Table 1 parameters (untuned) or gains from
-the stated rules of :mod:`srwnn.symbolic.baselines.autopilots` /
-:mod:`srwnn.symbolic.baselines.backstepping`:
+Controllers (:data:`CONTROLLERS`), all on the given design's plant, with its parameters (Table 1
+for the paper's: untuned) or gains from the stated rules of
+:mod:`srwnn.symbolic.baselines.autopilots` / :mod:`srwnn.symbolic.baselines.backstepping`:
 
-``srwnn``         the paper's SRWNN adaptive backstepping design as it is;
+``srwnn``         the given design as it is (the paper's SRWNN adaptive backstepping);
 ``backstepping``  the same law with ``Omega_hat = 0`` and ``lambda1 = 0``;
 ``wnn``           the same law with the WNN (theta = 0);
 ``rbf``           the same law with a Gaussian RBF network (5 x 5 centres, w(0) = 0);
@@ -26,18 +26,18 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from tqdm import tqdm
 
 from srwnn.numeric.compare.baselines import simulate_baseline
 from srwnn.numeric.simulate.results import percentile_band
 from srwnn.numeric.simulate.run import simulate
 from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
 from srwnn.symbolic.baselines.backstepping import no_network_design, rbf_design, wnn_design
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.networks.inputs import INPUT_MAPS, get_input_map, with_input_map
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario
+from srwnn.symbolic.scenarios.compare import find_scenario
 from srwnn.symbolic.scenarios.reference import reference_function
 
 #: Controller keys, in table order, with their labels.
@@ -143,63 +143,32 @@ def aggregate(runs: Sequence[dict[str, float] | None]) -> dict[str, float]:
     return out
 
 
-def _plant_label(plant: str | PlantModel) -> str:
-    return plant.name if isinstance(plant, PlantModel) else plant
-
-
 def _scenario(scenario: str | Scenario) -> Scenario:
-    if isinstance(scenario, Scenario):
-        return scenario
-    from srwnn.symbolic.scenarios.compare import find_scenario
-
-    return find_scenario(scenario)
+    return scenario if isinstance(scenario, Scenario) else find_scenario(scenario)
 
 
-def base_design(plant_name: str | PlantModel, params: ControllerParams | None = None
-                ) -> Design:
-    """The paper's design (Table 1 unless ``params``) on the named plant.
-
-    With the paper's disturbance ``r sin(5 t)`` where the plant says where a yaw
-    acceleration enters (``PlantModel.disturbance_gain``), else with none.
-    """
-    from srwnn.symbolic.plants.library import PLANTS, get_plant
-
-    params = ControllerParams() if params is None else params
-    if isinstance(plant_name, PlantModel):
-        plant = plant_name
-    else:
-        import inspect
-
-        factory = PLANTS.get(plant_name)
-        takes_split = (params.plant_split != ControllerParams().plant_split
-                       and factory is not None
-                       and "plant_split" in inspect.signature(factory).parameters)
-        # the yaw plant's split is a design option (--plant-split): honour a non-default one
-        plant = (get_plant(plant_name, plant_split=params.plant_split) if takes_split
-                 else get_plant(plant_name))
-    try:
-        return Design(params=params, plant=plant, name="paper")
-    except ValueError:  # a plant the paper's yaw disturbance r sin(5 t) cannot act on
-        return Design(params=params, plant=plant, disturbance=None, name="paper")
+def _seed_list(seeds: int | Sequence[int]) -> list[int]:
+    seed_list = list(range(seeds)) if isinstance(seeds, (int, np.integer)) else list(seeds)
+    if not seed_list or any(isinstance(s, bool) or int(s) != s or s < 0 for s in seed_list):
+        raise ValueError(f"seeds must be >= 1 or a list of integers >= 0, got {seeds!r}")
+    return [int(s) for s in seed_list]
 
 
-def compare_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
-                 seeds: int | Sequence[int] = 10,
-                 *, params: ControllerParams | None = None, input_map: str = "psi-r",
+def compare_rows(design: Design, scenario: str | Scenario,
+                 seeds: int | Sequence[int] = 10, *, input_map: str = "psi-r",
                  backend: str = "casadi", progress: bool = False,
                  traces: dict[str, Trace] | None = None) -> list[dict[str, object]]:
-    """One row per controller: the metrics on ``plant_name`` and ``scenario_name``.
+    """One row per controller: the metrics on ``design``'s plant and ``scenario``.
 
     Parameters
     ----------
-    plant_name : str or PlantModel
-        A name of :data:`srwnn.symbolic.plants.library.PLANTS` (or a PlantModel).
-    scenario_name : str or Scenario
-        A name for :func:`srwnn.symbolic.scenarios.catalog.get_scenario`, or a Scenario.
+    design : Design
+        The design compared (the ``srwnn`` row); every other controller is built on its
+        plant and params (:func:`controllers`).
+    scenario : str or Scenario
+        A name for :func:`srwnn.symbolic.scenarios.compare.find_scenario`, or a Scenario.
     seeds : int or sequence of int
         ``N`` for seeds ``0..N-1`` (initial weights of the random networks).
-    params : ControllerParams, optional
-        Table 1 by default (the comparison is of the untuned design).
     input_map : str
         Inputs of the network designs (:data:`srwnn.symbolic.networks.inputs.INPUT_MAPS`).
     traces : dict, optional
@@ -211,13 +180,9 @@ def compare_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
         ``controller``, ``label``, ``plant``, ``scenario``, every metric with ``_p05`` /
         ``_p95``, ``n_seeds``, ``n_diverged``, ``settle_s``.
     """
-    from tqdm import tqdm
-
-    seed_list = list(range(seeds)) if isinstance(seeds, (int, np.integer)) else list(seeds)
-    if not seed_list or any(isinstance(s, bool) or int(s) != s or s < 0 for s in seed_list):
-        raise ValueError(f"seeds must be >= 1 or a list of integers >= 0, got {seeds!r}")
-    scenario = _scenario(scenario_name)
-    design = base_design(plant_name, params)
+    design = require_design(design)
+    seed_list = _seed_list(seeds)
+    scenario = _scenario(scenario)
     ctrls = controllers(design, scenario, input_map)
     total = sum(len(seed_list) if k in RANDOM else 1 for k in ctrls)
     rows = []
@@ -226,13 +191,13 @@ def compare_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
         for key, ctrl in ctrls.items():
             runs = []
             for i, seed in enumerate(seed_list if key in RANDOM else seed_list[:1]):
-                m, tr = run_one(ctrl, scenario, int(seed), backend)
+                m, tr = run_one(ctrl, scenario, seed, backend)
                 runs.append(m)
                 if traces is not None and i == 0 and tr is not None:
                     traces[key] = tr
                 bar.update()
             rows.append({"controller": key, "label": CONTROLLERS[key],
-                         "plant": _plant_label(plant_name),
+                         "plant": design.plant.name,
                          "scenario": scenario.name, **aggregate(runs), "n_seeds": len(runs),
                          "settle_s": settling_time(scenario), "input_map": input_map})
     return rows
@@ -244,25 +209,25 @@ def winner(rows: Sequence[dict[str, object]], metric: str = "rms_deg") -> str | 
     return min(finite, key=lambda r: r[metric])["controller"] if finite else None
 
 
-def input_map_rows(plant_name: str | PlantModel, scenario_name: str | Scenario,
-                   seeds: int | Sequence[int] = 10, *, params: ControllerParams | None = None,
-                   backend: str = "casadi") -> list[dict[str, object]]:
-    """The SRWNN design with each input map of :data:`INPUT_MAPS`: MSE(E1) and RMS bands."""
-    seed_list = list(range(seeds)) if isinstance(seeds, (int, np.integer)) else list(seeds)
-    scenario = _scenario(scenario_name)
-    design = base_design(plant_name, params)
+def input_map_rows(design: Design, scenario: str | Scenario,
+                   seeds: int | Sequence[int] = 10, *, backend: str = "casadi"
+                   ) -> list[dict[str, object]]:
+    """``design`` with each input map of :data:`INPUT_MAPS`: MSE(E1) and RMS bands."""
+    design = require_design(design)
+    seed_list = _seed_list(seeds)
+    scenario = _scenario(scenario)
     rows = []
     for name in INPUT_MAPS:
         d = with_input_map(design, name)
         runs, mses = [], []
         for s in seed_list:
-            m, tr = run_one(d, scenario, int(s), backend)
+            m, _ = run_one(d, scenario, s, backend)
             runs.append(m)
             if m is not None:
                 mses.append((np.radians(m["rms_deg"])) ** 2)
         agg = aggregate(runs)
         p05, med, p95 = percentile_band(np.array(mses), agg["n_diverged"])
-        rows.append({"input_map": name, "plant": _plant_label(plant_name),
+        rows.append({"input_map": name, "plant": design.plant.name,
                      "scenario": scenario.name,
                      "mse_after_settle": med, "mse_p05": p05, "mse_p95": p95,
                      **{k: agg[k] for k in ("rms_deg", "rms_deg_p05", "rms_deg_p95",

@@ -5,11 +5,10 @@ ODE right-hand side, integrated by fixed-step RK4 with a small step ``h``; the S
 is a unit delay by construction (eq. 7), so it is fed back once per integrator step. This is
 the setting Theorem 1 speaks about (no sampling), used by :mod:`srwnn.verification`.
 
-Both modes accept a ``plant`` (default: the split REMUS plant of ``params``; the matched case
-passes a :class:`srwnn.symbolic.plants.matched.TeacherPlant`) and a ``graph`` (default: the design
-of
-``params``; a test passes a deliberately wrong one, e.g. a flipped adaptation sign). Everything
-is a CasADi graph rolled out with ``mapaccum``: no Python loop per step.
+Both modes accept a ``plant`` (default: the design's; the matched case passes
+:func:`srwnn.symbolic.plants.matched.matched_plant`) and a ``graph`` (default: the design's
+controller; a test passes a deliberately wrong one, e.g. a flipped adaptation sign).
+Everything is a CasADi graph rolled out with ``mapaccum``: no Python loop per step.
 """
 
 from __future__ import annotations
@@ -27,18 +26,19 @@ from srwnn.numeric.simulate.rollout import (
     controller_outputs_function,
     plant_omega,
     plant_rate,
+    require_plant,
     sample_log,
     sampled_step_function,
     unpack_state,
 )
 from srwnn.numeric.simulate.run import check_rollout, initial_state
-from srwnn.numeric.state import state_layout
+from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.disturbance import evaluate_disturbance
-from srwnn.symbolic.plants.model import as_plant_model
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 from srwnn.symbolic.scenarios.reference import reference_triple
 from srwnn.symbolic.validate import require_count, require_positive
 
@@ -46,10 +46,10 @@ MODES = ("continuous", "sampled")
 
 
 def continuous_step_function(
-    params: Design | ControllerParams,
+    design: Design,
     scenario: Scenario,
     *,
-    plant: object | None = None,
+    plant: PlantModel | None = None,
     graph: ControllerGraph | None = None,
     h: float = 1e-3,
     substeps: int = 1,
@@ -69,8 +69,8 @@ def continuous_step_function(
     """
     h = require_positive("h", h)
     substeps = require_count("substeps", substeps)
-    design = as_design(params)
-    plant = design.plant if plant is None else as_plant_model(plant)
+    design = require_design(design)
+    plant = design.plant if plant is None else require_plant(plant)
     graph = controller_graph(design) if graph is None else graph
     ctrl = controller_outputs_function(graph)
     names = ctrl.name_out()
@@ -128,7 +128,8 @@ class Trajectory:
     dt : float
         Grid spacing (``h * substeps`` continuous, ``T`` sampled).
     mode : {"continuous", "sampled"}
-    params, scenario
+    design, scenario
+        What was run (``params`` is ``design.params``).
     """
 
     t: np.ndarray
@@ -136,9 +137,16 @@ class Trajectory:
     LOG: np.ndarray
     dt: float
     mode: str
-    params: ControllerParams = field(repr=False)
+    design: Design = field(repr=False)
     scenario: Scenario = field(repr=False)
-    design: Design | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        require_design(self.design)
+
+    @property
+    def params(self) -> ControllerParams:
+        """The gains of the design that was run."""
+        return self.design.params
 
     def log(self, name: str) -> np.ndarray:
         """One row of the log by name."""
@@ -146,18 +154,18 @@ class Trajectory:
 
     def part(self, name: str) -> np.ndarray:
         """One part of the state (``"x"``, ``"A"``, ``"mem"``, ``"theta_u"``) over the grid."""
-        return self.Z[state_layout(self.design or self.params).slices[name]]
+        return self.Z[state_layout(self.design).slices[name]]
 
 
 def rollout(
-    params: Design | ControllerParams | None = None,
+    design: Design,
     scenario: Scenario | None = None,
     *,
     mode: str = "continuous",
     seed: int = 0,
     A0: object | None = None,
     theta_u0: object | None = None,
-    plant: object | None = None,
+    plant: PlantModel | None = None,
     graph: ControllerGraph | None = None,
     h: float = 1e-3,
     substeps: int = 1,
@@ -166,7 +174,7 @@ def rollout(
 
     Parameters
     ----------
-    params : ControllerParams, optional
+    design : Design
     scenario : Scenario, optional
         Its horizon, initial state, reference and disturbance are used; ``substeps`` only in
         the sampled mode.
@@ -174,7 +182,7 @@ def rollout(
     seed : int
         Seed of the initial weights when ``A0`` is not given.
     A0 : array_like, optional
-        Initial SRWNN weights.
+        Initial network weights.
     theta_u0 : array_like, optional
         Initial ``theta_u_hat`` (default zero).
     plant, graph
@@ -191,15 +199,12 @@ def rollout(
     Raises
     ------
     ValueError
-        Unknown mode, bad step, seed, ``A0`` or ``theta_u0``.
+        Not a Design; unknown mode, bad step, seed, ``A0`` or ``theta_u0``.
     srwnn.symbolic.errors.DivergenceError
         A non-finite or runaway signal (named, with its time).
     """
-    design = as_design(params)
-    params = design.params
-    scenario = paper_scenario() if scenario is None else scenario
-    if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario, got {scenario!r}")
+    design = require_design(design)
+    scenario = as_scenario(scenario)
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     if mode == "continuous":
@@ -208,13 +213,11 @@ def rollout(
         dt = h * substeps
     else:
         step = sampled_step_function(design, scenario, plant=plant, graph=graph)
-        dt = params.T
+        dt = design.params.T
     n = int(round(scenario.horizon / dt))
     _, A = initial_state(design, scenario, seed, A0)  # refuses a bad seed or A0
     if theta_u0 is not None:
         theta_u0 = checked_input("theta_u0", theta_u0, (3,))
-    from srwnn.numeric.state import start_state
-
     z0 = start_state(design, scenario, A, theta_u=theta_u0)
     t = np.arange(n) * dt
     Z, LOG = step.mapaccum("roll", n)(z0, t[None, :])
@@ -223,5 +226,5 @@ def rollout(
     check_rollout(design, z0, Z, LOG, t, seed if A0 is None else None, dt)
     return Trajectory(
         t=np.arange(n + 1) * dt, Z=np.hstack([z0[:, None], Z]), LOG=LOG, dt=dt, mode=mode,
-        params=params, scenario=scenario, design=design,
+        design=design, scenario=scenario,
     )

@@ -5,12 +5,12 @@ Two systems, for any :class:`srwnn.symbolic.design.Design` (any plant size, any 
 - :func:`controller_nlsys`: the discrete controller alone, driven by measured heading and
   reference; each sample goes through the checked evaluation of
   :mod:`srwnn.numeric.simulate.evaluate` (a non-finite input raises, it never becomes a command).
-- :func:`sampled_loop_nlsys` (alias ``closed_loop_nlsys``): controller, zero-order hold and
+- :func:`sampled_loop_nlsys`: controller, zero-order hold and
   RK4 plant over one period, i.e. the graph :func:`srwnn.numeric.simulate.run.simulate` rolls
   out, so ``control.input_output_response`` runs the same arithmetic, one Python call per
   sample (python-control's own loop), with ``dt = T``.
 
-Not to be confused with :func:`srwnn.symbolic.laws.error_dynamics.closed_loop`: that is the
+Not to be confused with :func:`srwnn.symbolic.laws.closed_loop.closed_loop`: that is the
 *continuous-time error dynamics* of the proof of Theorem 1 (symbolic, unsaturated eq. 24,
 Omega by its error model eq. 22), not a simulation of the sampled plant.
 """
@@ -27,9 +27,8 @@ from srwnn.numeric.simulate.evaluate import ControllerStep, controller_step
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.simulate.run import initial_state
 from srwnn.numeric.state import state_layout, state_names
-from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
-from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 #: Inputs of :func:`controller_nlsys`: measured heading and reference triple.
@@ -39,20 +38,13 @@ CONTROLLER_INPUTS = ("psi", "r", "psi_d", "psi_d_dot", "psi_d_ddot")
 SAMPLED_LOOP_OUTPUTS = ("psi", "r", "delta", "E1", "E2", "Omega_hat", "delta_u_hat",
                         "saturated")
 
-#: Old name of :data:`SAMPLED_LOOP_OUTPUTS`.
-CLOSED_LOOP_OUTPUTS = SAMPLED_LOOP_OUTPUTS
 
-
-
-
-def controller_nlsys(design: Design | ControllerParams | None = None
-                     ) -> control.NonlinearIOSystem:
+def controller_nlsys(design: Design) -> control.NonlinearIOSystem:
     """The discrete controller of ``design`` (eq. 24, eqs. 25-26) as a ``control.nlsys``.
 
     Parameters
     ----------
-    design : Design or ControllerParams, optional
-        ``paper_design()`` by default; a bare ControllerParams is the paper's design.
+    design : Design
 
     Returns
     -------
@@ -64,10 +56,10 @@ def controller_nlsys(design: Design | ControllerParams | None = None
         :func:`srwnn.numeric.simulate.evaluate.controller_step`: a non-finite or wrong-length input
         raises ``ValueError``, a non-finite signal ``NonFiniteSignalError``.
     """
-    design = as_design(design)
+    design = require_design(design)
     sl = dataclasses.replace(state_layout(design), n_x=0).slices  # the controller's part
-    recurrent = is_recurrent(design)
-    net = design.network
+    net = design.approximator
+    recurrent = net.recurrent
 
     def evaluate(x: np.ndarray, u: np.ndarray) -> ControllerStep:
         x = np.asarray(x, dtype=float)
@@ -93,21 +85,20 @@ def controller_nlsys(design: Design | ControllerParams | None = None
     )
 
 
-def sampled_loop_nlsys(
-    design: Design | ControllerParams | None = None, scenario: Scenario | None = None
-) -> control.NonlinearIOSystem:
+def sampled_loop_nlsys(design: Design, scenario: Scenario | None = None
+                       ) -> control.NonlinearIOSystem:
     """The sampled plant loop (controller, zero-order hold, RK4 plant) as a ``control.nlsys``.
 
     This is a simulation model of the real sampled loop, not the continuous error dynamics
-    :func:`srwnn.symbolic.laws.error_dynamics.closed_loop` of the proof. The update is
+    :func:`srwnn.symbolic.laws.closed_loop.closed_loop` of the proof. The update is
     :func:`srwnn.numeric.simulate.rollout.sampled_step_function`, the graph
     :func:`srwnn.numeric.simulate.run.simulate` rolls out, so ``input_output_response`` over
     ``t = n T`` from :func:`sampled_loop_initial_state` reproduces srwnn's own run.
 
     Parameters
     ----------
-    design : Design or ControllerParams, optional
-        Any plant size, any network; ``paper_design()`` by default.
+    design : Design
+        Any plant size, any network.
     scenario : Scenario, optional
         Defaults to the paper scenario with the disturbance.
 
@@ -121,7 +112,7 @@ def sampled_loop_nlsys(
         ``ValueError``, a non-finite signal of a sample or next state a
         :class:`srwnn.symbolic.errors.DivergenceError`, each naming the entry.
     """
-    design = as_design(design)
+    design = require_design(design)
     scenario = as_scenario(scenario)
     step = sampled_step_function(design, scenario)
     # The outputs need the heading and the log of the sample only, not its RK4 plant steps:
@@ -162,24 +153,21 @@ def sampled_loop_nlsys(
 
 
 def sampled_loop_initial_state(
-    design: Design | ControllerParams | None = None, scenario: Scenario | None = None,
-    seed: int = 0, A0: object | None = None,
+    design: Design, scenario: Scenario | None = None, seed: int = 0, A0: object | None = None,
 ) -> np.ndarray:
     """Initial state of :func:`sampled_loop_nlsys`, as :func:`simulate` builds it.
 
     The plant's ``x0`` with the scenario's heading (:func:`srwnn.numeric.state.start_state`),
     ``A0`` or the network's draw for ``seed``, zero memory and estimates.
     """
-    design = as_design(design)
-    return initial_state(design, as_scenario(scenario), seed, A0)[0]
+    return initial_state(require_design(design), as_scenario(scenario), seed, A0)[0]
 
 
 def sampled_loop_response(
-    design: Design | ControllerParams | None = None, scenario: Scenario | None = None,
-    seed: int = 0, A0: object | None = None,
+    design: Design, scenario: Scenario | None = None, seed: int = 0, A0: object | None = None,
 ) -> control.TimeResponseData:
     """Run :func:`sampled_loop_nlsys` with ``control.input_output_response`` over the horizon."""
-    design = as_design(design)
+    design = require_design(design)
     scenario = as_scenario(scenario)
     sys = sampled_loop_nlsys(design, scenario)
     t = np.arange(scenario.n_samples(design.params.T)) * design.params.T
@@ -187,18 +175,12 @@ def sampled_loop_response(
     return control.input_output_response(sys, t, 0, x0)
 
 
-def state_size(design: Design | ControllerParams | None = None) -> int:
+def state_size(design: Design) -> int:
     """Number of states of :func:`sampled_loop_nlsys` for ``design``."""
-    return state_layout(as_design(design)).size
+    return state_layout(design).size
 
-
-#: Old names (before the sampled loop was told apart from ``error_dynamics.closed_loop``).
-closed_loop_nlsys = sampled_loop_nlsys
-closed_loop_initial_state = sampled_loop_initial_state
-closed_loop_response = sampled_loop_response
 
 __all__ = [
-    "CLOSED_LOOP_OUTPUTS", "CONTROLLER_INPUTS", "SAMPLED_LOOP_OUTPUTS",
-    "closed_loop_initial_state", "closed_loop_nlsys", "closed_loop_response", "controller_nlsys",
+    "CONTROLLER_INPUTS", "SAMPLED_LOOP_OUTPUTS", "controller_nlsys",
     "sampled_loop_initial_state", "sampled_loop_nlsys", "sampled_loop_response", "state_size",
 ]

@@ -10,7 +10,7 @@ command, the unsaturated command, E1, E2, Omega_hat, delta_u_hat, the next weigh
 bound estimate or sensitivity) is not finite.
 
 The C side (the generated step's status code and the binding that reads it) is
-:mod:`srwnn.numeric.codegen.sources` / :mod:`srwnn.numeric.codegen.load`.
+:mod:`srwnn.numeric.codegen.sources` / :mod:`srwnn.numeric.codegen.binding`.
 """
 
 from __future__ import annotations
@@ -23,9 +23,8 @@ import numpy as np
 
 from srwnn.numeric.simulate.rollout import controller_outputs_function
 from srwnn.symbolic.controller import controller_graph
-from srwnn.symbolic.design import Design, as_design, is_recurrent
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 
 #: Signals of :func:`controller_step` that must be finite (the step's outputs and the
@@ -67,16 +66,14 @@ _CACHE: collections.OrderedDict = collections.OrderedDict()
 _CACHE_SIZE = 32
 
 
-def signals_function(design: Design | ControllerParams | None = None) -> ca.Function:
+def signals_function(design: Design) -> ca.Function:
     """Every signal of one controller sample of ``design`` as a CasADi Function (cached).
 
     The graph is :func:`srwnn.symbolic.controller.controller_graph`'s, the one
     ``controller_step_function`` and the rollouts evaluate
     (:func:`srwnn.numeric.simulate.rollout.controller_outputs_function`).
     """
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    design = as_design(design)
+    design = require_design(design)
     key = design.key()
     if key in _CACHE:
         _CACHE.move_to_end(key)
@@ -123,7 +120,7 @@ def checked_input(name: str, value: object, shape: tuple[int, ...]) -> np.ndarra
 
 
 def controller_step(
-    design: Design | ControllerParams | None,
+    design: Design,
     x: object, ref: object, A: object, mem: object, theta_u: object,
     dmem_dA: object | None = None,
 ) -> ControllerStep:
@@ -134,14 +131,13 @@ def controller_step(
 
     Parameters
     ----------
-    design : Design or ControllerParams or None
-        ``None``: ``paper_design()``.
+    design : Design
     x : array_like
         The measured heading ``[psi, r]`` (2 entries, whatever the plant's state size).
     ref : array_like
         ``[psi_d, psi_d_dot, psi_d_ddot]``.
     A, mem : array_like
-        Network weights (``design.network.n_A``) and memory (``n_mem``).
+        Network weights (``design.approximator.n_A``) and memory (``n_mem``).
     theta_u : array_like
         The error-bound estimate (3).
     dmem_dA : array_like, optional
@@ -164,9 +160,8 @@ def controller_step(
         returned.
     """
     f = signals_function(design)
-    design = as_design(design)
-    net = design.network
-    recurrent = is_recurrent(design)
+    net = design.approximator
+    recurrent = net.recurrent
     args = [checked_input("x", x, (N_HEADING,)), checked_input("ref", ref, (3,)),
             checked_input("A", A, (net.n_A,)), checked_input("mem", mem, (net.n_mem,)),
             checked_input("theta_u", theta_u, (N_THETA_U,))]
@@ -177,7 +172,7 @@ def controller_step(
         args.append(checked_input("dmem_dA", dmem_dA, (net.n_mem, net.n_A)))
     elif dmem_dA is not None:
         raise ValueError(f"dmem_dA is only an input in the recurrent gradient mode, got "
-                         f"{dmem_dA!r} with gradient = {design.params.gradient!r}")
+                         f"{dmem_dA!r} with gradient = {net.gradient!r}")
     out = dict(zip(f.name_out(), (np.asarray(v, dtype=float).reshape(-1, order="F")
                                   for v in f(*args)), strict=True))
     for name in CHECKED_SIGNALS:

@@ -15,7 +15,7 @@ import numpy as np
 
 from srwnn.numeric.files import atomic_path, write_json
 from srwnn.numeric.state import state_layout, state_names
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario
 
@@ -51,9 +51,9 @@ class SimulationResult:
     seed : int or None
         Seed of the initial weights (``None`` when ``A0`` was given).
     A0 : numpy.ndarray
-        Initial SRWNN weights.
-    params, scenario
-        What was run.
+        Initial network weights.
+    design, scenario
+        What was run (``params`` is ``design.params``).
     final_state : numpy.ndarray or None
         The closed-loop state ``z`` (:class:`srwnn.numeric.simulate.rollout.StateLayout`) after the
         last sample, at ``t = n T`` (the horizon): the weights the last adaptation step
@@ -76,10 +76,17 @@ class SimulationResult:
     delta_unsat: np.ndarray
     seed: int | None
     A0: np.ndarray
-    params: ControllerParams = field(repr=False)
+    design: Design = field(repr=False)
     scenario: Scenario = field(repr=False)
     final_state: np.ndarray | None = field(default=None, repr=False)
-    design: Design | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        require_design(self.design)
+
+    @property
+    def params(self) -> ControllerParams:
+        """The gains of the design that was run."""
+        return self.design.params
 
     @property
     def mse(self) -> float:
@@ -97,7 +104,8 @@ class SimulationResult:
         return float(np.mean(self.saturated))
 
     def summary(self) -> dict[str, object]:
-        """The scalar figures of the run (JSON-friendly).
+        """The scalar figures of the run (JSON-friendly), under ``"design"`` the design's
+        identity (:meth:`srwnn.symbolic.design.Design.identity`).
 
         ``A_final`` and ``theta_u_final`` are the weights at the horizon ``t = n T`` (after
         the last sample's adaptation step), not the last row of ``A_hat`` (read at
@@ -106,9 +114,10 @@ class SimulationResult:
         if self.final_state is None:
             A_end, th_end = self.A_hat[-1], self.theta_u_hat[-1]
         else:
-            sl = state_layout(self.design or self.params).slices
+            sl = state_layout(self.design).slices
             A_end, th_end = self.final_state[sl["A"]], self.final_state[sl["theta_u"]]
         return {
+            "design": self.design.identity(),
             "mse": self.mse,
             "max_abs_delta": self.max_abs_delta,
             "saturated_fraction": self.saturated_fraction,
@@ -141,9 +150,8 @@ class SimulationResult:
 
         Refuses an existing file unless ``overwrite``.
         """
-        design = self.design or self.params
-        sl = state_layout(design).slices
-        names = [n[len("A_hat["):-1] for n in state_names(design)[sl["A"]]]
+        sl = state_layout(self.design).slices
+        names = [n[len("A_hat["):-1] for n in state_names(self.design)[sl["A"]]]
         header = [*SIGNALS, *(f"A_hat_{n}" for n in names), "theta_u_1", "theta_u_2",
                   "theta_u_3"]
         path = Path(path)
@@ -168,8 +176,8 @@ class MonteCarloResult:
         Seeds whose run completed.
     mse, max_abs_delta, saturated_fraction : numpy.ndarray
         Per-seed figures (see :class:`SimulationResult`), aligned with ``seeds``.
-    params, scenario
-        What was run.
+    design, scenario
+        What was run (``params`` is ``design.params``).
     diverged : tuple
         ``(seed, signal, time)`` of each run that diverged (only with ``skip_diverged``).
     """
@@ -178,10 +186,17 @@ class MonteCarloResult:
     mse: np.ndarray
     max_abs_delta: np.ndarray
     saturated_fraction: np.ndarray
-    params: ControllerParams = field(repr=False)
+    design: Design = field(repr=False)
     scenario: Scenario = field(repr=False)
     diverged: tuple = ()
-    design: Design | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        require_design(self.design)
+
+    @property
+    def params(self) -> ControllerParams:
+        """The gains of the design that was run."""
+        return self.design.params
 
     @property
     def mse_median(self) -> float:
@@ -202,8 +217,9 @@ class MonteCarloResult:
         return percentile_band(self.mse)[2]
 
     def to_dict(self) -> dict[str, object]:
-        """Spread and per-seed figures (JSON-friendly)."""
+        """Spread and per-seed figures (JSON-friendly), with the design's identity."""
         return {
+            "design": self.design.identity(),
             "n_seeds": int(self.seeds.size),
             "seeds": [int(s) for s in self.seeds],
             "disturbance": self.scenario.disturbance,
@@ -223,7 +239,6 @@ class MonteCarloResult:
         """Write :meth:`to_dict` as strict JSON, atomically; refuse an existing file unless
         ``overwrite``."""
         return write_json(path, self.to_dict(), overwrite=overwrite)
-
 
 
 def percentile_band(values: np.ndarray, n_diverged: int = 0) -> tuple[float, float, float]:

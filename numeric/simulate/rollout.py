@@ -13,11 +13,11 @@ from collections.abc import Callable
 import casadi as ca
 
 from srwnn.numeric.integrators import rk4
-from srwnn.numeric.state import StateLayout, state_layout, state_names
+from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.plants.disturbance import disturbance_stages, evaluate_disturbance
-from srwnn.symbolic.plants.model import PlantModel, as_plant_model
+from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.symbolic.scenarios.reference import reference_triple
 
@@ -26,6 +26,13 @@ LOG_FIELDS = (
     "t", "psi_d", "delta", "delta_unsat", "E1", "E2", "Omega", "Omega_hat", "delta_u_hat",
     "saturated",
 )
+
+
+def require_plant(plant: object, what: str = "plant") -> PlantModel:
+    """``plant`` if it is a :class:`PlantModel`; else ``ValueError`` naming ``what``."""
+    if not isinstance(plant, PlantModel):
+        raise ValueError(f"{what} must be a PlantModel, got {type(plant).__name__}")
+    return plant
 
 
 def active_disturbance(design: Design, scenario: Scenario) -> object | None:
@@ -105,15 +112,15 @@ def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
                        ["x", "ref", "A", "mem", "theta_u", "dmem_dA"][: len(ins)], list(outs))
 
 
-def unpack_state(z: ca.SX, design: Design | object) -> list[ca.SX]:
+def unpack_state(z: ca.SX, design: Design) -> list[ca.SX]:
     """Split ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix, recurrent)."""
     return state_layout(design).unpack(z)
 
 
 def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
-               design: Design | object) -> ca.SX:
+               design: Design) -> ca.SX:
     """The :data:`LOG_FIELDS` column of one controller evaluation at time ``t``."""
-    params = as_design(design).params
+    params = design.params
     unsat = signals["delta_unsat"]
     saturated = ca.fabs(unsat) > params.delta_max if params.saturated else 0
     return ca.vertcat(
@@ -123,7 +130,7 @@ def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
 
 
 def sampled_step_function(
-    design: Design | object,
+    design: Design,
     scenario: Scenario,
     *,
     plant: PlantModel | None = None,
@@ -133,22 +140,23 @@ def sampled_step_function(
 
     Parameters
     ----------
-    design : Design or ControllerParams
+    design : Design
     scenario : Scenario
     plant : PlantModel, optional
-        The plant to integrate instead of ``design.plant`` (the matched case passes a
-        teacher plant); the controller keeps the design's nominal model.
+        The plant to integrate instead of ``design.plant`` (the matched case passes
+        :func:`srwnn.symbolic.plants.matched.matched_plant`); the controller keeps the
+        design's nominal model.
     graph : ControllerGraph, optional
         The controller; the design's by default (tests pass a wrong one).
 
     Returns
     -------
     casadi.Function
-        ``(z, t) -> (z_next, log)``; ``z`` as :class:`StateLayout`, ``log`` the column
-        :data:`LOG_FIELDS` at time ``t``.
+        ``(z, t) -> (z_next, log)``; ``z`` as :class:`srwnn.numeric.state.StateLayout`,
+        ``log`` the column :data:`LOG_FIELDS` at time ``t``.
     """
-    design = as_design(design)
-    plant = design.plant if plant is None else as_plant_model(plant)
+    design = require_design(design)
+    plant = design.plant if plant is None else require_plant(plant)
     graph = controller_graph(design) if graph is None else graph
     ctrl = controller_outputs_function(graph)
     z = ca.SX.sym("z", state_layout(design).size)
@@ -183,7 +191,7 @@ def close_the_loop(design: Design, scenario: Scenario, plant: PlantModel, z: ca.
     return ca.vertcat(*parts), log
 
 
-def rollout_function(design: Design | object, scenario: Scenario, n_steps: int
+def rollout_function(design: Design, scenario: Scenario, n_steps: int
                      ) -> ca.Function:
     """``n_steps`` samples of the closed loop, rolled out with ``mapaccum``.
 
@@ -198,8 +206,7 @@ def rollout_function(design: Design | object, scenario: Scenario, n_steps: int
 
 
 __all__ = [
-    "LOG_FIELDS", "StateLayout", "active_disturbance", "close_the_loop",
-    "controller_outputs_function",
-    "plant_omega", "plant_rate", "rk4_hold", "rollout_function", "sample_log",
-    "sampled_step_function", "state_layout", "state_names", "unpack_state",
+    "LOG_FIELDS", "active_disturbance", "close_the_loop", "controller_outputs_function",
+    "plant_omega", "plant_rate", "require_plant", "rk4_hold", "rollout_function", "sample_log",
+    "sampled_step_function", "unpack_state",
 ]

@@ -13,18 +13,14 @@ from collections.abc import Callable, Sequence
 
 import casadi as ca
 import numpy as np
+from tqdm import tqdm
 
-from srwnn.numeric.simulate.results import (
-    SIGNALS,
-    MonteCarloResult,
-    SimulationResult,
-    percentile_band,
-)
+from srwnn.numeric.codegen.load import compiled_rollout, compiled_rollout_batch
+from srwnn.numeric.simulate.results import MonteCarloResult, SimulationResult
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function
 from srwnn.numeric.state import start_state, state_layout, state_names
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
-from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 BACKENDS = ("casadi", "c")
@@ -70,8 +66,6 @@ def check_memory(rows: int, n: int, runs: int) -> None:
             f"at most {MAX_TRAJECTORY_BYTES / 2**30:.0f} GiB are allowed")
 
 
-
-
 def _check_backend(backend: str) -> str:
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
@@ -108,23 +102,19 @@ def _mapped(design: Design, scenario: Scenario, n: int, width: int) -> ca.Functi
 
 
 def _compiled(design: Design, scenario: Scenario, n: int) -> Callable:
-    from srwnn.numeric.codegen.load import compiled_rollout  # lazily: it may run the compiler
-
-    return compiled_rollout(design, scenario, n)
+    return compiled_rollout(design, scenario, n)  # compiles on first use (cached)
 
 
 def _compiled_batch(design: Design, scenario: Scenario, n: int,
                     z0s: list[np.ndarray], t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """Compiled runs of a chunk, by the threaded batch rollout (2 threads)."""
-    from srwnn.numeric.codegen.load import compiled_rollout_batch  # compiles on first use
-
     batch = compiled_rollout_batch(design, scenario, n)(np.vstack(z0s), t, full=True,
                                                         threads=2)
     return [(batch.Z[i], batch.LOG[i]) for i in range(len(z0s))]  # n_batch x rows x samples
 
 
 def initial_state(
-    design: Design | ControllerParams, scenario: Scenario, seed: int | None = 0,
+    design: Design, scenario: Scenario, seed: int | None = 0,
     A0: object | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The closed-loop state ``z0`` (:class:`StateLayout`) :func:`simulate` starts from.
@@ -141,8 +131,8 @@ def initial_state(
     ValueError
         Bad ``seed`` or ``A0``, or a network without an initial draw and no ``A0``.
     """
-    design = as_design(design)
-    net = design.network
+    design = require_design(design)
+    net = design.approximator
     if A0 is None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
@@ -192,17 +182,16 @@ def first_divergence(names: Sequence[str], rows: np.ndarray, t: np.ndarray,
     return names[i], float(t[j]), float(rows[i, j])
 
 
-def check_rollout(params: Design | ControllerParams, z0: np.ndarray, Z: np.ndarray,
+def check_rollout(design: Design, z0: np.ndarray, Z: np.ndarray,
                   LOG: np.ndarray, t: np.ndarray, seed: int | None,
                   dt: float | None = None) -> None:
     """Raise :class:`DivergenceError` at the first non-finite or runaway sample of a rollout.
 
     ``Z`` holds the states after each step, ``LOG`` the :data:`LOG_FIELDS` at the grid
-    times ``t``; ``dt`` is the grid spacing (``params.T`` by default).
+    times ``t``; ``dt`` is the grid spacing (``design.params.T`` by default).
     """
     # The state after sample n belongs to t_{n+1}; check it beside the log of t_n.
     hit_log = first_divergence(LOG_FIELDS, LOG, t)
-    design = as_design(params)
     T = design.params.T if dt is None else dt
     hit_z = first_divergence(state_names(design), Z, t + T)
     hits = [h for h in (hit_log, hit_z) if h is not None]
@@ -227,20 +216,19 @@ def _result(design: Design, scenario: Scenario, z0: np.ndarray, A0: np.ndarray,
     before = np.hstack([z0[:, None], Z[:, :-1]])  # state read at t_n
     heading = _heading_rows(design, before[s["x"]])
     log = dict(zip(LOG_FIELDS, LOG, strict=True))
-    params = design.params
     return SimulationResult(
         t=log["t"].copy(), psi=heading[0].copy(), psi_d=log["psi_d"].copy(),
         r=heading[1].copy(), delta=log["delta"].copy(), E1=log["E1"].copy(),
         E2=log["E2"].copy(), Omega=log["Omega"].copy(), Omega_hat=log["Omega_hat"].copy(),
         delta_u_hat=log["delta_u_hat"].copy(), A_hat=before[s["A"]].T.copy(),
         theta_u_hat=before[s["theta_u"]].T.copy(), saturated=log["saturated"] > 0.5,
-        delta_unsat=log["delta_unsat"].copy(), seed=seed, A0=A0, params=params,
-        scenario=scenario, final_state=Z[:, -1].copy(), design=design,
+        delta_unsat=log["delta_unsat"].copy(), seed=seed, A0=A0, design=design,
+        scenario=scenario, final_state=Z[:, -1].copy(),
     )
 
 
 def simulate(
-    design: Design | ControllerParams | None = None,
+    design: Design,
     scenario: Scenario | None = None,
     *,
     seed: int | None = 0,
@@ -251,16 +239,14 @@ def simulate(
 
     Parameters
     ----------
-    design : Design or ControllerParams, optional
-        ``paper_design()`` by default; a bare ControllerParams is the paper's design with
-        those params.
+    design : Design
     scenario : Scenario, optional
         Defaults to the paper scenario with the disturbance.
     seed : int, optional
-        Seed of the initial weights (:func:`srwnn.numeric.initial.initial_weights`); ignored
-        when ``A0`` is given.
+        Seed of the initial weights (the network's draw, ``design.approximator.init``);
+        ignored when ``A0`` is given.
     A0 : array_like, optional
-        Initial SRWNN weights (eq. 9 order) instead of a seeded draw.
+        Initial network weights (eq. 9 order for the SRWNN) instead of a seeded draw.
     backend : {"casadi", "c"}
         ``"casadi"``: the ``mapaccum`` graph in CasADi's virtual machine; ``"c"``: the
         compiled rollout of :mod:`srwnn.numeric.codegen.load`.
@@ -272,12 +258,12 @@ def simulate(
     Raises
     ------
     ValueError
-        Bad seed, ``A0`` or backend.
+        Not a Design; bad seed, ``A0`` or backend.
     DivergenceError
         A signal became non-finite or exceeded :data:`DIVERGENCE_BOUND`; the error names the
         first offending signal and its time.
     """
-    design = as_design(design)
+    design = require_design(design)
     scenario = as_scenario(scenario)
     _check_backend(backend)
     z0, A = initial_state(design, scenario, seed, A0)
@@ -310,7 +296,7 @@ def _seed_list(seeds: object) -> np.ndarray:
 
 
 def monte_carlo(
-    design: Design | ControllerParams | None = None,
+    design: Design,
     scenario: Scenario | None = None,
     seeds: int | Sequence[int] = 100,
     *,
@@ -346,9 +332,7 @@ def monte_carlo(
         For the first seed (in order) whose run diverged, unless ``skip_diverged``; the
         message names the seed.
     """
-    from tqdm import tqdm
-
-    design = as_design(design)
+    design = require_design(design)
     params = design.params
     scenario = as_scenario(scenario)
     _check_backend(backend)
@@ -394,15 +378,12 @@ def monte_carlo(
     finally:
         bar.close()
     return MonteCarloResult(
-        seeds=np.asarray(done, dtype=int), params=params, scenario=scenario, design=design,
+        seeds=np.asarray(done, dtype=int), design=design, scenario=scenario,
         diverged=tuple(diverged), **{k: np.asarray(v, dtype=float) for k, v in rows.items()},
     )
 
 
-
-
 __all__ = [
-    "BACKENDS", "DIVERGENCE_BOUND", "MAX_SAMPLES", "MC_CHUNK", "SIGNALS", "MonteCarloResult",
-    "SimulationResult", "check_rollout", "check_samples", "first_divergence", "initial_state",
-    "monte_carlo", "percentile_band", "simulate", "state_names",
+    "BACKENDS", "DIVERGENCE_BOUND", "MAX_SAMPLES", "MC_CHUNK", "check_rollout", "check_samples",
+    "first_divergence", "initial_state", "monte_carlo", "simulate",
 ]

@@ -13,12 +13,17 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import statistics
+import time
 from collections.abc import Iterator
 
 import numpy as np
 
+from srwnn.numeric.tuning.gains import CORE_GAINS, gain_value
 from srwnn.numeric.tuning.kernel import KernelSpec, load_kernel, load_stats
-from srwnn.numeric.tuning.search import RunSet
+from srwnn.numeric.tuning.search import RunSet, run_set
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 #: Default most rollouts per task: the smallest batch whose scheduling overhead stayed under
 #: 5 % of the task on this (shared, loaded) 2-core machine (benchmarks/bench_tune.py,
@@ -50,7 +55,8 @@ def dask_client(scheduler: str | None = None, workers: int = 1) -> Iterator[obje
     ----------
     scheduler : str, optional
         ``tcp://HOST:PORT`` of a running ``dask scheduler``; ``None`` starts a
-        ``LocalCluster(n_workers=workers, threads_per_worker=1, processes=True)``.
+        ``LocalCluster(n_workers=workers, threads_per_worker=1, processes=True)`` whose
+        scheduler, workers and dashboard listen on 127.0.0.1 only.
     workers : int
         Worker processes of the local cluster (ignored with ``scheduler``).
 
@@ -59,15 +65,17 @@ def dask_client(scheduler: str | None = None, workers: int = 1) -> Iterator[obje
     ValueError
         ``workers`` < 1, or a scheduler address that is not ``tcp://HOST:PORT``.
     """
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client, LocalCluster  # heavy: only when a cluster is asked
 
     if scheduler is None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
         # a terminal's Ctrl-C reaches the workers too (they print a traceback and stop);
         # the search keeps its best design and the command uses the cluster no more
+        # every listener on the loopback: ":0" would bind the dashboard to 0.0.0.0, and
+        # None does not turn its HTTP server off (it binds a fixed port, 8787, instead)
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=":0", host="127.0.0.1")
+                               dashboard_address="127.0.0.1:0", host="127.0.0.1")
         client = Client(cluster)
         try:
             yield client
@@ -155,9 +163,6 @@ class DaskEvaluator:
 
 
 def _median_time(fn: object, repeats: int) -> float:
-    import statistics
-    import time
-
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -166,35 +171,31 @@ def _median_time(fn: object, repeats: int) -> float:
     return statistics.median(times)
 
 
-def tune_benchmark(*, quick: bool = False, seeds: int = 16,
+def tune_benchmark(design: Design, *, quick: bool = False, seeds: int = 16,
                    batch_sizes: tuple[int, ...] = (1, 4, 16, 64, 256, 1024)
                    ) -> dict[str, object]:
     """``srwnn bench``'s tune section: evaluations per second and Dask overhead per task.
 
-    An evaluation is one candidate scored on ``seeds`` rollouts of the paper scenario (60 s,
-    600 samples). Figures: the kernel in this process (one thread, no Dask); evaluations per
-    second through a LocalCluster of 1 and 2 workers, for one large generation (64
-    candidates in tasks of :data:`BATCH_SIZE`) and for the search loop's generation
-    (8 candidates, CMA-ES's default population for 5 gains); the scheduling overhead per task
-    against the batch size (1 worker: wall time per task minus the kernel's own time for the
-    same batch, and its share of the wall time), and the smallest batch whose overhead stays
-    under 5 %.
+    An evaluation is one candidate (``design``'s gains) scored on ``seeds`` rollouts of the paper
+    scenario (60 s, 600 samples). Figures: the kernel in this process (one thread, no Dask);
+    evaluations per second through a LocalCluster of 1 and 2 workers, for one large generation (64
+    candidates in tasks of :data:`BATCH_SIZE`) and for the search loop's generation (8 candidates,
+    CMA-ES's default population for 5 gains); the scheduling overhead per task against the batch
+    size (1 worker: wall time per task minus the kernel's own time for the same batch, and its
+    share of the wall time), and the smallest batch whose overhead stays under 5 %.
 
     Returns
     -------
     dict
-        JSON-friendly figures (seconds, per-second rates, fractions).
+        ``design`` (its identity) and JSON-friendly figures (seconds, per-second rates,
+        fractions).
     """
-    from srwnn.numeric.tuning.search import CORE_GAINS, run_set
-    from srwnn.symbolic.design import paper_design
-    from srwnn.symbolic.scenarios.catalog import paper_scenario
-
     reps = 3 if quick else 5
-    d = paper_design()
+    d = require_design(design)
     runs = run_set(d, [paper_scenario()], range(seeds), CORE_GAINS)
     spec, n, z0 = runs.specs[0], runs.n_steps[0], runs.z0[0]
     kern = load_kernel(spec)
-    gains = np.array([getattr(d.params, g) for g in CORE_GAINS])
+    gains = np.array([gain_value(d, g) for g in CORE_GAINS])
     t = np.arange(n) * runs.T
     rng = np.random.default_rng(0)
 
@@ -205,12 +206,13 @@ def tune_benchmark(*, quick: bool = False, seeds: int = 16,
     Z, P = batch(256)
     kernel_s = _median_time(lambda: kern.run(Z, P, t), reps) / 256
     out: dict[str, object] = {
+        "design": d.identity(),
         "load_average_1min_at_start": os.getloadavg()[0],
         "evaluation": f"1 candidate x {seeds} seeds of the paper scenario ({n} samples)",
         "kernel_rollouts_per_s_1_thread": 1.0 / kernel_s,
         "kernel_evaluations_per_s_1_thread": 1.0 / (kernel_s * seeds),
     }
-    big = np.tile(gains, (64, 1))  # Table 1 for all: the same work per rollout, no early stop
+    big = np.tile(gains, (64, 1))  # one design for all: the same work per rollout, no early stop
     small = big[:8]
     for workers in (1, 2):
         with dask_client(workers=workers) as client:
@@ -242,8 +244,6 @@ def tune_benchmark(*, quick: bool = False, seeds: int = 16,
 def timed_batch(spec: KernelSpec, z0: np.ndarray, p: np.ndarray, n_steps: int,
                 T: float) -> float:
     """Worker side: :func:`run_batch`, returning the seconds the kernel itself took."""
-    import time
-
     kern = load_kernel(spec)
     t = np.arange(n_steps) * T
     t0 = time.perf_counter()
@@ -254,9 +254,6 @@ def timed_batch(spec: KernelSpec, z0: np.ndarray, p: np.ndarray, n_steps: int,
 def _overhead(client: object, spec: KernelSpec, batch: object, n: int, T: float,
               batch_sizes: tuple[int, ...], reps: int) -> list:
     # the kernel's time is taken inside each task, so load drifts hit both sides alike
-    import statistics
-    import time
-
     fut = client.scatter(spec, broadcast=True, hash=False)
     rows = []
     for b in batch_sizes:

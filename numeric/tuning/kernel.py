@@ -29,12 +29,17 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.codegen.compile import cache_dir, compile_cached
-from srwnn.numeric.codegen.sources import CODEGEN_OPTIONS, _silence_unused_parameters, cse_function
+from srwnn.numeric.codegen.sources import (
+    CODEGEN_OPTIONS,
+    cse_function,
+    silence_unused_parameters,
+)
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, close_the_loop
 from srwnn.numeric.simulate.run import DIVERGENCE_BOUND
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_graph
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.params import FIELDS
 from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: Name of the generated parametric sample function.
@@ -76,20 +81,37 @@ class KernelSpec:
 def symbolic_params_design(design: Design, names: tuple[str, ...]) -> tuple[Design, ca.SX]:
     """``design`` with the gains ``names`` replaced by CasADi symbols; and those symbols.
 
-    The controller graph, the law (eq. 24) and the derivation of eqs. (25)-(26) take symbolic
-    gains (the proofs use them); :class:`ControllerParams` validates numbers, so the symbols
-    are written into a validated copy past its frozen guard. The object never leaves this
-    module: it only builds a graph.
+    A name is a :class:`ControllerParams` field (K1, K2, lambda1, lambda2, beta, ...) or a
+    setting of the design's modification (sigma1, sigma2 of the sigma- and e-modification).
+    The controller graph, the law (eq. 24), the derivation of eqs. (25)-(26) and the
+    modification's rates take symbolic values (the proofs use them); the params and the
+    modification validate numbers, so the symbols are written into validated copies past
+    their frozen guard. The object never leaves this module: it only builds a graph.
+
+    Raises
+    ------
+    ValueError
+        Naming a name that is neither a params field nor a setting of the modification.
     """
+    design = require_design(design)
     params = dataclasses.replace(design.params)
+    modification = dataclasses.replace(design.modification)
+    settings = modification.settings()
     syms = []
     for name in names:
-        if not hasattr(params, name):
-            raise ValueError(f"names: {name!r} is not a ControllerParams field")
+        if name in FIELDS:
+            owner = params
+        elif name in settings:
+            owner = modification
+        else:
+            raise ValueError(f"names: {name!r} is neither a ControllerParams field nor a "
+                             f"setting of the {modification.name!r} modification (settings: "
+                             f"{', '.join(settings) or 'none'})")
         sym = ca.SX.sym(name)
-        object.__setattr__(params, name, sym)  # a graph-only copy (see the docstring)
+        object.__setattr__(owner, name, sym)  # a graph-only copy (see the docstring)
         syms.append(sym)
-    return dataclasses.replace(design, params=params), ca.vertcat(*syms)
+    return (dataclasses.replace(design, params=params, modification=modification),
+            ca.vertcat(*syms))
 
 
 def parametric_sample_function(design: Design, scenario: Scenario,
@@ -152,9 +174,9 @@ def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...]) -> K
         f"#define TUNE_N_P {len(names)}",
         f"#define TUNE_LOG_E1 {LOG_FIELDS.index('E1')}",
         f"#define TUNE_LOG_DELTA {LOG_FIELDS.index('delta')}", _work_defines(f)])
-    driver = resources.files("srwnn.numeric.codegen").joinpath("csrc",
-    "srwnn_tune_driver.c").read_text()
-    source = "\n".join([_silence_unused_parameters(casadi_c), defines, driver])
+    driver = resources.files("srwnn.numeric.codegen").joinpath(
+        "csrc", "srwnn_tune_driver.c").read_text()
+    source = "\n".join([silence_unused_parameters(casadi_c), defines, driver])
     digest = hashlib.sha256(source.encode()).hexdigest()
     return KernelSpec(digest=digest, source=source, names=names, n_z=n_z)
 

@@ -12,6 +12,9 @@ candidate infeasible: its cost is ``inf`` and it is recorded as diverged, never 
 CMA-ES is shown a finite penalty, graded by the share of diverged runs, so it moves back
 into the stable region.
 
+What is searched, within which bounds, and the outer loop over N_w are
+:mod:`srwnn.numeric.tuning.gains`.
+
 The search runs in normalised coordinates ``u`` in [0, 1]^d (log scale for every gain:
 they span decades), started at the base design, with a NumPy Generator of ``seed`` as
 CMA-ES's only source of randomness; candidates are evaluated by an ``evaluate`` callable
@@ -28,28 +31,16 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+import cma
 import numpy as np
 
+from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.simulate.run import initial_state
+from srwnn.numeric.state import state_layout
+from srwnn.numeric.tuning.gains import BOUNDS, from_unit, gain_value, to_unit
 from srwnn.numeric.tuning.kernel import KernelSpec, kernel_spec, load_kernel
-from srwnn.symbolic.design import Design
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.scenarios.catalog import Scenario
-
-#: Searched gains and their bounds (low, high); all on a log scale.
-BOUNDS: dict[str, tuple[float, float]] = {
-    "k1": (0.05, 20.0),
-    "k2": (0.05, 20.0),
-    "lambda1": (1e-5, 1.0),
-    "lambda2": (1e-5, 1.0),
-    "beta": (0.01, 10.0),
-    # searched only where ControllerParams has them (the robust laws' sigma modification)
-    "sigma1": (1e-6, 1.0),
-    "sigma2": (1e-6, 1.0),
-}
-
-#: Base gains the search always covers.
-CORE_GAINS = ("k1", "k2", "lambda1", "lambda2", "beta")
 
 #: What CMA-ES sees for an infeasible candidate: above any feasible cost, plus the share of
 #: diverged runs so the penalty still points back to the stable region.
@@ -66,63 +57,6 @@ def objective_text(tv_weight: float) -> str:
     """The objective in words (written into every output)."""
     return (f"median over training runs (seeds x manoeuvres) of RMS(E1) [rad] + {tv_weight:g} s"
             " x rudder total variation / horizon [rad/s]; any diverged run makes the cost inf")
-
-
-def searched_gains(params: ControllerParams) -> tuple[str, ...]:
-    """The gains searched for ``params``: the core five, plus sigma1/sigma2 when the design's
-    modification uses them (sigma- and e-modification)."""
-    fields = {f.name for f in dataclasses.fields(params)}
-    uses_sigma = getattr(params, "modification", "none") in ("sigma", "e")
-    extra = tuple(n for n in ("sigma1", "sigma2") if n in fields) if uses_sigma else ()
-    return CORE_GAINS + extra
-
-
-def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
-    """:data:`BOUNDS` with the overrides of ``"k1=0.01:20,beta=0.1:1"`` applied.
-
-    Raises
-    ------
-    ValueError
-        Naming the entry: an unknown gain, or bounds that are not ``0 < low < high`` finite.
-    """
-    bounds = dict(BOUNDS)
-    for item in (text or "").split(","):
-        if not item.strip():
-            continue
-        name, _, rng = item.partition("=")
-        name = name.strip()
-        if name not in BOUNDS:
-            raise ValueError(f"bounds: unknown gain {name!r} (one of {tuple(BOUNDS)})")
-        try:
-            lo, hi = (float(v) for v in rng.split(":"))
-        except ValueError:
-            raise ValueError(f"bounds: {item.strip()!r} must read NAME=LOW:HIGH") from None
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-            raise ValueError(f"bounds: {name} needs finite 0 < low < high, got {lo!r}:{hi!r}")
-        bounds[name] = (lo, hi)
-    return bounds
-
-
-def to_unit(names: Sequence[str], values: Sequence[float],
-            bounds: dict[str, tuple[float, float]] | None = None) -> np.ndarray:
-    """Gains to the normalised coordinates ``u`` (log scale), clipped into [0, 1]."""
-    bounds = BOUNDS if bounds is None else bounds
-    out = []
-    for n, v in zip(names, values, strict=True):
-        lo, hi = bounds[n]
-        out.append((math.log(max(v, lo)) - math.log(lo)) / (math.log(hi) - math.log(lo)))
-    return np.clip(np.asarray(out), 0.0, 1.0)
-
-
-def from_unit(names: Sequence[str], u: Sequence[float],
-              bounds: dict[str, tuple[float, float]] | None = None) -> np.ndarray:
-    """Normalised coordinates to gains, ``lo (hi / lo)^u`` with ``u`` clipped into [0, 1]."""
-    bounds = BOUNDS if bounds is None else bounds
-    u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
-    lo = np.array([bounds[n][0] for n in names])
-    hi = np.array([bounds[n][1] for n in names])
-    g = np.clip(np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo))), lo, hi)
-    return np.where(u <= 0.0, lo, np.where(u >= 1.0, hi, g))  # the bounds exactly
 
 
 @dataclass(frozen=True)
@@ -157,6 +91,7 @@ class RunSet:
 def run_set(design: Design, scenarios: Sequence[Scenario], seeds: Sequence[int],
             names: tuple[str, ...], labels: Sequence[str] | None = None) -> RunSet:
     """Kernels and start states of ``scenarios`` x ``seeds`` for ``design``."""
+    design = require_design(design)
     T = design.params.T
     specs, steps, z0s = [], [], []
     for sc in scenarios:
@@ -290,13 +225,11 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
     progress : callable, optional
         ``(evaluations_done, best_cost)`` after each generation.
     """
-    import cma
-
     names = runs.specs[0].names
     rng = np.random.default_rng(seed)
     b = BOUNDS if bounds is None else bounds
     # the start point: the base design's gains, clipped into the bounds
-    g0 = np.array([min(max(float(getattr(base.params, n)), b[n][0]), b[n][1]) for n in names])
+    g0 = np.array([min(max(gain_value(base, n), b[n][0]), b[n][1]) for n in names])
     x0 = to_unit(names, g0, bounds)
     opts = {"bounds": [0.0, 1.0], "seed": np.nan, "verbose": -9, "verb_log": 0,
             "verb_disp": 0, "randn": lambda lam, n: rng.standard_normal((lam, n)),
@@ -361,7 +294,7 @@ def evaluate_design(design: Design, runs: RunSet, evaluate: Evaluate,
                     tv_weight: float = TV_WEIGHT) -> Score:
     """Score ``design``'s gains on ``runs`` (held out, or the paper's on the same runs)."""
     names = runs.specs[0].names
-    g = np.array([[float(getattr(design.params, n)) for n in names]])
+    g = np.array([[gain_value(design, n) for n in names]])
     return score(runs, evaluate(runs, g)[0], tv_weight)
 
 
@@ -383,9 +316,6 @@ def long_horizon_check(design: Design, scenario: Scenario, horizon: float = 600.
     dict
         ``passed``, ``detail`` and the figures.
     """
-    from srwnn.numeric.codegen.load import build_controller
-    from srwnn.numeric.state import state_layout
-
     sc = dataclasses.replace(scenario, horizon=float(horizon))
     n = sc.n_samples(design.params.T)
     ctrl = build_controller(design, sc)

@@ -5,6 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 
+from srwnn.cli_errors import CLIError
+from srwnn.numeric.bench.modifications import modification_step_ratios
+from srwnn.numeric.bench.plants import bench_plants
+from srwnn.numeric.files import json_text
 from srwnn.options import add_design_arguments, check_period, design_from_args
 
 HELP = "benchmark the compiled controller"
@@ -39,10 +43,11 @@ Sections beyond the controller step (each a JSON key; --sections picks them, def
                     and 2 workers, scheduling overhead per task by batch size, and the
                     smallest batch that keeps it under 5 % (starts two LocalClusters)
 
-The design options (--k1 ... --plant-split, --design FILE) set the SRWNN design whose N_w is
-swept (Table 1 by default; the floor is Table 1's, so other gains make it not comparable).
-bench times the SRWNN on the remus-yaw plant: a design with another plant, network or
-disturbance is refused (exit 2).
+The design options (--k1 ... --plant, --modification, --design FILE) set the design whose
+N_w is swept (the paper's by default; the floor is Table 1's N_w = 1 step on the remus-yaw
+plant, so another design makes it not comparable, and floor_rel_error says so). Its network
+must be the SRWNN with the truncated gradient (the C timing loop's signature): another
+network is refused (exit 2). --json prints "design" ({"fingerprint", "name"}) first.
 
 example:
   srwnn bench --json            full run, N_w = 1..64, about a minute
@@ -95,14 +100,10 @@ def run_sections(sections: list[str], design: object, quick: bool,
     """The extra sections' figures, keyed by section name."""
     out: dict[str, object] = {}
     if "modifications" in sections:
-        from srwnn.numeric.bench.modifications import modification_step_ratios
-
         say("robust modifications: step time against none")
         out["modifications"] = modification_step_ratios(
-            design.params, rounds=5 if quick else 15, n_iter=20_000 if quick else 200_000)
+            design, rounds=5 if quick else 15, n_iter=20_000 if quick else 200_000)
     if "plants" in sections:
-        from srwnn.numeric.bench.plants import bench_plants
-
         say("plants: 200 s zigzag rollouts, compiled and in the VM")
         out["plants"] = bench_plants(repeats=3 if quick else 5)
     if "tune" in sections:
@@ -115,11 +116,7 @@ def run_sections(sections: list[str], design: object, quick: bool,
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks; print JSON or a table."""
-    from srwnn.cli import CLIError
     from srwnn.numeric.bench.measure import FLOOR_RTOL, WAVELETS, run_benchmarks
-    from srwnn.numeric.diagnostics import is_remus_plant
-    from srwnn.numeric.files import json_text
-    from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 
     wavelets = args.wavelets or ([1, 2, 4] if args.quick else list(WAVELETS))
     repeats = args.repeats if args.repeats is not None else (3 if args.quick else 5)
@@ -130,15 +127,14 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"monte-carlo must be >= 0, got {mc!r}")
     design = design_from_args(args)
     check_period(design)
-    if not (design.is_srwnn and is_remus_plant(design)
-            and design.disturbance is PAPER_DISTURBANCE):
-        raise CLIError("bench times the SRWNN on the remus-yaw plant with the paper's "
-                       "disturbance; --design names another plant, network or disturbance")
-    res = run_benchmarks(
-        wavelets, repeats=repeats, step_iters=50_000 if args.quick else 200_000,
-        monte_carlo=mc, log=lambda msg: print(f"srwnn bench: {msg}", file=sys.stderr),
-        params=design.params,
-    )
+    net = design.approximator
+    if net.family != "srwnn" or net.recurrent:
+        raise CLIError(f"bench times the SRWNN's N_w series with the truncated gradient; the "
+                       f"design's network is {net.name!r} (gradient {net.gradient})")
+    res = {"design": design.identity(), **run_benchmarks(
+        wavelets, design=design, repeats=repeats,
+        step_iters=50_000 if args.quick else 200_000, monte_carlo=mc,
+        log=lambda msg: print(f"srwnn bench: {msg}", file=sys.stderr))}
     sections = args.sections if args.sections is not None else (
         ["modifications"] if args.quick else list(SECTIONS))
     res.update(run_sections(sections, design, args.quick,

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
-from srwnn.options import add_design_arguments, check_period, design_from_args
+from srwnn.numeric.codegen.package import generate_c_package
+from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
+from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
-Write a self-contained C99 package of the SRWNN adaptive backstepping controller, generated
+Write a self-contained C99 package of the design's adaptive backstepping controller (the
+paper's SRWNN by default; --design FILE for your own), generated
 by CasADi from the same graphs srwnn simulates and verifies (common subexpressions
 eliminated, double precision, no malloc, no CasADi runtime):
 
@@ -19,8 +23,9 @@ eliminated, double precision, no malloc, no CasADi runtime):
   example_main.c         runs the paper scenario and prints {"mse": ...}; the same number
                          as `srwnn simulate --json` with the same --seed
   Makefile, README.md    build rules; the C API (argument order, sizes, units, rudder sign)
-  srwnn_manifest.json    what was generated (sizes, params, source hash) and the design's
-                         certificate: design.describe(), the CasADi graph hash, the
+  srwnn_manifest.json    what was generated (sizes, params, source hash), the design
+                         ("design": {"fingerprint", "name"}) and its certificate:
+                         design.describe(), the CasADi graph hash, the
                          rounding-error bound and measured error, the checks' results and
                          the Theorem 1 verdict (`srwnn check-package DIR` re-derives it)
 
@@ -38,7 +43,8 @@ examples:
   srwnn codegen --out c4/ --wavelets 4 --k2 0.6 --delta-max 25deg
   srwnn codegen --precision single --target cortex-m4 --out m4/ && make -C m4 all cortex-m4
 
---json prints {"out": DIR, "files": [...], "source_sha256": ..., "sizes": {...},
+--json prints {"design": {"fingerprint", "name"}, "manifest_design" (the manifest's own
+"design" object), "out": DIR, "files": [...], "source_sha256": ..., "sizes": {...},
 "precision", "target", "target_figures" (size, stack, flops), "rounding_bound" and
 "measured_error" (max per output)}.
 """
@@ -46,7 +52,8 @@ examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    parser.add_argument("--out", required=True, metavar="DIR", help="target directory")
+    parser.add_argument("--out", required=True, metavar="DIR", type=out_folder,
+                        help="target directory")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the initial weights example_main starts from (default 0)")
     parser.add_argument("--no-disturbance", action="store_true",
@@ -65,9 +72,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Generate the package; print what was written."""
-    from srwnn.numeric.codegen.package import generate_c_package
-    from srwnn.symbolic.scenarios.catalog import paper_scenario
 
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed!r}")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():  # before the certificate's 20 s of work
+        raise FileExistsError(f"--out {out}: exists and is not a folder")
     design = design_from_args(args)
     check_period(design)
     scenario = paper_scenario(not args.no_disturbance)
@@ -83,6 +93,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         man = json.loads((pkg.directory / "srwnn_manifest.json").read_text())
         print(json.dumps({
+            "design": design.identity(), "manifest_design": man.get("design"),
             "out": str(pkg.directory), "files": [p.name for p in pkg.files],
             "source_sha256": pkg.source_hash, "sizes": pkg.sizes,
             "precision": args.precision, "target": args.target,

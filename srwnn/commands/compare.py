@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
-from srwnn.options import add_design_arguments, params_from_args
+from srwnn.numeric.compare.tables import compare_rows, input_map_rows, winner
+from srwnn.numeric.files import json_text, refuse_overwrite, write_json
+from srwnn.options import add_design_arguments, design_from_args, out_folder
+from srwnn.symbolic.networks.inputs import get_input_map
+from srwnn.symbolic.scenarios.compare import find_scenario
 
 HELP = "compare the SRWNN design with five baselines (PID, ISMC, no network, WNN, RBF)"
 DESCRIPTION = """\
 Run six controllers on the same plant, manoeuvre(s) and seeds and tabulate who tracks best:
 
-  srwnn         the paper's SRWNN adaptive backstepping design, Table 1 gains, untuned
+  srwnn         the design (the paper's SRWNN adaptive backstepping design, Table 1 gains,
+                untuned, unless the design options or --design FILE say otherwise)
   backstepping  the same law with Omega_hat = 0 and lambda1 = 0 (no network)
   wnn           the same law with the wavelet network without self-feedback (theta = 0)
   rbf           the same law with a Gaussian RBF network (5 x 5 centres over the input box)
@@ -22,8 +26,9 @@ Run six controllers on the same plant, manoeuvre(s) and seeds and tabulate who t
 Baseline gains come from stated rules on the plant's nominal model linearised at r = 0
 (T_n = -1/(dF_bar/dr), K = B_bar T_n) at the backstepping design's bandwidth
 omega_n = sqrt(1 + K1 K2), zeta = 1 (docs/compare.md); nothing is tuned on the comparison.
-The design options below change the paper design (and through K1, K2 the baselines'
-bandwidth); without them every controller uses Table 1.
+The design options below (and --design FILE, --plant) change the design compared (and
+through K1, K2 the baselines' bandwidth); without them every controller uses Table 1 on
+the remus-yaw plant.
 
 Manoeuvres: those of srwnn simulate --scenario, plus gentle-sine, gentle-steps and
 gentle-turn (trackable within REMUS 100's rudder; the paper reference is not).
@@ -39,11 +44,11 @@ examples:
       --out cmp/ --input-maps
   srwnn compare --plant 6dof --scenario zigzag --json
 
---json prints one object: rows (one per controller and scenario: controller, label, plant,
-scenario, rms_deg, max_deg, iae, rudder_tv_deg, saturated_fraction, each with _p05/_p95,
-n_seeds, n_diverged, settle_s, input_map), winners (scenario -> lowest-RMS controller) and,
-with --input-maps, input_maps (the SRWNN with each network input map: psi-r, wpsi-r,
-e1-e2, e1-r).
+--json prints one object: design ({"fingerprint", "name"} of the design compared), rows
+(one per controller and scenario: controller, label, plant, scenario, rms_deg, max_deg,
+iae, rudder_tv_deg, saturated_fraction, each with _p05/_p95, n_seeds, n_diverged,
+settle_s, input_map), winners (scenario -> lowest-RMS controller) and, with --input-maps,
+input_maps (the design's network with each input map: psi-r, wpsi-r, e1-e2, e1-r).
 --out DIR writes compare.json and one figure per manoeuvre (compare_<scenario>.png: heading
 and rudder of each controller, first seed); existing files are refused unless --force.
 """
@@ -51,7 +56,6 @@ and rudder of each controller, first seed); existing files are refused unless --
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    parser.add_argument("--plant", default="remus-yaw", help="named plant (default remus-yaw)")
     parser.add_argument("--scenario", default="paper",
                         help="named manoeuvre(s), comma-separated (default paper)")
     parser.add_argument("--seeds", type=int, default=10, metavar="N",
@@ -63,11 +67,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also tabulate the SRWNN with every input map")
     parser.add_argument("--backend", default="casadi", choices=("casadi", "c"),
                         help="rollouts of the backstepping designs: CasADi VM or compiled C")
-    parser.add_argument("--out", type=Path, default=None, help="folder for JSON and figures")
+    parser.add_argument("--out", type=out_folder, default=None, help="folder for JSON and figures")
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
-    add_design_arguments(parser, plant=False)  # --plant is a name here
+    add_design_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -77,16 +81,10 @@ def run(args: argparse.Namespace) -> int:
         format_table,
         write_figure,
     )
-    from srwnn.numeric.compare.tables import compare_rows, input_map_rows, winner
-    from srwnn.numeric.files import json_text, refuse_overwrite, write_json
-    from srwnn.symbolic.networks.inputs import get_input_map
-    from srwnn.symbolic.plants.library import get_plant
-    from srwnn.symbolic.scenarios.compare import find_scenario
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
-    params = params_from_args(args)
-    get_plant(args.plant)
+    design = design_from_args(args)
     get_input_map(args.inputs)
     names = [s.strip() for s in args.scenario.split(",") if s.strip()]
     if not names:
@@ -99,22 +97,21 @@ def run(args: argparse.Namespace) -> int:
     rows, maps, winners, text = [], [], {}, []
     for sc in scenarios:
         traces: dict = {}
-        part = compare_rows(args.plant, sc, args.seeds, params=params, input_map=args.inputs,
+        part = compare_rows(design, sc, args.seeds, input_map=args.inputs,
                             backend=args.backend, progress=not args.no_progress,
                             traces=traces)
         rows += part
         winners[sc.name] = winner(part)
         text.append(format_table(part))
         if args.input_maps:
-            mrows = input_map_rows(args.plant, sc, args.seeds, params=params,
-                                   backend=args.backend)
+            mrows = input_map_rows(design, sc, args.seeds, backend=args.backend)
             maps += mrows
             text.append(format_input_map_table(mrows))
         if args.out is not None:
             write_figure(traces, args.out / f"compare_{sc.name}.png",
-                         f"{args.plant}, {sc.name}", overwrite=args.force)
-    out = {"rows": rows, "winners": winners, "params": params.to_dict(),
-           "seeds": args.seeds}
+                         f"{design.plant.name}, {sc.name}", overwrite=args.force)
+    out = {"design": design.identity(), "rows": rows, "winners": winners,
+           "params": design.params.to_dict(), "seeds": args.seeds}
     if args.input_maps:
         out["input_maps"] = maps
     if args.out is not None:

@@ -9,10 +9,11 @@ from srwnn.options import add_design_arguments, design_from_args
 
 HELP = "derive dOmega_hat/dA_hat, V3_dot and the adaptation laws"
 DESCRIPTION = """\
-Derive, for the SRWNN adaptive backstepping design, the SRWNN gradient dOmega_hat/dA_hat
-(CasADi AD of eqs. 6-9), V3_dot along the continuous closed loop (AD of eq. 27 with the law
-(24) and the error model (22)), the adaptation laws solved from V3 alone (they come out as
-eqs. 25-26) and the residual, the worst-case V3_dot with those laws. The gains K1, K2,
+Derive, for the design (the paper's SRWNN adaptive backstepping design by default), the
+network gradient dOmega_hat/dA_hat (CasADi AD; eqs. 6-9 for the SRWNN), V3_dot along the
+continuous closed loop (AD of eq. 27 with the law (24) and the error model (22)), the
+adaptation laws solved from V3 alone (for the SRWNN they come out as eqs. 25-26) and the
+residual, the worst-case V3_dot with those laws. The gains K1, K2,
 lambda1, lambda2 and beta stay symbolic; expressions are exact sympy translations of the
 CasADi graphs, in the error coordinates psi = E1 + psi_d, r = E2 - K1 E1 + psi_d_dot.
 
@@ -21,8 +22,10 @@ examples:
   srwnn derive --wavelets 2 --json one JSON object
   srwnn derive --latex > docs/derivation.md   regenerate the derivation document
   srwnn derive --modification sigma   also the proved ultimate bound V3_dot <= -c V3 + b
+  srwnn derive --design examples/nomoto.toml   the laws of your own network
 
 JSON keys:
+  design           {"fingerprint", "name"}: the design (as `srwnn design --show --json`)
   vdot3            V3_dot (sympy srepr string)
   residual         worst-case V3_dot with the derived laws (srepr)
   adaptation_laws  {"A_hat_dot", "theta_u_hat_dot"}: the derived laws (srepr of matrices)
@@ -49,6 +52,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Derive and print; return 0."""
+    from srwnn.verification.proofs import ultimate_bound as ub  # sympy: loaded by the run only
     from srwnn.verification.proofs.derivation_doc import (
         derivation_json,
         derivation_markdown,
@@ -58,23 +62,25 @@ def run(args: argparse.Namespace) -> int:
 
     design = design_from_args(args)
     bound = None
-    if design.params.modification != "none":  # issue 9: the modified loop's ultimate bound
-        from srwnn.verification.proofs import ultimate_bound as ub
-
-        bound = ub.ultimate_bound(design.params, ub.parse_bounds(args.bounds))
-        # the derivation shows the laws solved from V3; the modification is the stated term
-        # added to them, whose bound is printed after it
-        design = design.replace(modification="none")
+    if design.modification.name != "none":  # issue 9: the modified loop's ultimate bound
+        bound = ub.ultimate_bound(design, ub.parse_bounds(args.bounds))
+    elif args.bounds is not None:
+        raise ValueError("--bounds: applies to the ultimate bound of a robust modification; "
+                         "pass --modification (sigma, e, projection, deadzone) too")
+    # the derivation shows the laws solved from V3; the modification is the stated term added
+    # to them, whose bound is printed after it
+    solved = design.replace(modification="none")
     if args.latex:
-        print(derivation_markdown(design) + (ub.ultimate_bound_markdown(bound) if bound else ""),
+        print(derivation_markdown(solved) + (ub.ultimate_bound_markdown(bound) if bound else ""),
               end="")
         return 0
-    d = derive(design)
+    d = derive(solved)
     if args.json:
-        out = derivation_json(d)
+        out = {"design": design.identity(), **derivation_json(d)}
         if bound:
             out["ultimate_bound"] = ub.ultimate_bound_json(bound)
         print(json.dumps(out, indent=1, allow_nan=False))
     else:
+        print(f"design {design.name} ({design.fingerprint()[:12]})")
         print(derivation_text(d) + (ub.ultimate_bound_text(bound) if bound else ""), end="")
     return 0

@@ -5,33 +5,54 @@ from __future__ import annotations
 import argparse
 import sys
 
+from srwnn.cli_errors import CLIError
+from srwnn.numeric.files import json_text
 from srwnn.options import add_design_arguments, design_from_args
 
-HELP = "print the resolved design (params, plant, network, disturbance, Lyapunov candidate)"
+HELP = "print the resolved design (params, plant, network, modification, fingerprint)"
 DESCRIPTION = """\
-Resolve the design exactly as simulate, codegen and reproduce do and print it: the paper's
-design, then a --design FILE, then the command-line options, each overriding the one before.
+Resolve the design exactly as every other subcommand does and print it with its fingerprint
+(the "design" object every JSON output of srwnn carries): the paper's design, then a
+--design FILE, then the command-line options, each overriding the one before.
 
-A --design FILE is TOML; every key is optional:
+A --design FILE is TOML; every key is optional. A string names a Python object
+(module:attribute), a table a part srwnn ships:
 
-  design = "mymod:my_design"     a Design, or a zero-argument callable returning one
-  plant = "mymod:plant"          a PlantModel (or a zero-argument callable returning one)
-  approximator = "mymod:net"     an Approximator (or a zero-argument callable)
-  disturbance = "mymod:d"        a callable (t, x) -> d (yaw acceleration); false for none
+  name = "my design"             a label for reports
+  design = "mymod:my_design"     a Design, or a function of no arguments annotated -> Design
+  plant = "mymod:plant"          a PlantModel (or a function annotated -> PlantModel), or:
+  [plant]                        a plant of the library
+  name = "sway-yaw"                remus-yaw, sway-yaw, 6dof
+  split = "exact"                  remus-yaw only: linear, exact, zero
+  approximator = "mymod:net"     an Approximator or casadi.Function (or -> Approximator), or:
+  [approximator]                 the SRWNN
+  wavelets = 2                     N_w
+  gradient = "truncated"           or recurrent
+  [modification]                 a robust modification of the registry
+  name = "sigma"                   none, sigma, e, projection, deadzone
+  sigma1 = 0.2                     its settings
+  disturbance = "mymod:d"        a function (t, x) -> d (yaw acceleration); false for none
   lyapunov = "mymod:v"           the Lyapunov candidate (V3 of eq. 27 by default)
-  name = "my design"
-  [params]                       ControllerParams fields: k1, k2, lambda1, lambda2, beta, T,
-  k1 = 1.0                       delta_max (rad, or "25deg", or inf), n_wavelets, gradient,
-  delta_max = "25deg"            plant_split
+  [params]                       ControllerParams fields only: k1, k2, lambda1, lambda2,
+  k1 = 1.0                       beta, T, delta_max (rad, "25deg" or "inf")
+  [tune]                         what `srwnn tune` records (ignored when loading)
 
-Modules named by module:attribute are imported with the TOML file's folder on sys.path.
-An unreadable or malformed file, an unknown key, a missing module or attribute, or an object
-of the wrong type exits 2 with one line naming the key.
+A design file is trusted code: the modules it names are imported, with the file's folder on
+sys.path, and run. Only the documented types are accepted, and a function is called only if
+it takes no arguments and its return annotation names the key's type (a builtin, a class or
+an unannotated function is refused uncalled). The file must be a regular file of at most
+1 MiB. A malformed file, an unknown key, a missing module or attribute, a value out of range
+or an object of the wrong type exits 2 with one line naming the key; user code that raises
+(or calls sys.exit) while srwnn imports, calls or builds it exits 1 with one line.
 
 examples:
   srwnn design --show
   srwnn design --show --json --k1 2 --wavelets 4
-  srwnn design --show --design examples/nomoto.toml
+  srwnn design --show --design examples/nomoto.toml       the design of your_own_design.py
+  srwnn design --show --design examples/sway_yaw.toml --modification sigma
+
+--json prints {"design": {"fingerprint", "name"}, "name", "params", "plant",
+"approximator", "modification", "disturbance", "lyapunov"}.
 """
 
 
@@ -57,14 +78,12 @@ def _lines(obj: object, indent: int = 0) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Print the resolved design."""
-    from srwnn.cli import CLIError
-    from srwnn.numeric.files import json_text
-
     if not args.show:
         raise CLIError("nothing to do: pass --show (see srwnn design --help)")
-    description = design_from_args(args).describe()
+    design = design_from_args(args)
+    description = {"design": design.identity(), **design.describe()}
     if args.json:
         sys.stdout.write(json_text(description))
     else:
-        print("\n".join(_lines(description)))
+        print("\n".join(_lines({**design.describe(), "fingerprint": design.fingerprint()})))
     return 0

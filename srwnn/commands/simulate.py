@@ -5,9 +5,17 @@ from __future__ import annotations
 import argparse
 import sys
 from dataclasses import replace
-from pathlib import Path
 
-from srwnn.options import add_design_arguments, check_period, design_from_args
+from srwnn.cli_errors import CLIError
+from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
+from srwnn.numeric.simulate.run import (
+    MAX_TRAJECTORY_BYTES,
+    initial_state,
+    monte_carlo,
+    simulate,
+)
+from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
+from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
 
 HELP = "simulate a scenario (single seed or Monte Carlo over seeds of the initial weights)"
 DESCRIPTION = """\
@@ -24,13 +32,14 @@ examples:
   srwnn simulate --seed 7 --out runs/s7       also write runs/s7/run.csv and run.json
   srwnn simulate --seeds 200 --no-disturbance --json    Monte Carlo over seeds 0..199
   srwnn simulate --horizon 600 --json         a ten-minute run
-  srwnn simulate --design my_design.toml      a user's design (see `srwnn design --help`)
+  srwnn simulate --design examples/sway_yaw.toml    a design file (`srwnn design --help`)
 
---json prints one object. A single run (--seed): mse (mean of E1^2 over the samples, the
-figure of Table 1), max_abs_delta (largest rudder command, rad), saturated_fraction (share of
-samples at the rudder limit), seed, disturbance, scenario, horizon, A0 (initial SRWNN weights
-in the order of eq. (9)), A_final and theta_u_final (the weights at the horizon, after the
-last adaptation step), params. A Monte Carlo (--seeds N): mse, max_abs_delta,
+--json prints one object, "design" ({"fingerprint", "name"}, as `srwnn design --show
+--json`) first. A single run (--seed): mse (mean of E1^2 over the samples, the figure of
+Table 1), max_abs_delta (largest rudder command, rad), saturated_fraction (share of samples
+at the rudder limit), seed, disturbance, scenario, horizon, A0 (initial network weights,
+eq. (9) order for the SRWNN), A_final and theta_u_final (the weights at the horizon, after
+the last adaptation step), params. A Monte Carlo (--seeds N): mse, max_abs_delta,
 saturated_fraction and A0 become per-seed lists aligned with seed (the list of seeds), plus
 mse_median, mse_p05 and mse_p95 (5th, 50th, 95th percentiles over the seeds, linear
 interpolation), n_seeds and diverged.
@@ -45,8 +54,6 @@ a folder that cannot be written, exits 1 with one line.
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    from srwnn.symbolic.scenarios.catalog import SCENARIOS
-
     parser.add_argument("--scenario", default="paper", metavar="{" + ",".join(SCENARIOS) + "}",
                         help="named scenario (default: paper; the manoeuvres zigzag, steps, "
                              "sweep, turn run 200 s in calm water, docs/plants.md)")
@@ -62,7 +69,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help="Monte Carlo over seeds 0..N-1")
     parser.add_argument("--backend", default="casadi", choices=("casadi", "c"),
                         help="CasADi virtual machine or the compiled C rollout")
-    parser.add_argument("--out", type=Path, default=None, help="folder for CSV/JSON output")
+    parser.add_argument("--out", type=out_folder, default=None, help="folder for CSV/JSON output")
     parser.add_argument("--force", action="store_true",
                         help="overwrite files in --out (only with --out)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -85,8 +92,6 @@ def check_seeds(n_seeds: int, n_A: int) -> None:
         Naming ``--seeds``, if ``n_seeds < 1`` or the output exceeds
         :data:`srwnn.numeric.simulate.run.MAX_TRAJECTORY_BYTES`.
     """
-    from srwnn.numeric.simulate.run import MAX_TRAJECTORY_BYTES
-
     if n_seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {n_seeds!r}")
     need = n_seeds * (n_A + 4) * BYTES_PER_NUMBER
@@ -99,8 +104,6 @@ def check_seeds(n_seeds: int, n_A: int) -> None:
 def scenario_from_args(args: argparse.Namespace, design: object) -> object:
     """The scenario of ``--scenario``, ``--no-disturbance`` and ``--horizon``, checked against
     the design's period (before any work)."""
-    from srwnn.symbolic.scenarios.catalog import get_scenario
-
     scenario = get_scenario(args.scenario, disturbance=False if args.no_disturbance else None)
     if args.horizon is not None:
         try:
@@ -114,9 +117,6 @@ def scenario_from_args(args: argparse.Namespace, design: object) -> object:
 
 def run(args: argparse.Namespace) -> int:
     """Run one simulation or a Monte Carlo and report it."""
-    from srwnn.cli import CLIError
-    from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
-    from srwnn.numeric.simulate.run import initial_state, monte_carlo, simulate
 
     if args.force and args.out is None:
         raise CLIError("--force needs --out (it allows overwriting files there)")
@@ -124,13 +124,13 @@ def run(args: argparse.Namespace) -> int:
     scenario = scenario_from_args(args, design)
     hint = "--force"
     if args.seeds is not None:
-        check_seeds(args.seeds, design.network.n_A)
+        check_seeds(args.seeds, design.approximator.n_A)
         if args.out is not None:
             refuse_overwrite(args.out / "montecarlo.json", args.force, hint=hint)
             args.out.mkdir(parents=True, exist_ok=True)  # an unwritable folder fails first
         mc = monte_carlo(design, scenario, args.seeds, backend=args.backend,
                          progress=not args.no_progress)
-        out = mc.to_dict()
+        out = {"design": design.identity(), **mc.to_dict()}
         out["seed"] = out.pop("seeds")
         out["A0"] = [initial_state(design, scenario, int(s))[1].tolist() for s in mc.seeds]
         if args.out is not None:
@@ -157,7 +157,8 @@ def run(args: argparse.Namespace) -> int:
             res.to_csv(args.out / "run.csv", overwrite=args.force)
             res.to_json(args.out / "run.json", overwrite=args.force)
     if args.json:
-        sys.stdout.write(json_text(res.summary(), indent=None))
+        sys.stdout.write(json_text({"design": design.identity(), **res.summary()},
+                                   indent=None))
     else:
         print(f"scenario {scenario.name}, disturbance {'on' if scenario.disturbance else 'off'}"
               f", seed {seed}: MSE(E1) {res.mse:.4g}, max |delta| {res.max_abs_delta:.3g} rad, "

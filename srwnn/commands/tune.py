@@ -8,14 +8,24 @@ import importlib.util
 import math
 import sys
 import time
-from pathlib import Path
+
+from tqdm import tqdm
+
+from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
+from srwnn.numeric.tuning import gains
+from srwnn.numeric.tuning.files import design_tables, write_design
+from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
+from srwnn.tune_report import print_summary, tune_table
 
 HELP = "tune the design's gains by CMA-ES, evaluated in parallel on Dask, then verify"
 DESCRIPTION = """\
-Search the continuous gains K1, K2, lambda1, lambda2, beta (and sigma1, sigma2 where the
-robust laws provide them) by CMA-ES, for a fixed N_w, input map, period and rudder limit.
-Every gain is searched on a log scale inside stated bounds (numeric/tuning/search.py BOUNDS),
-starting from Table 1.
+Search the continuous gains K1, K2, lambda1, lambda2, beta (and the modification's settings
+where the robust laws provide them, e.g. sigma1, sigma2) of the design (the paper's, or the
+design options and --design FILE) by CMA-ES, for its fixed network (N_w, input map), plant,
+period and rudder limit. Every gain is searched on a log scale inside stated bounds
+(numeric/tuning/search.py BOUNDS), starting from the design's own gains.
 
 Objective: the median over training runs (seeds 0..S-1 of the initial weights x the
 --scenarios manoeuvres) of RMS(E1) [rad] + w * rudder total variation / horizon [rad/s]
@@ -26,7 +36,7 @@ grows by at most 5 % from the first half to the second (theta_u_hat too with
 --max-bound needs the robust-law proofs and says "not available" without them.
 Held out: seeds 10000.. on the same manoeuvres, the same manoeuvres started
 0.5 rad off the reference, and any named scenario not searched on; the tuned design and
-Table 1's are both scored there.
+the start (keys "table1": the design's own gains) are both scored there.
 
 Evaluation runs on Dask: a LocalCluster of --workers processes, or --scheduler
 tcp://HOST:PORT (a running `dask scheduler` with `dask worker`s). One task is a batch of
@@ -34,15 +44,21 @@ tcp://HOST:PORT (a running `dask scheduler` with `dask worker`s). One task is a 
 worker. The same --seed gives the same design whatever the workers.
 
 The result is verified: `srwnn verify`'s checks (quick) and a --long-horizon s rollout of
-the product C (finite, max |A_hat| not growing by > 5 %). Only a design
-that passes is written as OUT/design.toml ([params] for --design FILE, [tune] with the
-search's settings); one that fails goes to OUT/rejected-design.toml and the exit status is
-1. Ctrl-C stops the search and writes the best design so far to OUT/best-so-far.toml
-(not verified), exit status 130.
+the product C (finite, max |A_hat| not growing by > 5 %). Only a design that passes is
+written as OUT/design.toml, a design file (`srwnn design --help`: [params], [plant],
+[approximator], [modification] and a [tune] table with the search's settings, which loaders
+ignore), loadable by every subcommand with --design; one that fails goes to
+OUT/rejected-design.toml and the exit status is 1. Ctrl-C stops the search and writes the
+best design so far to OUT/best-so-far.toml (not verified), exit status 130. Existing files
+in OUT are refused unless --force; one run at a time per OUT (a second fails at once).
+
+--json prints one object: "design" (the design given), "tuned_design" (the result; its
+fingerprint is that of the written file), gains, training, held_out, verification, ...
 
 examples:
   srwnn tune --budget 300 --out tuned/            tune on the paper scenario, 2 workers
   srwnn tune --workers 1 --seed 7 --json          one worker, seed 7, JSON on stdout
+  srwnn tune --design examples/sway_yaw.toml --modification sigma --out tuned/
   dask scheduler --port 8786 & dask worker tcp://127.0.0.1:8786 &
   srwnn tune --scheduler tcp://127.0.0.1:8786 --out tuned/
 """
@@ -50,12 +66,8 @@ examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
-    parser.add_argument("--plant", default="remus-yaw", help="plant (default remus-yaw)")
     parser.add_argument("--scenarios", default="paper",
                         help="training manoeuvres, comma-separated (default paper)")
-    parser.add_argument("--modification", default=None,
-                        help="robust modification of the laws (sigma, e, projection, "
-                        "deadzone), where the robust laws are available")
     parser.add_argument("--budget", type=int, default=200,
                         help="candidate evaluations, whole generations (default 200)")
     parser.add_argument("--seed", type=int, default=0, help="seed of CMA-ES (default 0)")
@@ -77,9 +89,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bounds", default=None, metavar="NAME=LOW:HIGH,...",
                         help="override search bounds, e.g. k1=0.01:20,beta=0.1:1 (defaults: "
                         "K1, K2 [0.05, 20], lambda1, lambda2 [1e-5, 1], beta [0.01, 10])")
-    parser.add_argument("--wavelets", default="1", metavar="N[,N...]",
-                        help="N_w, fixed during a search (default 1); a list (1,2,4) runs "
-                        "one search of --budget per N_w and keeps the best training cost")
+    parser.add_argument("--wavelets", default=None, metavar="N[,N...]",
+                        help="SRWNN N_w, fixed during a search (default: the design's); a "
+                        "list (1,2,4) runs one search of --budget per N_w and keeps the best "
+                        "training cost")
     parser.add_argument("--horizon", type=float, default=None, metavar="S",
                         help="override the manoeuvres' horizon (s), e.g. for a quick run")
     parser.add_argument("--long-horizon", type=float, default=600.0, metavar="S",
@@ -88,10 +101,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="require the proved ultimate bound E1_max on |E1| below X "
                         "(verification/proofs/ultimate_bound.py; proved for --modification sigma "
                         "and projection only, so other designs are infeasible)")
-    parser.add_argument("--out", type=Path, default=None, help="folder for the design file")
+    parser.add_argument("--out", type=out_folder, default=None, help="folder for the design file")
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_design_arguments(parser, exclude=("--wavelets",))
 
 
 def _count(name: str, value: int, low: int = 1) -> int:
@@ -110,24 +124,18 @@ def _wavelet_list(text: str) -> list[int]:
     return values
 
 
-def _base_design(args: argparse.Namespace, n_wavelets: int) -> object:
-    from srwnn.symbolic.design import Design
-    from srwnn.symbolic.params import ControllerParams
-    from srwnn.symbolic.plants.library import get_plant
-
-    fields = {f.name for f in dataclasses.fields(ControllerParams)}
-    kw: dict[str, object] = {"n_wavelets": n_wavelets}
-    if args.modification is not None:
-        if "modification" not in fields:
-            raise ValueError(f"--modification {args.modification!r}: not available (this "
-                             "build's ControllerParams has no robust modification)")
-        kw["modification"] = args.modification
-    return Design(params=ControllerParams(**kw), plant=get_plant(args.plant), name="tuned")
+def _base_designs(args: argparse.Namespace) -> tuple[Design, list[Design]]:
+    """The design (options, ``--design FILE``), and it once per N_w of ``--wavelets``."""
+    design = design_from_args(args)
+    if args.wavelets is None:
+        return design, [design]
+    try:
+        return design, gains.wavelet_designs(design, _wavelet_list(args.wavelets))
+    except ValueError as exc:
+        raise ValueError(f"--wavelets: {exc}") from None
 
 
 def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
-    from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
-
     names = [s.strip() for s in args.scenarios.split(",") if s.strip()]
     if not names:
         raise ValueError("--scenarios must name at least one scenario")
@@ -159,11 +167,11 @@ def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object
                          "ultimate_bound(design)")
     checked: list[float] = []
 
-    def ok(design: object) -> bool:
+    def ok(design: Design) -> bool:
         # the proved bound E1_max of verification/proofs/ultimate_bound.py at its stated
-        # assumptions;
-        # a design it cannot bound (no proof: E1_max None, or "proved" false) is rejected
-        res = ub.ultimate_bound(design.params)
+        # assumptions; a design it cannot bound (no proof: E1_max None, or "proved" false)
+        # is rejected
+        res = ub.ultimate_bound(design)
         value = res.get("E1_max") if res.get("proved") else None
         value = math.inf if value is None else float(value)
         checked.append(value)
@@ -173,13 +181,13 @@ def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object
     return ok, info
 
 
-def _run_checks(design: object) -> list:
+def _run_checks(design: Design) -> list:
     from srwnn.verification.checks import run_checks
 
     return run_checks(design, quick=True)
 
 
-def _held_out_sets(design: object, train: list, held: list, names: tuple, seeds: list
+def _held_out_sets(design: Design, train: list, held: list, names: tuple, seeds: list
                    ) -> list:
     from srwnn.numeric.tuning.search import run_set
 
@@ -193,19 +201,20 @@ def _held_out_sets(design: object, train: list, held: list, names: tuple, seeds:
     return sets
 
 
-def run(args: argparse.Namespace) -> int:
-    """Tune, verify, report."""
-    from tqdm import tqdm
+#: Files ``srwnn tune`` writes into ``--out`` (each refused if present, unless ``--force``).
+OUTPUTS = ("design.toml", "rejected-design.toml", "best-so-far.toml", "tune.json")
 
-    from srwnn.numeric.files import json_text, write_json
+
+def _checked(args: argparse.Namespace) -> dict[str, object]:
+    """Every option checked, before any work: counts, weights, bounds, designs, scenarios."""
     from srwnn.numeric.tuning import search as tuning
-    from srwnn.numeric.tuning.distributed import BATCH_SIZE, DaskEvaluator, dask_client
-    from srwnn.numeric.tuning.files import write_design
+    from srwnn.numeric.tuning.distributed import BATCH_SIZE
 
     budget = _count("--budget", args.budget)
     _count("--train-seeds", args.train_seeds)
     _count("--holdout-seeds", args.holdout_seeds)
-    batch = _count("--batch-size", args.batch_size if args.batch_size else BATCH_SIZE)
+    # an explicit 0 is refused, not read as "the default"
+    batch = _count("--batch-size", BATCH_SIZE if args.batch_size is None else args.batch_size)
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed!r}")
     w = tuning.TV_WEIGHT if args.tv_weight is None else args.tv_weight
@@ -213,27 +222,56 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--tv-weight must be a finite number >= 0, got {w!r}")
     if args.popsize is not None:
         _count("--popsize", args.popsize, 2)
-    if not args.long_horizon > 0:
+    if not (math.isfinite(args.long_horizon) and args.long_horizon > 0):
         raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
-    bounds = tuning.parse_bounds(args.bounds)
-    wavelets = _wavelet_list(args.wavelets)
-    bases = [_base_design(args, nw) for nw in wavelets]
-    train, held, train_names = _scenarios(args)
-    constraint, bound_info = _max_bound_constraint(args.max_bound)
+    given, bases = _base_designs(args)
     if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-        for name in ("design.toml", "tune.json"):
-            if (args.out / name).exists() and not args.force:
-                raise FileExistsError(f"{args.out / name} exists; pass --force to overwrite it")
-    names = tuning.searched_gains(bases[0].params)
-    # feasibility: every candidate also runs each manoeuvre over the long horizon (2 seeds)
+        try:  # a design the file cannot state is refused now, not after the search
+            design_tables(given)
+        except ValueError as exc:
+            raise ValueError(f"--out: {exc}") from None
+    train, held, train_names = _scenarios(args)
     longs = [dataclasses.replace(s, horizon=args.long_horizon) for s in train]
-    bound_theta_u = args.modification is not None
+    for sc in [*train, *held]:  # the sample counts and memory, before any work
+        check_period(bases[0], sc, "--period/--horizon")
+    for sc in longs:
+        check_period(bases[0], sc, "--long-horizon")
+    return {"budget": budget, "batch": batch, "w": w, "given": given, "bases": bases,
+            "train": train,
+            "held": held, "train_names": train_names, "longs": longs,
+            "bounds": gains.parse_bounds(args.bounds)}
+
+
+def run(args: argparse.Namespace) -> int:
+    """Tune, verify, report."""
+    opts = _checked(args)
+    constraint, bound_info = _max_bound_constraint(args.max_bound)
+    if args.out is None:
+        return _tune(args, opts, constraint, bound_info)
+    args.out.mkdir(parents=True, exist_ok=True)
+    # one run per folder: a second one fails at once instead of both claiming design.toml
+    with folder_lock(args.out, wait=False):
+        for name in OUTPUTS:
+            refuse_overwrite(args.out / name, args.force, hint="--force")
+        return _tune(args, opts, constraint, bound_info)
+
+
+def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
+          bound_info: dict[str, object]) -> int:
+    """The search, its held-out evaluation, the verification and the files."""
+    from srwnn.numeric.tuning import search as tuning
+    from srwnn.numeric.tuning.distributed import DaskEvaluator, dask_client
+
+    budget, w, bases, bounds = opts["budget"], opts["w"], opts["bases"], opts["bounds"]
+    train, held, longs = opts["train"], opts["held"], opts["longs"]
+    given = opts["given"]
+    names = gains.searched_gains(bases[0])
+    bound_theta_u = given.modification.name != "none"
     hold_seeds = list(range(tuning.HOLDOUT_SEED0, tuning.HOLDOUT_SEED0 + args.holdout_seeds))
     t0 = time.perf_counter()
     with dask_client(args.scheduler, args.workers) as client:
         n_workers = len(client.scheduler_info()["workers"])
-        ev = DaskEvaluator(client, batch_size=batch)
+        ev = DaskEvaluator(client, batch_size=opts["batch"])
         bar = tqdm(total=budget * len(bases), disable=args.no_progress, unit="eval",
                    desc="tune", leave=False)
         searches = []
@@ -260,40 +298,41 @@ def run(args: argparse.Namespace) -> int:
         feasible = [x for x in searches if x[2].feasible_found]
         base, runs, res = min(feasible or searches[-1:], key=lambda x: x[2].best.cost)
         res.interrupted = searches[-1][2].interrupted
-        tuned = base.replace(**res.best_gains)
-        paper = base  # Table 1 (the start point unless --bounds excluded it)
-        # after Ctrl-C the workers got the signal too: no more work on the cluster
-        train_table1 = (res.start if res.interrupted
-                        else tuning.evaluate_design(paper, runs, ev, w))
+        tuned = base.replace(**res.best_gains).replace(name=f"{given.name} (tuned)")
+        # the start point: the given design's gains (Table 1 for the paper's), unless
+        # --bounds excluded them; after Ctrl-C the workers got the signal too: no more work
+        train_start = (res.start if res.interrupted
+                       else tuning.evaluate_design(base, runs, ev, w))
         held_rows = []
         if not res.interrupted:
             for label, rs in _held_out_sets(base, train, held, names, hold_seeds):
                 held_rows.append({"set": label, "manoeuvres": list(rs.labels),
                                   "n_runs": rs.n_runs,
                                   "tuned": tuning.evaluate_design(tuned, rs, ev, w).to_dict(),
-                                  "table1": tuning.evaluate_design(paper, rs, ev, w).to_dict()})
-    search_s = time.perf_counter() - t0
+                                  "table1": tuning.evaluate_design(base, rs, ev, w).to_dict()})
     summary: dict[str, object] = {
-        "plant": args.plant, "scenarios": train_names, "modification": args.modification,
+        "design": given.identity(), "tuned_design": tuned.identity(),
+        "plant": given.plant.name, "scenarios": opts["train_names"],
+        "modification": given.modification.name,
         "objective": tuning.objective_text(w), "units": "RMS(E1) rad, MSE rad^2, TV rad/s",
         "tv_weight_s": w, "seed": args.seed, "budget": budget,
         "evaluations": sum(r.evaluations for _, _, r in searches),
         "generations": sum(r.generations for _, _, r in searches),
         "workers": n_workers, "scheduler": args.scheduler or "LocalCluster",
-        "batch_size": batch, "tasks": ev.tasks, "seconds": search_s,
+        "batch_size": opts["batch"], "tasks": ev.tasks, "seconds": time.perf_counter() - t0,
         "train_seeds": args.train_seeds, "holdout_seeds": args.holdout_seeds,
         "holdout_seed0": tuning.HOLDOUT_SEED0,
         "searched": {n: list(bounds[n]) for n in names}, "scale": "log",
-        "n_wavelets": base.params.n_wavelets, "max_bound": bound_info,
+        "n_wavelets": base.approximator.options.get("n_wavelets"), "max_bound": bound_info,
         "n_wavelets_searched": [
-            {"n_wavelets": b.params.n_wavelets, "evaluations": r.evaluations,
-             "cost_train": r.best.cost, "feasible": r.feasible_found, "gains": r.best_gains}
+            {"n_wavelets": b.approximator.options.get("n_wavelets"),
+             "evaluations": r.evaluations, "cost_train": r.best.cost,
+             "feasible": r.feasible_found, "gains": r.best_gains}
             for b, _, r in searches],
         "gains": res.best_gains,
-        "at_bound": [n for n, u in zip(names, tuning.to_unit(names, list(
+        "at_bound": [n for n, u in zip(names, gains.to_unit(names, list(
             res.best_gains.values()), bounds), strict=True) if u < 0.01 or u > 0.99],
-        "training": {"tuned": res.best.to_dict(),
-                                              "table1": train_table1.to_dict()},
+        "training": {"tuned": res.best.to_dict(), "table1": train_start.to_dict()},
         "held_out": held_rows, "interrupted": res.interrupted,
         "feasibility": {"long_horizon_s": args.long_horizon, "seeds": list(guard.seeds),
                         "judged": ["A_hat", "theta_u_hat"] if bound_theta_u else ["A_hat"],
@@ -303,80 +342,52 @@ def run(args: argparse.Namespace) -> int:
     }
     if res.interrupted:
         summary["status"] = "interrupted (best so far, not verified)"
-        if args.out is not None:
-            write_design(args.out / "best-so-far.toml", tuned.params,
-                         _tune_table(summary), overwrite=True)
-        _report(args, summary, json_text)
+        _write(args, "best-so-far.toml", tuned, summary, with_json=False)
+        _print(args, summary)
         return 130
-    if res.feasible_found:
-        checks = _run_checks(tuned)
-        long = tuning.long_horizon_check(tuned, train[0], args.long_horizon,
-                                          bound_theta_u=bound_theta_u)
-        failed = [c.name for c in checks if not c.passed]
-        passed = not failed and bool(long["passed"])
-        summary["verification"] = {"checks": len(checks), "failed_checks": failed,
-                                   "long_horizon": long, "passed": passed}
-    else:  # nothing to verify: no candidate met the constraints, Table 1 included
-        passed = False
-        summary["verification"] = {"checks": 0, "failed_checks": [], "passed": False,
-                                   "long_horizon": {"passed": False, "detail": "not run"},
-                                   "detail": "no feasible candidate (constraints above)"}
+    passed = _verify(tuned, train[0], args.long_horizon, bound_theta_u, summary)
     summary["status"] = "verified" if passed else "failed verification"
-    if args.out is not None:
-        target = "design.toml" if passed else "rejected-design.toml"
-        summary["design_file"] = str(args.out / target)
-        write_design(args.out / target, tuned.params, _tune_table(summary),
-                     header="srwnn design file written by `srwnn tune`", overwrite=True)
-        write_json(args.out / "tune.json", summary, overwrite=True)
-    _report(args, summary, json_text)
+    _write(args, "design.toml" if passed else "rejected-design.toml", tuned, summary)
+    _print(args, summary)
     return 0 if passed else 1
 
 
-def _tune_table(summary: dict[str, object]) -> dict[str, object]:
-    """The ``[tune]`` table: the search's settings and figures (flat where TOML wants)."""
-    keys = ("status", "plant", "scenarios", "modification", "objective", "units",
-            "tv_weight_s", "seed", "budget", "evaluations", "generations", "workers",
-            "batch_size", "train_seeds", "holdout_seeds", "holdout_seed0", "scale",
-            "n_wavelets", "seconds", "interrupted")
-    table: dict[str, object] = {k: summary.get(k) for k in keys}
-    table["bounds"] = summary["searched"]
-    per = summary.get("n_wavelets_searched", [])
-    table["n_wavelets_searched"] = [row["n_wavelets"] for row in per]
-    table["cost_train_per_n_wavelets"] = [row["cost_train"] for row in per]
-    tr = summary["training"]
-    table["cost_train"] = tr["tuned"]["cost"]
-    table["cost_train_table1"] = tr["table1"]["cost"]
-    for i, row in enumerate(summary.get("held_out", [])):
-        table[f"held_out_{i}"] = {"set": row["set"], "n_runs": row["n_runs"],
-                                  "mse_median": row["tuned"]["mse_median"],
-                                  "mse_median_table1": row["table1"]["mse_median"],
-                                  "cost": row["tuned"]["cost"],
-                                  "cost_table1": row["table1"]["cost"],
-                                  "diverged": row["tuned"]["diverged"]}
-    table["max_bound"] = summary["max_bound"]["status"]
-    return table
-
-
-def _report(args: argparse.Namespace, summary: dict[str, object], json_text: object) -> None:
+def _print(args: argparse.Namespace, summary: dict[str, object]) -> None:
     if args.json:
         sys.stdout.write(json_text(summary, indent=None))
+    else:
+        print_summary(summary)
+
+
+def _verify(tuned: Design, scenario: object, long_horizon: float, bound_theta_u: bool,
+            summary: dict[str, object]) -> bool:
+    """The checks (quick) and the long-horizon rollout of the tuned design, into ``summary``."""
+    from srwnn.numeric.tuning import search as tuning
+
+    feas = summary["feasibility"]
+    if not feas["feasible_found"]:  # nothing to verify: no candidate met the constraints
+        summary["verification"] = {"checks": 0, "failed_checks": [], "passed": False,
+                                   "long_horizon": {"passed": False, "detail": "not run"},
+                                   "detail": "no feasible candidate (constraints above)"}
+        return False
+    checks = _run_checks(tuned)
+    long = tuning.long_horizon_check(tuned, scenario, long_horizon,
+                                     bound_theta_u=bound_theta_u)
+    failed = [c.name for c in checks if not c.passed]
+    passed = not failed and bool(long["passed"])
+    summary["verification"] = {"checks": len(checks), "failed_checks": failed,
+                               "long_horizon": long, "passed": passed}
+    return passed
+
+
+def _write(args: argparse.Namespace, name: str, tuned: Design, summary: dict[str, object],
+           *, with_json: bool = True) -> None:
+    """The design file (the format of ``--design FILE``) and tune.json, into ``--out``."""
+    if args.out is None:
         return
-    tr = summary["training"]
-    print(f"srwnn tune: {summary['status']}; {summary['evaluations']} evaluations on "
-          f"{summary['workers']} worker(s) in {summary['seconds']:.1f} s")
-    print(f"objective: {summary['objective']}")
-    print("gains: " + ", ".join(f"{k} = {v:.4g}" for k, v in summary["gains"].items())
-          + (f" (at a search bound: {', '.join(summary['at_bound'])})"
-             if summary["at_bound"] else ""))
-    print(f"training cost: tuned {tr['tuned']['cost']:.4g}, Table 1 {tr['table1']['cost']:.4g}")
-    for row in summary.get("held_out", []):
-        print(f"{row['set']} ({row['n_runs']} runs): median MSE(E1) tuned "
-              f"{row['tuned']['mse_median']:.4g} rad^2 vs Table 1 "
-              f"{row['table1']['mse_median']:.4g}; cost {row['tuned']['cost']:.4g} vs "
-              f"{row['table1']['cost']:.4g}; diverged {row['tuned']['diverged']}")
-    ver = summary.get("verification")
-    if ver:
-        print(f"verification: {ver['checks']} checks, failed {ver['failed_checks'] or 'none'};"
-              f" long horizon: {ver['long_horizon']['detail']}")
-    if "design_file" in summary:
-        print(f"wrote {summary['design_file']}")
+    summary["design_file"] = str(args.out / name)
+    # refused up front unless --force, and the folder is locked since: overwrite is safe
+    write_design(args.out / name, tuned, tune_table(summary),
+                 header="srwnn design file written by `srwnn tune`", overwrite=True)
+    if with_json:
+        write_json(args.out / "tune.json", summary, overwrite=True)

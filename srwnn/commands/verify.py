@@ -26,9 +26,11 @@ examples:
   srwnn verify
   srwnn verify --quick --beta 0
   srwnn verify --json
+  srwnn verify --quick --modification sigma --design examples/sway_yaw.toml
 
-JSON: {"passed": bool, "checks": [{"name", "passed", "figure" (number or null), "detail",
-"source" (module:function)}, ...], "skipped": [{"name", "reason"}, ...]}
+JSON: {"design": {"fingerprint", "name"}, "passed": bool, "checks": [{"name", "passed",
+"figure" (number or null), "detail", "source" (module:function)}, ...],
+"skipped": [{"name", "reason"}, ...]}
 """
 
 
@@ -48,7 +50,8 @@ def run(args: argparse.Namespace) -> int:
     results = run_checks(design, quick=args.quick)
     ok = all_passed(results)
     if args.json:
-        print(json.dumps({"passed": ok, "checks": [r.to_dict() for r in results],
+        print(json.dumps({"design": design.identity(), "passed": ok,
+                          "checks": [r.to_dict() for r in results],
                           "skipped": [{"name": n, "reason": why}
                                       for n, why in results.skipped]},
                          indent=1, allow_nan=False))
@@ -59,5 +62,6 @@ def run(args: argparse.Namespace) -> int:
         print(f"{r.name:<{width}}  {'PASS' if r.passed else 'FAIL':<7}  {r.figure_text()}")
     for name, why in results.skipped:
         print(f"skipped: {name} ({why})")
-    print(f"{sum(r.passed for r in results)}/{len(results)} checks passed")
+    print(f"{sum(r.passed for r in results)}/{len(results)} checks passed (design "
+          f"{design.name!r}, fingerprint {design.fingerprint()[:12]})")
     return 0 if ok else 1

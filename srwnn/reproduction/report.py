@@ -1,11 +1,11 @@
 """Rendering of the reproduction of Section IV: the summary as Markdown, and nothing else.
 
 :func:`render_report` turns the summary that ``srwnn reproduce``
-(:func:`srwnn.commands.reproduce.reproduce`) measured into ``report.md``: figures embedded,
-Table 1 beside the paper's numbers, the sensitivity sweep, the ideal-controller floor, the
-Theorem 1 finding, Lyapunov along trajectories and the verification table. Every number and
-every claim comes from the summary; the diagnostics are computed in
-:mod:`srwnn.numeric.diagnostics`.
+(:func:`srwnn.reproduction.run.reproduce`) measured for its design into ``report.md``:
+figures embedded, Table 1 beside the paper's numbers, the sensitivity sweep, the
+ideal-controller floor, the Theorem 1 finding, Lyapunov along trajectories and the
+verification table. Every number and every claim comes from the summary; the diagnostics
+are computed in :mod:`srwnn.numeric.diagnostics`.
 """
 
 from __future__ import annotations
@@ -101,36 +101,86 @@ def _explanation(s: dict[str, object]) -> str:
     return text
 
 
+def _setup(s: dict[str, object]) -> str:
+    """The set-up paragraph: the design's name, fingerprint and parts, the scenario."""
+    p, sc, parts = s["params"], s["scenario"], s["parts"]
+    ident = s["design"]
+    mod = parts["modification"]
+    settings = ", ".join(f"{k} = {v:g}" for k, v in mod.items() if k != "name")
+    net = parts["network"] + (f", gradient `{parts['gradient']}`" if parts["gradient"] else "")
+    split = f" (split `{parts['plant_split']}`)" if parts["plant_split"] else ""
+    return (f"Design `{_esc(ident['name'])}`, fingerprint `{ident['fingerprint']}` (the "
+            "\"design\" of summary.json and of every --json output for the same options). "
+            f"Gains K1 = {p['k1']}, K2 = {p['k2']}, lambda1 = {p['lambda1']}, "
+            f"lambda2 = {p['lambda2']}, beta = {p['beta']}, T = {p['T']} s, rudder limit "
+            f"{p['delta_max']} rad; plant {parts['plant']}{split}; network {net} "
+            f"({parts['n_A']} weights); modification `{mod['name']}`"
+            + (f" ({settings})" if settings else "") + "; disturbance "
+            + ("d_r = r sin(5 t) in the `with` scenario" if parts["disturbance"] else "none")
+            + ". Scenario `paper`: psi_d = sin(0.7 t) + 2 cos(0.3 t), horizon "
+            f"{sc['horizon']:g} s, psi(0) = {sc['psi0']:g} rad, r(0) = {sc['r0']:g} rad/s, "
+            f"{sc['substeps']} RK4 substeps per sample. Choices and reasons: "
+            "docs/paper-notes.md.\n")
+
+
+def _trajectory_section(s: dict[str, object]) -> str:
+    """Lyapunov along trajectories: the checks that ran, the 60 s trace, case (c)."""
+    lines = ["## Lyapunov along trajectories (matched case)\n"]
+    tr = s["trajectory"]
+    if not tr.get("applies"):
+        lines.append(f"Not run for this design: {tr.get('reason', '')}.\n")
+        return "\n".join(lines)
+    lines.append("Teacher plant Omega = Omega_hat(x | A*) (the design's own network), "
+                 "theta* = 0, the design's nominal model; theta_u* = [max |alpha|, 0, 0] "
+                 "along each run (docs/paper-notes.md).\n")
+    for v in s["verification"]:
+        if "trajectory" in v["source"]:  # the registry's checks along trajectories
+            lines.append(f"- {_esc(v['name'])}: figure {_g(v['figure'])}; {v['detail']}: "
+                         f"**{'passed' if v['passed'] else 'FAILED'}**.")
+    lines.append(f"- (a) over 60 s (beta = 0, no limit): largest V3 increase "
+                 f"{_g(tr['case_a_60s_largest_increase'])}.")
+    for key, label in (("case_c", "without d_r"), ("case_c_with_disturbance", "with d_r")):
+        c = tr[key]
+        causes = ", ".join(f"{k}: {c['samples_by_cause'][k]} samples, rise "
+                           f"{_g(c['rise_by_cause'][k])}" for k in c["rise_by_cause"])
+        lines.append(f"- (c) sampled, the design's beta and limit ({label}): "
+                     f"{c['n_intervals']} intervals with V3_dot > 0; {causes}; V3 from "
+                     f"{_g(c['V3_start'], 6)} to {_g(c['V3_end'], 6)}.")
+    intervals = tr["case_c"]["intervals"][:12]
+    if intervals:
+        lines.append("\n| start (s) | end (s) | V3 rise | cause |\n|---|---|---|---|")
+        for iv in intervals:
+            lines.append(f"| {iv['start']:.1f} | {iv['end']:.1f} | {_g(iv['increase'])} | "
+                         f"{_esc(iv['cause'])} |")
+    lines.append(f"\n![V3]({s['figures']['v3']})\n")
+    return "\n".join(lines)
+
+
 def render_report(s: dict[str, object]) -> str:
     """Markdown of the reproduction summary produced by :func:`reproduce`."""
     p = s["params"]
     t1 = s["table1"]
     fig = s["figures"]
+    parts = s["parts"]
     lines: list[str] = []
     add = lines.append
-    add("# srwnn: reproduction of Section IV (SRWNN adaptive backstepping, REMUS yaw)\n")
+    add(f"# srwnn: reproduction of Section IV for the design `{_esc(s['design']['name'])}`\n")
     verdict = "all checks passed" if not s["failed"] else (
         f"**{len(s['failed'])} check(s) FAILED**: " + "; ".join(s["failed"]))
     add(f"Generated by `srwnn reproduce` in {s['elapsed']:.0f} s; verification: {verdict}.\n")
-    sc = s["scenario"]
     add("## Set-up\n")
-    add(f"Table 1 parameters K1 = {p['k1']}, K2 = {p['k2']}, lambda1 = {p['lambda1']}, "
-        f"lambda2 = {p['lambda2']}, beta = {p['beta']}, T = {p['T']} s, N_w = "
-        f"{p['n_wavelets']}, rudder limit {p['delta_max']} rad, plant split "
-        f"`{p['plant_split']}`, gradient `{p['gradient']}`. Scenario `paper`: "
-        f"psi_d = sin(0.7 t) + 2 cos(0.3 t), d_r = r sin(5 t), horizon {sc['horizon']:g} s, "
-        f"psi(0) = {sc['psi0']:g} rad, r(0) = {sc['r0']:g} rad/s, {sc['substeps']} RK4 "
-        "substeps per sample. Choices and reasons: docs/paper-notes.md.\n")
+    add(_setup(s))
     d = s.get("derived", {})
     if d:
-        add(f"Derived (CasADi): the controller step, {d['n_A']} SRWNN weights, "
+        add(f"Derived (CasADi): the controller step, {d['n_A']} network weights, "
             f"{d['step_nodes']} graph nodes; V3_dot by AD: {d['vdot3_function']} nodes.\n")
     add("## Table 1\n")
     add(f"MSE of E1 = psi - psi_d over the samples; srwnn: median [5 %, 95 %] over "
         f"{s['seeds']} seeds of the initial weights, and the seed-0 run of the figures.\n")
     add("| | paper | srwnn (Monte Carlo) | srwnn seed 0 | saturated samples (seed 0) |")
     add("|---|---|---|---|---|")
-    add(f"| number of wavelet functions | {PAPER_TABLE1['n_wavelets']} | {p['n_wavelets']} | | |")
+    add(f"| number of wavelet functions | {PAPER_TABLE1['n_wavelets']} | "
+        f"{_g(parts['n_wavelets'])} | | |")
     add(f"| sampling time (s) | {PAPER_TABLE1['T']} | {p['T']} | | |")
     add(f"| beta (boundary layer) | {PAPER_TABLE1['beta']} | {p['beta']} | | |")
     for key, label in (("with", "MSE with disturbance"), ("without", "MSE without disturbance")):
@@ -190,46 +240,20 @@ def render_report(s: dict[str, object]) -> str:
     elif th is None:
         add("The exact proofs were not run.\n")
     else:
-        add(f"- {th['beta_zero']}\n- {th['beta_positive']}\n- Table 1's design: "
+        add(f"- {th['beta_zero']}\n- {th['beta_positive']}\n- The design: "
             f"{th['applies']}.\n- Bound: ${th['bound']}$\n")
-    add("## Lyapunov along trajectories (matched case)\n")
-    tr = s["trajectory"]
-    a, b = tr["case_a"], tr["case_b"]
-    add("Teacher plant Omega = Omega_hat(x | A*), theta* = 0, exact nominal; "
-        "theta_u* = [max |alpha|, 0, 0] along each run (docs/paper-notes.md).\n")
-    add(f"- (a) continuous, beta = 0, no limit, {a['detail']['horizon']:g} s: largest V3 "
-        f"increase {_g(a['figure'])} (allowed: {_g(a['detail']['allowed'])}, 10 x the "
-        f"integrator error {_g(a['detail']['integrator_error'])}); over 60 s "
-        f"{_g(tr['case_a_60s_largest_increase'])}; measured vs derived V3_dot, median "
-        f"relative mismatch {_g(a['detail']['vdot_mismatch_median'])}: "
-        f"**{'passed' if a['passed'] else 'FAILED'}**.")
-    add(f"- (b) continuous, beta = {b['detail']['beta']}: largest excess of the V3 increase "
-        f"over the derived bound {_g(b['figure'])} (tolerance {_g(b['detail']['tolerance'])})"
-        f": **{'passed' if b['passed'] else 'FAILED'}**.")
-    for key, label in (("case_c", "without d_r"), ("case_c_with_disturbance", "with d_r")):
-        c = tr[key]
-        causes = ", ".join(f"{k}: {c['samples_by_cause'][k]} samples, rise "
-                           f"{_g(c['rise_by_cause'][k])}" for k in c["rise_by_cause"])
-        add(f"- (c) sampled, Table 1 ({label}): {c['n_intervals']} intervals with V3_dot > 0;"
-            f" {causes}; V3 from {_g(c['V3_start'], 6)} to {_g(c['V3_end'], 6)}.")
-    cc = tr["case_c_check"]
-    add(f"- (c) as a check: the part of the rises left to sampling must vanish with T; halving "
-        f"T divides it by {_g(cc['figure'])} (at least {cc['detail']['min_ratio']} required): "
-        f"**{'passed' if cc['passed'] else 'FAILED'}**.")
-    intervals = tr["case_c"]["intervals"][:12]
-    if intervals:
-        add("\n| start (s) | end (s) | V3 rise | cause |\n|---|---|---|---|")
-        for iv in intervals:
-            add(f"| {iv['start']:.1f} | {iv['end']:.1f} | {_g(iv['increase'])} | "
-                f"{_esc(iv['cause'])} |")
-    add(f"\n![V3]({fig['v3']})\n")
+    add(_trajectory_section(s))
     add("## Verification\n")
     add("| check | result | figure | source |\n|---|---|---|---|")
     for v in s["verification"]:
         add(f"| {_esc(v['name'])} | {'passed' if v['passed'] else '**FAILED**'} | "
             f"{_esc(_g(v['figure']))} | {_esc(v['source'])} |")
+    for row in s.get("skipped", []):
+        add(f"\nSkipped: {_esc(row['name'])} ({_esc(row['reason'])}).")
     for where, err in s.get("external_errors", {}).items():
         add(f"\n{where} raised: `{err}`")
+    if s.get("extras", {}).get("skipped"):
+        add(f"\n{s['extras']['skipped']}.")
     for key in ("robust", "compare_6dof"):  # issue 9 and issue 10 sections
         section = s.get("extras", {}).get(key)
         if section:

@@ -1,10 +1,10 @@
 """The "robust modifications" section of ``srwnn reproduce`` (issue 9, item 5).
 
-:func:`robust_section` runs, for each modification, a Monte Carlo at the paper's 60 s
-(MSE beside ``none``), the one-hour drift study (:mod:`srwnn.verification.trajectory.drift`) and
-the
-proved ultimate bound (:mod:`srwnn.verification.proofs.ultimate_bound`), writes the figure of
-theta_u_hat(t) and ||A_hat(t)|| and returns the section's Markdown and its figures as data.
+:func:`robust_section` runs, for each modification added to the design, a Monte Carlo at
+the paper's 60 s (MSE beside ``none``), the one-hour drift study
+(:mod:`srwnn.verification.trajectory.drift`) and the proved ultimate bound
+(:mod:`srwnn.verification.proofs.ultimate_bound`), writes the figure of theta_u_hat(t) and
+||A_hat(t)|| and returns the section's Markdown and its figures as data.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from pathlib import Path
 
 from srwnn.numeric.plots.robust import save_drift_figure
 from srwnn.numeric.simulate.run import monte_carlo
-from srwnn.symbolic.design import paper_design
-from srwnn.symbolic.params import MODIFICATIONS, ControllerParams
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.modifications import MODIFICATIONS
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 from srwnn.verification.proofs.ultimate_bound import ultimate_bound
 from srwnn.verification.trajectory.drift import DRIFT_TOLERANCE, drift_study
@@ -26,18 +26,18 @@ def _num(v: object, fmt: str = ".3g") -> str:
     return "-" if v is None else format(v, fmt)
 
 
-def robust_figures(params: ControllerParams | None = None, *, horizon: float = 3600.0,
-                   seeds: int = 100, mc_seeds: int | None = None, progress: bool = False
-                   ) -> dict[str, object]:
-    """Every figure of the section, as data (the drift runs included)."""
-    params = ControllerParams() if params is None else params
+def robust_figures(design: Design, *, horizon: float = 3600.0, seeds: int = 100,
+                   mc_seeds: int | None = None, progress: bool = False) -> dict[str, object]:
+    """Every figure of the section for ``design`` with each registered modification, as
+    data (the drift runs included)."""
+    design = require_design(design)
     mc_seeds = seeds if mc_seeds is None else mc_seeds
-    study = drift_study(params, horizon=horizon, seeds=seeds, progress=progress)
+    study = drift_study(design, horizon=horizon, seeds=seeds, progress=progress)
     rows = {}
     for mod in MODIFICATIONS:
-        p = params.replace(modification=mod)
-        mc = monte_carlo(paper_design(params=p), paper_scenario(), mc_seeds, backend="c")
-        bound = ultimate_bound(p)
+        modified = design.replace(modification=mod)
+        mc = monte_carlo(modified, paper_scenario(), mc_seeds, backend="c")
+        bound = ultimate_bound(modified)
         d = study[mod]
         rows[mod] = {"mse_60s_median": mc.mse_median, "mse_60s_mean": float(mc.mse.mean()),
                      "growth": d["growth"], "bounded": d["bounded"],
@@ -57,7 +57,7 @@ def robust_markdown(fig: dict[str, object], figure_path: str | None = FIGURE_NAM
         "## Robust modifications",
         "",
         "Each modification is a stated term added to the laws solved from V3 "
-        "(symbolic/laws/modifications.py). MSE(E1) over "
+        "(symbolic/laws/modifications/). MSE(E1) over "
         f"{fig['mc_seeds']} seeds at the paper's 60 s; drift over {h:g} s (paper scenario "
         f"with d_r, {fig['seeds']} seeds): the largest growth of a weight's maximum (over "
         f"all seeds) from the first to the second half (bounded if <= {DRIFT_TOLERANCE:.0%}; "
@@ -82,11 +82,11 @@ def robust_markdown(fig: dict[str, object], figure_path: str | None = FIGURE_NAM
     return "\n".join(lines) + "\n"
 
 
-def robust_section(out_dir: str | Path, params: ControllerParams | None = None, *,
-                   horizon: float = 3600.0, seeds: int = 100, overwrite: bool = False,
-                   progress: bool = False) -> tuple[str, dict[str, object]]:
+def robust_section(out_dir: str | Path, design: Design, *, horizon: float = 3600.0,
+                   seeds: int = 100, overwrite: bool = False, progress: bool = False
+                   ) -> tuple[str, dict[str, object]]:
     """Run the section, write its figure into ``out_dir``; return (Markdown, figures)."""
-    fig = robust_figures(params, horizon=horizon, seeds=seeds, progress=progress)
+    fig = robust_figures(design, horizon=horizon, seeds=seeds, progress=progress)
     curves = {mod: (d["run"].t, d["run"].theta_u.mean(axis=0), d["run"].A_norm.mean(axis=0))
               for mod, d in fig["study"].items()}
     save_drift_figure(curves, Path(out_dir) / FIGURE_NAME, overwrite=overwrite)

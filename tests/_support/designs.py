@@ -54,5 +54,6 @@ def rbf_approximator() -> Approximator:
 def actuator_design(approximator: Approximator | None = None,
                     params: ControllerParams | None = None) -> Design:
     """The actuator plant with the SRWNN (default) or ``approximator``, paper's disturbance."""
+    parts = {} if approximator is None else {"approximator": approximator}
     return Design(params=ControllerParams() if params is None else params,
-                  plant=actuator_plant(), approximator=approximator, name="actuator")
+                  plant=actuator_plant(), name="actuator", **parts)

@@ -28,19 +28,21 @@ def remus_F(r, f_lin=REMUS_F_LIN, f_quad=REMUS_F_QUAD):
     return f_lin * r + f_quad * r * abs(r)
 
 
-def python_loop_rollout(params, scenario, A0, step=None):
-    """The sampled closed loop as a plain Python loop, sample by sample.
+def python_loop_rollout(design, scenario, A0, step=None):
+    """The sampled closed loop of ``design`` (a Design on the REMUS yaw plant, linear split)
+    as a plain Python loop, sample by sample.
 
-    The controller step Function (or ``step``), a NumPy RK4 of the REMUS plant with the rudder
-    held, the reference differentiated by hand. Returns ``E1``, ``delta``, ``psi`` arrays, the
-    values at each sample time.
+    The design's controller step Function (or ``step``), a NumPy RK4 of the REMUS plant with
+    the rudder held, the reference differentiated by hand. Returns ``E1``, ``delta``, ``psi``
+    arrays, the values at each sample time.
     """
     import math
 
     from srwnn.symbolic.controller import controller_step_function
 
-    step = controller_step_function(params) if step is None else step
-    n_mem = 2 * params.n_wavelets
+    step = controller_step_function(design) if step is None else step
+    params = design.params
+    n_mem = design.approximator.n_mem
 
     def rhs(t, x, delta):
         d_r = x[1] * math.sin(5 * t) if scenario.disturbance else 0.0

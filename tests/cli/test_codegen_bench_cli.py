@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from srwnn import cli
+from srwnn.symbolic.design import paper_design
 
 BENCH_KEYS = ("step_ns", "floor_ns", "casadi_call_ns", "casadi_buffer_ns", "rollout_s",
               "python_control_s", "compile_s")
@@ -23,13 +24,17 @@ def test_codegen_writes_the_package(tmp_path: Path, capsys: pytest.CaptureFixtur
     out = tmp_path / "c"
     assert cli.main(["codegen", "--out", str(out), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
+    assert info["design"] == info["manifest_design"] == paper_design().identity()
     assert set(info["files"]) >= {"srwnn_controller.c", "srwnn_controller.h", "example_main.c",
                                   "Makefile", "README.md"}
     assert all((out / name).is_file() for name in info["files"])
     assert info["sizes"]["N_A"] == 9
     # Its own directory may be regenerated; two wavelets give a bigger network.
     assert cli.main(["codegen", "--out", str(out), "--wavelets", "2", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["sizes"]["N_A"] == 16
+    info = json.loads(capsys.readouterr().out)
+    assert info["sizes"]["N_A"] == 16
+    assert info["manifest_design"] == {"fingerprint": paper_design(n_wavelets=2).fingerprint(),
+                                       "name": "paper --wavelets 2"}
 
 
 def test_codegen_refuses_a_foreign_directory(tmp_path: Path,
@@ -53,6 +58,7 @@ def test_codegen_bad_wavelets_is_one_line_exit_2(tmp_path: Path,
 def test_bench_quick_json_has_the_issue_keys(capsys: pytest.CaptureFixture) -> None:
     assert cli.main(["bench", "--quick", "--json"]) == 0
     res = json.loads(capsys.readouterr().out)
+    assert res["design"] == paper_design().identity()
     for key in BENCH_KEYS:
         assert key in res
     assert set(res["step_ns"]) == {"1", "2", "4"} == set(res["compile_s"])

@@ -3,6 +3,7 @@
 import json
 
 from srwnn import cli
+from srwnn.symbolic.design import paper_design
 
 FIELDS = ("controller", "plant", "scenario", "rms_deg", "max_deg", "iae", "rudder_tv_deg",
           "saturated_fraction", "n_seeds")
@@ -14,6 +15,7 @@ def test_compare_json_and_out(tmp_path, capsys):
             str(out), "--no-progress", "--input-maps"]
     assert cli.main(args) == 0
     data = json.loads(capsys.readouterr().out)
+    assert data["design"] == paper_design().identity()
     assert len(data["rows"]) == 6
     for row in data["rows"]:
         assert all(f in row for f in FIELDS)

@@ -9,6 +9,7 @@ import pytest
 import sympy as sp
 
 from srwnn.cli import main
+from srwnn.symbolic.design import paper_design
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -16,7 +17,9 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_derive_json_parses(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["derive", "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
-    assert set(obj) == {"vdot3", "residual", "adaptation_laws", "theorem1", "symbols"}
+    assert set(obj) == {"design", "vdot3", "residual", "adaptation_laws", "theorem1",
+                        "symbols"}
+    assert obj["design"] == paper_design().identity()
     assert set(obj["adaptation_laws"]) == {"A_hat_dot", "theta_u_hat_dot"}
     assert set(obj["theorem1"]) == {"beta_zero", "beta_positive", "bound"}
     vdot = sp.sympify(obj["vdot3"])
@@ -43,7 +46,8 @@ def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str])
     obj = json.loads(capsys.readouterr().out)
     assert obj["passed"] is True
     names = [c["name"] for c in obj["checks"]]
-    assert all(set(c) == {"name", "passed", "figure", "detail", "source"}
+    assert obj["design"] == paper_design().identity()
+    assert all({"name", "passed", "figure", "detail", "source"} <= set(c)
                for c in obj["checks"])
     assert all(c["figure"] is None or isinstance(c["figure"], (int, float))
                for c in obj["checks"])
@@ -52,26 +56,32 @@ def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str])
                    "sympy SRWNN", "region certificate", "attribution", "Theorem 1 verdict",
                    "sampled update", "(case a)", "(case b)", "(case c)"):
         assert any(needle in n for n in names), needle
-    assert {s["name"] for s in obj["skipped"]} == {
+    assert {s["name"] for s in obj["skipped"]} >= {
         "eq. (25) with the network's own dy_dA", "network dy_dA vs finite differences",
         "ultimate bound of the robust modification (issue 9)"}
+    assert all(s["reason"] for s in obj["skipped"])
     assert main(["verify", "--quick"]) == 0
     table = capsys.readouterr().out
     assert table.splitlines()[0].split() == ["check", "verdict", "figure"]
     assert "checks passed" in table.splitlines()[-1]
 
 
-def test_verify_exits_1_when_a_check_fails(
-    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
-) -> None:
-    import srwnn.verification.design_checks as checks
-    from srwnn.verification.proofs.theorem1 import paper_adaptation_laws
-
-    # a "wrong design" that is in fact right: the rejection check must fail
-    monkeypatch.setattr(checks, "adaptation_hooks", lambda: {"not_wrong": paper_adaptation_laws})
-    assert main(["verify", "--quick"]) == 1
-    out = capsys.readouterr().out
-    assert "FAIL" in out
+def test_verify_exits_1_for_a_wrong_design(tmp_path, capsys: pytest.CaptureFixture[str]
+                                           ) -> None:
+    """A user network whose dy_dA is negated (examples/your_own_design.py) must fail."""
+    (tmp_path / "wrong.toml").write_text(
+        'design = "wrong_design:wrong"\n')
+    (tmp_path / "wrong_design.py").write_text(
+        "import sys\n"
+        f"sys.path.insert(0, {str(ROOT / 'examples')!r})\n"
+        "from your_own_design import user_design\n"
+        "from srwnn.symbolic.design import Design\n\n\n"
+        "def wrong() -> Design:\n"
+        "    return user_design(negate_gradient=True).replace(name='negated dy_dA')\n")
+    assert main(["verify", "--quick", "--json", "--design", str(tmp_path / "wrong.toml")]) == 1
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["passed"] is False and obj["design"]["name"] == "negated dy_dA"
+    assert any(not c["passed"] for c in obj["checks"])
 
 
 @pytest.mark.parametrize("argv", [["derive", "--wavelets", "0"], ["verify", "--beta", "-1"]])

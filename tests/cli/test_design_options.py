@@ -1,3 +1,4 @@
+import argparse
 import json
 import math
 
@@ -5,6 +6,7 @@ import pytest
 
 from srwnn import cli
 from srwnn.options import rudder_limit
+from srwnn.symbolic.design import paper_design
 
 
 def test_rudder_limit_reads_rad_deg_and_inf():
@@ -12,6 +14,9 @@ def test_rudder_limit_reads_rad_deg_and_inf():
     assert rudder_limit("0.5rad") == 0.5
     assert rudder_limit("0.5deg") == pytest.approx(math.radians(0.5))
     assert rudder_limit("inf") == math.inf
+    for bad in ("infdeg", "nandeg", "half"):
+        with pytest.raises(argparse.ArgumentTypeError, match="delta_max"):
+            rudder_limit(bad)
 
 
 def test_simulate_takes_the_design_from_options(capsys):
@@ -19,8 +24,9 @@ def test_simulate_takes_the_design_from_options(capsys):
                      "--wavelets", "2", "--plant-split", "exact"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["params"]["delta_max"] == pytest.approx(math.radians(0.5))
-    assert out["params"]["k2"] == 0.6 and out["params"]["n_wavelets"] == 2
-    assert out["params"]["plant_split"] == "exact"
+    assert out["params"]["k2"] == 0.6
+    want = paper_design("exact", n_wavelets=2, k2=0.6, delta_max=math.radians(0.5))
+    assert out["design"]["fingerprint"] == want.fingerprint()
     assert out["max_abs_delta"] <= math.radians(0.5) + 1e-15
     assert len(out["A0"]) == 3 * 2 * 2 + 2 + 2
 
@@ -35,6 +41,10 @@ def test_simulate_takes_the_design_from_options(capsys):
         (["simulate", "--delta-max", "0"], "delta_max"),
         (["simulate", "--delta-max", "half"], "delta_max"),
         (["simulate", "--wavelets", "0"], "n_wavelets"),
+        (["simulate", "--delta-max", "infdeg"], "delta_max"),
+        (["simulate", "--out", ""], "--out"),
+        (["codegen", "--out", ""], "--out"),
+        (["codegen", "--out", "unused", "--seed", "-1"], "--seed"),
         (["codegen", "--out", "unused", "--k2", "-1"], "k2"),
     ],
 )

@@ -58,6 +58,15 @@ def _private_cache(tmp_path_factory: pytest.TempPathFactory,
         (["design", "--show", "--period", "nan"], "--period"),
         (["bench", "--quick", "--period", "100"], "--period"),
         (["bench", "--quick", "--lambda1", "-1"], "--lambda1"),
+        (["derive", "--bounds", "1,0.5,3,1.3"], "--bounds"),  # without --modification
+        (["codegen", "--out", "unused-folder", "--seed", "-1"], "--seed"),
+        (["simulate", "--plant", "6dof", "--plant-split", "zero"], "--plant-split"),
+        (["tune", "--batch-size", "0", "--out", "unused-folder"], "--batch-size"),
+        (["tune", "--horizon", "0.01", "--out", "unused-folder"], "--horizon"),
+        (["tune", "--long-horizon", "1e9", "--out", "unused-folder"], "--long-horizon"),
+        (["tune", "--plant", "6dof", "--plant-split", "zero"], "--plant-split"),
+        (["simulate", "--modification", "sigma", "--sigma1", "1e308"], "--sigma1"),
+        (["simulate", "--weight-bound", "3"], "--weight-bound"),
     ],
 )
 def test_bad_bound_is_one_line_exit_2(argv, needle, capsys, tmp_path, monkeypatch) -> None:
@@ -75,6 +84,28 @@ def test_lambda1_1e308_is_a_bad_value_not_a_derivation_failure() -> None:
         with pytest.raises(ValueError, match=field):
             ControllerParams(**{field: 1e308})
         ControllerParams(**{field: MAX_GAIN})  # the bound itself is allowed
+
+
+def test_codegen_into_a_file_fails_before_any_work(tmp_path, capsys) -> None:
+    import time
+
+    target = tmp_path / "afile"
+    target.write_text("x")
+    t0 = time.perf_counter()
+    rc, err = _run(["codegen", "--out", str(target)], capsys)
+    assert rc == 2 and len(err) == 1 and "not a folder" in err[0], err
+    assert time.perf_counter() - t0 < 10  # refused before the certificate's checks
+    assert target.read_text() == "x"
+
+
+def test_tune_refuses_its_own_earlier_outputs_without_force(tmp_path, capsys) -> None:
+    for name in ("best-so-far.toml", "rejected-design.toml"):
+        out = tmp_path / name.split(".")[0]
+        out.mkdir()
+        (out / name).write_text("# an earlier run\n")
+        rc, err = _run(["tune", "--budget", "4", "--out", str(out)], capsys)
+        assert rc == 2 and len(err) == 1 and "--force" in err[0], err
+        assert (out / name).read_text() == "# an earlier run\n"
 
 
 def test_codegen_tiny_period_writes_nothing(tmp_path, capsys) -> None:
@@ -150,19 +181,19 @@ def test_figure_write_is_atomic(tmp_path, monkeypatch) -> None:
 
 
 def test_interrupted_reproduce_is_marked_incomplete(tmp_path, monkeypatch, capsys) -> None:
-    from srwnn.commands import reproduce
     from srwnn.numeric.files import INCOMPLETE
+    from srwnn.reproduction import run, stages
 
     out = tmp_path / "r"
     out.mkdir()
-    (out / reproduce.MARKER).write_text("written by srwnn reproduce\n")
+    (out / run.MARKER).write_text("written by srwnn reproduce\n")
     (out / "report.md").write_text("the report of an earlier run")
     (out / "summary.json").write_text("{}")
 
     def interrupt(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(reproduce, "_external_checks", interrupt)
+    monkeypatch.setattr(stages, "external_checks", interrupt)
     rc, err = _run(["reproduce", "--out", str(out), "--seeds", "1", "--sweep-seeds", "1",
                     "--quick"], capsys)
     assert rc == 130 and "interrupted" in err[-1]
@@ -198,13 +229,16 @@ def test_json_outputs_are_strict(tmp_path, capsys) -> None:
 
 def test_numpy_integers_are_accepted_where_an_int_is() -> None:
     from srwnn.numeric.simulate.run import monte_carlo, simulate
-    from srwnn.symbolic.params import ControllerParams
+    from srwnn.symbolic.design import paper_design
+    from srwnn.symbolic.networks.approximator import srwnn_approximator
     from srwnn.symbolic.scenarios.catalog import Scenario
 
-    assert ControllerParams(n_wavelets=np.int64(2)).n_wavelets == 2
+    assert srwnn_approximator(np.int64(2)).options["n_wavelets"] == 2
+    assert paper_design(n_wavelets=np.int64(2)).approximator.n_A == 16
     assert Scenario(substeps=np.int32(4)).substeps == 4
-    assert simulate(seed=np.int64(3)).mse == simulate(seed=3).mse
-    assert monte_carlo(seeds=np.int64(2)).seeds.tolist() == [0, 1]
+    d = paper_design()
+    assert simulate(d, seed=np.int64(3)).mse == simulate(d, seed=3).mse
+    assert monte_carlo(d, seeds=np.int64(2)).seeds.tolist() == [0, 1]
 
 
 def test_scenario_by_name_is_a_value_error() -> None:
@@ -212,6 +246,8 @@ def test_scenario_by_name_is_a_value_error() -> None:
 
     with pytest.raises(ValueError, match="scenario"):
         srwnn.simulate(scenario="paper")
+    with pytest.raises(ValueError, match="scenario"):
+        srwnn.generate_c_package(srwnn.paper_design(), "unused-folder", scenario="paper")
 
 
 def test_wrong_length_arrays_are_refused_not_broadcast() -> None:
@@ -221,6 +257,22 @@ def test_wrong_length_arrays_are_refused_not_broadcast() -> None:
         srwnn.simulate(srwnn.paper_design(), srwnn.paper_scenario(), A0=[0.1])
     with pytest.raises(ValueError, match="A0"):
         srwnn.simulate(srwnn.paper_design(), srwnn.paper_scenario(), A0=np.zeros(10))
+
+
+def test_two_tunes_into_one_folder_do_not_both_write_it(tmp_path, capsys) -> None:
+    """A tune into a folder another run holds fails at once (exit 1), before any search."""
+    import fcntl
+
+    out = tmp_path / "t"
+    out.mkdir()
+    fd = os.open(out, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        rc, err = _run(["tune", "--budget", "4", "--out", str(out)], capsys)
+    finally:
+        os.close(fd)
+    assert rc == 1 and len(err) == 1 and "another srwnn run" in err[0], err
+    assert list(out.iterdir()) == []
 
 
 def test_a_folder_being_written_is_not_interleaved(tmp_path, capsys) -> None:

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import sys
-
 import pytest
 
 from srwnn.numeric import diagnostics
 from srwnn.reproduction import report
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 
@@ -21,7 +19,7 @@ def _summary(median: float, best: float, ideal_slow: float, ideal_fast: float) -
                    "with": {**band, "median": best}}],
         "ideal": [{"plant_split": "exact", "T": 0.1, "mse": ideal_slow},
                   {"plant_split": "exact", "T": 0.001, "mse": ideal_fast}],
-        "physics": diagnostics.rudder_authority(ControllerParams(), paper_scenario(True)),
+        "physics": diagnostics.rudder_authority(paper_design(), paper_scenario(True)),
     }
 
 
@@ -40,25 +38,29 @@ def test_explanation_claims_a_gap_only_when_there_is_one() -> None:
 def test_rudder_authority_follows_the_plant_and_limit() -> None:
     # Oracle typed from the reference sheet: N_rr / (I_zz - N_rdot), B = 6.15 u0^2 / 8.33,
     # psi_d_dot = 0.7 cos(0.7 t) - 0.6 sin(0.3 t) peaks below 1.3 rad/s.
-    phys = diagnostics.rudder_authority(ControllerParams(), paper_scenario(True))
+    phys = diagnostics.rudder_authority(paper_design(), paper_scenario(True))
     assert phys["f_quadratic"] == pytest.approx(-94.0 / 8.33, rel=1e-12)
     assert phys["rudder_authority"] == pytest.approx(0.5 * 6.15 * 1.54**2 / 8.33, rel=1e-12)
     assert 1.2 < phys["peak_ref_rate"] < 1.3
-    wider = diagnostics.rudder_authority(ControllerParams(delta_max=1.0), paper_scenario(True))
+    wider = diagnostics.rudder_authority(paper_design(delta_max=1.0), paper_scenario(True))
     assert wider["rudder_authority"] == pytest.approx(2 * phys["rudder_authority"])
 
 
-def test_a_verification_module_that_fails_to_import_is_a_failure(monkeypatch) -> None:
-    """A broken import is reported as an error (a failed check), not as "not available"."""
-    monkeypatch.setitem(sys.modules, "srwnn.verification.checks", None)
-    monkeypatch.setitem(sys.modules, "srwnn.verification.proofs.theorem1", None)
-    from srwnn.commands.reproduce import _external_checks
-    from srwnn.symbolic.design import paper_design
+def test_a_verification_module_that_raises_is_a_failure(monkeypatch) -> None:
+    """A crash while checking is reported as an error (a failed check), never hidden."""
+    from srwnn.reproduction import stages
+    from srwnn.verification import checks
+    from srwnn.verification.proofs import theorem1
 
-    ext = _external_checks(paper_design(), quick=True)
+    def boom(*args, **kwargs):
+        raise RuntimeError("boom in the checks")
+
+    monkeypatch.setattr(checks, "run_checks", boom)
+    monkeypatch.setattr(theorem1, "theorem1_verdict", boom)
+    ext = stages.external_checks(paper_design(), quick=True)
     assert set(ext["errors"]) == {"srwnn.verification.checks.run_checks",
                                   "srwnn.verification.proofs.theorem1.theorem1_verdict"}
-    assert all("ImportError" in e or "ModuleNotFoundError" in e for e in ext["errors"].values())
+    assert all("boom in the checks" in e for e in ext["errors"].values())
     assert ext["checks"] == [] and ext["theorem1"] is None
 
 
@@ -70,7 +72,7 @@ def test_sweep_band_does_not_hide_diverged_seeds() -> None:
 
     mc = MonteCarloResult(
         seeds=np.array([3]), mse=np.array([0.01]), max_abs_delta=np.array([0.5]),
-        saturated_fraction=np.array([0.0]), params=ControllerParams(),
+        saturated_fraction=np.array([0.0]), design=paper_design(),
         scenario=paper_scenario(True), diverged=tuple((s, "E1", 1.0) for s in (0, 1, 2, 4, 5)),
     )
     band = diagnostics.mc_band(mc)
@@ -79,7 +81,7 @@ def test_sweep_band_does_not_hide_diverged_seeds() -> None:
 
 
 def test_replacing_an_earlier_reproduction_is_announced(tmp_path) -> None:
-    from srwnn.commands.reproduce import MARKER, prepare_output
+    from srwnn.reproduction.run import MARKER, prepare_output
 
     said: list[str] = []
     out = tmp_path / "r"

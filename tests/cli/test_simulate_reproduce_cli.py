@@ -8,10 +8,13 @@ import re
 import pytest
 
 from srwnn.cli import main
-from srwnn.commands import reproduce as report
 from srwnn.numeric import diagnostics
 from srwnn.numeric.simulate.run import monte_carlo, simulate
+from srwnn.reproduction import run as report
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.scenarios.catalog import paper_scenario
+
+PAPER = paper_design()
 
 
 def test_simulate_json_has_the_issue_keys(capsys) -> None:
@@ -20,15 +23,16 @@ def test_simulate_json_has_the_issue_keys(capsys) -> None:
     for key in ("mse", "max_abs_delta", "saturated_fraction", "seed", "disturbance", "A0"):
         assert key in data
     assert data["disturbance"] is True and data["seed"] == 0 and len(data["A0"]) == 9
-    assert data["mse"] == pytest.approx(simulate(seed=0).mse, rel=1e-12)
+    assert data["mse"] == pytest.approx(simulate(PAPER, seed=0).mse, rel=1e-12)
+    assert data["design"] == PAPER.identity()
 
 
 def test_simulate_seeds_json_band(capsys) -> None:
     assert main(["simulate", "--seeds", "6", "--no-disturbance", "--json",
                  "--no-progress"]) == 0
     data = json.loads(capsys.readouterr().out)
-    mc = monte_carlo(None, paper_scenario(False), 6)
-    assert data["disturbance"] is False
+    mc = monte_carlo(PAPER, paper_scenario(False), 6)
+    assert data["disturbance"] is False and data["design"] == PAPER.identity()
     assert data["seed"] == list(range(6)) and len(data["A0"]) == 6
     assert data["mse_median"] == pytest.approx(mc.mse_median, rel=1e-12)
     assert data["mse_p05"] <= data["mse_median"] <= data["mse_p95"]
@@ -88,9 +92,10 @@ def test_reproduce_writes_report_with_table1_and_eight_panels(reproduced) -> Non
     for name in re.findall(r"\]\(([^)]+\.png)\)", text):
         assert (out / name).exists(), name
     summary = json.loads((out / "summary.json").read_text())
-    mc = monte_carlo(None, paper_scenario(True), 8)
+    mc = monte_carlo(PAPER, paper_scenario(True), 8)
     assert summary["table1"]["with"]["median"] == pytest.approx(mc.mse_median, rel=1e-12)
     assert "Theorem 1" in text and summary["failed"] == []
+    assert summary["design"] == PAPER.identity() and PAPER.fingerprint() in text
 
 
 def test_reproduce_refuses_a_foreign_folder(tmp_path, capsys) -> None:
@@ -129,24 +134,27 @@ def _small_reproduction_failing(tmp_path, monkeypatch) -> str:
 
 
 def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, capsys) -> None:
-    from srwnn.verification.trajectory import lyapunov as trajectory
+    from srwnn.verification import checks
 
-    real = trajectory.check_boundary_layer_bound
+    real = checks.run_checks
 
-    def broken(params=None, **kw):  # the design under test is wrong: flipped eq. (25)
-        kw.setdefault("design", trajectory.flipped_adaptation_graph)
-        return real(params, **kw)
+    def wrong(design, **kw):  # the design under test is wrong: flipped eq. (25)
+        from srwnn.verification.checks import CheckResult
 
-    monkeypatch.setattr(trajectory, "check_boundary_layer_bound", broken)
+        return checks.CheckList([*real(design, **kw), CheckResult(
+            "V3 decreases along a flipped eq. (25)", False, 1.0, "it does not", "test")],
+            [])
+
+    monkeypatch.setattr(checks, "run_checks", wrong)
     text = _small_reproduction_failing(tmp_path, monkeypatch)
-    assert "FAILED" in text and "boundary-layer bound" in text
+    assert "FAILED" in text and "flipped eq. (25)" in text
     assert "failed checks" in capsys.readouterr().err
 
 
 def test_reproduce_reports_a_crashing_proof_module(tmp_path, monkeypatch, capsys) -> None:
     from srwnn.verification.proofs import theorem1 as proofs
 
-    def crash(params=None):
+    def crash(design):
         raise RuntimeError("boom in the proofs")
 
     monkeypatch.setattr(proofs, "theorem1_verdict", crash)
@@ -194,17 +202,37 @@ def test_reproduce_json_files_are_strict(reproduced) -> None:
 
 
 def test_reproduce_takes_a_design(tmp_path, monkeypatch) -> None:
-    """Another design (not the REMUS plant object): its own numbers, no REMUS diagnostics."""
-    from srwnn.numeric.simulate.run import simulate
-    from srwnn.symbolic.design import paper_design
-    from srwnn.symbolic.plants.model import remus_yaw_plant
+    """Another design (not the REMUS plant): its own numbers, its own checks, no REMUS
+    diagnostics; every check is run on the design given, not on its params."""
+    from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
+    from srwnn.verification import checks
+    from srwnn.verification.proofs import theorem1
 
     monkeypatch.setattr(diagnostics, "SWEEP_LAMBDA1", (1e-3,))
-    monkeypatch.setattr(report, "_external_checks",
-                        lambda design, quick: {"errors": {}, "checks": [], "theorem1": None})
-    design = paper_design(k1=0.8).replace(plant=remus_yaw_plant("exact").replace(name="own"))
+    seen: list[str] = []
+    monkeypatch.setattr(checks, "run_checks",
+                        lambda design, **kw: seen.append(design.fingerprint())
+                        or checks.CheckList([], []))
+    monkeypatch.setattr(theorem1, "theorem1_verdict",
+                        lambda design: seen.append(design.fingerprint()) or None)
+    own = remus_yaw_plant("exact").replace(name="own", kind="user", options={})
+    design = paper_design(k1=0.8).replace(plant=own, name="own plant")
     summary = report.reproduce(tmp_path / "r", design, seeds=2, sweep_seeds=1, quick=True)
+    assert seen == [design.fingerprint()] * 2
+    assert summary["design"] == design.identity() and summary["parts"]["plant"] == "own"
     assert summary["params"]["k1"] == 0.8 and summary["physics"] is None
-    assert summary["ideal"] == [] and {r["plant_split"] for r in summary["sweep"]} == {"linear"}
+    assert summary["ideal"] == [] and len({r["plant_split"] for r in summary["sweep"]}) == 1
     assert summary["table1"]["with"]["seed0"] == simulate(design).mse
-    assert "Theorem 1" in (tmp_path / "r" / "report.md").read_text()
+    assert summary["extras"]["skipped"]  # the robust and 6-DOF sections say why not
+    text = (tmp_path / "r" / "report.md").read_text()
+    assert "Theorem 1" in text and design.fingerprint() in text
+
+
+def test_reproduce_command_is_thin() -> None:
+    """The body lives in srwnn/reproduction/; the command parses, calls and prints."""
+    import inspect
+
+    from srwnn.commands import reproduce as command
+
+    assert len(inspect.getsource(command).splitlines()) < 150
+    assert not hasattr(command, "reproduce") and not hasattr(command, "prepare_output")

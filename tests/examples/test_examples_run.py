@@ -35,3 +35,24 @@ def test_your_own_design_runs_end_to_end(tmp_path):
     assert "FAIL" not in out and "(case a)" in out and "skipped: SRWNN vs sympy" in out
     assert "example_main: MSE" in out
     assert (tmp_path / "c" / "Makefile").exists() and (tmp_path / "c" / "example_main").exists()
+
+
+def test_readme_quick_start_runs_and_refuses_a_nan_heading():
+    """The README's quick start: a Design, the checked step, a NaN heading refused."""
+    import re
+
+    readme = (EXAMPLES[0].parents[1] / "README.md").read_text()
+    block = re.search(r"## Quick start\n\n```python\n(.*?)```", readme, re.S).group(1)
+    assert "paper_design()" in block and "design.approximator" in block and ".init(" in block
+    namespace: dict = {}
+    with pytest.raises(ValueError, match="x must be finite"):
+        exec(compile(block, "README.md", "exec"), namespace)  # the NaN line raises
+    assert isinstance(namespace["delta"], float) and len(namespace["A1"]) == 9
+
+
+def test_example_design_files_name_scripts_that_exist():
+    for toml in EXAMPLES[0].parent.glob("*.toml"):
+        for line in toml.read_text().splitlines():
+            if line.startswith("design = "):
+                module = line.split('"')[1].split(":")[0]
+                assert (toml.parent / f"{module}.py").exists(), (toml, module)

@@ -99,7 +99,7 @@ def test_the_contract_on_an_outside_design(design: Design, tmp_path) -> None:
     assert laws.A_hat_dot.numel() == 4
     checks = run_checks(design)
     assert checks and all(c.passed for c in checks), [c.name for c in checks if not c.passed]
-    A0 = design.network.init(np.random.default_rng(7))
+    A0 = design.approximator.init(np.random.default_rng(7))
     vm = simulate(design, SCENARIO, A0=A0)
     c = simulate(design, SCENARIO, A0=A0, backend="c")
     np.testing.assert_allclose(c.psi, vm.psi, rtol=0, atol=1e-12)

@@ -34,10 +34,10 @@ def test_a_three_state_plant_runs_on_both_backends() -> None:
     design = ex.user_design().replace(plant=_actuated_ship(ex))
     assert state_names(design)[:3] == ["r", "psi", "x[2]"]
     sc = ex.ship_scenario(horizon=10.0)
-    A0 = design.network.init(np.random.default_rng(0))
+    A0 = design.approximator.init(np.random.default_rng(0))
     vm = simulate(design, sc, A0=A0)
     c = simulate(design, sc, A0=A0, backend="c")
     assert vm.psi[0] == sc.psi0 and vm.r[0] == sc.r0  # read through heading_index
     np.testing.assert_allclose(c.psi, vm.psi, rtol=0, atol=1e-12)
     np.testing.assert_allclose(c.r, vm.r, rtol=0, atol=1e-12)
-    assert design.network.n_mem == 0 and vm.final_state.size == 3 + 7 + 0 + 3
+    assert design.approximator.n_mem == 0 and vm.final_state.size == 3 + 7 + 0 + 3

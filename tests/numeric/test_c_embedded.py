@@ -28,7 +28,6 @@ from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.codegen.package import generate_c_package
 from srwnn.numeric.codegen.sources import BASENAME, MANIFEST, generate_sources
 from srwnn.symbolic.design import paper_design
-from srwnn.symbolic.params import ControllerParams
 from srwnn.verification.certificates import rounding
 from srwnn.verification.certificates.package import certificate, check_package
 from srwnn.verification.certificates.rounding import (
@@ -46,7 +45,7 @@ needs_qemu = pytest.mark.skipif(not (_ARM and _QEMU), reason=f"no QEMU: {_QEMU_W
 
 
 def test_single_source_is_float_throughout(tmp_path: Path) -> None:
-    source, header, _, _ = generate_sources(ControllerParams(n_wavelets=2), None, "single")
+    source, header, _, _ = generate_sources(paper_design(n_wavelets=2), None, "single")
     assert "#define casadi_real float" in source and "typedef float srwnn_real;" in header
     body = source[source.index("static int casadi_f0"):]
     assert not re.search(r"=[-+]?\d+\.\d*(e[-+]?\d+)?;", body), "a double literal is left"
@@ -64,7 +63,7 @@ def test_double_promotion_check_bites_without_the_rewrite(tmp_path: Path,
     from srwnn.symbolic.errors import CompilationError
 
     monkeypatch.setattr(codegen, "to_single", lambda s: s)
-    source, header, _, _ = codegen.generate_sources(ControllerParams(), None, "single")
+    source, header, _, _ = codegen.generate_sources(paper_design(), None, "single")
     (tmp_path / f"{BASENAME}.c").write_text(source)
     (tmp_path / f"{BASENAME}.h").write_text(header)
     with pytest.raises(CompilationError, match="double"):
@@ -252,7 +251,7 @@ def test_must_show_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture) -> 
 
 
 def test_bound_covers_the_recurrent_mode() -> None:
-    design = paper_design(params=ControllerParams(n_wavelets=2, gradient="recurrent"))
+    design = paper_design(n_wavelets=2, gradient="recurrent")
     bound = rounding_bound(design, "single").outputs
     meas = measured_error(design, "single", 1000)
     assert set(meas) == set(bound) and "dmem_dA_next" in meas
@@ -274,7 +273,7 @@ def _ulps(a: str, b: str) -> int:
 def test_qemu_recurrent_step_within_one_ulp_of_the_host(tmp_path: Path) -> None:
     """glibc's and newlib's expf differ by 1 ulp on some arguments; nothing else differs."""
     out = tmp_path / "r"
-    generate_c_package(ControllerParams(n_wavelets=2, gradient="recurrent"), out,
+    generate_c_package(paper_design(n_wavelets=2, gradient="recurrent"), out,
                        precision="single", target="cortex-m4")
     target, host = run_qemu(out, timeout=20), run_host(out)
     steps = [(t, h) for t, h in zip(target.splitlines(), host.splitlines(), strict=True)

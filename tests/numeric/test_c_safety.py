@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
+import ctypes
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from srwnn.numeric.codegen.binding import ControllerFaultError
 from srwnn.numeric.codegen.compile import run_compiler
-from srwnn.numeric.codegen.load import ControllerFaultError, build_controller
+from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.codegen.package import generate_c_package
 from srwnn.numeric.codegen.sources import BASENAME
 from srwnn.numeric.simulate.run import simulate
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.errors import DivergenceError, SrwnnError
 from srwnn.symbolic.params import ControllerParams
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wdouble-promotion", "-O2", "-Werror"]
+PAPER = paper_design()
 
 
 def _inputs(ctrl) -> dict[str, np.ndarray]:
@@ -31,7 +35,7 @@ def _inputs(ctrl) -> dict[str, np.ndarray]:
 @pytest.mark.parametrize("name", ["x", "ref", "A", "mem", "theta_u"])
 @pytest.mark.parametrize("bad", [np.nan, np.inf])
 def test_nonfinite_input_raises_in_the_binding(precision: str, name: str, bad: float) -> None:
-    ctrl = build_controller(ControllerParams(), precision=precision)
+    ctrl = build_controller(PAPER, precision=precision)
     ins = _inputs(ctrl)
     delta = ctrl.step(*ins.values())[0]
     assert np.isfinite(delta)
@@ -43,18 +47,21 @@ def test_nonfinite_input_raises_in_the_binding(precision: str, name: str, bad: f
 
 def test_the_c_writes_the_safe_output_on_nan() -> None:
     """Call the C directly (no binding): status 1, delta = 0, the state held."""
-    ctrl = build_controller(ControllerParams())
+    ctrl = build_controller(PAPER)
     ins = [np.ascontiguousarray(v) for v in _inputs(ctrl).values()]
     ins[0][0] = np.nan
     outs = [np.full(1, 7.0), np.full(9, 7.0), np.full(2, 7.0), np.full(3, 7.0)]
-    status = ctrl._lib.srwnn_step(*[a.ctypes.data for a in ins + outs])
+    lib = ctypes.CDLL(str(ctrl.library))
+    lib.srwnn_step.argtypes = [ctypes.c_void_p] * 9
+    lib.srwnn_step.restype = ctypes.c_int
+    status = lib.srwnn_step(*[a.ctypes.data for a in ins + outs])
     assert status == 1
     assert outs[0][0] == 0.0
     assert np.array_equal(outs[1], ins[2]) and np.array_equal(outs[3], ins[4])
 
 
 def test_nonfinite_output_raises_a_fault() -> None:
-    ctrl = build_controller(ControllerParams())
+    ctrl = build_controller(PAPER)
     ins = _inputs(ctrl)
     ins["x"] = np.array([1e308, 1e308])  # finite, but the law overflows
     with pytest.raises(ControllerFaultError) as err:
@@ -63,7 +70,7 @@ def test_nonfinite_output_raises_a_fault() -> None:
 
 
 def test_sample_and_rollout_read_their_status() -> None:
-    ctrl = build_controller(ControllerParams())
+    ctrl = build_controller(PAPER)
     z = np.zeros(ctrl.n_z)
     z[2 + 4:2 + 6] = 0.5
     with pytest.raises(ValueError, match=r"z\[1\] = nan"):
@@ -80,17 +87,25 @@ def test_sample_and_rollout_read_their_status() -> None:
         ctrl.rollout_batch(np.vstack([z, np.full(ctrl.n_z, np.nan)]), np.arange(3) * 0.1)
 
 
+def test_build_controller_takes_a_design_only() -> None:
+    for bad in (None, ControllerParams()):
+        with pytest.raises(ValueError, match="design must be a Design"):
+            build_controller(bad)
+    with pytest.raises(ValueError, match="scenario must be a Scenario"):
+        build_controller(PAPER, "paper")
+
+
 def test_simulate_c_backend_raises_on_a_nan_weight() -> None:
     A0 = np.full(9, 0.5)
     A0[0] = np.nan
     with pytest.raises((ValueError, SrwnnError)):
-        simulate(ControllerParams(), A0=A0, backend="c")
+        simulate(PAPER, A0=A0, backend="c")
 
 
 @pytest.mark.parametrize("precision", ["double", "single"])
 def test_example_main_refuses_nan_on_the_host(tmp_path: Path, precision: str) -> None:
     out = tmp_path / "c"
-    generate_c_package(ControllerParams(), out, precision=precision)
+    generate_c_package(PAPER, out, precision=precision)
     exe = tmp_path / "ex"
     err = run_compiler([out / "example_main.c", out / f"{BASENAME}.c"], exe, STRICT, [out])
     assert err.strip() == ""

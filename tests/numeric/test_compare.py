@@ -9,11 +9,14 @@ import pytest
 
 from srwnn.numeric.compare import tables as cmp
 from srwnn.numeric.compare.baselines import compiled_step, generate_c_function
-from srwnn.numeric.compare.report import format_table
+from srwnn.numeric.compare.report import compare_report, format_table
 from srwnn.numeric.files import json_text
 from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
 from srwnn.symbolic.design import paper_design
+from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.compare import COMPARE_SCENARIOS
+
+PAPER = paper_design()
 
 TINY = dataclasses.replace(COMPARE_SCENARIOS["gentle-steps"], horizon=20.0)
 FIELDS = ("controller", "plant", "scenario", "rms_deg", "max_deg", "iae", "rudder_tv_deg",
@@ -59,33 +62,43 @@ def test_settling_time_rule():
 
 def test_tiny_compare_has_every_controller_and_strict_json():
     traces = {}
-    rows = cmp.compare_rows("remus-yaw", TINY, 2, traces=traces)
+    rows = cmp.compare_rows(PAPER, TINY, 2, traces=traces)
     assert [r["controller"] for r in rows] == list(cmp.CONTROLLERS)
     for r in rows:
         for f in FIELDS:
             assert f in r, f
         assert r["n_seeds"] == (2 if r["controller"] in cmp.RANDOM else 1)
-        assert r["plant"] == "remus-yaw" and r["scenario"] == "gentle-steps"
-    back = _strict(json_text({"rows": rows}))
+        assert r["plant"] == PAPER.plant.name and r["scenario"] == "gentle-steps"
+    report = compare_report(PAPER, rows, 2)
+    back = _strict(json_text(report))
     assert len(back["rows"]) == 6 and set(traces) == set(cmp.CONTROLLERS)
+    assert back["design"] == PAPER.identity()  # the report names its design at the top
+    assert back["winners"] == {"gentle-steps": cmp.winner(rows)}
+    assert back["params"] == PAPER.params.to_dict() and "input_maps" not in back
     assert cmp.winner(rows) in cmp.CONTROLLERS
     text = format_table(rows)
     assert "lowest RMS heading error" in text
 
 
 def test_input_map_rows_cover_every_map():
-    rows = cmp.input_map_rows("remus-yaw", TINY, [0])
+    rows = cmp.input_map_rows(PAPER, TINY, [0])
     assert [r["input_map"] for r in rows] == ["psi-r", "wpsi-r", "e1-e2", "e1-r"]
     assert all(math.isfinite(r["rms_deg"]) for r in rows)
 
 
 def test_bad_seeds_and_names_are_refused():
     with pytest.raises(ValueError, match="seeds"):
-        cmp.compare_rows("remus-yaw", TINY, 0)
-    with pytest.raises(ValueError, match="plant"):
-        cmp.compare_rows("no-such-plant", TINY, 1)
+        cmp.compare_rows(PAPER, TINY, 0)
     with pytest.raises(ValueError, match="scenario"):
-        cmp.compare_rows("remus-yaw", "no-such-manoeuvre", 1)
+        cmp.compare_rows(PAPER, "no-such-manoeuvre", 1)
+    # a plant name or a bare ControllerParams is not a design: the front door builds one
+    for bad in ("remus-yaw", ControllerParams()):
+        with pytest.raises(ValueError, match="design must be a Design"):
+            cmp.compare_rows(bad, TINY, 1)
+        with pytest.raises(ValueError, match="design must be a Design"):
+            cmp.input_map_rows(bad, TINY, 1)
+        with pytest.raises(ValueError, match="design must be a Design"):
+            compare_report(bad, [], 1)
 
 
 @pytest.mark.parametrize("make", [pid_baseline, ismc_baseline])
@@ -122,16 +135,17 @@ def test_compare_on_a_wrapping_open_loop_unstable_plant():
     plant = yaw_plant_model(actual, YawModel(0.3, 0.0, 1.751), name="unstable-wrapped")
     plant = plant.replace(wrap_heading=True)
     turn = dataclasses.replace(COMPARE_SCENARIOS["gentle-turn"], horizon=60.0)
-    rows = {r["controller"]: r for r in cmp.compare_rows(plant, turn, [0])}
+    rows = {r["controller"]: r for r in cmp.compare_rows(PAPER.replace(plant=plant), turn, [0])}
     assert rows["pid"]["plant"] == "unstable-wrapped"
     for key in ("backstepping", "pid", "ismc"):
         assert rows[key]["n_diverged"] == 0 and rows[key]["max_deg"] < 10.0, rows[key]
 
 
-def test_the_plant_split_option_reaches_the_yaw_plant():
-    exact = cmp.base_design("remus-yaw", paper_design().params.replace(plant_split="exact"))
-    assert exact.plant.name == paper_design("exact").plant.name == "remus-yaw (exact)"
-    assert cmp.base_design("remus-yaw").plant.name == paper_design().plant.name
+def test_every_controller_runs_on_the_design_s_plant():
+    exact = paper_design("exact", k1=0.8)
+    ctrls = cmp.controllers(exact, TINY)
+    assert {c.plant.name for c in ctrls.values()} == {"remus-yaw (exact)"}
+    assert ctrls["srwnn"].params.k1 == 0.8 and ctrls["backstepping"].params.k1 == 0.8
 
 
 @pytest.mark.parametrize("make", ["no_network_design", "wnn_design"])

@@ -12,23 +12,29 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from srwnn.numeric.codegen.binding import CompiledController
 from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.load import (
-    CompiledController,
     build_controller,
     compiled_rollout,
     compiled_rollout_batch,
 )
-from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function
+from srwnn.numeric.simulate.run import simulate
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.controller import controller_layout, controller_step_function
+from srwnn.symbolic.controller import controller_step_function
+from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.errors import CompilationError
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 ROWS = 25  # inputs per hypothesis example
 RTOL = 1e-12
+PAPER = paper_design()
+
+
+def _draw(design: Design, seed: int) -> np.ndarray:
+    return design.approximator.init(np.random.default_rng(seed))
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -41,7 +47,7 @@ def _private_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
 
 @pytest.fixture(scope="module")
 def ctrl() -> CompiledController:
-    return build_controller(ControllerParams(), paper_scenario())
+    return build_controller(PAPER, paper_scenario())
 
 
 def relative_violations(got: np.ndarray, want: np.ndarray, rtol: float = RTOL) -> int:
@@ -65,14 +71,14 @@ def _wide(lo_exp: int, hi_exp: int, shape: tuple[int, ...]) -> st.SearchStrategy
     return st.tuples(mant, expo).map(lambda me: me[0] * 10.0 ** me[1])
 
 
-def step_inputs(params: ControllerParams, rows: int = ROWS) -> st.SearchStrategy:
+def step_inputs(design: Design, rows: int = ROWS) -> st.SearchStrategy:
     """Batches of valid, often extreme, step inputs (one column per row of inputs).
 
     psi up to 1e3 rad, r up to 1e2 rad/s, reference up to 1e3; a, m, w up to 1e3; dilations
     d in [1e-3, 1e3] (Section IV: d > 0); theta up to 10; |mem| <= 1 (wavelet outputs);
     theta_u >= 0 up to 1e2 (eq. 26 only grows it).
     """
-    lay = controller_layout(params)
+    lay = srwnn_parameter_layout(design.approximator)
     nq = lay.n_pairs
 
     def build(parts: tuple[np.ndarray, ...]) -> list[np.ndarray]:
@@ -82,7 +88,7 @@ def step_inputs(params: ControllerParams, rows: int = ROWS) -> st.SearchStrategy
         # sens: d(mem)/dA per row as CasADi's column-major vec of the nq x n_A matrix
         return [x, ref, A, np.clip(mem, -1.0, 1.0), np.abs(thu), *sens]
 
-    extra = [_wide(-6, 1, (nq * lay.size, rows))] if params.gradient == "recurrent" else []
+    extra = [_wide(-6, 1, (nq * lay.size, rows))] if design.approximator.recurrent else []
     return st.tuples(
         _wide(-6, 3, (2, rows)), _wide(-6, 3, (3, rows)), _wide(-6, 3, (lay.n_inputs, rows)),
         _wide(-6, 3, (nq, rows)), _wide(-3, 3, (nq, rows)), _wide(-6, 1, (nq, rows)),
@@ -91,7 +97,7 @@ def step_inputs(params: ControllerParams, rows: int = ROWS) -> st.SearchStrategy
     ).map(build)
 
 
-def _compare_batch(c: CompiledController, f_map: ca.Function, cols: list[np.ndarray]) -> int:
+def compare_batch(c: CompiledController, f_map: ca.Function, cols: list[np.ndarray]) -> int:
     """Violations of the compiled step against ``f_map`` (the VM's ``map``) on every row."""
     rows = cols[0].shape[1]
     vm_in = list(cols)
@@ -109,15 +115,15 @@ def _compare_batch(c: CompiledController, f_map: ca.Function, cols: list[np.ndar
     return bad
 
 
-def _run_hypothesis(c: CompiledController, params: ControllerParams, examples: int) -> int:
-    f_map = controller_step_function(params).map(ROWS)
+def run_hypothesis(c: CompiledController, design: Design, examples: int) -> int:
+    f_map = controller_step_function(design).map(ROWS)
     seen: list[int] = []
 
     @settings(max_examples=examples, deadline=None, database=None,
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-    @given(cols=step_inputs(params))
+    @given(cols=step_inputs(design))
     def check(cols: list[np.ndarray]) -> None:
-        assert _compare_batch(c, f_map, cols) == 0
+        assert compare_batch(c, f_map, cols) == 0
         seen.append(cols[0].shape[1])
 
     check()
@@ -125,15 +131,15 @@ def _run_hypothesis(c: CompiledController, params: ControllerParams, examples: i
 
 
 def test_step_equals_casadi_vm_on_10000_inputs(ctrl: CompiledController) -> None:
-    n = _run_hypothesis(ctrl, ControllerParams(), 10_000 // ROWS)
+    n = run_hypothesis(ctrl, PAPER, 10_000 // ROWS)
     assert n >= 10_000
 
 
 def test_step_equals_vm_larger_and_recurrent_networks() -> None:
-    for params in (ControllerParams(n_wavelets=4), ControllerParams(n_wavelets=2,
-                                                                    gradient="recurrent")):
-        c = build_controller(params, paper_scenario(), opt=("-O1",))
-        assert _run_hypothesis(c, params, 20) >= 20 * ROWS
+    for design in (paper_design(n_wavelets=4), paper_design(n_wavelets=2,
+                                                            gradient="recurrent")):
+        c = build_controller(design, paper_scenario(), opt=("-O1",))
+        assert run_hypothesis(c, design, 20) >= 20 * ROWS
 
 
 def test_comparison_fails_on_a_wrong_design(ctrl: CompiledController) -> None:
@@ -143,28 +149,27 @@ def test_comparison_fails_on_a_wrong_design(ctrl: CompiledController) -> None:
                    rng.uniform(-1, 1, (3, ROWS))])
     cols = [rng.uniform(-3, 3, (2, ROWS)), rng.uniform(-3, 3, (3, ROWS)), A,
             rng.uniform(-0.6, 0.6, (2, ROWS)), rng.uniform(0, 1, (3, ROWS))]
-    f_map = controller_step_function(ControllerParams()).map(ROWS)
-    assert _compare_batch(ctrl, f_map, cols) == 0  # the right design passes on these inputs
-    for wrong in (ControllerParams(lambda1=0.002), ControllerParams(k2=0.31)):
+    f_map = controller_step_function(PAPER).map(ROWS)
+    assert compare_batch(ctrl, f_map, cols) == 0  # the right design passes on these inputs
+    for wrong in (paper_design(lambda1=0.002), paper_design(k2=0.31)):
         f_map = controller_step_function(wrong).map(ROWS)
-        assert _compare_batch(ctrl, f_map, cols) > 0
+        assert compare_batch(ctrl, f_map, cols) > 0
 
 
-def _z0(params: ControllerParams, seed: int) -> np.ndarray:
+def _z0(design: Design, seed: int) -> np.ndarray:
     sc = paper_scenario()
-    return state_layout(params).pack([sc.psi0, sc.r0],
-                                     initial_weights(controller_layout(params), seed))
+    return state_layout(design).pack([sc.psi0, sc.r0], _draw(design, seed))
 
 
 @pytest.mark.parametrize("disturbance", [True, False])
 def test_rollout_equals_rollout_function(disturbance: bool) -> None:
-    params, sc = ControllerParams(), paper_scenario(disturbance)
-    n = sc.n_samples(params.T)
-    t = np.arange(n) * params.T
-    ours = compiled_rollout(params, sc, n)
-    ref = rollout_function(params, sc, n)
+    design, sc = PAPER, paper_scenario(disturbance)
+    n = sc.n_samples(design.params.T)
+    t = np.arange(n) * design.params.T
+    ours = compiled_rollout(design, sc, n)
+    ref = rollout_function(design, sc, n)
     for seed in (0, 1, 2):
-        z0 = _z0(params, seed)
+        z0 = _z0(design, seed)
         Z, LOG = ours(z0, t)
         Zr, LOGr = (np.asarray(v) for v in ref(z0, t[None, :]))
         assert Z.shape == Zr.shape == (z0.size, n) and LOG.shape == (len(LOG_FIELDS), n)
@@ -174,40 +179,43 @@ def test_rollout_equals_rollout_function(disturbance: bool) -> None:
 
 def test_rollout_check_fails_on_a_wrong_loop() -> None:
     """A rollout compiled without the disturbance misses the VM's by far more than 1e-9."""
-    params = ControllerParams()
-    n = paper_scenario().n_samples(params.T)
-    t = np.arange(n) * params.T
-    z0 = _z0(params, 0)
-    Z, _ = compiled_rollout(params, paper_scenario(False), n)(z0, t)
-    Zr, _ = rollout_function(params, paper_scenario(True), n)(z0, t[None, :])
+    n = paper_scenario().n_samples(PAPER.params.T)
+    t = np.arange(n) * PAPER.params.T
+    z0 = _z0(PAPER, 0)
+    Z, _ = compiled_rollout(PAPER, paper_scenario(False), n)(z0, t)
+    Zr, _ = rollout_function(PAPER, paper_scenario(True), n)(z0, t[None, :])
     assert np.max(np.abs(Z[0] - np.asarray(Zr)[0])) > 1e-9
 
 
 def test_recurrent_rollout_equals_rollout_function() -> None:
-    params, sc = ControllerParams(n_wavelets=2, gradient="recurrent"), paper_scenario()
+    design, sc = paper_design(n_wavelets=2, gradient="recurrent"), paper_scenario()
     n = 200
-    t = np.arange(n) * params.T
-    z0 = _z0(params, 0)
-    Z, LOG = compiled_rollout(params, sc, n)(z0, t)
-    Zr, LOGr = (np.asarray(v) for v in rollout_function(params, sc, n)(z0, t[None, :]))
+    t = np.arange(n) * design.params.T
+    z0 = _z0(design, 0)
+    Z, LOG = compiled_rollout(design, sc, n)(z0, t)
+    Zr, LOGr = (np.asarray(v) for v in rollout_function(design, sc, n)(z0, t[None, :]))
     assert np.max(np.abs(Z[0] - Zr[0])) <= 1e-9 and relative_violations(Z, Zr, 1e-9) == 0
 
 
 def test_simulate_backends_agree() -> None:
-    sim = pytest.importorskip("srwnn.numeric.simulate.run")
     for seed in (0, 5):
-        a = sim.simulate(seed=seed, backend="c")
-        b = sim.simulate(seed=seed, backend="casadi")
+        a = simulate(PAPER, seed=seed, backend="c")
+        b = simulate(PAPER, seed=seed, backend="casadi")
         assert np.max(np.abs(a.psi - b.psi)) <= 1e-9
         assert a.mse == pytest.approx(b.mse, rel=1e-12)
 
 
+def test_the_controller_carries_its_design(ctrl: CompiledController) -> None:
+    assert ctrl.design.fingerprint() == PAPER.fingerprint() and ctrl.params == PAPER.params
+    with pytest.raises(ValueError, match="design must be a Design"):
+        CompiledController(ctrl.library, ctrl.sizes, PAPER.params, ctrl.scenario, ctrl.digest)
+
+
 def test_batch_equals_single_rollouts(ctrl: CompiledController) -> None:
-    params = ControllerParams()
     n = 600
-    t = np.arange(n) * params.T
-    Z0 = np.array([_z0(params, s) for s in range(5)])
-    batch = compiled_rollout_batch(params, paper_scenario(), n)
+    t = np.arange(n) * PAPER.params.T
+    Z0 = np.array([_z0(PAPER, s) for s in range(5)])
+    batch = compiled_rollout_batch(PAPER, paper_scenario(), n)
     two = batch(Z0, t, full=True, threads=2)
     one = batch(Z0, t, threads=1)
     for b in range(5):
@@ -220,7 +228,7 @@ def test_batch_equals_single_rollouts(ctrl: CompiledController) -> None:
 
 
 def test_batch_counts_samples_before_divergence(ctrl: CompiledController) -> None:
-    z0 = _z0(ControllerParams(), 0)
+    z0 = _z0(PAPER, 0)
     bad = z0.copy()
     bad[1] = 1e200  # r|r| overflows in the first RK4 stage
     res = ctrl.rollout_batch(np.vstack([z0, bad]), np.arange(50) * 0.1)
@@ -228,10 +236,9 @@ def test_batch_counts_samples_before_divergence(ctrl: CompiledController) -> Non
 
 
 def test_external_loads_the_generated_function(ctrl: CompiledController) -> None:
-    f = controller_step_function(ControllerParams())
+    f = controller_step_function(PAPER)
     g = ctrl.external("srwnn_casadi_step")
-    args = [[1.9, 0.2], [2.0, 0.6, -0.4], initial_weights(controller_layout(ControllerParams()),
-                                                          3), [0.1, -0.2], [0.1, 0.0, 0.2]]
+    args = [[1.9, 0.2], [2.0, 0.6, -0.4], _draw(PAPER, 3), [0.1, -0.2], [0.1, 0.0, 0.2]]
     for u, v in zip(f(*args), g(*args), strict=True):
         assert relative_violations(np.asarray(v).ravel(), np.asarray(u).ravel()) == 0
     with pytest.raises(ValueError, match="name"):
@@ -242,11 +249,11 @@ def test_bad_input_names_the_field(ctrl: CompiledController) -> None:
     with pytest.raises(ValueError, match="z0"):
         ctrl.rollout(np.zeros(3), np.zeros(4))
     with pytest.raises(ValueError, match="t must have 600"):
-        compiled_rollout(ControllerParams(), paper_scenario(), 600)(np.zeros(16), np.zeros(5))
+        compiled_rollout(PAPER, paper_scenario(), 600)(np.zeros(16), np.zeros(5))
     with pytest.raises(ValueError, match="A must have 9"):
         ctrl.step([0, 0], [0, 0, 0], np.zeros(8), [0, 0], [0, 0, 0])
     with pytest.raises(ValueError, match="n_steps"):
-        compiled_rollout(ControllerParams(), paper_scenario(), 0)
+        compiled_rollout(PAPER, paper_scenario(), 0)
     with pytest.raises(ValueError, match="t must be finite"):
         ctrl.rollout(np.zeros(16), [0.0, np.nan])
     with pytest.raises(ValueError, match="z0 must be n_batch"):

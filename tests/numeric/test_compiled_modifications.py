@@ -17,10 +17,10 @@ from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.codegen.package import generate_c_package
 from srwnn.numeric.codegen.sources import BASENAME
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.scenarios.catalog import paper_scenario
-from tests.numeric.test_codegen import ALLOWED_UNDEFINED, _object, _undefined_symbols
-from tests.numeric.test_compiled_equivalence import ROWS, _compare_batch, _run_hypothesis
+from tests.numeric.test_codegen import ALLOWED_UNDEFINED, object_file, undefined_symbols
+from tests.numeric.test_compiled_equivalence import ROWS, compare_batch, run_hypothesis
 
 MODS = ("sigma", "e", "projection", "deadzone")
 
@@ -35,27 +35,29 @@ def _private_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
 
 @pytest.mark.parametrize("mod", MODS)
 def test_modified_step_equals_casadi_vm(mod: str) -> None:
-    params = ControllerParams(modification=mod, weight_bound=2.0, theta_u_max=1.0)
-    c = build_controller(params, paper_scenario(), opt=("-O1",))
-    assert _run_hypothesis(c, params, 40) >= 40 * ROWS
+    # the projection's radius and box are tightened where the modification has them
+    tight = {"projection": {"weight_bound": 2.0, "theta_u_max": 1.0}}.get(mod, {})
+    design = paper_design(modification=mod, **tight)
+    c = build_controller(design, paper_scenario(), opt=("-O1",))
+    assert run_hypothesis(c, design, 40) >= 40 * ROWS
 
 
 def test_the_comparison_sees_a_wrong_modification() -> None:
-    params = ControllerParams(modification="sigma")
-    c = build_controller(params, paper_scenario(), opt=("-O1",))
+    design = paper_design(modification="sigma")
+    c = build_controller(design, paper_scenario(), opt=("-O1",))
     rng = np.random.default_rng(2)
     A = np.vstack([rng.uniform(-1, 1, (4, ROWS)), rng.uniform(0.1, 1, (2, ROWS)),
                    rng.uniform(-1, 1, (3, ROWS))])
     cols = [rng.uniform(-3, 3, (2, ROWS)), rng.uniform(-3, 3, (3, ROWS)), A,
             rng.uniform(-0.6, 0.6, (2, ROWS)), rng.uniform(0, 1, (3, ROWS))]
-    assert _compare_batch(c, controller_step_function(params).map(ROWS), cols) == 0
-    wrong = params.replace(sigma2=5.5)
-    assert _compare_batch(c, controller_step_function(wrong).map(ROWS), cols) > 0
+    assert compare_batch(c, controller_step_function(design).map(ROWS), cols) == 0
+    wrong = design.replace(sigma2=5.5)
+    assert compare_batch(c, controller_step_function(wrong).map(ROWS), cols) > 0
 
 
 @pytest.mark.parametrize("mod", MODS)
 def test_modified_package_does_not_allocate(mod: str, tmp_path: Path) -> None:
     out = tmp_path / "c"
-    generate_c_package(out, ControllerParams(modification=mod), paper_scenario(), seed=0)
-    undefined = _undefined_symbols(_object(out / f"{BASENAME}.c", tmp_path))
+    generate_c_package(paper_design(modification=mod), out, paper_scenario(), seed=0)
+    undefined = undefined_symbols(object_file(out / f"{BASENAME}.c", tmp_path))
     assert undefined <= ALLOWED_UNDEFINED, undefined - ALLOWED_UNDEFINED

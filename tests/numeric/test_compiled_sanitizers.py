@@ -16,7 +16,7 @@ from srwnn.numeric.codegen.compile import (
 )
 from srwnn.numeric.codegen.package import generate_c_package
 from srwnn.numeric.codegen.sources import BASENAME
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import paper_design
 
 N_INPUTS = 100_000
 
@@ -44,9 +44,9 @@ def _run(exe: Path, *args: str) -> subprocess.CompletedProcess:
 def packages(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     root = tmp_path_factory.mktemp("san")
     out = {}
-    for key, params in (("paper", ControllerParams()),
-                        ("recurrent", ControllerParams(n_wavelets=2, gradient="recurrent"))):
-        generate_c_package(root / key, params)
+    for key, design in (("paper", paper_design()),
+                        ("recurrent", paper_design(n_wavelets=2, gradient="recurrent"))):
+        generate_c_package(design, root / key)
         out[key] = root / key
     return out
 

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from designs import actuator_design, rbf_approximator
 
-from srwnn.numeric.simulate import control_systems as cs
 from srwnn.numeric.simulate.control_systems import (
     SAMPLED_LOOP_OUTPUTS,
     controller_nlsys,
@@ -22,14 +21,16 @@ from srwnn.numeric.simulate.run import simulate
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.networks.approximator import srwnn_approximator
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 
+PAPER = paper_design()
 DESIGNS = {
-    "paper": lambda: ControllerParams(),
+    "paper": lambda: PAPER,
     "paper-recurrent": lambda: paper_design(gradient="recurrent"),
-    "actuator-srwnn": lambda: actuator_design(),
-    "actuator-recurrent": lambda: actuator_design(params=ControllerParams(gradient="recurrent")),
+    "actuator-srwnn": lambda: actuator_design(srwnn_approximator()),
+    "actuator-recurrent": lambda: actuator_design(srwnn_approximator(1, "recurrent")),
     "actuator-rbf": lambda: actuator_design(rbf_approximator()),
 }
 
@@ -45,7 +46,7 @@ def _assert_reproduces(resp: control.TimeResponseData, own) -> None:
 @pytest.mark.parametrize("key", list(DESIGNS))
 def test_sampled_loop_response_reproduces_simulate(key: str) -> None:
     design = DESIGNS[key]()
-    T = getattr(design, "params", design).T
+    T = design.params.T
     sc = replace(paper_scenario(True), horizon=8.0)
     sys = sampled_loop_nlsys(design, sc)
     assert sys.isdtime() and sys.dt == T
@@ -62,8 +63,8 @@ def test_sampled_loop_response_reproduces_simulate(key: str) -> None:
 
 
 def test_sampled_loop_response_helper_default_scenario() -> None:
-    resp = sampled_loop_response(seed=0)
-    own = simulate(seed=0)
+    resp = sampled_loop_response(PAPER, seed=0)
+    own = simulate(PAPER, seed=0)
     assert resp.outputs.shape[1] == own.t.size
     assert np.mean(resp.outputs[SAMPLED_LOOP_OUTPUTS.index("E1")] ** 2) == pytest.approx(
         own.mse, rel=1e-12)
@@ -76,13 +77,6 @@ def test_given_A0_for_a_network_without_a_draw() -> None:
     with pytest.raises(ValueError, match="A0 must be given"):
         sampled_loop_initial_state(design, sc)
     _assert_reproduces(sampled_loop_response(design, sc, A0=A0), simulate(design, sc, A0=A0))
-
-
-def test_old_names_are_the_sampled_loop() -> None:
-    assert cs.closed_loop_nlsys is sampled_loop_nlsys
-    assert cs.closed_loop_initial_state is sampled_loop_initial_state
-    assert cs.closed_loop_response is sampled_loop_response
-    assert cs.CLOSED_LOOP_OUTPUTS == SAMPLED_LOOP_OUTPUTS
 
 
 @pytest.mark.parametrize("key", ["paper", "actuator-rbf"])
@@ -107,7 +101,7 @@ def test_controller_nlsys_driven_by_measurements_reproduces_rudder(key: str) -> 
 
 
 def test_controller_nlsys_refuses_a_nan_measurement() -> None:
-    ctrl = controller_nlsys()
+    ctrl = controller_nlsys(PAPER)
     t = np.arange(5) * 0.1
     u = np.tile(np.array([[1.9], [0.2], [2.0], [0.6], [-0.4]]), (1, 5))
     u[0, 3] = np.nan  # psi at the fourth sample
@@ -117,8 +111,8 @@ def test_controller_nlsys_refuses_a_nan_measurement() -> None:
 
 
 def test_sampled_loop_refuses_a_non_finite_initial_state() -> None:
-    sys = sampled_loop_nlsys(None, replace(paper_scenario(), horizon=1.0))
-    x0 = sampled_loop_initial_state()
+    sys = sampled_loop_nlsys(PAPER, replace(paper_scenario(), horizon=1.0))
+    x0 = sampled_loop_initial_state(PAPER)
     x0[3] = np.nan
     with pytest.raises(ValueError, match=r"state A_hat\[a_2\] must be finite, got nan"):
         control.input_output_response(sys, np.arange(10) * 0.1, 0, x0)
@@ -144,9 +138,12 @@ def test_sampled_loop_raises_divergence_on_a_non_finite_next_state() -> None:
 
 
 def test_bad_arguments_are_value_errors() -> None:
-    with pytest.raises(ValueError, match="design must be"):
-        sampled_loop_nlsys("paper")
+    for bad in ("paper", None, ControllerParams()):  # only a Design is a design here
+        with pytest.raises(ValueError, match="design must be a Design"):
+            sampled_loop_nlsys(bad)
+        with pytest.raises(ValueError, match="design must be a Design"):
+            controller_nlsys(bad)
     with pytest.raises(ValueError, match="scenario must be a Scenario"):
-        sampled_loop_nlsys(None, "paper")
-    with pytest.raises(ValueError, match="design must be"):
+        sampled_loop_nlsys(PAPER, "paper")
+    with pytest.raises(ValueError, match="design must be a Design"):
         controller_nlsys(3)

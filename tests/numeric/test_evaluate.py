@@ -9,29 +9,29 @@ from designs import actuator_design, rbf_approximator
 
 from srwnn.numeric.simulate.evaluate import NonFiniteSignalError, controller_step, signals_function
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.errors import SrwnnError
 from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import ControllerParams
 
 NAMES = ("x", "ref", "A", "mem", "theta_u")
+PAPER = paper_design()
+RECURRENT = paper_design(gradient="recurrent")
 
 
-def _inputs(design: Design | None = None) -> dict[str, np.ndarray]:
-    net = (design or Design()).network
+def _inputs(design: Design = PAPER) -> dict[str, np.ndarray]:
+    net = design.approximator
     rng = np.random.default_rng(3)
     A = net.init(rng) if net.init is not None else rng.uniform(-1, 1, net.n_A)
     return {"x": np.array([1.9, 0.2]), "ref": np.array([2.0, 0.6, -0.4]), "A": A,
             "mem": np.full(net.n_mem, 0.1), "theta_u": np.array([0.05, 0.01, 0.02])}
 
 
-@pytest.mark.parametrize("design", [None, ControllerParams(n_wavelets=2),
+@pytest.mark.parametrize("design", [PAPER, paper_design(n_wavelets=2),
                                     actuator_design(rbf_approximator())],
                          ids=["paper", "nw2", "rbf"])
 def test_checked_step_equals_the_casadi_step_function(design) -> None:
-    ins = _inputs(design if isinstance(design, Design) else None)
-    if isinstance(design, ControllerParams):
-        ins = _inputs(Design(params=design))
+    ins = _inputs(design)
     got = controller_step(design, **ins)
     want = [np.asarray(v, dtype=float).ravel() for v in
             controller_step_function(design)(*ins.values())]
@@ -43,7 +43,7 @@ def test_checked_step_equals_the_casadi_step_function(design) -> None:
 
 
 def test_checked_step_recurrent_carries_the_sensitivity() -> None:
-    p = ControllerParams(gradient="recurrent")
+    p = RECURRENT
     ins = _inputs()
     S = np.random.default_rng(0).uniform(-0.1, 0.1, (2, 9))
     got = controller_step(p, **ins, dmem_dA=S)
@@ -58,7 +58,7 @@ def test_checked_step_recurrent_carries_the_sensitivity() -> None:
     with pytest.raises(ValueError, match="dmem_dA"):
         controller_step(p, **ins, dmem_dA=S.T)  # 9 x 2 is not 2 x 9
     with pytest.raises(ValueError, match="only an input in the recurrent"):
-        controller_step(None, **ins, dmem_dA=S)
+        controller_step(PAPER, **ins, dmem_dA=S)
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -69,16 +69,16 @@ def test_a_non_finite_input_is_refused_not_turned_into_a_command(name: str, bad)
     ins[name] = ins[name].copy()
     ins[name][0] = bad
     if np.isnan(bad):
-        assert float(controller_step_function()(*ins.values())[0]) == -0.5
+        assert float(controller_step_function(PAPER)(*ins.values())[0]) == -0.5
     with pytest.raises(ValueError, match=rf"^{name} must be finite, got {bad!r}"):
-        controller_step(None, **ins)
+        controller_step(PAPER, **ins)
 
 
 def test_non_finite_sensitivity_is_refused() -> None:
     S = np.zeros((2, 9))
     S[1, 4] = np.nan
     with pytest.raises(ValueError, match="dmem_dA must be finite, got nan"):
-        controller_step(ControllerParams(gradient="recurrent"), **_inputs(), dmem_dA=S)
+        controller_step(RECURRENT, **_inputs(), dmem_dA=S)
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -89,32 +89,32 @@ def test_a_wrong_length_input_is_refused_not_broadcast(name: str) -> None:
                   np.tile(good, (2, 1))):
         ins[name] = wrong
         with pytest.raises(ValueError, match=rf"^{name} must have {good.size} entries"):
-            controller_step(None, **ins)
+            controller_step(PAPER, **ins)
     ins[name] = good[:, None]  # a column with the right entries is fine
-    controller_step(None, **ins)
+    controller_step(PAPER, **ins)
     for wrong in (["a"] * good.size, [True] * good.size, [1j] * good.size, None):
         ins[name] = wrong
         with pytest.raises(ValueError, match=rf"^{name} must (be an array of numbers|have)"):
-            controller_step(None, **ins)
+            controller_step(PAPER, **ins)
 
 
 def test_length_one_x_was_broadcast_by_the_bare_function() -> None:
     """The fault behind the length check: CasADi broadcasts a scalar x silently."""
     ins = _inputs()
     ins["x"] = np.array([1.9])
-    out = controller_step_function()(*ins.values())
+    out = controller_step_function(PAPER)(*ins.values())
     assert np.isfinite(float(out[0]))
     with pytest.raises(ValueError, match="x must have 2 entries"):
-        controller_step(None, **ins)
+        controller_step(PAPER, **ins)
 
 
 def test_an_overflow_inside_the_law_raises_a_srwnn_error() -> None:
     ins = _inputs()
     ins["x"] = np.array([1e200, 0.0])  # finite, but E1 E2 overflows the weight update
-    delta = float(controller_step_function()(*ins.values())[0])
+    delta = float(controller_step_function(PAPER)(*ins.values())[0])
     assert np.isfinite(delta)  # the bare Function would issue a saturated command
     with pytest.raises(NonFiniteSignalError, match="non-finite A_next") as err:
-        controller_step(None, **ins)
+        controller_step(PAPER, **ins)
     assert isinstance(err.value, SrwnnError) and err.value.signal == "A_next"
 
 
@@ -130,5 +130,7 @@ def test_a_nan_producing_design_raises_a_srwnn_error() -> None:
 
 
 def test_a_wrong_design_type_is_a_value_error() -> None:
-    with pytest.raises(ValueError, match="design must be a Design or ControllerParams"):
-        controller_step("x", **_inputs())
+    # not even a ControllerParams: below the public edge only a Design is a design
+    for bad in ("x", None, ControllerParams()):
+        with pytest.raises(ValueError, match="design must be a Design"):
+            controller_step(bad, **_inputs())

@@ -11,6 +11,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from srwnn.numeric.simulate.continuous import rollout
 from srwnn.numeric.simulate.run import initial_state, monte_carlo, simulate
 from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.controller import controller_rates_function, controller_step_function
@@ -21,6 +22,7 @@ from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 SHORT = replace(paper_scenario(), horizon=3.0)
+PAPER = paper_design()
 
 
 def _nan_design() -> Design:
@@ -40,7 +42,7 @@ def test_non_finite_A0_is_refused_before_any_work(backend: str, bad: float) -> N
     A0 = np.full(9, 0.5)
     A0[4] = bad
     with pytest.raises(ValueError, match="A0 must be 9 finite numbers"):
-        simulate(None, SHORT, A0=A0, backend=backend)
+        simulate(PAPER, SHORT, A0=A0, backend=backend)
 
 
 @pytest.mark.parametrize("backend", ["casadi", "c"])
@@ -61,7 +63,7 @@ def test_a_nan_producing_design_raises_divergence_not_a_command(backend: str) ->
 
 def test_non_finite_theta_u0_is_refused() -> None:
     with pytest.raises(ValueError, match="theta_u must be finite"):
-        start_state(None, SHORT, np.full(9, 0.5), theta_u=[0.0, np.nan, 0.0])
+        start_state(PAPER, SHORT, np.full(9, 0.5), theta_u=[0.0, np.nan, 0.0])
 
 
 # ---- wrong lengths are refused, never broadcast ---------------------------------------
@@ -69,14 +71,14 @@ def test_non_finite_theta_u0_is_refused() -> None:
 @pytest.mark.parametrize("A0", [[0.3], np.zeros(8), np.zeros(10), np.zeros((2, 9)), "abc"])
 def test_wrong_length_A0_is_refused(A0) -> None:
     with pytest.raises(ValueError, match="A0 must be 9 finite numbers"):
-        simulate(None, SHORT, A0=A0)
+        simulate(PAPER, SHORT, A0=A0)
 
 
 @pytest.mark.parametrize(("part", "value"), [("x", [1.0]), ("x", [1.0, 2.0, 3.0]),
                                              ("A", np.zeros(1)), ("mem", [0.0]),
                                              ("theta_u", [0.0])])
 def test_state_layout_pack_refuses_wrong_lengths(part: str, value) -> None:
-    lay = state_layout(ControllerParams())
+    lay = state_layout(PAPER)
     parts = {"x": [2.0, 0.0], "A": np.zeros(9), "mem": np.zeros(2), "theta_u": np.zeros(3)}
     parts[part] = value
     n = lay.slices[part].stop - lay.slices[part].start
@@ -88,56 +90,59 @@ def test_state_layout_pack_refuses_wrong_lengths(part: str, value) -> None:
 
 @pytest.mark.parametrize("builder", [controller_step_function, controller_rates_function])
 def test_a_string_design_is_a_value_error(builder) -> None:
-    with pytest.raises(ValueError, match="design must be a Design or ControllerParams"):
+    with pytest.raises(ValueError, match="design must be a Design"):
         builder("x")
 
 
 def test_a_string_scenario_is_a_value_error() -> None:
     with pytest.raises(ValueError, match="scenario must be a Scenario, got 'paper'"):
-        simulate(scenario="paper")
+        simulate(PAPER, scenario="paper")
     with pytest.raises(ValueError, match="scenario must be a Scenario"):
-        monte_carlo(scenario="paper", seeds=1)
-    with pytest.raises(ValueError, match="design must be"):
+        monte_carlo(PAPER, scenario="paper", seeds=1)
+    with pytest.raises(ValueError, match="design must be a Design"):
         simulate("paper")
 
 
 @pytest.mark.parametrize("seeds", [True, [1.5], [], [-1], "ab", 0])
 def test_bad_seed_lists_are_value_errors(seeds) -> None:
     with pytest.raises(ValueError, match="seeds"):
-        monte_carlo(None, SHORT, seeds=seeds)
+        monte_carlo(PAPER, SHORT, seeds=seeds)
 
 
 @pytest.mark.parametrize("seed", [-1, 1.5, True, None, "3"])
 def test_bad_seeds_are_value_errors(seed) -> None:
     with pytest.raises(ValueError, match="seed must be an integer >= 0"):
-        simulate(None, SHORT, seed=seed)
+        simulate(PAPER, SHORT, seed=seed)
 
 
 # ---- NumPy integers are integers -------------------------------------------------------
 
 def test_numpy_integers_are_accepted_where_an_int_is() -> None:
-    assert ControllerParams(n_wavelets=np.int64(2)) == ControllerParams(n_wavelets=2)
+    net = paper_design(n_wavelets=np.int64(2)).approximator
+    assert net.options["n_wavelets"] == 2 and type(net.options["n_wavelets"]) is int
+    assert net.n_A == paper_design(n_wavelets=2).approximator.n_A
     assert ControllerParams(delta_max=np.int64(1)).delta_max == 1.0
     assert Scenario(substeps=np.int64(3)) == Scenario(substeps=3)
     assert Scenario(psi0=np.int64(1), r0=np.float32(0.5)) == Scenario(psi0=1.0, r0=0.5)
-    a = simulate(None, SHORT, seed=np.int64(3))
-    b = simulate(None, SHORT, seed=3)
+    a = simulate(PAPER, SHORT, seed=np.int64(3))
+    b = simulate(PAPER, SHORT, seed=3)
     np.testing.assert_array_equal(a.A0, b.A0)
     np.testing.assert_array_equal(a.E1, b.E1)
     assert a.seed == 3 and type(a.seed) is int
-    np.testing.assert_array_equal(initial_state(None, SHORT, np.int64(5))[0],
-                                  initial_state(None, SHORT, 5)[0])
-    mc = monte_carlo(None, SHORT, seeds=np.int64(4))
+    np.testing.assert_array_equal(initial_state(PAPER, SHORT, np.int64(5))[0],
+                                  initial_state(PAPER, SHORT, 5)[0])
+    mc = monte_carlo(PAPER, SHORT, seeds=np.int64(4))
     np.testing.assert_array_equal(mc.seeds, np.arange(4))
-    np.testing.assert_array_equal(mc.mse, monte_carlo(None, SHORT, seeds=4).mse)
-    np.testing.assert_array_equal(monte_carlo(None, SHORT, seeds=np.array([3, 1])).seeds,
+    np.testing.assert_array_equal(mc.mse, monte_carlo(PAPER, SHORT, seeds=4).mse)
+    np.testing.assert_array_equal(monte_carlo(PAPER, SHORT, seeds=np.array([3, 1])).seeds,
                                   [3, 1])
 
 
 @pytest.mark.parametrize("value", [np.float64(2.0), np.bool_(True), 2.0])
 def test_non_integers_are_not_counts(value) -> None:
+    paper_design(n_wavelets=2), paper_design(n_wavelets=1)  # built (and cached) first
     with pytest.raises(ValueError, match="n_wavelets must be an integer"):
-        ControllerParams(n_wavelets=value)
+        paper_design(n_wavelets=value)
     with pytest.raises(ValueError, match="substeps must be an integer"):
         Scenario(substeps=value)
 
@@ -172,13 +177,12 @@ def test_lambda2_zero_holds_the_bound_estimate_at_zero(backend: str) -> None:
     ({"theta_u0": [0.0]}, "theta_u0 must have 3 entries"),
     ({"theta_u0": "ab"}, "theta_u0 must be an array of numbers"),
     ({"theta_u0": [0.0, np.nan, 0.0]}, "theta_u0 must be finite"),
-    ({"params": "x"}, "design must be"),
 ])
 def test_continuous_rollout_refuses_bad_arguments(kwargs: dict, match: str) -> None:
-    from srwnn.numeric.simulate.continuous import rollout
-
     with pytest.raises(ValueError, match=match):
-        rollout(**kwargs, h=0.01)
+        rollout(PAPER, **kwargs, h=0.01)
+    with pytest.raises(ValueError, match="design must be a Design"):
+        rollout("x", h=0.01)
 
 
 def test_divergence_message_prints_plain_numbers() -> None:

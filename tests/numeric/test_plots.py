@@ -10,6 +10,7 @@ import pytest
 
 from srwnn.numeric.plots.paper import panel_figure, plot_section_iv, plot_sensitivity, plot_v3
 from srwnn.numeric.simulate.run import simulate
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -17,8 +18,8 @@ PNG = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture(scope="module")
 def runs():
-    a = simulate(None, replace(paper_scenario(False), horizon=3.0), seed=0)
-    b = simulate(None, replace(paper_scenario(True), horizon=3.0), seed=0)
+    a = simulate(paper_design(), replace(paper_scenario(False), horizon=3.0), seed=0)
+    b = simulate(paper_design(), replace(paper_scenario(True), horizon=3.0), seed=0)
     return a, b
 
 

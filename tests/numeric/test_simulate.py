@@ -9,10 +9,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from srwnn.numeric.initial import initial_weights
 from srwnn.numeric.simulate.results import SIGNALS
 from srwnn.numeric.simulate.run import first_divergence, monte_carlo, simulate
-from srwnn.symbolic.controller import controller_layout
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import paper_scenario
@@ -20,14 +19,20 @@ from srwnn.symbolic.scenarios.catalog import paper_scenario
 from oracles import python_loop_rollout
 
 SHORT = 6.0  # s: long enough to saturate the rudder, short enough to be fast
+PAPER = paper_design()
+
+
+def _draw(design, seed):
+    return design.approximator.init(np.random.default_rng(seed))
 
 
 @pytest.mark.parametrize("disturbance", [False, True])
 def test_simulate_matches_python_loop_oracle(disturbance: bool) -> None:
-    params = ControllerParams()
+    design = PAPER
+    params = design.params
     sc = replace(paper_scenario(disturbance), horizon=SHORT)
-    res = simulate(params, sc, seed=3)
-    ref = python_loop_rollout(params, sc, initial_weights(controller_layout(params), 3))
+    res = simulate(design, sc, seed=3)
+    ref = python_loop_rollout(design, sc, _draw(design, 3))
     np.testing.assert_allclose(res.E1, ref["E1"], rtol=1e-9, atol=1e-11)
     np.testing.assert_allclose(res.psi, ref["psi"], rtol=1e-9, atol=1e-11)
     np.testing.assert_allclose(res.delta, ref["delta"], rtol=1e-9, atol=1e-11)
@@ -40,7 +45,7 @@ def test_simulate_matches_python_loop_oracle(disturbance: bool) -> None:
 
 def test_result_signals_are_consistent() -> None:
     sc = replace(paper_scenario(True), horizon=SHORT)
-    res = simulate(None, sc, seed=1)
+    res = simulate(PAPER, sc, seed=1)
     t = res.t
     np.testing.assert_allclose(t, np.arange(60) * 0.1)
     np.testing.assert_allclose(res.psi_d, np.sin(0.7 * t) + 2 * np.cos(0.3 * t), atol=1e-12)
@@ -59,8 +64,8 @@ def test_result_signals_are_consistent() -> None:
 
 def test_monte_carlo_matches_single_runs() -> None:
     sc = replace(paper_scenario(False), horizon=SHORT)
-    mc = monte_carlo(None, sc, [0, 4, 7, 30], progress=False)
-    singles = [simulate(None, sc, seed=s) for s in (0, 4, 7, 30)]
+    mc = monte_carlo(PAPER, sc, [0, 4, 7, 30], progress=False)
+    singles = [simulate(PAPER, sc, seed=s) for s in (0, 4, 7, 30)]
     np.testing.assert_allclose(mc.mse, [r.mse for r in singles], rtol=1e-12)
     np.testing.assert_allclose(mc.max_abs_delta, [r.max_abs_delta for r in singles])
     np.testing.assert_allclose(mc.saturated_fraction, [r.saturated_fraction for r in singles])
@@ -72,32 +77,32 @@ def test_monte_carlo_matches_single_runs() -> None:
 def test_monte_carlo_spans_chunks() -> None:
     # more seeds than one map call holds: chunk boundaries must not shuffle seeds
     sc = replace(paper_scenario(True), horizon=1.0)
-    mc = monte_carlo(None, sc, 27)
-    assert mc.mse[26] == pytest.approx(simulate(None, sc, seed=26).mse, rel=1e-12)
-    assert mc.mse[0] == pytest.approx(simulate(None, sc, seed=0).mse, rel=1e-12)
+    mc = monte_carlo(PAPER, sc, 27)
+    assert mc.mse[26] == pytest.approx(simulate(PAPER, sc, seed=26).mse, rel=1e-12)
+    assert mc.mse[0] == pytest.approx(simulate(PAPER, sc, seed=0).mse, rel=1e-12)
 
 
 def test_a0_overrides_seed() -> None:
     sc = replace(paper_scenario(True), horizon=1.0)
-    A0 = initial_weights(controller_layout(ControllerParams()), 5)
-    res = simulate(None, sc, seed=0, A0=A0)
+    A0 = _draw(PAPER, 5)
+    res = simulate(PAPER, sc, seed=0, A0=A0)
     assert res.seed is None
-    assert res.mse == pytest.approx(simulate(None, sc, seed=5).mse, rel=1e-12)
+    assert res.mse == pytest.approx(simulate(PAPER, sc, seed=5).mse, rel=1e-12)
 
 
 def test_divergence_names_signal_and_time() -> None:
-    params = ControllerParams(k1=50.0, k2=50.0, delta_max=math.inf)  # k T >> 2: unstable
+    design = paper_design(k1=50.0, k2=50.0, delta_max=math.inf)  # k T >> 2: unstable
     sc = paper_scenario(True)
     with pytest.raises(DivergenceError) as info:
-        simulate(params, sc, seed=0)
+        simulate(design, sc, seed=0)
     err = info.value
     assert err.time > 0 and not (math.isfinite(err.value) and abs(err.value) < 1e8)
     assert err.signal in str(err) and "seed 0" in str(err)
     # everything before the reported time is fine
-    ok = simulate(params, replace(sc, horizon=err.time - params.T), seed=0)
+    ok = simulate(design, replace(sc, horizon=err.time - design.params.T), seed=0)
     assert np.all(np.isfinite(ok.E1))
     with pytest.raises(DivergenceError):
-        monte_carlo(params, sc, [0])
+        monte_carlo(design, sc, [0])
 
 
 def test_first_divergence_picks_earliest_sample() -> None:
@@ -109,10 +114,11 @@ def test_first_divergence_picks_earliest_sample() -> None:
 
 
 def test_exports_refuse_overwrite(tmp_path) -> None:
-    res = simulate(None, replace(paper_scenario(True), horizon=1.0), seed=2)
+    res = simulate(PAPER, replace(paper_scenario(True), horizon=1.0), seed=2)
     j = res.to_json(tmp_path / "run.json")
     data = json.loads(j.read_text())
     assert data["seed"] == 2 and len(data["signals"]["E1"]) == 10
+    assert data["design"] == PAPER.identity()  # the output names its design
     np.testing.assert_allclose(data["signals"]["E1"], res.E1)
     c = res.to_csv(tmp_path / "run.csv")
     header = c.read_text().splitlines()[0].split(",")
@@ -133,37 +139,47 @@ def test_exports_refuse_overwrite(tmp_path) -> None:
 )
 def test_bad_input_names_field(kwargs: dict, field: str) -> None:
     with pytest.raises(ValueError, match=field):
-        simulate(None, replace(paper_scenario(), horizon=0.5), **kwargs)
+        simulate(PAPER, replace(paper_scenario(), horizon=0.5), **kwargs)
 
 
 def test_bad_seeds_for_monte_carlo() -> None:
     with pytest.raises(ValueError, match="seeds"):
-        monte_carlo(None, None, 0)
+        monte_carlo(PAPER, None, 0)
     with pytest.raises(ValueError, match="seeds"):
-        monte_carlo(None, None, [-1, 2])
+        monte_carlo(PAPER, None, [-1, 2])
+
+
+def test_only_a_design_is_simulated() -> None:
+    # a bare ControllerParams is not read as the paper's design below the public edge
+    for bad in (None, ControllerParams()):
+        with pytest.raises(ValueError, match="design must be a Design"):
+            simulate(bad, replace(paper_scenario(), horizon=0.5))
+        with pytest.raises(ValueError, match="design must be a Design"):
+            monte_carlo(bad, replace(paper_scenario(), horizon=0.5), 1)
 
 
 def test_c_backend_when_available() -> None:
     pytest.importorskip("srwnn.numeric.codegen.load")
     sc = replace(paper_scenario(True), horizon=2.0)
-    a = simulate(None, sc, seed=1)
-    b = simulate(None, sc, seed=1, backend="c")
+    a = simulate(PAPER, sc, seed=1)
+    b = simulate(PAPER, sc, seed=1, backend="c")
     np.testing.assert_allclose(b.E1, a.E1, rtol=1e-9, atol=1e-12)
 
 
 def test_monte_carlo_can_skip_diverged_seeds() -> None:
-    params = ControllerParams(k1=50.0, k2=50.0, delta_max=math.inf)
-    mc = monte_carlo(params, paper_scenario(True), [0, 1], skip_diverged=True)
+    design = paper_design(k1=50.0, k2=50.0, delta_max=math.inf)
+    mc = monte_carlo(design, paper_scenario(True), [0, 1], skip_diverged=True)
     assert [d[0] for d in mc.diverged] == [0, 1]
     assert mc.seeds.size == 0 and math.isnan(mc.mse_median)
     assert mc.to_dict()["diverged"][0]["seed"] == 0
+    assert mc.to_dict()["design"] == design.identity()
 
 
 def test_c_backend_monte_carlo_when_available() -> None:
     pytest.importorskip("srwnn.numeric.codegen.load")
     sc = replace(paper_scenario(False), horizon=3.0)
-    a = monte_carlo(None, sc, [0, 3, 9])
-    b = monte_carlo(None, sc, [0, 3, 9], backend="c")
+    a = monte_carlo(PAPER, sc, [0, 3, 9])
+    b = monte_carlo(PAPER, sc, [0, 3, 9], backend="c")
     np.testing.assert_allclose(b.mse, a.mse, rtol=1e-9)
     np.testing.assert_allclose(b.saturated_fraction, a.saturated_fraction)
 
@@ -171,9 +187,9 @@ def test_c_backend_monte_carlo_when_available() -> None:
 def test_final_weights_are_those_at_the_horizon() -> None:
     """A_final is what the last sample's adaptation produced: the weights the controller of a
     run one sample longer reads at t = horizon (not the last row of A_hat, read at t_{n-1})."""
-    params = ControllerParams()
-    short = simulate(params, replace(paper_scenario(True), horizon=2.0), seed=3)
-    longer = simulate(params, replace(paper_scenario(True), horizon=2.0 + params.T), seed=3)
+    T = PAPER.params.T
+    short = simulate(PAPER, replace(paper_scenario(True), horizon=2.0), seed=3)
+    longer = simulate(PAPER, replace(paper_scenario(True), horizon=2.0 + T), seed=3)
     summary = short.summary()
     np.testing.assert_allclose(summary["A_final"], longer.A_hat[-1], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(summary["theta_u_final"], longer.theta_u_hat[-1], rtol=1e-12,

@@ -5,11 +5,11 @@ import json
 import math
 
 import pytest
+import tomllib
 
 from srwnn.cli import main
+from srwnn.design_file import load_design_file
 from srwnn.numeric.tuning import search as tuning
-from srwnn.numeric.tuning.files import read_params
-from srwnn.symbolic.params import ControllerParams
 
 TINY = ["tune", "--budget", "8", "--train-seeds", "2", "--holdout-seeds", "2", "--horizon",
         "10", "--long-horizon", "30", "--workers", "1", "--no-progress"]
@@ -34,8 +34,12 @@ def test_tune_writes_a_verified_design_or_says_why(tmp_path, capsys):
     assert ver["checks"] > 0 and "passed" in ver["long_horizon"]
     name = "design.toml" if rc == 0 else "rejected-design.toml"
     assert out["design_file"].endswith(name)
-    params = read_params(tmp_path / name)
-    assert {k: getattr(params, k) for k in out["gains"]} == out["gains"]
+    data = tomllib.loads((tmp_path / name).read_text())
+    assert {k: data["params"][k] for k in out["gains"]} == out["gains"]
+    # tune's own output loads as --design FILE, as the design it names (issue 15 item 8)
+    loaded = load_design_file(tmp_path / name)
+    assert loaded.identity() == data["tune"]["design"]
+    assert loaded.approximator.options["n_wavelets"] == out["n_wavelets"]
     assert json.loads((tmp_path / "tune.json").read_text())["seed"] == 0
     # an existing result is not overwritten silently
     assert main([*TINY, "--out", str(tmp_path)]) == 2
@@ -62,9 +66,6 @@ def test_missing_machinery_is_said_not_faked(capsys):
     if importlib.util.find_spec("srwnn.verification.proofs.ultimate_bound") is None:
         assert main([*TINY, "--max-bound", "0.5"]) == 2
         assert "not available" in capsys.readouterr().err
-    if "modification" not in ControllerParams.__dataclass_fields__:
-        assert main([*TINY, "--modification", "sigma"]) == 2
-        assert "not available" in capsys.readouterr().err
 
 
 def test_ctrl_c_writes_the_best_so_far(tmp_path, capsys, monkeypatch):
@@ -87,8 +88,9 @@ def test_ctrl_c_writes_the_best_so_far(tmp_path, capsys, monkeypatch):
     assert rc == 130 and out["interrupted"] and out["generations"] == 1
     assert out["status"].startswith("interrupted")
     assert not (tmp_path / "design.toml").exists()
-    params = read_params(tmp_path / "best-so-far.toml")
-    assert all(math.isfinite(getattr(params, k)) for k in out["gains"])
+    data = tomllib.loads((tmp_path / "best-so-far.toml").read_text())
+    assert all(math.isfinite(data["params"][k]) for k in out["gains"])
+    assert load_design_file(tmp_path / "best-so-far.toml").identity() == data["tune"]["design"]
 
 
 def test_tune_is_listed(capsys):

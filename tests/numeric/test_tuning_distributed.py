@@ -17,6 +17,7 @@ import pytest
 
 from srwnn.numeric.tuning import search as tuning
 from srwnn.numeric.tuning.distributed import DaskEvaluator, dask_client, worker_stats
+from srwnn.numeric.tuning.gains import CORE_GAINS
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 
@@ -29,11 +30,29 @@ BUDGET, SEED = 16, 11
 @pytest.fixture(scope="module")
 def problem():
     d = paper_design()
-    runs = tuning.run_set(d, [SHORT], range(4), tuning.CORE_GAINS)
+    runs = tuning.run_set(d, [SHORT], range(4), CORE_GAINS)
     guard = tuning.run_set(d, [dataclasses.replace(SHORT, horizon=30.0)], range(1),
-                           tuning.CORE_GAINS)
+                           CORE_GAINS)
     ref = tuning.search(d, runs, tuning.local_evaluator, budget=BUDGET, seed=SEED, guard=guard)
     return d, runs, guard, ref
+
+
+def _listeners() -> list[str]:
+    """The addresses this process and its children listen on (TCP)."""
+    psutil = pytest.importorskip("psutil")
+    me = psutil.Process()
+    out = []
+    for proc in (me, *me.children(recursive=True)):
+        out += [c.laddr.ip for c in proc.net_connections(kind="tcp")
+                if c.status == psutil.CONN_LISTEN]
+    return out
+
+
+def test_the_listener_check_sees_a_listener_on_all_interfaces():
+    with socket.socket() as s:  # the check's teeth: 0.0.0.0 is not the loopback
+        s.bind(("0.0.0.0", 0))
+        s.listen()
+        assert "0.0.0.0" in _listeners()
 
 
 def _search_on(client, problem, batch_size):
@@ -49,6 +68,9 @@ def test_local_cluster_gives_the_local_design(problem, workers, batch):
     kernels = {s.digest for s in runs.specs + guard.specs}  # the horizon is not in the C
     with dask_client(workers=workers) as client:
         res, ev, stats = _search_on(client, problem, batch)
+        listening = _listeners()
+    # the local cluster (scheduler, dashboard, workers) listens on the loopback only
+    assert listening and all(ip == "127.0.0.1" for ip in listening), listening
     assert res.best_gains == ref.best_gains and res.history == ref.history
     assert len(stats) == workers
     # tasks of `batch` rollouts; each worker built each kernel (training, guard) once

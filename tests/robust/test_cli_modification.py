@@ -14,9 +14,11 @@ def test_derive_prints_the_bound(capsys: pytest.CaptureFixture[str]) -> None:
     ub = json.loads(capsys.readouterr().out)["ultimate_bound"]
     assert {"c", "b", "E1_max", "E2_max", "weight_error_max", "proved"} <= set(ub)
     assert ub["proved"] and ub["c"] > 0
-    assert main(["derive", "--modification", "deadzone"]) == 0
+    assert main(["derive", "--modification", "e"]) == 0
     out = capsys.readouterr().out
     assert "no bound V3_dot <= -c V3 + b" in out and "counterexample" in out
+    assert main(["derive", "--modification", "deadzone"]) == 0  # no argument: said, not failed
+    assert "no proved bound for modification 'deadzone'" in capsys.readouterr().out
     assert main(["derive", "--modification", "projection", "--latex"]) == 0
     assert r"\dot V_3 \le -c V_3 + b" in capsys.readouterr().out
 

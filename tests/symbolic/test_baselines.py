@@ -136,7 +136,7 @@ def test_rbf_laws_come_out_as_lambda1_basis_E2():
     g = controller_graph(d)
     s = g.symbols
     f = ca.Function("f", [s.x, s.ref, s.A, s.theta_u], [g.A_dot, g.law.E2])
-    net = d.network.function
+    net = d.approximator.function
     x, ref, w = [0.3, 0.1], [0.2, 0.05, 0.0], np.linspace(-1, 1, 25)
     A_dot, E2 = f(x, ref, w, [0.0, 0.0, 0.0])
     basis = np.asarray(net(x, [], w)[2]).ravel()  # dy/dw = the basis functions
@@ -167,7 +167,7 @@ def test_input_map_designs_and_skipped_maps():
     d = paper_design()
     assert with_input_map(d, "psi-r") is d
     e = with_input_map(d, "e1-r")
-    assert e.network.inputs.__name__ == "e1-r" and e.network.n_A == d.network.n_A
+    assert e.approximator.inputs.__name__ == "e1-r" and e.approximator.n_A == d.approximator.n_A
     assert srwnn_on("e1-e2", d.params, d.plant).n_inputs == 2
     for name, reason in SKIPPED.items():
         with pytest.raises(ValueError, match="not available"):

@@ -11,7 +11,8 @@ from srwnn.symbolic.design import Design, as_design, paper_design
 from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
-from srwnn.symbolic.plants.model import PlantModel, remus_yaw_plant
+from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 
 
 def _yaw_functions(n: int = 2):
@@ -72,16 +73,18 @@ def test_disturbance_needs_a_place_to_act() -> None:
     Design(plant=plant, disturbance=None)  # without a disturbance it is fine
 
 
-def test_paper_design_is_the_params_design() -> None:
+def test_paper_design_is_its_parts() -> None:
     rng = np.random.default_rng(0)
     args = [rng.normal(size=2), rng.normal(size=3), rng.uniform(0.2, 1, 9), rng.normal(size=2),
             rng.uniform(0, 1, 3)]
     for split in ("linear", "exact", "zero"):
-        p = ControllerParams(plant_split=split)
-        a = controller_step_function(p)(*args)
+        parts = Design(params=ControllerParams(), plant=remus_yaw_plant(split),
+                       approximator=srwnn_approximator(1, "truncated"), name="parts")
+        a = controller_step_function(parts)(*args)
         b = controller_step_function(paper_design(split))(*args)
         for u, v in zip(a, b, strict=True):
             assert np.array_equal(np.asarray(u), np.asarray(v))
+        assert parts.fingerprint() == paper_design(split).fingerprint()  # the name is a label
 
 
 def test_replace_takes_params_fields_and_validates() -> None:
@@ -97,16 +100,42 @@ def test_replace_takes_params_fields_and_validates() -> None:
 def test_as_design_reads_params_and_refuses_other_types() -> None:
     assert as_design(None).params == ControllerParams()
     assert as_design(ControllerParams(k2=1.0)).params.k2 == 1.0
-    assert as_design(ControllerParams(plant_split="exact")).plant is remus_yaw_plant("exact")
+    assert as_design(ControllerParams()).plant is remus_yaw_plant("linear")
     with pytest.raises(ValueError, match="design"):
         as_design("paper")
 
 
-def test_default_network_follows_params() -> None:
-    d = paper_design(n_wavelets=3)
-    assert d.network is srwnn_approximator(3)
-    assert d.network.n_A == 3 * 6 + 3 + 2
+def test_each_part_owns_its_options() -> None:
+    d = paper_design("exact", n_wavelets=3, gradient="recurrent", modification="sigma",
+                     sigma1=0.2)
+    assert d.approximator is srwnn_approximator(3, "recurrent")
+    assert d.approximator.n_A == 3 * 6 + 3 + 2 and d.approximator.options["n_wavelets"] == 3
+    assert d.plant.options["split"] == "exact" and d.plant.kind == "remus-yaw"
+    assert d.modification.name == "sigma" and d.modification.sigma1 == 0.2
     assert d.disturbance is PAPER_DISTURBANCE
+    assert d.replace(k1=2.0).modification is d.modification  # a gain leaves the rest
+    with pytest.raises(ValueError, match="sigma1"):
+        paper_design(sigma1=0.2)  # the paper's laws have no leakage
+
+
+def test_approximator_is_never_none_and_a_bare_function_is_wrapped() -> None:
+    with pytest.raises(ValueError, match="approximator"):
+        Design(approximator=None)
+    f = srwnn_approximator(2).function
+    d = Design(approximator=f)
+    assert isinstance(d.approximator, Approximator) and d.approximator.n_A == f.numel_in(2)
+
+
+def test_fingerprint_names_the_design() -> None:
+    d = paper_design()
+    assert d.fingerprint() == paper_design().fingerprint()  # stable
+    assert len(d.fingerprint()) == 64 and d.identity() == {"fingerprint": d.fingerprint(),
+                                                           "name": "paper"}
+    others = [d.replace(k1=0.6), paper_design("exact"), paper_design(n_wavelets=2),
+              paper_design(gradient="recurrent"), paper_design(modification="sigma"),
+              d.replace(disturbance=None)]
+    prints = {o.fingerprint() for o in others}
+    assert len(prints) == len(others) and d.fingerprint() not in prints
 
 
 def test_approximator_checks_signature_and_input_map() -> None:

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from srwnn.symbolic.controller import controller_rates_function
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.law_derivation import DerivationError, derive_adaptation_laws
 from srwnn.symbolic.laws.error_dynamics import symbolic_gains, vdot3_bound_function
 from srwnn.symbolic.laws.lyapunov import v2
-from srwnn.symbolic.params import ControllerParams
 from srwnn.verification.proofs.sympy_bridge import sx_to_sympy
 from srwnn.verification.proofs.theorem1 import vanishes
 
@@ -23,7 +23,7 @@ def _args(f: ca.Function, seed: int = 0) -> list[np.ndarray]:
 @pytest.mark.parametrize("n_wavelets", [1, 2])
 @pytest.mark.parametrize("gradient", ["truncated", "recurrent"])
 def test_derived_laws_equal_the_controllers(n_wavelets: int, gradient: str) -> None:
-    p = ControllerParams(n_wavelets=n_wavelets, gradient=gradient)
+    p = paper_design(n_wavelets=n_wavelets, gradient=gradient)
     laws = derive_adaptation_laws(p).function()
     rates = controller_rates_function(p)
     args = _args(laws)
@@ -36,7 +36,7 @@ def test_derived_laws_equal_the_controllers(n_wavelets: int, gradient: str) -> N
 def test_derived_laws_are_eqs_25_26_exactly() -> None:
     """Hand-written (25)-(26) as the oracle; sympy decides equality for every gain value."""
     g = symbolic_gains(("k1", "k2", "lambda1", "lambda2", "beta"))
-    d = derive_adaptation_laws(gains=g)
+    d = derive_adaptation_laws(paper_design(), gains=g)
     cl = d.closed
     E2 = cl.law.E2
     hand_A = g["lambda1"] * cl.domega_dA * E2  # eq. (25)
@@ -54,7 +54,7 @@ def test_derived_laws_are_eqs_25_26_exactly() -> None:
 
 
 def test_residual_is_the_proved_bound() -> None:
-    p = ControllerParams()
+    p = paper_design()
     d = derive_adaptation_laws(p)
     cl = d.closed
     syms, _ = cl.symbols.inputs()
@@ -69,8 +69,9 @@ def test_rbf_network_gets_its_own_law() -> None:
     x, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 0), ca.SX.sym("A", 4)
     y = A[0] * ca.exp(-((x[0] - A[1]) ** 2)) + A[2] * ca.exp(-((x[1] - A[3]) ** 2))
     net = ca.Function("rbf", [x, mem, A], [y, mem, ca.jacobian(y, A).T])
-    p = ControllerParams()
-    d = derive_adaptation_laws(p, approximator=net)
+    design = paper_design().replace(approximator=net)
+    p = design.params
+    d = derive_adaptation_laws(design)
     cl = d.closed
     syms, _ = cl.symbols.inputs()
     f = ca.Function("f", syms, [d.A_hat_dot, cl.E2])
@@ -92,12 +93,15 @@ def test_another_lyapunov_candidate() -> None:
     def weighted(E1, E2, At, tt, *, lambda1, lambda2):
         return v2(E1, E2) + ca.dot(At, At) / (6 * lambda1) + ca.dot(tt, tt) / (2 * lambda2)
 
-    p = ControllerParams()
-    d = derive_adaptation_laws(p, lyapunov=weighted)
+    p = paper_design()
+    d = derive_adaptation_laws(p.replace(lyapunov=weighted))  # the design's own candidate
     base = derive_adaptation_laws(p)
     args = _args(d.function(), 5)
     np.testing.assert_allclose(np.asarray(d.function()(*args)[0]),
                                3 * np.asarray(base.function()(*args)[0]), rtol=1e-12)
+    given = derive_adaptation_laws(p, lyapunov=weighted)  # or one given for this derivation
+    np.testing.assert_allclose(np.asarray(given.function()(*args)[0]),
+                               np.asarray(d.function()(*args)[0]), rtol=1e-14)
 
 
 def test_candidate_without_a_weight_error_term_has_no_law() -> None:
@@ -105,7 +109,7 @@ def test_candidate_without_a_weight_error_term_has_no_law() -> None:
         return v2(E1, E2) + ca.dot(tt, tt) / (2 * lambda2)
 
     with pytest.raises(DerivationError, match="A_tilde"):
-        derive_adaptation_laws(lyapunov=no_weights)
+        derive_adaptation_laws(paper_design(), lyapunov=no_weights)
 
 
 def test_full_weighting_matrix_goes_through_the_linear_solve() -> None:
@@ -118,11 +122,11 @@ def test_full_weighting_matrix_goes_through_the_linear_solve() -> None:
         return v2(E1, E2) + 0.5 * ca.mtimes([At.T, ca.DM(P), At]) + ca.dot(tt, tt) / (
             2 * lambda2)
 
-    p = ControllerParams()
+    p = paper_design()
     d = derive_adaptation_laws(p, lyapunov=weighted)
     base = derive_adaptation_laws(p)
     args = _args(d.function(), 9)
-    grad_E2 = np.asarray(base.function()(*args)[0]).ravel() / p.lambda1
+    grad_E2 = np.asarray(base.function()(*args)[0]).ravel() / p.params.lambda1
     got = np.asarray(d.function()(*args)[0]).ravel()
     np.testing.assert_allclose(got, np.linalg.solve(P, grad_E2), rtol=1e-9, atol=1e-14)
 
@@ -132,4 +136,4 @@ def test_law_that_needs_the_unknown_weights_is_refused() -> None:
         return v2(E1, E2) + ca.dot(At, At) ** 2 / 4 + ca.dot(tt, tt) / (2 * lambda2)
 
     with pytest.raises(DerivationError, match="unknown A"):
-        derive_adaptation_laws(lyapunov=quartic)
+        derive_adaptation_laws(paper_design(), lyapunov=quartic)

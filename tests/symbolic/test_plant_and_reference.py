@@ -5,13 +5,15 @@ import pytest
 from srwnn.symbolic.plants.remus_yaw import (
     YawModel,
     paper_disturbance,
+    remus_split,
     remus_yaw_model,
+    remus_yaw_plant,
     split_plant,
 )
 from srwnn.symbolic.scenarios.catalog import Scenario, get_scenario, paper_scenario
 from srwnn.symbolic.scenarios.reference import reference_function
 
-from oracles import paper_reference, remus_F
+from oracles import REMUS_F_LIN, paper_reference, remus_F
 
 
 def test_remus_yaw_model_matches_reference_file():
@@ -24,23 +26,22 @@ def test_remus_yaw_model_matches_reference_file():
 
 
 def test_split_defines_omega_consistently():
-    r = ca.SX.sym("r")
-    x = ca.vertcat(ca.SX.sym("psi"), r)
-    delta, d_r = ca.SX.sym("delta"), ca.SX.sym("d_r")
-    for name in ("linear", "exact", "zero"):
-        plant = split_plant(name)
-        nominal = plant.nominal.F(r) + plant.nominal.b * delta
-        # eq. (5): F + B delta + d_r = F_bar + B_bar delta + Omega
-        diff = ca.Function("d", [x, delta, d_r],
-                           [plant.rhs(x, delta, d_r)[1] - nominal
-                            - plant.uncertainty(x, delta, d_r)])
+    """Eq. (5): F + B delta = F_bar + B_bar delta + Omega, with Omega as each split says
+    (hand oracle: the REMUS drag typed from the reference sheet)."""
+    x, delta, t = ca.SX.sym("x", 2), ca.SX.sym("delta"), ca.SX.sym("t")
+    omega = {"linear": lambda r: remus_F(r) - REMUS_F_LIN * r, "exact": lambda r: 0.0,
+             "zero": remus_F}
+    for name, oracle in omega.items():
+        plant = remus_yaw_plant(name)
+        assert plant.kind == "remus-yaw" and plant.options["split"] == name
+        left = ca.Function("d", [x, delta, t], [plant.rhs(x, delta, t)[1] - plant.nominal_F(x)
+                                                - plant.nominal_B(x) * delta])
         for val in np.linspace(-2, 2, 7):
-            assert float(diff([0.3, val], 0.2, 0.1)) == pytest.approx(0.0, abs=1e-12)
-    lin = split_plant("linear")
-    f = ca.Function("om", [x, delta], [lin.uncertainty(x, delta)])
-    assert float(f([0, 0.8], 0.3)) == pytest.approx(remus_F(0.8) - (-0.36975 * 0.8), rel=1e-4)
-    assert float(ca.Function("om", [x, delta], [split_plant("exact").uncertainty(x, delta)])(
-        [0, 0.8], 0.3)) == 0.0
+            assert float(left([0.3, val], 0.2, 0.0)) == pytest.approx(oracle(val), abs=1e-12)
+        pair = remus_split(plant)  # the actual and nominal YawModels the plant was built from
+        assert pair == split_plant(name) and pair.actual.b == pair.nominal.b
+    with pytest.raises(ValueError, match="remus-yaw"):
+        remus_split(remus_yaw_plant().replace(kind="user"))
 
 
 def test_bad_plant_input_is_refused():

@@ -4,8 +4,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from srwnn.numeric.initial import initial_weights
-from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
+from srwnn.symbolic.networks.wavelet import ParameterLayout, draw_initial_weights, srwnn_function
 
 from oracles import numpy_srwnn
 
@@ -15,7 +14,7 @@ SIZES = list(itertools.product([1, 2, 3], [1, 2, 3]))  # (N_i, N_w)
 def random_case(ni, nw, seed, theta_scale=0.8):
     rng = np.random.default_rng(seed)
     lay = ParameterLayout(ni, nw)
-    A = initial_weights(lay, rng)
+    A = draw_initial_weights(lay, rng)
     A[lay.slices["theta"]] = rng.uniform(-theta_scale, theta_scale, lay.n_pairs)
     x = rng.uniform(-1.5, 1.5, ni)
     mem = rng.uniform(-0.6, 0.6, lay.n_pairs)
@@ -117,7 +116,7 @@ def test_layout_follows_eq_9():
     # Each entry of A acts as the parameter its name says: bump m_21 and only wavelet 2,
     # input 1 moves.
     rng = np.random.default_rng(0)
-    A = initial_weights(lay, rng)
+    A = draw_initial_weights(lay, rng)
     views = lay.unpack(A)
     assert views["m"].shape == (3, 2)
     assert views["m"][1, 0] == A[names.index("m_21")]
@@ -165,12 +164,12 @@ def test_bad_gradient_mode_is_refused():
 
 def test_initial_weights_follow_section_iv():
     lay = ParameterLayout(2, 4)
-    A = initial_weights(lay, 42)
+    A = draw_initial_weights(lay, 42)
     p = lay.unpack(A)
     assert np.all(np.abs(np.concatenate([p["a"], p["m"].ravel(), p["w"]])) <= 1)
     assert np.all(p["d"] > 0) and np.all(p["d"] <= 1)
     assert np.all(p["theta"] == 0)
-    np.testing.assert_array_equal(A, initial_weights(lay, np.random.default_rng(42)))
-    assert not np.array_equal(A, initial_weights(lay, 43))
+    np.testing.assert_array_equal(A, draw_initial_weights(lay, np.random.default_rng(42)))
+    assert not np.array_equal(A, draw_initial_weights(lay, 43))
     with pytest.raises(ValueError, match="d_min"):
-        initial_weights(lay, 0, d_min=0.0)
+        draw_initial_weights(lay, 0, d_min=0.0)

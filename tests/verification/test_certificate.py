@@ -9,10 +9,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.certificates.region import arb_compile, certify_region
+from srwnn.verification.certificates.arb import arb_compile, interval, pow_int
+from srwnn.verification.certificates.region import certify_region, counterexample
 
-P = ControllerParams()
+D = paper_design()
+P = D.params
 
 
 def _bound(p: ControllerParams, E1, E2, dh):
@@ -34,7 +37,7 @@ def _sample(box, n: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def test_table1_certificate_agrees_with_dense_sampling() -> None:
-    cert = certify_region(P, max_depth=12)
+    cert = certify_region(D, max_depth=12)
     assert not cert.certified
     rng = np.random.default_rng(0)
     residual = set(cert.residual_boxes)
@@ -63,7 +66,7 @@ def test_positive_box_is_not_certified() -> None:
     box = ((0.0, 0.01), (0.05, 0.1), (0.9, 1.0))
     rng = np.random.default_rng(1)
     assert np.all(_bound(P, *_sample(box, 2000, rng).T) > 0)  # the bound is positive there
-    cert = certify_region(P, box)
+    cert = certify_region(D, box)
     assert not cert.certified
     assert cert.n_refuted >= 1
     assert cert.counterexample["value_float"] > 0
@@ -73,14 +76,14 @@ def test_negative_box_is_certified() -> None:
     box = ((1.0, 2.0), (1.5, 2.0), (0.0, 1.0))
     rng = np.random.default_rng(2)
     assert np.all(_bound(P, *_sample(box, 2000, rng).T) < 0)
-    cert = certify_region(P, box)
+    cert = certify_region(D, box)
     assert cert.certified and cert.counterexample is None and cert.certified_fraction == 1.0
 
 
 def test_theorem1_claim_holds_for_beta_zero_only() -> None:
-    zero = certify_region(P.replace(beta=0.0), target="theorem1")
+    zero = certify_region(D.replace(beta=0.0), target="theorem1")
     assert zero.certified
-    table1 = certify_region(P, target="theorem1", max_evaluations=3000)
+    table1 = certify_region(D, target="theorem1", max_evaluations=3000)
     assert not table1.certified
     ce = table1.counterexample
     excess = _exact_bound(P, ce["E1"], ce["E2"], ce["delta_u_hat"]) - (
@@ -89,7 +92,7 @@ def test_theorem1_claim_holds_for_beta_zero_only() -> None:
 
 
 def test_beta_zero_residual_is_the_origin() -> None:
-    cert = certify_region(P.replace(beta=0.0), max_depth=12)
+    cert = certify_region(D.replace(beta=0.0), max_depth=12)
     assert not cert.certified  # the bound is 0 at E1 = E2 = 0
     assert cert.counterexample["value_float"] == 0.0
     assert cert.residual_radius < 0.5
@@ -108,7 +111,12 @@ def test_arb_evaluation_encloses() -> None:
                                  ((0, float("inf")), (0, 1), (0, 1))])
 def test_bad_box(box) -> None:
     with pytest.raises(ValueError, match="box"):
-        certify_region(P, box)
+        certify_region(D, box)
+
+
+def test_certify_region_refuses_params() -> None:
+    with pytest.raises(ValueError, match="design must be a Design"):
+        certify_region(P)
 
 
 def test_float_constants_keep_their_precision() -> None:
@@ -123,20 +131,16 @@ def test_float_constants_keep_their_precision() -> None:
 
 
 def test_counterexample_of_a_non_rational_value_is_decided_on_a_ball() -> None:
-    from srwnn.verification.certificates.region import _counterexample
-
     E1, E2, dh = sp.symbols("E1 E2 delta_u_hat", real=True)
     box = ((1.0, 2.0), (0.0, 1.0), (0.0, 1.0))
-    ce = _counterexample(sp.exp(E1) - 2, [E1, E2, dh], [box], "negative")
+    ce = counterexample(sp.exp(E1) - 2, [E1, E2, dh], [box], "negative")
     assert ce is not None and ce["value_float"] > 0 and "+/-" in ce["value"]
     # exp(E1) - 8 < 0 on the whole box: no point is a counterexample
-    assert _counterexample(sp.exp(E1) - 8, [E1, E2, dh], [box], "negative") is None
+    assert counterexample(sp.exp(E1) - 8, [E1, E2, dh], [box], "negative") is None
 
 
 @pytest.mark.parametrize(("lo", "hi"), [(-0.1, 0.3), (0.0, 0.3), (-0.3, 0.0), (-1e-300, 1.0)])
 def test_even_powers_of_a_ball_around_zero_keep_zero(lo: float, hi: float) -> None:
-    from srwnn.verification.certificates.region import _interval, _pow_int
-
     for n in (2, 4):
-        out = _pow_int(_interval(lo, hi), n)
+        out = pow_int(interval(lo, hi), n)
         assert out.lower() <= 0 and out.upper() >= max(lo**n, hi**n)

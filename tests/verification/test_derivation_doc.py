@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import paper_design
 from srwnn.verification.proofs.derivation_doc import (
     derivation_json,
     derivation_markdown,
@@ -21,11 +21,11 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_committed_document_is_reproduced() -> None:
     committed = (ROOT / "docs" / "derivation.md").read_text(encoding="utf-8")
-    assert derivation_markdown() == committed
+    assert derivation_markdown(paper_design()) == committed
 
 
 def test_derivation_contents() -> None:
-    d = derive(ControllerParams())
+    d = derive(paper_design())
     assert all(c == 0 for c in d.coef_A_tilde) and len(d.coef_A_tilde) == 9
     assert d.law_is_lambda1_E2_gradient
     E2, lam2 = sp.Symbol("E2", real=True), sp.Symbol("lambda2", real=True)
@@ -40,7 +40,7 @@ def test_derivation_contents() -> None:
 
 
 def test_two_wavelets_and_recurrent() -> None:
-    d = derive(ControllerParams(n_wavelets=2, gradient="recurrent"))
+    d = derive(paper_design(n_wavelets=2, gradient="recurrent"))
     assert len(d.coef_A_tilde) == 16 and all(c == 0 for c in d.coef_A_tilde)
     assert d.law_is_lambda1_E2_gradient
 
@@ -48,17 +48,22 @@ def test_two_wavelets_and_recurrent() -> None:
 def test_write_refuses_to_overwrite(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import srwnn.verification.proofs.derivation_doc as doc
 
-    monkeypatch.setattr(doc, "derivation_markdown", lambda params=None: "x\n")
-    out = write_derivation_doc(tmp_path / "d.md")
+    monkeypatch.setattr(doc, "derivation_markdown", lambda design: "x\n")
+    out = write_derivation_doc(paper_design(), tmp_path / "d.md")
     assert out.read_text() == "x\n"
     with pytest.raises(FileExistsError, match="exists"):
-        write_derivation_doc(out)
-    write_derivation_doc(out, overwrite=True)
+        write_derivation_doc(paper_design(), out)
+    write_derivation_doc(paper_design(), out, overwrite=True)
 
 
 def test_derivation_keeps_the_designs_beta() -> None:
     """beta = 0 is the sign controller: the derivation must report that design (and the
     Theorem 1 case and certificates that go with it), not the beta it used internally."""
-    d = derive(ControllerParams(beta=0.0))
-    assert d.params.beta == 0.0
+    d = derive(paper_design(beta=0.0))
+    assert d.design.params.beta == 0.0
     assert "proved: True" in derivation_text(d)
+
+
+def test_derive_refuses_params() -> None:
+    with pytest.raises(ValueError, match="design must be a Design"):
+        derive(paper_design().params)

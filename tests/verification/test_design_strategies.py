@@ -15,7 +15,7 @@ from srwnn.numeric.simulate.rollout import sampled_step_function
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, paper_design
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.networks.approximator import srwnn_approximator
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 from srwnn.verification.trajectory.strategies import (
     designs,
@@ -30,9 +30,8 @@ FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], dat
 BASES = {
     "paper": lambda: paper_design(),
     "paper-recurrent-nw2": lambda: paper_design(gradient="recurrent", n_wavelets=2),
-    "actuator-srwnn": lambda: actuator_design(),
+    "actuator-srwnn": lambda: actuator_design(srwnn_approximator()),
     "actuator-rbf": lambda: actuator_design(rbf_approximator()),
-    "params": lambda: ControllerParams(n_wavelets=2),
 }
 
 
@@ -45,13 +44,11 @@ def test_draws_have_the_base_designs_sizes_and_keep_its_parts(key: str) -> None:
     def check(data) -> None:
         design = data.draw(designs(base, beta=None, delta_max=None))
         assert isinstance(design, Design)
-        ref = base if isinstance(base, Design) else paper_design(params=base)
-        assert design.plant is ref.plant and design.approximator is ref.approximator
-        assert design.params.n_wavelets == ref.params.n_wavelets
-        assert design.params.gradient == ref.params.gradient
-        assert design.params.delta_max == ref.params.delta_max
+        assert design.plant is base.plant and design.approximator is base.approximator
+        assert design.modification == base.modification
+        assert design.params.delta_max == base.params.delta_max
         assert 0.01 <= design.params.beta <= 2.0
-        net = design.network
+        net = design.approximator
         assert data.draw(network_weights(design)).shape == (net.n_A,)
         assert data.draw(memories(design)).shape == (net.n_mem,)
         x = data.draw(plant_states(design, psi=1.0, r=0.5, other=0.2))
@@ -101,11 +98,13 @@ def test_one_sample_from_drawn_plant_states_stays_finite() -> None:
 
 
 def test_designs_refuses_a_wrong_base() -> None:
-    with pytest.raises(ValueError, match="design must be"):
+    with pytest.raises(ValueError, match="base must be a Design"):
         designs("paper")
+    with pytest.raises(ValueError, match="base must be a Design"):
+        designs(paper_design().params)
 
 
 @settings(FAST, max_examples=5)
-@given(designs())
+@given(designs(paper_design()))
 def test_designs_default_to_the_proofs_unsaturated_ideal_law(design) -> None:
     assert math.isinf(design.params.delta_max) and design.params.beta == 0.0

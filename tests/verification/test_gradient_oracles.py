@@ -6,9 +6,14 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from srwnn.symbolic.controller import controller_graph
+from srwnn.symbolic.design import paper_design
+from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
 from srwnn.verification.oracles.gradient import (
     finite_difference_oracle,
+    network_gradient_oracle,
+    network_oracle_results,
     random_points,
     sympy_gradient_oracle,
 )
@@ -18,9 +23,10 @@ from srwnn.verification.oracles.gradient import (
 @pytest.mark.parametrize("gradient", ["truncated", "recurrent"])
 def test_sympy_and_fd_oracles_agree(n_wavelets: int, gradient: str) -> None:
     r = sympy_gradient_oracle(n_wavelets, gradient)
-    assert r.passed and r.error <= 1e-10, r.detail
+    assert r.passed and r.figure <= 1e-10, r.detail
+    assert r.source == "srwnn.verification.oracles.gradient:sympy_gradient_oracle"
     fd = finite_difference_oracle(n_wavelets, gradient)
-    assert fd.passed and fd.error <= 1e-6, fd.detail
+    assert fd.passed and fd.figure <= 1e-6, fd.detail
 
 
 def _closed_form_gradient(layout: ParameterLayout, x, mem, A) -> np.ndarray:
@@ -77,17 +83,14 @@ def test_truncated_gradient_is_not_the_total_derivative() -> None:
     fake = ca.Function("fake", [x, mem, A, S], [y, mem_next, g, S])
     r = finite_difference_oracle(1, "recurrent", network=fake)
     assert not r.passed
-    assert r.error > 1e-4
+    assert r.figure > 1e-4
 
 
 @pytest.mark.parametrize("gradient", ["truncated", "recurrent"])
 def test_the_controllers_own_gradient_passes_the_oracles(gradient: str) -> None:
     """The controller builds its dOmega_hat/dA_hat in controller_graph, not through
     srwnn_function: that graph, the one that runs, must meet the oracles too."""
-    from srwnn.symbolic.controller import controller_graph
-    from srwnn.symbolic.params import ControllerParams
-
-    g = controller_graph(ControllerParams(n_wavelets=2, gradient=gradient))
+    g = controller_graph(paper_design(n_wavelets=2, gradient=gradient))
     s = g.symbols
     ins = [s.x, s.mem, s.A] + ([s.dmem_dA] if s.dmem_dA is not None else [])
     outs = [g.omega_hat, g.mem_next, g.domega_dA] + (
@@ -113,5 +116,16 @@ def test_sympy_oracle_checks_the_memory_and_its_sensitivity() -> None:
     bad_mem = sympy_gradient_oracle(1, "recurrent", network=_recurrent_with(1, mem_scale=1.01))
     assert not bad_mem.passed and "mem_next" in bad_mem.detail
     bad_S = sympy_gradient_oracle(1, "recurrent", network=_recurrent_with(1, drop_carry=True))
-    assert not bad_S.passed and bad_S.error > 1e-6
+    assert not bad_S.passed and bad_S.figure > 1e-6
     assert "dmem_dA" in bad_S.name and "rollout from zero memory" in bad_S.detail
+
+
+def test_network_oracle_fails_on_a_wrong_dy_dA() -> None:
+    """A network whose dy_dA output is not the gradient of its y fails its FD oracle."""
+    x, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 0), ca.SX.sym("A", 3)
+    y = A[0] * x[0] + A[1] * ca.sin(x[1]) + A[2] * x[0] * x[1]
+    good = Approximator(ca.Function("good", [x, mem, A], [y, mem, ca.jacobian(y, A).T]))
+    bad = Approximator(ca.Function("bad", [x, mem, A], [y, mem, -ca.jacobian(y, A).T]))
+    [r] = network_oracle_results(paper_design().replace(approximator=good), quick=True)
+    assert r.passed and r.source.endswith(":network_gradient_oracle")
+    assert not network_gradient_oracle(bad).passed

@@ -21,11 +21,12 @@ from designs import actuator_design, rbf_approximator
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from srwnn.symbolic.controller import controller_graph, controller_layout
+from srwnn.symbolic.controller import controller_graph
 from srwnn.symbolic.design import paper_design
-from srwnn.symbolic.laws.error_dynamics import closed_loop, vdot3_function
+from srwnn.symbolic.laws.closed_loop import closed_loop, vdot3_function
 from srwnn.symbolic.laws.lyapunov import v3
-from srwnn.symbolic.plants.matched import taylor_remainder, teacher_plant
+from srwnn.symbolic.networks.approximator import srwnn_approximator
+from srwnn.symbolic.plants.matched import matched_plant, taylor_remainder
 from srwnn.verification.trajectory.lyapunov import (
     check_continuous_decrease,
     flipped_adaptation_graph,
@@ -46,35 +47,37 @@ from srwnn.verification.trajectory.strategies import (
 FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None)
 
 
-def vdot3_plant_function(params, plant, design=None) -> ca.Function:
+def vdot3_plant_function(design, plant, controller=None) -> ca.Function:
     """Oracle: V3 (eq. 27) and its rate along the *actual* teacher plant, chain rule here.
 
     Unlike the product's ``vdot3_function`` the plant is not modelled by eq. (22):
-    ``x_dot = plant.rhs`` with the unsaturated eq. (24) of ``design`` (the controller of
-    ``params`` by default). Returns ``(x, ref, A_hat, mem, theta_u_hat, A_star,
-    theta_u_star) -> (v3, vdot3, alpha)``.
+    ``x_dot = plant.rhs`` with the unsaturated eq. (24) of ``controller`` (the design's own by
+    default), and Omega is read off the plant (``r_dot - F_bar`` at ``delta = 0``). Returns
+    ``(x, ref, A_hat, mem, theta_u_hat, A_star, theta_u_star) -> (v3, vdot3, alpha)``.
     """
-    p_inf = params.replace(delta_max=math.inf)
-    g = controller_graph(p_inf) if design is None else design(p_inf)
+    d_inf = design.replace(delta_max=math.inf)
+    g = controller_graph(d_inf) if controller is None else controller(d_inf)
     s = g.symbols
-    A_star = ca.SX.sym("A_star", controller_layout(params).size)
+    p = design.params
+    A_star = ca.SX.sym("A_star", design.approximator.n_A)
     th_star = ca.SX.sym("theta_u_star", 3)
     x_dot = plant.rhs(s.x, g.law.delta_unsat, 0)
     ref_dot = ca.vertcat(s.ref[1], s.ref[2], 0)
     V = v3(g.law.E1, g.law.E2, A_star - s.A, s.theta_u - th_star,
-           lambda1=params.lambda1, lambda2=params.lambda2)
+           lambda1=p.lambda1, lambda2=p.lambda2)
     state = ca.vertcat(s.x, s.ref, s.A, s.theta_u)
     rate = ca.vertcat(x_dot, ref_dot, g.A_dot, g.theta_u_dot)
     Vdot = ca.mtimes(ca.jacobian(V, state), rate)
-    alpha = taylor_remainder(plant.uncertainty(s.x, 0, 0), g.omega_hat, g.domega_dA, s.A,
-                             A_star)
+    omega = plant.rhs(s.x, 0, 0)[1] - plant.nominal_F(s.x)
+    alpha = taylor_remainder(omega, g.omega_hat, g.domega_dA, s.A, A_star)
     return ca.Function("vdot3_plant", [s.x, s.ref, s.A, s.mem, s.theta_u, A_star, th_star],
                        [V, Vdot, alpha])
 
 
-def _point(params, x, ref, A_star, A_hat, th_hat, mem, design=None):
-    plant = teacher_plant(params, A_star)
-    f = vdot3_plant_function(params, plant, design)
+def _point(params, x, ref, A_star, A_hat, th_hat, mem, controller=None):
+    design = paper_design(params=params)
+    plant = matched_plant(design, A_star)
+    f = vdot3_plant_function(design, plant, controller)
     _, _, alpha = f(x, ref, A_hat, mem, th_hat, A_star, np.zeros(3))
     th_star = np.array([abs(float(alpha)), 0.0, 0.0])  # delta_u* = |alpha|
     v, vd, alpha = (float(q) for q in f(x, ref, A_hat, mem, th_hat, A_star, th_star))
@@ -105,7 +108,7 @@ def test_eq22_model_matches_the_actual_plant(params, x, ref, A_star, A_hat, th_h
     """The derived V3_dot (plant written as eq. 22 with alpha) equals V3_dot along the
     actual teacher plant, with or without a boundary layer."""
     v, vd, alpha, *_ , th_star = _point(params, x, ref, A_star, A_hat, th_hat, mem)
-    v2, vd2 = (float(q) for q in vdot3_function(params)(
+    v2, vd2 = (float(q) for q in vdot3_function(paper_design(params=params))(
         x, ref, A_hat, mem, th_hat, A_star, th_star, alpha))
     assert v2 == v
     assert abs(vd2 - vd) <= 1e-8 * (1 + abs(vd) + abs(v))
@@ -121,9 +124,9 @@ def test_ideal_case_v3_never_increases_along_trajectories(params, dpsi, r0, seed
     from srwnn.symbolic.scenarios.catalog import paper_scenario
 
     sc = replace(paper_scenario(False), psi0=2.0 + dpsi, r0=r0)
-    res = check_continuous_decrease(params, seed=seed % 10_000, A_star=A_star, scenario=sc,
-                                    horizon=1.0, h=2e-3)
-    assert res.figure <= res.detail["allowed"], res.detail
+    res = check_continuous_decrease(paper_design(params=params), seed=seed % 10_000,
+                                    A_star=A_star, scenario=sc, horizon=1.0, h=2e-3)
+    assert res.figure <= res.data["allowed"], res.detail
     assert res.passed, res.detail  # and the measured V3_dot matches the derived one
 
 
@@ -136,7 +139,7 @@ def test_the_property_fails_for_a_flipped_law() -> None:
            estimator_weights(), theta_u_estimates(), mems)
     def flipped(params, x, ref, A_star, A_hat, th_hat, mem) -> None:
         v, vd, _, E1, E2, _ = _point(params, x, ref, A_star, A_hat, th_hat, mem,
-                                      design=flipped_adaptation_graph)
+                                      controller=flipped_adaptation_graph)
         assert vd <= -params.k1 * E1**2 - params.k2 * E2**2 + 1e-9 * (1 + abs(v) + abs(vd))
 
     with pytest.raises(AssertionError):
@@ -145,7 +148,7 @@ def test_the_property_fails_for_a_flipped_law() -> None:
 
 BASES = {
     "paper": lambda: paper_design(),
-    "actuator-srwnn": lambda: actuator_design(),
+    "actuator-srwnn": lambda: actuator_design(srwnn_approximator()),
     "actuator-rbf": lambda: actuator_design(rbf_approximator()),
 }
 

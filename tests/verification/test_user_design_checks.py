@@ -35,14 +35,21 @@ def test_the_users_design_passes_and_lists_what_does_not_apply(example) -> None:
 
 
 def test_the_users_trajectory_checks_fail_on_a_flipped_law(example) -> None:
-    from srwnn.verification.trajectory import lyapunov as tr
+    """The user's design runs the trajectory checks through the paper's code path: its own
+    matched plant (its nominal model plus its network with A*)."""
+    from srwnn.verification.trajectory.lyapunov import (
+        check_continuous_decrease,
+        flipped_adaptation_graph,
+    )
+    from srwnn.verification.trajectory.sampled import check_sampling_remainder
 
     design = example.user_design()
-    assert tr.check_continuous_decrease(design, horizon=5.0).passed
-    a = tr.check_continuous_decrease(design, horizon=5.0, design=tr.flipped_adaptation_graph)
-    c = tr.check_sampling_remainder(design, design=tr.flipped_adaptation_graph)
-    assert not a.passed and a.figure > a.detail["allowed"]
-    assert not c.passed and c.figure < c.detail["min_ratio"]
+    ok = check_continuous_decrease(design, horizon=5.0)
+    assert ok.passed, ok.detail
+    a = check_continuous_decrease(design, horizon=5.0, controller=flipped_adaptation_graph)
+    c = check_sampling_remainder(design, controller=flipped_adaptation_graph)
+    assert not a.passed and a.figure > a.data["allowed"]
+    assert not c.passed and c.figure < c.data["min_ratio"]
 
 
 def test_a_negated_user_gradient_fails_the_checks(example) -> None:
@@ -76,11 +83,11 @@ def test_designs_strategy_keeps_the_users_plant_and_network(example) -> None:
         assert design.plant is base.plant and design.approximator is base.approximator
         f = controller_rates_function(design)
         x, ref = np.array([0.1, 0.05]), np.array([0.0, 0.1, 0.0])
-        A = np.linspace(-0.1, 0.1, design.network.n_A)
+        A = np.linspace(-0.1, 0.1, design.approximator.n_A)
         out = dict(zip(f.name_out(), f(x, ref, A, np.zeros(0), np.zeros(3)), strict=True))
         p = design.params
         E2 = x[1] + p.k1 * (x[0] - ref[0]) - ref[1]
-        phi = np.asarray(design.network.function(x[1], np.zeros(0), A)[2]).ravel()
+        phi = np.asarray(design.approximator.function(x[1], np.zeros(0), A)[2]).ravel()
         np.testing.assert_allclose(np.asarray(out["A_dot"]).ravel(), p.lambda1 * E2 * phi,
                                    rtol=1e-12, atol=1e-15)
 

@@ -22,7 +22,7 @@ Young steps, in the error coordinates that include the weight errors:
   the proof's ``V3_dot <= -K1/2 E1^2 - K2/2 E2^2 + b0`` is negative outside it.
 
 The bound is translated into python-flint ``arb`` interval arithmetic
-(:func:`srwnn.verification.certificates.region.arb_compile`) and a branch-and-bound over a user box
+(:func:`srwnn.verification.certificates.arb.arb_compile`) and a branch-and-bound over a box
 certifies ``B < 0`` box by box. Boxes left over must lie inside the ultimate-bound set
 ``V3 <= b / c`` (checked on intervals too); a left-over box that does not is a failure, with
 a concrete point where ``B >= 0`` outside the set if one is found.
@@ -34,16 +34,20 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import flint
 import sympy as sp
 
-from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.certificates.region import arb_compile
-from srwnn.verification.proofs.ultimate_bound import BoundAssumptions, closed_forms, ultimate_bound
+from srwnn.symbolic.design import Design, require_design
+from srwnn.verification.certificates.arb import Arb, arb_compile, interval
+from srwnn.verification.proofs.bound_forms import (
+    BoundAssumptions,
+    argument_of,
+    closed_forms,
+    missing_argument,
+)
+from srwnn.verification.result import CheckResult, source_of
 
-Arb = flint.arb
-
-#: Default boxes: errors of 3 rad and 3 rad/s; weight errors past the bound's own radii.
+#: Default boxes per proving argument: errors of 3 rad and 3 rad/s; weight errors past the
+#: bound's own radii.
 DEFAULT_BOXES = {
     "sigma": ((-3.0, 3.0), (-3.0, 3.0), (0.0, 20.0), (0.0, 40.0)),
     "projection": ((-10.0, 10.0), (-10.0, 10.0)),
@@ -57,6 +61,7 @@ class BoundCertificate:
     Attributes
     ----------
     modification : str
+        The argument certified (``"sigma"`` or ``"projection"``).
     names : tuple of str
         The coordinates of the box.
     box : tuple
@@ -114,36 +119,41 @@ def completing_square_identity() -> bool:
                      - (beta**2 * L**2 / (2 * s) - s / 2 * (t - beta * L / s)**2)) == 0
 
 
-def bound_expression(params: ControllerParams, bounds: BoundAssumptions
+def bound_expression(design: Design, bounds: BoundAssumptions
                      ) -> tuple[sp.Expr, list[sp.Symbol], sp.Expr]:
-    """``B`` of the module docstring, its coordinates and ``V3`` in them (exact rationals)."""
+    """``B`` of the module docstring, its coordinates and ``V3`` in them (exact rationals).
+
+    Raises
+    ------
+    ValueError
+        If the design's modification names no argument with a certificate here.
+    """
     R = sp.Rational
-    k1, k2, l1, l2, beta = (R(getattr(params, n)) for n in ("k1", "k2", "lambda1", "lambda2",
-                                                            "beta"))
+    p, mod, arg = design.params, design.modification, argument_of(design)
+    k1, k2, l1, l2, beta = (R(getattr(p, n)) for n in ("k1", "k2", "lambda1", "lambda2",
+                                                       "beta"))
     P0, P1 = R(bounds.psi_d_max), R(bounds.psi_d_dot_max)
     E1, E2 = sp.Symbol("E1", real=True), sp.Symbol("E2", real=True)
     lam = [sp.Integer(1), sp.Abs(E1) + P0, sp.Abs(E2) + k1 * sp.Abs(E1) + P1]
-    if params.modification == "sigma":
+    name = None if arg is None else arg.name
+    if name == "sigma":
         a, u = sp.Symbol("a", nonnegative=True), sp.Symbol("u", nonnegative=True)
-        M, Th, s1, s2 = (R(bounds.A_star_max), R(bounds.theta_star_max), R(params.sigma1),
-                         R(params.sigma2))
+        M, Th, s1, s2 = (R(bounds.A_star_max), R(bounds.theta_star_max), R(mod.sigma1),
+                         R(mod.sigma2))
         B = (-k1 * E1**2 - k2 * E2**2 + beta**2 * sum(x**2 for x in lam) / (2 * s2)
              + s1 / 2 * (M**2 - a**2) - s2 / 2 * (u**2 - Th**2))
         V3 = E1**2 / 2 + E2**2 / 2 + a**2 / (2 * l1) + u**2 / (2 * l2)
         return B, [E1, E2, a, u], V3
-    if params.modification == "projection":
-        tm = R(params.theta_u_max)
+    if name == "projection":
+        tm = R(mod.theta_u_max)
         B = -k1 * E1**2 - k2 * E2**2 + beta * tm * sum(lam)
         return B, [E1, E2], E1**2 / 2 + E2**2 / 2
-    raise ValueError(f"modification must be 'sigma' or 'projection' for a certificate, got "
-                     f"{params.modification!r}")
+    raise ValueError(f"modification must name the argument 'sigma' or 'projection' for a "
+                     f"certificate, got {mod.name!r}"
+                     + (f" ({missing_argument(design)})" if arg is None else ""))
 
 
-def _ball(lo: float, hi: float) -> Arb:
-    return Arb(lo).union(Arb(hi))
-
-
-def certify_ultimate_bound(params: ControllerParams,
+def certify_ultimate_bound(design: Design,
                            box: Sequence[Sequence[float]] | None = None, *,
                            bounds: BoundAssumptions | None = None, rho: float | None = None,
                            max_depth: int = 24, max_evaluations: int = 20000
@@ -152,8 +162,8 @@ def certify_ultimate_bound(params: ControllerParams,
 
     Parameters
     ----------
-    params : ControllerParams
-        ``modification`` "sigma" or "projection".
+    design : Design
+        Its modification names the argument "sigma" or "projection".
     box : sequence of (lo, hi), optional
         One pair per coordinate (:data:`DEFAULT_BOXES`).
     bounds : BoundAssumptions, optional
@@ -163,21 +173,23 @@ def certify_ultimate_bound(params: ControllerParams,
     max_depth, max_evaluations : int
         Branch-and-bound limits; unfinished boxes count as not certified.
     """
+    design = require_design(design)
     bounds = BoundAssumptions() if bounds is None else bounds
-    B, syms, V3 = bound_expression(params, bounds)
-    box = tuple(tuple(map(float, p)) for p in (DEFAULT_BOXES[params.modification]
-                                                if box is None else box))
+    B, syms, V3 = bound_expression(design, bounds)
+    arg = argument_of(design).name
+    box = tuple(tuple(map(float, p)) for p in (DEFAULT_BOXES[arg] if box is None else box))
     if len(box) != len(syms) or any(not (math.isfinite(lo) and math.isfinite(hi) and lo < hi)
                                     for lo, hi in box):
         raise ValueError(f"box must be {len(syms)} finite (lo, hi) pairs for "
                          f"{[str(s) for s in syms]}, got {box!r}")
     if rho is None:
-        res = ultimate_bound(params, bounds)
-        if res["c"] is None or res["b"] is None:
-            raise ValueError(f"no proved ultimate bound for {params.modification!r}")
-        rho = res["b"] / res["c"]
-        if params.modification == "projection":  # the E-part: V2 <= b0 / min(K1, K2)
-            rho = closed_forms(params, bounds)["b0"] / min(params.k1, params.k2)
+        cf = closed_forms(design, bounds)
+        if not (cf["c"] > 0 and math.isfinite(cf["b"])):
+            raise ValueError(f"no proved ultimate bound for {design.modification.name!r}: "
+                             f"c = {cf['c']!r}, b = {cf['b']!r}")
+        rho = cf["b"] / cf["c"]
+        if arg == "projection":  # the E-part: V2 <= b0 / min(K1, K2)
+            rho = cf["b0"] / min(design.params.k1, design.params.k2)
     fB, fV = arb_compile(B, syms), arb_compile(V3, syms)
     widths = [hi - lo for lo, hi in box]
     total = math.prod(widths)
@@ -198,7 +210,7 @@ def certify_ultimate_bound(params: ControllerParams,
     while stack:  # the claim: B < 0 on every box not inside the set
         b, depth = stack.pop()
         n_boxes += 1
-        balls = [_ball(lo, hi) for lo, hi in b]
+        balls = [interval(lo, hi) for lo, hi in b]
         n_eval += 1
         if n_eval <= max_evaluations and bool(fB(balls) < 0):
             vol_cert += math.prod(hi - lo for lo, hi in b)
@@ -217,21 +229,21 @@ def certify_ultimate_bound(params: ControllerParams,
         if budget > 0 and depth < max_depth:
             budget -= 1
             n_eval += 1
-            if bool(fB([_ball(lo, hi) for lo, hi in b]) < 0):
+            if bool(fB([interval(lo, hi) for lo, hi in b]) < 0):
                 vol_cert += vol
                 continue
             inside += split(b, depth)
             continue
         vol_inside += vol
-    ce = _counterexample(B, V3, syms, outside, rho)
+    ce = counterexample(B, V3, syms, outside, rho)
     return BoundCertificate(
-        modification=params.modification, names=tuple(str(s) for s in syms), box=box,
+        modification=arg, names=tuple(str(s) for s in syms), box=box,
         certified=not outside, certified_fraction=vol_cert / total,
         inside_fraction=vol_inside / total, n_boxes=n_boxes, n_evaluations=n_eval,
         counterexample=ce, rho=float(rho))
 
 
-def _counterexample(B: sp.Expr, V3: sp.Expr, syms: list, boxes: list, rho: float
+def counterexample(B: sp.Expr, V3: sp.Expr, syms: list, boxes: list, rho: float
                     ) -> dict[str, float] | None:
     """A point of the left-over boxes outside the set where ``B >= 0`` (decided on arb)."""
     fB, fV = arb_compile(B, syms), arb_compile(V3, syms)
@@ -245,14 +257,23 @@ def _counterexample(B: sp.Expr, V3: sp.Expr, syms: list, boxes: list, rho: float
     return None
 
 
-def certificate_checks(params: ControllerParams, quick: bool = False) -> list:
-    """The certificate as a BoundCheck for ``srwnn verify`` (sigma and projection only)."""
-    from srwnn.verification.proofs.ultimate_bound import BoundCheck
-
-    if params.modification not in DEFAULT_BOXES:
+def certificate_checks(design: Design, quick: bool = False) -> list[CheckResult]:
+    """The certificate as a check for ``srwnn verify`` (the proving arguments only; ``[]``
+    for any other modification)."""
+    arg = argument_of(require_design(design))
+    if arg is None or arg.name not in DEFAULT_BOXES:
         return []
-    cert = certify_ultimate_bound(params, max_evaluations=4000 if quick else 20000)
+    cert = certify_ultimate_bound(design, max_evaluations=4000 if quick else 20000)
     cs = cauchy_schwarz_identity() and completing_square_identity()
-    return [BoundCheck(name=f"ultimate bound: interval certificate ({params.modification})",
-                       passed=bool(cert.certified and cs), figure=cert.certified_fraction,
-                       detail=cert.summary() + ("" if cs else "; Cauchy-Schwarz step FAILED"))]
+    return [CheckResult(
+        name=f"ultimate bound: interval certificate ({design.modification.name})",
+        passed=bool(cert.certified and cs), figure=cert.certified_fraction,
+        detail=cert.summary() + ("" if cs else "; Cauchy-Schwarz step FAILED"),
+        source=source_of(certify_ultimate_bound),
+        data={"rho": cert.rho, "inside_fraction": cert.inside_fraction,
+              "n_boxes": cert.n_boxes})]
+
+
+__all__ = ["DEFAULT_BOXES", "BoundCertificate", "bound_expression", "cauchy_schwarz_identity",
+           "certificate_checks", "certify_ultimate_bound", "completing_square_identity",
+           "counterexample"]

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from srwnn.numeric.codegen.binding import CompiledController
 from srwnn.numeric.codegen.compile import compile_cached
-from srwnn.numeric.codegen.load import CompiledController
 from srwnn.numeric.codegen.package import graph_hash, package_texts
 from srwnn.numeric.codegen.sources import BASENAME, MANIFEST
 from srwnn.symbolic.design import Design, paper_design
@@ -48,18 +48,14 @@ def design_checks(design: Design) -> list[dict]:
 
     key = design.key()
     if key not in _CHECKS:
-        try:
-            results = run_checks(design, quick=True)
-        except (TypeError, AttributeError):  # a registry that still takes ControllerParams
-            results = run_checks(design.params, quick=True)
-        _CHECKS[key] = [_jsonable(r.to_dict()) for r in results]
+        _CHECKS[key] = [_jsonable(r.to_dict()) for r in run_checks(design, quick=True)]
     return _CHECKS[key]
 
 
 def _verdict(design: Design) -> object:
     from srwnn.verification.proofs.theorem1 import theorem1_verdict
 
-    return _jsonable(theorem1_verdict(design.params))
+    return _jsonable(theorem1_verdict(design))
 
 
 def certificate(design: Design, precision: str = "double", scenario: Scenario | None = None,
@@ -223,9 +219,8 @@ def _equivalence(directory: Path, design: Design, scenario: Scenario, man: dict,
     with tempfile.TemporaryDirectory(prefix="srwnn-chk-") as tmp:
         lib = compile_cached([directory / f"{BASENAME}.c", directory / f"{BASENAME}.h"],
                              name=f"{BASENAME}-check-{precision}", include_dirs=[tmp])
-    ctrl = CompiledController(lib, man["sizes"], design.params, scenario,
-                              man.get("source_sha256", ""), design=design,
-                              precision=precision)
+    ctrl = CompiledController(lib, man["sizes"], design, scenario,
+                              man.get("source_sha256", ""), precision=precision)
     box = OperatingBox(**cert["rounding"]["box"])
     pts = box.sample(design, n, np.random.default_rng(12345))
     meas = measured_error(design, precision, n, inputs=pts, ctrl=ctrl)

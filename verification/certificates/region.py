@@ -4,11 +4,11 @@ The proved bound (:func:`srwnn.symbolic.laws.error_dynamics.vdot3_bound_function
 
     bound(E1, E2, delta_u_hat) = -K1 E1^2 - K2 E2^2 + delta_u_hat beta |E2| / (|E2| + beta)
 
-is translated exactly into sympy (:mod:`srwnn.verification.proofs.sympy_bridge`) and evaluated in
-interval arithmetic on python-flint ``arb`` balls (midpoint-radius, outward rounding), with
-tight enclosures of ``|.|`` and even powers taken from the ball's end points. A branch-and-bound
-over a user box in (E1, E2, delta_u_hat) bisects until each box is certified (the ball of the
-bound lies entirely below 0) or is small enough to join the residual set. The residual set is
+is translated exactly into sympy (:mod:`srwnn.verification.proofs.sympy_bridge`) and
+evaluated in interval arithmetic on python-flint ``arb`` balls
+(:mod:`srwnn.verification.certificates.arb`). A branch-and-bound over a user box in (E1, E2,
+delta_u_hat) bisects until each box is certified (the ball of the bound lies entirely below
+0) or is small enough to join the residual set. The residual set is
 reported with a concrete point inside it where the bound is >= 0, evaluated exactly in
 rational arithmetic.
 
@@ -20,118 +20,21 @@ do not widen the intervals.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-import flint
 import sympy as sp
 
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.error_dynamics import vdot3_bound_function
-from srwnn.symbolic.params import ControllerParams
-from srwnn.verification.proofs.sympy_bridge import TranslationError, function_to_sympy
+from srwnn.verification.certificates.arb import Arb, arb_compile, interval
+from srwnn.verification.proofs.sympy_bridge import function_to_sympy
+from srwnn.verification.result import CheckResult, source_of
 
 #: Default box: E1 in [-2, 2] rad, E2 in [-2, 2] rad/s, delta_u_hat in [0, 1].
 DEFAULT_BOX: tuple[tuple[float, float], ...] = ((-2.0, 2.0), (-2.0, 2.0), (0.0, 1.0))
 BOX_NAMES = ("E1", "E2", "delta_u_hat")
 TARGETS = ("negative", "theorem1")
-
-Arb = flint.arb
-
-
-def _interval(lo: float, hi: float) -> Arb:
-    """A ball that contains ``[lo, hi]`` (outward rounded)."""
-    return Arb(lo).union(Arb(hi))
-
-
-def _abs(x: Arb) -> Arb:
-    # arb's own abs keeps a ball around 0 when x straddles 0; this one gives [0, max |x|]
-    if x >= 0:
-        return x
-    if x <= 0:
-        return -x
-    return Arb(0).union(abs(x).upper())
-
-
-def _pow_int(x: Arb, n: int) -> Arb:
-    if n == 0:
-        return Arb(1)
-    if n < 0:
-        return 1 / _pow_int(x, -n)
-    base = _abs(x) if n % 2 == 0 else x
-    lo, hi = base.lower(), base.upper()  # x^n is monotone on the (nonnegative) base
-    if n % 2 == 0 and not base >= 0:
-        # the ball [0, max |x|] of _abs reaches a little below 0 (midpoint-radius form), and
-        # lo^n > 0 would then leave out the values near x = 0
-        lo = Arb(0)
-    return (lo**n).union(hi**n)
-
-
-def _sign(x: Arb) -> Arb:
-    if x > 0:
-        return Arb(1)
-    if x < 0:
-        return Arb(-1)
-    return Arb(-1).union(Arb(1))
-
-
-def arb_compile(expr: sp.Expr, symbols: Sequence[sp.Symbol]) -> Callable[[Sequence[Arb]], Arb]:
-    """Compile a sympy expression into an ``arb`` interval evaluator of ``symbols``.
-
-    Supported: numbers, symbols, ``+``, ``*``, integer and rational powers, ``Abs``,
-    ``sign``, ``exp``, ``log``, ``sqrt``. Raises :class:`TranslationError` otherwise.
-    """
-    index = {s: i for i, s in enumerate(symbols)}
-
-    def build(e: sp.Expr) -> Callable[[Sequence[Arb]], Arb]:
-        if e in index:
-            i = index[e]
-            return lambda v: v[i]
-        if e.is_Integer:
-            c = Arb(int(e))
-            return lambda v: c
-        if e.is_Rational:
-            c = Arb(int(e.p)) / int(e.q)
-            return lambda v: c
-        if e.is_Float:
-            # a sympy Float may carry more bits than a double: take its exact binary value
-            q = sp.Rational(e)
-            c = Arb(int(q.p)) / int(q.q)
-            return lambda v: c
-        args = [build(a) for a in e.args]
-        if e.is_Add:
-            def add(v):
-                acc = args[0](v)
-                for a in args[1:]:
-                    acc = acc + a(v)
-                return acc
-            return add
-        if e.is_Mul:
-            def mul(v):
-                acc = args[0](v)
-                for a in args[1:]:
-                    acc = acc * a(v)
-                return acc
-            return mul
-        if e.is_Pow:
-            b, ex = args[0], e.args[1]
-            if ex.is_Integer:
-                n = int(ex)
-                return lambda v: _pow_int(b(v), n)
-            exv = build(ex)
-            return lambda v: b(v) ** exv(v)
-        if isinstance(e, sp.Abs):
-            return lambda v: _abs(args[0](v))
-        if isinstance(e, sp.sign):
-            return lambda v: _sign(args[0](v))
-        if isinstance(e, sp.exp):
-            return lambda v: args[0](v).exp()
-        if isinstance(e, sp.log):
-            return lambda v: args[0](v).log()
-        raise TranslationError(f"arb evaluation: sympy {type(e).__name__} is not supported")
-
-    return build(sp.sympify(expr))
-
 
 @dataclass(frozen=True)
 class Certificate:
@@ -210,7 +113,7 @@ def _validate_box(box: Sequence[Sequence[float]]) -> tuple[tuple[float, float], 
     return pairs
 
 
-def checked_expression(params: ControllerParams, target: str) -> tuple[sp.Expr, list]:
+def checked_expression(design: Design, target: str) -> tuple[sp.Expr, list]:
     """The exact sympy quantity that the certificate bounds, and its three symbols.
 
     ``"negative"``: the translated bound; ``"theorem1"``: bound + K1 E1^2 + K2 E2^2, simplified
@@ -220,17 +123,18 @@ def checked_expression(params: ControllerParams, target: str) -> tuple[sp.Expr, 
         raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
     syms = [sp.Symbol("E1", real=True), sp.Symbol("E2", real=True),
             sp.Symbol("delta_u_hat", real=True)]
-    [bound] = function_to_sympy(vdot3_bound_function(params), [[s] for s in syms])
+    [bound] = function_to_sympy(vdot3_bound_function(design), [[s] for s in syms])
     expr = bound[0, 0]
+    p = design.params
     if target == "theorem1":
         expr = sp.simplify(
-            expr + sp.Rational(params.k1) * syms[0] ** 2 + sp.Rational(params.k2) * syms[1] ** 2
+            expr + sp.Rational(p.k1) * syms[0] ** 2 + sp.Rational(p.k2) * syms[1] ** 2
         )
     return expr, syms
 
 
 def certify_region(
-    params: Design | ControllerParams | None = None,
+    design: Design,
     box: Sequence[Sequence[float]] = DEFAULT_BOX,
     *,
     target: str = "negative",
@@ -241,9 +145,9 @@ def certify_region(
 
     Parameters
     ----------
-    params : Design or ControllerParams, optional
-        The design whose gains K1, K2 and beta enter the bound (Table 1 by default; the
-        bound does not depend on the plant or the network).
+    design : Design
+        The design whose gains K1, K2 and beta enter the bound (the bound does not depend
+        on the plant or the network).
     box : three (lo, hi) pairs
         Ranges of E1, E2 and delta_u_hat.
     target : {"negative", "theorem1"}
@@ -263,14 +167,14 @@ def certify_region(
     ValueError
         If the box, target or limits are invalid.
     """
-    params = as_design(params).params
+    design = require_design(design)
     root = _validate_box(box)
     if max_depth < 0 or max_evaluations < 1:
         raise ValueError(
             f"max_depth must be >= 0 and max_evaluations >= 1, got {max_depth}, "
             f"{max_evaluations}"
         )
-    expr, syms = checked_expression(params, target)
+    expr, syms = checked_expression(design, target)
     evaluate = arb_compile(expr, syms)
     widths = [hi - lo for lo, hi in root]
 
@@ -291,7 +195,7 @@ def certify_region(
             residual.append(b)
             continue
         n_eval += 1
-        val = evaluate([_interval(lo, hi) for lo, hi in b])
+        val = evaluate([interval(lo, hi) for lo, hi in b])
         if ok(val):
             certified.append(b)
         elif refuted(val):
@@ -321,13 +225,13 @@ def certify_region(
             math.hypot(max(abs(x[0][0]), abs(x[0][1])), max(abs(x[1][0]), abs(x[1][1])))
             for x in residual
         )
-        ce = _counterexample(expr, syms, residual, target)
+        ce = counterexample(expr, syms, residual, target)
     claim = (
         "V3_dot bound < 0" if target == "negative"
         else "V3_dot bound <= -K1 E1^2 - K2 E2^2 (Theorem 1)"
     )
     return Certificate(
-        target=target, claim=f"{claim} (beta = {params.beta:g})", box=root,
+        target=target, claim=f"{claim} (beta = {design.params.beta:g})", box=root,
         certified=not residual, n_certified=len(certified), n_residual=len(residual),
         n_refuted=n_refuted,
         n_evaluations=n_eval, certified_fraction=volume(certified) / total,
@@ -336,7 +240,8 @@ def certify_region(
     )
 
 
-def _counterexample(expr: sp.Expr, syms: list, residual: list, target: str):
+def counterexample(expr: sp.Expr, syms: list, residual: list, target: str
+                   ) -> dict[str, object] | None:
     """A residual point where the claim provably fails.
 
     Points are ranked by a float evaluation, then decided in exact rational arithmetic (or,
@@ -372,3 +277,46 @@ def _counterexample(expr: sp.Expr, syms: list, residual: list, target: str):
                 "value": value, "value_float": value_float,
             }
     return None
+
+
+def region_results(design: Design, quick: bool) -> list[CheckResult]:
+    """Interval certificates of the V3_dot bound at the design's gains (the registry's check):
+    ``bound < 0`` outside a residual set, Theorem 1's claim for beta = 0, and, for beta > 0,
+    a counterexample to Theorem 1's claim."""
+    src = source_of(certify_region)
+    depth = 12 if quick else 15
+    beta = design.params.beta
+    cert = certify_region(design, DEFAULT_BOX, max_depth=depth)
+    ce = cert.counterexample
+    consistent = cert.certified or (ce is not None and ce["value_float"] >= 0)
+    bb = cert.residual_bounding_box
+    residual = (f"; residual |E2| <= {max(abs(bb[1][0]), abs(bb[1][1])):.3g}, radius "
+                f"{cert.residual_radius:.3g}" if bb else "")
+    out = [CheckResult(
+        name=f"region certificate, V3_dot bound < 0 (beta = {beta:g})",
+        passed=consistent and cert.certified_fraction > 0, figure=cert.certified_fraction,
+        detail=f"{100 * cert.certified_fraction:.1f}% certified{residual}. {cert.summary()}",
+        source=src)]
+    zero = certify_region(design.replace(beta=0.0), DEFAULT_BOX, target="theorem1",
+                          max_depth=depth)
+    out.append(CheckResult(
+        name="region certificate, beta = 0: bound <= -K1 E1^2 - K2 E2^2",
+        passed=zero.certified, figure=zero.certified_fraction,
+        detail=f"{100 * zero.certified_fraction:.0f}% of the box certified. {zero.summary()}",
+        source=src))
+    if beta > 0:
+        pos = certify_region(design, DEFAULT_BOX, target="theorem1", max_depth=6,
+                             max_evaluations=2000)
+        ce = pos.counterexample
+        refuted = not pos.certified and ce is not None and ce["value_float"] > 0
+        out.append(CheckResult(
+            name=f"region certificate, beta = {beta:g}: Theorem 1's bound refuted",
+            passed=refuted, figure=None if ce is None else ce["value_float"],
+            detail=(f"counterexample excess {ce['value_float']:.3g}" if ce else
+                    "no counterexample") + f". {pos.summary()}",
+            source=src))
+    return out
+
+
+__all__ = ["BOX_NAMES", "DEFAULT_BOX", "TARGETS", "Certificate", "certify_region",
+           "checked_expression", "counterexample", "region_results"]

@@ -56,9 +56,10 @@ from flint import arb
 from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
 from srwnn.numeric.codegen.sources import cse_function
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.controller import controller_layout, controller_step_function
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.controller import controller_step_function
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
 
 #: Allowance, in ulp, for the libm functions exp, sin, cos (module docstring).
 ULP_LIBM = 1.0
@@ -105,8 +106,8 @@ class OperatingBox:
         """``{input: (lower, upper)}`` for every input of the design's step."""
         sl = state_layout(design)
         lo_A, hi_A = np.full(sl.n_A, -self.weight), np.full(sl.n_A, self.weight)
-        if design.is_srwnn:
-            sls = controller_layout(design.params).slices
+        if design.approximator.family == "srwnn":
+            sls = srwnn_parameter_layout(design.approximator).slices
             lo_A[sls["d"]] = self.d_min
             lo_A[sls["theta"]], hi_A[sls["theta"]] = -self.theta, self.theta
         out = {
@@ -220,9 +221,9 @@ _FLOPS = {"add", "sub", "mul", "div", "sq", "twice", "exp", "sin", "cos", "sqrt"
 _BINARY = {"add", "sub", "mul", "div", "fmin", "fmax", "pow", "atan2"}
 
 
-def step_function(design: Design | object) -> ca.Function:
+def step_function(design: Design) -> ca.Function:
     """The step Function the C is generated from (CSE on), as :func:`generate_sources`."""
-    return cse_function(controller_step_function(as_design(design)), "srwnn_casadi_step")
+    return cse_function(controller_step_function(require_design(design)), "srwnn_casadi_step")
 
 
 def count_flops(f: ca.Function) -> dict[str, int]:
@@ -291,13 +292,13 @@ def _op(op: str, a: tuple[arb, arb], b: tuple[arb, arb] | None, u: arb, eta: arb
     raise RoundingBoundError(f"the rounding analysis has no rule for CasADi op {op!r}")
 
 
-def rounding_bound(design: Design | object = None, precision: str = "single",
+def rounding_bound(design: Design, precision: str = "single",
                    box: OperatingBox | None = None) -> RoundingBound:
     """Bound ``|C step - exact step|`` per output entry over the operating box.
 
     Parameters
     ----------
-    design : Design or ControllerParams, optional
+    design : Design
     precision : {"single", "double"}
         The arithmetic of the C.
     box : OperatingBox, optional
@@ -312,7 +313,7 @@ def rounding_bound(design: Design | object = None, precision: str = "single",
         An op without a rule, or an enclosure that makes the bound infinite.
     """
     precision = check_precision(precision)
-    design = as_design(design)
+    design = require_design(design)
     box = OperatingBox() if box is None else box
     f = step_function(design)
     u, eta = arb(UNIT_ROUNDOFF[precision]), arb(ETA[precision])
@@ -344,7 +345,7 @@ def rounding_bound(design: Design | object = None, precision: str = "single",
     return RoundingBound(precision, UNIT_ROUNDOFF[precision], out, count_flops(f), box)
 
 
-def measured_error(design: Design | object = None, precision: str = "single", n: int = 10_000,
+def measured_error(design: Design, precision: str = "single", n: int = 10_000,
                    *, seed: int = 0, box: OperatingBox | None = None,
                    inputs: dict[str, np.ndarray] | None = None,
                    ctrl: object | None = None) -> dict[str, list[float]]:
@@ -360,7 +361,7 @@ def measured_error(design: Design | object = None, precision: str = "single", n:
     """
     from srwnn.numeric.codegen.load import build_controller
 
-    design = as_design(design)
+    design = require_design(design)
     box = OperatingBox() if box is None else box
     pts = box.sample(design, n, np.random.default_rng(seed)) if inputs is None else inputs
     dt = np.float32 if check_precision(precision) == "single" else np.float64

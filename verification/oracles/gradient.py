@@ -13,35 +13,24 @@ in the tests only.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import casadi as ca
 import numpy as np
 import sympy as sp
 
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.networks.wavelet import srwnn_function
+from srwnn.verification.proofs.designs import PROOF_GRADIENTS, PROOF_WAVELETS
+from srwnn.verification.result import CheckResult, source_of
 
 
-@dataclass(frozen=True)
-class OracleResult:
-    """Agreement of CasADi's gradient with one oracle.
-
-    Attributes
-    ----------
-    name : str
-    passed : bool
-        Whether the worst error is within ``tolerance``.
-    error : float
-        Worst error over the points (absolute for sympy, normwise relative for FD).
-    tolerance : float
-    detail : str
-    """
-
-    name: str
-    passed: bool
-    error: float
-    tolerance: float
-    detail: str
+def oracle_result(fn: object, name: str, error: float, tolerance: float, detail: str
+                  ) -> CheckResult:
+    """The agreement of a gradient with one oracle: passed when ``error <= tolerance``;
+    ``figure`` is the worst error (absolute for sympy, normwise relative for FD)."""
+    return CheckResult(name=name, passed=error <= tolerance, figure=error,
+                       detail=f"{detail} (tolerance {tolerance:g})", source=source_of(fn),
+                       data={"tolerance": tolerance})
 
 
 def sympy_srwnn(n_inputs: int, n_wavelets: int) -> dict[str, object]:
@@ -137,7 +126,7 @@ def sympy_gradient_oracle(
     n_wavelets: int, gradient: str = "truncated", *, n_inputs: int = 2, n_points: int = 4,
     steps: int = 4, seed: int = 0, tolerance: float = 1e-10,
     network: ca.Function | None = None,
-) -> OracleResult:
+) -> CheckResult:
     """Compare the CasADi SRWNN with :func:`sympy_srwnn` and sympy's derivatives of it.
 
     Compared: the output ``y``, the next memory ``mem_next`` and ``dy_dA``; in the recurrent
@@ -186,28 +175,25 @@ def sympy_gradient_oracle(
             S_ref, S_got = ref["S_next"], got["S_next"]
     worst = max(errs.values())
     parts = ", ".join(f"{k} {v:.1e}" for k, v in errs.items())
-    return OracleResult(
-        name=f"SRWNN vs sympy SRWNN: y, mem_next, dy_dA"
-        f"{', dmem_dA' if recurrent else ''} (N_w = {n_wavelets}, {gradient})",
-        passed=worst <= tolerance, error=worst, tolerance=tolerance,
-        detail=f"max |CasADi - sympy| over {n_points} random points and a {steps}-step "
-        f"rollout from zero memory: {parts}",
-    )
+    return oracle_result(
+        sympy_gradient_oracle, f"SRWNN vs sympy SRWNN: y, mem_next, dy_dA"
+        f"{', dmem_dA' if recurrent else ''} (N_w = {n_wavelets}, {gradient})", worst,
+        tolerance, f"max |CasADi - sympy| over {n_points} random points and a {steps}-step "
+        f"rollout from zero memory: {parts}")
 
 
 def network_gradient_oracle(
-    approximator: object, *, n_points: int = 4, seed: int = 0, h: float = 1e-6,
+    approximator: Approximator, *, n_points: int = 4, seed: int = 0, h: float = 1e-6,
     tolerance: float = 1e-6,
-) -> OracleResult:
-    """A user network's own ``dy_dA`` output against central differences of its ``y``.
+) -> CheckResult:
+    """A network's own ``dy_dA`` output against central differences of its ``y``.
 
-    Any ``(x, mem, A) -> (y, mem_next, dy_dA)`` Function (or an
-    :class:`srwnn.symbolic.design.Approximator`): at random inputs and memories, and weights
-    drawn by the approximator's ``init`` (or uniform in [-1, 1]) plus noise, the memory held
-    (the truncated gradient the laws use). The error is normwise relative.
+    At random inputs and memories, and weights drawn by the approximator's ``init`` (or
+    uniform in [-1, 1]) plus noise, the memory held (the truncated gradient the laws use).
+    The error is normwise relative.
     """
-    f = getattr(approximator, "function", approximator)
-    init = getattr(approximator, "init", None)
+    approximator = Approximator.of(approximator)
+    f, init = approximator.function, approximator.init
     n_x, n_mem, n_A = (f.numel_in(i) for i in range(3))
     rng = np.random.default_rng(seed)
     worst = 0.0
@@ -226,14 +212,11 @@ def network_gradient_oracle(
             fd[i] = (float(f(x, m, up)[0]) - float(f(x, m, dn)[0])) / (2 * step)
         scale = max(float(np.max(np.abs(fd))), float(np.max(np.abs(ad))), 1e-12)
         worst = max(worst, float(np.max(np.abs(fd - ad))) / scale)
-    name = getattr(approximator, "name", None)
-    name = name if isinstance(name, str) else f.name()
-    return OracleResult(
-        name=f"{name}: its dy_dA vs finite differences of its y",
-        passed=worst <= tolerance, error=worst, tolerance=tolerance,
-        detail=f"max normwise relative |FD - dy_dA| over {n_points} random points = "
-        f"{worst:.2e} (memory held)",
-    )
+    return oracle_result(
+        network_gradient_oracle,
+        f"{approximator.name}: its dy_dA vs finite differences of its y", worst, tolerance,
+        f"max normwise relative |FD - dy_dA| over {n_points} random points = {worst:.2e} "
+        "(memory held)")
 
 
 def _rollout(net, x_seq: np.ndarray, A: np.ndarray, n_mem: int) -> float:
@@ -249,7 +232,7 @@ def finite_difference_oracle(
     n_wavelets: int, gradient: str = "truncated", *, n_inputs: int = 2, n_points: int = 3,
     steps: int = 4, seed: int = 0, h: float = 1e-5, tolerance: float = 1e-6,
     network: ca.Function | None = None,
-) -> OracleResult:
+) -> CheckResult:
     """Compare CasADi's ``dy_dA`` with central finite differences (normwise relative).
 
     Truncated: one step, memory held. Recurrent: ``steps`` steps from zero memory and zero
@@ -287,9 +270,35 @@ def finite_difference_oracle(
             fd[i] = (value(up) - value(dn)) / (2 * step)
         err = float(np.max(np.abs(fd - ad)) / max(np.max(np.abs(ad)), 1e-12))
         worst = max(worst, err)
-    return OracleResult(
-        name=f"dOmega_hat/dA_hat vs finite differences (N_w = {n_wavelets}, {gradient})",
-        passed=worst <= tolerance, error=worst, tolerance=tolerance,
-        detail=f"max normwise relative |FD - AD| over {n_points} points = {worst:.2e}"
-        + (f" ({steps}-step rollout)" if gradient == "recurrent" else ""),
-    )
+    return oracle_result(
+        finite_difference_oracle,
+        f"dOmega_hat/dA_hat vs finite differences (N_w = {n_wavelets}, {gradient})", worst,
+        tolerance, f"max normwise relative |FD - AD| over {n_points} points = {worst:.2e}"
+        + (f" ({steps}-step rollout)" if gradient == "recurrent" else ""))
+
+
+# ---- the registry's checks ---------------------------------------------------------------
+
+def srwnn_oracle_results(design: Design, quick: bool) -> list[CheckResult]:
+    """The SRWNN against sympy (values, memory, gradients, a rollout) and FD, at N_w in
+    {1, 2} and both gradient modes."""
+    n = 2 if quick else 4
+    out = []
+    for nw in PROOF_WAVELETS:
+        for grad in PROOF_GRADIENTS:
+            out.append(sympy_gradient_oracle(nw, grad, n_inputs=design.approximator.n_inputs,
+                                             n_points=n))
+            out.append(finite_difference_oracle(nw, grad,
+                                                n_inputs=design.approximator.n_inputs,
+                                                n_points=max(1, n - 1)))
+    return out
+
+
+def network_oracle_results(design: Design, quick: bool) -> list[CheckResult]:
+    """The design's network's ``dy_dA`` against central differences of its ``y``."""
+    return [network_gradient_oracle(design.approximator, n_points=2 if quick else 4)]
+
+
+__all__ = ["finite_difference_oracle", "network_gradient_oracle", "network_oracle_results",
+           "oracle_result", "random_points", "srwnn_oracle_results", "sympy_gradient_oracle",
+           "sympy_srwnn"]

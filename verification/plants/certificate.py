@@ -24,7 +24,7 @@ import sympy as sp
 from srwnn.symbolic.plants.remus6dof import forces
 from srwnn.symbolic.plants.remus_coefficients import remus_coefficients
 from srwnn.symbolic.plants.sway_yaw import sway_yaw_forces
-from srwnn.verification.certificates.region import Arb, _interval, arb_compile
+from srwnn.verification.certificates.arb import Arb, arb_compile, interval
 from srwnn.verification.proofs.sympy_bridge import function_to_sympy
 
 CERTIFIED_PLANTS = ("sway-yaw", "6dof")
@@ -141,7 +141,7 @@ def _certify_part(expr: sp.Expr, syms: list[sp.Symbol], max_boxes: int, min_widt
             return evaluated, certified, max_upper, "exhausted", None
         box = stack.pop()
         evaluated += 1
-        val = P([_interval(lo, hi) if lo != hi else Arb(lo) for lo, hi in box])
+        val = P([interval(lo, hi) if lo != hi else Arb(lo) for lo, hi in box])
         if val < 0:
             certified += 1
             max_upper = max(max_upper, float(val.upper()))

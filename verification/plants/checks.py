@@ -26,6 +26,7 @@ from dataclasses import asdict, dataclass
 import casadi as ca
 import numpy as np
 
+from srwnn.symbolic.plants.library import get_plant
 from srwnn.symbolic.plants.remus6dof import (
     R_INDEX,
     remus_6dof_plant,
@@ -344,8 +345,6 @@ def zigzag_test(plant: str = "6dof", rudder_deg: float = 10.0, switch_deg: float
     happens at the first step past the threshold. Overshoot: the heading's excursion past the
     threshold after each switch (deg).
     """
-    from srwnn.symbolic.plants.library import get_plant
-
     _check_plant(plant)
     pm = get_plant(plant)
     x = ca.SX.sym("x", pm.n_states)
@@ -378,7 +377,8 @@ def plant_report(plant: str, coefficients: Mapping[str, float] | None = None
     """Every check and figure of ``plant`` as one JSON-friendly dict (``passed`` overall)."""
     _check_plant(plant)
     out: dict[str, object] = {"plant": plant}
-    from srwnn.verification.plants.certificate import certify_dissipation  # sympy, flint
+    # lazily, for start-up time: sympy and flint are slow to import; the sampled checks skip them
+    from srwnn.verification.plants.certificate import certify_dissipation
 
     energy = energy_check(plant, coefficients)
     out["energy"] = energy.to_dict()

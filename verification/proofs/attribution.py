@@ -1,8 +1,7 @@
 """Which terms can make V3_dot positive in a real run (issue 3, item 7).
 
 The proof of :mod:`srwnn.verification.proofs.theorem1` covers the continuous, unsaturated closed
-loop
-under Assumption 4. A real run leaves that setting in five ways; for each, this module derives
+loop under Assumption 4. A real run leaves that setting in five ways; for each, this module derives
 how the term enters V3_dot (by CasADi differentiation of the closed loop, never by hand) and
 exhibits a concrete state where it makes V3_dot exceed the proved bound or be positive:
 
@@ -25,11 +24,13 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.laws.error_dynamics import closed_loop, vdot3_bound_function
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.closed_loop import closed_loop
+from srwnn.symbolic.laws.error_dynamics import AdaptationHook, vdot3_bound_function
+from srwnn.verification.proofs.cancellation import cancellation_check
 from srwnn.verification.proofs.sympy_bridge import function_to_sympy
-from srwnn.verification.proofs.theorem1 import cancellation_check, sympy_closed_loop, vanishes
+from srwnn.verification.proofs.sympy_loop import proof_chart, sympy_closed_loop, vanishes
+from srwnn.verification.result import CheckResult, source_of
 
 
 @dataclass(frozen=True)
@@ -40,7 +41,7 @@ class AttributionTerm:
     ----------
     name : str
     active : bool
-        Whether the design ``params`` has this effect at all.
+        Whether the design has this effect at all.
     enters_as : str
         How it enters V3_dot (derived).
     evidence : str
@@ -83,14 +84,14 @@ def _state(cl, seed: int, E2_target: float, x2: float = 0.4) -> list[np.ndarray]
 def _boundary_layer(design: Design) -> AttributionTerm:
     params = design.params
     E1, E2, dh = (sp.Symbol(n, real=True) for n in ("E1", "E2", "delta_u_hat"))
-    [b] = function_to_sympy(vdot3_bound_function(params), [[E1], [E2], [dh]])
+    [b] = function_to_sympy(vdot3_bound_function(design), [[E1], [E2], [dh]])
     extra = sp.simplify(b[0, 0] + sp.Rational(params.k1) * E1**2
                         + sp.Rational(params.k2) * E2**2)
     active = params.beta > 0
     if active:  # the same term with K1, K2, beta as symbols, for the text
         k1, k2, beta = (sp.Symbol(n, positive=True) for n in ("K1", "K2", "beta"))
         gains = {n: ca.SX.sym(n) for n in ("k1", "k2", "beta")}
-        [bs] = function_to_sympy(vdot3_bound_function(params, gains=gains),
+        [bs] = function_to_sympy(vdot3_bound_function(design, gains=gains),
                                  [[E1], [E2], [dh], [k1], [k2], [beta]])
         text = sp.sstr(sp.simplify(bs[0, 0] + k1 * E1**2 + k2 * E2**2))
     if not active:
@@ -112,8 +113,8 @@ def _boundary_layer(design: Design) -> AttributionTerm:
         ok, f"bound = {float(val):.4g}")
 
 
-def _alpha_excess(params: Design) -> AttributionTerm:
-    cl = closed_loop(params)
+def _alpha_excess(design: Design) -> AttributionTerm:
+    cl = closed_loop(design)
     s = cl.symbols
     syms, _ = s.inputs()
     slope = ca.jacobian(cl.vdot3, s.alpha)
@@ -126,7 +127,7 @@ def _alpha_excess(params: Design) -> AttributionTerm:
     _, _, E1, E2, dh, du = (float(v) for v in f(*vals))
     vals[names.index("alpha")] = np.array([[2.0 * du * np.sign(E2)]])  # |alpha| = 2 delta_u
     vdot, slope_v, *_ = (float(v) for v in f(*vals))
-    bound = float(vdot3_bound_function(params)(E1, E2, dh))
+    bound = float(vdot3_bound_function(design)(E1, E2, dh))
     ok = abs(slope_v - E2) < 1e-12 and vdot > bound
     return AttributionTerm(
         "alpha exceeding delta_u (Assumption 4 violated)", True,
@@ -136,14 +137,14 @@ def _alpha_excess(params: Design) -> AttributionTerm:
         ok, f"excess {vdot - bound:.4g}")
 
 
-def _saturation(params: Design) -> AttributionTerm:
+def _saturation(design: Design) -> AttributionTerm:
     u = ca.SX.sym("u")
-    held = closed_loop(params, held_delta=u)
+    held = closed_loop(design, held_delta=u)
     s = held.symbols
     syms, names = s.inputs()
     slope = ca.jacobian(held.vdot3, u)
-    sat_cl = closed_loop(params, saturated=True)
-    unsat_cl = closed_loop(params)
+    sat_cl = closed_loop(design, saturated=True)
+    unsat_cl = closed_loop(design)
     f_sat = sat_cl.function(("vdot3", "E2", "delta"))
     f_uns = unsat_cl.function(("vdot3", "E2", "delta"))
     f_slope = ca.Function("s", [*syms, u], [slope, held.E2, held.B_bar])
@@ -158,7 +159,7 @@ def _saturation(params: Design) -> AttributionTerm:
         vu, _, d_uns = (float(v) for v in f_uns(*vals))
         if vs > vu:
             break
-    active = params.params.saturated
+    active = design.params.saturated
     ok = abs(sl - E2v * nominal_b) < 1e-9 and (not active or vs > vu)
     return AttributionTerm(
         "rudder saturation", active,
@@ -170,24 +171,26 @@ def _saturation(params: Design) -> AttributionTerm:
         ok, f"+{vs - vu:.4g}" if active else "0")
 
 
-def _sampling(params: Design) -> AttributionTerm:
+def _sampling(design: Design) -> AttributionTerm:
     def held_weights(grad, E2, lam, *, lambda1, lambda2):
         return 0 * grad, 0 * lam  # between samples the weights do not move
 
-    between = cancellation_check(params, adaptation=held_weights)
-    ok = not between.passed and not between.figure.startswith("0/")
+    between = cancellation_check(design, adaptation=held_weights)
+    left = f"{between.data['terms_left']}/{between.data['terms']} A_tilde terms left"
+    ok = not between.passed and between.data["terms_left"] > 0
     return AttributionTerm(
         "sampling (T > 0)", True,
         "+ E2 B_bar (delta(t_n) - delta(t)) from the held command; between samples "
         "A_hat_dot = 0, so E2 A_tilde^T dOmega_hat/dA_hat is left uncancelled",
-        f"T = {params.params.T:g} s; with held weights {between.figure} (derived): the "
+        f"T = {design.params.T:g} s; with held weights {left} (derived): the "
         "cancellation of Theorem 1 only holds for the continuous law",
-        ok, between.figure)
+        ok, left)
 
 
-def _monotone_growth(params: Design, adaptation=None) -> AttributionTerm:
-    s = sympy_closed_loop(params, symbolic=("k1", "k2", "lambda1", "lambda2", "beta")
-                          if params.params.beta > 0 else ("k1", "k2", "lambda1", "lambda2"),
+def _monotone_growth(design: Design, adaptation: AdaptationHook | None = None
+                     ) -> AttributionTerm:
+    s = sympy_closed_loop(design, symbolic=("k1", "k2", "lambda1", "lambda2", "beta")
+                          if design.params.beta > 0 else ("k1", "k2", "lambda1", "lambda2"),
                           adaptation=adaptation)
     lam2 = s.sym["lambda2"]
     pos = sp.Symbol("lambda2_pos", positive=True)
@@ -205,17 +208,15 @@ def _monotone_growth(params: Design, adaptation=None) -> AttributionTerm:
         ok, f"{sum(nonneg)}/{len(comps)} >= 0")
 
 
-def attribution(
-    params: Design | ControllerParams | None = None, *, adaptation=None
-) -> list[AttributionTerm]:
+def attribution(design: Design, *, adaptation: AdaptationHook | None = None
+                ) -> list[AttributionTerm]:
     """Name every term that can make V3_dot positive in a real run, with evidence.
 
     Parameters
     ----------
-    params : Design or ControllerParams, optional
-        The design (the paper's by default).
+    design : Design
     adaptation : callable, optional
-        Adaptation hook (see :func:`srwnn.symbolic.laws.error_dynamics.closed_loop`) whose
+        Adaptation hook (see :func:`srwnn.symbolic.laws.closed_loop.closed_loop`) whose
         theta_u_hat law the monotone-growth proof examines; eq. (26) by default.
 
     Returns
@@ -226,10 +227,22 @@ def attribution(
     """
     # the terms are of the error dynamics near the reference: a wrapped heading error is
     # read on its chart |E1| < pi, where it is E1 (the states below reach |E1| ~ 7 rad)
-    from srwnn.verification.proofs.theorem1 import proof_chart
-
-    params = proof_chart(as_design(params))
+    design = proof_chart(require_design(design))
     return [
-        _boundary_layer(params), _alpha_excess(params), _saturation(params),
-        _sampling(params), _monotone_growth(params, adaptation),
+        _boundary_layer(design), _alpha_excess(design), _saturation(design),
+        _sampling(design), _monotone_growth(design, adaptation),
     ]
+
+
+def attribution_results(design: Design, quick: bool) -> list[CheckResult]:
+    """Every way a real run makes V3_dot positive, with its derived evidence (the registry's
+    check)."""
+    terms = attribution(design)
+    n_active = sum(t.active for t in terms)
+    return [CheckResult(
+        name="attribution of positive V3_dot terms",
+        passed=all(t.established for t in terms), figure=n_active,
+        detail=f"{n_active}/{len(terms)} active: " + "; ".join(
+            f"{t.name}: {'active' if t.active else 'inactive'}, {t.figure}" for t in terms),
+        source=source_of(attribution),
+        data={t.name: {"active": t.active, "established": t.established} for t in terms})]

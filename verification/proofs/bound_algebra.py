@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from srwnn.verification.proofs.theorem1 import vanishes
+from srwnn.verification.proofs.sympy_loop import vanishes
 
 
 def _pos(name: str) -> sp.Symbol:
@@ -20,7 +20,8 @@ def _nn(name: str) -> sp.Symbol:
     return sp.Symbol(name, nonnegative=True)
 
 
-def _zero(expr: sp.Expr) -> bool:
+def expands_to_zero(expr: sp.Expr) -> bool:
+    """Whether ``expr`` expands to exactly 0 (a polynomial identity)."""
     return sp.expand(expr) == 0
 
 
@@ -39,9 +40,9 @@ def sigma_identities(n_A: int) -> bool:
 
     at = [s - h for s, h in zip(a_star, a_hat, strict=True)]
     tt = [h - s for h, s in zip(t_hat, t_star, strict=True)]
-    one = _zero(sg * sum(a * h for a, h in zip(at, a_hat, strict=True))
+    one = expands_to_zero(sg * sum(a * h for a, h in zip(at, a_hat, strict=True))
                 - sg / 2 * (sq(a_star) - sq(at) - sq(a_hat)))
-    two = _zero(-sg * sum(a * h for a, h in zip(tt, t_hat, strict=True))
+    two = expands_to_zero(-sg * sum(a * h for a, h in zip(tt, t_hat, strict=True))
                 + sg / 2 * (sq(tt) + sq(t_hat) - sq(t_star)))
     return one and two
 
@@ -93,7 +94,7 @@ def young_sigma() -> tuple[bool, sp.Expr]:
                + (sp.sqrt(k2 / 2) * a2 - beta * t[2] / sp.sqrt(2 * k2))**2
                + sum((sp.sqrt(s2) / 2 * ti - beta * ci / sp.sqrt(s2))**2
                      for ti, ci in zip(t, (1, p0, p1), strict=True)))
-    return _zero(Y - L - squares), Y
+    return expands_to_zero(Y - L - squares), Y
 
 
 def young_projection() -> bool:
@@ -111,7 +112,7 @@ def young_projection() -> bool:
          + beta**2 * tm**2 * (1 + k1)**2 / (2 * k1) + beta**2 * tm**2 / (2 * k2))
     squares = ((sp.sqrt(k1 / 2) * a1 - beta * tm * (1 + k1) / sp.sqrt(2 * k1))**2
                + (sp.sqrt(k2 / 2) * a2 - beta * tm / sp.sqrt(2 * k2))**2)
-    return bool(mono) and _zero(Y - L - squares)
+    return bool(mono) and expands_to_zero(Y - L - squares)
 
 
 def projection_lemma() -> bool:
@@ -132,7 +133,7 @@ def projection_lemma() -> bool:
     sq = sum(a**2 for a in u)
     sqs = sum(b**2 for b in us)
     sqd = sum((b - a)**2 for a, b in zip(u, us, strict=True))
-    ident = _zero(dot - (sqs - sq - sqd) / 2)
+    ident = expands_to_zero(dot - (sqs - sq - sqd) / 2)
     h, eps, s, r, D = _pos("h"), _pos("eps"), _pos("s"), _nn("r"), _nn("D")
     bracket = ((h**2 / (1 + eps) - r) - (h**2 / (1 + eps) + s) - D) / 2
     neg = sp.simplify(bracket).is_negative
@@ -175,4 +176,4 @@ def final_identity(mod: str) -> bool:
         bound = -k1 * a1**2 / 2 - k2 * a2**2 / 2 + b0
         claim = ((k1 - c) * a1**2 / 2 + (k2 - c) * a2**2 / 2 + c * (WA**2 - nAt) / (2 * l1)
                  + c * (WT**2 - nTt) / (2 * l2))
-    return _zero(-c * V3 + b - bound - claim)
+    return expands_to_zero(-c * V3 + b - bound - claim)

@@ -10,26 +10,22 @@ deterministic, so ``docs/derivation.md`` can be regenerated and compared byte fo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
 import sympy as sp
 
-from srwnn.symbolic.controller import N_INPUTS
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.law_derivation import derive_adaptation_laws
-from srwnn.symbolic.laws.error_dynamics import closed_loop, symbolic_gains
-from srwnn.symbolic.networks.wavelet import ParameterLayout
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.laws.closed_loop import closed_loop
+from srwnn.symbolic.laws.error_dynamics import symbolic_gains
+from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
 from srwnn.verification.certificates.region import DEFAULT_BOX, certify_region
+from srwnn.verification.proofs.designs import is_paper_srwnn
 from srwnn.verification.proofs.sympy_bridge import sx_to_sympy
-from srwnn.verification.proofs.theorem1 import (
-    _normalise,
-    sympy_closed_loop,
-    theorem1_verdict,
-    vanishes,
-)
+from srwnn.verification.proofs.sympy_loop import normalise, sympy_closed_loop, vanishes
+from srwnn.verification.proofs.theorem1 import theorem1_verdict
 
 #: Default path of the generated document, relative to the repository root.
 DOC_PATH = Path("docs") / "derivation.md"
@@ -41,7 +37,8 @@ class Derivation:
 
     Attributes
     ----------
-    params : ControllerParams
+    design : Design
+        The design derived, as given (its beta decides which case of Theorem 1 applies).
     weight_names : list of str
         Names of the entries of A (eq. 9 order).
     gradient : list of sympy.Expr
@@ -59,11 +56,9 @@ class Derivation:
         did not vanish, which would make the slice A* = A_hat unrepresentative).
     symbols : dict
         Each symbol's name and meaning.
-    design : Design
-        The design derived (``params`` is its parameters).
     """
 
-    params: ControllerParams
+    design: Design
     weight_names: list[str]
     gradient: list[sp.Expr]
     vdot3: sp.Expr
@@ -73,20 +68,38 @@ class Derivation:
     law_is_lambda1_E2_gradient: bool
     residual: sp.Expr
     symbols: dict[str, str]
-    design: Design | None = field(default=None, compare=False, repr=False)
+
+
+def _is_paper_design(design: Design) -> bool:
+    """The SRWNN on the REMUS yaw plant: described in the paper's words."""
+    return is_paper_srwnn(design) and design.plant.kind == "remus-yaw"
+
+
+def _srwnn_parts(design: Design, nw: str = "N_w = {}") -> str:
+    """``N_w = 1, truncated gradient, linear plant split`` of the paper's design."""
+    n = srwnn_parameter_layout(design.approximator).n_wavelets
+    return (f"{nw.format(n)}, {design.approximator.gradient} gradient, "
+            f"{design.plant.options['split']} plant split")
+
+
+def _heading(design: Design) -> str:
+    """The first line of :func:`derivation_text`."""
+    if _is_paper_design(design):
+        return f"SRWNN backstepping design: {_srwnn_parts(design)}"
+    return f"Backstepping design with {design.approximator.name} on {design.plant.name}"
 
 
 def _weight_and_memory_names(design: Design) -> tuple[list[str], list[tuple[str, str]]]:
     """Names of A's entries and of the memory entries with meanings (SRWNN: eqs. 7, 9)."""
-    if design.is_srwnn:
-        layout = ParameterLayout(N_INPUTS, design.params.n_wavelets)
+    if is_paper_srwnn(design):
+        layout = srwnn_parameter_layout(design.approximator)
         mems = []
         for q in range(layout.n_pairs):
             j, k = divmod(q, layout.n_inputs)
             mems.append((f"phi_{j + 1}{k + 1}_prev",
                          f"memory phi_{j + 1}{k + 1}(n-1) of the self-feedback (eq. 7)"))
         return layout.names(), mems
-    net = design.network
+    net = design.approximator
     return ([f"a_{k + 1}" for k in range(net.n_A)],
             [(f"mem_{q + 1}_prev", f"network memory entry {q + 1}") for q in range(net.n_mem)])
 
@@ -94,7 +107,7 @@ def _weight_and_memory_names(design: Design) -> tuple[list[str], list[tuple[str,
 def _rename(design: Design) -> dict[str, tuple[str, str]]:
     """Readable symbol names for the weights, memory and bound parameters, with meanings."""
     names, mems = _weight_and_memory_names(design)
-    what = "SRWNN weight" if design.is_srwnn else "network weight"
+    what = "SRWNN weight" if is_paper_srwnn(design) else "network weight"
     mapping: dict[str, tuple[str, str]] = {}
     for k, n in enumerate(names):
         mapping[f"A_hat_{k}"] = (f"{n}", f"estimate of the {what} {n} (A_hat, eq. 9)")
@@ -126,19 +139,19 @@ BASE_MEANINGS = {
 }
 
 
-def derive(params: Design | ControllerParams | None = None) -> Derivation:
+def derive(design: Design) -> Derivation:
     """Derive gradient, V3_dot, laws and residual for the design with every gain symbolic."""
-    design = as_design(params)
+    design = require_design(design)
     # beta is a symbol here, so its value never enters; a nonzero one only keeps the
     # quotient form of the robust term. The Derivation reports the design as given (its
     # beta decides which case of Theorem 1 applies).
-    params = design.replace(beta=1.0) if design.params.beta == 0 else design
+    quotient = design.replace(beta=1.0) if design.params.beta == 0 else design
     names, mems = _weight_and_memory_names(design)
     gains = symbolic_gains()
-    d = derive_adaptation_laws(params, gains=gains)
+    d = derive_adaptation_laws(quotient, gains=gains)
     cl = d.closed
     s = sympy_closed_loop(
-        params, closed=cl,
+        quotient, closed=cl,
         # the laws never depend on A* (derive_adaptation_laws checks it); the residual is
         # taken on the slice A* = A_hat after its A* coefficients are proved to vanish
         extra={"law_A": d.A_hat_dot, "law_theta": d.theta_u_hat_dot, "residual": d.residual,
@@ -146,7 +159,7 @@ def derive(params: Design | ControllerParams | None = None) -> Derivation:
         extra_inputs={"rate_A": d.rate_A, "rate_theta": d.rate_theta},
     )
     # V3_dot of the closed loop with the product's laws (eqs. 25-26), not the free rates
-    real = sympy_closed_loop(params, closed=closed_loop(params, gains=gains))
+    real = sympy_closed_loop(quotient, closed=closed_loop(quotient, gains=gains))
     mapping = _rename(design)
     sub = {}
     symbols = dict(BASE_MEANINGS)
@@ -162,7 +175,7 @@ def derive(params: Design | ControllerParams | None = None) -> Derivation:
     E2 = s.sym["E2"]
 
     def clean(e: sp.Expr) -> sp.Expr:
-        return sp.expand(_normalise(sp.sympify(e))).xreplace(sub)
+        return sp.expand(normalise(sp.sympify(e))).xreplace(sub)
 
     # gradient in plant coordinates
     psi, r = sp.Symbol("psi", real=True), sp.Symbol("r", real=True)
@@ -181,20 +194,20 @@ def derive(params: Design | ControllerParams | None = None) -> Derivation:
         for la, g in zip(law_A, s.expr["domega_dA"], strict=True)
     )
     return Derivation(
-        params=design.params, weight_names=names, gradient=list(grad),
+        design=design, weight_names=names, gradient=list(grad),
         vdot3=clean(real.expr["vdot3"]),
         coef_A_tilde=[clean(c) for c in real.expr["coef_A_tilde"]],
         A_hat_dot=[e.xreplace(sub) for e in law_A],
         theta_u_hat_dot=[clean(e) for e in s.expr["law_theta"]],
         law_is_lambda1_E2_gradient=ratio_ok,
         residual=clean(s.expr["residual"]) if residual_free_of_A_star else sp.nan,
-        symbols=symbols, design=design,
+        symbols=symbols,
     )
 
 
 def derivation_json(d: Derivation) -> dict[str, object]:
     """The ``srwnn derive --json`` object: expressions as sympy ``srepr`` strings."""
-    verdict = theorem1_verdict(d.design or d.params)
+    verdict = theorem1_verdict(d.design)
     return {
         "vdot3": sp.srepr(d.vdot3),
         "residual": sp.srepr(d.residual),
@@ -209,11 +222,7 @@ def derivation_json(d: Derivation) -> dict[str, object]:
 
 def derivation_text(d: Derivation) -> str:
     """Plain-text report of the derivation (what ``srwnn derive`` prints)."""
-    p = d.params
-    design = d.design or as_design(p)
-    head = (f"SRWNN backstepping design: N_w = {p.n_wavelets}, {p.gradient} gradient, "
-            f"{p.plant_split} plant split" if design.is_srwnn else
-            f"Backstepping design with {design.network.name} on {design.plant.name}")
+    head = _heading(d.design)
     lines = [f"{head}; K1, K2, lambda1, lambda2, beta kept symbolic", ""]
     lines.append("dOmega_hat/dA_hat (CasADi AD, eq. 9 order), in psi, r:")
     lines += [f"  d/d{n} = {sp.sstr(g)}" for n, g in zip(d.weight_names, d.gradient,
@@ -229,7 +238,7 @@ def derivation_text(d: Derivation) -> str:
               for i, e in enumerate(d.theta_u_hat_dot)]
     lines += ["", "Residual (worst-case V3_dot with the derived laws):",
               f"  {sp.sstr(d.residual)}"]
-    verdict = theorem1_verdict(design)
+    verdict = theorem1_verdict(d.design)
     lines += ["", "Theorem 1:", f"  beta = 0: {verdict['beta_zero']}",
               f"  beta > 0: {verdict['beta_positive']}", f"  proved: {verdict['proved']}"]
     return "\n".join(lines) + "\n"
@@ -255,24 +264,23 @@ def _tex(e: sp.Expr) -> str:
     return sp.latex(e, symbol_names={s: n for s, n in names.items() if n is not None})
 
 
-def derivation_markdown(params: Design | ControllerParams | None = None) -> str:
-    """Generate docs/derivation.md (LaTeX math) for the design (the paper's by default)."""
-    d = derive(params)
-    p = d.params
-    verdict = theorem1_verdict(d.design)
-    cert = certify_region(p, DEFAULT_BOX)
-    zero = certify_region(p.replace(beta=0.0), DEFAULT_BOX, target="theorem1")
+def derivation_markdown(design: Design) -> str:
+    """Generate docs/derivation.md (LaTeX math) for the design."""
+    d = derive(design)
     design = d.design
-    srwnn = design.is_srwnn
-    net = "SRWNN" if srwnn else design.network.name
+    verdict = theorem1_verdict(design)
+    cert = certify_region(design, DEFAULT_BOX)
+    zero = certify_region(design.replace(beta=0.0), DEFAULT_BOX, target="theorem1")
+    srwnn = is_paper_srwnn(design)
+    net = "SRWNN" if srwnn else design.approximator.name
     out = [
         f"# Derivation of the {net} adaptive backstepping design",
         "",
         "<!-- Generated by srwnn.verification.proofs.derivation_doc.derivation_markdown; do not "
         "edit. Regenerate with `srwnn derive --latex > docs/derivation.md`. -->",
         "",
-        (f"Design: $N_w = {p.n_wavelets}$, {p.gradient} gradient, {p.plant_split} plant "
-         "split." if srwnn else f"Design: {net} on {design.plant.name}.")
+        (f"Design: {_srwnn_parts(design, '$N_w = {}$')}." if _is_paper_design(design)
+         else f"Design: {net} on {design.plant.name}.")
         + " The gains $K_1, K_2, \\lambda_1, \\lambda_2, \\beta$ are kept as symbols, so "
         "every identity below holds for all their values. Every expression is computed: "
         "CasADi differentiates the definitions and the graph is translated into sympy "
@@ -339,10 +347,8 @@ def derivation_markdown(params: Design | ControllerParams | None = None) -> str:
     return "\n".join(out)
 
 
-def write_derivation_doc(
-    path: str | Path = DOC_PATH, params: Design | ControllerParams | None = None, *,
-    overwrite: bool = False,
-) -> Path:
+def write_derivation_doc(design: Design, path: str | Path = DOC_PATH, *,
+                         overwrite: bool = False) -> Path:
     """Write :func:`derivation_markdown` to ``path``.
 
     Raises
@@ -354,7 +360,7 @@ def write_derivation_doc(
     if path.exists() and not overwrite:
         raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(derivation_markdown(params), encoding="utf-8")
+    path.write_text(derivation_markdown(design), encoding="utf-8")
     return path
 
 

@@ -1,2 +1,2 @@
-"""Checks along simulated trajectories: V3 of the matched case, weight drift, and the
-hypothesis strategies for property tests."""
+"""Checks along simulated trajectories of the design's matched case (V3, cases a-c), weight
+drift, and the hypothesis strategies for property tests."""

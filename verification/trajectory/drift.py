@@ -9,7 +9,7 @@ at each chunk end, ``theta_u_hat`` and ``||A_hat||``, and per chunk their maxima
 :func:`drift_study` is the study (Table 1, paper scenario with d_r, 1 h, 100 seeds);
 :func:`check_bounded` is the pass/fail rule: every weight's maximum over the second half of
 the horizon is not above the first half's by more than 5 %. :func:`check_lyapunov_envelope`
-checks ``V3(t) <= V3(0) exp(-c t) + b / c`` in the matched teacher case. Tests run both on
+checks ``V3(t) <= V3(0) exp(-c t) + b / c`` in the design's matched case. Tests run both on
 short horizons and few seeds; a flipped modification sign must fail them.
 """
 
@@ -20,14 +20,19 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from tqdm import tqdm
 
 from srwnn.numeric.codegen.load import compiled_rollout_batch
 from srwnn.numeric.simulate.run import initial_state
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
-from srwnn.symbolic.params import MODIFICATIONS, ControllerParams
+from srwnn.symbolic.laws.modifications import MODIFICATIONS
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.verification.proofs.bound_forms import BoundAssumptions
+from srwnn.verification.proofs.ultimate_bound import ultimate_bound
+from srwnn.verification.result import CheckResult, source_of
+from srwnn.verification.trajectory.lyapunov import continuous_matched_run
 
 #: Tolerance of the boundedness rule: second-half maximum <= (1 + this) first-half maximum.
 DRIFT_TOLERANCE = 0.05
@@ -105,10 +110,10 @@ class DriftRun:
         return np.polyfit(tt, y, 1)[0]
 
 
-def drift_run(design: Design | ControllerParams, scenario: Scenario, seeds: int,
+def drift_run(design: Design, scenario: Scenario, seeds: int,
               chunk_s: float = 60.0) -> DriftRun:
     """Run ``seeds`` seeds over ``scenario.horizon`` in chunks of ``chunk_s`` seconds."""
-    design = as_design(design)
+    design = require_design(design)
     T = design.params.T
     n_total = scenario.n_samples(T)
     n_chunk = max(1, min(n_total, int(round(chunk_s / T))))
@@ -140,7 +145,7 @@ def drift_run(design: Design | ControllerParams, scenario: Scenario, seeds: int,
         an.append(np.linalg.norm(z[:, sl_A], axis=1))
         ms += res.mse / n_chunks
     return DriftRun(
-        modification=design.params.modification, t=(np.arange(n_chunks) + 1) * n_chunk * T,
+        modification=design.modification.name, t=(np.arange(n_chunks) + 1) * n_chunk * T,
         theta_u=np.stack(th, 1), A_norm=np.stack(an, 1), theta_max=np.stack(thm, 1),
         A_max=np.stack(am, 1), mse=ms, finite=finite)
 
@@ -151,10 +156,11 @@ def check_bounded(run: DriftRun, tolerance: float = DRIFT_TOLERANCE) -> tuple[bo
     return bool(run.finite and g <= tolerance), g
 
 
-def drift_study(params: ControllerParams | None = None, *, horizon: float = 3600.0,
-                seeds: int = 100, modifications: tuple[str, ...] = MODIFICATIONS,
+def drift_study(design: Design, *, horizon: float = 3600.0, seeds: int = 100,
+                modifications: tuple[str, ...] = tuple(MODIFICATIONS),
                 progress: bool = False) -> dict[str, dict[str, object]]:
-    """The long study: each modification, paper scenario with d_r, ``horizon`` s, ``seeds``.
+    """The long study: the design with each modification (its defaults), paper scenario with
+    d_r, ``horizon`` s, ``seeds``.
 
     Returns
     -------
@@ -163,13 +169,11 @@ def drift_study(params: ControllerParams | None = None, *, horizon: float = 3600
         5 %), ``theta_slope`` (per entry, 1/s, second half, seed mean), ``theta_final``
         (seed mean), ``A_norm_final``, ``mse`` (mean over seeds), ``run`` (the DriftRun).
     """
-    from tqdm import tqdm
-
-    params = ControllerParams() if params is None else params
+    design = require_design(design)
     scenario = dataclasses.replace(paper_scenario(), horizon=horizon)
     out = {}
     for mod in tqdm(modifications, disable=not progress, desc="drift", unit="design"):
-        run = drift_run(params.replace(modification=mod), scenario, seeds)
+        run = drift_run(design.replace(modification=mod), scenario, seeds)
         ok, g = check_bounded(run)
         out[mod] = {"growth": g, "bounded": ok,
                     "growth_per_weight": run.growth_per_weight().tolist(),
@@ -181,40 +185,44 @@ def drift_study(params: ControllerParams | None = None, *, horizon: float = 3600
     return out
 
 
-def check_lyapunov_envelope(params: ControllerParams, *, horizon: float = 60.0,
+def check_lyapunov_envelope(design: Design, *, horizon: float = 60.0,
                             tolerance: float = 1e-6, bound: dict | None = None
-                            ) -> dict[str, object]:
-    """``V3(t) <= V3(0) exp(-c t) + b / c`` along the matched teacher run.
+                            ) -> CheckResult:
+    """``V3(t) <= V3(0) exp(-c t) + b / c`` along the design's matched run.
 
-    The teacher (:mod:`srwnn.symbolic.plants.matched`) makes Assumption 4 hold by construction;
-    the continuous run and V3 along it come from :mod:`srwnn.verification.trajectory.lyapunov`. c
-    and
-    b are the proved ones (:func:`srwnn.verification.proofs.ultimate_bound.ultimate_bound`) unless
-    ``bound`` gives them.
+    The matched plant (:mod:`srwnn.verification.trajectory.matched`) makes Assumption 4 hold
+    by construction; the continuous run and V3 along it come from
+    :mod:`srwnn.verification.trajectory.lyapunov`. c and b are the proved ones
+    (:func:`srwnn.verification.proofs.ultimate_bound.ultimate_bound`, at this run's own
+    ``||A*||`` and ``||theta*||``) unless ``bound`` gives them.
 
     Returns
     -------
-    dict
-        ``passed``, ``worst`` (max of ``V3 - envelope``, relative to V3(0)), ``c``, ``b``.
+    CheckResult
+        ``figure`` the largest ``V3 - envelope`` relative to V3(0); ``data`` ``c``, ``b``,
+        ``V3_max``, ``b_over_c``. Fails when no bound is proved or the run diverges.
     """
-    from srwnn.verification.proofs.ultimate_bound import BoundAssumptions, ultimate_bound
-    from srwnn.verification.trajectory.lyapunov import continuous_matched_run
-
+    design = require_design(design)
+    name, src = "V3 under the proved envelope V3(0) exp(-c t) + b/c", source_of(
+        check_lyapunov_envelope)
     try:
-        tr = continuous_matched_run(params, horizon=horizon)
+        tr = continuous_matched_run(design, horizon=horizon)
     except DivergenceError as exc:  # V3 left every envelope
-        return {"passed": False, "worst": math.inf, "c": None, "b": None,
-                "detail": str(exc)}
+        return CheckResult(name, False, math.inf, f"the run diverged: {exc}", src)
     if bound is None:  # the proved c, b at this run's own A*, theta* (Assumption 4 holds)
-        bound = ultimate_bound(params, BoundAssumptions(
+        bound = ultimate_bound(design, BoundAssumptions(
             A_star_max=float(np.linalg.norm(tr.A_star)),
             theta_star_max=float(np.linalg.norm(tr.theta_u_star))))
     c, b = bound["c"], bound["b"]
     if c is None or b is None:
-        return {"passed": False, "worst": math.inf, "c": c, "b": b,
-                "detail": "no proved bound for this modification"}
+        return CheckResult(name, False, None, "no proved bound for this modification ("
+                           f"{design.modification.name})", src, {"c": c, "b": b})
     t, V = np.asarray(tr.t), np.asarray(tr.V3)
     env = V[0] * np.exp(-c * t) + b / c
     worst = float(np.max(V - env) / max(V[0], 1e-12))
-    return {"passed": bool(worst <= tolerance), "worst": worst, "c": c, "b": b,
-            "V3_max": float(V.max()), "b_over_c": b / c}
+    return CheckResult(
+        name, worst <= tolerance, worst,
+        f"largest V3 - (V3(0) exp(-c t) + b/c) over {horizon:g} s = {worst:.3g} x V3(0) "
+        f"(tolerance {tolerance:g}), c = {c:.4g}, b = {b:.4g}", src,
+        {"c": c, "b": b, "V3_max": float(V.max()), "b_over_c": b / c,
+         "tolerance": tolerance})

@@ -1,6 +1,6 @@
 /* srwnn_bench.c: timing loop of srwnn_step, linked against the generated controller or
- * against a hand-written step with the same signature (benchmarks/floor_step_nw1.c), so both
- * are timed by the very same loop and call. */
+ * against a hand-written step with the same signature (floor_step_nw1.c, beside this file),
+ * so both are timed by the very same loop and call. */
 #define _POSIX_C_SOURCE 199309L
 #include <time.h>
 

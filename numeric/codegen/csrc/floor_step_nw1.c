@@ -4,9 +4,10 @@
  * plant split of docs/paper-notes.md, truncated gradient). Same signature as the generated
  * srwnn_step, so srwnn_bench.c times both with the same loop.
  *
- * Hand-written on purpose (benchmarks only): the gradient below is the paper's
- * dOmega_hat/dA_hat, typed in, not derived. srwnn bench checks it against CasADi's VM
- * before timing it.
+ * Hand-written on purpose (benchmark material, shipped with the package so an installed
+ * `srwnn bench` has it; srwnn's product code never contains it): the gradient below is the
+ * paper's dOmega_hat/dA_hat, typed in, not derived. srwnn bench checks it against CasADi's
+ * VM before timing it.
  */
 #include <math.h>
 

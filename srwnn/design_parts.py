@@ -1,0 +1,138 @@
+"""Changing a design part by part, each change given to the part that owns it.
+
+Shared by ``--design FILE`` (:mod:`srwnn.design_file`) and the command-line options
+(:mod:`srwnn.options`): the params take ControllerParams fields, the plant library a plant
+name (and the REMUS yaw plant its split), the SRWNN its N_w and gradient mode, the
+modification its registry name and settings. Each error names where the value came from
+(an option or a file's key), in one line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable, Mapping
+
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.laws.modifications import as_modification
+from srwnn.symbolic.networks.approximator import srwnn_approximator
+from srwnn.symbolic.plants.library import get_plant
+from srwnn.symbolic.plants.remus_yaw import REMUS_U0, remus_yaw_plant
+
+
+def rudder_limit(text: object) -> float:
+    """Parse a rudder limit: radians (``0.5``), degrees (``0.5deg``, at most 90) or ``inf``.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Naming ``delta_max`` and the text (``infdeg`` is not a limit).
+    """
+    raw = str(text).strip().lower()
+    try:
+        if raw in ("inf", "none"):
+            return math.inf
+        if raw.endswith("deg"):
+            deg = float(raw[:-3])
+            if not math.isfinite(deg):
+                raise ValueError
+            return math.radians(deg)
+        return float(raw.removesuffix("rad"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"delta_max must be a number of rad, NUMBERdeg or inf, got {text!r}") from None
+
+
+def with_params(design: Design, changes: Mapping[str, object],
+                where: Callable[[str], str]) -> Design:
+    """``design`` with ControllerParams ``changes``; an error names ``where(field)``."""
+    for key, value in changes.items():
+        try:
+            design = design.replace(params=design.params.replace(**{key: value}))
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where(key)}: {exc}") from None
+    return design
+
+
+def with_plant(design: Design, name: str | None, split: str | None, *, name_where: str,
+               split_where: str) -> Design:
+    """``design`` on the library plant ``name`` and/or the remus-yaw ``split``.
+
+    Raises
+    ------
+    ValueError
+        An unknown plant (``name_where``), a split for a plant that is not the REMUS yaw
+        plant (``split_where``), or a plant the design's disturbance cannot act on.
+    """
+    plant = design.plant
+    where = name_where
+    try:
+        if name is not None:
+            if not isinstance(name, str):
+                raise ValueError(f"plant must be a plant name, got {name!r}")
+            plant = get_plant(name)
+        if split is not None:
+            where = split_where
+            if plant.kind != "remus-yaw":
+                raise ValueError(f"the split applies to the remus-yaw plant only, got plant "
+                                 f"{plant.name!r} (kind {plant.kind!r})")
+            u0 = plant.options.get("u0", REMUS_U0)
+            plant = remus_yaw_plant(split) if u0 == REMUS_U0 else remus_yaw_plant(split, u0)
+        return design.replace(plant=plant)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+
+
+def with_network(design: Design, wavelets: object, gradient: object, *, wavelets_where: str,
+                 gradient_where: str) -> Design:
+    """``design`` with the SRWNN of ``wavelets`` (N_w) and ``gradient`` (``None``: kept).
+
+    Raises
+    ------
+    ValueError
+        Naming the option, if the design's network is not the SRWNN or a value is bad.
+    """
+    net = design.approximator
+    where = wavelets_where if wavelets is not None else gradient_where
+    if net.family != "srwnn":
+        raise ValueError(f"{where}: sets the SRWNN's options; the design's network is "
+                         f"{net.name!r} (family {net.family!r})")
+    if wavelets is not None and (isinstance(wavelets, bool) or not isinstance(wavelets, int)):
+        raise ValueError(f"{wavelets_where}: n_wavelets must be an integer, got {wavelets!r}")
+    if gradient is not None and not isinstance(gradient, str):
+        raise ValueError(f"{gradient_where}: gradient must be a string, got {gradient!r}")
+    n = net.options["n_wavelets"] if wavelets is None else wavelets
+    g = net.gradient if gradient is None else gradient
+    try:
+        srwnn = srwnn_approximator(n, g)
+    except ValueError as exc:
+        raise ValueError(f"{gradient_where if 'gradient' in str(exc) else wavelets_where}: "
+                         f"{exc}") from None
+    return design.replace(approximator=srwnn)
+
+
+def with_modification(design: Design, name: str | None, settings: Mapping[str, object], *,
+                      name_where: str, where: Callable[[str], str]) -> Design:
+    """``design`` with the modification ``name`` (``None``: its own) and ``settings``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name_where`` for an unknown name, ``where(setting)`` for a setting the
+        modification does not have or a value out of range.
+    """
+    mod = design.modification
+    if name is not None:
+        try:
+            mod = as_modification(name)
+        except ValueError as exc:
+            raise ValueError(f"{name_where}: {exc}") from None
+    for key, value in settings.items():
+        try:
+            mod = mod.replace(**{key: value})
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where(key)}: {exc}") from None
+    return design.replace(modification=mod)
+
+
+__all__ = ["rudder_limit", "with_modification", "with_network", "with_params", "with_plant"]
