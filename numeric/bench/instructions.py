@@ -1,7 +1,7 @@
 """Instructions per compiled step, counted by valgrind's callgrind (``srwnn bench``).
 
 Timings on a shared machine move by about 10 % from run to run; instruction counts do not.
-The step (or the hand-fused floor, ``benchmarks/floor_step_nw1.c``) is linked with the timing
+The step (or the hand-fused floor, ``csrc/floor_step_nw1.c``) is linked with the timing
 loop of ``srwnn_bench.c`` and a small main (``csrc/srwnn_bench_main.c``) into a program; the
 count of a run of ``N`` steps minus that of a run of none, over ``N``, is the cost of one
 step and its loop iteration (libm's ``exp`` included). Measured, never asserted.
@@ -21,7 +21,7 @@ import numpy as np
 
 from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.sources import BASENAME, generate_sources
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, require_design
 
 #: Steps of the counted run.
 N_COUNTED = 20_000
@@ -64,7 +64,7 @@ def instructions_per_step(design: Design, inputs: list[np.ndarray],
     """
     with tempfile.TemporaryDirectory(prefix="srwnn-ir-") as name:
         tmp = Path(name)
-        source, header, _, _ = generate_sources(design)
+        source, header, _, _ = generate_sources(require_design(design))
         (tmp / f"{BASENAME}.c").write_text(source)
         (tmp / f"{BASENAME}.h").write_text(header)
         step = tmp / f"{BASENAME}.c" if step_source is None else Path(step_source)

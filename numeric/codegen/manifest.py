@@ -18,8 +18,15 @@ from collections.abc import Callable
 from pathlib import Path
 
 from srwnn.numeric.codegen.embedded import TARGETS
-from srwnn.numeric.codegen.sources import MANIFEST, SourceInfo, check_input_max, graph_sizes
+from srwnn.numeric.codegen.input_range import check_input_max
+from srwnn.numeric.codegen.sources import (
+    MANIFEST,
+    SourceInfo,
+    graph_sizes,
+    summary_parts,
+)
 from srwnn.numeric.codegen.spec import GRAPH_ENCODING, PackageSpec, decode_graph
+from srwnn.symbolic.params import ControllerParams
 
 #: Largest manifest read (a manifest holds the compressed graphs: ~10 kB at N_w = 1).
 MAX_MANIFEST_BYTES = 64 * 2**20
@@ -88,7 +95,12 @@ FIELDS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "sample_graph": ("a string", lambda v: isinstance(v, str)),
     "params": ("an object", lambda v: isinstance(v, dict)),
     "scenario": ("an object", lambda v: isinstance(v, dict)),
-    "design": ("an object", lambda v: isinstance(v, dict)),
+    "design": ("an object {fingerprint: a sha256 hex digest, name: a string}",
+               lambda v: isinstance(v, dict) and set(v) == {"fingerprint", "name"}
+               and isinstance(v["fingerprint"], str) and bool(_HEX64.match(v["fingerprint"]))
+               and isinstance(v["name"], str)),
+    "design_summary": ("an object", lambda v: isinstance(v, dict)),
+    "design_serialized": ("a string", lambda v: isinstance(v, str)),
     "n_steps": ("an integer >= 1", lambda v: _is_int(v) and v >= 1),
     "z0": ("a list of finite numbers", lambda v: isinstance(v, list)
            and all(_is_number(x) for x in v)),
@@ -102,9 +114,6 @@ FIELDS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "sha256": ("an object of sha256 hex digests", lambda v: isinstance(v, dict) and all(
         isinstance(x, str) and bool(_HEX64.match(x)) for x in v.values())),
 }
-#: Fields a manifest may carry or not (``design_serialized``: ``Design.serialize()``, once
-#: the Design API has it, docs/c-controller.md).
-OPTIONAL = {"design_serialized": ("a string", lambda v: isinstance(v, str))}
 
 
 def _short(value: object) -> str:
@@ -123,10 +132,8 @@ def validate_manifest(man: dict) -> None:
     ValueError
         ``manifest field 'seed' must be an integer >= 0, got null`` and the like.
     """
-    for name, (what, ok) in {**FIELDS, **OPTIONAL}.items():
+    for name, (what, ok) in FIELDS.items():
         if name not in man:
-            if name in OPTIONAL:
-                continue
             raise ValueError(f"manifest field {name!r} is missing (not a manifest of this "
                              "srwnn's codegen; regenerate the package)")
         if not ok(man[name]):
@@ -138,6 +145,24 @@ def validate_manifest(man: dict) -> None:
         if not (_is_number(value) or (name == "delta_max" and value == "inf")):
             raise ValueError(f"manifest field 'params.{name}' must be a number, got "
                              f"{_short(value)}")
+    params_from_manifest(man)
+
+
+def params_from_manifest(man: dict) -> ControllerParams:
+    """The manifest's ``params``.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, if they are not valid ControllerParams.
+    """
+    raw = dict(man["params"])
+    if raw.get("delta_max") == "inf":
+        raw["delta_max"] = math.inf
+    try:
+        return ControllerParams(**raw)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"manifest field 'params': {exc}") from None
 
 
 #: What the README renders of the target figures: their parts and each part's integers.
@@ -180,12 +205,13 @@ def spec_from_manifest(man: dict) -> PackageSpec:
     if len(man["z0"]) != sizes["N_Z"]:
         raise ValueError(f"manifest field 'z0' must have {sizes['N_Z']} entries (the sample's "
                          f"state), got {len(man['z0'])}")
-    n_w = man["design"].get("n_wavelets")
+    summary = man["design_summary"]
+    n_w = summary.get("n_wavelets")
     if not _is_int(n_w) or n_w < 0:
-        raise ValueError(f"manifest field 'design.n_wavelets' must be an integer >= 0, got "
-                         f"{_short(n_w)}")
+        raise ValueError(f"manifest field 'design_summary.n_wavelets' must be an integer >= 0, "
+                         f"got {_short(n_w)}")
     info = SourceInfo(n_wavelets=n_w, params=man["params"], scenario=man["scenario"],
-                      design=man["design"])
+                      design=summary_parts(summary))
     return PackageSpec(step=step, sample=sample, info=info, precision=man["precision"],
                        target=man["target"], seed=man["seed"],
                        z0=tuple(float(v) for v in man["z0"]), n_steps=man["n_steps"],

@@ -25,13 +25,12 @@ from srwnn.numeric.codegen.embedded import (
     count_flops,
     measure_target,
 )
+from srwnn.numeric.codegen.input_range import INPUT_MAX, check_input_max
 from srwnn.numeric.codegen.precision import check_precision
 from srwnn.numeric.codegen.readme import readme_sections
 from srwnn.numeric.codegen.sources import (
-    INPUT_MAX,
     MANIFEST,
     PACKAGE_FILES,
-    check_input_max,
     controller_graphs,
     design_summary,
     scenario_dict,
@@ -46,9 +45,8 @@ from srwnn.numeric.codegen.spec import (
     spec_from_design,
 )
 from srwnn.numeric.files import atomic_write_text, write_json
-from srwnn.symbolic.design import Design, as_design
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 #: The manifest's ``generator``.
 GENERATOR = "srwnn codegen"
@@ -135,20 +133,9 @@ def check_seed(seed: object) -> int:
     return int(seed)
 
 
-def _package_args(design: object, out: object) -> tuple[Path, Design]:
-    """Accept ``(design, out)`` (the contract) and the older ``(out, params)``."""
-    if isinstance(design, (str, Path)) and not isinstance(out, (str, Path)):
-        design, out = out, design
-    if not isinstance(out, (str, Path)) or not str(out).strip():
-        raise ValueError(f"out must be a folder path, got {out!r}")
-    if design is not None and not isinstance(design, (Design, ControllerParams)):
-        raise ValueError(f"design must be a Design or ControllerParams, got {design!r}")
-    return Path(out), as_design(design)
-
-
 def generate_c_package(
-    design: Design | ControllerParams | str | Path | None,
-    out: str | Path | Design | ControllerParams | None = None,
+    design: Design,
+    out: str | Path,
     scenario: Scenario | None = None,
     *,
     seed: int = 0,
@@ -162,9 +149,7 @@ def generate_c_package(
 
     Parameters
     ----------
-    design : Design or ControllerParams
-        The design (``generate_c_package(design, out)``); the older order
-        ``generate_c_package(out, params)`` is accepted too.
+    design : Design
     out : str or pathlib.Path
         Target directory; created if missing. A non-empty directory is refused unless it
         holds the marker :data:`MANIFEST` of an earlier run and none of the files that run
@@ -172,9 +157,8 @@ def generate_c_package(
     scenario : Scenario, optional
         Closed loop of the sample, rollout and example; the paper scenario by default.
     seed : int
-        Seed of the initial weights that ``example_main.c`` starts from
-        (:func:`srwnn.numeric.initial.initial_weights`), the same draw as
-        ``srwnn simulate --seed``.
+        Seed of the initial weights that ``example_main.c`` starts from (the network's
+        draw, ``design.approximator.init``), the same draw as ``srwnn simulate --seed``.
     force : bool
         Write into a non-empty directory srwnn did not write.
     precision : {"double", "single"}
@@ -191,7 +175,7 @@ def generate_c_package(
         and the README.
     input_max : float
         The input range of ``srwnn_step``: every input and state entry within
-        ``+-input_max`` (default :data:`~srwnn.numeric.codegen.sources.INPUT_MAX`), else the
+        ``+-input_max`` (default :data:`~srwnn.numeric.codegen.input_range.INPUT_MAX`), else the
         step is refused (docs/c-controller.md, "Input range").
 
     Returns
@@ -204,17 +188,19 @@ def generate_c_package(
         ``out`` is a file, a non-empty foreign directory, or holds an edited generated file,
         and ``force`` is not set.
     ValueError
-        ``seed`` is not an integer >= 0, or ``input_max`` not a finite number > 0.
+        Not a Design, ``out`` not a path, a scenario that is not a Scenario, ``seed`` not an
+        integer >= 0, or ``input_max`` not a finite number > 0.
     """
+    design = require_design(design)
+    if not isinstance(out, (str, Path)) or not str(out).strip():
+        raise ValueError(f"out must be a folder path, got {out!r}")
+    out = Path(out)
+    scenario = as_scenario(scenario)
     seed = check_seed(seed)
-    if scenario is not None and not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario or None, got {scenario!r}")
     precision = check_precision(precision)
     input_max = check_input_max(input_max, precision)
-    out, design = _package_args(design, out)
     target = check_target(target)
     check_output_dir(out, force)
-    scenario = paper_scenario() if scenario is None else scenario
     spec = spec_from_design(design, scenario, seed=int(seed), precision=precision,
                             target=target, input_max=input_max)
     texts, digest, sizes, graph = render_package(spec)
@@ -233,20 +219,19 @@ def generate_c_package(
     atomic_write_text(out / "README.md", readme + readme_sections(extra), overwrite=True)
     written.append(out / "README.md")
     manifest = {
+        "design": design.identity(),
         "generator": GENERATOR, "casadi": ca.__version__, "files": spec.files,
         "source_sha256": digest, "seed": int(seed), "precision": precision, "target": target,
         "input_max": spec.input_max, "sizes": sizes, "sample_graph": graph,
         "params": design.params.to_dict(), "scenario": scenario_dict(scenario),
-        "design": design_summary(design), "n_steps": spec.n_steps, "z0": list(spec.z0),
+        "design_summary": design_summary(design), "design_serialized": design_text(design),
+        "n_steps": spec.n_steps, "z0": list(spec.z0),
         "graphs": {"encoding": GRAPH_ENCODING, "step": encode_graph(spec.step),
                    "sample": encode_graph(spec.sample)},
         "graph_sha256": spec.graph_sha256, "target_figures": figures,
         "certificate": certificate,
         "sha256": {p.name: _sha256(p) for p in written},
     }
-    if callable(getattr(design, "serialize", None)):
-        # the lead's Design.serialize() (NEW_API.md): what design_from_manifest rebuilds from
-        manifest["design_serialized"] = design_text(design)
     write_json(out / MANIFEST, manifest, overwrite=True)
     written.append(out / MANIFEST)
     return CPackage(out, tuple(written), digest, sizes, graph)
@@ -254,7 +239,8 @@ def generate_c_package(
 
 def design_text(design: Design) -> str:
     """``design.serialize()`` compressed as the graphs are (the manifest's
-    ``design_serialized``)."""
+    ``design_serialized``, which ``check-package`` rebuilds the design from with
+    ``Design.deserialize``)."""
     return encode_text(design.serialize())
 
 
@@ -288,5 +274,5 @@ def target_figures(spec: PackageSpec, out: Path, texts: dict[str, str]) -> dict[
 
 def graph_hash(design: Design, scenario: Scenario | None = None) -> str:
     """SHA-256 of the serialized CasADi step and sample Functions the C is generated from."""
-    step, sample = controller_graphs(design, paper_scenario() if scenario is None else scenario)
+    step, sample = controller_graphs(require_design(design), as_scenario(scenario))
     return graph_digest(step.serialize(), sample.serialize())

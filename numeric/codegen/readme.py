@@ -64,8 +64,10 @@ def readme_sections(extra: dict[str, object]) -> str:
         checks = cert.get("checks")
         if isinstance(checks, list):
             n_ok = sum(1 for c in checks if c.get("passed"))
+            skipped = cert.get("checks_skipped") or []
             lines.append(f"Checks (`run_checks(design, quick=True)`): {n_ok} of {len(checks)} "
-                         "passed; the list is in srwnn_manifest.json.")
+                         f"passed, {len(skipped)} did not apply; the list and the reasons are "
+                         "in srwnn_manifest.json.")
         ub = cert.get("ultimate_bound")
         if isinstance(ub, dict):
             lines.append(f"Robust modification ({ub.get('modification')}): "

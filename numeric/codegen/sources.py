@@ -29,27 +29,22 @@ from pathlib import Path
 from string import Template
 
 import casadi as ca
-import numpy as np
 
+from srwnn.numeric.codegen.input_range import INPUT_MAX, check_input_max, range_fields
 from srwnn.numeric.codegen.precision import C_TYPE, check_precision, to_single
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.controller import N_INPUTS, controller_step_function
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.controller import controller_step_function
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import CompilationError
-from srwnn.symbolic.params import ControllerParams
-from srwnn.symbolic.plants.model import N_THETA_U
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 #: Base name of the generated controller source and header.
 BASENAME = "srwnn_controller"
 
 #: Marker written into every package directory; its presence means "srwnn wrote this".
 MANIFEST = "srwnn_manifest.json"
-
-#: Default input range of ``srwnn_step``: every input and state entry within +-1e6
-#: (docs/c-controller.md, "Input range", says why this value).
-INPUT_MAX = 1e6
 
 #: Files of a package, in the order they are written.
 PACKAGE_FILES = (f"{BASENAME}.c", f"{BASENAME}.h", "example_main.c", "Makefile", "README.md")
@@ -84,9 +79,11 @@ def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
 
 
 def sample_function(design: Design, scenario: Scenario) -> tuple[ca.Function, str]:
-    """The closed-loop sample the C is generated from (CSE on) and its graph kind (``"SX"``)."""
-    # The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
-    # is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
+    """The closed-loop sample the C is generated from (CSE on), and how it is built (``"SX"``).
+
+    The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
+    is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
+    """
     sample = cse_function(sampled_step_function(design, scenario), "srwnn_casadi_sample")
     return sample, "SX"
 
@@ -133,36 +130,20 @@ def _work_sizes(casadi_h: str, name: str) -> tuple[int, int]:
 
 
 def template(name: str) -> Template:
-    """The package template ``name`` (``templates/`` of this room)."""
+    """The package template ``name`` (``numeric/codegen/templates/``) as a ``Template``."""
     text = resources.files("srwnn.numeric.codegen").joinpath("templates", name).read_text()
     return Template(text)
+
+
+def n_wavelets_of(design: Design) -> int:
+    """N_w of the design's SRWNN for the C's ``SRWNN_N_W`` and labels; 0 for another network."""
+    return int(design.approximator.options.get("n_wavelets", 0))
 
 
 def controller_graphs(design: Design, scenario: Scenario) -> tuple[ca.Function, ca.Function]:
     """``(step, sample)``: the two CasADi Functions the C is generated from (CSE on)."""
     step = cse_function(controller_step_function(design), "srwnn_casadi_step")
     return step, sample_function(design, scenario)[0]
-
-
-def check_input_max(value: object, precision: str = "double") -> float:
-    """The input range of ``srwnn_step``, validated and rounded to the C's type.
-
-    Raises
-    ------
-    ValueError
-        Naming ``input_max``, unless a finite number > 0 that the precision can hold.
-    """
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"input_max must be a number, got {value!r}")
-    out = float(value)
-    if not (math.isfinite(out) and out > 0):
-        raise ValueError(f"input_max must be a finite number > 0, got {value!r}")
-    if check_precision(precision) == "single":
-        tiny, huge = float(np.finfo(np.float32).tiny), float(np.finfo(np.float32).max)
-        if not tiny <= out <= huge:
-            raise ValueError(f"input_max must be within single precision's range, got {value!r}")
-        out = float(np.float32(out))
-    return out
 
 
 @dataclass(frozen=True)
@@ -174,7 +155,8 @@ class SourceInfo:
     n_wavelets : int
         ``SRWNN_N_W``.
     params, scenario, design : dict
-        ``ControllerParams.to_dict()``, :func:`scenario_dict`, :func:`design_summary`.
+        ``ControllerParams.to_dict()``, :func:`scenario_dict`, :func:`design_parts` (the
+        header's and README's ``Design:`` line).
     """
 
     n_wavelets: int
@@ -191,9 +173,8 @@ class SourceInfo:
 
 def source_info(design: Design, scenario: Scenario) -> SourceInfo:
     """The :class:`SourceInfo` of ``design`` in ``scenario``."""
-    summary = design_summary(design)
-    return SourceInfo(n_wavelets=summary["n_wavelets"], params=design.params.to_dict(),
-                      scenario=scenario_dict(scenario), design=summary)
+    return SourceInfo(n_wavelets=n_wavelets_of(design), params=design.params.to_dict(),
+                      scenario=scenario_dict(scenario), design=design_parts(design))
 
 
 def graph_sizes(step: ca.Function, sample: ca.Function) -> dict[str, int]:
@@ -216,22 +197,21 @@ def graph_sizes(step: ca.Function, sample: ca.Function) -> dict[str, int]:
              "N_LOG": sample.nnz_out(1)}
     sizes["N_PLANT"] = sizes["N_Z"] - sum(sizes[k] for k in ("N_A", "N_MEM", "N_THETA_U",
                                                               "N_SENS"))
-    if (sizes["N_X"], sizes["N_REF"], sizes["N_THETA_U"]) != (N_INPUTS, 3, N_THETA_U) \
+    if (sizes["N_X"], sizes["N_REF"], sizes["N_THETA_U"]) != (N_HEADING, 3, N_THETA_U) \
             or sizes["N_PLANT"] < 1:
         raise ValueError(f"step and sample sizes do not fit together: {sizes}")
     return sizes
 
 
 def generate_sources(
-    params: Design | ControllerParams | None = None, scenario: Scenario | None = None,
-    precision: str = "double", input_max: float = INPUT_MAX,
+    design: Design, scenario: Scenario | None = None, precision: str = "double",
+    input_max: float = INPUT_MAX,
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
     Parameters
     ----------
-    params : Design or ControllerParams, optional
-        The design; ``paper_design()`` by default.
+    design : Design
     scenario : Scenario, optional
         The closed loop the sample and rollout integrate; the paper scenario by default.
     precision : {"double", "single"}
@@ -246,8 +226,8 @@ def generate_sources(
         The array sizes the header defines (see :class:`CPackage`).
     sample_graph : {"SX", "MX"}
     """
-    design = as_design(params)
-    scenario = paper_scenario() if scenario is None else scenario
+    design = require_design(design)
+    scenario = as_scenario(scenario)
     step, sample = controller_graphs(design, scenario)
     source, header, sizes, graph = sources_from_graphs(
         step, sample, source_info(design, scenario), precision, input_max)
@@ -310,25 +290,6 @@ def sources_from_graphs(step: ca.Function, sample: ca.Function, info: SourceInfo
     return source, header, sizes, "SX"
 
 
-def c_literal(value: float, precision: str) -> str:
-    """``value`` (representable in the precision) as an exact C literal of ``srwnn_real``."""
-    text = repr(float(value))
-    if "e" not in text and "." not in text:
-        text += ".0"
-    return text + ("f" if precision == "single" else "")
-
-
-def range_fields(precision: str, input_max: float, delta_max: float) -> dict[str, object]:
-    """Template fields of the input range and the command's bound (docs/c-controller.md)."""
-    limit = min(delta_max, input_max)
-    if precision == "single":
-        # the clamp's literal in single precision is float32(delta_max) (precision.py)
-        limit = float(np.float32(limit))
-    return {"INPUT_MAX": c_literal(input_max, precision), "INPUT_MAX_DOC": f"{input_max:g}",
-            "DELTA_LIMIT": c_literal(limit, precision),
-            "FABS": "fabsf" if precision == "single" else "fabs"}
-
-
 def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
     """Template fields of the arithmetic type and of the recurrent mode's extra buffers."""
     fields: dict[str, object] = {"PRECISION": precision, "REAL": C_TYPE[precision],
@@ -357,7 +318,8 @@ def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
 
 
 def scenario_dict(scenario: Scenario) -> dict[str, object]:
-    """What the manifest and the header record of a scenario (its heading by qualified name)."""
+    """What the header, README and manifest record of the scenario (names, not code; the
+    heading by its qualified name)."""
     heading = getattr(scenario.heading, "__qualname__", repr(scenario.heading))
     return {
         "name": scenario.name, "disturbance": scenario.disturbance,
@@ -375,22 +337,37 @@ def source_hash(source: str, header: str) -> str:
     return h.hexdigest()
 
 
-def n_wavelets(design: Design) -> int:
-    """``SRWNN_N_W``: the SRWNN's wavelets, 0 for another network."""
-    options = getattr(design.approximator, "options", None)  # the Design API of issue 15
-    if isinstance(options, dict) and "n_wavelets" in options:
-        return int(options["n_wavelets"])
-    return design.params.n_wavelets if getattr(design, "is_srwnn", False) else 0
+#: The entries of :func:`design_summary` that the header and the README record.
+PART_KEYS = ("plant", "approximator", "gradient", "modification")
+
+
+def summary_parts(summary: dict[str, object]) -> dict[str, object]:
+    """The :data:`PART_KEYS` entries of a design summary (a manifest's ``design_summary``).
+
+    Raises
+    ------
+    ValueError
+        Naming the missing entry.
+    """
+    missing = [k for k in PART_KEYS if k not in summary]
+    if missing:
+        raise ValueError(f"manifest field 'design_summary.{missing[0]}' is missing")
+    return {k: summary[k] for k in PART_KEYS}
+
+
+def design_parts(design: Design) -> dict[str, object]:
+    """What the header and README of the C record of the design: the plant, the network, its
+    gradient mode and the modification with its settings (stable names and numbers: the
+    generated text must not change from one process to the next)."""
+    return summary_parts(design_summary(design))
 
 
 def design_summary(design: Design) -> dict[str, object]:
-    """What the manifest and the header record of the design (names, not code)."""
+    """What the manifest records of the design (names, not code; the manifest's ``design``
+    is :meth:`Design.identity`)."""
     d = design.describe()
-    out = {"name": d["name"], "plant": d["plant"]["name"],
-           "approximator": d["approximator"]["name"], "n_wavelets": n_wavelets(design),
-           "inputs": d["approximator"]["inputs"], "disturbance": d["disturbance"],
-           "lyapunov": d["lyapunov"]}
-    fingerprint = getattr(design, "fingerprint", None)
-    if callable(fingerprint):  # the Design API of issue 15 (docs/c-controller.md)
-        out["fingerprint"] = fingerprint()
-    return out
+    return {"name": d["name"], "plant": d["plant"]["name"],
+            "approximator": d["approximator"]["name"], "n_wavelets": n_wavelets_of(design),
+            "inputs": d["approximator"]["inputs"],
+            "gradient": d["approximator"]["gradient"], "modification": d["modification"],
+            "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}

@@ -23,24 +23,23 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.codegen.embedded import N_ROLL, TARGET_FILES
+from srwnn.numeric.codegen.input_range import INPUT_MAX, check_input_max, range_fields
 from srwnn.numeric.codegen.precision import C_TYPE, check_precision
 from srwnn.numeric.codegen.sources import (
     BASENAME,
-    INPUT_MAX,
     PACKAGE_FILES,
     SourceInfo,
-    check_input_max,
     controller_graphs,
-    range_fields,
     source_hash,
     source_info,
     sources_from_graphs,
     template,
 )
 from srwnn.numeric.simulate.rollout import LOG_FIELDS
-from srwnn.symbolic.design import Design
-from srwnn.symbolic.params import require_count
-from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.numeric.simulate.run import check_samples, initial_state
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
+from srwnn.symbolic.validate import require_count
 
 #: How the manifest stores a serialized Function: zlib-compressed, then base64 (the raw
 #: ``serialize()`` text is about 9x larger).
@@ -158,19 +157,45 @@ class PackageSpec:
 
 def spec_from_design(design: Design, scenario: Scenario | None = None, *, seed: int = 0,
                      precision: str = "double", target: str | None = None,
-                     input_max: float = INPUT_MAX) -> PackageSpec:
-    """The :class:`PackageSpec` of ``design`` in ``scenario`` (the paper's by default)."""
-    from srwnn.numeric.simulate.run import check_samples, initial_state
+                     input_max: float = INPUT_MAX, A0: object | None = None) -> PackageSpec:
+    """The :class:`PackageSpec` of ``design`` in ``scenario`` (the paper's by default).
 
+    ``z0`` starts from the network's draw for ``seed`` (``design.approximator.init``), or
+    from ``A0`` if given (a design rebuilt from its serialized text has no draw but the
+    SRWNN's: ``check-package`` then passes the weights the manifest records).
+
+    Raises
+    ------
+    ValueError
+        Not a Design, a scenario that is not a Scenario, a bad seed or ``input_max``, or a
+        network without an initial draw and no ``A0``.
+    """
+    design = require_design(design)
     precision = check_precision(precision)
-    scenario = paper_scenario() if scenario is None else scenario
+    scenario = as_scenario(scenario)
     n_steps = require_count("n_steps", check_samples(scenario, design.params.T))
     step, sample = controller_graphs(design, scenario)
-    z0, _ = initial_state(design, scenario, int(seed))
+    z0, _ = initial_state(design, scenario, int(seed), A0=A0)
     return PackageSpec(step=step, sample=sample, info=source_info(design, scenario),
                        precision=precision, target=target, seed=int(seed),
                        z0=tuple(float(v) for v in np.asarray(z0, dtype=float).ravel()),
                        n_steps=n_steps, input_max=check_input_max(input_max, precision))
+
+
+def carried_design(design: Design) -> Design:
+    """The design as a package's manifest carries it: ``Design.deserialize(design.serialize())``.
+
+    The same graphs and fingerprint; the SRWNN's initial-weight draw is rebuilt from its
+    options, a user network's is Python code the text does not hold (``init`` is None). The
+    certificate is computed on it, so that ``srwnn check-package`` reproduces every figure
+    from the manifest alone.
+
+    Raises
+    ------
+    ValueError
+        Not a Design, or one ``Design.deserialize`` cannot rebuild with the same fingerprint.
+    """
+    return Design.deserialize(require_design(design).serialize())
 
 
 def _hex_array(values: tuple[float, ...], precision: str) -> str:
@@ -196,6 +221,7 @@ def render_package(spec: PackageSpec) -> tuple[dict[str, str], str, dict[str, in
         "REAL": C_TYPE[spec.precision], "N_STEPS": spec.n_steps, "T_HEX": T.hex(),
         "N_ROLL": N_ROLL, "T": repr(T), "SEED": spec.seed, "N_W": spec.info.n_wavelets,
         "BASENAME": BASENAME, "PARAMS": json.dumps(spec.info.params),
+        "DESIGN": json.dumps(spec.info.design),
         "SCENARIO": json.dumps(spec.info.scenario), "LOG_FIELDS": ", ".join(LOG_FIELDS),
         "CASADI_VERSION": ca.__version__, "SAMPLE_GRAPH": graph,
         "CLEAN": " ".join((*HOST_PRODUCTS, *(TARGET_PRODUCTS if spec.target else ()))),

@@ -21,13 +21,22 @@ Without the design, from the step and sample Functions the manifest carries (ser
      (status 1/3) and, by fault injection after the CasADi step, in every output (status
      2/4), each with the safe output; in-range inputs at the range's edges.
 
-With the design (rebuilt from the manifest, or --design FILE for your own objects):
+With the design, rebuilt from the manifest's serialized design (Design.deserialize: any
+design, your own plant and network included):
 
-  4. prove the design's graphs, initial state and description equal to the manifest's;
+  4. prove the design's fingerprint, graphs, initial state and description equal to the
+     manifest's;
   5. recompute the rounding bound, the Theorem 1 verdict and the robust modification's
      ultimate bound, re-measure the error on DIR's own compiled C, rerun the design's checks
      (`run_checks(design, quick=True)`, about 20 s); compare each with the manifest;
   6. run DIR's C against CasADi's VM on 2000 box points: within the rounding bound.
+
+A network's initial-weight draw is Python code the manifest cannot carry (the SRWNN's is
+rebuilt from its options): for your own network the checks that need it (the matched teacher
+case) are skipped, with that reason, in the certificate and here, and example_main's initial
+weights are taken as recorded; --design FILE (the design file the package was generated
+from) lends its draw to re-derive them. --json prints the report with the checked design's
+{"fingerprint", "name"} as "design".
 
 Exit status 0 only if every item holds; 1 with one line per failure otherwise (an edited
 coefficient, file or manifest field, an extra file, a design that cannot be rebuilt); 2 for
@@ -38,7 +47,8 @@ A design file is trusted code (it imports the modules it names); the manifest is
 
 examples:
   srwnn codegen --precision single --target cortex-m4 --out c/ && srwnn check-package c/
-  srwnn codegen --design mine.toml --out c/ && srwnn check-package c/ --design mine.toml
+  srwnn codegen --design examples/nomoto.toml --out c/ && srwnn check-package c/
+  srwnn check-package c/ --design examples/nomoto.toml
   srwnn check-package c/ --json
 """
 
@@ -47,21 +57,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add this subcommand's options to ``parser``."""
     parser.add_argument("directory", metavar="DIR", help="the package folder")
     parser.add_argument("--design", type=Path, default=None, metavar="FILE",
-                        help="the TOML design file the package was generated from, for a "
-                             "design of your own objects (its params are the manifest's)")
+                        help="the TOML design file the package was generated from: lends your "
+                             "network's initial-weight draw (its params and name are the "
+                             "manifest's; its fingerprint must be the manifest's)")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
 
 
 def _file_design(path: Path, directory: str) -> object:
-    """The design of ``--design FILE``, with the manifest's params (as codegen applied them)."""
-    from srwnn.numeric.codegen.manifest import read_manifest, validate_manifest
+    """The design of ``--design FILE``, with the manifest's params and name (as codegen's
+    options applied them; the fingerprint, which check-package compares, holds the rest)."""
+    from srwnn.numeric.codegen.manifest import (
+        params_from_manifest,
+        read_manifest,
+        validate_manifest,
+    )
     from srwnn.options import design_from_args
-    from srwnn.verification.certificates.rebuild import params_from_manifest
 
     man = read_manifest(directory)
     validate_manifest(man)
     design = design_from_args(argparse.Namespace(design=path))
-    return design.replace(params=params_from_manifest(man))
+    return design.replace(params=params_from_manifest(man), name=man["design"]["name"])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -71,8 +86,9 @@ def run(args: argparse.Namespace) -> int:
     design = None if args.design is None else _file_design(args.design, args.directory)
     rep = check_package(args.directory, design=design)
     if args.json:
-        print(json.dumps(rep.to_dict()))
+        print(json.dumps(rep.to_dict(), allow_nan=False))
     else:
+        print(f"design {rep.design['name']} ({rep.design['fingerprint'][:12]})")
         for line in rep.passed:
             print(f"ok: {line}")
         for line in rep.skipped:

@@ -18,11 +18,18 @@ from pathlib import Path
 import pytest
 
 from srwnn import cli
+from srwnn.design_file import load_design_file
 from srwnn.numeric.codegen import sources
 from srwnn.numeric.codegen.package import generate_c_package
 from srwnn.numeric.codegen.readme import readme_sections
 from srwnn.numeric.codegen.sources import BASENAME, MANIFEST
-from srwnn.numeric.codegen.spec import encode_graph, render_package, spec_from_design
+from srwnn.numeric.codegen.spec import (
+    encode_graph,
+    encode_text,
+    graph_text,
+    render_package,
+    spec_from_design,
+)
 from srwnn.symbolic.design import paper_design
 from srwnn.verification.certificates import c_certificate
 from srwnn.verification.certificates import package as package_module
@@ -55,10 +62,9 @@ def _edit_manifest(pkg: Path, edit: Callable[[dict], None]) -> None:
 
 @pytest.fixture(scope="module")
 def pkg(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The paper design in double precision, certified (checks not run: they cost 20 s)."""
+    """The paper design in double precision, certified (checks run once: about 15 s)."""
     out = tmp_path_factory.mktemp("cp") / "pkg"
-    generate_c_package(DESIGN, out, certificate=certificate(DESIGN, n_measure=300,
-                                                              checks=False))
+    generate_c_package(DESIGN, out, certificate=certificate(DESIGN, n_measure=300))
     return out
 
 
@@ -79,6 +85,23 @@ def test_a_fresh_package_passes(pkg: Path, m4_pkg: Path) -> None:
         assert any("C step contract" in line for line in rep.passed)
         assert any("byte-identical" in line for line in rep.passed)
         assert rep.skipped and "checks" in rep.skipped[0]
+        assert rep.design == DESIGN.identity()
+        assert any("design (fingerprint and name): equals" in line for line in rep.passed)
+
+
+def test_the_checks_are_rerun_and_compared(pkg: Path, tmp_path: Path) -> None:
+    """The certificate's checks (rerun on the design rebuilt from the manifest) and what did
+    not apply; an edited check result fails."""
+    rep = check_package(pkg, n_equivalence=100)
+    assert rep.ok, rep.failures
+    assert any(line.startswith("checks rerun: ") for line in rep.passed)
+    assert any("certificate.checks (rerun): equals" in line for line in rep.passed)
+    p = _copy(pkg, tmp_path)
+    _edit_manifest(p, lambda m: m["certificate"]["checks"][0].__setitem__("figure", 123.0))
+    _edit_manifest(p, lambda m: m["certificate"]["checks_skipped"].pop())
+    rep = check_package(p, n_equivalence=100)
+    assert any("certificate.checks (rerun): differs" in f for f in rep.failures), rep.failures
+    assert any("certificate.checks_skipped" in f and "differs" in f for f in rep.failures)
 
 
 def _sign_flip(p: Path) -> None:
@@ -113,6 +136,13 @@ def _crlf(p: Path) -> None:
 
 def _manifest(edit: Callable[[dict], None]) -> Callable[[Path], None]:
     return lambda p: _edit_manifest(p, edit)
+
+
+def _edit_serialized(m: dict) -> None:
+    """A gain edited inside the serialized design (its recorded fingerprint kept)."""
+    text = graph_text(m["design_serialized"], "design_serialized")
+    assert '"k1": 0.5' in text
+    m["design_serialized"] = encode_text(text.replace('"k1": 0.5', '"k1": 0.6', 1))
 
 
 #: Each tamper of issue 15 item 8 (and a few more) and a piece of the failure that names it.
@@ -157,6 +187,13 @@ TAMPERS = {
                                    "certificate field 'ok'"),
     "no certificate": (_manifest(lambda m: m.__setitem__("certificate", None)),
                        "carries no certificate"),
+    "design fingerprint": (_manifest(lambda m: m["design"].__setitem__("fingerprint", "0" * 64)),
+                           "design (fingerprint and name): differs"),
+    "design name": (_manifest(lambda m: m["design"].__setitem__("name", "a verified design")),
+                    "design (fingerprint and name): differs"),
+    "design_summary": (_manifest(lambda m: m["design_summary"].__setitem__("lyapunov", "V4")),
+                       "design_summary: differs"),
+    "design_serialized edited": (_manifest(_edit_serialized), "not re-derived"),
 }
 
 
@@ -200,6 +237,13 @@ MALFORMED = {
     "graph not CasADi": (lambda m: m["graphs"].__setitem__("step", "AAAA"), "'graphs.step'"),
     "z0 too short": (lambda m: m.__setitem__("z0", [0.0]), "'z0' must have"),
     "params not valid": (lambda m: m["params"].__setitem__("k1", -1.0), "k1"),
+    "design not an identity": (lambda m: m["design"].pop("fingerprint"), "'design' must be"),
+    "design_serialized missing": (lambda m: m.pop("design_serialized"),
+                                  "'design_serialized' is missing"),
+    "design_serialized not encoded": (lambda m: m.__setitem__("design_serialized", "{}"),
+                                      "'design_serialized'"),
+    "design_summary without n_wavelets": (lambda m: m["design_summary"].pop("n_wavelets"),
+                                          "'design_summary.n_wavelets'"),
 }
 
 
@@ -295,40 +339,56 @@ def _user_module() -> object:
     return your_own_design
 
 
-def test_a_user_design_package_is_checked_with_its_design(tmp_path: Path) -> None:
+def test_a_user_design_package_is_checked_from_its_manifest(tmp_path: Path) -> None:
+    """Issue 15 item 4: the design of examples/your_own_design.py (a Nomoto ship and an RBF
+    network of the user's) is rebuilt from the manifest (Design.deserialize) and every field
+    re-derived; what needs the network's initial-weight draw (not carried) is skipped."""
     mod = _user_module()
     design, scenario = mod.user_design(), mod.ship_scenario()
     out = tmp_path / "user"
-    generate_c_package(design, out, scenario, certificate=certificate(
-        design, scenario=scenario, n_measure=200, checks=False))
-    # the C is regenerated and compared from the serialized graphs alone...
-    rep = _check(out)
+    cert = certificate(design, scenario=scenario, n_measure=200)
+    assert all(c["passed"] for c in cert["checks"])
+    generate_c_package(design, out, scenario, certificate=cert)
+    rep = check_package(out, n_equivalence=100, scenario=scenario)
+    assert rep.ok, rep.failures
+    assert rep.design == design.identity()
     assert any("byte-identical" in line for line in rep.passed)
-    assert any("C step contract" in line for line in rep.passed)
+    assert any("certificate.checks (rerun): equals" in line for line in rep.passed)
+    assert any(s.startswith("z0: the initial weights") for s in rep.skipped)
+    assert any("matched teacher" in s and "initial-weight draw" in s for s in rep.skipped)
+    # the scenario is code: without it the design half is not re-derived, and says so
+    rep = _check(out)
     assert [f for f in rep.failures if "not re-derived" in f] == rep.failures != []
-    # ... and with the design every field is re-derived
+    # the user's own design lends its draw: z0 is re-derived too
     rep = _check(out, design=design, scenario=scenario)
     assert rep.ok, rep.failures
+    assert not any(s.startswith("z0") for s in rep.skipped)
     # another design is not the package's; an edited literal fails
     rep = _check(out, design=design.replace(k2=1.1), scenario=scenario)
     assert any("the design's own" in f for f in rep.failures), rep.failures
+    assert any("the given design's fingerprint" in f for f in rep.failures), rep.failures
     p = _copy(out, tmp_path, "edited")
     _literal(p)
-    rep = _check(p, design=design, scenario=scenario)
+    rep = _check(p, scenario=scenario)
     assert any(f"{BASENAME}.c differs" in f for f in rep.failures)
 
 
 def test_a_sway_yaw_package_passes_and_fails_on_an_edit(tmp_path: Path) -> None:
-    from srwnn.symbolic.plants.sway_yaw import sway_yaw_plant
-
-    design = DESIGN.replace(plant=sway_yaw_plant())
+    """examples/sway_yaw.toml: REMUS's sway-yaw plant with the sigma-modification."""
+    design = load_design_file(EXAMPLES / "sway_yaw.toml")
+    assert design.plant.kind == "sway-yaw" and design.modification.name == "sigma"
     out = tmp_path / "sway"
     cert = certificate(design, n_measure=200, checks=False)
     assert "not_derived" in cert["rounding"] and cert["bound_holds"] is None  # atan2
+    assert cert["ultimate_bound"]["modification"] == "sigma"
     generate_c_package(design, out, certificate=cert)
     rep = _check(out)
     assert rep.ok, rep.failures
+    assert rep.design == design.identity()
     assert any("rounding bound: not derived" in s for s in rep.skipped)
+    edited = _copy(out, tmp_path, "lit")
+    _literal(edited)
+    assert any(f"{BASENAME}.c differs" in f for f in _check(edited).failures)
     _edit_manifest(out, lambda m: m["certificate"]["measured_error"]["delta"]
                    .__setitem__(0, 1e-30))
     assert any("certificate.measured_error" in f for f in _check(out).failures)
@@ -355,7 +415,9 @@ def quick_checks(monkeypatch: pytest.MonkeyPatch) -> list[dict]:
     """The CLI reruns the design's checks (20 s); a fixed list stands in for them here."""
     fake = [{"name": "a stand-in check", "passed": True}]
     for module in (package_module, c_certificate):  # the certificate and its recheck
-        monkeypatch.setattr(module, "design_checks", lambda design: fake)
+        monkeypatch.setattr(module, "checks_record",
+                            lambda design: {"checks": fake, "skipped": []})
+    monkeypatch.setattr(c_certificate, "design_checks", lambda design: fake)
     return fake
 
 
@@ -370,6 +432,7 @@ def test_cli_exit_codes(tmp_path: Path, quick_checks: list[dict],
     assert cli.main(["check-package", str(p), "--json"]) == 1
     rep = json.loads(capsys.readouterr().out)
     assert not rep["ok"] and any("evil.c" in f for f in rep["failures"])
+    assert rep["design"] == DESIGN.identity()
     _edit_manifest(p, lambda m: m.__setitem__("seed", None))
     assert cli.main(["check-package", str(p)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
@@ -377,20 +440,24 @@ def test_cli_exit_codes(tmp_path: Path, quick_checks: list[dict],
     assert cli.main(["check-package", str(tmp_path / "nothing")]) == 2
 
 
-def test_cli_design_file_for_a_design_of_own_objects(tmp_path: Path, quick_checks: list[dict],
-                                                     monkeypatch: pytest.MonkeyPatch,
-                                                     capsys: pytest.CaptureFixture) -> None:
-    (tmp_path / "my_plant_mod.py").write_text(
-        "from srwnn.symbolic.design import remus_yaw_plant\n"
-        "plant = remus_yaw_plant('exact').replace(name='my exact yaw plant')\n")
-    toml = tmp_path / "mine.toml"
-    toml.write_text('plant = "my_plant_mod:plant"\n[params]\nk1 = 0.7\n')
-    monkeypatch.delitem(sys.modules, "my_plant_mod", raising=False)
+def test_cli_the_user_design_file_passes_and_names_its_design(
+        tmp_path: Path, quick_checks: list[dict], capsys: pytest.CaptureFixture) -> None:
+    """`srwnn codegen --design examples/nomoto.toml` then `srwnn check-package DIR`: rebuilt
+    from the manifest alone; --design FILE lends the network's draw; the JSON names the
+    design as `srwnn design --show --json` does."""
+    toml = str(EXAMPLES / "nomoto.toml")
     out = tmp_path / "c"
-    assert cli.main(["codegen", "--out", str(out), "--design", str(toml), "--k2", "0.4"]) == 0
+    assert cli.main(["codegen", "--out", str(out), "--design", toml, "--k2", "1.2"]) == 0
     capsys.readouterr()
+    assert cli.main(["design", "--show", "--json", "--design", toml, "--k2", "1.2"]) == 0
+    want = json.loads(capsys.readouterr().out)["design"]
+    assert cli.main(["check-package", str(out), "--json"]) == 0, capsys.readouterr().err
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["ok"] and rep["design"] == want
+    assert any(s.startswith("z0: the initial weights") for s in rep["skipped"])
+    assert cli.main(["check-package", str(out), "--json", "--design", toml]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["ok"] and not any(s.startswith("z0") for s in rep["skipped"]), rep
+    _literal(out)
     assert cli.main(["check-package", str(out)]) == 1
-    assert "not re-derived" in capsys.readouterr().err
-    assert cli.main(["check-package", str(out), "--design", str(toml)]) == 0, \
-        capsys.readouterr().err
-    assert "all hold" in capsys.readouterr().out
+    assert f"{BASENAME}.c differs" in capsys.readouterr().err

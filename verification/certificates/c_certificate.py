@@ -7,17 +7,24 @@ robust modification's ultimate bound (:mod:`srwnn.verification.proofs.ultimate_b
 ``design.describe()`` and the hash of the CasADi graphs the C came from. ``srwnn
 check-package`` recomputes each with the same functions
 (:mod:`srwnn.verification.certificates.package`).
+
+Everything is computed on the design *as the manifest carries it*
+(:func:`srwnn.numeric.codegen.spec.carried_design`: ``Design.deserialize(design.serialize())``,
+the same graphs and fingerprint), so that ``check-package`` can reproduce every figure from the
+manifest alone: the SRWNN's initial-weight draw is rebuilt from its options, a user network's
+is Python code the manifest cannot hold, so the checks that need it (the matched teacher case)
+are skipped, with that reason, in the certificate and its recheck alike.
 """
 
 from __future__ import annotations
 
 import json
 
+from srwnn.numeric.codegen.input_range import INPUT_MAX
 from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.codegen.package import graph_hash
-from srwnn.numeric.codegen.sources import INPUT_MAX
-from srwnn.numeric.diagnostics import is_remus_plant
-from srwnn.symbolic.design import Design
+from srwnn.numeric.codegen.spec import carried_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.verification.certificates.rounding import (
     OperatingBox,
@@ -25,52 +32,55 @@ from srwnn.verification.certificates.rounding import (
     measured_error,
     rounding_bound,
 )
+from srwnn.verification.checks import run_checks
+from srwnn.verification.proofs.theorem1 import theorem1_verdict
+from srwnn.verification.proofs.ultimate_bound import ultimate_bound, ultimate_bound_json
 
 #: Points of the box the certificate's measured error uses.
 N_MEASURE = 10_000
-_CHECKS: dict[tuple, list[dict]] = {}
+#: Results of :func:`checks_record` per design; the design is kept in the value so that the
+#: ids in its key stay its own.
+_CHECKS: dict[tuple, tuple[Design, dict[str, list]]] = {}
 
 
 def jsonable(obj: object) -> object:
-    # describe() and verdicts may hold tuples or numpy scalars; JSON-normalise them once so
-    # the manifest and a fresh computation compare equal.
+    """``obj`` JSON-normalised (tuples as lists, NumPy scalars as numbers), so that the
+    manifest and a fresh computation compare equal."""
     return json.loads(json.dumps(obj, default=str))
 
 
-def design_checks(design: Design) -> list[dict]:
-    """``run_checks(design, quick=True)`` as dicts (cached per design in this process)."""
-    from srwnn.verification.checks import run_checks
-
+def checks_record(design: Design) -> dict[str, list]:
+    """``run_checks(design, quick=True)``: ``{"checks": [result dicts], "skipped": [[check,
+    reason], ...]}`` (cached per design in this process)."""
     key = design.key()
     if key not in _CHECKS:
-        _CHECKS[key] = [jsonable(r.to_dict()) for r in run_checks(design, quick=True)]
-    return _CHECKS[key]
+        results = run_checks(design, quick=True)
+        if len(_CHECKS) >= 8:
+            _CHECKS.pop(next(iter(_CHECKS)))
+        _CHECKS[key] = (design, {"checks": [jsonable(r.to_dict()) for r in results],
+                                 "skipped": jsonable(results.skipped)})
+    return _CHECKS[key][1]
+
+
+def design_checks(design: Design) -> list[dict]:
+    """``run_checks(design, quick=True)`` as dicts (:func:`checks_record`'s ``checks``)."""
+    return checks_record(design)["checks"]
 
 
 def verdict(design: Design) -> object:
-    from srwnn.verification.proofs.theorem1 import theorem1_verdict
-
+    """The Theorem 1 verdict of ``design``, JSON-normalised."""
     return jsonable(theorem1_verdict(design))
 
 
 def robust_bound(design: Design) -> dict | None:
     """The robust modification's ultimate bound as ``srwnn derive --json`` gives it, or None.
 
-    None for the paper's laws (no modification: Theorem 1's verdict covers them). The proof
-    module (:mod:`srwnn.verification.proofs.ultimate_bound`) is about the SRWNN on the REMUS
-    yaw plant; for another design the entry says that nothing was proved.
+    None for the paper's laws (no modification: Theorem 1's verdict covers them). A
+    modification without a proved bound says so (``proved`` false, the reason in ``text``).
     """
-    mod = design.params.modification
-    if mod == "none":
+    if require_design(design).modification.name == "none":
         return None
-    if not (getattr(design, "is_srwnn", True) and is_remus_plant(design)):
-        return {"modification": mod, "proved": False,
-                "text": "not derived: the ultimate-bound proof covers the SRWNN on the REMUS "
-                        "yaw plant only"}
-    from srwnn.verification.proofs.ultimate_bound import ultimate_bound, ultimate_bound_json
-
-    res = ultimate_bound(design.params, wavelets=(design.params.n_wavelets,))
-    return jsonable(ultimate_bound_json(res))
+    return jsonable(ultimate_bound_json(ultimate_bound(design)))
 
 
 def certificate(design: Design, precision: str = "double", scenario: Scenario | None = None,
@@ -94,8 +104,10 @@ def certificate(design: Design, precision: str = "double", scenario: Scenario | 
     Raises
     ------
     ValueError
-        ``input_max`` smaller than the operating box the error is measured on.
+        Not a Design, or ``input_max`` smaller than the operating box the error is measured
+        on.
     """
+    design = carried_design(require_design(design))
     box = max(OperatingBox().__dict__.values())
     if not input_max >= box:
         raise ValueError(f"input_max must be at least the operating box's largest entry "
@@ -111,6 +123,7 @@ def certificate(design: Design, precision: str = "double", scenario: Scenario | 
         "measured_error": meas, "measured_n": n_measure,
         "bound_holds": holds,
         "checks": design_checks(design) if checks else None,
+        "checks_skipped": checks_record(design)["skipped"] if checks else None,
         "theorem1": verdict(design),
         "ultimate_bound": robust_bound(design),
     }

@@ -43,6 +43,9 @@ CERTIFICATE_KEYS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "checks": ("null or a list of objects", lambda v: v is None or (
         isinstance(v, list) and all(isinstance(c, dict) and isinstance(c.get("name"), str)
                                     for c in v))),
+    "checks_skipped": ("null or a list of [check, reason] string pairs", lambda v: v is None or (
+        isinstance(v, list) and all(isinstance(c, list) and len(c) == 2
+                                    and all(isinstance(x, str) for x in c) for c in v))),
     "theorem1": ("an object", lambda v: isinstance(v, dict)),
     "ultimate_bound": ("null or an object", lambda v: v is None or isinstance(v, dict)),
 }

@@ -9,11 +9,14 @@ The certificate is :func:`srwnn.verification.certificates.c_certificate.certific
    every other file in the folder accounted for (:mod:`.package_files`), the digests, sizes
    and target figures recomputed, and the C step's safety contract exercised
    (:mod:`.step_contract`). This works for any design;
-2. **with the design** (:func:`design_from_manifest`, or given by the caller): its graphs,
+2. **with the design**, rebuilt from the manifest's ``design_serialized``
+   (:func:`design_from_manifest`, ``Design.deserialize``): its identity, summary, graphs,
    initial state and description equal to the manifest's, the rounding bound, the measured
    error (re-measured on the package's own compiled C), ``bound_holds``, the checks (rerun),
    the Theorem 1 verdict and the robust bound recomputed, and the compiled C run against the
-   VM within the bound.
+   VM within the bound. A design the caller gives (its own objects, with the network's
+   initial-weight draw the manifest does not carry) must have the manifest's fingerprint; its
+   draw then re-derives ``example_main``'s initial weights too.
 
 Any difference is a named failure; a manifest that is not well-formed is a ``ValueError``.
 """
@@ -29,19 +32,18 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from srwnn.numeric.codegen.binding import CompiledController
 from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.embedded import arm_toolchain, count_flops, measure_target
-from srwnn.numeric.codegen.load import CompiledController
 from srwnn.numeric.codegen.manifest import (
     FIELDS,
-    OPTIONAL,
     read_manifest,
     spec_from_manifest,
     validate_manifest,
 )
 from srwnn.numeric.codegen.package import GENERATOR
 from srwnn.numeric.codegen.readme import readme_sections
-from srwnn.numeric.codegen.sources import BASENAME
+from srwnn.numeric.codegen.sources import BASENAME, design_summary
 from srwnn.numeric.codegen.spec import (
     PackageSpec,
     graph_digest,
@@ -49,13 +51,14 @@ from srwnn.numeric.codegen.spec import (
     render_package,
     spec_from_design,
 )
-from srwnn.symbolic.design import Design
-from srwnn.symbolic.scenarios.catalog import Scenario
+from srwnn.numeric.state import state_layout
+from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 from srwnn.verification.certificates.c_certificate import (
     N_MEASURE,
     bound_holds,
     certificate,
-    design_checks,
+    checks_record,
     jsonable,
     robust_bound,
     rounding_record,
@@ -77,23 +80,27 @@ from srwnn.verification.certificates.rounding import (
     rounding_bound,
 )
 from srwnn.verification.certificates.step_contract import check_step_contract
+from srwnn.verification.checks import needs_teacher
 
 #: Points of the box of the compiled-C-against-VM run.
 N_EQUIVALENCE = 2_000
 
 __all__ = ["N_EQUIVALENCE", "N_MEASURE", "DesignUnavailableError", "PackageReport",
-           "certificate", "check_package", "design_checks", "design_from_manifest",
-           "robust_bound"]
+           "certificate", "check_package", "design_from_manifest", "robust_bound"]
 
 
 @dataclass
 class PackageReport:
     """What :func:`check_package` found: ``ok`` only if every item holds.
 
-    ``skipped`` names what the caller chose not to re-derive (``checks=False``).
+    ``skipped`` names what was not re-derived and why (``checks=False``, a check that needs
+    the initial-weight draw of a network the manifest cannot carry, a bound not derived).
+    ``design`` is the identity of the design checked (``{"fingerprint", "name"}``): the
+    rebuilt one, or the manifest's claim when it could not be rebuilt (a failure says so).
     """
 
     directory: str
+    design: dict[str, str] | None = None
     failures: list[str] = field(default_factory=list)
     passed: list[str] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
@@ -106,8 +113,9 @@ class PackageReport:
 
     def to_dict(self) -> dict[str, object]:
         """Strict-JSON form."""
-        return {"directory": self.directory, "ok": self.ok, "failures": self.failures,
-                "passed": self.passed, "skipped": self.skipped, "seconds": self.seconds}
+        return {"design": self.design, "directory": self.directory, "ok": self.ok,
+                "failures": self.failures, "passed": self.passed, "skipped": self.skipped,
+                "seconds": self.seconds}
 
     def compare(self, what: str, recorded: object, fresh: object) -> bool:
         """Record whether the manifest's ``what`` equals its recomputation."""
@@ -129,27 +137,31 @@ def check_package(directory: str | Path, *, checks: bool = True,
         Rerun the design's checks (about 20 s); ``False`` lists them as skipped.
     n_equivalence : int
         Box points of the compiled-C-against-VM run.
-    design, scenario : optional
-        The design (and scenario) the package claims to be of, when
-        :func:`design_from_manifest` cannot rebuild it (a user's own objects); it is then
-        proved equal to the manifest's graphs like a rebuilt one.
+    design : Design, optional
+        The design the package claims to be of, with its own objects (the network's
+        initial-weight draw included, which the manifest cannot carry). It must have the
+        manifest's fingerprint; the design rebuilt from the manifest is checked either way.
+    scenario : Scenario, optional
+        The scenario, for one built in Python (the catalog's are rebuilt by name).
 
     Raises
     ------
     ValueError
         No manifest, or one that is not well-formed (a field missing or of the wrong type,
-        a graph CasADi cannot read).
+        a graph CasADi cannot read), or a ``design``/``scenario`` of the wrong type.
     """
     t0 = time.perf_counter()
     directory = Path(directory)
+    given = None if design is None else require_design(design)
+    scenario = None if scenario is None else as_scenario(scenario)
     man = read_manifest(directory)
     validate_manifest(man)
     spec = spec_from_manifest(man)
     cert = man["certificate"]
     if cert is not None:
         validate_certificate(cert)
-    rep = PackageReport(str(directory))
-    for name in sorted(set(man) - set(FIELDS) - set(OPTIONAL)):
+    rep = PackageReport(str(directory), design=dict(man["design"]))
+    for name in sorted(set(man) - set(FIELDS)):
         rep.failures.append(f"manifest field {name!r} is not one srwnn codegen writes: "
                             "nothing recomputes it, so nothing vouches for it")
     texts = _design_free(man, spec, rep)
@@ -157,17 +169,19 @@ def check_package(directory: str | Path, *, checks: bool = True,
     check_step_contract(texts[f"{BASENAME}.c"], texts[f"{BASENAME}.h"], spec, rep.failures,
                         rep.passed)
     try:
-        if design is None:
-            design, scenario = design_from_manifest(man)
-        elif scenario is None:
-            scenario = scenario_from_manifest(man)
+        rebuilt = design_from_manifest(man)
+        scenario = scenario_from_manifest(man) if scenario is None else scenario
     except DesignUnavailableError as exc:
         rep.failures.append(f"the design was not re-derived: {exc}; so its graphs, checks, "
                             "rounding bound, measured error, Theorem 1 verdict and robust "
-                            "bound are not re-checked (pass the design: --design FILE, or "
-                            "check_package(..., design=...))")
+                            "bound are not re-checked")
     else:
-        _with_design(directory, man, spec, design, scenario, rep, checks, n_equivalence)
+        rep.design = rebuilt.identity()
+        if given is not None:
+            rep.compare("the given design's fingerprint (the manifest's design)",
+                        man["design"]["fingerprint"], given.fingerprint())
+        _with_design(directory, man, spec, rebuilt, given, scenario, rep, checks,
+                     n_equivalence)
     rep.seconds = time.perf_counter() - t0
     return rep
 
@@ -215,23 +229,30 @@ def _target_figures(recorded: dict, spec: PackageSpec, texts: dict[str, str],
 
 
 def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
-                 scenario: Scenario, rep: PackageReport, checks: bool, n_equivalence: int
-                 ) -> None:
-    """The fields only the design can recompute."""
-    fresh = spec_from_design(design, scenario, seed=spec.seed, precision=spec.precision,
-                             target=spec.target, input_max=spec.input_max)
+                 given: Design | None, scenario: Scenario, rep: PackageReport, checks: bool,
+                 n_equivalence: int) -> None:
+    """The fields only the design can recompute (``design`` is the one rebuilt from the
+    manifest; ``given``, if any, only lends its network's initial-weight draw)."""
+    rep.compare("design (fingerprint and name)", man["design"], design.identity())
+    rep.compare("design_summary", man["design_summary"], design_summary(design))
+    draw = given if given is not None else design
+    A0 = None
+    if draw.approximator.init is None:
+        # a user network's draw is code the manifest does not carry: example_main's weights
+        # are taken as recorded, the rest of z0 (plant state, memory) is still re-derived
+        A0 = np.asarray(man["z0"], dtype=float)[state_layout(design).slices["A"]]
+        rep.skipped.append("z0: the initial weights of the seed's draw are taken as recorded "
+                           "(the network's initial-weight draw is Python code the manifest "
+                           "does not carry; pass the design to re-derive them)")
+    fresh = spec_from_design(draw, scenario, seed=spec.seed, precision=spec.precision,
+                             target=spec.target, input_max=spec.input_max, A0=A0)
     rep.compare("the serialized graphs (graph hash of the design's own)", man["graph_sha256"],
                 fresh.graph_sha256)
     rep.compare("z0 (the seed's initial state)", man["z0"], list(fresh.z0))
     rep.compare("n_steps", man["n_steps"], fresh.n_steps)
     rep.compare("params", man["params"], fresh.info.params)
     rep.compare("scenario", man["scenario"], fresh.info.scenario)
-    rep.compare("design", man["design"], fresh.info.design)
-    if "design_serialized" in man:
-        serialize = getattr(design, "serialize", None)
-        rep.compare("design_serialized", graph_text(man["design_serialized"],
-                                                    "design_serialized"),
-                    serialize() if callable(serialize) else None)
+    rep.compare("the header's design parts", spec.info.design, fresh.info.design)
     cert = man["certificate"]
     if cert is None:
         rep.failures.append("the manifest carries no certificate (generated with "
@@ -248,12 +269,7 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
     rep.compare("certificate.ultimate_bound (the robust modification's bound)",
                 cert["ultimate_bound"], robust_bound(design))
     if checks:
-        fresh_checks = design_checks(design)
-        rep.compare("certificate.checks (rerun)", cert["checks"], fresh_checks)
-        failed = [c["name"] for c in fresh_checks if not c.get("passed")]
-        (rep.failures if failed else rep.passed).append(
-            f"checks rerun: {len(fresh_checks) - len(failed)} of {len(fresh_checks)} pass"
-            + (f"; failing: {', '.join(failed)}" if failed else ""))
+        _checks(cert, design, rep)
     else:
         rep.skipped.append("certificate.checks: the design's checks were not rerun "
                            "(checks=False)")
@@ -272,15 +288,30 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
         _equivalence(design, ctrl, precision, rep, n_equivalence)
 
 
+def _checks(cert: dict, design: Design, rep: PackageReport) -> None:
+    """The certificate's checks against a rerun on the design the manifest carries."""
+    fresh = checks_record(design)
+    rep.compare("certificate.checks (rerun)", cert["checks"], fresh["checks"])
+    rep.compare("certificate.checks_skipped (what did not apply, and why)",
+                cert["checks_skipped"], fresh["skipped"])
+    failed = [c["name"] for c in fresh["checks"] if not c.get("passed")]
+    (rep.failures if failed else rep.passed).append(
+        f"checks rerun: {len(fresh['checks']) - len(failed)} of {len(fresh['checks'])} pass"
+        + (f"; failing: {', '.join(failed)}" if failed else ""))
+    if design.approximator.init is None:
+        rep.skipped += [f"check {name!r}: {why} (the network's initial-weight draw is Python "
+                        "code the manifest does not carry; the certificate skipped it too)"
+                        for name, why in fresh["skipped"] if why == needs_teacher(design)]
+
+
 def _package_controller(directory: Path, man: dict, design: Design, scenario: Scenario
                         ) -> CompiledController:
     """The package's own C, compiled from the files on disk."""
     with tempfile.TemporaryDirectory(prefix="srwnn-chk-") as tmp:
         lib = compile_cached([directory / f"{BASENAME}.c", directory / f"{BASENAME}.h"],
                              name=f"{BASENAME}-check-{man['precision']}", include_dirs=[tmp])
-    return CompiledController(lib, man["sizes"], design.params, scenario, man["source_sha256"],
-                              design=design, precision=man["precision"],
-                              input_max=man["input_max"])
+    return CompiledController(lib, man["sizes"], design, scenario, man["source_sha256"],
+                              precision=man["precision"], input_max=man["input_max"])
 
 
 def _equivalence(design: Design, ctrl: CompiledController, precision: str,

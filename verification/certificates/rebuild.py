@@ -1,48 +1,28 @@
 """The design and scenario a package's manifest names, rebuilt for ``srwnn check-package``.
 
-One function, :func:`design_from_manifest`, is where ``check-package`` gets its design. Once
-the Design API has ``Design.deserialize`` (docs/c-controller.md) and the manifest carries
-``design_serialized``, it is that; until then it rebuilds the designs that are names, not
-code: ``ControllerParams`` (the manifest's ``params``), a plant of the library
-(:data:`srwnn.symbolic.plants.library.PLANTS`, matched by its recorded name), the SRWNN, the
-paper's disturbance or none, and V3. A user's own plant or network is code the manifest
-cannot hold; for it the caller passes the design (``check_package(..., design=...)``,
-``srwnn check-package --design FILE``). Either way ``check-package`` then proves the design's
-graphs equal to the manifest's, so a wrong rebuild cannot pass.
+:func:`design_from_manifest` is where ``check-package`` gets its design: ``Design.deserialize``
+of the manifest's ``design_serialized`` (``Design.serialize()``, written by ``srwnn codegen``).
+That rebuilds any design, a user's own plant and network included, from its CasADi graphs and
+description, and refuses a text whose rebuilt fingerprint differs from the recorded one. The
+SRWNN's initial-weight draw is rebuilt from its options by ``Design.deserialize`` itself; a user
+network's draw is Python code the manifest does not carry (``approximator.init`` is None), so
+the checks that need it are skipped with that reason (:mod:`.c_certificate`).
+
+The scenario is a name: one of the catalog's, matched by its recorded form; a scenario built
+in Python (its reference is code) is passed by the caller (``check_package(...,
+scenario=...)``).
 """
 
 from __future__ import annotations
 
-import math
-
-from srwnn.numeric.codegen.sources import design_summary, scenario_dict
+from srwnn.numeric.codegen.sources import scenario_dict
 from srwnn.numeric.codegen.spec import graph_text
-from srwnn.symbolic.design import PAPER_DISTURBANCE, Design
-from srwnn.symbolic.params import ControllerParams
+from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios.catalog import SCENARIOS, Scenario, get_scenario
 
 
 class DesignUnavailableError(ValueError):
     """The manifest names a design (or scenario) that cannot be rebuilt from it."""
-
-
-def params_from_manifest(man: dict) -> ControllerParams:
-    """The manifest's ``params``.
-
-    Raises
-    ------
-    ValueError
-        Naming the field, if they are not valid ControllerParams.
-    """
-    raw = dict(man["params"])
-    if raw.get("delta_max") == "inf":
-        raw["delta_max"] = math.inf
-    try:
-        return ControllerParams(**raw)
-    except TypeError as exc:
-        raise ValueError(f"manifest field 'params': {exc}") from None
-    except ValueError as exc:
-        raise ValueError(f"manifest field 'params': {exc}") from None
 
 
 def scenario_from_manifest(man: dict) -> Scenario:
@@ -64,49 +44,19 @@ def scenario_from_manifest(man: dict) -> Scenario:
         "scenario built in Python: pass it, check_package(..., scenario=...))")
 
 
-def _library_plant(summary: dict, params: ControllerParams) -> object:
-    from srwnn.symbolic.plants.library import PLANTS
-    from srwnn.symbolic.plants.model import remus_yaw_plant
-
-    for factory in PLANTS.values():
-        plant = remus_yaw_plant(params.plant_split) if factory is remus_yaw_plant else factory()
-        if plant.name == summary.get("plant"):
-            return plant
-    raise DesignUnavailableError(f"the plant {summary.get('plant')!r} is not one of the "
-                                 "library's")
-
-
-def _rebuilt(man: dict) -> Design:
-    params = params_from_manifest(man)
-    summary = man["design"]
-    plant = _library_plant(summary, params)
-    disturbances = {repr(PAPER_DISTURBANCE): PAPER_DISTURBANCE, None: None}
-    if summary.get("disturbance") not in disturbances:
-        raise DesignUnavailableError(f"the disturbance {summary.get('disturbance')!r} is "
-                                     "code, not a name")
-    design = Design(params=params, plant=plant,
-                    disturbance=disturbances[summary.get("disturbance")],
-                    name=str(summary.get("name")))
-    if design_summary(design) != summary:
-        raise DesignUnavailableError(
-            f"the network {summary.get('approximator')!r} (or the Lyapunov candidate "
-            f"{summary.get('lyapunov')!r}) is the user's code, not the SRWNN and V3")
-    return design
-
-
-def design_from_manifest(man: dict) -> tuple[Design, Scenario]:
-    """The design and scenario of a (validated) manifest.
+def design_from_manifest(man: dict) -> Design:
+    """The design of a (validated) manifest: ``Design.deserialize`` of ``design_serialized``.
 
     Raises
     ------
-    DesignUnavailableError
-        The design or the scenario is the user's code (see the module docstring).
     ValueError
-        The manifest's params are not valid.
+        Naming ``design_serialized``, if it is not the encoding srwnn codegen writes.
+    DesignUnavailableError
+        A text ``Design.deserialize`` refuses: malformed, or a rebuilt design whose
+        fingerprint differs from the one recorded in it (an edited text).
     """
-    deserialize = getattr(Design, "deserialize", None)
-    if "design_serialized" in man and callable(deserialize):
-        design = deserialize(graph_text(man["design_serialized"], "design_serialized"))
-    else:
-        design = _rebuilt(man)
-    return design, scenario_from_manifest(man)
+    text = graph_text(man["design_serialized"], "design_serialized")
+    try:
+        return Design.deserialize(text)
+    except ValueError as exc:
+        raise DesignUnavailableError(f"manifest field 'design_serialized': {exc}") from None
