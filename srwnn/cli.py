@@ -16,7 +16,7 @@ from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
 SUBCOMMANDS = ("design", "derive", "verify", "simulate", "compare", "tune", "codegen",
-               "check-package", "bench", "reproduce")
+               "export-fmu", "check-package", "bench", "reproduce")
 
 EPILOG = """\
 typical session:

@@ -1,0 +1,30 @@
+"""FMI co-simulation FMUs of a design: the controller, or the sampled closed loop.
+
+``model_description`` holds the variable table and ``modelDescription.xml``; ``sources`` the
+FMI 2.0 wrapper around the generated controller (numeric/codegen) and its configuration;
+``build`` compiles the linux64 binary and writes the archive; ``fingerprint`` the design's
+fingerprint as the metadata records it.
+The names load their module on first use, so importing one module of the room does not
+import the others.
+"""
+
+from importlib import import_module
+
+#: Public name -> the module of this room that holds it.
+_PUBLIC = {
+    "FMUExport": "srwnn.numeric.fmu.build",
+    "export_fmu": "srwnn.numeric.fmu.build",
+}
+
+
+def __getattr__(name: str) -> object:
+    if name in _PUBLIC:
+        return getattr(import_module(_PUBLIC[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(_PUBLIC)
+
+
+__all__ = sorted(_PUBLIC)
