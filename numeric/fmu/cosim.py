@@ -140,7 +140,7 @@ def cosimulate_controller(path: str | Path, design: Design | None = None,
         fmpy.extract(str(path), tmp)
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=tmp, instanceName="srwnn_controller",
                         modelIdentifier=md.coSimulation.modelIdentifier)
-        fmu.instantiate(callbacks=_callbacks(logger))
+        fmu.instantiate(callbacks=callbacks(logger))
         rows = {"t": [], "psi": [], "r": [], "delta": []}
 
         def read(t: float, x: np.ndarray) -> None:
@@ -205,7 +205,7 @@ def cosimulate_closed_loop(path: str | Path, horizon: float | None = None, *,
         fmpy.extract(str(path), tmp)
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=tmp, instanceName="srwnn_closed_loop",
                         modelIdentifier=md.coSimulation.modelIdentifier)
-        fmu.instantiate(callbacks=_callbacks(logger))
+        fmu.instantiate(callbacks=callbacks(logger))
         res = fmpy.simulate_fmu(str(path), start_time=0.0, stop_time=n_steps * T,
                                 output_interval=T, output=outputs + list(names),
                                 fmu_instance=fmu, model_description=md)
@@ -218,7 +218,7 @@ def cosimulate_closed_loop(path: str | Path, horizon: float | None = None, *,
                         log["delta"], np.column_stack([res[n] for n in names]), names, log)
 
 
-def _callbacks(logger: Callable[[int, str], None] | None) -> object:
+def callbacks(logger: Callable[[int, str], None] | None) -> object:
     """FMI 2.0 callbacks whose logger (formatted by FMPy's native proxy) calls ``logger``."""
     from ctypes import byref
 
