@@ -1,3 +1,4 @@
+# %%
 """Derive the adaptation laws for your own approximator, from the Lyapunov function alone.
 
 srwnn builds the closed-loop error dynamics around any network with the signature
@@ -13,6 +14,7 @@ import numpy as np
 
 import srwnn
 
+# %%
 # An RBF net on x = (psi, r): y = a1 exp(-(psi - c1)^2) + a2 exp(-(r - c2)^2), no memory.
 x, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 0), ca.SX.sym("A", 4)
 y = A[0] * ca.exp(-((x[0] - A[1]) ** 2)) + A[2] * ca.exp(-((x[1] - A[3]) ** 2))
@@ -21,6 +23,7 @@ rbf = ca.Function("rbf", [x, mem, A], [y, mem, ca.jacobian(y, A).T])
 params = srwnn.ControllerParams()
 laws = srwnn.derive_adaptation_laws(params, approximator=rbf)
 
+# %%
 # Read the laws as sympy expressions (exact translation of the CasADi graph).
 import sympy as sp  # noqa: E402
 
@@ -30,6 +33,7 @@ a_dot_sym, th_dot_sym = function_to_sympy(laws.function())
 print("A_hat_dot       =", [sp.simplify(e) for e in a_dot_sym])
 print("theta_u_hat_dot =", [sp.simplify(e) for e in th_dot_sym])
 
+# %%
 # The derived law is lambda1 * dy/dA * E2 (eq. 25 for this network): check at one point.
 f = laws.function()
 xv, ref, Av = np.array([0.3, -0.2]), np.array([0.1, 0.5, 0.0]), np.array([0.5, 0.1, -0.4, 0.2])

@@ -1,3 +1,4 @@
+# %%
 """Generate the C controller, compile it, and call the compiled step from Python.
 
 Needs a C compiler (``cc``/``gcc`` or ``$CC``).
@@ -12,12 +13,14 @@ import numpy as np
 
 import srwnn
 
+# %%
 params = srwnn.ControllerParams(n_wavelets=2)
 
 with tempfile.TemporaryDirectory() as tmp:
     pkg = srwnn.generate_c_package(Path(tmp) / "c", params)
     print("wrote", sorted(p.name for p in Path(tmp, "c").iterdir()))
 
+# %%
 compiled = srwnn.build_controller(params)  # compiled once, cached by a hash of the source
 step = srwnn.controller_step_function(params)  # the CasADi reference
 

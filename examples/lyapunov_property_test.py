@@ -1,3 +1,4 @@
+# %%
 """A Lyapunov-decrease property test of your design, with srwnn's hypothesis strategies.
 
 The ideal case of Theorem 1: the plant's uncertainty is a teacher network the SRWNN can
@@ -18,6 +19,7 @@ from srwnn.verification.trajectory.lyapunov import (
 from srwnn.verification.trajectory.strategies import controller_params, seeds
 
 
+# %%
 @settings(max_examples=10, deadline=None, database=None)
 @given(params=controller_params(), seed=seeds())
 def test_v3_never_increases(params: ControllerParams, seed: int) -> None:
@@ -25,6 +27,7 @@ def test_v3_never_increases(params: ControllerParams, seed: int) -> None:
     assert check.passed, check.detail
 
 
+# %%
 if __name__ == "__main__":
     test_v3_never_increases()
     print("V3 never increased on 10 random designs")

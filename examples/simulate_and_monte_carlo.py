@@ -1,3 +1,4 @@
+# %%
 """Simulate the paper scenario, then a Monte Carlo over the initial weights, and plot.
 
 Run: python examples/simulate_and_monte_carlo.py [OUT_DIR]
@@ -10,6 +11,7 @@ from pathlib import Path
 
 import srwnn
 
+# %%
 params = srwnn.ControllerParams()  # Section IV / Table 1, rudder limit 0.5 rad
 scenario = srwnn.paper_scenario(disturbance=True)
 
@@ -17,15 +19,19 @@ run = srwnn.simulate(params, scenario, seed=0)
 print(json.dumps({"mse": run.mse, "max_abs_delta": run.max_abs_delta,
                   "saturated_fraction": run.saturated_fraction}))
 
+# %%
 mc = srwnn.monte_carlo(params, scenario, seeds=20)
 print(f"20 seeds: MSE(E1) median {mc.mse_median:.3g}, 5-95 % [{mc.mse_p05:.3g}, "
       f"{mc.mse_p95:.3g}]")
 
+# %%
 # The paper's printed unit, 0.5 deg, one option away:
 deg = srwnn.simulate(params.replace(delta_max=math.radians(0.5)), scenario, seed=0)
 print(f"rudder limit read as 0.5 deg: MSE(E1) {deg.mse:.3g}")
 
-if len(sys.argv) > 1:
+# %%
+# OUT_DIR from the command line; a notebook's kernel has its own argv (-f FILE)
+if len(sys.argv) > 1 and "ipykernel" not in sys.modules:
     import matplotlib
 
     matplotlib.use("Agg")

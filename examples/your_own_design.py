@@ -1,3 +1,4 @@
+# %%
 """Your own design end to end: a ship (not REMUS) and a Gaussian RBF network you wrote.
 
 The plant is a first-order Nomoto ship model with an unknown quadratic damping,
@@ -37,6 +38,7 @@ from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario
 
+# %%
 #: Nomoto time constant T_n (s), gain K (1/s) and the unknown quadratic damping alpha_q (s).
 T_N, K_GAIN, ALPHA_Q = 2.0, 1.0, 3.0
 
@@ -105,6 +107,7 @@ def ship_scenario(horizon: float = 60.0) -> Scenario:
                     substeps=10, heading=ship_heading)
 
 
+# %%
 def main(out_dir: Path) -> int:
     from srwnn.numeric.codegen.package import generate_c_package
     from srwnn.numeric.simulate.run import simulate
@@ -159,8 +162,13 @@ def main(out_dir: Path) -> int:
     return 0
 
 
+# %%
 if __name__ == "__main__":
-    if len(sys.argv) > 1:
+    # A notebook's kernel has its own argv (-f FILE) and must not raise SystemExit.
+    script = "ipykernel" not in sys.modules
+    if script and len(sys.argv) > 1:
         sys.exit(main(Path(sys.argv[1])))
     with tempfile.TemporaryDirectory() as tmp:
-        sys.exit(main(Path(tmp)))
+        status = main(Path(tmp))
+    if script:
+        sys.exit(status)
