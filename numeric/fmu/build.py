@@ -1,9 +1,10 @@
-"""Build an FMI 2.0 co-simulation FMU of a design: sources, linux64 binary, metadata, zip.
+"""Build an FMI 2.0 or 3.0 co-simulation FMU of a design: sources, binary, metadata, zip.
 
 :func:`export_fmu` generates the controller C (:mod:`srwnn.numeric.codegen.sources`), the
-FMI wrapper and its configuration (:mod:`srwnn.numeric.fmu.sources`), the variable table and
-``modelDescription.xml`` (:mod:`srwnn.numeric.fmu.model_description`), compiles
-``binaries/linux64/<modelIdentifier>.so`` with the system compiler
+FMI interface and its configuration (:mod:`srwnn.numeric.fmu.sources`), the variable table and
+``modelDescription.xml`` (:mod:`srwnn.numeric.fmu.model_description`; ``model_description3``
+for FMI 3.0), compiles ``binaries/linux64/<modelIdentifier>.so`` (FMI 3.0:
+``binaries/x86_64-linux/``) with the system compiler
 (:mod:`srwnn.numeric.codegen.compile`, the same flags as every srwnn build plus
 ``-fvisibility=hidden``: only the ``fmi2*`` functions are exported), and writes the archive
 atomically. The design's fingerprint, the certificate the caller computed and the source
@@ -35,14 +36,15 @@ from srwnn.numeric.fmu.model_description import (
     fmu_layout,
     model_description_xml,
 )
-from srwnn.numeric.fmu.sources import C_FILES, fmu_sources
+from srwnn.numeric.fmu.model_description3 import build_description_xml, model_description_xml3
+from srwnn.numeric.fmu.sources import c_files, fmu_sources
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 #: FMI versions :func:`export_fmu` writes.
-FMI_VERSIONS = ("2",)
+FMI_VERSIONS = ("2", "3")
 
 #: The metadata file inside the FMU.
 METADATA = "resources/srwnn_fmu.json"
@@ -64,11 +66,12 @@ class FMUExport:
     path : pathlib.Path
         The ``.fmu`` archive.
     kind : {"controller", "closed-loop"}
+    fmi : {"2", "3"}
     guid, fingerprint, model_identifier : str
     entries : tuple of str
         The archive's file names.
     binary : str or None
-        The archive path of the compiled binary (``None``: not a linux64 host).
+        The archive path of the compiled binary (``None``: not an x86-64 Linux host).
     metadata : dict
         The contents of ``resources/srwnn_fmu.json``.
     model_description : str
@@ -77,6 +80,7 @@ class FMUExport:
 
     path: Path
     kind: str
+    fmi: str
     guid: str
     fingerprint: str
     model_identifier: str
@@ -87,24 +91,21 @@ class FMUExport:
 
 
 def check_fmi_version(fmi: object) -> str:
-    """``"2"`` for FMI 2.0; raise ``ValueError`` naming ``fmi`` for anything else.
-
-    FMI 3.0 is refused, not silently written as 2.0: its co-simulation interface (clocks,
-    early return, array variables) is a different wrapper that srwnn does not have yet.
-    """
+    """``"2"`` (FMI 2.0) or ``"3"`` (FMI 3.0); raise ``ValueError`` naming ``fmi`` otherwise."""
     text = str(fmi).strip()
-    if text in ("2", "2.0"):
-        return "2"
-    if text in ("3", "3.0"):
-        raise ValueError("fmi 3: FMI 3.0 export is not implemented; srwnn writes FMI 2.0 "
-                         "co-simulation FMUs (--fmi 2, the default)")
-    raise ValueError(f"fmi must be 2 (FMI 2.0), got {fmi!r}")
+    for version in FMI_VERSIONS:
+        if text in (version, f"{version}.0"):
+            return version
+    raise ValueError(f"fmi must be 2 (FMI 2.0) or 3 (FMI 3.0), got {fmi!r}")
 
 
-def host_platform() -> str | None:
-    """The FMI 2.0 platform folder of this host's binaries (``linux64``), or ``None``."""
+def host_platform(fmi: str = "2") -> str | None:
+    """The platform folder of this host's binaries, or ``None`` (not x86-64 Linux).
+
+    ``linux64`` in FMI 2.0, ``x86_64-linux`` in FMI 3.0.
+    """
     if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64"):
-        return "linux64"
+        return "linux64" if fmi == "2" else "x86_64-linux"
     return None
 
 
@@ -132,12 +133,13 @@ def _guid(*parts: str) -> str:
     return "{" + str(uuid.UUID(hex=h.hexdigest()[:32])) + "}"
 
 
-def _compile(files: dict[str, str], identifier: str) -> bytes:
+def _compile(files: dict[str, str], identifier: str, fmi: str) -> bytes:
     """The shared library of the FMU's sources (cached by their hash), as bytes."""
     with tempfile.TemporaryDirectory(prefix="srwnn-fmu-") as tmp:
         for name, text in files.items():
             (Path(tmp) / name).write_text(text)
-        lib = compile_cached([Path(tmp) / name for name in C_FILES], extra=VISIBILITY_FLAGS,
+        lib = compile_cached([Path(tmp) / name for name in c_files(fmi)],
+                             extra=VISIBILITY_FLAGS,
                              include_dirs=[tmp], name=identifier)
         return lib.read_bytes()
 
@@ -163,7 +165,7 @@ def export_fmu(
     force: bool = False,
     certificate: dict | None = None,
 ) -> FMUExport:
-    """Write an FMI 2.0 co-simulation FMU of ``design`` to ``out``.
+    """Write an FMI 2.0 (or 3.0) co-simulation FMU of ``design`` to ``out``.
 
     Parameters
     ----------
@@ -181,8 +183,8 @@ def export_fmu(
     seed : int
         Seed of the initial weights, the start values of the ``A0`` parameters (the draw of
         ``srwnn simulate --seed``).
-    fmi : {"2"}
-        FMI version; ``"3"`` is refused (:func:`check_fmi_version`).
+    fmi : {"2", "3"}
+        FMI version (:func:`check_fmi_version`); 2.0 by default.
     force : bool
         Replace an existing ``out``.
     certificate : dict, optional
@@ -204,7 +206,7 @@ def export_fmu(
         The system compiler failed on the sources.
     """
     kind = check_kind(kind)
-    check_fmi_version(fmi)
+    fmi = check_fmi_version(fmi)
     out = Path(out)
     if out.suffix != ".fmu":
         raise ValueError(f"out must be a .fmu file, got {str(out)!r}")
@@ -224,28 +226,36 @@ def export_fmu(
     guid = _guid(fingerprint, kind, digest, json_text(A0.tolist()), json_text(x0.tolist()))
     period = float(design.params.T)
     files = fmu_sources(layout, source, header, guid=guid, fingerprint=fingerprint,
-                        period=period)
-    xml = model_description_xml(
-        layout, guid=guid, model_name=f"srwnn {kind}: {design.name}",
-        description=(f"SRWNN adaptive backstepping yaw {kind} ({design.name}), generated by "
-                     f"srwnn {__version__} from the verified CasADi graphs; one "
-                     f"communication step is one sample of T = {period!r} s"),
-        generation_tool=f"srwnn {__version__} (CasADi {ca.__version__})", period=period,
-        stop_time=float(scenario.horizon), source_files=C_FILES,
-        annotation={"fingerprint": fingerprint, "fingerprintMethod": how,
-                    "name": design.name, "metadata": METADATA,
-                    "certified": "true" if certificate else "false"})
+                        period=period, fmi=fmi)
+    names = {
+        "model_name": f"srwnn {kind}: {design.name}",
+        "description": (f"SRWNN adaptive backstepping yaw {kind} ({design.name}), generated "
+                        f"by srwnn {__version__} from the verified CasADi graphs; one "
+                        f"communication step is one sample of T = {period!r} s"),
+        "generation_tool": f"srwnn {__version__} (CasADi {ca.__version__})",
+        "annotation": {"fingerprint": fingerprint, "fingerprintMethod": how,
+                       "name": design.name, "metadata": METADATA,
+                       "certified": "true" if certificate else "false"},
+    }
+    if fmi == "2":
+        xml = model_description_xml(layout, guid=guid, period=period,
+                                    stop_time=float(scenario.horizon),
+                                    source_files=c_files(fmi), **names)
+    else:
+        xml = model_description_xml3(layout, token=guid, period=period,
+                                     stop_time=float(scenario.horizon), **names)
+        files["buildDescription.xml"] = build_description_xml(identifier, c_files(fmi))
     entries: dict[str, bytes] = {"modelDescription.xml": xml.encode()}
-    folder = host_platform()
+    folder = host_platform(fmi)
     binary = None
     if folder is not None:
         binary = f"binaries/{folder}/{identifier}.so"
-        entries[binary] = _compile(files, identifier)
+        entries[binary] = _compile(files, identifier, fmi)
     for name in sorted(files):
         entries[f"sources/{name}"] = files[name].encode()
     metadata = {
         "generator": f"srwnn {__version__} export-fmu", "casadi": ca.__version__,
-        "fmi_version": "2.0", "kind": kind, "model_identifier": identifier, "guid": guid,
+        "fmi_version": f"{fmi}.0", "kind": kind, "model_identifier": identifier, "guid": guid,
         "design": {"fingerprint": fingerprint, "name": design.name},
         "fingerprint_method": how, "description": design.describe(),
         "params": design.params.to_dict(), "scenario": _scenario_record(scenario),
@@ -254,13 +264,13 @@ def export_fmu(
         "graph_sha256": graph_hash(design, scenario),
         "sha256": {name: hashlib.sha256(data).hexdigest() for name, data in entries.items()},
         "binary": binary, "binary_platform_missing": None if folder else
-        f"no binary: {sys.platform}/{platform.machine()} is not linux64 (a source FMU)",
+        f"no binary: {sys.platform}/{platform.machine()} is not x86-64 Linux (a source FMU)",
         "certificate": certificate,
         "variables": [{"name": v.name, "valueReference": v.vr, "causality": v.causality,
                        "unit": v.unit} for v in layout.variables],
     }
     entries[METADATA] = json_text(metadata).encode()
     _write_zip(out, entries, overwrite=force)
-    return FMUExport(out, kind, guid, fingerprint, identifier, tuple(entries), binary,
+    return FMUExport(out, kind, fmi, guid, fingerprint, identifier, tuple(entries), binary,
                      metadata, xml)
 

@@ -1,5 +1,8 @@
 """Run an exported FMU with FMPy: the controller FMU in a loop with the plant, or the loop FMU.
 
+FMI 2.0 and FMI 3.0 alike (:class:`Slave` hides the difference: ``setReal`` against
+``setFloat64``, the callbacks).
+
 FMPy (a test dependency, ``pip install 'srwnn[test]'``) is the importing tool here, as
 Simulink, Dymola or OpenModelica would be elsewhere. :func:`cosimulate_controller` drives the
 controller FMU with ``fmpy.simulate_fmu``; after each communication step its callback
@@ -59,7 +62,8 @@ class CoSimulation:
 def _fmpy() -> object:
     try:
         import fmpy
-        import fmpy.fmi2  # noqa: F401 - the slave class
+        import fmpy.fmi2  # noqa: F401 - the slave classes
+        import fmpy.fmi3  # noqa: F401
         import fmpy.simulation  # noqa: F401
     except ImportError as exc:  # pragma: no cover - fmpy is a test dependency
         raise ImportError("running an FMU needs FMPy: pip install 'srwnn[test]' (or fmpy)"
@@ -69,6 +73,63 @@ def _fmpy() -> object:
 
 def _state_names(md: object) -> tuple[str, ...]:
     return tuple(v.name for v in md.modelVariables if v.causality == "local")
+
+
+class Slave:
+    """An FMPy co-simulation instance of an extracted FMU, FMI 2.0 or 3.0.
+
+    Parameters
+    ----------
+    md : fmpy.model_description.ModelDescription
+    folder : str
+        The extracted FMU.
+    logger : callable, optional
+        ``logger(status, message)`` for every message the FMU logs.
+    """
+
+    def __init__(self, md: object, folder: str,
+                 logger: Callable[[int, str], None] | None = None) -> None:
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
+
+        self.md = md
+        self.fmi3 = md.fmiVersion.startswith("3")
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        cls = FMU3Slave if self.fmi3 else FMU2Slave
+        self.fmu = cls(guid=md.guid, unzipDirectory=folder, instanceName="srwnn",
+                       modelIdentifier=md.coSimulation.modelIdentifier)
+        if self.fmi3:
+            def log3(env: object, status: int, category: bytes, message: bytes) -> None:
+                if logger is not None:
+                    logger(int(status), message.decode("utf-8", "replace"))
+
+            self.fmu.instantiate(logMessage=log3)
+        else:
+            self.fmu.instantiate(callbacks=callbacks(logger))
+
+    def start(self, t0: float = 0.0) -> Slave:
+        """Set up the experiment at ``t0`` and pass initialization mode; return ``self``."""
+        if self.fmi3:
+            self.fmu.enterInitializationMode(startTime=t0)
+        else:
+            self.fmu.setupExperiment(startTime=t0)
+            self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+        return self
+
+    def set(self, names: list[str], values: list[float]) -> None:
+        """Set real variables by name."""
+        vrs = [self.vr[n] for n in names]
+        (self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal)(vrs, list(values))
+
+    def get(self, names: list[str]) -> list[float]:
+        """Read real variables by name."""
+        vrs = [self.vr[n] for n in names]
+        return list((self.fmu.getFloat64 if self.fmi3 else self.fmu.getReal)(vrs))
+
+    def step(self, t: float, h: float) -> None:
+        """One ``doStep`` at ``t`` of size ``h``."""
+        self.fmu.doStep(t, h)
 
 
 def plant_period_function(design: Design, scenario: Scenario) -> ca.Function:
@@ -121,7 +182,6 @@ def cosimulate_controller(path: str | Path, design: Design | None = None,
         An FMU call returned an error status (its message went to ``logger``).
     """
     fmpy = _fmpy()
-    from fmpy.fmi2 import FMU2Slave
     from fmpy.model_description import read_model_description
 
     design = as_design(design)
@@ -133,24 +193,21 @@ def cosimulate_controller(path: str | Path, design: Design | None = None,
     plant = plant_period_function(design, scenario)
     reference = reference_function(scenario)
     md = read_model_description(str(path), validate=True)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    inputs = [vr[name] for name, _, _ in INPUTS]
+    inputs = [name for name, _, _ in INPUTS]
     tmp = tempfile.mkdtemp(prefix="srwnn-fmpy-")
     try:
         fmpy.extract(str(path), tmp)
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=tmp, instanceName="srwnn_controller",
-                        modelIdentifier=md.coSimulation.modelIdentifier)
-        fmu.instantiate(callbacks=callbacks(logger))
+        slave = Slave(md, tmp, logger)
         rows = {"t": [], "psi": [], "r": [], "delta": []}
 
         def read(t: float, x: np.ndarray) -> None:
             y = design.plant.heading(x)
             psi, r = float(y[0]), float(y[1])
-            fmu.setReal(inputs, [psi, r, *np.asarray(reference(t)).ravel().tolist()])
+            slave.set(inputs, [psi, r, *np.asarray(reference(t)).ravel().tolist()])
             rows["t"].append(t)
             rows["psi"].append(psi)
             rows["r"].append(r)
-            rows["delta"].append(fmu.getReal([vr["delta"]])[0])
+            rows["delta"].append(slave.get(["delta"])[0])
 
         state = {"x": x, "n": 0}
 
@@ -164,15 +221,13 @@ def cosimulate_controller(path: str | Path, design: Design | None = None,
                 read((n + 1) * T, state["x"])
             return True
 
-        fmu.setupExperiment(startTime=0.0)
-        fmu.enterInitializationMode()
-        fmu.exitInitializationMode()
+        slave.start(0.0)
         read(0.0, x)
         res = fmpy.simulate_fmu(
             str(path), start_time=0.0, stop_time=n_steps * T, output_interval=T,
-            output=list(_state_names(md)), fmu_instance=fmu, initialize=False,
+            output=list(_state_names(md)), fmu_instance=slave.fmu, initialize=False,
             model_description=md, step_finished=step_finished)
-        fmu.freeInstance()
+        slave.fmu.freeInstance()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     names = _state_names(md)
@@ -191,7 +246,6 @@ def cosimulate_closed_loop(path: str | Path, horizon: float | None = None, *,
         ``log`` holds every output per sample ``t_0 .. t_{N-1}``.
     """
     fmpy = _fmpy()
-    from fmpy.fmi2 import FMU2Slave
     from fmpy.model_description import read_model_description
 
     md = read_model_description(str(path), validate=True)
@@ -203,13 +257,11 @@ def cosimulate_closed_loop(path: str | Path, horizon: float | None = None, *,
     tmp = tempfile.mkdtemp(prefix="srwnn-fmpy-")
     try:
         fmpy.extract(str(path), tmp)
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=tmp, instanceName="srwnn_closed_loop",
-                        modelIdentifier=md.coSimulation.modelIdentifier)
-        fmu.instantiate(callbacks=callbacks(logger))
+        slave = Slave(md, tmp, logger)
         res = fmpy.simulate_fmu(str(path), start_time=0.0, stop_time=n_steps * T,
                                 output_interval=T, output=outputs + list(names),
-                                fmu_instance=fmu, model_description=md)
-        fmu.freeInstance()
+                                fmu_instance=slave.fmu, model_description=md)
+        slave.fmu.freeInstance()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     # The recorder reads the outputs at t_0 .. t_N; a sample's log belongs to its t_n < t_N.

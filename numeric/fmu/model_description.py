@@ -222,11 +222,43 @@ def _state_description(name: str) -> str:
     return "memory sensitivity d(mem)/dA of the recurrent gradient (state)"
 
 
-def _real_text(value: float) -> str:
+def real_text(value: float) -> str:
     """A start value XML parses back to the same double (``INF`` for an unlimited rudder)."""
     if math.isinf(value):
         return "INF" if value > 0 else "-INF"
     return repr(float(value))
+
+
+def add_common(root: ET.Element, layout: FMULayout, *, period: float, stop_time: float
+               ) -> None:
+    """The units, log categories and default experiment both FMI versions write alike."""
+    used = sorted({v.unit for v in layout.variables if v.unit is not None} | {"s"})
+    units = ET.SubElement(root, "UnitDefinitions")
+    for name in used:
+        unit = ET.SubElement(units, "Unit", {"name": name})
+        ET.SubElement(unit, "BaseUnit", {k: str(e) for k, e in UNITS[name].items()})
+    cats = ET.SubElement(root, "LogCategories")
+    for name, text in (("logStatusError", "errors: a refused input, parameter or step"),
+                       ("logAll", "every message, with debug logging on")):
+        ET.SubElement(cats, "Category", {"name": name, "description": text})
+    ET.SubElement(root, "DefaultExperiment", {"startTime": "0.0", "stopTime": repr(stop_time),
+                                              "stepSize": repr(float(period))})
+
+
+def variable_attributes(v: Variable) -> dict[str, str]:
+    """The attributes every FMI version gives a variable (name, reference, causality...)."""
+    attrs = {"name": v.name, "valueReference": str(v.vr), "description": v.description,
+             "causality": v.causality, "variability": v.variability}
+    if v.initial is not None:
+        attrs["initial"] = v.initial
+    return attrs
+
+
+def xml_text(root: ET.Element) -> str:
+    """The document, indented, with its XML declaration."""
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") \
+        + "\n"
 
 
 def model_description_xml(layout: FMULayout, *, guid: str, model_name: str, description: str,
@@ -247,7 +279,7 @@ def model_description_xml(layout: FMULayout, *, guid: str, model_name: str, desc
         The ``.c`` files under ``sources/`` a tool compiles (a source FMU).
     annotation : dict
         Attributes of the ``<Design>`` element of the srwnn tool annotation (fingerprint,
-        name, the certificate's file).
+        name, the metadata file).
 
     Returns
     -------
@@ -269,32 +301,18 @@ def model_description_xml(layout: FMULayout, *, guid: str, model_name: str, desc
     files = ET.SubElement(cs, "SourceFiles")
     for name in source_files:
         ET.SubElement(files, "File", {"name": name})
-    used = sorted({v.unit for v in layout.variables if v.unit is not None})
-    units = ET.SubElement(root, "UnitDefinitions")
-    for name in used:
-        unit = ET.SubElement(units, "Unit", {"name": name})
-        ET.SubElement(unit, "BaseUnit", {k: str(e) for k, e in UNITS[name].items()})
-    cats = ET.SubElement(root, "LogCategories")
-    for name, text in (("logStatusError", "errors: a refused input, parameter or step"),
-                       ("logAll", "every message, with debug logging on")):
-        ET.SubElement(cats, "Category", {"name": name, "description": text})
-    ET.SubElement(root, "DefaultExperiment", {"startTime": "0.0", "stopTime": repr(stop_time),
-                                              "stepSize": repr(float(period))})
+    add_common(root, layout, period=period, stop_time=stop_time)
     vendor = ET.SubElement(root, "VendorAnnotations")
     tool = ET.SubElement(vendor, "Tool", {"name": "srwnn"})
     ET.SubElement(tool, "Design", dict(annotation))
     mv = ET.SubElement(root, "ModelVariables")
     for v in layout.variables:
-        attrs = {"name": v.name, "valueReference": str(v.vr), "description": v.description,
-                 "causality": v.causality, "variability": v.variability}
-        if v.initial is not None:
-            attrs["initial"] = v.initial
-        sv = ET.SubElement(mv, "ScalarVariable", attrs)
+        sv = ET.SubElement(mv, "ScalarVariable", variable_attributes(v))
         real: dict[str, str] = {}
         if v.unit is not None:
             real["unit"] = v.unit
         if v.start is not None:
-            real["start"] = _real_text(v.start)
+            real["start"] = real_text(v.start)
         ET.SubElement(sv, "Real", real)
     ms = ET.SubElement(root, "ModelStructure")
     first_in, n_in = layout.blocks["IN"]
@@ -308,6 +326,4 @@ def model_description_xml(layout: FMULayout, *, guid: str, model_name: str, desc
         # the closed loop's outputs depend on no input at all.
         ET.SubElement(outs, "Unknown", {"index": index, "dependencies": inputs})
         ET.SubElement(init, "Unknown", {"index": index})
-    ET.indent(root, space="  ")
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") \
-        + "\n"
+    return xml_text(root)

@@ -1,11 +1,12 @@
-"""The C sources of an FMU: the generated controller, the fmi2Functions wrapper, its config.
+"""The C sources of an FMU: the generated controller, the FMI interface, its configuration.
 
 The controller (``srwnn_controller.c/.h``: ``srwnn_step``, ``srwnn_sample``) is exactly what
-``srwnn codegen`` writes (:func:`srwnn.numeric.codegen.sources.generate_sources`); the FMI 2.0
-interface around it (``fmi2_srwnn.c``) is one hand-written file that takes every
-design-specific number from ``srwnn_fmu_config.h``, generated here from the variable table
-of :mod:`srwnn.numeric.fmu.model_description`. The FMI 2.0 standard headers
-(``fmi2Functions.h``, ``fmi2FunctionTypes.h``, ``fmi2TypesPlatform.h``, 2-clause BSD,
+``srwnn codegen`` writes (:func:`srwnn.numeric.codegen.sources.generate_sources`). Around it,
+hand-written once: ``srwnn_fmu_core.h`` (the behaviour both FMI versions share: one step per
+sample, the refusals, the error state) and one interface file per version
+(``fmi2_srwnn.c``, ``fmi3_srwnn.c``). Every design-specific number comes from
+``srwnn_fmu_config.h``, generated here from the variable table of
+:mod:`srwnn.numeric.fmu.model_description`. The FMI standard headers (2-clause BSD,
 Modelica Association) are shipped as they are.
 """
 
@@ -17,15 +18,27 @@ from importlib import resources
 from srwnn.numeric.codegen.sources import BASENAME
 from srwnn.numeric.fmu.model_description import GAINS, FMULayout
 
-#: The FMI 2.0 standard headers shipped in ``numeric/fmu/fmi2/``.
-FMI2_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
+#: The FMI standard headers of each version, shipped in ``numeric/fmu/fmi2/``, ``fmi3/``.
+FMI_HEADERS = {
+    "2": ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
+    "3": ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h"),
+}
 
-#: The interface file (``numeric/fmu/csrc/``) and the generated configuration header.
-WRAPPER = "fmi2_srwnn.c"
+#: The interface file of each version and the shared core (``numeric/fmu/csrc/``).
+WRAPPER = {"2": "fmi2_srwnn.c", "3": "fmi3_srwnn.c"}
+CORE = "srwnn_fmu_core.h"
+
+#: The generated configuration header.
 CONFIG = "srwnn_fmu_config.h"
 
-#: The ``.c`` files a tool compiles for a source FMU, in order.
-C_FILES = (WRAPPER, f"{BASENAME}.c")
+
+def c_files(fmi: str = "2") -> tuple[str, str]:
+    """The ``.c`` files a tool compiles for a source FMU of FMI version ``fmi``, in order."""
+    return (WRAPPER[fmi], f"{BASENAME}.c")
+
+
+#: The ``.c`` files of an FMI 2.0 source FMU.
+C_FILES = c_files("2")
 
 
 def _c_double(value: float) -> str:
@@ -46,18 +59,22 @@ def _array(ctype: str, name: str, items: list[str]) -> str:
     return f"static const {ctype} {name}[{max(len(items), 1)}] = {{\n  {body}\n}};"
 
 
-def config_header(layout: FMULayout, *, guid: str, fingerprint: str, period: float) -> str:
-    """``srwnn_fmu_config.h``: value-reference blocks, names, compiled-in values, GUID.
+def config_header(layout: FMULayout, *, guid: str, fingerprint: str, period: float,
+                  fmi: str = "2") -> str:
+    """``srwnn_fmu_config.h``: value-reference blocks, names, compiled-in values, token.
 
     Parameters
     ----------
     layout : FMULayout
     guid : str
-        The FMU's GUID (``fmi2Instantiate`` refuses any other).
+        The FMU's GUID (FMI 2.0) or instantiation token (FMI 3.0); instantiation refuses any
+        other.
     fingerprint : str
         The design's fingerprint (logged at instantiation, named in refusals).
     period : float
         The sample period T: the only communication step size the FMU accepts.
+    fmi : {"2", "3"}
+        FMI 3.0 adds the independent variable ``time`` (value reference ``N_VARS``).
 
     Returns
     -------
@@ -71,13 +88,15 @@ def config_header(layout: FMULayout, *, guid: str, fingerprint: str, period: flo
         "#ifndef SRWNN_FMU_CONFIG_H",
         "#define SRWNN_FMU_CONFIG_H",
         "",
-        f"#define SRWNN_FMU_GUID {_c_string(guid)}",
+        f"#define SRWNN_FMU_TOKEN {_c_string(guid)}",
         f"#define SRWNN_FMU_FINGERPRINT {_c_string(fingerprint)}",
         f"#define SRWNN_FMU_KIND {_c_string(layout.kind)}",
         f"#define SRWNN_FMU_CLOSED_LOOP {int(layout.kind == 'closed-loop')}",
         f"#define SRWNN_FMU_T {_c_double(period)} /* sample period, s ({period!r}) */",
         f"#define SRWNN_FMU_N_VARS {len(layout.variables)}",
         f"#define SRWNN_FMU_N_PLANT {n_plant} /* plant states at the head of z */",
+        f"#define SRWNN_FMU_HAS_TIME {int(fmi == '3')} /* FMI 3.0: the variable 'time' */",
+        f"#define SRWNN_FMU_VR_TIME {len(layout.variables)}",
     ]
     for key, (first, n) in layout.blocks.items():
         lines.append(f"#define SRWNN_FMU_VR_{key} {first}")
@@ -106,7 +125,7 @@ def _packaged(folder: str, name: str) -> str:
 
 
 def fmu_sources(layout: FMULayout, controller_source: str, controller_header: str, *,
-                guid: str, fingerprint: str, period: float) -> dict[str, str]:
+                guid: str, fingerprint: str, period: float, fmi: str = "2") -> dict[str, str]:
     """Every file of the FMU's ``sources/`` folder, by name.
 
     Parameters
@@ -117,6 +136,7 @@ def fmu_sources(layout: FMULayout, controller_source: str, controller_header: st
         generate_sources` (double precision).
     guid, fingerprint : str
     period : float
+    fmi : {"2", "3"}
 
     Returns
     -------
@@ -124,11 +144,13 @@ def fmu_sources(layout: FMULayout, controller_source: str, controller_header: st
         File name -> text.
     """
     files = {
-        WRAPPER: _packaged("csrc", WRAPPER),
+        WRAPPER[fmi]: _packaged("csrc", WRAPPER[fmi]),
+        CORE: _packaged("csrc", CORE),
         f"{BASENAME}.c": controller_source,
         f"{BASENAME}.h": controller_header,
-        CONFIG: config_header(layout, guid=guid, fingerprint=fingerprint, period=period),
+        CONFIG: config_header(layout, guid=guid, fingerprint=fingerprint, period=period,
+                              fmi=fmi),
     }
-    for name in FMI2_HEADERS:
-        files[name] = _packaged("fmi2", name)
+    for name in FMI_HEADERS[fmi]:
+        files[name] = _packaged(f"fmi{fmi}", name)
     return files

@@ -1,4 +1,4 @@
-"""`srwnn export-fmu`: write an FMI 2.0 co-simulation FMU of the controller or the closed loop."""
+"""`srwnn export-fmu`: write an FMI co-simulation FMU of the controller or of the closed loop."""
 
 from __future__ import annotations
 
@@ -8,10 +8,11 @@ from pathlib import Path
 
 from srwnn.options import add_design_arguments, check_period, design_from_args
 
-HELP = "write an FMI 2.0 co-simulation FMU of the controller (or of the closed loop)"
+HELP = "write an FMI 2.0/3.0 co-simulation FMU of the controller (or of the closed loop)"
 DESCRIPTION = """\
-Write FILE.fmu, an FMI 2.0 co-simulation FMU (Simulink, Dymola, OpenModelica, FMPy) of the
-generated C controller step (the same srwnn_step as `srwnn codegen`, double precision):
+Write FILE.fmu, an FMI co-simulation FMU (Simulink, Dymola, OpenModelica, FMPy) of the
+generated C controller step (the same srwnn_step as `srwnn codegen`, double precision),
+FMI 2.0 by default, FMI 3.0 with --fmi 3:
 
   inputs      psi, r, psi_d, psi_d_dot, psi_d_ddot (rad, rad/s, rad/s2) at t_n
   output      delta (rad): the rudder command of t_n, to hold over [t_n, t_n + T]; it
@@ -21,10 +22,12 @@ generated C controller step (the same srwnn_step as `srwnn codegen`, double prec
               exports it); A0[...]: the initial weights, start values drawn from --seed
   states      A_hat[...], mem[...], theta_u_hat[...] (local variables)
   step        one communication step is one sample: the step size must be T
-  files       modelDescription.xml, binaries/linux64/*.so (built here with the system C
-              compiler), sources/ (a source FMU: fmi2_srwnn.c, srwnn_controller.c/.h, the
-              FMI headers), resources/srwnn_fmu.json (the design's fingerprint, its
-              description, A0, source hashes and the certificate of `srwnn codegen`)
+  files       modelDescription.xml, binaries/linux64/*.so (FMI 3.0: x86_64-linux; built
+              here with the system C compiler), sources/ (a source FMU: fmi2_srwnn.c or
+              fmi3_srwnn.c, srwnn_fmu_core.h, srwnn_controller.c/.h, the FMI headers;
+              FMI 3.0 adds buildDescription.xml), resources/srwnn_fmu.json (the design's
+              fingerprint, its description, A0, source hashes and the certificate of
+              `srwnn codegen`)
 
 --closed-loop writes the sampled closed loop with the design's plant instead (srwnn_sample:
 controller plus RK4 plant, the scenario's reference and disturbance): no inputs; outputs the
@@ -32,13 +35,14 @@ plant state and the sample's log (psi_d, delta, E1, E2, Omega, Omega_hat, ...); 
 add the initial plant state (psi_0, r_0).
 
 A non-finite input, parameter or state makes the step return fmi2Error with a logged
-message naming the entry; no rudder command is given after that. fmi2DoStep allocates
-nothing. --fmi 3 is refused (FMI 3.0 is not implemented). The certificate costs about 20 s
-(the checks); --no-certificate skips it.
+message naming the entry; no rudder command is given after that. The step allocates
+nothing. FMI 3.0 adds the independent variable `time`; no event mode, clocks or arrays. The
+certificate costs about 20 s (the checks); --no-certificate skips it.
 
 examples:
   srwnn export-fmu --out ctrl.fmu
   srwnn export-fmu --out loop.fmu --closed-loop --seed 3
+  srwnn export-fmu --out ctrl3.fmu --fmi 3
   srwnn export-fmu --out c4.fmu --wavelets 4 --k2 0.6 --no-certificate
 
 --json prints {"out", "kind", "fmi_version", "model_identifier", "guid", "entries",
@@ -53,7 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, type=Path, metavar="FILE",
                         help="the .fmu archive to write")
     parser.add_argument("--fmi", default="2", metavar="{2,3}",
-                        help="FMI version (default 2; 3 is not implemented and is refused)")
+                        help="FMI version: 2 (FMI 2.0, default) or 3 (FMI 3.0)")
     parser.add_argument("--closed-loop", action="store_true",
                         help="the sampled closed loop with the design's plant, not the "
                              "controller alone")
@@ -104,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
                      certificate=cert)
     if args.json:
         print(json.dumps({
-            "out": str(exp.path), "kind": exp.kind, "fmi_version": "2.0",
+            "out": str(exp.path), "kind": exp.kind, "fmi_version": f"{exp.fmi}.0",
             "model_identifier": exp.model_identifier, "guid": exp.guid,
             "entries": list(exp.entries), "binary": exp.binary,
             "design": {"fingerprint": exp.fingerprint, "name": design.name},

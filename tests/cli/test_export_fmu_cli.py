@@ -63,8 +63,7 @@ def test_closed_loop_and_design_options(tmp_path: Path, capsys: pytest.CaptureFi
 
 
 @pytest.mark.parametrize("argv, needle", [
-    (["--fmi", "3"], "FMI 3.0 export is not implemented"),
-    (["--fmi", "1"], "--fmi"),
+    (["--fmi", "1"], "--fmi must be 2 (FMI 2.0) or 3 (FMI 3.0)"),
     (["--period", "-1"], "--period"),
     (["--seed", "-2"], "--seed"),
     (["--scenario", "nope"], "--scenario"),
@@ -85,6 +84,18 @@ def test_an_existing_file_is_refused(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert out.read_text() == "not srwnn's"
     assert cli.main(["export-fmu", "--out", str(tmp_path / "x.zip")]) == 2
     assert ".fmu" in _one_line_error(capsys)
+
+
+def test_fmi_3(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    from fmpy.validation import validate_fmu
+
+    out = tmp_path / "c3.fmu"
+    assert cli.main(["export-fmu", "--out", str(out), "--fmi", "3", "--no-certificate",
+                     "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["fmi_version"] == "3.0"
+    assert info["binary"] == "binaries/x86_64-linux/srwnn_controller_fmu.so"
+    assert validate_fmu(str(out)) == []
 
 
 def test_help_lists_export_fmu(capsys: pytest.CaptureFixture) -> None:
