@@ -441,3 +441,13 @@ def test_the_allocation_count_can_fail(ctrl: Path, tmp_path: Path, fmi: str) -> 
     """The driver does see an allocation: the instantiation's, counted the same way."""
     count, _ = _alloc_count(ctrl, tmp_path / "b", fmi, count_instantiate=True)
     assert count >= 1
+
+
+def test_an_overflowing_step_is_an_error_too(ctrl: Path, tmp_path: Path) -> None:
+    """Finite inputs whose step overflows (SRWNN_ERR_NONFINITE_OUTPUT): no command either."""
+    s = Logged(ctrl, tmp_path / "o").start()
+    s.put(psi=1e308, r=1e308, psi_d=-1e308, psi_d_dot=1e308, psi_d_ddot=1e308)
+    with pytest.raises(FMICallException):
+        s.get(["delta"])
+    assert s.said("non-finite result"), s.messages
+    s.fmu.freeInstance()

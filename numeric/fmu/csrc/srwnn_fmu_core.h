@@ -208,8 +208,9 @@ static int core_compute(srwnn_fmu *c) {
                       "SRWNN_ERR_NONFINITE_INPUT)", what, value);
   }
   if (status != SRWNN_OK) {
-    return core_error(c, "srwnn_step: finite inputs gave a non-finite result (status %d, "
-                      "SRWNN_ERR_NONFINITE_OUTPUT); no rudder command", status);
+    return core_error(c, "%s: finite inputs gave a non-finite result (status %d, "
+                      "SRWNN_ERR_NONFINITE_OUTPUT); no rudder command",
+                      SRWNN_FMU_CLOSED_LOOP ? "srwnn_sample" : "srwnn_step", status);
   }
   c->fresh = 1;
   return CORE_OK;
