@@ -124,10 +124,10 @@ def package_tree() -> Path:
     return TREE
 
 
-def on_config(config: object) -> object:
-    """Lay out the package tree before mkdocstrings reads it."""
+def on_startup(command: str, dirty: bool) -> None:
+    """Lay out the package tree first: mkdocstrings keeps only search paths that exist when
+    it reads its configuration (a fresh checkout has no ``build/`` yet)."""
     package_tree()
-    return config
 
 
 def on_files(files: Files, config: object) -> Files:
