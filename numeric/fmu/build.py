@@ -40,7 +40,7 @@ from srwnn.numeric.fmu.model_description3 import build_description_xml, model_de
 from srwnn.numeric.fmu.sources import c_files, fmu_sources
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 #: FMI versions :func:`export_fmu` writes.
@@ -155,7 +155,7 @@ def _write_zip(path: Path, entries: dict[str, bytes], overwrite: bool) -> None:
 
 
 def export_fmu(
-    design: Design | None,
+    design: Design,
     out: str | Path,
     scenario: Scenario | None = None,
     *,
@@ -170,7 +170,7 @@ def export_fmu(
     Parameters
     ----------
     design : Design
-        ``paper_design()`` for ``None``.
+        The design (``srwnn.paper_design()`` for the paper's).
     out : str or pathlib.Path
         The archive; must end in ``.fmu``. An existing file is refused unless ``force``.
     scenario : Scenario, optional
@@ -205,6 +205,8 @@ def export_fmu(
     CompilationError
         The system compiler failed on the sources.
     """
+    if not isinstance(design, Design):
+        raise ValueError(f"design must be a srwnn Design, got {type(design).__name__}")
     kind = check_kind(kind)
     fmi = check_fmi_version(fmi)
     out = Path(out)
@@ -213,7 +215,6 @@ def export_fmu(
     if out.exists() and not force:
         raise FileExistsError(f"{out} exists; pass --force to replace it")
     __version__ = srwnn_version()
-    design = as_design(design)
     scenario = paper_scenario() if scenario is None else scenario
     check_samples(scenario, design.params.T)
     z0, A0 = initial_state(design, scenario, seed)

@@ -29,7 +29,7 @@ from srwnn.numeric.fmu.model_description import INPUTS
 from srwnn.numeric.simulate.rollout import active_disturbance, rk4_hold
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 from srwnn.symbolic.scenarios.reference import reference_triple
 
@@ -153,8 +153,8 @@ def reference_function(scenario: Scenario) -> ca.Function:
                        ["ref"])
 
 
-def cosimulate_controller(path: str | Path, design: Design | None = None,
-                          scenario: Scenario | None = None, *, seed: int = 0,
+def cosimulate_controller(path: str | Path, design: Design, scenario: Scenario | None = None,
+                          *, seed: int = 0,
                           logger: Callable[[int, str], None] | None = None) -> CoSimulation:
     """``fmpy.simulate_fmu`` of the controller FMU at ``path``, in a loop with the plant.
 
@@ -162,8 +162,8 @@ def cosimulate_controller(path: str | Path, design: Design | None = None,
     ----------
     path : str or pathlib.Path
         A controller FMU of ``design`` (``export_fmu(design, path, kind="controller")``).
-    design : Design, optional
-        The design whose plant closes the loop; ``paper_design()`` by default.
+    design : Design
+        The design whose plant closes the loop (the one the FMU was exported from).
     scenario : Scenario, optional
         The paper scenario by default: reference, disturbance, horizon, initial heading.
     seed : int
@@ -184,7 +184,8 @@ def cosimulate_controller(path: str | Path, design: Design | None = None,
     fmpy = _fmpy()
     from fmpy.model_description import read_model_description
 
-    design = as_design(design)
+    if not isinstance(design, Design):
+        raise ValueError(f"design must be a srwnn Design, got {type(design).__name__}")
     scenario = paper_scenario() if scenario is None else scenario
     T = design.params.T
     n_steps = check_samples(scenario, T)

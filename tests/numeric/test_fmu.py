@@ -327,6 +327,8 @@ def test_bad_arguments_are_refused(tmp_path: Path) -> None:
     assert check_fmi_version("3.0") == "3" and check_fmi_version(2) == "2"
     with pytest.raises(ValueError, match="fmi must be 2"):
         check_fmi_version("1")
+    with pytest.raises(ValueError, match="design must be a srwnn Design"):
+        export_fmu(ControllerParams(), tmp_path / "x.fmu")
     with pytest.raises(ValueError, match="kind"):
         export_fmu(paper_design(), tmp_path / "x.fmu", kind="plant")
     with pytest.raises(ValueError, match=r"\.fmu"):
