@@ -37,7 +37,7 @@ from srwnn.numeric.fmu.model_description import (
     model_description_xml,
 )
 from srwnn.numeric.fmu.model_description3 import build_description_xml, model_description_xml3
-from srwnn.numeric.fmu.sources import c_files, fmu_sources
+from srwnn.numeric.fmu.sources import c_files, fmu_sources, interface_sha256
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import Design
@@ -224,7 +224,11 @@ def export_fmu(
     source, header, sizes, _ = generate_sources(design, scenario, "double")
     digest = source_hash(source, header)
     identifier = MODEL_IDENTIFIER[kind]
-    guid = _guid(fingerprint, kind, digest, json_text(A0.tolist()), json_text(x0.tolist()))
+    # The GUID names everything the binary and the XML must agree on: the design, the kind
+    # and version, the generated controller, the variable table, the interface code.
+    table = json_text([[v.name, v.vr, v.causality] for v in layout.variables])
+    guid = _guid(fingerprint, kind, fmi, digest, table, json_text(A0.tolist()),
+                 json_text(x0.tolist()), interface_sha256(fmi))
     period = float(design.params.T)
     files = fmu_sources(layout, source, header, guid=guid, fingerprint=fingerprint,
                         period=period, fmi=fmi)

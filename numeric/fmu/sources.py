@@ -124,6 +124,18 @@ def _packaged(folder: str, name: str) -> str:
     return resources.files("srwnn.numeric.fmu").joinpath(folder, name).read_text()
 
 
+def interface_sha256(fmi: str = "2") -> str:
+    """SHA-256 of the hand-written interface of FMI version ``fmi`` (wrapper and core): part
+    of the GUID, so a binary and a model description of different srwnn releases differ."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for name in (WRAPPER[fmi], CORE):
+        h.update(_packaged("csrc", name).encode())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
 def fmu_sources(layout: FMULayout, controller_source: str, controller_header: str, *,
                 guid: str, fingerprint: str, period: float, fmi: str = "2") -> dict[str, str]:
     """Every file of the FMU's ``sources/`` folder, by name.

@@ -453,3 +453,15 @@ def test_an_overflowing_step_is_an_error_too(ctrl: Path, tmp_path: Path) -> None
         s.get(["delta"])
     assert s.said("non-finite result"), s.messages
     s.fmu.freeInstance()
+
+
+def test_the_guid_names_the_export(tmp_path: Path) -> None:
+    """The same export twice gives the same GUID and model description; another seed, kind
+    or FMI version another GUID (a binary cannot pass for another export's)."""
+    a = export_fmu(paper_design(), tmp_path / "a.fmu")
+    b = export_fmu(paper_design(), tmp_path / "b.fmu")
+    assert a.guid == b.guid and a.model_description == b.model_description
+    others = {export_fmu(paper_design(), tmp_path / "s.fmu", seed=1).guid,
+              export_fmu(paper_design(), tmp_path / "k.fmu", kind="closed-loop").guid,
+              export_fmu(paper_design(), tmp_path / "f.fmu", fmi="3").guid}
+    assert len(others) == 3 and a.guid not in others
