@@ -1,3 +1,4 @@
+# %%
 """Generate the C controller, compile it, and call the compiled step from Python.
 
 Needs a C compiler (``cc``/``gcc`` or ``$CC``).
@@ -13,6 +14,7 @@ import numpy as np
 
 import srwnn
 
+# %%
 design = srwnn.paper_design(n_wavelets=2)  # the paper's design with two wavelets
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -22,6 +24,7 @@ with tempfile.TemporaryDirectory() as tmp:
     assert manifest["design"]["fingerprint"] == design.fingerprint()  # names its design
     print("the manifest names the design", manifest["design"])
 
+# %%
 compiled = srwnn.build_controller(design)  # compiled once, cached by a hash of the source
 step = srwnn.controller_step_function(design)  # the CasADi reference, inputs checked
 

@@ -1,3 +1,4 @@
+# %%
 """A Lyapunov-decrease property test of your design, with srwnn's hypothesis strategies.
 
 The ideal case of Theorem 1: the plant's uncertainty is a teacher network the design's own
@@ -22,6 +23,7 @@ from srwnn.verification.trajectory.strategies import designs, seeds
 BASE = paper_design()
 
 
+# %%
 @settings(max_examples=10, deadline=None, database=None)
 @given(design=designs(BASE), seed=seeds())
 def test_v3_never_increases(design: Design, seed: int) -> None:
@@ -29,6 +31,7 @@ def test_v3_never_increases(design: Design, seed: int) -> None:
     assert check.passed, check.detail
 
 
+# %%
 if __name__ == "__main__":
     test_v3_never_increases()
     print("V3 never increased on 10 random designs")
