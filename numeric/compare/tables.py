@@ -22,7 +22,7 @@ deterministic and run once. A diverged run counts as an infinite error (``null``
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,18 +40,39 @@ from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.symbolic.scenarios.compare import find_scenario
 from srwnn.symbolic.scenarios.reference import reference_function
 
-#: Controller keys, in table order, with their labels.
-CONTROLLERS: dict[str, str] = {
-    "srwnn": "SRWNN backstepping (paper, Table 1)",
-    "backstepping": "backstepping, no network",
-    "wnn": "WNN backstepping (theta = 0)",
-    "rbf": "Gaussian RBF backstepping",
-    "pid": "PID autopilot (anti-windup)",
-    "ismc": "integral SMC (Fossen)",
+
+@dataclass(frozen=True)
+class Controller:
+    """A registry entry of ``srwnn compare``: a label and how to build it for a design.
+
+    ``build(design, network_design, rbf_box)`` returns a Design or an autopilot Baseline;
+    ``network_design`` is the design with its SRWNN fed by the chosen input map. ``random``:
+    whether its initial weights are drawn per seed.
+    """
+
+    label: str
+    build: Callable[[Design, Design, tuple], object]
+    random: bool = False
+
+
+#: The controllers of ``srwnn compare``, in table order. A baseline is one module in
+#: symbolic/baselines/ plus one line here (each gets its gains from its own stated rule).
+CONTROLLER_REGISTRY: dict[str, Controller] = {
+    "srwnn": Controller("SRWNN backstepping (paper, Table 1)", lambda d, net, box: net, True),
+    "backstepping": Controller("backstepping, no network",
+                               lambda d, net, box: no_network_design(d)),
+    "wnn": Controller("WNN backstepping (theta = 0)", lambda d, net, box: wnn_design(net),
+                      True),
+    "rbf": Controller("Gaussian RBF backstepping", lambda d, net, box: rbf_design(net, box)),
+    "pid": Controller("PID autopilot (anti-windup)", lambda d, net, box: pid_baseline(d)),
+    "ismc": Controller("integral SMC (Fossen)", lambda d, net, box: ismc_baseline(d)),
 }
 
+#: Controller keys, in table order, with their labels.
+CONTROLLERS: dict[str, str] = {k: c.label for k, c in CONTROLLER_REGISTRY.items()}
+
 #: Controllers whose initial weights are drawn per seed.
-RANDOM = ("srwnn", "wnn")
+RANDOM = tuple(k for k, c in CONTROLLER_REGISTRY.items() if c.random)
 
 #: Metrics of a row, in table order, with units.
 METRICS: dict[str, str] = {
@@ -99,9 +120,7 @@ def controllers(design: Design, scenario: Scenario, input_map: str = "psi-r"
     net = with_input_map(design, input_map)
     lo, hi, rate = reference_envelope(scenario, design.params.T)
     box = get_input_map(input_map).box(design.params, design.plant, lo, hi, rate)
-    return {"srwnn": net, "backstepping": no_network_design(design), "wnn": wnn_design(net),
-            "rbf": rbf_design(net, box), "pid": pid_baseline(design),
-            "ismc": ismc_baseline(design)}
+    return {key: c.build(design, net, box) for key, c in CONTROLLER_REGISTRY.items()}
 
 
 @dataclass(frozen=True)

@@ -38,9 +38,6 @@ from srwnn.symbolic.scenarios.reference import (
 )
 from srwnn.symbolic.validate import require_count, require_positive
 
-#: Scenario names :func:`get_scenario` knows.
-SCENARIOS = ("paper", "zigzag", "steps", "sweep", "turn")
-
 #: Horizon of the manoeuvres, s.
 MANOEUVRE_HORIZON = 200.0
 
@@ -152,13 +149,18 @@ def turn_scenario(rate_deg_s: float = 5.0, horizon: float = MANOEUVRE_HORIZON,
                     heading=SteadyTurn(rate, 0.0, 5.0, ReferenceModel()))
 
 
-_FACTORIES: dict[str, Callable[..., Scenario]] = {
+#: The scenario registry: name -> factory (``disturbance=`` keyword). A manoeuvre is a
+#: reference builder (symbolic/scenarios/reference.py or a new module) plus one line here.
+SCENARIO_FACTORIES: dict[str, Callable[..., Scenario]] = {
     "paper": paper_scenario,
     "zigzag": zigzag_scenario,
     "steps": steps_scenario,
     "sweep": sweep_scenario,
     "turn": turn_scenario,
 }
+
+#: Scenario names :func:`get_scenario` knows (at import; the registry is the truth).
+SCENARIOS = tuple(SCENARIO_FACTORIES)
 
 
 def get_scenario(name: str, disturbance: bool | None = None) -> Scenario:
@@ -177,11 +179,11 @@ def get_scenario(name: str, disturbance: bool | None = None) -> Scenario:
     ValueError
         If ``name`` is not one of :data:`SCENARIOS`.
     """
-    if name not in _FACTORIES:
-        raise ValueError(f"scenario must be one of {SCENARIOS}, got {name!r}")
+    if name not in SCENARIO_FACTORIES:
+        raise ValueError(f"scenario must be one of {tuple(SCENARIO_FACTORIES)}, got {name!r}")
     if disturbance is None:
-        return _FACTORIES[name]()
-    return _FACTORIES[name](disturbance=bool(disturbance))
+        return SCENARIO_FACTORIES[name]()
+    return SCENARIO_FACTORIES[name](disturbance=bool(disturbance))
 
 
 def as_scenario(scenario: object) -> Scenario:
