@@ -8,7 +8,7 @@ The names load their module on first use, so importing one module of the room do
 import the others.
 """
 
-from importlib import import_module
+from srwnn.symbolic.lazy import lazy_exports
 
 #: Public name -> the module of this room that holds it.
 _PUBLIC = {
@@ -16,15 +16,4 @@ _PUBLIC = {
     "export_fmu": "srwnn.numeric.fmu.build",
 }
 
-
-def __getattr__(name: str) -> object:
-    if name in _PUBLIC:
-        return getattr(import_module(_PUBLIC[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(_PUBLIC)
-
-
-__all__ = sorted(_PUBLIC)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _PUBLIC)
