@@ -296,7 +296,8 @@ def test_missing_design_file_is_exit_2(tmp_path, capsys) -> None:
 
 
 def test_the_examples_design_files_load(capsys) -> None:
-    files = sorted(EXAMPLES.glob("*.toml"))
+    # jupytext.toml configures the notebook pairing; every other TOML there is a design
+    files = sorted(p for p in EXAMPLES.glob("*.toml") if p.name != "jupytext.toml")
     assert {p.name for p in files} >= {"nomoto.toml", "sway_yaw.toml"}
     for path in files:
         out = _show(["--design", str(path)], capsys)
@@ -353,7 +354,8 @@ def test_tunes_output_loads_in_every_subcommand(tmp_path) -> None:
     path.write_text(design_toml(tuned, {"status": "verified", "held_out_0": {"cost": 1.0},
                                         "bounds": {"k1": [0.05, 20.0]}}))
     parser = cli.build_parser()
-    required = {"codegen": ["--out", str(tmp_path / "c")], "check-package": None}
+    required = {"codegen": ["--out", str(tmp_path / "c")], "check-package": None,
+                "export-fmu": ["--out", str(tmp_path / "ctrl.fmu")]}
     for command in cli.SUBCOMMANDS:
         extra = required.get(command, [])
         if extra is None:  # check-package reads a package, not a design
