@@ -29,7 +29,6 @@ from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.package import graph_hash
 from srwnn.numeric.codegen.sources import generate_sources, source_hash
 from srwnn.numeric.files import atomic_path, json_text
-from srwnn.numeric.fmu.fingerprint import design_fingerprint
 from srwnn.numeric.fmu.model_description import (
     MODEL_IDENTIFIER,
     check_kind,
@@ -220,7 +219,7 @@ def export_fmu(
     z0, A0 = initial_state(design, scenario, seed)
     x0 = z0[state_layout(design).slices["x"]]
     layout = fmu_layout(design, kind, A0, x0 if kind == "closed-loop" else None)
-    fingerprint, how = design_fingerprint(design, scenario)
+    fingerprint, how = design.fingerprint(), "Design.fingerprint()"
     source, header, sizes, _ = generate_sources(design, scenario, "double")
     digest = source_hash(source, header)
     identifier = MODEL_IDENTIFIER[kind]
