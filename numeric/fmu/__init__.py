@@ -2,8 +2,8 @@
 
 ``model_description`` holds the variable table and ``modelDescription.xml``; ``sources`` the
 FMI 2.0 wrapper around the generated controller (numeric/codegen) and its configuration;
-``build`` compiles the linux64 binary and writes the archive; ``fingerprint`` the design's
-fingerprint as the metadata records it.
+``build`` compiles the linux64 binary and writes the archive, with the design's
+fingerprint in its metadata.
 The names load their module on first use, so importing one module of the room does not
 import the others.
 """
