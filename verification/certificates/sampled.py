@@ -1,0 +1,444 @@
+"""The certificate of the sampled, saturated closed loop as generated (issue 16).
+
+**Claim.** For every run that starts on the reference (``psi(0) = psi_d(0)``, ``r(0) =
+psi_d_dot(0)``, so ``E1 = E2 = 0``), with initial weights in the set the design's draw comes
+from, every reference with ``|psi_d| <= P0``, ``|psi_d_dot| <= P1``, ``|psi_d_ddot| <= P2`` and
+every disturbance within the design's bound, ``|E1| <= E1_max`` and ``|E2| <= E2_max`` at
+every sample from ``T_s = 0`` on (over the weight set's horizon where it has one).
+
+**Method: set-oriented reachability (cell mapping) with affine arithmetic.** The loop is
+reduced to ``(E1, E2)`` at the samples; everything else is a bounded parameter at each
+sample: ``psi_d``, ``psi_d_dot`` and ``psi_d_ddot`` (any values in the class, and any
+``psi_d_ddot`` course within a period), the network output (bounded over the weights'
+invariant set, :mod:`weight_sets`), ``theta_u_hat``, and the disturbance. One sample maps a
+cell of a grid over ``(E1, E2)`` to an enclosure of all its successors:
+
+1. the command: the design's law graph (:func:`law_function`, the builder of the C's step;
+   :func:`check_law_is_step` checks it equals the generated step's ``delta``), saturation
+   included, in affine arithmetic over the cell and the parameters; plus the rounding bound
+   of the C step's ``delta`` in the chosen precision (:mod:`rounding_affine`);
+2. the plant over the period with that command held: :mod:`flow_enclosure` (exact ODE);
+3. the next ``E1, E2``: the law graph's own error outputs at the next sample.
+
+Cells reached from the start cell form an invariant set once no new cell is hit (a fixed
+point); a successor outside the grid means "not proved" there, and the grid grows. Why this
+method: the reduced state is 2-D, so a grid resolves the saturation and the drag without a
+Lyapunov function to guess, and the affine forms keep the cancellations (``psi_d_dot`` enters
+``r`` and ``E1_dot`` with opposite signs) that intervals would lose.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.laws.control_law import backstepping_law
+from srwnn.symbolic.networks.wavelet import ParameterLayout
+from srwnn.symbolic.plants.disturbance import PaperDisturbance
+from srwnn.verification.certificates import affine as aa
+from srwnn.verification.certificates.flow_enclosure import enclose, yaw_flow
+from srwnn.verification.certificates.weight_sets import (
+    WeightSet,
+    check_linear_output,
+    wavelet_maxima,
+    weight_set,
+)
+
+#: Noise symbols of the one-sample map.
+_E1, _E2, _V, _PD, _ACC = range(5)
+_K = 5
+
+#: Default horizon of a claim that needs one (the projection's ball), s: ten hours, about a
+#: REMUS 100 mission.
+DEFAULT_HORIZON = 36_000.0
+
+
+@dataclass(frozen=True)
+class ReferenceClass:
+    """``|psi_d| <= P0``, ``|psi_d_dot| <= P1``, ``|psi_d_ddot| <= P2`` (rad, rad/s, rad/s^2)."""
+
+    P0: float
+    P1: float
+    P2: float
+
+    def __post_init__(self) -> None:
+        for name in ("P0", "P1", "P2"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
+                    math.isfinite(v) and 0 <= v <= 10):
+                raise ValueError(f"reference_bounds {name} must be a number in [0, 10], got "
+                                 f"{v!r}")
+            object.__setattr__(self, name, float(v))
+
+    @classmethod
+    def parse(cls, text: object) -> ReferenceClass:
+        """``"P0,P1,P2"`` (the ``--reference-bounds`` option), a 3-sequence or a class."""
+        if isinstance(text, ReferenceClass):
+            return text
+        try:
+            vals = ([float(v) for v in text.split(",")] if isinstance(text, str)
+                    else [float(v) for v in text])
+        except (TypeError, ValueError):
+            vals = []
+        if len(vals) != 3:
+            raise ValueError(f"reference_bounds must be three numbers P0,P1,P2, got {text!r}")
+        return cls(*vals)
+
+    def to_list(self) -> list[float]:
+        """``[P0, P1, P2]``."""
+        return [self.P0, self.P1, self.P2]
+
+
+@dataclass
+class SampledCertificate:
+    """Result of :func:`certify` (``to_dict`` is the ``--json`` contract)."""
+
+    design: dict[str, object]
+    reference: ReferenceClass
+    precision: str
+    proved: bool
+    E1_max: float | None
+    E2_max: float | None
+    weights: WeightSet | None
+    seconds: float
+    reason: str
+    disturbance: tuple[float, float]
+    delta_rounding: float
+    grid: dict[str, object] = field(default_factory=dict)
+    law_check: float = 0.0
+    cells: np.ndarray | None = None
+    worst_observed_deg: float | None = None
+    falsification: dict[str, object] | None = None
+
+    @property
+    def E1_max_deg(self) -> float | None:
+        """E1_max in degrees."""
+        return None if self.E1_max is None else math.degrees(self.E1_max)
+
+    def claim(self) -> str:
+        """The claim in words (issue 16's wording)."""
+        r = self.reference
+        horizon = ("" if self.weights is None or self.weights.horizon is None
+                   else f" up to t = {self.weights.horizon:g} s (the weight set's horizon)")
+        if not self.proved:
+            return f"NOT proved: {self.reason}"
+        return (f"every run that starts on the reference (psi = psi_d(0), r = psi_d_dot(0)) "
+                f"with initial weights in the set the design's draw comes from, for every "
+                f"reference with |psi_d| <= {r.P0:g}, |psi_d_dot| <= {r.P1:g}, |psi_d_ddot| <= "
+                f"{r.P2:g} and every disturbance |d| <= {self.disturbance[0]:g} + "
+                f"{self.disturbance[1]:g} |r|, has |E1| <= {self.E1_max_deg:.4g} deg and |E2| "
+                f"<= {math.degrees(self.E2_max):.4g} deg/s at every sample from T_s = 0 s on"
+                f"{horizon}, in {self.precision} precision")
+
+    def to_dict(self) -> dict[str, object]:
+        """The strict-JSON contract of ``srwnn certify --json``."""
+        worst = self.worst_observed_deg
+        tight = (self.E1_max_deg / worst if self.proved and worst and worst > 0 else None)
+        return {
+            "design": self.design, "sampled": True,
+            "saturation": self.design.get("delta_max"),
+            "precision": self.precision, "reference_bounds": self.reference.to_list(),
+            "proved": bool(self.proved),
+            "E1_max_deg": self.E1_max_deg if self.proved else None,
+            "E2_max_deg_s": math.degrees(self.E2_max) if self.proved else None,
+            "weights_max": None if self.weights is None else self.weights.weights_max,
+            "weight_set": None if self.weights is None else self.weights.to_dict(),
+            "settling_time_s": 0.0 if self.proved else None,
+            "method": METHOD, "seconds": self.seconds,
+            "worst_observed_deg": worst, "tightness": tight,
+            "claim": self.claim(), "reason": self.reason,
+            "disturbance_bound": list(self.disturbance),
+            "delta_rounding_bound": self.delta_rounding, "law_equals_step": self.law_check,
+            "grid": self.grid, "falsification": self.falsification,
+        }
+
+
+METHOD = ("cell-mapping reachability on (E1, E2) at the samples with affine arithmetic; "
+          "one sample = the design's law graph (saturated) + the C step's rounding bound + a "
+          "Taylor-model enclosure of the exact plant ODE over the period; weights, reference "
+          "and disturbance as bounded parameters (verification/certificates/sampled.py)")
+
+
+def law_function(design: Design) -> ca.Function:
+    """The design's eq. (24) with the network output and ``theta_u_hat`` as inputs.
+
+    Built with :func:`srwnn.symbolic.laws.control_law.backstepping_law`, the builder of the
+    generated step; ``(x, ref, omega_hat, theta_u) -> (delta, E1, E2)``.
+    """
+    p = design.params
+    x, ref, om, th = (ca.SX.sym("x", 2), ca.SX.sym("ref", 3), ca.SX.sym("omega_hat"),
+                      ca.SX.sym("theta_u", 3))
+    law = backstepping_law(x, ref, om, th, k1=p.k1, k2=p.k2, beta=p.beta,
+                           F_bar=design.plant.nominal_F(x), B_bar=design.plant.nominal_B(x),
+                           delta_max=p.delta_max, wrap=design.plant.wrap_heading)
+    return ca.Function("law", [x, ref, om, th], [law.delta, law.E1, law.E2],
+                       ["x", "ref", "omega_hat", "theta_u"], ["delta", "E1", "E2"])
+
+
+def check_law_is_step(design: Design, n: int = 200, seed: int = 0) -> float:
+    """Largest ``|law(x, ref, network(x, mem, A), theta) - step(x, ref, A, mem, theta)|``.
+
+    At ``n`` random points; the certificate is refused unless it is below ``1e-12``: the law
+    it analyses is the generated step's command.
+    """
+    from srwnn.symbolic.controller import controller_step_function
+
+    step = controller_step_function(design)
+    law = law_function(design)
+    net = design.network
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(n):
+        x, ref = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 3)
+        A = rng.uniform(-1, 1, net.n_A)
+        A[ParameterLayout(2, design.params.n_wavelets).slices["d"]] = rng.uniform(
+            0.1, 1, 2 * design.params.n_wavelets)
+        mem, th = rng.uniform(-0.6, 0.6, net.n_mem), rng.uniform(0, 1, 3)
+        om = float(net.function(net.inputs(ca.DM(x), ca.DM(ref)), mem, A)[0])
+        worst = max(worst, abs(float(law(x, ref, om, th)[0]) - float(
+            step(x, ref, A, mem, th)[0])))
+    return worst
+
+
+def disturbance_bound(design: Design, given: tuple[float, float] | None = None
+                      ) -> tuple[float, float]:
+    """``(D0, D1)`` with ``|d| <= D0 + D1 |r|`` for the design's disturbance.
+
+    The paper's ``r sin(omega t)``: ``(0, 1)``; none: ``(0, 0)``; any other must be ``given``.
+    """
+    if given is not None:
+        vals = tuple(float(v) for v in given)
+        if len(vals) != 2 or not all(math.isfinite(v) and v >= 0 for v in vals):
+            raise ValueError(f"disturbance_bound must be two numbers >= 0, got {given!r}")
+        return vals
+    if design.disturbance is None:
+        return (0.0, 0.0)
+    if isinstance(design.disturbance, PaperDisturbance):
+        return (0.0, 1.0)
+    raise ValueError(f"disturbance_bound must be given for disturbance {design.disturbance!r}"
+                     " (|d| <= D0 + D1 |r|)")
+
+
+@dataclass
+class _Map:
+    """The vectorised one-sample map of a design, reference class and parameter bounds."""
+
+    design: Design
+    ref: ReferenceClass
+    law: ca.Function
+    flow: object
+    dist: tuple[float, float]
+    substeps: int
+
+    def image(self, e1: tuple[np.ndarray, np.ndarray], e2: tuple[np.ndarray, np.ndarray],
+              ws: WeightSet, phi_max: float, delta_err: float) -> dict[str, np.ndarray]:
+        """Enclosures of ``E1, E2`` one sample after each cell, and the cells' signal bounds."""
+        p, R = self.design.params, self.ref
+        n = e1[0].size
+        full = np.ones(n)
+        E1 = aa.from_box(*e1, _K, _E1)
+        E2 = aa.from_box(*e2, _K, _E2)
+        v0 = aa.from_box(-R.P1 * full, R.P1 * full, _K, _V)
+        pd = aa.from_box(-R.P0 * full, R.P0 * full, _K, _PD)
+        acc = aa.from_box(-R.P2 * full, R.P2 * full, _K, _ACC)
+        r0 = aa.add(aa.sub(E2, aa.scale(E1, p.k1)), v0)  # E2 = r - s, s = -K1 E1 + psi_d_dot
+        psi = aa.add(pd, E1)
+        x_abs = [np.maximum(np.abs(psi.lo), np.abs(psi.hi)),
+                 np.maximum(np.abs(r0.lo), np.abs(r0.hi))]
+        om_b = ws.omega_bound(x_abs, phi_max, 2, p.n_wavelets)
+        om = aa.from_box(-om_b, om_b, _K, None)
+        th = [aa.from_box(0 * full, t * full, _K, None) for t in ws.theta_u_max]
+        (delta,), _, _ = aa.evaluate(self.law, [[psi, r0], [pd, v0, acc], [om], th])
+        delta = aa.widen(delta, delta_err)
+        rT, integral, r_abs = enclose(self.flow, r0, delta, p.T, self.substeps, self.dist)
+        psiT = aa.add(psi, integral)
+        pdT = aa.widen(aa.add(pd, aa.scale(v0, p.T)), R.P2 * p.T ** 2 / 2)
+        vT = aa.widen(v0, R.P2 * p.T)
+        _, (E1n,), (E2n,) = aa.evaluate(self.law, [[psiT, rT], [pdT, vT, acc], [om], th])
+        return {"E1": (E1n.lo, E1n.hi), "E2": (E2n.lo, E2n.hi), "psi": x_abs[0],
+                "r": np.maximum(x_abs[1], r_abs), "delta": (delta.lo, delta.hi)}
+
+
+def _reach(img: dict[str, np.ndarray], edges1: np.ndarray, edges2: np.ndarray,
+           start: list[int]) -> tuple[np.ndarray, bool]:
+    """Cells reached from ``start`` (flat indices) by the cell images; and whether every image
+    of a reached cell stays inside the grid."""
+    n1, n2 = edges1.size - 1, edges2.size - 1
+    lo1 = np.searchsorted(edges1, img["E1"][0], side="right") - 1
+    hi1 = np.searchsorted(edges1, img["E1"][1], side="left") - 1
+    lo2 = np.searchsorted(edges2, img["E2"][0], side="right") - 1
+    hi2 = np.searchsorted(edges2, img["E2"][1], side="left") - 1
+    inside = (img["E1"][0] >= edges1[0]) & (img["E1"][1] <= edges1[-1]) & (
+        img["E2"][0] >= edges2[0]) & (img["E2"][1] <= edges2[-1])
+    reached = np.zeros(n1 * n2, bool)
+    frontier = list(start)
+    reached[frontier] = True
+    while frontier:
+        new = []
+        for c in frontier:
+            if not inside[c]:
+                return reached, False
+            a, b = max(lo1[c], 0), min(hi1[c], n1 - 1)
+            u, v = max(lo2[c], 0), min(hi2[c], n2 - 1)
+            block = (np.arange(a, b + 1)[:, None] * n2 + np.arange(u, v + 1)[None, :]).ravel()
+            fresh = block[~reached[block]]
+            reached[fresh] = True
+            new.extend(fresh.tolist())
+        frontier = new
+    return reached, True
+
+
+def _grid(L1: float, L2: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.linspace(-L1, L1, n + 1), np.linspace(-L2, L2, n + 1)
+
+
+def _cells(edges1: np.ndarray, edges2: np.ndarray) -> tuple[tuple, tuple]:
+    n2 = edges2.size - 1
+    i1, i2 = np.divmod(np.arange((edges1.size - 1) * n2), n2)
+    return (edges1[i1], edges1[i1 + 1]), (edges2[i2], edges2[i2 + 1])
+
+
+def certify(design: Design | object = None, reference_class: object = "0.2,0.05,0.02", *,
+            precision: str = "double", quick: bool = False, horizon: float = DEFAULT_HORIZON,
+            disturbance_bound_: tuple[float, float] | None = None, cells: int | None = None,
+            substeps: int | None = None) -> SampledCertificate:
+    """Prove an invariant set of ``(E1, E2)`` of the sampled loop (module docstring).
+
+    Parameters
+    ----------
+    design : Design
+    reference_class : ReferenceClass or "P0,P1,P2"
+    precision : {"double", "single"}
+        The C's arithmetic whose rounding of ``delta`` is folded in.
+    quick : bool
+        A coarse grid (48 x 48, 4 substeps) for tests; 128 x 128 and 8 substeps otherwise.
+    horizon : float
+        Horizon (s) of a weight set that needs one (projection).
+    disturbance_bound_ : (D0, D1), optional
+        ``|d| <= D0 + D1 |r|`` for a disturbance other than the paper's.
+
+    Returns
+    -------
+    SampledCertificate
+        ``proved`` False with the reason when a step of the proof does not close.
+    """
+    from srwnn.numeric.codegen.precision import check_precision
+    from srwnn.verification.certificates.rounding_affine import delta_rounding
+
+    t0 = time.perf_counter()
+    design = as_design(design)
+    precision = check_precision(precision)
+    ref = ReferenceClass.parse(reference_class)
+    if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
+        raise ValueError(f"horizon must be a positive number of seconds, got {horizon!r}")
+    dist = disturbance_bound(design, disturbance_bound_)
+    flow = yaw_flow(design.plant)
+    p = design.params
+    n = cells or (48 if quick else 128)
+    mp = _Map(design, ref, law_function(design), flow, dist, substeps or (4 if quick else 8))
+    desc = {"fingerprint": _fingerprint(design), "name": design.name,
+            "modification": p.modification, "delta_max": p.delta_max}
+
+    def result(proved: bool, reason: str, **kw: object) -> SampledCertificate:
+        base = dict(E1_max=None, E2_max=None, weights=None, delta_rounding=float("nan"),
+                    law_check=float("nan"))
+        base.update(kw)
+        return SampledCertificate(desc, ref, precision, proved, seconds=time.perf_counter()
+                                  - t0, reason=reason, disturbance=dist, **base)
+
+    if not design.is_srwnn or p.gradient != "truncated" or not check_linear_output(design):
+        return result(False, "the sampled certificate covers the SRWNN with the truncated "
+                      "gradient (its output bound uses eq. 8's structure)")
+    law_err = check_law_is_step(design, n=40 if quick else 200)
+    if not law_err < 1e-12:
+        return result(False, f"the law graph differs from the generated step by {law_err:.3g}",
+                      law_check=law_err)
+    phi = wavelet_maxima(1024 if quick else 4096)
+    e1m, e2m = 0.05, 0.05
+    L1 = L2 = 0.25
+    ws_used: WeightSet | None = None
+    derr = float("nan")
+    for _outer in range(10):
+        xa = (ref.P0 + e1m, ref.P1 + e2m + p.k1 * e1m)
+        ws = weight_set(design, e2m, xa, np.array([1.0, xa[0], xa[1]]), phi, horizon)
+        if ws is None:
+            return result(False, f"no invariant set of the weights for modification "
+                          f"{p.modification!r} at these gains (|E2| <= {e2m:.3g} assumed)",
+                          law_check=law_err)
+        ws_used = _cover(ws_used, ws)
+        derr = delta_rounding(design, precision, ref, xa, ws_used, phi["phi"])
+        if not math.isfinite(derr):
+            return result(False, "no finite rounding bound of delta over the certified box",
+                          weights=ws_used, law_check=law_err)
+        out = _closed_set(mp, n, L1, L2, ws_used, phi["phi"], derr)
+        if out is None:
+            return result(False, "the reachable set leaves a grid of |E1| <= "
+                          f"{64 * L1:.3g} rad: no invariant set found (the loop may diverge)",
+                          weights=ws_used, delta_rounding=derr, law_check=law_err)
+        E1_max, E2_max, L1, L2, cells_out, info = out
+        if E1_max <= e1m and E2_max <= e2m:
+            if E1_max < L1 / 2.5 or E2_max < L2 / 2.5:  # refine the grid on the set found
+                finer = _closed_set(mp, n, 1.2 * E1_max, 1.2 * E2_max, ws_used, phi["phi"],
+                                    derr)
+                if finer is not None and finer[0] <= E1_max and finer[1] <= E2_max:
+                    E1_max, E2_max, L1, L2, cells_out, info = finer
+            return result(True, "the reachable cells close under the one-sample map",
+                          E1_max=E1_max, E2_max=E2_max, weights=ws_used, delta_rounding=derr,
+                          law_check=law_err, cells=cells_out, grid=info)
+        e1m, e2m = max(E1_max, e1m) * 1.05, max(E2_max, e2m) * 1.05
+    return result(False, "the weight set and the error bounds did not reach a fixed point",
+                  weights=ws_used, delta_rounding=derr, law_check=law_err)
+
+
+def _closed_set(mp: _Map, n: int, L1: float, L2: float, ws: WeightSet, phi_max: float,
+                derr: float) -> tuple | None:
+    """The reached cells on an ``n x n`` grid over ``|E1| <= L1``, ``|E2| <= L2``, the grid
+    doubled (up to 6 times) while an image leaves it; ``None`` if it never closes."""
+    for _grow in range(7):
+        edges1, edges2 = _grid(L1, L2, n)
+        c1, c2 = _cells(edges1, edges2)
+        img = mp.image(c1, c2, ws, phi_max, derr)
+        z = n // 2
+        start = [(z - 1) * n + z - 1, (z - 1) * n + z, z * n + z - 1, z * n + z]
+        reached, closed = _reach(img, edges1, edges2, start)
+        if closed:
+            E1_max = float(max(np.abs(c1[0][reached]).max(), np.abs(c1[1][reached]).max()))
+            E2_max = float(max(np.abs(c2[0][reached]).max(), np.abs(c2[1][reached]).max()))
+            cells = np.stack([c1[0][reached], c1[1][reached], c2[0][reached],
+                              c2[1][reached]], axis=1)
+            info = {"cells": n * n, "reached": int(reached.sum()), "E1_span": L1,
+                    "E2_span": L2, "substeps": mp.substeps,
+                    "r_max": float(img["r"][reached].max()),
+                    "delta_max_cell": float(np.maximum(np.abs(img["delta"][0]), np.abs(
+                        img["delta"][1]))[reached].max())}
+            return E1_max, E2_max, L1, L2, cells, info
+        L1, L2 = 2 * L1, 2 * L2
+    return None
+
+
+def _cover(old: WeightSet | None, new: WeightSet) -> WeightSet:
+    """``new``, enlarged to contain ``old`` (the fixed-point iteration only grows sets)."""
+    if old is None or old.kind != new.kind:
+        return new
+    return WeightSet(new.kind, tuple(max(a, b) for a, b in zip(old.a_max, new.a_max,
+                                                               strict=True)),
+                     max(old.w_max, new.w_max), max(old.radius, new.radius),
+                     tuple(max(a, b) for a, b in zip(old.theta_u_max, new.theta_u_max,
+                                                     strict=True)),
+                     min(old.d_min, new.d_min), new.horizon, new.reason)
+
+
+def _fingerprint(design: Design) -> str:
+    fp = getattr(design, "fingerprint", None)
+    if callable(fp):
+        return str(fp())
+    import hashlib
+    import json
+
+    return hashlib.sha256(json.dumps(design.describe(), sort_keys=True, default=str)
+                          .encode()).hexdigest()

@@ -1,0 +1,218 @@
+"""Invariant sets of the sampled weight updates, and the network-output bound they give.
+
+The sampled certificate (:mod:`sampled`) needs, at every sample, a bound on the SRWNN's output
+``Omega_hat`` and on the robust gains ``theta_u_hat``. The SRWNN output is linear in ``a`` and
+``w`` (eq. 8: ``Omega_hat = a^T x + sum_j w_j Phi_j``; checked on the graph by
+:func:`check_linear_output`) and ``|Phi_j| <= phi_max^N_i`` whatever ``m, d, theta`` and the
+memory are, with ``phi_max = max |phi|`` of the mother wavelet (:func:`wavelet_maxima`). So
+only ``a``, ``w`` and ``theta_u_hat`` need bounds. Each update is one Euler step over T
+(:func:`srwnn.symbolic.laws.adaptation.sampled_update`); the sets below hold for that step,
+given ``|E2| <= E2_max`` and the state bounds of the certificate (a fixed point the
+certificate iterates to):
+
+- weights frozen (``lambda1 = 0``): the draw's box, ``|a_i|, |w_j| <= 1``
+  (:func:`srwnn.symbolic.networks.wavelet.draw_initial_weights`);
+- ``sigma``: ``a_i+ = (1 - c) a_i + T lambda1 x_i E2`` with ``c = T lambda1 sigma1`` in
+  (0, 1), so ``[-R, R]`` with ``R = max(1, max|x_i E2| / sigma1)`` is invariant (and the same
+  for ``w_j`` with ``Phi_j``); ``e``: the leakage is ``sigma1 |E2| a``, the same ``R``;
+- ``projection``: the ball ``||(a, m, theta, w)|| <= rho`` of
+  :func:`srwnn.symbolic.laws.modifications.smooth_projection`, ``rho = max(M_A, R_draw)``.
+  The operator keeps the ball invariant in continuous time only: an Euler step tangent to the
+  sphere grows ``||A||^2`` by ``T^2 ||A_dot||^2``, and float rounding adds ``eps_A`` per
+  step. So the set holds over a stated horizon ``H``: ``rho_H = max(rho, M_A + T Y)
+  + (H / T) (T^2 Y^2 / (2 M_A) + eps_A)``, ``Y >= ||A_dot||`` (:func:`gradient_norm_bound`);
+- ``theta_u_hat`` (paper's law, rate ``lambda2 |E2| Lambda_u >= 0``, start 0): projection:
+  ``[0, theta_max + T lambda2 E2_max Lambda_max]`` (inside: at most one step past
+  ``theta_max``; past it the projected rate points inward); sigma: ``[0, E2_max Lambda_max /
+  sigma2]``; e: ``[0, Lambda_max / sigma2]``; ``lambda2 = 0``: ``{0}``. The paper's law and
+  the dead zone have no invariant set (eq. 26 never decreases ``theta_u_hat``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, mother_wavelet
+from srwnn.symbolic.params import PROJECTION_D_MIN
+from srwnn.verification.certificates import affine as aa
+
+#: Where the certificate's bisection of the mother wavelet stops; beyond it |phi|, |phi'| and
+#: |z phi'| are below 70 e^-32 (each is |polynomial| e^-z^2/2, decreasing past |z| = 2).
+WAVELET_SPAN = 8.0
+
+
+def wavelet_maxima(n: int = 4096) -> dict[str, float]:
+    """Rigorous upper bounds of ``|phi|``, ``|phi'|``, ``|z phi'|`` of the mother wavelet.
+
+    ``phi'`` is CasADi's derivative of :func:`mother_wavelet`; the maxima are affine enclosures
+    over ``n`` pieces of ``[-8, 8]`` (the tails are smaller, :data:`WAVELET_SPAN`).
+    """
+    z = ca.SX.sym("z")
+    phi = mother_wavelet(z)
+    dphi = ca.jacobian(phi, z)
+    f = ca.Function("phi", [z], [phi, dphi, z * dphi])
+    edges = np.linspace(-WAVELET_SPAN, WAVELET_SPAN, n + 1)
+    zin = aa.from_box(edges[:-1], edges[1:], 1, 0)
+    outs = aa.evaluate(f, [[zin]])
+    tail = 70 * math.exp(-WAVELET_SPAN ** 2 / 2)
+    names = ("phi", "dphi", "z_dphi")
+    return {k: float(max(np.abs(o[0].lo).max(), np.abs(o[0].hi).max(), tail))
+            for k, o in zip(names, outs, strict=True)}
+
+
+def check_linear_output(design: object) -> bool:
+    """Whether the network output is ``a^T x + w^T Phi`` (linear in ``a`` and ``w``, with
+    ``d y / d a`` the network input), read off the design's own network graph."""
+    net = design.approximator if design.approximator is not None else design.network
+    f = net.function
+    x, mem, A = f.sx_in()
+    y = f(x, mem, A)[0]
+    lay = ParameterLayout(net.n_inputs, (net.n_A - net.n_inputs) // (3 * net.n_inputs + 1))
+    if lay.size != net.n_A:
+        return False
+    s = lay.slices
+    lin = ca.vertcat(A[s["a"]], A[s["w"]])
+    jac = ca.jacobian(y, lin)
+    return (not ca.depends_on(jac, lin)) and ca.is_equal(
+        ca.simplify(ca.jacobian(y, A[s["a"]]).T - x), ca.SX.zeros(net.n_inputs, 1))
+
+
+def draw_radius(layout: ParameterLayout) -> float:
+    """``max ||(a, m, theta, w)||`` over the draw (``a, m, w`` in [-1, 1], ``theta = 0``)."""
+    return math.sqrt(layout.n_inputs + layout.n_pairs + layout.n_wavelets)
+
+
+@dataclass(frozen=True)
+class WeightSet:
+    """Bounds of the weights valid at every sample of the claim.
+
+    Attributes
+    ----------
+    kind : {"box", "ball"}
+        ``box``: ``|a_i| <= a_max[i]``, ``|w_j| <= w_max``; ``ball``: ``||(a, m, theta, w)||
+        <= radius``.
+    a_max : tuple of float
+    w_max : float
+    radius : float
+    theta_u_max : tuple of float
+        ``0 <= theta_u_hat_i <= theta_u_max[i]``.
+    d_min : float
+        Lower bound of the dilations (used by the rounding box).
+    horizon : float or None
+        Seconds over which the set holds (``None``: for ever).
+    reason : str
+        How it was obtained.
+    """
+
+    kind: str
+    a_max: tuple[float, ...]
+    w_max: float
+    radius: float
+    theta_u_max: tuple[float, float, float]
+    d_min: float
+    horizon: float | None
+    reason: str
+
+    def omega_bound(self, x_abs: list[np.ndarray], phi_max: float, n_inputs: int,
+                    n_wavelets: int) -> np.ndarray:
+        """``max |Omega_hat|`` given ``|x_i| <= x_abs[i]`` (one array per input)."""
+        phi = phi_max ** n_inputs
+        if self.kind == "ball":
+            s = sum(v * v for v in x_abs) + n_wavelets * phi * phi
+            return self.radius * np.sqrt(s) * aa.UP
+        return (sum(a * v for a, v in zip(self.a_max, x_abs, strict=True))
+                + n_wavelets * self.w_max * phi) * aa.UP
+
+    @property
+    def weights_max(self) -> float:
+        """The largest weight magnitude the set allows (the ``weights_max`` figure)."""
+        return self.radius if self.kind == "ball" else max(*self.a_max, self.w_max)
+
+    def to_dict(self) -> dict[str, object]:
+        """Strict-JSON form."""
+        return {"kind": self.kind, "a_max": list(self.a_max), "w_max": self.w_max,
+                "radius": self.radius, "theta_u_max": list(self.theta_u_max),
+                "d_min": self.d_min, "horizon_s": self.horizon, "reason": self.reason}
+
+
+def gradient_norm_bound(x_abs: float, phi: dict[str, float], layout: ParameterLayout,
+                        w_norm: float, mem_max: float, d_min: float) -> float:
+    """``||d Omega_hat / d A||`` bound of the SRWNN for ``||w|| <= w_norm``, ``d >= d_min``.
+
+    By the chain rule of eqs. (6)-(8): ``d/dm_jk = -w_j Phi_j' / d_jk`` etc., each within
+    ``|w_j| phi_max^(N_i - 1) max(|phi'|, |z phi'|, |mem phi'|) / d_min``; a test compares it
+    with CasADi's gradient at random points.
+    """
+    ni, nw = layout.n_inputs, layout.n_wavelets
+    rest = phi["phi"] ** (ni - 1)
+    per = (phi["dphi"] ** 2 + phi["z_dphi"] ** 2 + (mem_max * phi["dphi"]) ** 2) * ni
+    return math.sqrt(x_abs ** 2 + nw * phi["phi"] ** (2 * ni)
+                     + (w_norm * rest / d_min) ** 2 * per) * (1 + 1e-12)
+
+
+def weight_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max: np.ndarray,
+               phi: dict[str, float], horizon: float, eps_A: float = 0.0) -> WeightSet | None:
+    """The invariant set of the design's weight updates (module docstring), or ``None``.
+
+    Parameters
+    ----------
+    e2_max : float
+        ``|E2|`` bound at the samples.
+    x_abs : (float, float)
+        ``|psi|``, ``|r|`` bounds at the samples.
+    lam_max : array of 3
+        Bounds of ``Lambda_u = [1, |psi|, |r|]``.
+    horizon : float
+        The claim's horizon for the projection's ball (seconds).
+    eps_A : float
+        Rounding of one weight update (norm), folded into the ball's growth.
+    """
+    p = design.params
+    mod = p.modification
+    lay = ParameterLayout(2, p.n_wavelets)
+    lam_max = np.asarray(lam_max, dtype=float)
+    l1, l2, T = p.lambda1, p.lambda2, p.T
+    if l2 == 0:
+        theta = (0.0, 0.0, 0.0)
+    elif mod == "projection":
+        theta = tuple(float(v) for v in p.theta_u_max + T * l2 * e2_max * lam_max)
+    elif mod == "sigma" and p.sigma2 > 0 and T * l2 * p.sigma2 < 1:
+        theta = tuple(float(v) for v in e2_max * lam_max / p.sigma2)
+    elif mod == "e" and p.sigma2 > 0 and T * l2 * p.sigma2 * e2_max < 1:
+        theta = tuple(float(v) for v in lam_max / p.sigma2)
+    else:
+        return None
+    theta = tuple(v * (1 + 1e-9) for v in theta)
+    phi_n = phi["phi"] ** 2
+    if l1 == 0:
+        return WeightSet("box", (1.0, 1.0), 1.0, draw_radius(lay), theta, D_MIN, None,
+                         "lambda1 = 0: the weights keep their draw")
+    if mod in ("sigma", "e") and p.sigma1 > 0:
+        c = T * l1 * p.sigma1 * (1 if mod == "sigma" else e2_max)
+        if not 0 < c < 1:
+            return None
+        scale = e2_max if mod == "sigma" else 1.0
+        a = tuple(max(1.0, xi * scale / p.sigma1) * (1 + 1e-9) for xi in x_abs)
+        w = max(1.0, phi_n * scale / p.sigma1) * (1 + 1e-9)
+        return WeightSet("box", a, w, math.hypot(*a, w), theta, PROJECTION_D_MIN, None,
+                         f"{mod}-modification: leakage c = {c:.3g} per step")
+    if mod != "projection":
+        return None
+    h = p.weight_bound
+    rho0 = max(h, draw_radius(lay))
+    d_lo = PROJECTION_D_MIN / 2
+    Y = l1 * e2_max * gradient_norm_bound(math.hypot(*x_abs), phi, lay, rho0 * 1.5,
+                                           phi["phi"], d_lo)
+    if T * Y > PROJECTION_D_MIN / 2:  # the dilations' interval would not keep d >= d_lo
+        return None
+    n = horizon / T
+    rho = max(rho0, h + T * Y) + n * (T * T * Y * Y / (2 * h) + eps_A)
+    if rho > 1.5 * rho0:
+        return None
+    return WeightSet("ball", (rho, rho), rho, rho, theta, d_lo, horizon,
+                     f"projection ball M_A = {h:g}, draw radius {draw_radius(lay):.3g}, "
+                     f"grown by the Euler step and rounding over {horizon:g} s to {rho:.4g}")
