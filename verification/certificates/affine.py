@@ -89,6 +89,17 @@ def _iv(form: Affine, lo: np.ndarray, hi: np.ndarray, rel: float = 2.0 ** -50) -
     with np.errstate(invalid="ignore"):
         lo = np.where(np.isnan(lo), -np.inf, lo - np.abs(lo) * rel - TINY)
         hi = np.where(np.isnan(hi), np.inf, hi + np.abs(hi) * rel + TINY)
+        rad = form.rad
+        # where the interval is less than half the affine range (a clipped value, say), the
+        # interval's centre and radius replace the form: tighter downstream, uncorrelated
+        collapse = np.isfinite(lo) & np.isfinite(hi) & (hi - lo < rad)
+    if collapse.any():
+        c, g, e = form.c.copy(), form.g.copy(), form.e.copy()
+        mid = (lo + hi) / 2
+        c[collapse] = mid[collapse]
+        g[collapse] = 0.0
+        e[collapse] = (np.maximum(hi - mid, mid - lo)[collapse] * UP + TINY)
+        form = Affine(c, g, e)
     form.ilo, form.ihi = lo, hi
     return form
 
@@ -142,7 +153,17 @@ def shift(a: Affine, s: float | np.ndarray) -> Affine:
 
 def widen(a: Affine, r: np.ndarray | float) -> Affine:
     """``a + [-r, r]`` (a private, uncorrelated addition)."""
-    return Affine(a.c, a.g, (a.e + np.abs(r)) * UP + TINY)
+    r = np.abs(r)
+    return _iv(Affine(a.c, a.g, (a.e + r) * UP + TINY), a.lo - r, a.hi + r)
+
+
+def on_symbol(a: Affine, symbol: int, r: np.ndarray | float) -> Affine:
+    """``a + r eps_symbol``: a new uncertainty on a fresh shared symbol (its column of ``g``
+    must be unused so far); unlike :func:`widen` it stays correlated downstream."""
+    g = a.g.copy()
+    g[:, symbol] += np.abs(r) * UP
+    r = np.abs(r)
+    return _iv(Affine(a.c, g, a.e), a.lo - r, a.hi + r)
 
 
 def mul(a: Affine, b: Affine) -> Affine:
@@ -230,7 +251,7 @@ def fmax(a: Affine, b: Affine) -> Affine:
     """``max(a, b) = (a + b + |a - b|) / 2`` (an identity; decided ranges pick one side)."""
     d = sub(a, b)
     out = scale(add(add(a, b), fabs(d)), 0.5)
-    _iv(out, np.maximum(a.lo, b.lo), np.maximum(a.hi, b.hi))
+    out = _iv(out, np.maximum(a.lo, b.lo), np.maximum(a.hi, b.hi))
     return _pick(out, a, b, d.lo >= 0, d.hi <= 0)
 
 
@@ -238,7 +259,7 @@ def fmin(a: Affine, b: Affine) -> Affine:
     """``min(a, b) = (a + b - |a - b|) / 2``."""
     d = sub(a, b)
     out = scale(sub(add(a, b), fabs(d)), 0.5)
-    _iv(out, np.minimum(a.lo, b.lo), np.minimum(a.hi, b.hi))
+    out = _iv(out, np.minimum(a.lo, b.lo), np.minimum(a.hi, b.hi))
     return _pick(out, b, a, d.lo >= 0, d.hi <= 0)
 
 
@@ -298,6 +319,16 @@ def sqrt(a: Affine) -> Affine:
     return _iv(_affine_of(a, alpha, zeta, delta + _libm(slo, shi, end)), slo, shi, LIBM)
 
 
+def sign(a: Affine) -> Affine:
+    """``sign(a)``: -1, 0 or 1 where decided, else ``[-1, 1]``."""
+    lo, hi = a.lo, a.hi
+    n, k = a.c.size, a.g.shape[1]
+    pos, neg_, zero = lo > 0, hi < 0, (lo == 0) & (hi == 0)
+    c = np.where(pos, 1.0, np.where(neg_, -1.0, 0.0))
+    e = np.where(pos | neg_ | zero, 0.0, 1.0)
+    return Affine(c, np.zeros((n, k)), e)
+
+
 def neg(a: Affine) -> Affine:
     """``-a`` (exact)."""
     return Affine(-a.c, -a.g, a.e, None if a.ihi is None else -a.ihi,
@@ -306,7 +337,7 @@ def neg(a: Affine) -> Affine:
 
 _UNARY = {"neg": neg, "twice": lambda a: scale(a, 2.0),
           "sq": sq, "exp": exp, "inv": inv, "fabs": fabs, "sin": sin, "cos": cos,
-          "sqrt": sqrt}
+          "sqrt": sqrt, "sign": sign}
 
 
 def instruction_ops(f: ca.Function) -> list[str]:

@@ -1,23 +1,27 @@
 """A rigorous enclosure of the yaw plant's flow over one sample with the rudder held.
 
-The plant is ``psi_dot = r``, ``r_dot = F_r(r, delta) + d(t)`` with ``|d| <= D0 + D1 |r|``
+The plant is ``psi_dot = r``, ``r_dot = F(r, delta) + d(t)`` with ``|d| <= D0 + D1 |r|``
 (the paper's ``d_r = r sin(5 t)``: ``D0 = 0``, ``D1 = 1``; any disturbance of that size, in
-any time course, is covered). ``F_r`` is the yaw-rate row of the design's own plant graph
-(``plant.rhs``), evaluated in affine arithmetic; its derivative ``dF_r/dr`` comes from CasADi's
-AD. Over each of ``m`` substeps of length ``h`` (first-order Taylor model with a Lagrange
-remainder, Moore's a-priori enclosure for the remainder's range):
+any time course, is covered). ``F`` is the yaw-rate row of the design's own plant graph
+(``plant.rhs``), evaluated in affine arithmetic; ``F'`` and ``F''`` come from CasADi's AD
+(``F'`` is Lipschitz for the REMUS drag ``r|r|``, so ``F''`` bounded almost everywhere is what
+the remainder needs). Over each of ``m`` substeps of length ``h`` (a second-order Taylor model
+in time with Lagrange remainders; Moore's a-priori enclosure for the remainders' ranges):
 
-1. a priori: an interval ``R`` with ``r_k + [0, h] G(R) subset R``, ``G(R) = F_r(R, delta) +
-   [-1, 1] (D0 + D1 |R|)``; then ``r(tau)`` stays in ``R`` on the substep (Picard);
-2. ``r_{k+1} = r_k + h F_r(r_k, delta) + [-1,1] h (D0 + D1 max|R|)
-   + [-1,1] h^2/2 max|F_r'(R)| max|G(R)|``
-   (``F_r(r(tau)) = F_r(r_k) + F_r'(xi) (r(tau) - r_k)``, ``|r(tau) - r_k| <= tau max|G|``);
-3. ``int r = h r_k + h^2/2 F_r(r_k, delta) + [-1,1] h^2/2 (D0 + D1 max|R|)
-   + [-1,1] h^3/6 max|F_r'(R)| max|G(R)|``.
+1. a priori: an interval ``R`` with ``r_k + [0, h] G(R) subset R``, ``G(R) = F(R, delta) +
+   [-1, 1] D(R)``, ``D(R) = D0 + D1 max|R|``; ``r(tau)`` stays in ``R`` on the substep;
+2. with ``F_k = F(r_k)``, ``S_k = F'(r_k)`` (affine forms), ``s = max|F'(R)|``,
+   ``q = max|F''(R)|``, ``G = max|G(R)|``, ``D = D(R)``:
+   ``r_{k+1} = r_k + h F_k + h^2/2 S_k F_k + [-1, 1] (h D + |S_k| (h^2/2 D + h^3/6 s G)
+   + q G^2 h^3/6)``;
+3. ``int r = h r_k + h^2/2 F_k + h^3/6 S_k F_k + [-1, 1] (h^2/2 D + |S_k| (h^3/6 D
+   + h^4/24 s G) + q G^2 h^4/24)``
 
-``r_k`` and ``delta`` are affine forms, so the map keeps its correlation with the cell and
-the reference; only the remainders are private. The enclosure is of the exact ODE (not of
-the RK4 the simulation uses).
+(expand ``F(r(tau)) = F_k + S_k (r(tau) - r_k) + F''(xi) (r(tau) - r_k)^2 / 2`` with
+``r(tau) - r_k = tau F_k + rho(tau)``, ``|rho(tau)| <= s G tau^2 / 2 + D tau``). ``r_k`` and
+``delta`` are affine forms, so the map keeps its correlation with the cell and the reference;
+only the remainders are private. The enclosure is of the exact ODE (not of the RK4 the
+simulation uses).
 """
 
 from __future__ import annotations
@@ -27,13 +31,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.errors import SrwnnError
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.verification.certificates import affine as aa
-
-
-class FlowEnclosureError(SrwnnError):
-    """The a-priori enclosure did not close (the substep is too long for the rates)."""
 
 
 @dataclass(frozen=True)
@@ -43,13 +42,16 @@ class YawFlow:
     Attributes
     ----------
     rate : casadi.Function
-        ``(r, delta) -> F_r``.
+        ``(r, delta) -> F``.
     slope : casadi.Function
-        ``(r, delta) -> dF_r/dr`` (AD).
+        ``(r, delta) -> dF/dr`` (AD).
+    curvature : casadi.Function
+        ``(r, delta) -> d^2F/dr^2`` (AD).
     """
 
     rate: ca.Function
     slope: ca.Function
+    curvature: ca.Function
 
 
 def yaw_flow(plant: PlantModel) -> YawFlow:
@@ -78,8 +80,11 @@ def yaw_flow(plant: PlantModel) -> YawFlow:
     r = ca.SX.sym("r")
     fr = ca.substitute(xdot[1], ca.vertcat(x, t), ca.vertcat(0, r, 0))
     rate = ca.Function("yaw_rate", [r, d], [fr], ["r", "delta"], ["F_r"])
-    slope = ca.Function("yaw_slope", [r, d], [ca.jacobian(fr, r)], ["r", "delta"], ["dF_r"])
-    return YawFlow(rate, slope)
+    dfr = ca.jacobian(fr, r)
+    slope = ca.Function("yaw_slope", [r, d], [dfr], ["r", "delta"], ["dF"])
+    curv = ca.Function("yaw_curvature", [r, d], [ca.jacobian(dfr, r)], ["r", "delta"],
+                       ["d2F"])
+    return YawFlow(rate, slope, curv)
 
 
 def _box(lo: np.ndarray, hi: np.ndarray, k: int) -> aa.Affine:
@@ -93,7 +98,8 @@ def _range(f: ca.Function, r_lo: np.ndarray, r_hi: np.ndarray, d: aa.Affine, k: 
 
 
 def enclose(flow: YawFlow, r0: aa.Affine, delta: aa.Affine, T: float, substeps: int,
-            disturbance: tuple[float, float]) -> tuple[aa.Affine, aa.Affine, np.ndarray]:
+            disturbance: tuple[float, float], symbols: int | None = None
+            ) -> tuple[aa.Affine, aa.Affine, np.ndarray]:
     """``r(T)``, ``int_0^T r`` and ``max |r|`` over the period (module docstring).
 
     Parameters
@@ -107,43 +113,64 @@ def enclose(flow: YawFlow, r0: aa.Affine, delta: aa.Affine, T: float, substeps: 
         Taylor substeps per period.
     disturbance : (D0, D1)
         ``|d| <= D0 + D1 |r|``.
+    symbols : int, optional
+        First of ``substeps`` unused noise symbols: substep ``j``'s remainder of ``r`` is put
+        on symbol ``symbols + j``, so the plant's own contraction (``F' < 0``) shrinks it
+        in the later substeps; without them the remainders are private (and can only grow).
 
-    Raises
-    ------
-    FlowEnclosureError
-        If an a-priori enclosure does not close in 30 widenings.
+    Cells whose a-priori enclosure does not close in 12 widenings get an infinite
+    enclosure (the certificate then treats them as leaving the grid).
     """
     D0, D1 = disturbance
     h = T / substeps
     k = r0.g.shape[1]
     r, integral = r0, aa.constant(0.0, r0.c.size, k)
     r_abs = np.abs(r0.c) + r0.rad
-    for _ in range(substeps):
+    bad = np.zeros(r0.c.size, bool)
+    for j in range(substeps):
         lo, hi = r.lo, r.hi
         g_lo, g_hi = _range(flow.rate, lo, hi, delta, k)
         grow = np.maximum(np.abs(g_lo), np.abs(g_hi)) + D0 + D1 * np.maximum(
             np.abs(lo), np.abs(hi))
         R_lo, R_hi = lo - 2 * h * grow, hi + 2 * h * grow
-        for _attempt in range(30):
+        closed = np.zeros(lo.size, bool)
+        for _attempt in range(12):
             g_lo, g_hi = _range(flow.rate, R_lo, R_hi, delta, k)
             dist = D0 + D1 * np.maximum(np.abs(R_lo), np.abs(R_hi))
             n_lo = lo + h * np.minimum(g_lo - dist, 0)
             n_hi = hi + h * np.maximum(g_hi + dist, 0)
-            if np.all((n_lo >= R_lo) & (n_hi <= R_hi)):
+            closed = (n_lo >= R_lo) & (n_hi <= R_hi)
+            if closed.all():
                 break
-            R_lo = np.minimum(R_lo, n_lo) - (R_hi - R_lo) * 0.5
-            R_hi = np.maximum(R_hi, n_hi) + (R_hi - R_lo) * 0.5
-        else:
-            raise FlowEnclosureError(
-                f"the a-priori enclosure of r over a substep of {h:g} s did not close")
+            w = (R_hi - R_lo) * 0.1
+            R_lo = np.where(closed, R_lo, np.minimum(R_lo, n_lo) - w)
+            R_hi = np.where(closed, R_hi, np.maximum(R_hi, n_hi) + w)
+        bad |= ~closed
         s_lo, s_hi = _range(flow.slope, R_lo, R_hi, delta, k)
-        slope = np.maximum(np.abs(s_lo), np.abs(s_hi))
-        gmax = np.maximum(np.abs(g_lo), np.abs(g_hi)) + dist
+        q_lo, q_hi = _range(flow.curvature, R_lo, R_hi, delta, k)
+        sm = np.maximum(np.abs(s_lo), np.abs(s_hi))
+        qm = np.maximum(np.abs(q_lo), np.abs(q_hi))
+        gm = np.maximum(np.abs(g_lo), np.abs(g_hi)) + dist
         (f0,), = aa.evaluate(flow.rate, [[r], [delta]])
-        r_next = aa.widen(aa.add(r, aa.scale(f0, h)), h * dist + h * h / 2 * slope * gmax)
-        integral = aa.widen(
-            aa.add(integral, aa.add(aa.scale(r, h), aa.scale(f0, h * h / 2))),
-            h * h / 2 * dist + h ** 3 / 6 * slope * gmax)
+        (s0,), = aa.evaluate(flow.slope, [[r], [delta]])
+        sk = np.maximum(np.abs(s0.lo), np.abs(s0.hi))
+        sf = aa.mul(s0, f0)
+        rem = (h * dist + sk * (h * h / 2 * dist + h ** 3 / 6 * sm * gm)
+               + qm * gm * gm * h ** 3 / 6)
+        r_next = aa.add(aa.add(r, aa.scale(f0, h)), aa.scale(sf, h * h / 2))
+        r_next = (aa.widen(r_next, rem) if symbols is None
+                  else aa.on_symbol(r_next, symbols + j, rem))
+        step_int = aa.add(aa.add(aa.scale(r, h), aa.scale(f0, h * h / 2)),
+                          aa.scale(sf, h ** 3 / 6))
+        integral = aa.widen(aa.add(integral, step_int),
+                            h * h / 2 * dist + sk * (h ** 3 / 6 * dist + h ** 4 / 24 * sm * gm)
+                            + qm * gm * gm * h ** 4 / 24)
         r_abs = np.maximum(r_abs, np.maximum(np.abs(R_lo), np.abs(R_hi)))
         r = r_next
-    return r, integral, r_abs
+    # where the a-priori enclosure did not close, nothing is claimed: infinite radius
+    for form in (r, integral):
+        form.e = np.where(bad, np.inf, form.e)
+        if form.ilo is not None:
+            form.ilo, form.ihi = np.where(bad, -np.inf, form.ilo), np.where(bad, np.inf,
+                                                                              form.ihi)
+    return r, integral, np.where(bad, np.inf, r_abs)

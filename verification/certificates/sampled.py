@@ -49,9 +49,9 @@ from srwnn.verification.certificates.weight_sets import (
     weight_set,
 )
 
-#: Noise symbols of the one-sample map.
+#: Noise symbols of the one-sample map (then one per flow substep).
 _E1, _E2, _V, _PD, _ACC = range(5)
-_K = 5
+_N_FIXED = 5
 
 #: Default horizon of a claim that needs one (the projection's ball), s: ten hours, about a
 #: REMUS 100 mission.
@@ -240,6 +240,7 @@ class _Map:
         """Enclosures of ``E1, E2`` one sample after each cell, and the cells' signal bounds."""
         p, R = self.design.params, self.ref
         n = e1[0].size
+        _K = _N_FIXED + self.substeps
         full = np.ones(n)
         E1 = aa.from_box(*e1, _K, _E1)
         E2 = aa.from_box(*e2, _K, _E2)
@@ -255,7 +256,8 @@ class _Map:
         th = [aa.from_box(0 * full, t * full, _K, None) for t in ws.theta_u_max]
         (delta,), _, _ = aa.evaluate(self.law, [[psi, r0], [pd, v0, acc], [om], th])
         delta = aa.widen(delta, delta_err)
-        rT, integral, r_abs = enclose(self.flow, r0, delta, p.T, self.substeps, self.dist)
+        rT, integral, r_abs = enclose(self.flow, r0, delta, p.T, self.substeps, self.dist,
+                                      symbols=_N_FIXED)
         psiT = aa.add(psi, integral)
         pdT = aa.widen(aa.add(pd, aa.scale(v0, p.T)), R.P2 * p.T ** 2 / 2)
         vT = aa.widen(v0, R.P2 * p.T)
@@ -264,33 +266,47 @@ class _Map:
                 "r": np.maximum(x_abs[1], r_abs), "delta": (delta.lo, delta.hi)}
 
 
-def _reach(img: dict[str, np.ndarray], edges1: np.ndarray, edges2: np.ndarray,
-           start: list[int]) -> tuple[np.ndarray, bool]:
-    """Cells reached from ``start`` (flat indices) by the cell images; and whether every image
-    of a reached cell stays inside the grid."""
+def _reach(mp: _Map, edges1: np.ndarray, edges2: np.ndarray, ws: WeightSet, phi_max: float,
+           derr: float) -> tuple[np.ndarray, bool, dict[str, float]]:
+    """Cells reached from the cells holding ``E = 0`` under the one-sample map.
+
+    Images are computed only for the cells reached (one vectorised batch per generation of
+    the search). Returns the reached mask, whether every reached cell's image stays inside
+    the grid, and the largest ``|r|`` and ``|delta|`` seen in the reached cells.
+    """
     n1, n2 = edges1.size - 1, edges2.size - 1
-    lo1 = np.searchsorted(edges1, img["E1"][0], side="right") - 1
-    hi1 = np.searchsorted(edges1, img["E1"][1], side="left") - 1
-    lo2 = np.searchsorted(edges2, img["E2"][0], side="right") - 1
-    hi2 = np.searchsorted(edges2, img["E2"][1], side="left") - 1
-    inside = (img["E1"][0] >= edges1[0]) & (img["E1"][1] <= edges1[-1]) & (
-        img["E2"][0] >= edges2[0]) & (img["E2"][1] <= edges2[-1])
     reached = np.zeros(n1 * n2, bool)
-    frontier = list(start)
+    z1, z2 = n1 // 2, n2 // 2
+    frontier = np.array([(z1 - 1) * n2 + z2 - 1, (z1 - 1) * n2 + z2, z1 * n2 + z2 - 1,
+                         z1 * n2 + z2])
     reached[frontier] = True
-    while frontier:
+    seen = {"r_max": 0.0, "delta_max": 0.0}
+    while frontier.size:
+        i1, i2 = np.divmod(frontier, n2)
+        with np.errstate(all="ignore"):
+            img = mp.image((edges1[i1], edges1[i1 + 1]), (edges2[i2], edges2[i2 + 1]), ws,
+                           phi_max, derr)
+        (a_lo, a_hi), (b_lo, b_hi) = img["E1"], img["E2"]
+        inside = (a_lo >= edges1[0]) & (a_hi <= edges1[-1]) & (b_lo >= edges2[0]) & (
+            b_hi <= edges2[-1])
+        seen["r_max"] = max(seen["r_max"], float(np.max(img["r"])))
+        seen["delta_max"] = max(seen["delta_max"], float(np.max(np.maximum(
+            np.abs(img["delta"][0]), np.abs(img["delta"][1])))))
+        if not inside.all():
+            return reached, False, seen
+        lo1 = np.searchsorted(edges1, a_lo, side="right") - 1
+        hi1 = np.searchsorted(edges1, a_hi, side="left") - 1
+        lo2 = np.searchsorted(edges2, b_lo, side="right") - 1
+        hi2 = np.searchsorted(edges2, b_hi, side="left") - 1
         new = []
-        for c in frontier:
-            if not inside[c]:
-                return reached, False
-            a, b = max(lo1[c], 0), min(hi1[c], n1 - 1)
-            u, v = max(lo2[c], 0), min(hi2[c], n2 - 1)
+        for a, b, u, v in zip(np.maximum(lo1, 0), np.minimum(hi1, n1 - 1),
+                              np.maximum(lo2, 0), np.minimum(hi2, n2 - 1), strict=True):
             block = (np.arange(a, b + 1)[:, None] * n2 + np.arange(u, v + 1)[None, :]).ravel()
             fresh = block[~reached[block]]
             reached[fresh] = True
-            new.extend(fresh.tolist())
-        frontier = new
-    return reached, True
+            new.append(fresh)
+        frontier = np.concatenate(new) if new else np.array([], int)
+    return reached, True, seen
 
 
 def _grid(L1: float, L2: float, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -339,8 +355,8 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
     dist = disturbance_bound(design, disturbance_bound_)
     flow = yaw_flow(design.plant)
     p = design.params
-    n = cells or (48 if quick else 128)
-    mp = _Map(design, ref, law_function(design), flow, dist, substeps or (4 if quick else 8))
+    n = cells or (64 if quick else 192)
+    mp = _Map(design, ref, law_function(design), flow, dist, substeps or (6 if quick else 8))
     desc = {"fingerprint": _fingerprint(design), "name": design.name,
             "modification": p.modification, "delta_max": p.delta_max}
 
@@ -359,8 +375,8 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         return result(False, f"the law graph differs from the generated step by {law_err:.3g}",
                       law_check=law_err)
     phi = wavelet_maxima(1024 if quick else 4096)
-    e1m, e2m = 0.05, 0.05
-    L1 = L2 = 0.25
+    e1m, e2m = 0.05, 0.2
+    L1, L2 = 0.25, 1.0
     ws_used: WeightSet | None = None
     derr = float("nan")
     for _outer in range(10):
@@ -371,22 +387,18 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
                           f"{p.modification!r} at these gains (|E2| <= {e2m:.3g} assumed)",
                           law_check=law_err)
         ws_used = _cover(ws_used, ws)
-        derr = delta_rounding(design, precision, ref, xa, ws_used, phi["phi"])
+        with np.errstate(all="ignore"):
+            derr = delta_rounding(design, precision, ref, xa, ws_used, phi["phi"])
         if not math.isfinite(derr):
             return result(False, "no finite rounding bound of delta over the certified box",
                           weights=ws_used, law_check=law_err)
         out = _closed_set(mp, n, L1, L2, ws_used, phi["phi"], derr)
         if out is None:
             return result(False, "the reachable set leaves a grid of |E1| <= "
-                          f"{64 * L1:.3g} rad: no invariant set found (the loop may diverge)",
+                          "64 rad: no invariant set found (the loop may diverge)",
                           weights=ws_used, delta_rounding=derr, law_check=law_err)
         E1_max, E2_max, L1, L2, cells_out, info = out
         if E1_max <= e1m and E2_max <= e2m:
-            if E1_max < L1 / 2.5 or E2_max < L2 / 2.5:  # refine the grid on the set found
-                finer = _closed_set(mp, n, 1.2 * E1_max, 1.2 * E2_max, ws_used, phi["phi"],
-                                    derr)
-                if finer is not None and finer[0] <= E1_max and finer[1] <= E2_max:
-                    E1_max, E2_max, L1, L2, cells_out, info = finer
             return result(True, "the reachable cells close under the one-sample map",
                           E1_max=E1_max, E2_max=E2_max, weights=ws_used, delta_rounding=derr,
                           law_check=law_err, cells=cells_out, grid=info)
@@ -397,28 +409,36 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
 
 def _closed_set(mp: _Map, n: int, L1: float, L2: float, ws: WeightSet, phi_max: float,
                 derr: float) -> tuple | None:
-    """The reached cells on an ``n x n`` grid over ``|E1| <= L1``, ``|E2| <= L2``, the grid
-    doubled (up to 6 times) while an image leaves it; ``None`` if it never closes."""
-    for _grow in range(7):
+    """The reached cells on an ``n x n`` grid over ``|E1| <= L1``, ``|E2| <= L2``.
+
+    While an image leaves the grid it grows (doubling, up to 8 times); once it closes, the
+    grid is laid again on 1.2 times the set found (finer cells, a tighter set) while that
+    gains more than 2 %. ``None`` if it never closes.
+    """
+    best = None
+    for _ in range(14):
         edges1, edges2 = _grid(L1, L2, n)
+        reached, closed, seen = _reach(mp, edges1, edges2, ws, phi_max, derr)
+        if not closed:
+            if best is not None:
+                return best
+            L1, L2 = 2 * L1, 2 * L2
+            if L1 > 64:
+                return None
+            continue
         c1, c2 = _cells(edges1, edges2)
-        img = mp.image(c1, c2, ws, phi_max, derr)
-        z = n // 2
-        start = [(z - 1) * n + z - 1, (z - 1) * n + z, z * n + z - 1, z * n + z]
-        reached, closed = _reach(img, edges1, edges2, start)
-        if closed:
-            E1_max = float(max(np.abs(c1[0][reached]).max(), np.abs(c1[1][reached]).max()))
-            E2_max = float(max(np.abs(c2[0][reached]).max(), np.abs(c2[1][reached]).max()))
-            cells = np.stack([c1[0][reached], c1[1][reached], c2[0][reached],
-                              c2[1][reached]], axis=1)
-            info = {"cells": n * n, "reached": int(reached.sum()), "E1_span": L1,
-                    "E2_span": L2, "substeps": mp.substeps,
-                    "r_max": float(img["r"][reached].max()),
-                    "delta_max_cell": float(np.maximum(np.abs(img["delta"][0]), np.abs(
-                        img["delta"][1]))[reached].max())}
-            return E1_max, E2_max, L1, L2, cells, info
-        L1, L2 = 2 * L1, 2 * L2
-    return None
+        E1_max = float(max(np.abs(c1[0][reached]).max(), np.abs(c1[1][reached]).max()))
+        E2_max = float(max(np.abs(c2[0][reached]).max(), np.abs(c2[1][reached]).max()))
+        cells = np.stack([c1[0][reached], c1[1][reached], c2[0][reached], c2[1][reached]],
+                         axis=1)
+        info = {"cells_per_side": n, "reached": int(reached.sum()), "E1_span": L1,
+                "E2_span": L2, "substeps": mp.substeps, **seen}
+        if best is not None and E1_max > 0.98 * best[0] and E2_max > 0.98 * best[1]:
+            return best if best[0] <= E1_max else (E1_max, E2_max, L1, L2, cells, info)
+        if best is None or E1_max <= best[0]:
+            best = (E1_max, E2_max, L1, L2, cells, info)
+        L1, L2 = 1.2 * E1_max, 1.2 * E2_max
+    return best
 
 
 def _cover(old: WeightSet | None, new: WeightSet) -> WeightSet:
