@@ -22,6 +22,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from srwnn.public import (
     build_controller,
+    certify,
     certify_region,
     closed_loop,
     compiled_rollout,
@@ -109,6 +110,7 @@ __all__ = [
     "as_design",
     "as_modification",
     "build_controller",
+    "certify",
     "certify_region",
     "closed_loop",
     "compiled_rollout",

@@ -204,6 +204,15 @@ def certify_region(design: DesignLike = None, *args: object, **options: object) 
         as_design(design), *args, **options)
 
 
+def certify(design: DesignLike = None, reference_class: object = "0.2,0.05,0.02",
+            **options: object) -> object:
+    """The certificate of the sampled, saturated loop of ``design`` as generated, measured
+    against its falsifier (:func:`srwnn.verification.certificates.certify.certify`;
+    ``options``: ``precision``, ``quick``, ``falsify_runs``, ``cma_budget``, ``horizon``)."""
+    return _target("srwnn.verification.certificates.certify", "certify")(
+        as_design(design), reference_class, **options)
+
+
 def plant_report(plant: str, coefficients: Mapping[str, float] | None = None
                  ) -> dict[str, object]:
     """Every check and figure of the library plant ``plant``
@@ -240,6 +249,7 @@ TARGETS: dict[str, str] = {
     "run_checks": "srwnn.verification.checks",
     "theorem1_verdict": "srwnn.verification.proofs.theorem1",
     "certify_region": "srwnn.verification.certificates.region",
+    "certify": "srwnn.verification.certificates.certify",
     "plant_report": "srwnn.verification.plants.checks",
     "reproduce": "srwnn.reproduction.run",
 }

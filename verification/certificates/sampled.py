@@ -343,7 +343,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
     SampledCertificate
         ``proved`` False with the reason when a step of the proof does not close.
     """
-    from srwnn.numeric.codegen.precision import check_precision
+    from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
     from srwnn.verification.certificates.rounding_affine import delta_rounding
 
     t0 = time.perf_counter()
@@ -381,7 +381,8 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
     derr = float("nan")
     for _outer in range(10):
         xa = (ref.P0 + e1m, ref.P1 + e2m + p.k1 * e1m)
-        ws = weight_set(design, e2m, xa, np.array([1.0, xa[0], xa[1]]), phi, horizon)
+        ws = weight_set(design, e2m, xa, np.array([1.0, xa[0], xa[1]]), phi, horizon,
+                        unit_roundoff=UNIT_ROUNDOFF[precision])
         if ws is None:
             return result(False, f"no invariant set of the weights for modification "
                           f"{p.modification!r} at these gains (|E2| <= {e2m:.3g} assumed)",
@@ -395,7 +396,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         out = _closed_set(mp, n, L1, L2, ws_used, phi["phi"], derr)
         if out is None:
             return result(False, "the reachable set leaves a grid of |E1| <= "
-                          "64 rad: no invariant set found (the loop may diverge)",
+                          "8 rad: no invariant set found (the loop may diverge)",
                           weights=ws_used, delta_rounding=derr, law_check=law_err)
         E1_max, E2_max, L1, L2, cells_out, info = out
         if E1_max <= e1m and E2_max <= e2m:
@@ -423,7 +424,7 @@ def _closed_set(mp: _Map, n: int, L1: float, L2: float, ws: WeightSet, phi_max: 
             if best is not None:
                 return best
             L1, L2 = 2 * L1, 2 * L2
-            if L1 > 64:
+            if L1 > 8:
                 return None
             continue
         c1, c2 = _cells(edges1, edges2)

@@ -37,6 +37,7 @@ import casadi as ca
 import numpy as np
 
 from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, mother_wavelet
+from srwnn.symbolic.laws.modifications import PROJECTION_EPS
 from srwnn.symbolic.params import PROJECTION_D_MIN
 from srwnn.verification.certificates import affine as aa
 
@@ -154,8 +155,83 @@ def gradient_norm_bound(x_abs: float, phi: dict[str, float], layout: ParameterLa
                      + (w_norm * rest / d_min) ** 2 * per) * (1 + 1e-12)
 
 
+def drift_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max: np.ndarray,
+              phi: dict[str, float], horizon: float, unit_roundoff: float) -> WeightSet | None:
+    """The weights' reach over ``horizon`` from their rate bound, for any modification.
+
+    ``|a_i(t) - a_i(0)| <= t (lambda1 |x_i| E2_max + c)``, ``|w_j(t) - w_j(0)| <= t
+    (lambda1 phi_max^2 E2_max + c)`` with ``c`` the modification's change of the rate: 0 for
+    ``none`` and the dead zone (``kappa <= 1``), the leakage ``lambda1 sigma1 R`` (sigma; times
+    ``E2_max`` for e), the projection's ``f (y^T u) u / ||u||^2`` (at most ``||y||``,
+    :func:`gradient_norm_bound`); plus ``4 u R`` per step for the float update
+    ``fl(A + fl(T A_dot))``. ``theta_u_hat`` grows at most at ``lambda2 E2_max Lambda_max``.
+    ``None`` if the leakage term would not close (``horizon lambda1 sigma1 >= 1``).
+    """
+    p = design.params
+    lay = ParameterLayout(2, p.n_wavelets)
+    l1, T, mod = p.lambda1, p.T, p.modification
+    steps = horizon / T
+    phi2 = phi["phi"] ** 2
+    rate_a = [l1 * xi * e2_max for xi in x_abs]
+    rate_w = l1 * phi2 * e2_max
+    leak = {"sigma": l1 * p.sigma1, "e": l1 * p.sigma1 * e2_max}.get(mod, 0.0)
+    extra = 0.0
+    if mod == "projection":
+        # the projection's correction -c u (c >= 0, u = A without d) pulls each a_i and w_j
+        # towards 0, so it cannot raise |a_i|, |w_j| as long as T c <= 1; c <= f ||y|| / ||u||
+        # with ||u|| >= the inner radius where f > 0, f at most its value on the ball
+        ball = invariant_set(design, e2_max, x_abs, lam_max, phi, horizon)
+        if ball is None or ball.kind != "ball":
+            return None
+        h = p.weight_bound
+        f_max = max(((1 + PROJECTION_EPS) * ball.radius ** 2 - h * h)
+                    / (PROJECTION_EPS * h * h), 0.0)
+        y = l1 * e2_max * gradient_norm_bound(math.hypot(*x_abs), phi, lay, ball.radius,
+                                               phi["phi"], PROJECTION_D_MIN / 2)
+        if T * f_max * y / (h / math.sqrt(1 + PROJECTION_EPS)) > 1:
+            return None
+    # R = 1 + H (rate + leak R + extra) + steps 4 u (R + T rate)  =>  solve for R
+    denom = 1 - horizon * leak - steps * 4 * unit_roundoff
+    if denom <= 0:
+        return None
+
+    def reach(rate: float) -> float:
+        return (1 + horizon * (rate + extra) + steps * 4 * unit_roundoff * T * rate) / denom
+
+    a = tuple(reach(r) for r in rate_a)
+    w = reach(rate_w)
+    theta = tuple(float(v) for v in horizon * p.lambda2 * e2_max * np.asarray(lam_max))
+    if mod == "projection" and p.lambda2 > 0:
+        theta = tuple(min(t, p.theta_u_max + T * p.lambda2 * e2_max * lm)
+                      for t, lm in zip(theta, lam_max, strict=True))
+    return WeightSet("box", a, w, math.hypot(*a, w), theta, PROJECTION_D_MIN, horizon,
+                     f"rate-limited drift of the weights from their draw over {horizon:g} s")
+
+
 def weight_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max: np.ndarray,
-               phi: dict[str, float], horizon: float, eps_A: float = 0.0) -> WeightSet | None:
+               phi: dict[str, float], horizon: float, eps_A: float = 0.0,
+               unit_roundoff: float = 2.0 ** -53) -> WeightSet | None:
+    """The tighter of the invariant set (:func:`invariant_set`) and the drift set
+    (:func:`drift_set`, which holds over ``horizon`` only); ``None`` if neither exists."""
+    inv = invariant_set(design, e2_max, x_abs, lam_max, phi, horizon, eps_A)
+    if design.params.lambda1 == 0:
+        return inv
+    drift = drift_set(design, e2_max, x_abs, lam_max, phi, horizon, unit_roundoff)
+    if inv is None or (drift is not None and _size(drift, x_abs, phi) < _size(inv, x_abs,
+                                                                               phi)):
+        return drift
+    return inv
+
+
+def _size(ws: WeightSet, x_abs: tuple[float, float], phi: dict[str, float]) -> float:
+    """The network-output bound a set gives at the state bound (to compare two sets)."""
+    return float(ws.omega_bound([np.array([x]) for x in x_abs], phi["phi"], 2, 1)[0]
+                 + sum(ws.theta_u_max))
+
+
+def invariant_set(design: object, e2_max: float, x_abs: tuple[float, float],
+                  lam_max: np.ndarray, phi: dict[str, float], horizon: float,
+                  eps_A: float = 0.0) -> WeightSet | None:
     """The invariant set of the design's weight updates (module docstring), or ``None``.
 
     Parameters
