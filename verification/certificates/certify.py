@@ -17,8 +17,8 @@ from srwnn.verification.certificates.falsify import falsify
 from srwnn.verification.certificates.sampled import (
     DEFAULT_HORIZON,
     SampledCertificate,
-    certify as prove,
 )
+from srwnn.verification.certificates.sampled import certify as prove
 
 
 def certify(design: object = None, reference_class: object = "0.2,0.05,0.02", *,

@@ -138,7 +138,8 @@ class _Loop:
 
 def falsify(design: Design | object, reference_class: object, *, runs: int = 10_000,
             horizon: float = 150.0, precision: str = "double", cma_budget: int = 400,
-            seed: int = 0, disturbance: bool = True) -> Falsification:
+            seed: int = 0, disturbance: bool = True,
+            shapes: tuple[tuple[float, float, float], ...] = SHAPES) -> Falsification:
     """Monte Carlo plus CMA-ES for the largest ``|E1|`` of the compiled loop (module docstring).
 
     Parameters
@@ -147,6 +148,8 @@ def falsify(design: Design | object, reference_class: object, *, runs: int = 10_
         Monte Carlo runs (spread over :data:`SHAPES` and random start times).
     cma_budget : int
         CMA-ES evaluations (0: Monte Carlo only).
+    shapes : tuple
+        Reference shapes (:data:`SHAPES`); each is compiled once.
     """
     t_start = time.perf_counter()
     design = as_design(design)
@@ -156,7 +159,7 @@ def falsify(design: Design | object, reference_class: object, *, runs: int = 10_
     rng = np.random.default_rng(seed)
     lo, hi = draw_box(design)
     loops = [_Loop(design, class_reference(s, P), horizon, precision, disturbance)
-             for s in SHAPES]
+             for s in shapes]
     per = max(1, runs // (len(loops) * 4))
     best = {"worst": -1.0}
     mc_worst, done = 0.0, 0

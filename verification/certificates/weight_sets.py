@@ -36,8 +36,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, mother_wavelet
 from srwnn.symbolic.laws.modifications import PROJECTION_EPS
+from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, mother_wavelet
 from srwnn.symbolic.params import PROJECTION_D_MIN
 from srwnn.verification.certificates import affine as aa
 

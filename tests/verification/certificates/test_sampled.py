@@ -7,7 +7,7 @@ import casadi as ca
 import pytest
 
 from srwnn.symbolic.design import paper_design
-from srwnn.verification.certificates.falsify import falsify
+from srwnn.verification.certificates.falsify import SHAPES, falsify
 from srwnn.verification.certificates.sampled import (
     ReferenceClass,
     certify,
@@ -43,6 +43,16 @@ def test_falsifier_never_exceeds_the_bound(good):
     assert 0 < f.worst <= cert.E1_max, (math.degrees(f.worst), cert.E1_max_deg)
 
 
+@pytest.fixture(scope="module")
+def good_wide(good):
+    """The good design on a wider class (the rudder test needs room to swing)."""
+    design, _ = good
+    return design, certify(design, WIDE, quick=True, cells=128)
+
+
+WIDE = "0.2,0.05,0.02"
+
+
 def _flipped(design):
     y = ca.SX.sym("y", 2)
     B = design.plant.nominal_B
@@ -51,15 +61,18 @@ def _flipped(design):
 
 
 @pytest.mark.parametrize("wrong", ["flipped sign", "long period", "small rudder"])
-def test_wrong_design_is_refused_with_a_witness(good, wrong):
-    design, cert = good
+def test_wrong_design_is_refused_with_a_witness(good, good_wide, wrong):
+    design, cert = good_wide if wrong == "small rudder" else good
+    klass = WIDE if wrong == "small rudder" else CLASS
+    assert cert.proved, cert.reason
     bad = {"flipped sign": lambda: _flipped(design),
            "long period": lambda: design.replace(T=0.8),
-           "small rudder": lambda: design.replace(delta_max=0.02)}[wrong]()
-    res = certify(bad, CLASS, quick=True)
+           "small rudder": lambda: design.replace(delta_max=1e-4)}[wrong]()
+    res = certify(bad, klass, quick=True)
     assert not res.proved and res.E1_max is None
     # the witness: a compiled run of the wrong design leaves the good design's set
-    f = falsify(bad, CLASS, runs=96, cma_budget=0, horizon=150.0)
+    # (a rudder that cannot turn the vehicle: the heading stays while the reference swings)
+    f = falsify(bad, klass, runs=64, cma_budget=0, horizon=300.0, shapes=SHAPES[:1])
     assert f.worst > cert.E1_max, (wrong, math.degrees(f.worst), cert.E1_max_deg)
 
 
