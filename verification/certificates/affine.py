@@ -104,6 +104,11 @@ def _iv(form: Affine, lo: np.ndarray, hi: np.ndarray, rel: float = 2.0 ** -50) -
     return form
 
 
+def clip(a: Affine, lo: float, hi: float) -> Affine:
+    """``a`` intersected with a proved range ``[lo, hi]`` of its value."""
+    return _iv(Affine(a.c, a.g, a.e), np.maximum(a.lo, lo), np.minimum(a.hi, hi), 0.0)
+
+
 def constant(value: float | np.ndarray, n: int, k: int) -> Affine:
     """The exact constant ``value`` as ``n`` forms over ``k`` symbols."""
     c = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()

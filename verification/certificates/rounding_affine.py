@@ -72,8 +72,12 @@ def _relmul(ra: np.ndarray, rb: np.ndarray, u: float) -> np.ndarray:
                         _INF) * aa.UP
 
 
-def _step(op: str, a: _Node, b: _Node | None, u: float, eta: float) -> _Node:
-    """One instruction: value, absolute and relative error (module docstring)."""
+def _step(op: str, a: _Node, b: _Node | None, u: float, eta: float,
+          hint: tuple[float, float] | None = None) -> _Node:
+    """One instruction: value, absolute and relative error (module docstring).
+
+    ``hint``: a proved range of the exact value (the mother wavelet's, for the memory).
+    """
     libm = ULP_LIBM * 2 * u
     ea = a.eff
     if op in ("add", "sub"):
@@ -87,9 +91,18 @@ def _step(op: str, a: _Node, b: _Node | None, u: float, eta: float) -> _Node:
         return _Node(V, Ea, Er)
     if op == "mul":
         V = aa.mul(a.V, b.V)
+        if hint is not None:
+            V = aa.clip(V, *hint)
         eb = b.eff
-        Ea = (_mag(a.V) * eb + _mag(b.V) * ea + ea * eb
-              + u * (_mag(V) + _mag(a.V) * eb + _mag(b.V) * ea + ea * eb) + eta) * aa.UP
+        pv = _mag(V)
+        # a b - A B = (a - A) b + A (b - B): whichever factor has the relative error, the
+        # product's magnitude (not the factors') carries it
+        with np.errstate(invalid="ignore"):
+            plain = _mag(a.V) * eb + _mag(b.V) * ea + ea * eb
+            via_b = ea * (_mag(b.V) + eb) + np.where(np.isfinite(b.Er), pv * b.Er, _INF)
+            via_a = eb * (_mag(a.V) + ea) + np.where(np.isfinite(a.Er), pv * a.Er, _INF)
+        e = np.minimum(plain, np.minimum(via_a, via_b))
+        Ea = (e + u * (pv + e) + eta) * aa.UP
         return _Node(V, Ea, _relmul(a.Er, b.Er, u))
     if op in ("div", "inv"):
         num, den = (a, b) if op == "div" else (None, a)
@@ -111,7 +124,8 @@ def _step(op: str, a: _Node, b: _Node | None, u: float, eta: float) -> _Node:
         Ea = (ea * (2 * _mag(a.V) + ea) + u * (_mag(a.V) + ea) ** 2 + eta) * aa.UP
         return _Node(V, Ea, _relmul(a.Er, a.Er, u))
     if op == "neg":
-        return _Node(aa.neg(a.V), a.Ea, a.Er)
+        V = aa.neg(a.V)
+        return _Node(aa.clip(V, *hint) if hint is not None else V, a.Ea, a.Er)
     if op == "fabs":
         return _Node(aa.fabs(a.V), a.Ea, a.Er)
     if op == "twice":
@@ -209,6 +223,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
             row.append(_Node(aa.from_box(L[:, j], H[:, j], K, s), np.zeros(n), np.zeros(n)))
             s += 1
         inputs.append(row)
+    hints = _range_hints(design, f)
     work: dict[int, _Node] = {}
     out = {f.name_out(i): [0.0] * f.nnz_out(i) for i in range(f.n_out())}
     for j, op in enumerate(aa.instruction_ops(f)):
@@ -231,7 +246,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
             a = work[i[0]]
             b = work[i[1]] if op in aa.BINARY_OPS else None
             try:
-                work[o[0]] = _step(op, a, b, u, eta)
+                work[o[0]] = _step(op, a, b, u, eta, hints.get(j))
             except (RoundingBoundError, aa.AffineError):
                 # no bound for this value (a divisor reaching 0): only outputs that use it
                 # are left without a finite bound
@@ -239,6 +254,35 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
             if trace is not None:
                 trace.append((j, op, float(np.max(work[o[0]].eff))))
     return out
+
+
+def _range_hints(design: Design, f: ca.Function) -> dict[int, tuple[float, float]]:
+    """Proved ranges of instruction results: the SRWNN's ``mem_next`` entries are values of
+    the mother wavelet, within ``[-phi_max, phi_max]`` (:func:`weight_sets.wavelet_maxima`);
+    the instruction that writes each (and, through a negation, the product under it)."""
+    if not design.is_srwnn or "mem_next" not in f.name_out():
+        return {}
+    from srwnn.verification.certificates.weight_sets import wavelet_maxima
+
+    phi = wavelet_maxima(512)["phi"]
+    out_index = f.name_out().index("mem_next")
+    ops = aa.instruction_ops(f)
+    writer: dict[int, int] = {}
+    operand: dict[int, int] = {}
+    hints: dict[int, tuple[float, float]] = {}
+    for j, op in enumerate(ops):
+        o, i = f.instruction_output(j), f.instruction_input(j)
+        if op == "output":
+            if o[0] == out_index and i[0] in writer:
+                w = writer[i[0]]
+                hints[w] = (-phi, phi)
+                if ops[w] == "neg" and w in operand:
+                    hints[operand[w]] = (-phi, phi)
+            continue
+        if op not in ("input", "const"):
+            operand[j] = writer.get(i[0], -1)
+        writer[o[0]] = j
+    return {k: v for k, v in hints.items() if k >= 0}
 
 
 def delta_rounding(design: Design, precision: str, ref: object, x_abs: tuple[float, float],
