@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib.util
 import math
 import sys
 import time
@@ -33,7 +32,8 @@ Objective: the median over training runs (seeds 0..S-1 of the initial weights x 
 dropped). Feasible: no run diverges, and over --long-horizon s (seeds 0, 1) max |A_hat|
 grows by at most 5 % from the first half to the second (theta_u_hat too with
 --modification: eq. (26) alone is monotone, so its drift is reported, not judged);
---max-bound needs the robust-law proofs and says "not available" without them.
+--max-bound DEG: the sampled certificate of the loop as generated (`srwnn certify`) must prove
+|E1| <= DEG degrees over --reference-bounds (checked on each candidate that would be the best).
 Held out: seeds 10000.. on the same manoeuvres, the same manoeuvres started
 0.5 rad off the reference, and any named scenario not searched on; the tuned design and
 the start (keys "table1": the design's own gains) are both scored there.
@@ -97,10 +97,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="override the manoeuvres' horizon (s), e.g. for a quick run")
     parser.add_argument("--long-horizon", type=float, default=600.0, metavar="S",
                         help="horizon of the boundedness check (default 600 s)")
-    parser.add_argument("--max-bound", type=float, default=None, metavar="X",
-                        help="require the proved ultimate bound E1_max on |E1| below X "
-                        "(verification/proofs/ultimate_bound.py; proved for --modification sigma "
-                        "and projection only, so other designs are infeasible)")
+    parser.add_argument("--max-bound", type=float, default=None, metavar="DEG",
+                        help="require the sampled certificate's E1_max (srwnn certify) below "
+                        "DEG degrees over --reference-bounds; a design it cannot prove is "
+                        "infeasible")
+    parser.add_argument("--reference-bounds", default="0.2,0.05,0.02", metavar="P0,P1,P2",
+                        help="the reference class of --max-bound (default 0.2,0.05,0.02)")
     parser.add_argument("--out", type=out_folder, default=None, help="folder for the design file")
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -149,35 +151,33 @@ def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
     return train, held, names
 
 
-def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object]]:
-    available = importlib.util.find_spec("srwnn.verification.proofs.ultimate_bound") is not None
-    info: dict[str, object] = {"requested": limit,
-                               "status": "checked" if available else "not available"}
+def _max_bound_constraint(limit: float | None, reference_bounds: str = "0.2,0.05,0.02"
+                          ) -> tuple[object, dict[str, object]]:
+    """``design -> bool``: the sampled certificate's E1_max (degrees) is at most ``limit``.
+
+    The certificate of the loop as generated (verification/certificates/sampled.py) over the
+    reference class ``reference_bounds``; a design it cannot prove is infeasible.
+    """
+    info: dict[str, object] = {"requested_deg": limit, "status": "checked",
+                               "certificate": "sampled (verification/certificates/sampled.py)",
+                               "reference_bounds": reference_bounds}
     if limit is None:
         return None, info
     if not (math.isfinite(limit) and limit > 0):
-        raise ValueError(f"--max-bound must be a positive number, got {limit!r}")
-    if not available:
-        raise ValueError("--max-bound: not available (srwnn.verification.proofs.ultimate_bound is "
-                         "not in this build)")
-    from srwnn.verification.proofs import ultimate_bound as ub
+        raise ValueError(f"--max-bound must be a positive number of degrees, got {limit!r}")
+    from srwnn.verification.certificates.sampled import certify
+    from srwnn.verification.certificates.sampled_claim import ReferenceClass
 
-    if not callable(getattr(ub, "ultimate_bound", None)):
-        raise ValueError("--max-bound: srwnn.verification.proofs.ultimate_bound has no "
-                         "ultimate_bound(design)")
+    klass = ReferenceClass.parse(reference_bounds)
     checked: list[float] = []
 
     def ok(design: Design) -> bool:
-        # the proved bound E1_max of verification/proofs/ultimate_bound.py at its stated
-        # assumptions; a design it cannot bound (no proof: E1_max None, or "proved" false)
-        # is rejected
-        res = ub.ultimate_bound(design)
-        value = res.get("E1_max") if res.get("proved") else None
-        value = math.inf if value is None else float(value)
+        cert = certify(design, klass)
+        value = cert.E1_max_deg if cert.proved else math.inf
         checked.append(value)
         return value <= limit
 
-    info["bounds_checked"] = checked
+    info["bounds_checked_deg"] = checked
     return ok, info
 
 
@@ -245,7 +245,7 @@ def _checked(args: argparse.Namespace) -> dict[str, object]:
 def run(args: argparse.Namespace) -> int:
     """Tune, verify, report."""
     opts = _checked(args)
-    constraint, bound_info = _max_bound_constraint(args.max_bound)
+    constraint, bound_info = _max_bound_constraint(args.max_bound, args.reference_bounds)
     if args.out is None:
         return _tune(args, opts, constraint, bound_info)
     args.out.mkdir(parents=True, exist_ok=True)

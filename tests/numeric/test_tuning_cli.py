@@ -100,15 +100,16 @@ def test_tune_is_listed(capsys):
 
 
 def test_max_bound_rejects_through_the_proof_machinery(capsys, tmp_path):
-    """The paper's laws (modification none) have no proved ultimate bound (verification/
-    ultimate_bound.py): every candidate is infeasible under --max-bound, however loose."""
+    """Near Table 1 the sampled certificate (verification/certificates/sampled.py) proves no
+    bound (the network's linear weights can destabilise the loop): every candidate is
+    infeasible under --max-bound, however loose."""
     rc = main([*TINY, "--max-bound", "1e9", "--json", "--out", str(tmp_path)])
     out = json.loads(capsys.readouterr().out)
     assert rc == 1 and out["status"] == "failed verification"
     assert out["max_bound"]["status"] == "checked"
     # no bound: inf, written as null in strict JSON
-    assert out["max_bound"]["bounds_checked"]
-    assert all(v is None for v in out["max_bound"]["bounds_checked"])
+    assert out["max_bound"]["bounds_checked_deg"]
+    assert all(v is None for v in out["max_bound"]["bounds_checked_deg"])
     assert not out["feasibility"]["feasible_found"]
     assert (tmp_path / "rejected-design.toml").exists()
     assert not (tmp_path / "design.toml").exists()

@@ -23,7 +23,7 @@ Every op the controller graphs use has a rule; any other op raises
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -56,11 +56,15 @@ class Affine:
     e: np.ndarray
     ilo: np.ndarray | None = None
     ihi: np.ndarray | None = None
+    _rad: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def rad(self) -> np.ndarray:
-        """Radius of each form: ``sum |g_k| + e`` (rounded up)."""
-        return (np.abs(self.g).sum(axis=1) + self.e) * UP
+        """Radius of each form: ``sum |g_k| + e`` (rounded up; computed once, the forms are
+        not changed after they are made)."""
+        if self._rad is None:
+            self._rad = (np.abs(self.g).sum(axis=1) + self.e) * UP
+        return self._rad
 
     @property
     def lo(self) -> np.ndarray:

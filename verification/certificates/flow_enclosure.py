@@ -87,13 +87,10 @@ def yaw_flow(plant: PlantModel) -> YawFlow:
     return YawFlow(rate, slope, curv)
 
 
-def _box(lo: np.ndarray, hi: np.ndarray, k: int) -> aa.Affine:
-    return aa.from_box(lo, hi, k, None)
-
-
 def _range(f: ca.Function, r_lo: np.ndarray, r_hi: np.ndarray, d: aa.Affine, k: int
            ) -> tuple[np.ndarray, np.ndarray]:
-    (out,), = aa.evaluate(f, [[_box(r_lo, r_hi, k)], [_box(d.lo, d.hi, k)]])
+    # an interval evaluation: its own two symbols, not the map's k
+    (out,), = aa.evaluate(f, [[aa.from_box(r_lo, r_hi, 2, 0)], [aa.from_box(d.lo, d.hi, 2, 1)]])
     return out.lo, out.hi
 
 
@@ -168,9 +165,5 @@ def enclose(flow: YawFlow, r0: aa.Affine, delta: aa.Affine, T: float, substeps: 
         r_abs = np.maximum(r_abs, np.maximum(np.abs(R_lo), np.abs(R_hi)))
         r = r_next
     # where the a-priori enclosure did not close, nothing is claimed: infinite radius
-    for form in (r, integral):
-        form.e = np.where(bad, np.inf, form.e)
-        if form.ilo is not None:
-            form.ilo, form.ihi = np.where(bad, -np.inf, form.ilo), np.where(bad, np.inf,
-                                                                              form.ihi)
+    r, integral = (aa.Affine(f.c, f.g, np.where(bad, np.inf, f.e)) for f in (r, integral))
     return r, integral, np.where(bad, np.inf, r_abs)

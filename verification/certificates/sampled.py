@@ -396,7 +396,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         out = _closed_set(mp, n, L1, L2, ws_used, phi["phi"], derr)
         if out is None:
             return result(False, "the reachable set leaves a grid of |E1| <= "
-                          "8 rad: no invariant set found (the loop may diverge)",
+                          "4 rad: no invariant set found (the loop may diverge)",
                           weights=ws_used, delta_rounding=derr, law_check=law_err)
         E1_max, E2_max, L1, L2, cells_out, info = out
         if E1_max <= e1m and E2_max <= e2m:
@@ -412,7 +412,7 @@ def _closed_set(mp: _Map, n: int, L1: float, L2: float, ws: WeightSet, phi_max: 
                 derr: float) -> tuple | None:
     """The reached cells on an ``n x n`` grid over ``|E1| <= L1``, ``|E2| <= L2``.
 
-    While an image leaves the grid it grows (doubling, up to 8 times); once it closes, the
+    While an image leaves the grid it grows (four times, up to |E1| <= 4 rad); once it closes, the
     grid is laid again on 1.2 times the set found (finer cells, a tighter set) while that
     gains more than 2 %. ``None`` if it never closes.
     """
@@ -423,7 +423,7 @@ def _closed_set(mp: _Map, n: int, L1: float, L2: float, ws: WeightSet, phi_max: 
         if not closed:
             if best is not None:
                 return best
-            L1, L2 = 2 * L1, 2 * L2
+            L1, L2 = 4 * L1, 4 * L2
             if L1 > 8:
                 return None
             continue
