@@ -69,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         if out.get("falsification"):
             out["falsification"] = {k: v for k, v in out["falsification"].items()
-                                    if k not in ("worst_run_E1", "worst_run_t")}
+                                    if k not in ("worst_run_E1", "worst_run_t",
+                                                 "monte_carlo_envelope")}
         print(json.dumps(out, indent=1, allow_nan=False, default=float))
     else:
         print(cert.claim())

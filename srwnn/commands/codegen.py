@@ -42,6 +42,11 @@ examples:
   srwnn codegen --out c/ && make -C c && ./c/example_main
   srwnn codegen --out c4/ --wavelets 4 --k2 0.6 --delta-max 25deg
   srwnn codegen --precision single --target cortex-m4 --out m4/ && make -C m4 all cortex-m4
+  srwnn codegen --k1 5 --k2 2 --lambda1 0 --lambda2 0 --certify 0.2,0.05,0.02 --out c/
+
+--certify P0,P1,P2 records the sampled certificate (`srwnn certify`: reference class, E1_max,
+E2_max, weight set, precision, method, claim) under certificate.sampled; check-package proves
+it again.
 
 --json prints {"design": {"fingerprint", "name"}, "manifest_design" (the manifest's own
 "design" object), "out": DIR, "files": [...], "source_sha256": ..., "sizes": {...},
@@ -66,6 +71,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="add the Cortex-M4F build, its size/stack figures and QEMU run")
     parser.add_argument("--no-certificate", action="store_true",
                         help="skip the rounding bound, checks and verdict in the manifest")
+    parser.add_argument("--certify", default=None, metavar="P0,P1,P2",
+                        help="also prove the sampled certificate (srwnn certify) over this "
+                        "reference class and record it in the manifest")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     add_design_arguments(parser)
 
@@ -86,6 +94,12 @@ def run(args: argparse.Namespace) -> int:
         from srwnn.verification.certificates.package import certificate
 
         cert = certificate(design, args.precision, scenario)
+        if args.certify is not None:
+            from srwnn.verification.certificates.manifest_entry import sampled_entry
+
+            cert["sampled"] = sampled_entry(design, args.certify, args.precision)
+    elif args.certify is not None:
+        raise ValueError("--certify needs the manifest's certificate (drop --no-certificate)")
     pkg = generate_c_package(
         design, args.out, scenario, seed=args.seed, force=args.force,
         precision=args.precision, target=args.target, certificate=cert,
@@ -101,6 +115,7 @@ def run(args: argparse.Namespace) -> int:
             "rounding_bound": (cert or {}).get("rounding", {}).get("max_per_output"),
             "measured_error": {k: max(v, default=0.0) for k, v in
                                (cert or {}).get("measured_error", {}).items()} or None,
+            "sampled_certificate": (cert or {}).get("sampled"),
         }))
     else:
         for path in pkg.files:

@@ -60,6 +60,7 @@ def certify(design: object = None, reference_class: object = "0.2,0.05,0.02", *,
         out["violated"] = bool(cert.proved and f.worst > cert.E1_max)
         out["worst_run_E1"] = f.worst_run["E1"]
         out["worst_run_t"] = f.worst_run["t"]
+        out["monte_carlo_envelope"] = f.envelope
         cert.falsification = out
         if not cert.proved and math.isfinite(f.worst):
             cert.reason += f" (worst observed |E1| = {math.degrees(f.worst):.3g} deg)"

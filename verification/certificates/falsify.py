@@ -99,6 +99,7 @@ class Falsification:
     cma_evaluations: int
     worst_run: dict[str, object]
     seconds: float = 0.0
+    envelope: list[float] | None = None
 
     def to_dict(self) -> dict[str, object]:
         """Strict-JSON summary (degrees)."""
@@ -121,6 +122,7 @@ class _Loop:
         self.ctrl = build_controller(design, sc, precision=precision)
         self.n = sc.n_samples(design.params.T)
         self.layout = state_layout(design)
+        self.envelope: np.ndarray | None = None
 
     def worst(self, A: np.ndarray, t0: float, keep: bool = False
               ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -133,6 +135,7 @@ class _Loop:
         bad = b.n_finite < self.n
         w = np.abs(E1).max(axis=1)
         w[bad] = np.inf
+        self.envelope = np.abs(E1[~bad]).max(axis=0) if (~bad).any() else None
         return w, (E1 if keep else None)
 
 
@@ -163,11 +166,14 @@ def falsify(design: Design | object, reference_class: object, *, runs: int = 10_
     per = max(1, runs // (len(loops) * 4))
     best = {"worst": -1.0}
     mc_worst, done = 0.0, 0
+    envelope = np.zeros(loops[0].n)
     for k, loop in enumerate(loops):
         for _ in range(4):
             t0 = float(rng.uniform(0, 2000))
             A = lo + (hi - lo) * rng.uniform(size=(per, lo.size))
             w, _ = loop.worst(A, t0)
+            if loop.envelope is not None:
+                envelope = np.maximum(envelope, loop.envelope)
             done += per
             j = int(np.argmax(w))
             if w[j] > best["worst"]:
@@ -204,4 +210,4 @@ def falsify(design: Design | object, reference_class: object, *, runs: int = 10_
     best["E1"] = E1[0].tolist()
     best["reference"] = dict(loop.ref.__dict__)
     return Falsification(best["worst"], done + evals, mc_worst, cma_worst, evals, best,
-                         time.perf_counter() - t_start)
+                         time.perf_counter() - t_start, envelope.tolist())

@@ -28,6 +28,7 @@ from srwnn.numeric.codegen.sources import BASENAME, MANIFEST
 from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
+from srwnn.verification.certificates.manifest_entry import check_sampled_entry
 from srwnn.verification.certificates.rounding import OperatingBox, measured_error, rounding_bound
 
 #: Points of the box the certificate's measured error and the equivalence test use.
@@ -199,6 +200,7 @@ def check_package(directory: str | Path, *, checks: bool = True,
             ("Theorem 1 verdict", cert.get("theorem1"), _verdict(design))):
         (rep.passed if recorded == fresh else rep.failures).append(
             f"{what} {'matches' if recorded == fresh else 'differs from'} the recomputation")
+    check_sampled_entry(design, cert, rep.passed, rep.failures)
     if checks:
         fresh_checks = design_checks(design)
         if cert.get("checks") != fresh_checks:
