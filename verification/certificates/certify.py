@@ -14,11 +14,8 @@ import math
 
 from srwnn.symbolic.design import as_design
 from srwnn.verification.certificates.falsify import falsify
-from srwnn.verification.certificates.sampled import (
-    DEFAULT_HORIZON,
-    SampledCertificate,
-)
 from srwnn.verification.certificates.sampled import certify as prove
+from srwnn.verification.certificates.sampled_claim import DEFAULT_HORIZON, SampledCertificate
 
 
 def certify(design: object = None, reference_class: object = "0.2,0.05,0.02", *,

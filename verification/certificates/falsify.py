@@ -36,7 +36,7 @@ from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout
 from srwnn.symbolic.scenarios.catalog import Scenario
-from srwnn.verification.certificates.sampled import ReferenceClass
+from srwnn.verification.certificates.sampled_claim import ReferenceClass
 
 #: Reference shapes: (offset share of P0, w1, w2) in rad/s; each is compiled once.
 SHAPES = ((0.0, 0.05, 0.23), (0.6, 0.11, 0.41), (-0.6, 0.07, 0.31), (0.9, 0.3, 0.9),

@@ -10,7 +10,8 @@ precision fails.
 from __future__ import annotations
 
 from srwnn.symbolic.design import Design
-from srwnn.verification.certificates.sampled import METHOD, ReferenceClass, certify
+from srwnn.verification.certificates.sampled import certify
+from srwnn.verification.certificates.sampled_claim import METHOD, ReferenceClass
 
 #: The manifest fields of the entry that the re-check recomputes.
 RECOMPUTED = ("reference_bounds", "precision", "proved", "E1_max_deg", "E2_max_deg_s",

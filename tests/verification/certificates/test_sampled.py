@@ -8,11 +8,8 @@ import pytest
 
 from srwnn.symbolic.design import paper_design
 from srwnn.verification.certificates.falsify import SHAPES, falsify
-from srwnn.verification.certificates.sampled import (
-    ReferenceClass,
-    certify,
-    check_law_is_step,
-)
+from srwnn.verification.certificates.sampled import certify, check_law_is_step
+from srwnn.verification.certificates.sampled_claim import ReferenceClass
 
 CLASS = "0.05,0.02,0.01"
 
