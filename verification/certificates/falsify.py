@@ -37,6 +37,7 @@ from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.verification.certificates.sampled_claim import ReferenceClass
+from srwnn.verification.certificates.weight_sets import srwnn_wavelets
 
 #: Reference shapes: (offset share of P0, w1, w2) in rad/s; each is compiled once.
 SHAPES = ((0.0, 0.05, 0.23), (0.6, 0.11, 0.41), (-0.6, 0.07, 0.31), (0.9, 0.3, 0.9),
@@ -80,7 +81,7 @@ def _reference_values(ref: ClassReference, t0: np.ndarray) -> tuple[np.ndarray, 
 
 def draw_box(design: Design) -> tuple[np.ndarray, np.ndarray]:
     """The box the SRWNN's initial draw lies in (draw_initial_weights)."""
-    lay = ParameterLayout(2, design.params.n_wavelets)
+    lay = ParameterLayout(2, srwnn_wavelets(design))
     lo, hi = -np.ones(lay.size), np.ones(lay.size)
     s = lay.slices
     lo[s["d"]], hi[s["d"]] = D_MIN, 1.0

@@ -40,6 +40,7 @@ from srwnn.verification.certificates.rounding import (
     RoundingBoundError,
     step_function,
 )
+from srwnn.verification.certificates.weight_sets import srwnn_wavelets, wavelet_maxima
 
 _INF = np.inf
 
@@ -172,8 +173,8 @@ def _split_boxes(design: Design, box: OperatingBox, splits: int
     """Sub-boxes: ``splits`` pieces of psi and r, and of every dilation (SRWNN)."""
     bounds = box.bounds(design)
     axes: list[tuple[str, int]] = [("x", 0), ("x", 1)]
-    if design.is_srwnn:
-        sl = ParameterLayout(2, design.params.n_wavelets).slices["d"]
+    if srwnn_wavelets(design) is not None:
+        sl = ParameterLayout(2, srwnn_wavelets(design)).slices["d"]
         d_idx = list(range(sl.start, sl.stop))
         if len(d_idx) <= 4:
             axes += [("A", i) for i in d_idx]
@@ -260,10 +261,8 @@ def _range_hints(design: Design, f: ca.Function) -> dict[int, tuple[float, float
     """Proved ranges of instruction results: the SRWNN's ``mem_next`` entries are values of
     the mother wavelet, within ``[-phi_max, phi_max]`` (:func:`weight_sets.wavelet_maxima`);
     the instruction that writes each (and, through a negation, the product under it)."""
-    if not design.is_srwnn or "mem_next" not in f.name_out():
+    if srwnn_wavelets(design) is None or "mem_next" not in f.name_out():
         return {}
-    from srwnn.verification.certificates.weight_sets import wavelet_maxima
-
     phi = wavelet_maxima(512)["phi"]
     out_index = f.name_out().index("mem_next")
     ops = aa.instruction_ops(f)

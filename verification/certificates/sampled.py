@@ -53,6 +53,9 @@ from srwnn.verification.certificates.sampled_claim import (
 from srwnn.verification.certificates.weight_sets import (
     WeightSet,
     check_linear_output,
+    gradient_mode,
+    modification_of,
+    srwnn_wavelets,
     wavelet_maxima,
     weight_set,
 )
@@ -91,8 +94,8 @@ def check_law_is_step(design: Design, n: int = 200, seed: int = 0) -> float:
     for _ in range(n):
         x, ref = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 3)
         A = rng.uniform(-1, 1, net.n_A)
-        A[ParameterLayout(2, design.params.n_wavelets).slices["d"]] = rng.uniform(
-            0.1, 1, 2 * design.params.n_wavelets)
+        nw = srwnn_wavelets(design)
+        A[ParameterLayout(2, nw).slices["d"]] = rng.uniform(0.1, 1, 2 * nw)
         mem, th = rng.uniform(-0.6, 0.6, net.n_mem), rng.uniform(0, 1, 3)
         om = float(net.function(net.inputs(ca.DM(x), ca.DM(ref)), mem, A)[0])
         worst = max(worst, abs(float(law(x, ref, om, th)[0]) - float(
@@ -146,7 +149,7 @@ class _Map:
         psi = aa.add(pd, E1)
         x_abs = [np.maximum(np.abs(psi.lo), np.abs(psi.hi)),
                  np.maximum(np.abs(r0.lo), np.abs(r0.hi))]
-        om_b = ws.omega_bound(x_abs, phi_max, 2, p.n_wavelets)
+        om_b = ws.omega_bound(x_abs, phi_max, 2, srwnn_wavelets(self.design))
         om = aa.from_box(-om_b, om_b, _K, None)
         th = [aa.from_box(0 * full, t * full, _K, None) for t in ws.theta_u_max]
         (delta,), _, _ = aa.evaluate(self.law, [[psi, r0], [pd, v0, acc], [om], th])
@@ -250,7 +253,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
     n = cells or (64 if quick else 192)
     mp = _Map(design, ref, law_function(design), flow, dist, substeps or (6 if quick else 8))
     desc = {"fingerprint": _fingerprint(design), "name": design.name,
-            "modification": p.modification, "delta_max": p.delta_max}
+            "modification": modification_of(design)[0], "delta_max": p.delta_max}
 
     def result(proved: bool, reason: str, **kw: object) -> SampledCertificate:
         base = dict(E1_max=None, E2_max=None, weights=None, delta_rounding=float("nan"),
@@ -259,7 +262,8 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         return SampledCertificate(desc, ref, precision, proved, seconds=time.perf_counter()
                                   - t0, reason=reason, disturbance=dist, **base)
 
-    if not design.is_srwnn or p.gradient != "truncated" or not check_linear_output(design):
+    if (srwnn_wavelets(design) is None or gradient_mode(design) != "truncated"
+            or not check_linear_output(design)):
         return result(False, "the sampled certificate covers the SRWNN with the truncated "
                       "gradient (its output bound uses eq. 8's structure)")
     law_err = check_law_is_step(design, n=40 if quick else 200)
@@ -277,7 +281,8 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
                         unit_roundoff=UNIT_ROUNDOFF[precision])
         if ws is None:
             return result(False, f"no invariant set of the weights for modification "
-                          f"{p.modification!r} at these gains (|E2| <= {e2m:.3g} assumed)",
+                          f"{modification_of(design)[0]!r} at these gains (|E2| <= {e2m:.3g} "
+                          "assumed)",
                           law_check=law_err)
         ws_used = _cover(ws_used, ws)
         with np.errstate(all="ignore"):

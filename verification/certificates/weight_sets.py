@@ -69,7 +69,7 @@ def check_linear_output(design: object) -> bool:
     """Whether the network output is ``a^T x + w^T Phi`` (linear in ``a`` and ``w``, with
     ``d y / d a`` the network input), read off the design's own network graph."""
     net = design.approximator if design.approximator is not None else design.network
-    f = net.function
+    f = net.function  # (issue 15: design.approximator is never None)
     x, mem, A = f.sx_in()
     y = f(x, mem, A)[0]
     lay = ParameterLayout(net.n_inputs, (net.n_A - net.n_inputs) // (3 * net.n_inputs + 1))
@@ -80,6 +80,36 @@ def check_linear_output(design: object) -> bool:
     jac = ca.jacobian(y, lin)
     return (not ca.depends_on(jac, lin)) and ca.is_equal(
         ca.simplify(ca.jacobian(y, A[s["a"]]).T - x), ca.SX.zeros(net.n_inputs, 1))
+
+
+# ---- the design's properties the certificate reads (one place to adapt to issue 15's API) --
+
+def modification_of(design: object) -> tuple[str, dict[str, float]]:
+    """The design's robust modification: its name and settings (sigma1, sigma2, weight_bound,
+    theta_u_max)."""
+    mod = getattr(design, "modification", None)
+    names = ("sigma1", "sigma2", "weight_bound", "theta_u_max")
+    if mod is not None and hasattr(mod, "name"):
+        return mod.name, {k: float(getattr(mod, k, 0.0)) for k in names}
+    p = design.params
+    return p.modification, {k: float(getattr(p, k)) for k in names}
+
+
+def srwnn_wavelets(design: object) -> int | None:
+    """N_w of the design's SRWNN, or ``None`` for another approximator."""
+    app = getattr(design, "approximator", None)
+    if app is not None and getattr(app, "family", None) == "srwnn":
+        return int(app.options["n_wavelets"])
+    if getattr(design, "is_srwnn", False):
+        return int(design.params.n_wavelets)
+    return None
+
+
+def gradient_mode(design: object) -> str:
+    """``"truncated"`` or ``"recurrent"``."""
+    app = getattr(design, "approximator", None)
+    mode = getattr(app, "gradient", None)
+    return str(mode) if isinstance(mode, str) else str(design.params.gradient)
 
 
 def draw_radius(layout: ParameterLayout) -> float:
@@ -168,13 +198,14 @@ def drift_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max
     ``None`` if the leakage term would not close (``horizon lambda1 sigma1 >= 1``).
     """
     p = design.params
-    lay = ParameterLayout(2, p.n_wavelets)
-    l1, T, mod = p.lambda1, p.T, p.modification
+    mod, ms = modification_of(design)
+    lay = ParameterLayout(2, srwnn_wavelets(design))
+    l1, T = p.lambda1, p.T
     steps = horizon / T
     phi2 = phi["phi"] ** 2
     rate_a = [l1 * xi * e2_max for xi in x_abs]
     rate_w = l1 * phi2 * e2_max
-    leak = {"sigma": l1 * p.sigma1, "e": l1 * p.sigma1 * e2_max}.get(mod, 0.0)
+    leak = {"sigma": l1 * ms["sigma1"], "e": l1 * ms["sigma1"] * e2_max}.get(mod, 0.0)
     extra = 0.0
     if mod == "projection":
         # the projection's correction -c u (c >= 0, u = A without d) pulls each a_i and w_j
@@ -183,7 +214,7 @@ def drift_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max
         ball = invariant_set(design, e2_max, x_abs, lam_max, phi, horizon)
         if ball is None or ball.kind != "ball":
             return None
-        h = p.weight_bound
+        h = ms["weight_bound"]
         f_max = max(((1 + PROJECTION_EPS) * ball.radius ** 2 - h * h)
                     / (PROJECTION_EPS * h * h), 0.0)
         y = l1 * e2_max * gradient_norm_bound(math.hypot(*x_abs), phi, lay, ball.radius,
@@ -202,7 +233,7 @@ def drift_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max
     w = reach(rate_w)
     theta = tuple(float(v) for v in horizon * p.lambda2 * e2_max * np.asarray(lam_max))
     if mod == "projection" and p.lambda2 > 0:
-        theta = tuple(min(t, p.theta_u_max + T * p.lambda2 * e2_max * lm)
+        theta = tuple(min(t, ms["theta_u_max"] + T * p.lambda2 * e2_max * lm)
                       for t, lm in zip(theta, lam_max, strict=True))
     return WeightSet("box", a, w, math.hypot(*a, w), theta, PROJECTION_D_MIN, horizon,
                      f"rate-limited drift of the weights from their draw over {horizon:g} s")
@@ -248,18 +279,18 @@ def invariant_set(design: object, e2_max: float, x_abs: tuple[float, float],
         Rounding of one weight update (norm), folded into the ball's growth.
     """
     p = design.params
-    mod = p.modification
-    lay = ParameterLayout(2, p.n_wavelets)
+    mod, ms = modification_of(design)
+    lay = ParameterLayout(2, srwnn_wavelets(design))
     lam_max = np.asarray(lam_max, dtype=float)
     l1, l2, T = p.lambda1, p.lambda2, p.T
     if l2 == 0:
         theta = (0.0, 0.0, 0.0)
     elif mod == "projection":
-        theta = tuple(float(v) for v in p.theta_u_max + T * l2 * e2_max * lam_max)
-    elif mod == "sigma" and p.sigma2 > 0 and T * l2 * p.sigma2 < 1:
-        theta = tuple(float(v) for v in e2_max * lam_max / p.sigma2)
-    elif mod == "e" and p.sigma2 > 0 and T * l2 * p.sigma2 * e2_max < 1:
-        theta = tuple(float(v) for v in lam_max / p.sigma2)
+        theta = tuple(float(v) for v in ms["theta_u_max"] + T * l2 * e2_max * lam_max)
+    elif mod == "sigma" and ms["sigma2"] > 0 and T * l2 * ms["sigma2"] < 1:
+        theta = tuple(float(v) for v in e2_max * lam_max / ms["sigma2"])
+    elif mod == "e" and ms["sigma2"] > 0 and T * l2 * ms["sigma2"] * e2_max < 1:
+        theta = tuple(float(v) for v in lam_max / ms["sigma2"])
     else:
         return None
     theta = tuple(v * (1 + 1e-9) for v in theta)
@@ -267,18 +298,18 @@ def invariant_set(design: object, e2_max: float, x_abs: tuple[float, float],
     if l1 == 0:
         return WeightSet("box", (1.0, 1.0), 1.0, draw_radius(lay), theta, D_MIN, None,
                          "lambda1 = 0: the weights keep their draw")
-    if mod in ("sigma", "e") and p.sigma1 > 0:
-        c = T * l1 * p.sigma1 * (1 if mod == "sigma" else e2_max)
+    if mod in ("sigma", "e") and ms["sigma1"] > 0:
+        c = T * l1 * ms["sigma1"] * (1 if mod == "sigma" else e2_max)
         if not 0 < c < 1:
             return None
         scale = e2_max if mod == "sigma" else 1.0
-        a = tuple(max(1.0, xi * scale / p.sigma1) * (1 + 1e-9) for xi in x_abs)
-        w = max(1.0, phi_n * scale / p.sigma1) * (1 + 1e-9)
+        a = tuple(max(1.0, xi * scale / ms["sigma1"]) * (1 + 1e-9) for xi in x_abs)
+        w = max(1.0, phi_n * scale / ms["sigma1"]) * (1 + 1e-9)
         return WeightSet("box", a, w, math.hypot(*a, w), theta, PROJECTION_D_MIN, None,
                          f"{mod}-modification: leakage c = {c:.3g} per step")
     if mod != "projection":
         return None
-    h = p.weight_bound
+    h = ms["weight_bound"]
     rho0 = max(h, draw_radius(lay))
     d_lo = PROJECTION_D_MIN / 2
     Y = l1 * e2_max * gradient_norm_bound(math.hypot(*x_abs), phi, lay, rho0 * 1.5,
