@@ -108,6 +108,8 @@ def _step(op: str, a: _Node, b: _Node | None, u: float, eta: float,
     if op in ("div", "inv"):
         num, den = (a, b) if op == "div" else (None, a)
         V = aa.div(num.V, den.V) if op == "div" else aa.inv(den.V)
+        if hint is not None:
+            V = aa.clip(V, *hint)
         ed = den.eff
         dmin = _mini(den.V) - ed
         if np.any(dmin <= 0):
@@ -224,7 +226,8 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
             row.append(_Node(aa.from_box(L[:, j], H[:, j], K, s), np.zeros(n), np.zeros(n)))
             s += 1
         inputs.append(row)
-    hints = _range_hints(design, f)
+    hints, chains = _range_hints(design, f)
+    sup = wavelet_maxima(512) if chains else {}
     work: dict[int, _Node] = {}
     out = {f.name_out(i): [0.0] * f.nnz_out(i) for i in range(f.n_out())}
     for j, op in enumerate(aa.instruction_ops(f)):
@@ -241,13 +244,20 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
             work[o[0]] = _Node(aa.constant(fl, n, K), np.full(n, 0.0),
                                np.full(n, 0.0 if err == 0 else err / max(abs(fl), 1e-300)))
         elif op == "output":
-            up = float(np.max(work[i[0]].eff))
+            e = work[i[0]].eff
+            up = float(np.max(np.where(np.isnan(e), _INF, e)))  # NaN: inf * 0, no bound
             out[f.name_out(o[0])][o[1]] = math.nextafter(up, math.inf)
         else:
             a = work[i[0]]
             b = work[i[1]] if op in aa.BINARY_OPS else None
             try:
-                work[o[0]] = _step(op, a, b, u, eta, hints.get(j))
+                node = _step(op, a, b, u, eta, hints.get(j))
+                if j in chains:
+                    q, n_round = chains[j]
+                    zn = work[i[q]]
+                    node = _Node(node.V, np.minimum(node.Ea, _wavelet_error(
+                        zn, n_round, u, eta, sup)), node.Er)
+                work[o[0]] = node
             except (RoundingBoundError, aa.AffineError):
                 # no bound for this value (a divisor reaching 0): only outputs that use it
                 # are left without a finite bound
@@ -257,31 +267,128 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
     return out
 
 
-def _range_hints(design: Design, f: ca.Function) -> dict[int, tuple[float, float]]:
-    """Proved ranges of instruction results: the SRWNN's ``mem_next`` entries are values of
-    the mother wavelet, within ``[-phi_max, phi_max]`` (:func:`weight_sets.wavelet_maxima`);
-    the instruction that writes each (and, through a negation, the product under it)."""
-    if srwnn_wavelets(design) is None or "mem_next" not in f.name_out():
-        return {}
-    phi = wavelet_maxima(512)["phi"]
-    out_index = f.name_out().index("mem_next")
+def _range_hints(design: Design, f: ca.Function
+                 ) -> tuple[dict[int, tuple[float, float]], dict[int, tuple[int, int]]]:
+    """Proved ranges of instruction results, read off the graph's structure.
+
+    - the SRWNN's ``mem_next`` entries are values of the mother wavelet, within ``[-phi_max,
+      phi_max]`` (:func:`weight_sets.wavelet_maxima`): the instruction that writes each
+      (and, through a negation, the product under it);
+    - a quotient ``a / (|a| + c)`` with a constant ``c >= 0`` (eq. 24's boundary layer
+      ``E2 / (|E2| + beta)``) lies in ``[-1, 1]``.
+
+    Also returns the wavelet products: ``{instruction of z exp(-z^2/2): (operand q holding
+    z, number of rounding ops from z to the exponent)}`` (:func:`_wavelet_error`).
+    """
     ops = aa.instruction_ops(f)
     writer: dict[int, int] = {}
-    operand: dict[int, int] = {}
+    operands: dict[int, tuple[int, ...]] = {}
     hints: dict[int, tuple[float, float]] = {}
+    chains: dict[int, tuple[int, int]] = {}
+    nw = srwnn_wavelets(design)
+    phi = wavelet_maxima(512)["phi"] if nw is not None else None
+    out_index = f.name_out().index("mem_next") if "mem_next" in f.name_out() else -1
     for j, op in enumerate(ops):
         o, i = f.instruction_output(j), f.instruction_input(j)
         if op == "output":
-            if o[0] == out_index and i[0] in writer:
+            if phi is not None and o[0] == out_index and i[0] in writer:
                 w = writer[i[0]]
                 hints[w] = (-phi, phi)
-                if ops[w] == "neg" and w in operand:
-                    hints[operand[w]] = (-phi, phi)
+                if ops[w] == "neg" and operands.get(w, (-1,))[0] >= 0:
+                    m = operands[w][0]
+                    hints[m] = (-phi, phi)
+                    chain = _wavelet_chain(f, ops, operands, m)
+                    if chain is not None:
+                        chains[m] = chain
             continue
         if op not in ("input", "const"):
-            operand[j] = writer.get(i[0], -1)
+            n_in = 2 if op in aa.BINARY_OPS else 1
+            operands[j] = tuple(writer.get(i[q], -1) for q in range(n_in))
+        if op == "div" and _is_boundary_layer(f, ops, operands, operands[j]):
+            hints[j] = (-1.0, 1.0)
         writer[o[0]] = j
-    return {k: v for k, v in hints.items() if k >= 0}
+    return {k: v for k, v in hints.items() if k >= 0}, chains
+
+
+def _wavelet_chain(f: ca.Function, ops: list[str], operands: dict[int, tuple[int, ...]],
+                   m: int) -> tuple[int, int] | None:
+    """``(q, n)`` if instruction ``m`` is ``z * exp(g(z))`` with ``g`` a chain of ``sq``,
+    ``neg``, ``twice`` and products/quotients by constants from the operand ``q`` = z (``n``
+    of them round), else ``None``."""
+    if ops[m] != "mul" or m not in operands:
+        return None
+    for q in (0, 1):
+        z, e = operands[m][q], operands[m][1 - q]
+        if z < 0 or e < 0 or ops[e] != "exp":
+            continue
+        node, rounding, steps = operands[e][0], 0, []
+        while node >= 0 and node != z:
+            op = ops[node]
+            if op in ("neg", "twice", "sq"):
+                steps.append((op, None))
+                rounding += op == "sq"
+                node = operands[node][0]
+            elif op in ("mul", "div"):
+                x, y = operands[node]
+                if y >= 0 and ops[y] == "const":
+                    steps.append((op, f.instruction_constant(y)))
+                    node = x
+                elif op == "mul" and x >= 0 and ops[x] == "const":
+                    steps.append((op, f.instruction_constant(x)))
+                    node = y
+                else:
+                    return None
+                rounding += 1
+            else:
+                return None
+        if node == z and rounding > 0 and _is_mother_wavelet(steps):
+            return q, rounding
+    return None
+
+
+def _is_mother_wavelet(steps: list[tuple[str, float | None]]) -> bool:
+    """Whether ``z exp(chain(z))`` is ``-phi(z)`` of the mother wavelet (at 41 points)."""
+    from srwnn.symbolic.networks.wavelet import mother_wavelet
+
+    z = ca.SX.sym("z")
+    g = z
+    for op, c in reversed(steps):
+        g = {"neg": lambda v, c: -v, "twice": lambda v, c: 2 * v, "sq": lambda v, c: v * v,
+             "mul": lambda v, c: v * c, "div": lambda v, c: v / c}[op](g, c)
+    f = ca.Function("chain", [z], [z * ca.exp(g) + mother_wavelet(z)])
+    pts = np.linspace(-8, 8, 41)
+    return bool(np.all(np.abs(np.asarray(f.map(41)(pts[None, :]))) < 1e-14))
+
+
+def _wavelet_error(z: _Node, n_round: int, u: float, eta: float, sup: dict[str, float]
+                   ) -> np.ndarray:
+    """Error of ``z exp(g(z))`` (``g(z) = -z^2/2`` with ``n_round`` roundings) from the
+    error of ``z`` and its own roundings, not from interval magnitudes:
+
+    ``|dphi/dz| <= sup|phi'|`` (mean value); with ``z`` exact, the exponent is off by at most
+    ``n_round u z^2``, so the product is off by ``n_round u |z|^3 e^(-z^2/2)`` plus ``(2
+    ULP_LIBM + 1) u |phi|`` (libm, the product) and the underflow ``2 eta |z|`` (bounds of
+    ``|z|^3 e^(-z^2/2)`` and ``|phi|`` by :func:`weight_sets.wavelet_maxima`'s bisection).
+    """
+    zmax = _mag(z.V) + z.eff
+    big = n_round * u * zmax * zmax
+    ok = big < 0.5  # expm1(x) <= x (1 + x) used below needs a small exponent error
+    own = (n_round * u * sup["z3_phi"] * (1 + 2 * big) + (2 * ULP_LIBM + 1) * u * sup["phi"]
+           * (1 + 4 * u) + 2 * eta * zmax)
+    return np.where(ok, (sup["dphi"] * z.eff + own) * aa.UP, _INF)
+
+
+def _is_boundary_layer(f: ca.Function, ops: list[str], operands: dict[int, tuple[int, ...]],
+                       num_den: tuple[int, ...]) -> bool:
+    """Whether ``num / den`` is ``a / (|a| + c)`` with ``c`` a constant ``>= 0``."""
+    num, den = num_den
+    if den < 0 or ops[den] != "add":
+        return False
+    for x, y in (operands[den], operands[den][::-1]):
+        if (x >= 0 and y >= 0 and ops[x] == "fabs" and operands[x][0] == num
+                and ops[y] == "const" and f.instruction_constant(y) >= 0):
+            return True
+    return False
 
 
 def delta_rounding(design: Design, precision: str, ref: object, x_abs: tuple[float, float],

@@ -41,13 +41,15 @@ from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, mother_wavel
 from srwnn.symbolic.params import PROJECTION_D_MIN
 from srwnn.verification.certificates import affine as aa
 
-#: Where the certificate's bisection of the mother wavelet stops; beyond it |phi|, |phi'| and
-#: |z phi'| are below 70 e^-32 (each is |polynomial| e^-z^2/2, decreasing past |z| = 2).
+#: Where the certificate's bisection of the mother wavelet stops; beyond it |phi|, |phi'|,
+#: |z phi'| and |z^2 phi| are below 520 e^-32 (each is |p(z)| e^-z^2/2 with p of degree <= 3
+#: and |p(z)| <= 520 at |z| = 8, decreasing in |z| past |z| = 2).
 WAVELET_SPAN = 8.0
 
 
 def wavelet_maxima(n: int = 4096) -> dict[str, float]:
-    """Rigorous upper bounds of ``|phi|``, ``|phi'|``, ``|z phi'|`` of the mother wavelet.
+    """Rigorous upper bounds of ``|phi|``, ``|phi'|``, ``|z phi'|`` and ``|z^2 phi|`` (key
+    ``z3_phi``: ``|z|^3 e^(-z^2/2)``) of the mother wavelet.
 
     ``phi'`` is CasADi's derivative of :func:`mother_wavelet`; the maxima are affine enclosures
     over ``n`` pieces of ``[-8, 8]`` (the tails are smaller, :data:`WAVELET_SPAN`).
@@ -55,12 +57,12 @@ def wavelet_maxima(n: int = 4096) -> dict[str, float]:
     z = ca.SX.sym("z")
     phi = mother_wavelet(z)
     dphi = ca.jacobian(phi, z)
-    f = ca.Function("phi", [z], [phi, dphi, z * dphi])
+    f = ca.Function("phi", [z], [phi, dphi, z * dphi, z * z * phi])
     edges = np.linspace(-WAVELET_SPAN, WAVELET_SPAN, n + 1)
     zin = aa.from_box(edges[:-1], edges[1:], 1, 0)
     outs = aa.evaluate(f, [[zin]])
-    tail = 70 * math.exp(-WAVELET_SPAN ** 2 / 2)
-    names = ("phi", "dphi", "z_dphi")
+    tail = 520 * math.exp(-WAVELET_SPAN ** 2 / 2)
+    names = ("phi", "dphi", "z_dphi", "z3_phi")
     return {k: float(max(np.abs(o[0].lo).max(), np.abs(o[0].hi).max(), tail))
             for k, o in zip(names, outs, strict=True)}
 
