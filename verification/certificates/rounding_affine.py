@@ -40,6 +40,7 @@ from srwnn.verification.certificates.rounding import (
     RoundingBoundError,
     step_function,
 )
+from srwnn.verification.certificates.rounding_hints import range_hints
 from srwnn.verification.certificates.weight_sets import srwnn_wavelets, wavelet_maxima
 
 _INF = np.inf
@@ -226,7 +227,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
             row.append(_Node(aa.from_box(L[:, j], H[:, j], K, s), np.zeros(n), np.zeros(n)))
             s += 1
         inputs.append(row)
-    hints, chains = _range_hints(design, f)
+    hints, chains = range_hints(design, f)
     sup = wavelet_maxima(512) if chains else {}
     work: dict[int, _Node] = {}
     out = {f.name_out(i): [0.0] * f.nnz_out(i) for i in range(f.n_out())}
@@ -255,7 +256,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
                 if j in chains:
                     q, n_round = chains[j]
                     zn = work[i[q]]
-                    node = _Node(node.V, np.minimum(node.Ea, _wavelet_error(
+                    node = _Node(node.V, np.minimum(node.Ea, wavelet_error(
                         zn, n_round, u, eta, sup)), node.Er)
                 work[o[0]] = node
             except (RoundingBoundError, aa.AffineError):
@@ -267,100 +268,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
     return out
 
 
-def _range_hints(design: Design, f: ca.Function
-                 ) -> tuple[dict[int, tuple[float, float]], dict[int, tuple[int, int]]]:
-    """Proved ranges of instruction results, read off the graph's structure.
-
-    - the SRWNN's ``mem_next`` entries are values of the mother wavelet, within ``[-phi_max,
-      phi_max]`` (:func:`weight_sets.wavelet_maxima`): the instruction that writes each
-      (and, through a negation, the product under it);
-    - a quotient ``a / (|a| + c)`` with a constant ``c >= 0`` (eq. 24's boundary layer
-      ``E2 / (|E2| + beta)``) lies in ``[-1, 1]``.
-
-    Also returns the wavelet products: ``{instruction of z exp(-z^2/2): (operand q holding
-    z, number of rounding ops from z to the exponent)}`` (:func:`_wavelet_error`).
-    """
-    ops = aa.instruction_ops(f)
-    writer: dict[int, int] = {}
-    operands: dict[int, tuple[int, ...]] = {}
-    hints: dict[int, tuple[float, float]] = {}
-    chains: dict[int, tuple[int, int]] = {}
-    nw = srwnn_wavelets(design)
-    phi = wavelet_maxima(512)["phi"] if nw is not None else None
-    out_index = f.name_out().index("mem_next") if "mem_next" in f.name_out() else -1
-    for j, op in enumerate(ops):
-        o, i = f.instruction_output(j), f.instruction_input(j)
-        if op == "output":
-            if phi is not None and o[0] == out_index and i[0] in writer:
-                w = writer[i[0]]
-                hints[w] = (-phi, phi)
-                if ops[w] == "neg" and operands.get(w, (-1,))[0] >= 0:
-                    m = operands[w][0]
-                    hints[m] = (-phi, phi)
-                    chain = _wavelet_chain(f, ops, operands, m)
-                    if chain is not None:
-                        chains[m] = chain
-            continue
-        if op not in ("input", "const"):
-            n_in = 2 if op in aa.BINARY_OPS else 1
-            operands[j] = tuple(writer.get(i[q], -1) for q in range(n_in))
-        if op == "div" and _is_boundary_layer(f, ops, operands, operands[j]):
-            hints[j] = (-1.0, 1.0)
-        writer[o[0]] = j
-    return {k: v for k, v in hints.items() if k >= 0}, chains
-
-
-def _wavelet_chain(f: ca.Function, ops: list[str], operands: dict[int, tuple[int, ...]],
-                   m: int) -> tuple[int, int] | None:
-    """``(q, n)`` if instruction ``m`` is ``z * exp(g(z))`` with ``g`` a chain of ``sq``,
-    ``neg``, ``twice`` and products/quotients by constants from the operand ``q`` = z (``n``
-    of them round), else ``None``."""
-    if ops[m] != "mul" or m not in operands:
-        return None
-    for q in (0, 1):
-        z, e = operands[m][q], operands[m][1 - q]
-        if z < 0 or e < 0 or ops[e] != "exp":
-            continue
-        node, rounding, steps = operands[e][0], 0, []
-        while node >= 0 and node != z:
-            op = ops[node]
-            if op in ("neg", "twice", "sq"):
-                steps.append((op, None))
-                rounding += op == "sq"
-                node = operands[node][0]
-            elif op in ("mul", "div"):
-                x, y = operands[node]
-                if y >= 0 and ops[y] == "const":
-                    steps.append((op, f.instruction_constant(y)))
-                    node = x
-                elif op == "mul" and x >= 0 and ops[x] == "const":
-                    steps.append((op, f.instruction_constant(x)))
-                    node = y
-                else:
-                    return None
-                rounding += 1
-            else:
-                return None
-        if node == z and rounding > 0 and _is_mother_wavelet(steps):
-            return q, rounding
-    return None
-
-
-def _is_mother_wavelet(steps: list[tuple[str, float | None]]) -> bool:
-    """Whether ``z exp(chain(z))`` is ``-phi(z)`` of the mother wavelet (at 41 points)."""
-    from srwnn.symbolic.networks.wavelet import mother_wavelet
-
-    z = ca.SX.sym("z")
-    g = z
-    for op, c in reversed(steps):
-        g = {"neg": lambda v, c: -v, "twice": lambda v, c: 2 * v, "sq": lambda v, c: v * v,
-             "mul": lambda v, c: v * c, "div": lambda v, c: v / c}[op](g, c)
-    f = ca.Function("chain", [z], [z * ca.exp(g) + mother_wavelet(z)])
-    pts = np.linspace(-8, 8, 41)
-    return bool(np.all(np.abs(np.asarray(f.map(41)(pts[None, :]))) < 1e-14))
-
-
-def _wavelet_error(z: _Node, n_round: int, u: float, eta: float, sup: dict[str, float]
+def wavelet_error(z: _Node, n_round: int, u: float, eta: float, sup: dict[str, float]
                    ) -> np.ndarray:
     """Error of ``z exp(g(z))`` (``g(z) = -z^2/2`` with ``n_round`` roundings) from the
     error of ``z`` and its own roundings, not from interval magnitudes:
@@ -376,19 +284,6 @@ def _wavelet_error(z: _Node, n_round: int, u: float, eta: float, sup: dict[str, 
     own = (n_round * u * sup["z3_phi"] * (1 + 2 * big) + (2 * ULP_LIBM + 1) * u * sup["phi"]
            * (1 + 4 * u) + 2 * eta * zmax)
     return np.where(ok, (sup["dphi"] * z.eff + own) * aa.UP, _INF)
-
-
-def _is_boundary_layer(f: ca.Function, ops: list[str], operands: dict[int, tuple[int, ...]],
-                       num_den: tuple[int, ...]) -> bool:
-    """Whether ``num / den`` is ``a / (|a| + c)`` with ``c`` a constant ``>= 0``."""
-    num, den = num_den
-    if den < 0 or ops[den] != "add":
-        return False
-    for x, y in (operands[den], operands[den][::-1]):
-        if (x >= 0 and y >= 0 and ops[x] == "fabs" and operands[x][0] == num
-                and ops[y] == "const" and f.instruction_constant(y) >= 0):
-            return True
-    return False
 
 
 def delta_rounding(design: Design, precision: str, ref: object, x_abs: tuple[float, float],
