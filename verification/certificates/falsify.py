@@ -164,7 +164,7 @@ def falsify(design: Design | object, reference_class: object, *, runs: int = 10_
     lo, hi = draw_box(design)
     loops = [_Loop(design, class_reference(s, P), horizon, precision, disturbance)
              for s in shapes]
-    per = max(1, runs // (len(loops) * 4))
+    per = max(1, -(-runs // (len(loops) * 4)))  # at least ``runs`` in all
     best = {"worst": -1.0}
     mc_worst, done = 0.0, 0
     envelope = np.zeros(loops[0].n)

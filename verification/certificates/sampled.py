@@ -219,7 +219,7 @@ def _cells(edges1: np.ndarray, edges2: np.ndarray) -> tuple[tuple, tuple]:
 
 def certify(design: Design | object = None, reference_class: object = "0.2,0.05,0.02", *,
             precision: str = "double", quick: bool = False, horizon: float = DEFAULT_HORIZON,
-            disturbance_bound_: tuple[float, float] | None = None, cells: int | None = None,
+            disturbance_limits: tuple[float, float] | None = None, cells: int | None = None,
             substeps: int | None = None) -> SampledCertificate:
     """Prove an invariant set of ``(E1, E2)`` of the sampled loop (module docstring).
 
@@ -233,7 +233,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         A coarse grid (48 x 48, 4 substeps) for tests; 128 x 128 and 8 substeps otherwise.
     horizon : float
         Horizon (s) of a weight set that needs one (projection).
-    disturbance_bound_ : (D0, D1), optional
+    disturbance_limits : (D0, D1), optional
         ``|d| <= D0 + D1 |r|`` for a disturbance other than the paper's.
 
     Returns
@@ -247,7 +247,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
     ref = ReferenceClass.parse(reference_class)
     if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
         raise ValueError(f"horizon must be a positive number of seconds, got {horizon!r}")
-    dist = disturbance_bound(design, disturbance_bound_)
+    dist = disturbance_bound(design, disturbance_limits)
     flow = yaw_flow(design.plant)
     p = design.params
     n = cells or (64 if quick else 192)
