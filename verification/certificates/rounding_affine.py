@@ -294,7 +294,7 @@ def delta_rounding(design: Design, precision: str, ref: object, x_abs: tuple[flo
     """
     box = OperatingBox(
         psi=max(x_abs[0], 1e-6), r=max(x_abs[1], 1e-6),
-        ref=max(ref.P0, ref.P1, ref.P2, 1e-6), weight=max(ws.weights_max, 1.0),
-        d_min=min(ws.d_min, 0.1), theta=max(ws.weights_max, 1e-6), mem=phi_max * 1.0001,
+        ref=max(ref.P0, ref.P1, ref.P2, 1e-6), weight=max(ws.entries_max, 1.0),
+        d_min=min(ws.d_min, 0.1), theta=max(ws.entries_max, 1e-6), mem=phi_max * 1.0001,
         theta_u=max(*ws.theta_u_max, 1e-6))
     return affine_rounding_bound(design, precision, box)["delta"][0]

@@ -348,7 +348,9 @@ def _cover(old: WeightSet | None, new: WeightSet) -> WeightSet:
                      max(old.w_max, new.w_max), max(old.radius, new.radius),
                      tuple(max(a, b) for a, b in zip(old.theta_u_max, new.theta_u_max,
                                                      strict=True)),
-                     min(old.d_min, new.d_min), new.horizon, new.reason)
+                     min(old.d_min, new.d_min), new.horizon, new.reason,
+                     max(old.entries_max, new.entries_max),
+                     old.rounding_box_proved and new.rounding_box_proved)
 
 
 def _fingerprint(design: Design) -> str:

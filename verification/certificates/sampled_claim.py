@@ -88,13 +88,17 @@ class SampledCertificate:
                    else f" up to t = {self.weights.horizon:g} s (the weight set's horizon)")
         if not self.proved:
             return f"NOT proved: {self.reason}"
+        caveat = ("" if self.weights is None or self.weights.rounding_box_proved else
+                  "; assumed, not proved: the weights m, theta, d stay within the rounding "
+                  f"box (|entries| <= {self.weights.entries_max:.3g}, d >= "
+                  f"{self.weights.d_min:.3g})")
         return (f"every run that starts on the reference (psi = psi_d(0), r = psi_d_dot(0)) "
                 f"with initial weights in the set the design's draw comes from, for every "
                 f"reference with |psi_d| <= {r.P0:g}, |psi_d_dot| <= {r.P1:g}, |psi_d_ddot| <= "
                 f"{r.P2:g} and every disturbance |d| <= {self.disturbance[0]:g} + "
                 f"{self.disturbance[1]:g} |r|, has |E1| <= {self.E1_max_deg:.4g} deg and |E2| "
                 f"<= {math.degrees(self.E2_max):.4g} deg/s at every sample from T_s = 0 s on"
-                f"{horizon}, in {self.precision} precision")
+                f"{horizon}, in {self.precision} precision{caveat}")
 
     def to_dict(self) -> dict[str, object]:
         """The strict-JSON contract of ``srwnn certify --json``."""

@@ -139,6 +139,13 @@ class WeightSet:
         Seconds over which the set holds (``None``: for ever).
     reason : str
         How it was obtained.
+    entries_max : float
+        Bound of every weight entry but the dilations (``a, m, theta, w``), for the rounding
+        analysis' box.
+    rounding_box_proved : bool
+        Whether ``entries_max`` and ``d_min`` are proved (the sigma and e boxes bound ``a``
+        and ``w`` only: there ``m``, ``theta`` and ``d`` are assumed within the draw's
+        range, stated in the claim).
     """
 
     kind: str
@@ -149,6 +156,8 @@ class WeightSet:
     d_min: float
     horizon: float | None
     reason: str
+    entries_max: float = 1.0
+    rounding_box_proved: bool = True
 
     def omega_bound(self, x_abs: list[np.ndarray], phi_max: float, n_inputs: int,
                     n_wavelets: int) -> np.ndarray:
@@ -169,7 +178,9 @@ class WeightSet:
         """Strict-JSON form."""
         return {"kind": self.kind, "a_max": list(self.a_max), "w_max": self.w_max,
                 "radius": self.radius, "theta_u_max": list(self.theta_u_max),
-                "d_min": self.d_min, "horizon_s": self.horizon, "reason": self.reason}
+                "d_min": self.d_min, "horizon_s": self.horizon, "reason": self.reason,
+                "entries_max": self.entries_max,
+                "rounding_box_proved": self.rounding_box_proved}
 
 
 def gradient_norm_bound(x_abs: float, phi: dict[str, float], layout: ParameterLayout,
@@ -223,6 +234,14 @@ def drift_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max
                                                phi["phi"], PROJECTION_D_MIN / 2)
         if T * f_max * y / (h / math.sqrt(1 + PROJECTION_EPS)) > 1:
             return None
+        entries, d_lo, proved = ball.radius, ball.d_min, True
+    else:
+        # m, theta, d drift at most H lambda1 E2_max ||g|| in all (d kept above D_MIN / 2)
+        whole = horizon * l1 * e2_max * gradient_norm_bound(
+            math.hypot(*x_abs), phi, lay, math.sqrt(srwnn_wavelets(design)) * 1.5, phi["phi"],
+            D_MIN / 2)
+        proved = whole < D_MIN / 2
+        entries, d_lo = 1.0 + whole, (D_MIN - whole if proved else PROJECTION_D_MIN)
     # R = 1 + H (rate + leak R + extra) + steps 4 u (R + T rate)  =>  solve for R
     denom = 1 - horizon * leak - steps * 4 * unit_roundoff
     if denom <= 0:
@@ -237,8 +256,9 @@ def drift_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max
     if mod == "projection" and p.lambda2 > 0:
         theta = tuple(min(t, ms["theta_u_max"] + T * p.lambda2 * e2_max * lm)
                       for t, lm in zip(theta, lam_max, strict=True))
-    return WeightSet("box", a, w, math.hypot(*a, w), theta, PROJECTION_D_MIN, horizon,
-                     f"rate-limited drift of the weights from their draw over {horizon:g} s")
+    return WeightSet("box", a, w, math.hypot(*a, w), theta, d_lo, horizon,
+                     f"rate-limited drift of the weights from their draw over {horizon:g} s",
+                     max(entries, *a, w), proved)
 
 
 def weight_set(design: object, e2_max: float, x_abs: tuple[float, float], lam_max: np.ndarray,
@@ -299,7 +319,7 @@ def invariant_set(design: object, e2_max: float, x_abs: tuple[float, float],
     phi_n = phi["phi"] ** 2
     if l1 == 0:
         return WeightSet("box", (1.0, 1.0), 1.0, draw_radius(lay), theta, D_MIN, None,
-                         "lambda1 = 0: the weights keep their draw")
+                         "lambda1 = 0: the weights keep their draw", 1.0, True)
     if mod in ("sigma", "e") and ms["sigma1"] > 0:
         c = T * l1 * ms["sigma1"] * (1 if mod == "sigma" else e2_max)
         if not 0 < c < 1:
@@ -308,7 +328,8 @@ def invariant_set(design: object, e2_max: float, x_abs: tuple[float, float],
         a = tuple(max(1.0, xi * scale / ms["sigma1"]) * (1 + 1e-9) for xi in x_abs)
         w = max(1.0, phi_n * scale / ms["sigma1"]) * (1 + 1e-9)
         return WeightSet("box", a, w, math.hypot(*a, w), theta, PROJECTION_D_MIN, None,
-                         f"{mod}-modification: leakage c = {c:.3g} per step")
+                         f"{mod}-modification: leakage c = {c:.3g} per step",
+                         max(*a, w), False)
     if mod != "projection":
         return None
     h = ms["weight_bound"]
@@ -324,4 +345,5 @@ def invariant_set(design: object, e2_max: float, x_abs: tuple[float, float],
         return None
     return WeightSet("ball", (rho, rho), rho, rho, theta, d_lo, horizon,
                      f"projection ball M_A = {h:g}, draw radius {draw_radius(lay):.3g}, "
-                     f"grown by the Euler step and rounding over {horizon:g} s to {rho:.4g}")
+                     f"grown by the Euler step and rounding over {horizon:g} s to {rho:.4g}",
+                     rho, True)
