@@ -54,84 +54,18 @@ import numpy as np
 from flint import arb
 
 from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
-from srwnn.numeric.codegen.sources import cse_function
-from srwnn.numeric.state import state_layout
-from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, require_design
-from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
+from srwnn.verification.certificates.rounding_affine import affine_rounding_bound
+from srwnn.verification.certificates.rounding_model import (  # noqa: F401 (public names)
+    ETA,
+    STEP_INPUTS,
+    ULP_LIBM,
+    OperatingBox,
+    RoundingBoundError,
+    step_function,
+)
 
-#: Allowance, in ulp, for the libm functions exp, sin, cos (module docstring).
-ULP_LIBM = 1.0
-#: Smallest subnormal of each precision: an upper bound of the absolute underflow error.
-ETA = {"single": 2.0 ** -149, "double": 2.0 ** -1074}
-#: Names of the step's inputs, in the Function's order.
-STEP_INPUTS = ("x", "ref", "A", "mem", "theta_u", "dmem_dA")
 _OPS = {getattr(ca, k): k[3:].lower() for k in dir(ca) if k.startswith("OP_")}
-
-
-class RoundingBoundError(SrwnnError):
-    """The graph holds an op the analysis cannot bound, or a division by a ball with 0."""
-
-
-@dataclass(frozen=True)
-class OperatingBox:
-    """The input box over which the bound holds (that of srwnn's hypothesis strategies).
-
-    ``|psi| <= psi``, ``|r| <= r`` (rad, rad/s); every reference entry within ``ref``; the
-    SRWNN weights with ``a, m, w`` in ``[-weight, weight]``, dilations ``d`` in
-    ``[d_min, weight]``, self-feedback ``theta`` in ``[-theta, theta]``; ``|mem| <= mem``;
-    ``theta_u`` in ``[0, theta_u]``; ``|dmem_dA| <= sens``. A user network's weights (not an
-    SRWNN) all lie in ``[-weight, weight]``.
-    """
-
-    psi: float = math.pi
-    r: float = 1.5
-    ref: float = 3.0
-    weight: float = 1.0
-    d_min: float = 0.2
-    theta: float = 0.5
-    mem: float = 1.0
-    theta_u: float = 2.0
-    sens: float = 1.0
-
-    def __post_init__(self) -> None:
-        for name, value in self.__dict__.items():
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-        if self.d_min > self.weight:
-            raise ValueError(f"d_min must be <= weight, got {self.d_min!r}")
-
-    def bounds(self, design: Design) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        """``{input: (lower, upper)}`` for every input of the design's step."""
-        sl = state_layout(design)
-        lo_A, hi_A = np.full(sl.n_A, -self.weight), np.full(sl.n_A, self.weight)
-        if design.approximator.family == "srwnn":
-            sls = srwnn_parameter_layout(design.approximator).slices
-            lo_A[sls["d"]] = self.d_min
-            lo_A[sls["theta"]], hi_A[sls["theta"]] = -self.theta, self.theta
-        out = {
-            "x": (np.array([-self.psi, -self.r]), np.array([self.psi, self.r])),
-            "ref": (np.full(3, -self.ref), np.full(3, self.ref)),
-            "A": (lo_A, hi_A),
-            "mem": (np.full(sl.n_mem, -self.mem), np.full(sl.n_mem, self.mem)),
-            "theta_u": (np.zeros(3), np.full(3, self.theta_u)),
-        }
-        if sl.recurrent:
-            n = sl.n_mem * sl.n_A
-            out["dmem_dA"] = (np.full(n, -self.sens), np.full(n, self.sens))
-        return out
-
-    def sample(self, design: Design, n: int, rng: np.random.Generator
-               ) -> dict[str, np.ndarray]:
-        """``n`` points per input (rows), uniform in the box, a tenth on its faces."""
-        out = {}
-        for name, (lo, hi) in self.bounds(design).items():
-            u = rng.uniform(size=(n, lo.size))
-            face = rng.uniform(size=u.shape) < 0.1
-            u[face] = np.round(u[face])
-            out[name] = lo + (hi - lo) * u
-        return out
 
 
 def _ball(lo: float, hi: float) -> arb:
@@ -200,16 +134,30 @@ class RoundingBound:
     outputs: dict[str, list[float]]
     flops: dict[str, int]
     box: OperatingBox
+    method: str = "affine"
 
     def to_dict(self) -> dict[str, object]:
-        """Strict-JSON form (what the manifest records)."""
+        """Strict-JSON form (what the manifest records); an entry without a bound is null."""
+        def fin(v: float) -> float | None:
+            return v if math.isfinite(v) else None
+
         return {"precision": self.precision, "unit_roundoff": self.unit_roundoff,
-                "ulp_libm": ULP_LIBM, "method": "forward error analysis on the SX "
-                "instruction list with python-flint arb intervals "
-                "(verification/certificates/rounding.py)",
-                "box": dict(self.box.__dict__), "outputs": self.outputs,
-                "max_per_output": {k: max(v, default=0.0) for k, v in self.outputs.items()},
+                "ulp_libm": ULP_LIBM, "method": METHODS[self.method],
+                "box": dict(self.box.__dict__),
+                "outputs": {k: [fin(x) for x in v] for k, v in self.outputs.items()},
+                "max_per_output": {k: fin(max(v, default=0.0))
+                                   for k, v in self.outputs.items()},
                 "flops": self.flops}
+
+
+#: What each analysis is (the manifest's ``method``).
+METHODS = {
+    "interval": "forward error analysis on the SX instruction list with python-flint arb "
+                "intervals (verification/certificates/rounding.py)",
+    "affine": "forward error analysis on the SX instruction list with affine forms, "
+              "relative and absolute errors and proved ranges "
+              "(verification/certificates/rounding_affine.py)",
+}
 
 
 #: Ops that do floating-point arithmetic on the target (moves, inputs, outputs, constants
@@ -219,11 +167,6 @@ _FLOPS = {"add", "sub", "mul", "div", "sq", "twice", "exp", "sin", "cos", "sqrt"
 
 
 _BINARY = {"add", "sub", "mul", "div", "fmin", "fmax", "pow", "atan2"}
-
-
-def step_function(design: Design) -> ca.Function:
-    """The step Function the C is generated from (CSE on), as :func:`generate_sources`."""
-    return cse_function(controller_step_function(require_design(design)), "srwnn_casadi_step")
 
 
 def count_flops(f: ca.Function) -> dict[str, int]:
@@ -293,7 +236,7 @@ def _op(op: str, a: tuple[arb, arb], b: tuple[arb, arb] | None, u: arb, eta: arb
 
 
 def rounding_bound(design: Design, precision: str = "single",
-                   box: OperatingBox | None = None) -> RoundingBound:
+                   box: OperatingBox | None = None, method: str = "affine") -> RoundingBound:
     """Bound ``|C step - exact step|`` per output entry over the operating box.
 
     Parameters
@@ -302,6 +245,11 @@ def rounding_bound(design: Design, precision: str = "single",
     precision : {"single", "double"}
         The arithmetic of the C.
     box : OperatingBox, optional
+    method : {"affine", "interval"}
+        ``"affine"`` (default): :func:`srwnn.verification.certificates.rounding_affine.
+        affine_rounding_bound` (it keeps correlations; an output without a bound, such as
+        the float projection update at A_hat = 0, is ``inf``); ``"interval"``: the arb
+        interval analysis of this module.
 
     Returns
     -------
@@ -310,12 +258,21 @@ def rounding_bound(design: Design, precision: str = "single",
     Raises
     ------
     RoundingBoundError
-        An op without a rule, or an enclosure that makes the bound infinite.
+        An op without a rule, or (interval, or the command delta in either) an enclosure
+        that makes the bound infinite.
     """
     precision = check_precision(precision)
     design = require_design(design)
     box = OperatingBox() if box is None else box
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {tuple(METHODS)}, got {method!r}")
     f = step_function(design)
+    if method == "affine":
+        outs = affine_rounding_bound(design, precision, box, f=f)
+        if not all(math.isfinite(v) for v in outs["delta"]):
+            raise RoundingBoundError("no finite bound for the command delta over the box")
+        return RoundingBound(precision, UNIT_ROUNDOFF[precision], outs, count_flops(f), box,
+                             "affine")
     u, eta = arb(UNIT_ROUNDOFF[precision]), arb(ETA[precision])
     bounds = box.bounds(design)
     inputs = [bounds[name] for name in STEP_INPUTS[:f.n_in()]]
@@ -342,7 +299,8 @@ def rounding_bound(design: Design, precision: str = "single",
         else:
             b = work[i[1]] if op in _BINARY else None
             work[o[0]] = _op(op, work[i[0]], b, u, eta)
-    return RoundingBound(precision, UNIT_ROUNDOFF[precision], out, count_flops(f), box)
+    return RoundingBound(precision, UNIT_ROUNDOFF[precision], out, count_flops(f), box,
+                         "interval")
 
 
 def measured_error(design: Design, precision: str = "single", n: int = 10_000,

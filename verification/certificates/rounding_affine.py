@@ -32,7 +32,8 @@ from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
 from srwnn.symbolic.design import Design, as_design
 from srwnn.symbolic.networks.wavelet import ParameterLayout
 from srwnn.verification.certificates import affine as aa
-from srwnn.verification.certificates.rounding import (
+from srwnn.verification.certificates.rounding_hints import range_hints
+from srwnn.verification.certificates.rounding_model import (
     ETA,
     STEP_INPUTS,
     ULP_LIBM,
@@ -40,7 +41,6 @@ from srwnn.verification.certificates.rounding import (
     RoundingBoundError,
     step_function,
 )
-from srwnn.verification.certificates.rounding_hints import range_hints
 from srwnn.verification.certificates.weight_sets import srwnn_wavelets, wavelet_maxima
 
 _INF = np.inf

@@ -19,7 +19,8 @@ def test_bound_holds_and_beats_the_interval_one(mod, nw):
         for b, v, m in zip(bound[name], vm[name], errs, strict=True):
             assert m <= b + v, (name, m, b)  # (inf where no bound is claimed)
     if mod == "none":
-        assert bound["delta"][0] < rounding_bound(design, "single").outputs["delta"][0] / 100
+        interval = rounding_bound(design, "single", method="interval").outputs["delta"][0]
+        assert bound["delta"][0] < interval / 100
 
 
 def test_single_precision_projection_update_has_no_bound_at_zero_weights():
