@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from srwnn.symbolic.design import as_design
+from srwnn.symbolic.design import require_design
 from srwnn.verification.certificates.falsify import falsify
 from srwnn.verification.certificates.sampled import certify as prove
 from srwnn.verification.certificates.sampled_claim import DEFAULT_HORIZON, SampledCertificate
@@ -45,7 +45,7 @@ def certify(design: object = None, reference_class: object = "0.2,0.05,0.02", *,
     SampledCertificate
         ``to_dict()`` is the ``srwnn certify --json`` contract.
     """
-    design = as_design(design)
+    design = require_design(design)
     cert = prove(design, reference_class, precision=precision, quick=quick, horizon=horizon)
     runs = (1200 if quick else 10_000) if falsify_runs is None else falsify_runs
     budget = (64 if quick else 320) if cma_budget is None else cma_budget

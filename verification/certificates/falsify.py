@@ -33,7 +33,7 @@ import numpy as np
 from srwnn.numeric.codegen.load import build_controller
 from srwnn.numeric.simulate.rollout import LOG_FIELDS
 from srwnn.numeric.state import state_layout
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.verification.certificates.sampled_claim import ReferenceClass
@@ -156,7 +156,7 @@ def falsify(design: Design | object, reference_class: object, *, runs: int = 10_
         Reference shapes (:data:`SHAPES`); each is compiled once.
     """
     t_start = time.perf_counter()
-    design = as_design(design)
+    design = require_design(design)
     P = ReferenceClass.parse(reference_class).to_list()
     if isinstance(runs, bool) or not isinstance(runs, int) or not 1 <= runs <= 10 ** 6:
         raise ValueError(f"runs must be an integer in [1, 1e6], got {runs!r}")

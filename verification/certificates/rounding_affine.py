@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.networks.wavelet import ParameterLayout
 from srwnn.verification.certificates import affine as aa
 from srwnn.verification.certificates.rounding_hints import range_hints
@@ -211,7 +211,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
         without a bound (a divisor whose computed range reaches 0, an op without a rule).
     """
     precision = check_precision(precision)
-    design = as_design(design)
+    design = require_design(design)
     box = OperatingBox() if box is None else box
     f = step_function(design) if f is None else f
     u, eta = UNIT_ROUNDOFF[precision], ETA[precision]

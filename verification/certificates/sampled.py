@@ -38,7 +38,7 @@ import numpy as np
 
 from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
 from srwnn.symbolic.controller import controller_step_function
-from srwnn.symbolic.design import Design, as_design
+from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.control_law import backstepping_law
 from srwnn.symbolic.networks.wavelet import ParameterLayout
 from srwnn.symbolic.plants.disturbance import PaperDisturbance
@@ -88,7 +88,7 @@ def check_law_is_step(design: Design, n: int = 200, seed: int = 0) -> float:
     """
     step = controller_step_function(design)
     law = law_function(design)
-    net = design.network
+    net = design.approximator
     rng = np.random.default_rng(seed)
     worst = 0.0
     for _ in range(n):
@@ -242,7 +242,7 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         ``proved`` False with the reason when a step of the proof does not close.
     """
     t0 = time.perf_counter()
-    design = as_design(design)
+    design = require_design(design)
     precision = check_precision(precision)
     ref = ReferenceClass.parse(reference_class)
     if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):

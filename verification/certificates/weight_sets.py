@@ -36,9 +36,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.laws.modifications import PROJECTION_EPS
+from srwnn.symbolic.design import Design
+from srwnn.symbolic.laws.modifications.projection import PROJECTION_D_MIN, PROJECTION_EPS
 from srwnn.symbolic.networks.wavelet import D_MIN, ParameterLayout, mother_wavelet
-from srwnn.symbolic.params import PROJECTION_D_MIN
 from srwnn.verification.certificates import affine as aa
 
 #: Where the certificate's bisection of the mother wavelet stops; beyond it |phi|, |phi'|,
@@ -67,11 +67,11 @@ def wavelet_maxima(n: int = 4096) -> dict[str, float]:
             for k, o in zip(names, outs, strict=True)}
 
 
-def check_linear_output(design: object) -> bool:
+def check_linear_output(design: Design) -> bool:
     """Whether the network output is ``a^T x + w^T Phi`` (linear in ``a`` and ``w``, with
     ``d y / d a`` the network input), read off the design's own network graph."""
-    net = design.approximator if design.approximator is not None else design.network
-    f = net.function  # (issue 15: design.approximator is never None)
+    net = design.approximator
+    f = net.function
     x, mem, A = f.sx_in()
     y = f(x, mem, A)[0]
     lay = ParameterLayout(net.n_inputs, (net.n_A - net.n_inputs) // (3 * net.n_inputs + 1))
@@ -86,32 +86,23 @@ def check_linear_output(design: object) -> bool:
 
 # ---- the design's properties the certificate reads (one place to adapt to issue 15's API) --
 
-def modification_of(design: object) -> tuple[str, dict[str, float]]:
-    """The design's robust modification: its name and settings (sigma1, sigma2, weight_bound,
-    theta_u_max)."""
-    mod = getattr(design, "modification", None)
+def modification_of(design: Design) -> tuple[str, dict[str, float]]:
+    """The design's robust modification: its name and the settings the sets read (sigma1,
+    sigma2, weight_bound, theta_u_max; 0 where the modification has none)."""
+    mod = design.modification
     names = ("sigma1", "sigma2", "weight_bound", "theta_u_max")
-    if mod is not None and hasattr(mod, "name"):
-        return mod.name, {k: float(getattr(mod, k, 0.0)) for k in names}
-    p = design.params
-    return p.modification, {k: float(getattr(p, k)) for k in names}
+    return mod.name, {k: float(getattr(mod, k, 0.0)) for k in names}
 
 
-def srwnn_wavelets(design: object) -> int | None:
+def srwnn_wavelets(design: Design) -> int | None:
     """N_w of the design's SRWNN, or ``None`` for another approximator."""
-    app = getattr(design, "approximator", None)
-    if app is not None and getattr(app, "family", None) == "srwnn":
-        return int(app.options["n_wavelets"])
-    if getattr(design, "is_srwnn", False):
-        return int(design.params.n_wavelets)
-    return None
+    app = design.approximator
+    return int(app.options["n_wavelets"]) if app.family == "srwnn" else None
 
 
-def gradient_mode(design: object) -> str:
+def gradient_mode(design: Design) -> str:
     """``"truncated"`` or ``"recurrent"``."""
-    app = getattr(design, "approximator", None)
-    mode = getattr(app, "gradient", None)
-    return str(mode) if isinstance(mode, str) else str(design.params.gradient)
+    return str(design.approximator.gradient)
 
 
 def draw_radius(layout: ParameterLayout) -> float:

@@ -27,7 +27,7 @@ def test_single_precision_projection_update_has_no_bound_at_zero_weights():
     """The projection's guard 1e-300 is 0 in float: at A_hat = 0 the update is 0 / 0."""
     import numpy as np
 
-    from srwnn.numeric.codegen.load import ControllerFaultError
+    from srwnn.numeric.codegen.binding import ControllerFaultError
 
     design = paper_design(modification="projection")
     assert affine_rounding_bound(design, "single")["A_next"][0] == float("inf")
