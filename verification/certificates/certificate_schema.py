@@ -49,6 +49,11 @@ CERTIFICATE_KEYS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "theorem1": ("an object", lambda v: isinstance(v, dict)),
     "ultimate_bound": ("null or an object", lambda v: v is None or isinstance(v, dict)),
 }
+#: Optional fields: present only when asked for (``sampled``: srwnn codegen --certify, the
+#: sampled-loop certificate of manifest_entry.py).
+OPTIONAL_CERTIFICATE_KEYS: dict[str, tuple[str, Callable[[object], bool]]] = {
+    "sampled": ("an object", lambda v: isinstance(v, dict)),
+}
 #: The rounding bound's fields (``RoundingBound.to_dict``); the README renders them.
 ROUNDING_KEYS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "precision": ("'double' or 'single'", lambda v: v in ("double", "single")),
@@ -84,8 +89,11 @@ def validate_certificate(cert: dict) -> None:
                               ("certificate.rounding", rounding, rounding_keys)):
         if not isinstance(obj, dict):
             raise ValueError(f"manifest field {prefix!r} must be an object, got {_short(obj)}")
-        for name, (what, ok) in keys.items():
+        optional = OPTIONAL_CERTIFICATE_KEYS if keys is CERTIFICATE_KEYS else {}
+        for name, (what, ok) in {**keys, **optional}.items():
             if name not in obj:
+                if name in optional:
+                    continue
                 raise ValueError(f"manifest field '{prefix}.{name}' is missing")
             if not ok(obj[name]):
                 raise ValueError(f"manifest field '{prefix}.{name}' must be {what}, got "

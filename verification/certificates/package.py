@@ -66,6 +66,7 @@ from srwnn.verification.certificates.c_certificate import (
 )
 from srwnn.verification.certificates.certificate_schema import (
     CERTIFICATE_KEYS,
+    OPTIONAL_CERTIFICATE_KEYS,
     validate_certificate,
 )
 from srwnn.verification.certificates.package_files import check_files
@@ -74,6 +75,7 @@ from srwnn.verification.certificates.rebuild import (
     design_from_manifest,
     scenario_from_manifest,
 )
+from srwnn.verification.certificates.manifest_entry import check_sampled_entry
 from srwnn.verification.certificates.rounding import (
     OperatingBox,
     measured_error,
@@ -258,7 +260,7 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
         rep.failures.append("the manifest carries no certificate (generated with "
                             "--no-certificate?)")
         return
-    for name in sorted(set(cert) - set(CERTIFICATE_KEYS)):
+    for name in sorted(set(cert) - set(CERTIFICATE_KEYS) - set(OPTIONAL_CERTIFICATE_KEYS)):
         rep.failures.append(f"certificate field {name!r} is not one srwnn writes")
     precision = spec.precision
     rep.compare("certificate.design", cert["design"], design.describe())
@@ -268,6 +270,7 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
                 verdict(design))
     rep.compare("certificate.ultimate_bound (the robust modification's bound)",
                 cert["ultimate_bound"], robust_bound(design))
+    check_sampled_entry(design, cert, rep.passed, rep.failures)  # srwnn codegen --certify
     if checks:
         _checks(cert, design, rep)
     else:
