@@ -69,13 +69,13 @@ from srwnn.verification.certificates.certificate_schema import (
     OPTIONAL_CERTIFICATE_KEYS,
     validate_certificate,
 )
+from srwnn.verification.certificates.manifest_entry import check_sampled_entry
 from srwnn.verification.certificates.package_files import check_files
 from srwnn.verification.certificates.rebuild import (
     DesignUnavailableError,
     design_from_manifest,
     scenario_from_manifest,
 )
-from srwnn.verification.certificates.manifest_entry import check_sampled_entry
 from srwnn.verification.certificates.rounding import (
     OperatingBox,
     measured_error,
