@@ -31,8 +31,10 @@ PROJECTION_EPS = 0.1
 PROJECTION_D_MIN = 0.05
 
 #: Guard of ||u||^2 in the projection's quotient. Where the quotient matters (f > 0)
-#: ||u||^2 >= h^2 / (1 + eps) is far above it; elsewhere the numerator is 0.
-_FLOOR = 1e-300
+#: ||u||^2 >= h^2 / (1 + eps) is far above it; elsewhere the numerator is 0. A normal float
+#: (float's smallest normal is 1.2e-38): the 1e-300 it was rounds to 0 in single precision,
+#: where the update at A_hat = 0 was then 0 / 0 and the C refused the step.
+_FLOOR = 1e-30
 
 
 def smooth_projection(theta: ca.SX, y: ca.SX, center: object, radius: object,

@@ -23,19 +23,19 @@ def test_bound_holds_and_beats_the_interval_one(mod, nw):
         assert bound["delta"][0] < interval / 100
 
 
-def test_single_precision_projection_update_has_no_bound_at_zero_weights():
-    """The projection's guard 1e-300 is 0 in float: at A_hat = 0 the update is 0 / 0."""
+def test_single_precision_projection_update_is_finite_at_zero_weights():
+    """The projection's guard was 1e-300, 0 in float: at A_hat = 0 the update was 0 / 0 and
+    the C refused the step. The guard is a normal float now."""
     import numpy as np
 
-    from srwnn.numeric.codegen.binding import ControllerFaultError
-
     design = paper_design(modification="projection")
-    assert affine_rounding_bound(design, "single")["A_next"][0] == float("inf")
+    # (the affine rounding bound of A_next stays inf: over the box the quotient's
+    # denominator ||u||^2 reaches the guard, a limit of the analysis, not of the C)
     ctrl = build_controller(design, precision="single")
     A = np.zeros(9)
     A[4:6] = 0.5  # dilations
-    with pytest.raises(ControllerFaultError):
-        ctrl.step([0.1, 0.0], [0.0, 0.0, 0.0], A, np.zeros(2), np.zeros(3))
+    out = ctrl.step([0.1, 0.0], [0.0, 0.0, 0.0], A, np.zeros(2), np.zeros(3))
+    assert all(np.all(np.isfinite(np.asarray(v, dtype=float))) for v in out)
 
 
 def test_a_different_c_exceeds_the_bound():
