@@ -258,6 +258,8 @@ def render_report(s: dict[str, object]) -> str:
         section = s.get("extras", {}).get(key)
         if section:
             add("\n" + section["markdown"].rstrip() + "\n")
+    if s.get("certified_set"):  # issue 16: the sampled loop's certified set
+        add("\n" + s["certified_set"]["markdown"].rstrip() + "\n")
     add("\n## Timings\n")
     for k, v in s["timings"].items():
         add(f"- {k}: {v:.1f} s")

@@ -20,6 +20,7 @@ from srwnn.numeric.files import (
     write_json,
 )
 from srwnn.reproduction import stages
+from srwnn.reproduction.certified import certified_section
 from srwnn.reproduction.extras import extras_section
 from srwnn.reproduction.report import render_report
 from srwnn.symbolic.design import Design, require_design
@@ -117,6 +118,15 @@ def reproduce(
             summary = stages.run_all(out, design, seeds, sweep_seeds, quick, progress, say)
             summary["extras"] = extras_section(out, design, seeds, compare_seeds, quick,
                                                progress, say, summary["timings"])
+            t0 = time.perf_counter()  # issue 16: the certified set beside the Monte Carlo
+            try:
+                md, data = certified_section(design, out, quick=quick, overwrite=True)
+            except ValueError as exc:  # a design the sampled certificate does not cover
+                md, data = (f"\n## Certified set of the sampled loop (srwnn certify)\n\n"
+                            f"Not applicable to this design: {exc}.\n", {"skipped": str(exc)})
+            summary["certified_set"] = {"markdown": md, **data}
+            summary["timings"]["certified set (srwnn certify)"] = time.perf_counter() - t0
+            say(f"srwnn reproduce: certified set: {time.perf_counter() - t0:.1f} s")
             summary["elapsed"] = time.perf_counter() - t_start
             atomic_write_text(out / "report.md", render_report(summary), overwrite=True)
             write_json(out / "summary.json", summary, overwrite=True)
