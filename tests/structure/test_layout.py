@@ -10,9 +10,10 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import srwnn
 
-ROOT = Path(srwnn.__file__).resolve().parent.parent
+#: The checkout: the tests read the source folders, not an installed copy (CI installs the
+#: package non-editable, where ``symbolic/`` sits inside ``srwnn/``).
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = {"srwnn": "srwnn", "symbolic": "srwnn.symbolic", "numeric": "srwnn.numeric",
             "verification": "srwnn.verification"}
 
