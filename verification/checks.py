@@ -8,11 +8,16 @@ approximator families, modifications and gradient modes it applies to, and any f
 does not apply is listed in :attr:`CheckList.skipped` with the stated reason, never run as a
 check that cannot fail. The one result type is :class:`srwnn.verification.result.CheckResult`.
 
-The paper's checks (the plain A_tilde cancellation, Theorem 1, the attribution, the region
-certificates of Theorem 1's bound, the matched-case trajectory checks) are about the laws of
-eqs. (25)-(26): their scope is ``modification == "none"`` until the cancellation is
-generalised to "the modification's stated terms" (issue 15 item 3). ``srwnn verify`` prints
-the list; ``srwnn reproduce`` puts it in its report.
+The cancellation is generalised (issue 15 item 3): "the A_tilde and theta_tilde terms of
+V3_dot are exactly the modification's stated terms" (zero for ``none``) applies to every
+modification (:mod:`srwnn.verification.proofs.stated_terms`). What stays the paper's is
+declared so, with the reason: Theorem 1, its bound and verdict, the region certificates of
+that bound, the attribution of its positive terms and the matched-case Lyapunov
+trajectories are statements about the laws of eqs. (25)-(26) without a robust term (a
+modification's own result is its ultimate bound). The design's graphs are checked finite on
+its operating box, and a plant that wraps the heading error gets the checks across +-pi
+along its own trajectories. ``srwnn verify`` prints the list; ``srwnn reproduce`` puts it
+in its report.
 """
 
 from __future__ import annotations
@@ -22,22 +27,24 @@ from dataclasses import dataclass
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.verification.certificates.region import region_results
+from srwnn.verification.oracles.finite_graphs import finite_graphs_results
 from srwnn.verification.oracles.gradient import network_oracle_results, srwnn_oracle_results
 from srwnn.verification.oracles.modification_rates import TYPED_OPERATORS, operator_results
 from srwnn.verification.oracles.sampled_update import sampled_update_results
 from srwnn.verification.proofs.attribution import attribution_results
 from srwnn.verification.proofs.bound_forms import missing_argument
-from srwnn.verification.proofs.cancellation import (
-    cancellation_results,
-    cancellation_sweep,
-    own_gradient_results,
-    rejection_results,
-)
+from srwnn.verification.proofs.cancellation import own_gradient_results
 from srwnn.verification.proofs.derived_laws import derived_law_results
+from srwnn.verification.proofs.stated_results import (
+    stated_rejection_results,
+    stated_terms_results,
+    stated_terms_sweep,
+)
 from srwnn.verification.proofs.theorem1 import bound_results, verdict_results
 from srwnn.verification.proofs.ultimate_bound import ultimate_bound_checks
 from srwnn.verification.result import CheckResult, source_of
 from srwnn.verification.trajectory.cases import boundary_layer_results, matched_results
+from srwnn.verification.trajectory.wrap import wrap_results, wraps
 
 
 @dataclass(frozen=True, init=False)
@@ -160,9 +167,10 @@ def needs_teacher(design: Design) -> str:
 
 
 #: The paper's checks are about the laws of eqs. (25)-(26).
-PAPER_LAWS = OneOf("none", why="the paper's A_tilde cancellation and Theorem 1 are about the "
-                   "laws of eqs. (25)-(26); a robust modification adds its stated term by "
-                   "design (its own result is the ultimate bound)")
+PAPER_LAWS = OneOf("none", why="Theorem 1, its bound and the terms that make it positive are "
+                   "about the laws of eqs. (25)-(26) without a robust term; a modification's "
+                   "stated terms are checked by the stated-term check and its own result is "
+                   "its ultimate bound")
 SRWNN = OneOf("srwnn", why="the SRWNN of eqs. (6)-(9) only; this design has its own network")
 USER_NETWORK = NoneOf("srwnn", why="the SRWNN has its own oracles, and its law's gradient is "
                       "CasADi's own")
@@ -174,12 +182,14 @@ MATCHED = Scope(modification=PAPER_LAWS, gradient=TRUNCATED, needs=(needs_teache
 def registry() -> list[Check]:
     """The check registry, in run order."""
     return [
-        Check("A_tilde cancellation (design's laws)", cancellation_results, PAPER),
-        Check("A_tilde cancellation, N_w in {1, 2} x both gradient modes", cancellation_sweep,
-              Scope(approximator=SRWNN, modification=PAPER_LAWS)),
+        Check("the design's graphs are finite", finite_graphs_results),
+        Check("A_tilde and theta_tilde terms = the modification's stated terms",
+              stated_terms_results),
+        Check("stated terms, N_w in {1, 2} x both gradient modes", stated_terms_sweep,
+              Scope(approximator=SRWNN)),
         Check("eq. (25) with the network's own dy_dA", own_gradient_results,
               Scope(approximator=USER_NETWORK)),
-        Check("cancellation check rejects wrong designs", rejection_results, PAPER),
+        Check("stated-term check rejects wrong laws", stated_rejection_results),
         Check("V3_dot bound and Theorem 1", bound_results, PAPER),
         Check("derived laws = eq. (25)-(26)", derived_law_results),
         Check("SRWNN vs sympy and finite differences", srwnn_oracle_results,
@@ -202,6 +212,8 @@ def registry() -> list[Check]:
               boundary_layer_results,
               Scope(modification=PAPER_LAWS, gradient=TRUNCATED,
                     needs=(needs_teacher, needs_beta)), trajectory=True),
+        Check("heading wrap across +-pi (the design on its own plant)", wrap_results,
+              Scope(needs=(wraps,)), trajectory=True),
     ]
 
 

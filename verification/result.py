@@ -50,7 +50,8 @@ class CheckResult:
         What was checked.
     passed : bool
     figure : float or None
-        The headline number (``None`` when the check has none); never NaN in JSON.
+        The headline number (``None`` when the check has none); never NaN in JSON. A
+        non-finite figure makes the result a failure, whatever ``passed`` says.
     detail : str
         One or two sentences: the claim, what was found, the figure in words.
     source : str
@@ -79,7 +80,15 @@ class CheckResult:
             if isinstance(fig, bool) or not isinstance(fig, (int, float)):
                 raise ValueError(f"figure must be a number or None, got {fig!r}")
             object.__setattr__(self, "figure", float(fig))
-        object.__setattr__(self, "passed", bool(self.passed))
+        passed = bool(self.passed)
+        if self.figure is not None and not math.isfinite(self.figure):
+            # a NaN or inf headline is never a pass: whatever was measured did not come out
+            # as a number (a NaN plant once passed every check)
+            if passed:
+                object.__setattr__(self, "detail", f"{self.detail} (FAILED: the figure is "
+                                   f"{self.figure}, not a finite number)")
+            passed = False
+        object.__setattr__(self, "passed", passed)
         if not isinstance(self.data, Mapping):
             raise ValueError(f"data must be a mapping, got {self.data!r}")
         object.__setattr__(self, "data", dict(self.data))  # a copy: the caller's may change

@@ -153,8 +153,22 @@ def projection_lemma() -> bool:
     return bool(ident and neg and signed and inv)
 
 
-def final_identity(mod: str) -> bool:
-    """Step 7: ``-c V3 + b - bound`` = the stated nonnegative combination (symbolic)."""
+#: The squared quantities of step 7's identity, whose coefficients must be nonnegative.
+FINAL_SQUARES = ("a1", "a2", "nAt", "nAh", "nTt", "t1", "t2", "t3")
+
+
+def final_terms(mod: str) -> dict[str, object]:
+    """Step 7's identity: ``-c V3 + b - bound = claim``, its parts as sympy expressions.
+
+    Returns
+    -------
+    dict
+        ``lhs`` (``-c V3 + b - bound``), ``claim`` (a combination of squares whose
+        coefficients must be nonnegative), ``squares`` (``{name: symbol}``, the claim's
+        squared quantities of :data:`FINAL_SQUARES`: ``a1, a2, t_i`` enter squared, the
+        squared norms ``nAt, nAh, nTt`` as they are) and ``symbols`` (gains and settings
+        by name: ``c, K1, K2, lambda1, lambda2, beta`` and, for sigma, ``sigma1, sigma2``).
+    """
     c, k1, k2, l1, l2 = (_pos(n) for n in ("c", "K1", "K2", "lambda1", "lambda2"))
     beta, a1, a2 = _nn("beta"), _nn("a1"), _nn("a2")
     nAt, nAh, nTt = _nn("nAt"), _nn("nAh"), _nn("nTt")  # squared norms
@@ -176,4 +190,16 @@ def final_identity(mod: str) -> bool:
         bound = -k1 * a1**2 / 2 - k2 * a2**2 / 2 + b0
         claim = ((k1 - c) * a1**2 / 2 + (k2 - c) * a2**2 / 2 + c * (WA**2 - nAt) / (2 * l1)
                  + c * (WT**2 - nTt) / (2 * l2))
-    return expands_to_zero(-c * V3 + b - bound - claim)
+    names = {"c": c, "K1": k1, "K2": k2, "lambda1": l1, "lambda2": l2, "beta": beta}
+    if mod == "sigma":
+        names.update(sigma1=s1, sigma2=s2)
+    squares = {"a1": a1, "a2": a2, "nAt": nAt, "nAh": nAh, "nTt": nTt, "t1": t[0],
+               "t2": t[1], "t3": t[2]}
+    return {"lhs": -c * V3 + b - bound, "claim": claim, "squares": squares,
+            "symbols": names}
+
+
+def final_identity(mod: str) -> bool:
+    """Step 7: ``-c V3 + b - bound`` = the stated nonnegative combination (symbolic)."""
+    terms = final_terms(mod)
+    return expands_to_zero(terms["lhs"] - terms["claim"])

@@ -14,6 +14,7 @@ here are what the steps prove, evaluated at the design's values and the stated
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from srwnn.symbolic.design import Design
@@ -95,6 +96,26 @@ def missing_argument(design: Design) -> str:
     return f"no proved bound for modification {mod.name!r} ({named})"
 
 
+def sigma_conditions(k1: object, k2: object, l1: object, l2: object, s1: object,
+                     s2: object, beta: object, *, max_: Callable[..., object] = max,
+                     min_: Callable[..., object] = min) -> tuple[object, object]:
+    """The sigma argument's side conditions: its rate ``c`` and the threshold of sigma2.
+
+    ``c = min(K1, K2, lambda1 sigma1, lambda2 sigma2)`` and ``sigma2 >= 4 beta^2 q`` with
+    ``q = max(1/K1, K1 + 1/(2 K2))``: the conditions under which every coefficient of step
+    7's identity is nonnegative. Numbers by default; with sympy's ``Max``/``Min`` the same
+    statement symbolically, which :mod:`srwnn.verification.proofs.side_conditions` proves
+    equal to the conditions read off that identity.
+
+    Returns
+    -------
+    c, threshold : number or sympy expression
+    """
+    c = min_(k1, k2, l1 * s1, l2 * s2)
+    q = max_(1 / k1, k1 + 1 / (2 * k2))
+    return c, 4 * beta**2 * q
+
+
 def closed_forms(design: Design, bounds: BoundAssumptions) -> dict[str, object]:
     """c, b, the conditions and the text/LaTeX of the bound the design's argument proves.
 
@@ -114,13 +135,12 @@ def closed_forms(design: Design, bounds: BoundAssumptions) -> dict[str, object]:
                      bounds.theta_star_max)
     if arg.name == "sigma":
         s1, s2 = mod.sigma1, mod.sigma2
-        c = min(k1, k2, l1 * s1, l2 * s2)
-        q = max(1 / k1, k1 + 1 / (2 * k2))
+        c, threshold = sigma_conditions(k1, k2, l1, l2, s1, s2, beta)
         b = (s1 * M**2 / 2 + s2 * Th**2 / 2 + beta**2 * (1 + P0**2 + P1**2) / s2
              if s2 > 0 else math.inf)
         conds = {"c > 0 (sigma1, sigma2, lambda1, lambda2 > 0)": c > 0,
-                 f"sigma2 >= 4 beta^2 max(1/K1, K1 + 1/(2 K2)) = {4 * beta**2 * q:.4g}":
-                 s2 >= 4 * beta**2 * q}
+                 f"sigma2 >= 4 beta^2 max(1/K1, K1 + 1/(2 K2)) = {threshold:.4g}":
+                 s2 >= threshold}
         text = ("c = min(K1, K2, lambda1 sigma1, lambda2 sigma2), b = sigma1 M^2/2 + "
                 "sigma2 Theta^2/2 + beta^2 (1 + P0^2 + P1^2)/sigma2")
         latex = (r"c = \min(K_1, K_2, \lambda_1\sigma_1, \lambda_2\sigma_2),\quad "
@@ -154,4 +174,5 @@ def closed_forms(design: Design, bounds: BoundAssumptions) -> dict[str, object]:
 
 
 __all__ = ["ARGUMENTS", "BoundArgument", "BoundAssumptions", "argument_of", "closed_forms",
+           "sigma_conditions",
            "missing_argument"]

@@ -34,7 +34,8 @@ def design_label(design: Design) -> str:
                 f"{plant.options['split']} split")
     chart = (" (on |E1| < pi, where the wrapped heading error is E1)"
              if plant.wrap_heading else "")
-    return f"{net.name} on {plant.name}{chart}"
+    mode = f", {net.gradient} gradient" if is_paper_srwnn(design) else ""
+    return f"{net.name}{mode} on {plant.name}{chart}"
 
 
 def weight_names(design: Design) -> list[str]:

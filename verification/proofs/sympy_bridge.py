@@ -4,7 +4,11 @@ The translator walks the algorithm of an ``SXFunction`` (``n_instructions``,
 ``instruction_id``, ``instruction_input``, ``instruction_output``, ``instruction_constant``)
 and replays each ``casadi.OP_*`` operation on sympy objects; nothing is printed and
 re-parsed, so what sympy proves is a statement about the very graph CasADi evaluates.
-Floating-point constants become the exact rationals of their binary values.
+Floating-point constants become the exact rationals of their binary values; with
+``constants="decimal"`` they become the shortest decimals that round to them (``0.1`` reads
+as 1/10), which is how a statement is proved about the operator the code *writes* when two
+independent writings of it fold their constants differently in floating point (the
+projection's ``(1 + eps)/(eps h^2)`` and ``1/eps``).
 """
 
 from __future__ import annotations
@@ -22,11 +26,17 @@ class TranslationError(SrwnnError):
     """The CasADi graph uses an operation the sympy translator does not know."""
 
 
-def _exact(value: float) -> sp.Expr:
+#: How :func:`function_to_sympy` reads a floating constant.
+CONSTANT_READINGS = ("binary", "decimal")
+
+
+def _exact(value: float, constants: str = "binary") -> sp.Expr:
     if math.isnan(value):
         return sp.nan
     if math.isinf(value):
         return sp.oo if value > 0 else -sp.oo
+    if constants == "decimal":
+        return sp.Rational(repr(value))  # the shortest decimal that rounds to the value
     return sp.Rational(value)  # the exact binary value, no decimal rounding
 
 
@@ -106,7 +116,8 @@ def input_symbols(f: ca.Function, **assumptions: bool) -> list[list[sp.Symbol]]:
 
 
 def function_to_sympy(
-    f: ca.Function, inputs: Sequence[Sequence[sp.Expr]] | None = None
+    f: ca.Function, inputs: Sequence[Sequence[sp.Expr]] | None = None, *,
+    constants: str = "binary",
 ) -> list[sp.Matrix]:
     """Replay an ``SXFunction`` on sympy expressions.
 
@@ -116,6 +127,9 @@ def function_to_sympy(
         An SX Function (MX Functions are expanded first).
     inputs : sequence of sequences of sympy expressions, optional
         The value of each structural nonzero of each input; :func:`input_symbols` by default.
+    constants : {"binary", "decimal"}
+        Floating constants as the exact rationals of their binary values (the graph CasADi
+        evaluates), or as the shortest decimals that round to them (the operator as written).
 
     Returns
     -------
@@ -129,6 +143,8 @@ def function_to_sympy(
     TranslationError
         If the graph contains an operation with no sympy counterpart here.
     """
+    if constants not in CONSTANT_READINGS:
+        raise ValueError(f"constants must be one of {CONSTANT_READINGS}, got {constants!r}")
     if not f.is_a("SXFunction"):
         f = f.expand()
     if inputs is None:
@@ -151,7 +167,7 @@ def function_to_sympy(
         elif op == ca.OP_OUTPUT:
             nz_out[outs[0]][outs[1]] = work[ins[0]]
         elif op == ca.OP_CONST:
-            work[outs[0]] = _exact(f.instruction_constant(k))
+            work[outs[0]] = _exact(f.instruction_constant(k), constants)
         elif op in _UNARY:
             work[outs[0]] = _UNARY[op](work[ins[0]])
         elif op in _BINARY:

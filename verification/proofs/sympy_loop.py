@@ -19,6 +19,7 @@ import sympy as sp
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.closed_loop import closed_loop
 from srwnn.symbolic.laws.error_dynamics import AdaptationHook, ClosedLoop, symbolic_gains
+from srwnn.verification.proofs.piecewise import is_zero_polynomial
 from srwnn.verification.proofs.sympy_bridge import function_to_sympy
 
 #: The law's gains the proofs keep symbolic by default.
@@ -77,14 +78,17 @@ def nonzero_somewhere(expr: sp.Expr, seed: int = 0) -> bool:
 def vanishes(expr: sp.Expr, E2: sp.Symbol) -> bool:
     """Whether ``expr`` is identically 0, splitting E2 > 0, E2 < 0, E2 = 0 if needed.
 
-    A value visibly nonzero at a random rational point (40 digits) disproves the identity
-    at once. Otherwise the expansion decides; the sign split is exhaustive for a real E2, so
-    ``True`` is a proof, and ``False`` means a nonzero remainder was left in some case.
+    First the fast way: the numerator as a polynomial in its atoms (``|E2|`` an atom of its
+    own: what is 0 so is 0 for every E2; sympy's sparse polynomials expand far faster than
+    ``expand``). A value visibly nonzero at a random rational point (40 digits) disproves
+    the identity at once. Otherwise the expansion decides; the sign split is exhaustive for
+    a real E2, so ``True`` is a proof, and ``False`` means a nonzero remainder was left in
+    some case.
     """
+    if expr == 0 or is_zero_polynomial(normalise(expr)):
+        return True
     if nonzero_somewhere(expr):
         return False
-    if expr == 0:
-        return True
     expr = sp.expand(normalise(expr))
     if expr == 0:
         return True
@@ -119,6 +123,7 @@ def sympy_closed_loop(
     extra: dict[str, ca.SX] | None = None,
     extra_inputs: dict[str, ca.SX] | None = None,
     full_outputs: tuple[str, ...] = (),
+    only_extra: bool = False,
 ) -> SympyClosedLoop:
     """Derive the closed loop in CasADi and translate it to sympy in error coordinates.
 
@@ -144,6 +149,9 @@ def sympy_closed_loop(
         real sympy symbols ``name_k`` in ``sym[name]``.
     full_outputs : tuple of str
         Names of ``extra`` outputs to translate for any A* rather than on the slice.
+    only_extra : bool
+        Translate ``extra`` alone, every output for any A* (a proof that needs nothing
+        else, such as the stated-term check, is spared the rest).
     """
     design = proof_chart(design)
     if closed is None:
@@ -154,7 +162,7 @@ def sympy_closed_loop(
         gains_sx = {n: v for n, v in cl.gains.items() if isinstance(v, ca.SX)}
     syms, names = cl.symbols.inputs()
     gain_names = list(gains_sx)
-    outs = {
+    outs = dict(extra or {}) if only_extra else {
         "vdot3": cl.vdot3,
         "E2": cl.E2,
         "delta_u_hat": cl.law.delta_u_hat,
@@ -205,10 +213,11 @@ def sympy_closed_loop(
     # A* = A_hat, which is exact once the coefficients are proved to vanish and to be free
     # of A* (V3_dot affine in A*), and is far smaller for sympy to expand.
     full = function_to_sympy(f, values(False))
-    sliced = function_to_sympy(f, values(True))
+    sliced = full if only_extra else function_to_sympy(f, values(True))
     expr: dict[str, object] = {}
     for n, m_full, m_slice in zip(outs, full, sliced, strict=True):
-        m = m_full if n.startswith("coef_") or n in (*full_outputs, "vdot3_any") else m_slice
+        m = (m_full if only_extra or n.startswith("coef_") or n in (*full_outputs, "vdot3_any")
+             else m_slice)
         expr[n] = m[0, 0] if m.shape == (1, 1) else list(m)
     return SympyClosedLoop(sym=sym, expr=expr, closed=cl)
 

@@ -23,7 +23,9 @@ paper's reference: P0 = 3, P1 = 1.3); the law (24) unsaturated, continuous time.
 7. ``-c V3 + b - (the bound) = sum of nonnegative coefficients times squares``, the
    coefficients nonnegative exactly when ``c <= min(K1, K2, lambda1 sigma1, lambda2
    sigma2)`` and ``sigma2 >= 4 beta^2 max(1/K1, K1 + 1/(2 K2))`` (checked in exact
-   rationals at the design's values; :func:`srwnn.verification.proofs.bound_forms.closed_forms`).
+   rationals at the design's values; :func:`srwnn.verification.proofs.bound_forms.closed_forms`;
+   that these typed conditions are exactly the ones the identity's coefficients need is
+   proved for every value by :mod:`srwnn.verification.proofs.side_conditions`).
 
 Projection: 2-3 are replaced by the projection lemma ``(theta - theta*)^T (Proj(theta, y) -
 y) <= 0`` for ``theta*`` in the inner set, and the invariance of the outer set, which bounds
@@ -62,6 +64,7 @@ from srwnn.verification.proofs.bound_forms import (
 )
 from srwnn.verification.proofs.bound_structure import structure_check
 from srwnn.verification.proofs.designs import srwnn_variants
+from srwnn.verification.proofs.side_conditions import side_conditions_hold
 from srwnn.verification.proofs.theorem1 import alpha_lemma
 from srwnn.verification.result import CheckResult, source_of
 
@@ -146,6 +149,14 @@ def proof_steps(design: Design, variants: tuple[Design, ...]) -> tuple[CheckResu
     out += [CheckResult(name=f"ultimate bound: {name} ({mod})", passed=bool(ok), figure=None,
                         detail=name + (" holds" if ok else " FAILED"), source=src)
             for name, ok in algebra]
+    if arg.name == "sigma":  # the conditions the bound is evaluated with are step 7's
+        ok, why = side_conditions_hold(arg.name)
+        out.append(CheckResult(
+            name=f"ultimate bound: side conditions = step 7's coefficients ({mod})",
+            passed=ok, figure=None,
+            detail="every coefficient of -c V3 + b - bound is nonnegative exactly under the "
+            "conditions the bound is evaluated with: " + why,
+            source=source_of(side_conditions_hold)))
     return tuple(out)
 
 

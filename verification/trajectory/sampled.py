@@ -187,6 +187,7 @@ def check_sampling_remainder(
     fine = sampled_attribution(design.replace(T=design.params.T / 2), **kw)
     r_c, r_f = coarse.sampling_remainder, fine.sampling_remainder
     floor = 1e-12 * max(1.0, float(np.max(np.abs(coarse.trace.V3))))
+    finite = math.isfinite(r_c) and math.isfinite(r_f)
     ratio = r_c / r_f if r_f > floor else math.inf
     data = {"remainder_T": r_c, "remainder_T_half": r_f, "ratio": ratio,
             "min_ratio": min_ratio, "T": design.params.T,
@@ -194,7 +195,8 @@ def check_sampling_remainder(
             "samples_by_cause": coarse.samples_by_cause, "seed": seed}
     return CheckResult(
         name="V3 rises of the sampled loop vanish with T (case c)",
-        passed=bool(ratio >= min_ratio or r_c <= floor), figure=ratio,
+        passed=finite and bool(ratio >= min_ratio or r_c <= floor),
+        figure=ratio if math.isfinite(ratio) else (None if finite else math.nan),
         detail=data_sentence(data), source=source_of(check_sampling_remainder), data=data)
 
 

@@ -68,6 +68,9 @@ class Modification:
     help: ClassVar[dict[str, str]] = {}
     #: Settings that must be > 0 (the others must be >= 0).
     positive_settings: ClassVar[tuple[str, ...]] = ()
+    #: ``{setting: low}``: a setting validated to exceed ``low`` (> 0); the exact proofs
+    #: keep the setting symbolic on that domain (srwnn verify's stated-term check).
+    lower_bounds: ClassVar[dict[str, float]] = {}
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

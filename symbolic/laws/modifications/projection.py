@@ -68,17 +68,21 @@ def lavretsky_correction(theta: ca.SX, y: ca.SX, center: object, radius: object,
                          eps: float = PROJECTION_EPS) -> ca.SX:
     """``Proj(theta, y) - y`` as Lavretsky & Gibson state it, ``grad f`` by AD.
 
-    ``- [f > 0] [y^T grad f > 0] grad f grad f^T y f / ||grad f||^2``.
+    ``- [f > 0] [y^T grad f > 0] grad f grad f^T y f / ||grad f||^2``, the quotient taken
+    only where the condition holds (there ``||grad f|| > 0``: f > 0 puts theta off the
+    centre), so the statement carries no numerical guard that an exact proof would have
+    to argue away.
     """
     theta_s = ca.SX.sym("theta", theta.numel())
-    u = theta_s - center
-    f_s = ((1 + eps) * ca.dot(u, u) - radius**2) / (eps * radius**2)
+    c_s, h_s = ca.SX.sym("center"), ca.SX.sym("radius")  # symbols in a proof, or numbers
+    u = theta_s - c_s
+    f_s = ((1 + eps) * ca.dot(u, u) - h_s**2) / (eps * h_s**2)
     g_s = ca.gradient(f_s, theta_s)
-    fg = ca.Function("convex_ball", [theta_s], [f_s, g_s])
-    f, g = fg(theta)
+    fg = ca.Function("convex_ball", [theta_s, c_s, h_s], [f_s, g_s])
+    f, g = fg(theta, center, radius)
     gy = ca.dot(g, y)
     active = (f > 0) * (gy > 0)
-    return -active * g * gy * f / ca.fmax(ca.dot(g, g), _FLOOR)
+    return ca.if_else(active, -g * gy * f / ca.dot(g, g), ca.SX.zeros(g.shape))
 
 
 @dataclass(frozen=True)
@@ -106,6 +110,7 @@ class Projection(Modification):
                             "(default 3)",
             "theta_u_max": "projection box |theta_u_hat_i| <= X (default 2)"}
     positive_settings = ("weight_bound", "theta_u_max")
+    lower_bounds = {"weight_bound": PROJECTION_D_MIN}
 
     def __post_init__(self) -> None:
         super().__post_init__()
