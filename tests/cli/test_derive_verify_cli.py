@@ -51,8 +51,9 @@ def test_verify_passes_and_lists_every_check(capsys: pytest.CaptureFixture[str])
                for c in obj["checks"])
     assert all(c["figure"] is None or isinstance(c["figure"], (int, float))
                for c in obj["checks"])
-    for needle in ("A_tilde cancellation (N_w = 1", "A_tilde cancellation (N_w = 2",
-                   "rejects wrong designs", "derived laws", "finite differences",
+    for needle in ("A_tilde and theta_tilde terms cancel (N_w = 1",
+                   "A_tilde and theta_tilde terms cancel (N_w = 2",
+                   "rejects wrong laws", "derived laws", "finite differences",
                    "sympy SRWNN", "region certificate", "attribution", "Theorem 1 verdict",
                    "sampled update", "(case a)", "(case b)", "(case c)"):
         assert any(needle in n for n in names), needle

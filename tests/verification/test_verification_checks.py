@@ -82,6 +82,10 @@ def test_check_result_is_strict_json() -> None:
     r = CheckResult("a", True, math.nan, "d", "m:f", {"x": math.inf, "y": (1, 2.5)})
     out = json.loads(json.dumps(r.to_dict(), allow_nan=False))
     assert out["figure"] is None and out["data"] == {"x": None, "y": [1, 2.5]}
+    # a non-finite figure is never a pass (issue 15 item 8: a NaN plant passed every check)
+    assert not r.passed and "not a finite number" in r.detail
+    assert not CheckResult("i", True, math.inf, "d", "m:f").passed
+    assert CheckResult("f", True, 1e300, "d", "m:f").passed
     assert r.figure_text() == "—"
     assert CheckResult("b", True, None, "d", "m:f").figure_text() == "—"
     assert CheckResult("c", True, 3, "d", "m:f").figure_text() == "3"
@@ -149,15 +153,19 @@ def test_scopes_are_declared_in_terms_of_the_design_parts() -> None:
 
 @pytest.mark.parametrize("mod", ["sigma", "e", "projection", "deadzone"])
 def test_the_papers_checks_do_not_apply_to_a_modified_law(mod: str) -> None:
-    """Theorem 1, the plain cancellation and the attribution are about eqs. (25)-(26): for a
-    robust modification they are skipped with a reason, not failed."""
+    """Theorem 1, its bound and the attribution are about eqs. (25)-(26): for a robust
+    modification they are skipped with a reason, not failed; the generalised cancellation
+    (the stated terms) applies to every modification."""
     design = paper_design(modification=mod)
     reasons = {c.name: c.scope.reason(design) for c in registry()}
-    for name in ("A_tilde cancellation (design's laws)", "V3_dot bound and Theorem 1",
-                 "attribution of positive V3_dot terms", "Theorem 1 verdict",
-                 "cancellation check rejects wrong designs", "region certificates"):
+    for name in ("V3_dot bound and Theorem 1", "attribution of positive V3_dot terms",
+                 "Theorem 1 verdict", "region certificates"):
         assert reasons[name].startswith("modification is"), name
         assert "eqs. (25)-(26)" in reasons[name]
+    for name in ("A_tilde and theta_tilde terms = the modification's stated terms",
+                 "stated terms, N_w in {1, 2} x both gradient modes",
+                 "stated-term check rejects wrong laws", "the design's graphs are finite"):
+        assert reasons[name] == "", name
     bound = reasons["ultimate bound of the robust modification (issue 9)"]
     if mod == "deadzone":  # it names no ultimate-bound argument
         assert bound == ("no proved bound for modification 'deadzone' (it names no "
@@ -170,7 +178,7 @@ def test_the_papers_checks_do_not_apply_to_a_modified_law(mod: str) -> None:
 
 def test_the_paper_design_runs_the_papers_checks() -> None:
     reasons = {c.name: c.scope.reason(PAPER) for c in registry()}
-    assert reasons["A_tilde cancellation (design's laws)"] == ""
+    assert reasons["A_tilde and theta_tilde terms = the modification's stated terms"] == ""
     assert reasons["Theorem 1 verdict"] == ""
     assert reasons["ultimate bound of the robust modification (issue 9)"].startswith(
         "modification is 'none'")
@@ -191,7 +199,7 @@ def test_run_checks_refuses_a_wrong_design_type() -> None:
 
 def test_trajectory_checks_can_be_left_to_the_caller() -> None:
     traj = [c for c in registry() if c.trajectory]
-    assert len(traj) == 2
+    assert len(traj) == 3
     fake = [Check("t", lambda d, q: 1 / 0, trajectory=True)]
     out = run_checks(PAPER, trajectory=False, checks=fake)
     assert list(out) == [] and out.skipped == [("t", "not requested (trajectory=False)")]

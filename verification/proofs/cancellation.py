@@ -19,8 +19,7 @@ import sympy as sp
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.error_dynamics import AdaptationHook
-from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
-from srwnn.verification.proofs.designs import design_label, srwnn_variants, weight_names
+from srwnn.verification.proofs.designs import design_label, weight_names
 from srwnn.verification.proofs.sympy_loop import SympyClosedLoop, sympy_closed_loop, vanishes
 from srwnn.verification.result import CheckResult, source_of
 
@@ -162,24 +161,6 @@ def proof_betas(design: Design) -> tuple[float, float]:
     return max(design.params.beta, 1.0), 0.0
 
 
-def cancellation_results(design: Design, quick: bool) -> list[CheckResult]:
-    """Every A_tilde term of V3_dot cancels with the design's laws (beta symbolic and 0)."""
-    return [cancellation_check(design.replace(beta=b)) for b in proof_betas(design)]
-
-
-def cancellation_sweep(design: Design, quick: bool) -> list[CheckResult]:
-    """The same proofs for the SRWNN with N_w in {1, 2} and both gradient modes."""
-    own = (srwnn_parameter_layout(design.approximator).n_wavelets,
-           design.approximator.gradient)
-    out = []
-    for variant in srwnn_variants(design):
-        net = variant.approximator
-        if (srwnn_parameter_layout(net).n_wavelets, net.gradient) == own:
-            continue  # the design itself: cancellation_results
-        out += [cancellation_check(variant.replace(beta=b)) for b in proof_betas(design)]
-    return out
-
-
 def own_gradient_results(design: Design, quick: bool) -> list[CheckResult]:
     """Eq. (25) fed the network's own ``dy_dA``: a wrong ``dy_dA`` leaves A_tilde terms."""
     out = []
@@ -192,22 +173,5 @@ def own_gradient_results(design: Design, quick: bool) -> list[CheckResult]:
     return out
 
 
-def rejection_results(design: Design, quick: bool) -> list[CheckResult]:
-    """The cancellation check rejects three deliberately wrong adaptation laws."""
-    rejected = []
-    for name, hook in adaptation_hooks().items():
-        r = cancellation_check(design, adaptation=hook)
-        rejected.append((name, not r.passed, r.detail.split(":")[0]))
-    n_ok = sum(ok for _, ok, _ in rejected)
-    return [CheckResult(
-        name="cancellation check rejects wrong designs", passed=n_ok == len(rejected),
-        figure=n_ok,
-        detail=f"{n_ok}/{len(rejected)} rejected: " + "; ".join(
-            f"{n}: {'rejected' if ok else 'NOT rejected'} ({fig})" for n, ok, fig in rejected),
-        source=source_of(rejection_results),
-        data={n: ok for n, ok, _ in rejected})]
-
-
-__all__ = ["a_tilde_left", "adaptation_hooks", "cancellation_check", "cancellation_results",
-           "cancellation_sweep", "claimed_vdot3", "own_gradient_results",
-           "paper_adaptation_laws", "proof_betas", "rejection_results"]
+__all__ = ["a_tilde_left", "adaptation_hooks", "cancellation_check", "claimed_vdot3",
+           "own_gradient_results", "paper_adaptation_laws", "proof_betas"]

@@ -244,9 +244,64 @@ def _sample(sym: sp.Symbol, rng: random.Random) -> float:
     return mag if rng.random() < 0.5 else -mag
 
 
-def _numeric(exprs: list[sp.Expr], syms: list[sp.Symbol]) -> object:
-    """``exprs`` as one mpmath function of ``syms`` (30 digits where it is called)."""
-    return sp.lambdify(syms, exprs, modules="mpmath")
+_FUNCTIONS = {sp.exp: mpmath.exp, sp.log: mpmath.log, sp.sin: mpmath.sin, sp.cos: mpmath.cos,
+              sp.tan: mpmath.tan, sp.atan: mpmath.atan, sp.tanh: mpmath.tanh,
+              sp.Abs: abs, sp.sign: mpmath.sign, sp.atan2: mpmath.atan2}
+
+
+def evaluate(expr: sp.Basic, point: dict[sp.Symbol, object],
+             memo: dict[sp.Basic, object] | None = None) -> object:
+    """``expr`` at ``point`` in mpmath (the caller's precision), node by node.
+
+    Faster than ``lambdify`` on the unevaluated branches the CasADi translation produces
+    (``lambdify`` rebuilds them, and sympy's ``Max`` asks its assumptions about every
+    argument). Raises ``ZeroDivisionError``/``ValueError`` where the expression is not
+    defined, ``TypeError`` for a node it does not know.
+    """
+    memo = {} if memo is None else memo
+    if expr in memo:
+        return memo[expr]
+    if expr in point:
+        value = point[expr]
+    elif expr.is_Number:
+        value = mpmath.mpf(expr.p) / expr.q if expr.is_Rational else mpmath.mpf(str(expr))
+    elif expr is sp.true or expr is sp.false:
+        value = bool(expr)
+    elif expr is sp.pi:
+        value = mpmath.pi
+    else:
+        args = [evaluate(a, point, memo) for a in expr.args] if not isinstance(
+            expr, sp.Piecewise) else None
+        if isinstance(expr, sp.Add):
+            value = mpmath.fsum(args)
+        elif isinstance(expr, sp.Mul):
+            value = mpmath.fprod(args)
+        elif isinstance(expr, sp.Pow):
+            value = args[0] ** args[1]
+        elif isinstance(expr, sp.Max):
+            value = max(args)
+        elif isinstance(expr, sp.Min):
+            value = min(args)
+        elif isinstance(expr, Relational):
+            value = bool(_OPS[expr.rel_op](args[0] - args[1]))
+        elif isinstance(expr, sp.And):
+            value = all(args)
+        elif isinstance(expr, sp.Or):
+            value = any(args)
+        elif isinstance(expr, sp.Not):
+            value = not args[0]
+        elif isinstance(expr, sp.Piecewise):
+            value = mpmath.nan
+            for e, c in expr.args:
+                if evaluate(c, point, memo):
+                    value = evaluate(e, point, memo)
+                    break
+        elif expr.func in _FUNCTIONS:
+            value = _FUNCTIONS[expr.func](*args)
+        else:
+            raise TypeError(f"no numeric value for {type(expr).__name__}")
+    memo[expr] = value
+    return value
 
 
 def _witness(expr: sp.Tuple, conditions: list[tuple[sp.Expr, bool]], back: dict,
@@ -254,22 +309,19 @@ def _witness(expr: sp.Tuple, conditions: list[tuple[sp.Expr, bool]], back: dict,
     """A point of the region where an entry of ``expr`` is not 0, or None if none was
     found in ``tries`` random points (at 30 digits)."""
     syms = _variables([*expr, *[g for g, _ in conditions], *back.values()])
-    conds = _numeric([g for g, _ in conditions], syms)
-    values = _numeric(list(expr), syms)
-    orig = _numeric(list(back.values()), syms)
     with mpmath.workdps(30):
         for _ in range(tries):
-            point = [mpmath.mpf(_sample(x, st.rng)) for x in syms]
+            point = {x: mpmath.mpf(_sample(x, st.rng)) for x in syms}
+            memo: dict[sp.Basic, object] = {}
             try:
-                gs = conds(*point)
-                if not all(g > 0 if strict else g >= 0
-                           for g, (_, strict) in zip(gs, conditions, strict=True)):
+                if not all(evaluate(g, point, memo) > 0 if strict else
+                           evaluate(g, point, memo) >= 0 for g, strict in conditions):
                     continue
-                vals = values(*point)
+                vals = [evaluate(e, point, memo) for e in expr]
+                if any(mpmath.isfinite(v) and abs(v) > ZERO_TOL for v in vals):
+                    return {str(k): float(evaluate(v, point, memo)) for k, v in back.items()}
             except (ZeroDivisionError, ValueError, TypeError, OverflowError):
                 continue
-            if any(mpmath.isfinite(v) and abs(v) > ZERO_TOL for v in vals):
-                return {str(k): float(v) for k, v in zip(back, orig(*point), strict=True)}
     return None
 
 
@@ -428,4 +480,5 @@ def opaque_branches(exprs: list[sp.Expr]) -> list[sp.Expr]:
 
 
 __all__ = ["MAX_CASES", "QUICK_TRIES", "Decision", "canonical", "decide_zero", "groups",
-           "infeasible", "is_zero_polynomial", "leaf_atoms", "opaque_branches"]
+           "evaluate", "infeasible", "is_zero_polynomial", "leaf_atoms",
+           "opaque_branches"]

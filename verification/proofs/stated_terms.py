@@ -17,6 +17,9 @@ for V3; the derivatives are at fixed A_hat, theta_hat: ``d/dA_tilde = d/dA*``,
 wrong gradient in the law, or a network whose ``dy_dA`` is not its derivative leaves a
 residual and fails.
 
+This module builds the claim's expressions (:func:`stated_terms`) and evaluates it
+numerically; the exact proof is :mod:`srwnn.verification.proofs.stated_exact` and the check
+that combines the two :func:`srwnn.verification.proofs.stated_results.stated_terms_check`.
 Two ways establish it, and the result says which:
 
 - **exact** (sympy, gains and the modification's settings symbolic, every wall-clock bounded
@@ -38,32 +41,17 @@ Two ways establish it, and the result says which:
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-import sympy as sp
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.adaptation import design_adaptation
 from srwnn.symbolic.laws.closed_loop import closed_loop
-from srwnn.symbolic.laws.error_dynamics import AdaptationHook, ClosedLoop, symbolic_gains
+from srwnn.symbolic.laws.error_dynamics import AdaptationHook, ClosedLoop
 from srwnn.symbolic.laws.modifications import Modification, RateContext
-from srwnn.verification.proofs.budget import within_budget
-from srwnn.verification.proofs.designs import design_label
-from srwnn.verification.proofs.piecewise import Decision, decide_zero, opaque_branches
-from srwnn.verification.proofs.sympy_bridge import function_to_sympy
-from srwnn.verification.proofs.sympy_loop import (
-    proof_chart,
-    sympy_closed_loop,
-    vanishes,
-)
-from srwnn.verification.result import CheckResult, source_of
-
-#: Wall-clock budget of each exact step, s (the paper's designs take well under a tenth).
-EXACT_BUDGET = 60.0
 
 #: Random points of the numeric evaluation.
 NUMERIC_POINTS = 200
@@ -154,127 +142,6 @@ def stated_terms(design: Design, *, gains: dict[str, object] | None = None,
                        loop_residual, scale)
 
 
-# ---- the exact steps ---------------------------------------------------------------------
-
-def setting_symbol(modification: Modification, name: str) -> sp.Expr:
-    """A sympy symbol for a setting on its validated domain (``low + excess`` where the
-    modification declares ``lower_bounds``)."""
-    low = type(modification).lower_bounds.get(name)
-    if low is not None:
-        return sp.Rational(repr(float(low))) + sp.Symbol(f"{name}_excess", positive=True)
-    if name in modification.positive_settings:
-        return sp.Symbol(name, positive=True)
-    return sp.Symbol(name, nonnegative=True)
-
-
-@functools.lru_cache(maxsize=32)
-def operator_step(modification: Modification, n_A: int, positive: tuple[int, ...]
-                  ) -> Decision:
-    """``rates(y) - y = stated_change(y)`` for free ``y``, weights, E2, gains and settings.
-
-    Decided by :func:`srwnn.verification.proofs.piecewise.decide_zero` (floating constants
-    read as decimals). Cached: it depends only on the modification and the network's size.
-    """
-    yA, yt = ca.SX.sym("y_A", n_A), ca.SX.sym("y_theta", 3)
-    A, th = ca.SX.sym("A_hat", n_A), ca.SX.sym("theta_u_hat", 3)
-    E2, l1, l2 = ca.SX.sym("E2"), ca.SX.sym("lambda1"), ca.SX.sym("lambda2")
-    sets = settings_symbols(modification)
-    ctx = RateContext(A_hat=A, theta_u_hat=th, E2=E2, lambda1=l1, lambda2=l2,
-                      positive=positive, overrides=sets)
-    R = modification.rates(yA, yt, ctx)
-    S = modification.stated_change(yA, yt, ctx)
-    f = ca.Function("operator_step", [yA, yt, A, th, E2, l1, l2, *sets.values()],
-                    [ca.vertcat(R[0] - yA - S[0], R[1] - yt - S[1])])
-
-    def vec(name: str, n: int) -> list[sp.Symbol]:
-        return [sp.Symbol(f"{name}_{k}", real=True) for k in range(n)]
-
-    inputs = [vec("y_A", n_A), vec("y_theta", 3), vec("A_hat", n_A), vec("theta_u_hat", 3),
-              [sp.Symbol("E2", real=True)], [sp.Symbol("lambda1", positive=True)],
-              [sp.Symbol("lambda2", positive=True)],
-              *[[setting_symbol(modification, n)] for n in sets]]
-    [out] = function_to_sympy(f, inputs, constants="decimal")
-    return decide_zero(list(out))
-
-
-def loop_step(design: Design, terms: StatedTerms, *, branches: bool) -> tuple[str, int]:
-    """The loop's residual decided exactly: ``("proved" | "disproved", entries off)``.
-
-    ``branches``: the residual has Max/Min/Piecewise atoms; then ``terms.loop_residual``
-    (``rates(y) - y`` in place of the stated change) is decided with each atom opaque.
-    """
-    out = terms.loop_residual if branches else terms.residual
-    s = sympy_closed_loop(design, closed=terms.closed, extra={"residual": out},
-                          only_extra=True)
-    entries = s.expr["residual"]
-    entries = entries if isinstance(entries, list) else [entries]
-    if branches:
-        entries = opaque_branches(entries)
-    E2 = s.sym["E2"]
-    off = sum(not vanishes(sp.sympify(e), E2) for e in entries)
-    return ("proved" if off == 0 else "disproved"), off
-
-
-def has_branches(expr: ca.SX) -> bool:
-    """Whether a CasADi expression uses fmin, fmax, comparisons or if-else."""
-    ops = {ca.OP_FMIN, ca.OP_FMAX, ca.OP_LT, ca.OP_LE, ca.OP_EQ, ca.OP_NE,
-           ca.OP_IF_ELSE_ZERO, ca.OP_NOT, ca.OP_AND, ca.OP_OR}
-    f = ca.Function("probe", ca.symvar(expr), [expr])
-    return any(f.instruction_id(k) in ops for k in range(f.n_instructions()))
-
-
-def exact_proof(design: Design, *, adaptation: AdaptationHook | None = None,
-                symbolic: tuple[str, ...] | None = None, budget: float = EXACT_BUDGET
-                ) -> dict[str, object]:
-    """The exact steps, each within ``budget`` seconds.
-
-    Returns
-    -------
-    dict
-        ``verdict`` ("proved", "disproved", "undecided"), ``steps`` (what each step gave),
-        ``why`` (for undecided or disproved), ``witness`` (a counterexample of the operator
-        step, symbol name -> value), ``seconds``.
-    """
-    chart = proof_chart(design)
-    beta = chart.params.beta
-    if symbolic is None:
-        symbolic = ("k1", "k2", "lambda1", "lambda2") + (("beta",) if beta > 0 else ())
-    gains: dict[str, object] = dict(symbolic_gains(symbolic))
-    gains.update(settings_symbols(chart.modification))
-    terms = stated_terms(chart, gains=gains, adaptation=adaptation)
-    branches = has_branches(terms.residual)
-    steps: dict[str, str] = {}
-    seconds = 0.0
-    loop = within_budget(lambda: loop_step(chart, terms, branches=branches), budget)
-    seconds += loop.seconds
-    if loop.timed_out:
-        steps["loop"] = f"undecided (budget of {budget:g} s spent)"
-        return {"verdict": "undecided", "steps": steps, "why": steps["loop"],
-                "witness": None, "seconds": seconds}
-    verdict, off = loop.value
-    steps["loop"] = verdict + (f" ({off} entries off)" if off else "")
-    if verdict == "disproved":
-        return {"verdict": "disproved", "steps": steps, "why": f"{off} coefficient entries "
-                "differ from the stated terms", "witness": None, "seconds": seconds}
-    if not branches:
-        return {"verdict": "proved", "steps": steps, "why": "", "witness": None,
-                "seconds": seconds}
-    net = chart.approximator
-    op = within_budget(lambda: operator_step(chart.modification, net.n_A, net.positive),
-                       budget)
-    seconds += op.seconds
-    if op.timed_out:
-        steps["operator"] = f"undecided (budget of {budget:g} s spent)"
-        return {"verdict": "undecided", "steps": steps, "why": steps["operator"],
-                "witness": None, "seconds": seconds}
-    d: Decision = op.value
-    steps["operator"] = f"{d.verdict} ({d.cases} cases, {d.infeasible} impossible)"
-    why = {"disproved": "rates(y) - y differs from stated_change(y)",
-           "undecided": d.why}.get(d.verdict, "")
-    return {"verdict": d.verdict, "steps": steps, "why": why, "witness": d.witness,
-            "seconds": seconds}
-
-
 # ---- the numeric evaluation ---------------------------------------------------------------
 
 def sample_point(design: Design, rng: np.random.Generator) -> list[np.ndarray]:
@@ -333,82 +200,5 @@ def numeric_evaluation(design: Design, *, adaptation: AdaptationHook | None = No
                                if worst > NUMERIC_TOL else None)}
 
 
-# ---- the check ---------------------------------------------------------------------------
-
-def stated_terms_check(design: Design, *, adaptation: AdaptationHook | None = None,
-                       symbolic: tuple[str, ...] | None = None,
-                       budget: float = EXACT_BUDGET, points: int = NUMERIC_POINTS
-                       ) -> CheckResult:
-    """The A_tilde and theta_tilde terms of V3_dot are exactly the modification's stated terms.
-
-    Parameters
-    ----------
-    design : Design
-    adaptation : callable, optional
-        Laws that replace the design's (a wrong law must make the check fail).
-    symbolic : tuple of str, optional
-        Gains kept symbolic in the exact proof (all four, and beta if > 0, by default; the
-        modification's settings always are).
-    budget : float
-        Wall-clock budget of each exact step, s.
-    points : int
-        Points of the numeric evaluation.
-
-    Returns
-    -------
-    CheckResult
-        ``figure`` the numeric evaluation's largest relative residual; ``data`` holds
-        ``established_by`` ("exact proof", "numeric evaluation" or None), ``exact``,
-        ``steps``, ``max_residual``, ``points``, ``active_points`` and any
-        ``counterexample``.
-    """
-    design = require_design(design)
-    mod = design.modification
-    exact = exact_proof(design, adaptation=adaptation, symbolic=symbolic, budget=budget)
-    num = numeric_evaluation(design, adaptation=adaptation, points=points)
-    numeric_ok = num["max_residual"] <= NUMERIC_TOL
-    vacuous = mod.name != "none" and num["active"] == 0
-    if exact["verdict"] == "proved" and numeric_ok:
-        by = "exact proof"
-    elif exact["verdict"] == "undecided" and numeric_ok and not vacuous:
-        by = "numeric evaluation"
-    else:
-        by = None
-    beta = design.params.beta
-    beta_txt = "beta symbolic" if beta > 0 else "beta = 0"
-    label = design_label(design)
-    what = "0 (no modification)" if mod.name == "none" else f"the {mod.name} stated terms"
-    if by == "exact proof":
-        verdict = (f"exact: every coefficient equals {what} for every value of the gains and "
-                   f"settings ({', '.join(f'{k} {v}' for k, v in exact['steps'].items())})")
-    elif by:
-        verdict = (f"established by the numeric evaluation (exact proof undecided: "
-                   f"{exact['why']})")
-    else:
-        why = []
-        if exact["verdict"] != "proved":
-            why.append(f"exact proof {exact['verdict']}: {exact['why']}")
-        if not numeric_ok:
-            why.append(f"numeric residual {num['max_residual']:.3g} > {NUMERIC_TOL:g}")
-        elif vacuous:
-            why.append("the modification never acted at the numeric points")
-        verdict = "FAILED: " + "; ".join(why)
-    detail = (f"{label}, {beta_txt}: dV3_dot/dA_tilde = -(d2V/dA_tilde2) Delta_A and "
-              f"dV3_dot/dtheta_tilde = (d2V/dtheta_tilde2) Delta_theta with Delta the "
-              f"modification's stated_change: {verdict}; numeric: largest relative residual "
-              f"{num['max_residual']:.2g} at {num['points']} points ({num['active']} where "
-              f"the modification acts)")
-    return CheckResult(
-        name=f"A_tilde and theta_tilde terms = {what} ({label}, {beta_txt})",
-        passed=by is not None, figure=num["max_residual"], detail=detail,
-        source=source_of(stated_terms_check),
-        data={"established_by": by, "exact": exact["verdict"], "steps": exact["steps"],
-              "exact_seconds": exact["seconds"], "max_residual": num["max_residual"],
-              "points": num["points"], "active_points": num["active"],
-              "counterexample": num["counterexample"], "witness": exact["witness"]})
-
-
-__all__ = ["EXACT_BUDGET", "NUMERIC_POINTS", "NUMERIC_TOL", "StatedTerms", "exact_proof",
-           "has_branches", "loop_step", "numeric_evaluation", "operator_step",
-           "sample_point", "setting_symbol", "settings_symbols", "stated_terms",
-           "stated_terms_check"]
+__all__ = ["NUMERIC_POINTS", "NUMERIC_TOL", "StatedTerms", "numeric_evaluation",
+           "sample_point", "settings_symbols", "stated_terms"]

@@ -41,7 +41,14 @@ def _exact(value: float, constants: str = "binary") -> sp.Expr:
 
 
 def _piecewise_bool(cond: sp.Basic) -> sp.Expr:
-    return sp.Piecewise((sp.Integer(1), cond), (sp.Integer(0), True))
+    # unevaluated: sympy's simplification of branches at construction asks its assumptions
+    # about every argument, which costs seconds on a projection's graph; the proofs that
+    # meet branches split them themselves (verification/proofs/piecewise.py)
+    return sp.Piecewise((sp.Integer(1), cond), (sp.Integer(0), True), evaluate=False)
+
+
+def _relation(kind: type) -> Callable[[sp.Expr, sp.Expr], sp.Expr]:
+    return lambda a, b: _piecewise_bool(kind(a, b, evaluate=False))
 
 
 _UNARY: dict[int, Callable[[sp.Expr], sp.Expr]] = {
@@ -82,19 +89,43 @@ _BINARY: dict[int, Callable[[sp.Expr, sp.Expr], sp.Expr]] = {
     ca.OP_DIV: lambda a, b: a / b,
     ca.OP_POW: lambda a, b: a**b,
     ca.OP_CONSTPOW: lambda a, b: a**b,
-    ca.OP_FMIN: sp.Min,
-    ca.OP_FMAX: sp.Max,
+    ca.OP_FMIN: lambda a, b: sp.Min(a, b, evaluate=False),
+    ca.OP_FMAX: lambda a, b: sp.Max(a, b, evaluate=False),
     ca.OP_ATAN2: sp.atan2,
     ca.OP_HYPOT: lambda a, b: sp.sqrt(a**2 + b**2),
     ca.OP_COPYSIGN: lambda a, b: sp.Abs(a) * sp.Piecewise((-1, b < 0), (1, True)),
-    ca.OP_LT: lambda a, b: _piecewise_bool(sp.StrictLessThan(a, b)),
-    ca.OP_LE: lambda a, b: _piecewise_bool(sp.LessThan(a, b)),
-    ca.OP_EQ: lambda a, b: _piecewise_bool(sp.Eq(a, b)),
-    ca.OP_NE: lambda a, b: _piecewise_bool(sp.Ne(a, b)),
+    ca.OP_LT: _relation(sp.StrictLessThan),
+    ca.OP_LE: _relation(sp.LessThan),
+    ca.OP_EQ: _relation(sp.Eq),
+    ca.OP_NE: _relation(sp.Ne),
     ca.OP_AND: lambda a, b: _piecewise_bool(sp.And(sp.Ne(a, 0), sp.Ne(b, 0))),
     ca.OP_OR: lambda a, b: _piecewise_bool(sp.Or(sp.Ne(a, 0), sp.Ne(b, 0))),
-    ca.OP_IF_ELSE_ZERO: lambda c, a: sp.Piecewise((a, sp.Ne(c, 0)), (0, True)),
+    ca.OP_IF_ELSE_ZERO: lambda c, a: sp.Piecewise((a, sp.Ne(c, 0, evaluate=False)), (0, True),
+                                                  evaluate=False),
 }
+
+
+_RELATIONS = {ca.OP_LT: sp.StrictLessThan, ca.OP_LE: sp.LessThan, ca.OP_EQ: sp.Eq,
+              ca.OP_NE: sp.Ne}
+
+
+def _condition(op: int, ins: Sequence[int], work: Mapping[int, sp.Expr],
+               conditions: Mapping[int, sp.Basic]) -> sp.Basic | None:
+    """The condition an instruction's 0/1 result stands for, or None if it is no such."""
+    if op in _RELATIONS:
+        return _RELATIONS[op](work[ins[0]], work[ins[1]], evaluate=False)
+    known = [conditions.get(i) for i in ins[:2]]
+    if op == ca.OP_MUL and all(c is not None for c in known):
+        return sp.And(*known, evaluate=False)
+    if op == ca.OP_AND and all(c is not None for c in known):
+        return sp.And(*known, evaluate=False)
+    if op == ca.OP_OR and all(c is not None for c in known):
+        return sp.Or(*known, evaluate=False)
+    if op == ca.OP_NOT and known[0] is not None:
+        return sp.Not(known[0], evaluate=False)
+    if op == ca.OP_ASSIGN and known[0] is not None:
+        return known[0]
+    return None
 
 
 def input_symbols(f: ca.Function, **assumptions: bool) -> list[list[sp.Symbol]]:
@@ -157,12 +188,26 @@ def function_to_sympy(
                 f"inputs[{i}] ({f.name_in(i)}) must have {f.nnz_in(i)} values, got {len(vals)}"
             )
     work: dict[int, sp.Expr] = {}
+    # the condition of each work entry that holds a 0/1 comparison result (a product of
+    # them is the conjunction): an if-else on one then takes the plain condition, where
+    # sympy would otherwise fold the Piecewise of Ne(indicator, 0), which takes seconds
+    conditions: dict[int, sp.Basic] = {}
     nz_out: list[list[sp.Expr]] = [[sp.Integer(0)] * f.nnz_out(i) for i in range(f.n_out())]
     for k in range(f.n_instructions()):
         op = f.instruction_id(k)
         ins = f.instruction_input(k)
         outs = f.instruction_output(k)
-        if op == ca.OP_INPUT:
+        given = conditions.get(ins[0]) if op == ca.OP_IF_ELSE_ZERO else None
+        if op != ca.OP_OUTPUT:
+            cond = _condition(op, ins, work, conditions)
+            conditions.pop(outs[0], None)  # CasADi reuses its work entries
+            if cond is not None:
+                conditions[outs[0]] = cond
+                work[outs[0]] = _piecewise_bool(cond)
+                continue
+        if given is not None:
+            work[outs[0]] = sp.Piecewise((work[ins[1]], given), (0, True), evaluate=False)
+        elif op == ca.OP_INPUT:
             work[outs[0]] = sp.sympify(inputs[ins[0]][ins[1]])
         elif op == ca.OP_OUTPUT:
             nz_out[outs[0]][outs[1]] = work[ins[0]]
