@@ -105,9 +105,9 @@ def stated_terms(design: Design, *, gains: dict[str, object] | None = None,
 
     Raises
     ------
-    ValueError
-        If the Lyapunov candidate's Hessian in the weight errors is not constant (the
-        claim is about a candidate quadratic in them, as eq. 27 is).
+    srwnn.symbolic.law_derivation.DerivationError
+        If no law can be solved from the candidate (one not quadratic in the weight errors
+        gives laws that need A*: then there are no solved rates to state a change of).
     """
     design = require_design(design)
     gains = dict(gains or {})
@@ -127,12 +127,10 @@ def stated_terms(design: Design, *, gains: dict[str, object] | None = None,
              + ca.fabs(ca.jacobian(cl.vdot3, s.alpha)) * cl.delta_u)  # eq. (23)
     coef_A = ca.jacobian(worst, s.A_star).T
     coef_th = -ca.jacobian(worst, s.theta_u_star).T
+    # constant for a candidate from which laws can be solved at all (quadratic in the
+    # weight errors, as eq. 27 is): the derivation above refuses any other
     H_A = ca.hessian(cl.v3, s.A_star)[0]
     H_th = ca.hessian(cl.v3, s.theta_u_star)[0]
-    moving = ca.vertcat(s.A_star, s.theta_u_star, s.A_hat, s.theta_u_hat, s.x)
-    if ca.depends_on(H_A, moving) or ca.depends_on(H_th, moving):
-        raise ValueError("lyapunov: its Hessian in the weight errors is not constant, so "
-                         "its A_tilde and theta_tilde terms are not a stated coefficient")
     HA_S, Hth_S = ca.mtimes(H_A, stated[0]), ca.mtimes(H_th, stated[1])
     residual = ca.vertcat(coef_A + HA_S, coef_th - Hth_S)
     loop_residual = ca.vertcat(coef_A + ca.mtimes(H_A, rates[0] - solved[0]),
