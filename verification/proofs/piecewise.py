@@ -174,7 +174,11 @@ def _zero_merge(atoms: list[tuple[sp.Basic, int]]) -> int | None:
 def is_zero_polynomial(e: sp.Expr) -> bool:
     """Whether ``e`` (or every entry of a Tuple) is identically 0: its numerator over one
     denominator, as a polynomial in its atoms (sympy's sparse polynomials expand far
-    faster than ``expand``)."""
+    faster than ``expand``).
+
+    Each non-polynomial atom (``Abs(E2)``, ``exp(...)``) counts as a symbol of its own, so
+    a True is a proof; a False only means "not shown this way".
+    """
     if isinstance(e, sp.Tuple):
         return all(is_zero_polynomial(x) for x in e)
     if e == 0:
