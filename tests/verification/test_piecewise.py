@@ -11,11 +11,11 @@ from srwnn.verification.proofs.budget import within_budget
 from srwnn.verification.proofs.piecewise import (
     canonical,
     decide_zero,
-    evaluate,
     groups,
     infeasible,
     opaque_branches,
 )
+from srwnn.verification.proofs.witness import evaluate
 
 x, y = sp.symbols("x y", real=True)
 e0 = sp.Symbol("e0", positive=True)

@@ -29,10 +29,11 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass, field
 
-import mpmath
 import sympy as sp
 from sympy.core.relational import Relational
 from sympy.polys.polyerrors import CoercionFailed, GeneratorsNeeded, PolynomialError
+
+from srwnn.verification.proofs.witness import RELATION_TRUTH, find_witness
 
 #: Leaves examined at most before the answer is "undecided".
 MAX_CASES = 512
@@ -40,8 +41,6 @@ MAX_CASES = 512
 #: Random points tried per region in the search for a counterexample.
 WITNESS_TRIES = 60
 
-#: |value| above which a 30-digit evaluation counts as nonzero (the identities are exact).
-ZERO_TOL = 1e-20
 
 
 @dataclass(frozen=True)
@@ -116,9 +115,6 @@ def canonical(p: sp.Expr) -> tuple[sp.Expr, int]:
     return key, s
 
 
-_OPS = {">": lambda d: d > 0, ">=": lambda d: d >= 0, "<": lambda d: d < 0,
-        "<=": lambda d: d <= 0, "==": lambda d: d == 0, "!=": lambda d: d != 0}
-
 
 def _has_branch(e: sp.Expr) -> bool:
     return bool(e.atoms(sp.Max, sp.Min, sp.Piecewise))
@@ -132,7 +128,7 @@ def leaf_atoms(expr: sp.Expr) -> list[sp.Basic]:
         if not any(_has_branch(x) or x.atoms(Relational) for x in a.args):
             out.append(a)
     for r in expr.atoms(Relational):
-        if r.rel_op in _OPS and not (_has_branch(r.lhs) or _has_branch(r.rhs)):
+        if r.rel_op in RELATION_TRUTH and not (_has_branch(r.lhs) or _has_branch(r.rhs)):
             out.append(r)
     for a in expr.atoms(sp.Abs, sp.sign):
         if a.args[0].is_Symbol:
@@ -158,7 +154,7 @@ def _branch(atom: sp.Basic, s: int, region: int) -> sp.Expr:
         a, b, *rest = atom.args
         return sp.Min(a if d <= 0 else b, *rest)
     if isinstance(atom, Relational):
-        return sp.true if _OPS[atom.rel_op](d) else sp.false
+        return sp.true if RELATION_TRUTH[atom.rel_op](d) else sp.false
     return atom  # Abs, sign: split by substitution (a symbol key), never here
 
 
@@ -166,7 +162,7 @@ def _zero_merge(atoms: list[tuple[sp.Basic, int]]) -> int | None:
     """The region (+1 or -1) the key's zero merges into, or None if it must be its own."""
     rels = [(a, s) for a, s in atoms if isinstance(a, Relational)]
     for side in (1, -1):
-        if all(_OPS[a.rel_op](0) == _OPS[a.rel_op](s * side) for a, s in rels):
+        if all(RELATION_TRUTH[a.rel_op](0) == RELATION_TRUTH[a.rel_op](s * side) for a, s in rels):
             return side
     return None
 
@@ -190,13 +186,6 @@ def is_zero_polynomial(e: sp.Expr) -> bool:
         return sp.Poly(num).is_zero
     except (PolynomialError, GeneratorsNeeded, CoercionFailed):
         return sp.expand(num) == 0
-
-
-def _variables(exprs: list[sp.Expr]) -> list[sp.Symbol]:
-    syms: set[sp.Symbol] = set()
-    for e in exprs:
-        syms |= e.free_symbols
-    return sorted(syms, key=lambda x: x.name)
 
 
 def infeasible(conditions: list[tuple[sp.Expr, bool]]) -> bool:
@@ -239,94 +228,6 @@ def infeasible(conditions: list[tuple[sp.Expr, bool]]) -> bool:
             if const.is_negative or ((si or sj) and const.is_nonpositive):
                 return True
     return False
-
-
-def _sample(sym: sp.Symbol, rng: random.Random) -> float:
-    mag = 10.0 ** rng.randint(-2, 1) * rng.randint(100, 999) / 100
-    if sym.is_positive or sym.is_nonnegative:
-        return mag
-    return mag if rng.random() < 0.5 else -mag
-
-
-_FUNCTIONS = {sp.exp: mpmath.exp, sp.log: mpmath.log, sp.sin: mpmath.sin, sp.cos: mpmath.cos,
-              sp.tan: mpmath.tan, sp.atan: mpmath.atan, sp.tanh: mpmath.tanh,
-              sp.Abs: abs, sp.sign: mpmath.sign, sp.atan2: mpmath.atan2}
-
-
-def evaluate(expr: sp.Basic, point: dict[sp.Symbol, object],
-             memo: dict[sp.Basic, object] | None = None) -> object:
-    """``expr`` at ``point`` in mpmath (the caller's precision), node by node.
-
-    Faster than ``lambdify`` on the unevaluated branches the CasADi translation produces
-    (``lambdify`` rebuilds them, and sympy's ``Max`` asks its assumptions about every
-    argument). Raises ``ZeroDivisionError``/``ValueError`` where the expression is not
-    defined, ``TypeError`` for a node it does not know.
-    """
-    memo = {} if memo is None else memo
-    if expr in memo:
-        return memo[expr]
-    if expr in point:
-        value = point[expr]
-    elif expr.is_Number:
-        value = mpmath.mpf(expr.p) / expr.q if expr.is_Rational else mpmath.mpf(str(expr))
-    elif expr is sp.true or expr is sp.false:
-        value = bool(expr)
-    elif expr is sp.pi:
-        value = mpmath.pi
-    else:
-        args = [evaluate(a, point, memo) for a in expr.args] if not isinstance(
-            expr, sp.Piecewise) else None
-        if isinstance(expr, sp.Add):
-            value = mpmath.fsum(args)
-        elif isinstance(expr, sp.Mul):
-            value = mpmath.fprod(args)
-        elif isinstance(expr, sp.Pow):
-            value = args[0] ** args[1]
-        elif isinstance(expr, sp.Max):
-            value = max(args)
-        elif isinstance(expr, sp.Min):
-            value = min(args)
-        elif isinstance(expr, Relational):
-            value = bool(_OPS[expr.rel_op](args[0] - args[1]))
-        elif isinstance(expr, sp.And):
-            value = all(args)
-        elif isinstance(expr, sp.Or):
-            value = any(args)
-        elif isinstance(expr, sp.Not):
-            value = not args[0]
-        elif isinstance(expr, sp.Piecewise):
-            value = mpmath.nan
-            for e, c in expr.args:
-                if evaluate(c, point, memo):
-                    value = evaluate(e, point, memo)
-                    break
-        elif expr.func in _FUNCTIONS:
-            value = _FUNCTIONS[expr.func](*args)
-        else:
-            raise TypeError(f"no numeric value for {type(expr).__name__}")
-    memo[expr] = value
-    return value
-
-
-def _witness(expr: sp.Tuple, conditions: list[tuple[sp.Expr, bool]], back: dict,
-             st: _State, tries: int = WITNESS_TRIES) -> dict[str, float] | None:
-    """A point of the region where an entry of ``expr`` is not 0, or None if none was
-    found in ``tries`` random points (at 30 digits)."""
-    syms = _variables([*expr, *[g for g, _ in conditions], *back.values()])
-    with mpmath.workdps(30):
-        for _ in range(tries):
-            point = {x: mpmath.mpf(_sample(x, st.rng)) for x in syms}
-            memo: dict[sp.Basic, object] = {}
-            try:
-                if not all(evaluate(g, point, memo) > 0 if strict else
-                           evaluate(g, point, memo) >= 0 for g, strict in conditions):
-                    continue
-                vals = [evaluate(e, point, memo) for e in expr]
-                if any(mpmath.isfinite(v) and abs(v) > ZERO_TOL for v in vals):
-                    return {str(k): float(evaluate(v, point, memo)) for k, v in back.items()}
-            except (ZeroDivisionError, ValueError, TypeError, OverflowError):
-                continue
-    return None
 
 
 def _split(expr: sp.Expr, conditions: list[tuple[sp.Expr, bool]], back: dict,
@@ -388,7 +289,7 @@ def _leaf(expr: sp.Expr, conditions: list[tuple[sp.Expr, bool]], back: dict,
     if infeasible(conditions):
         st.infeasible += 1
         return
-    found = _witness(expr, conditions, back, st)
+    found = find_witness(expr, conditions, back, st.rng, WITNESS_TRIES)
     if found is not None:
         raise _Disproved(found)
     st.undecided.append(f"a region with {len(conditions)} conditions: neither 0 nor refuted")
@@ -403,7 +304,7 @@ def _decide_group(exprs: sp.Tuple, seed: int) -> Decision:
     back = {x: x for x in sorted(exprs.free_symbols, key=lambda v: v.name)}
     # a quick first test: a random point where an entry (branches evaluated as they fall)
     # is visibly nonzero is a disproof at once
-    found = _witness(exprs, [], back, st, QUICK_TRIES)
+    found = find_witness(exprs, [], back, st.rng, QUICK_TRIES)
     if found is not None:
         return Decision("disproved", witness=found)
     try:
@@ -484,5 +385,4 @@ def opaque_branches(exprs: list[sp.Expr]) -> list[sp.Expr]:
 
 
 __all__ = ["MAX_CASES", "QUICK_TRIES", "Decision", "canonical", "decide_zero", "groups",
-           "evaluate", "infeasible", "is_zero_polynomial", "leaf_atoms",
-           "opaque_branches"]
+           "infeasible", "is_zero_polynomial", "leaf_atoms", "opaque_branches"]

@@ -116,7 +116,7 @@ def stated_terms_check(design: Design, *, adaptation: AdaptationHook | None = No
         passed=by is not None, figure=num["max_residual"], detail=detail,
         source=source_of(stated_terms_check),
         data={"established_by": by, "exact": exact["verdict"], "steps": exact["steps"],
-              "exact_seconds": exact["seconds"], "max_residual": num["max_residual"],
+              "max_residual": num["max_residual"],
               "points": num["points"], "active_points": num["active"],
               "counterexample": num["counterexample"], "witness": exact["witness"]})
 
