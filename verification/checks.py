@@ -15,9 +15,10 @@ declared so, with the reason: Theorem 1, its bound and verdict, the region certi
 that bound, the attribution of its positive terms and the matched-case Lyapunov
 trajectories are statements about the laws of eqs. (25)-(26) without a robust term (a
 modification's own result is its ultimate bound). The design's graphs are checked finite on
-its operating box, and a plant that wraps the heading error gets the checks across +-pi
-along its own trajectories. ``srwnn verify`` prints the list; ``srwnn reproduce`` puts it
-in its report.
+its operating box, the plant integration's order is measured on its plant, a library plant
+is checked against its physics, and a plant that wraps the heading error gets the checks
+across +-pi along its own trajectories. ``srwnn verify`` prints the list; ``srwnn
+reproduce`` puts it in its report.
 """
 
 from __future__ import annotations
@@ -29,8 +30,10 @@ from srwnn.symbolic.design import Design, require_design
 from srwnn.verification.certificates.region import region_results
 from srwnn.verification.oracles.finite_graphs import finite_graphs_results
 from srwnn.verification.oracles.gradient import network_oracle_results, srwnn_oracle_results
+from srwnn.verification.oracles.integration import integration_results
 from srwnn.verification.oracles.modification_rates import TYPED_OPERATORS, operator_results
 from srwnn.verification.oracles.sampled_update import sampled_update_results
+from srwnn.verification.plants.physics import PHYSICS_KINDS, plant_physics_results
 from srwnn.verification.proofs.attribution import attribution_results
 from srwnn.verification.proofs.bound_forms import missing_argument
 from srwnn.verification.proofs.cancellation import own_gradient_results
@@ -183,6 +186,10 @@ def registry() -> list[Check]:
     """The check registry, in run order."""
     return [
         Check("the design's graphs are finite", finite_graphs_results),
+        Check("plant physics (dissipation, reference eigenvalues)", plant_physics_results,
+              Scope(plant=OneOf(*PHYSICS_KINDS, why="a physics reference exists for the "
+                                "library's REMUS models; a user plant states its own"))),
+        Check("plant integration order (RK4)", integration_results),
         Check("A_tilde and theta_tilde terms = the modification's stated terms",
               stated_terms_results),
         Check("stated terms, N_w in {1, 2} x both gradient modes", stated_terms_sweep,

@@ -38,6 +38,8 @@ class Mutant:
     core : bool
     owner : str
         Another engineer's hole (not run here), or "".
+    tests : tuple of str
+        Unit-test files run when the commands do not catch it (does only a test see it?).
     """
 
     name: str
@@ -48,6 +50,7 @@ class Mutant:
     commands: tuple[tuple[str, ...], ...] = (VERIFY,)
     core: bool = True
     owner: str = ""
+    tests: tuple[str, ...] = ()
 
 
 def verify(*options: str) -> tuple[tuple[str, ...], ...]:
@@ -109,10 +112,11 @@ MUTANTS: tuple[Mutant, ...] = (
            "omega = omega_hat + ca.dot(A_tilde, taylor) + sym.alpha",
            "omega = omega_hat - ca.dot(A_tilde, taylor) + sym.alpha",
            "the error model of Omega with the Taylor term subtracted"),
-    Mutant("theta_tilde coefficient sign", "symbolic/law_derivation.py",
-           "coef_theta = -ca.jacobian(worst, s.theta_u_star).T",
-           "coef_theta = ca.jacobian(worst, s.theta_u_star).T",
-           "d/dtheta_tilde taken as +d/dtheta* (theta_tilde = theta_hat - theta*)"),
+    Mutant("Assumption 4 worst case sign", "symbolic/law_derivation.py",
+           "worst = ca.substitute(cl.vdot3, s.alpha, 0) + ca.fabs(c_alpha) * cl.delta_u",
+           "worst = ca.substitute(cl.vdot3, s.alpha, 0) - ca.fabs(c_alpha) * cl.delta_u",
+           "the worst admissible alpha taken as the best (|alpha| <= delta_u read the wrong "
+           "way): the theta_u law is solved with the wrong sign"),
     Mutant("V3 without the 1/2", "symbolic/laws/lyapunov.py",
            "+ ca.dot(A_tilde, A_tilde) / (2 * lambda1)", "+ ca.dot(A_tilde, A_tilde) / lambda1",
            "eq. (27)'s A_tilde term without its 1/2 (the solved law doubles)"),
@@ -149,12 +153,16 @@ MUTANTS: tuple[Mutant, ...] = (
            "if (Z) srwnn_copy(Z + (long)n * SRWNN_N_Z, nxt, SRWNN_N_Z);",
            "if (Z) srwnn_copy(Z + (long)n * SRWNN_N_Z, cur, SRWNN_N_Z);",
            "the C rollout records the state before the sample instead of after", PACKAGE,
-           core=False),
+           core=False, tests=("tests/numeric/test_compiled_equivalence.py",)),
     # ---- verification/proofs (a lenient checker) -----------------------------------------
     Mutant("stated-term check always passes", "verification/proofs/stated_results.py",
            "passed=by is not None, figure", "passed=True, figure",
            "the stated-term check reports a pass whatever it found (a check that cannot "
            "fail)", verify("--modification", "sigma")),
+    Mutant("finite-graphs check always passes", "verification/oracles/finite_graphs.py",
+           "    passed = not bad\n", "    passed = True\n",
+           "the finite-graphs check reports a pass whatever it found (a check that cannot "
+           "fail)", tests=("tests/verification/test_finite_graphs.py",)),
 )
 
 

@@ -66,6 +66,7 @@ class Row:
     caught: bool | None
     seconds: float
     outcomes: list[Outcome] = field(default_factory=list)
+    tests: list[Outcome] = field(default_factory=list)
 
     def caught_by(self) -> str:
         """The failing checks (or the failing command) that caught it."""
@@ -191,17 +192,27 @@ def run_mutant(mutant: Mutant, work: Path) -> Row:
     apply(mutant, dest)
     t0 = time.perf_counter()
     outcomes = run_commands(mutant.commands, dest)
+    caught = any(o.returncode != 0 for o in outcomes)
+    tests = [] if caught else [run_commands((unit_test(t),), dest)[0] for t in mutant.tests]
     shutil.rmtree(dest, ignore_errors=True)
-    return Row(mutant.name, mutant.file, mutant.why, "",
-               any(o.returncode != 0 for o in outcomes), time.perf_counter() - t0, outcomes)
+    return Row(mutant.name, mutant.file, mutant.why, "", caught,
+               time.perf_counter() - t0, outcomes, tests)
+
+
+def unit_test(path: str) -> tuple[str, ...]:
+    """The command that runs one test file of the working tree against the copy."""
+    return ("python", "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", str(ROOT / path))
 
 
 def markdown(rows: list[Row], base: dict[str, Outcome]) -> str:
     """The table of the run."""
     lines = ["| mutant | file | planted bug | caught by | seconds |", "|---|---|---|---|---|"]
     for r in rows:
-        verdict = (f"theirs: {r.owner}" if r.owner else
-                   r.caught_by() if r.caught else "**NOT CAUGHT**")
+        by_test = [Path(o.command.split()[-1]).relative_to(ROOT).as_posix()
+                   for o in r.tests if o.returncode != 0]
+        verdict = (f"theirs: {r.owner}" if r.owner else r.caught_by() if r.caught else
+                   f"**only a unit test**: {', '.join(by_test)}" if by_test else
+                   "**NOT CAUGHT**")
         secs = "—" if r.owner else f"{r.seconds:.0f}"
         lines.append(f"| {r.name} | `{r.file}` | {r.why} | {verdict} | {secs} |")
     lines.append("")

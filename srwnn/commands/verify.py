@@ -10,17 +10,23 @@ from srwnn.options import add_design_arguments, design_from_args
 HELP = "run every verification check of the design"
 DESCRIPTION = """\
 Run every check that applies to the design and print one line per check: its name, verdict and
-headline figure ("—" where a check has no number). The checks: exact sympy
-proofs (every A_tilde term of V3_dot cancels, for the SRWNN with N_w = 1, 2 and both
-gradient modes; the V3_dot bound; Theorem 1 holds for beta = 0, for beta > 0 only uniform
-ultimate boundedness while delta_u_hat stays bounded), the rejection of three deliberately
-wrong adaptation laws, the laws derived from V3 against eqs. (25)-(26), the network oracles
-(the SRWNN against a sympy SRWNN: output, memory, gradient and memory sensitivity, also over
-a rollout from zero memory; finite differences), the sampled update A + T A_dot at T = 0.05
-and 0.2 s, the arb interval certificates of the V3_dot bound, the attribution of the terms a
-real run adds, and Lyapunov's V3 along trajectories of the matched teacher case (cases a-c).
-Checks that do not apply to the design are listed as skipped, with the reason. Exit status 0
-only when every check passes, 1 otherwise.
+headline figure ("—" where a check has no number). The checks: the design's own graphs
+(plant, nominal model, network, controller sample) finite on its operating box; the exact
+sympy proof that the A_tilde and theta_tilde terms of V3_dot are exactly the robust
+modification's stated terms (zero without one: the paper's cancellation), for every
+modification, with the gains and settings symbolic (for the SRWNN also at N_w = 1, 2 and both
+gradient modes), bounded in wall-clock time and backed by a numeric evaluation that says when
+it, not the proof, established the claim; that check rejecting deliberately wrong laws; the
+laws derived from V3 against eqs. (25)-(26); the network oracles (the SRWNN against a sympy
+SRWNN, finite differences); the sampled update A + T A_dot at T = 0.05 and 0.2 s. For the
+paper's laws (no modification): the V3_dot bound and Theorem 1 (beta = 0 holds, beta > 0 gives
+uniform ultimate boundedness only), the arb interval certificates, the attribution of the
+terms a real run adds and Lyapunov's V3 along trajectories of the matched teacher case (cases
+a-c). For a modification: its ultimate bound (with its side conditions proved against the
+identity they serve) or the counterexample to one, and its typed operator. On a plant that
+wraps the heading error: the short turn across +-pi and the wrapped error in the law and the
+adaptation. Checks that do not apply to the design are listed as skipped, with the reason.
+A non-finite figure is a failure. Exit status 0 only when every check passes, 1 otherwise.
 
 examples:
   srwnn verify
