@@ -222,7 +222,8 @@ def markdown(rows: list[Row], base: dict[str, Outcome]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the mutants; print the table; 1 if any (not owned) mutant was not caught."""
+    """Run the mutants; print the table; 1 if any (not owned) mutant was not caught by the
+    commands (verify, check-package), even if a unit test caught it."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--all", action="store_true", help="also the non-core mutants")
     parser.add_argument("--only", action="append", metavar="NAME", help="just these mutants")
@@ -239,8 +240,11 @@ def main(argv: list[str] | None = None) -> int:
         rows = []
         for m in chosen:
             rows.append(run_mutant(m, work))
-            state = ("theirs" if m.owner else "caught" if rows[-1].caught else "NOT CAUGHT")
-            print(f"{m.name}: {state} ({rows[-1].seconds:.0f} s)", file=sys.stderr, flush=True)
+            r = rows[-1]
+            state = ("theirs" if m.owner else "caught" if r.caught else
+                     "only a unit test" if any(o.returncode for o in r.tests) else
+                     "NOT CAUGHT")
+            print(f"{m.name}: {state} ({r.seconds:.0f} s)", file=sys.stderr, flush=True)
     table = markdown(rows, base)
     print(table)
     print(f"total {time.perf_counter() - t0:.0f} s", file=sys.stderr)
