@@ -31,8 +31,9 @@ from srwnn.numeric.bench.timing import (
     typical_inputs,
 )
 from srwnn.numeric.codegen.load import build_controller
+from srwnn.numeric.memory import COMPILED_COPIES, check_memory, memory_estimate
 from srwnn.numeric.simulate.control_systems import sampled_loop_nlsys
-from srwnn.numeric.state import start_state
+from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.design import Design, paper_design, require_design
 from srwnn.symbolic.networks.approximator import srwnn_approximator, srwnn_parameter_layout
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
@@ -46,6 +47,32 @@ FLOOR_RTOL = 1e-12
 
 #: Threads of the Monte Carlo timing: the issue's target is stated for 2 cores.
 MC_THREADS = 2
+
+#: Most timing rounds: a round times every series, so 1000 rounds of the default series
+#: take hours, and the medians of a few rounds are already as stable as this machine allows.
+MAX_REPEATS = 1000
+
+
+def check_counts(design: Design, repeats: int, monte_carlo: int, n_series: int, *,
+                 names: tuple[str, str] = ("repeats", "monte_carlo")) -> None:
+    """Refuse ``repeats`` above :data:`MAX_REPEATS` and counts above the memory bound.
+
+    The rounds keep one number per series a round; the Monte Carlo timing holds its
+    ``monte_carlo`` start states (a NumPy row each, then one array) and the compiled batch
+    (:mod:`srwnn.numeric.memory`).
+
+    Raises
+    ------
+    ValueError
+        Naming ``names[0]`` or ``names[1]``.
+    """
+    if repeats > MAX_REPEATS:
+        raise ValueError(f"{names[0]} must be at most {MAX_REPEATS}, got {repeats!r}")
+    check_memory(f"{names[0]} {repeats}", memory_estimate(numbers=repeats * (n_series + 2)))
+    nz = state_layout(require_design(design)).size
+    # a NumPy row per start state (about twice its floats), the stacked array, the batch
+    check_memory(f"{names[1]} {monte_carlo}: the start states and rollouts", memory_estimate(
+        floats=monte_carlo * nz, copies=COMPILED_COPIES + 2))
 
 
 def _base_design(design: object) -> Design:
@@ -123,6 +150,7 @@ def run_benchmarks(
     if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
         raise ValueError(f"monte_carlo must be an integer >= 0, got {monte_carlo!r}")
     wavelets = [require_count("wavelets", int(n)) for n in wavelets]
+    check_counts(base, repeats, monte_carlo, len(wavelets))
     out: dict[str, object] = {"design": base.identity()}
     step_ns: dict[str, float] = {}
     compile_s: dict[str, float] = {}
@@ -285,5 +313,5 @@ def decide_targets(res: dict[str, object]) -> dict[str, object]:
     return {"ratios": ratios, "targets": targets}
 
 
-__all__ = ["FLOOR_RTOL", "MC_THREADS", "WAVELETS", "decide_targets", "run_benchmarks",
-           "with_wavelets"]
+__all__ = ["FLOOR_RTOL", "MAX_REPEATS", "MC_THREADS", "WAVELETS", "check_counts",
+           "decide_targets", "run_benchmarks", "with_wavelets"]

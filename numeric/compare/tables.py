@@ -29,6 +29,7 @@ import numpy as np
 from tqdm import tqdm
 
 from srwnn.numeric.compare.baselines import simulate_baseline
+from srwnn.numeric.memory import check_memory, memory_estimate
 from srwnn.numeric.simulate.results import percentile_band
 from srwnn.numeric.simulate.run import simulate
 from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
@@ -166,7 +167,23 @@ def _scenario(scenario: str | Scenario) -> Scenario:
     return scenario if isinstance(scenario, Scenario) else find_scenario(scenario)
 
 
-def _seed_list(seeds: int | Sequence[int]) -> list[int]:
+def check_seed_memory(seeds: int, runs_per_seed: int, what: str = "--seeds") -> None:
+    """Refuse ``seeds`` whose per-run metrics (a dict of :data:`METRICS` per run of a random
+    controller, ``runs_per_seed`` runs a seed) would not fit (:mod:`srwnn.numeric.memory`).
+
+    Raises
+    ------
+    ValueError
+        Naming ``what``.
+    """
+    check_memory(f"{what} {int(seeds)}: the per-run metrics", memory_estimate(
+        numbers=max(int(seeds), 0) * (runs_per_seed * (2 * len(METRICS) + 1) + 1)))
+
+
+def _seed_list(seeds: int | Sequence[int], runs_per_seed: int) -> list[int]:
+    if isinstance(seeds, (int, np.integer)) and not isinstance(seeds, bool):
+        # estimated before the list of seeds itself is built (10^8 is a typo)
+        check_seed_memory(seeds, runs_per_seed, "seeds")
     seed_list = list(range(seeds)) if isinstance(seeds, (int, np.integer)) else list(seeds)
     if not seed_list or any(isinstance(s, bool) or int(s) != s or s < 0 for s in seed_list):
         raise ValueError(f"seeds must be >= 1 or a list of integers >= 0, got {seeds!r}")
@@ -200,7 +217,7 @@ def compare_rows(design: Design, scenario: str | Scenario,
         ``_p95``, ``n_seeds``, ``n_diverged``, ``settle_s``.
     """
     design = require_design(design)
-    seed_list = _seed_list(seeds)
+    seed_list = _seed_list(seeds, len(RANDOM))
     scenario = _scenario(scenario)
     ctrls = controllers(design, scenario, input_map)
     total = sum(len(seed_list) if k in RANDOM else 1 for k in ctrls)
@@ -233,7 +250,7 @@ def input_map_rows(design: Design, scenario: str | Scenario,
                    ) -> list[dict[str, object]]:
     """``design`` with each input map of :data:`INPUT_MAPS`: MSE(E1) and RMS bands."""
     design = require_design(design)
-    seed_list = _seed_list(seeds)
+    seed_list = _seed_list(seeds, len(INPUT_MAPS))
     scenario = _scenario(scenario)
     rows = []
     for name in INPUT_MAPS:

@@ -16,6 +16,7 @@ import numpy as np
 from tqdm import tqdm
 
 from srwnn.numeric.codegen.load import compiled_rollout, compiled_rollout_batch
+from srwnn.numeric.memory import check_memory, memory_estimate, rollout_copies
 from srwnn.numeric.simulate.results import MonteCarloResult, SimulationResult
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function
 from srwnn.numeric.state import start_state, state_layout, state_names
@@ -34,9 +35,6 @@ MC_CHUNK = 25
 
 #: Most controller samples one run may have: 10^7 (a 300-digit N_STEPS is a typo, not a run).
 MAX_SAMPLES = 10**7
-
-#: Memory a run's stored trajectories may take, bytes (a quarter of this machine's 24 GiB).
-MAX_TRAJECTORY_BYTES = 6 * 2**30
 
 
 def check_samples(scenario: Scenario, T: float) -> int:
@@ -57,13 +55,23 @@ def check_samples(scenario: Scenario, T: float) -> int:
     return scenario.n_samples(T)
 
 
-def check_memory(rows: int, n: int, runs: int) -> None:
-    """Refuse a run whose stored trajectories would exceed :data:`MAX_TRAJECTORY_BYTES`."""
-    need = 8 * rows * n * max(runs, 1)
-    if need > MAX_TRAJECTORY_BYTES:
-        raise ValueError(
-            f"seeds: {runs} runs of {n} samples need {need / 2**30:.1f} GiB of trajectories; "
-            f"at most {MAX_TRAJECTORY_BYTES / 2**30:.0f} GiB are allowed")
+def check_run_memory(design: Design, n: int, *, seeds: int = 1, backend: str = "casadi",
+                     what: str = "") -> float:
+    """Refuse ``seeds`` runs of ``n`` samples whose memory estimate is too large.
+
+    One run at a time, or a Monte Carlo chunk of :data:`MC_CHUNK` seeds, holds its
+    trajectories (:func:`srwnn.numeric.memory.rollout_copies`); every seed keeps a few
+    figures. The estimate and its bound are :mod:`srwnn.numeric.memory`'s.
+
+    Raises
+    ------
+    ValueError
+        Naming ``what`` (default: the runs and samples).
+    """
+    rows = state_layout(design).size + len(LOG_FIELDS)
+    need = memory_estimate(floats=rows * n, copies=rollout_copies(backend, min(seeds, MC_CHUNK)),
+                           numbers=4 * seeds)
+    return check_memory(what or f"{seeds} run(s) of {n} samples", need)
 
 
 def _check_backend(backend: str) -> str:
@@ -269,6 +277,7 @@ def simulate(
     z0, A = initial_state(design, scenario, seed, A0)
     used_seed = None if A0 is not None else int(seed)
     n = check_samples(scenario, design.params.T)
+    check_run_memory(design, n, backend=backend)
     t = np.arange(n) * design.params.T
     if backend == "casadi":
         Z, LOG = _rollout(design, scenario, n)(z0, t[None, :])
@@ -340,7 +349,7 @@ def monte_carlo(
     n = check_samples(scenario, params.T)
     t = np.arange(n) * params.T
     nz = state_layout(design).size
-    check_memory(nz + len(LOG_FIELDS), n, min(seed_arr.size, MC_CHUNK))
+    check_run_memory(design, n, seeds=seed_arr.size, backend=backend)
     nl = len(LOG_FIELDS)
     rows = {"mse": [], "max_abs_delta": [], "saturated_fraction": []}
     done: list[int] = []
@@ -384,6 +393,6 @@ def monte_carlo(
 
 
 __all__ = [
-    "BACKENDS", "DIVERGENCE_BOUND", "MAX_SAMPLES", "MC_CHUNK", "check_rollout", "check_samples",
-    "first_divergence", "initial_state", "monte_carlo", "simulate",
+    "BACKENDS", "DIVERGENCE_BOUND", "MAX_SAMPLES", "MC_CHUNK", "check_rollout", "check_run_memory",
+    "check_samples", "first_divergence", "initial_state", "monte_carlo", "simulate",
 ]

@@ -10,6 +10,7 @@ from srwnn.numeric.bench.modifications import modification_step_ratios
 from srwnn.numeric.bench.plants import bench_plants
 from srwnn.numeric.files import json_text
 from srwnn.options import add_design_arguments, check_period, design_from_args
+from srwnn.symbolic.networks.wavelet import MAX_WAVELETS
 
 HELP = "benchmark the compiled controller"
 DESCRIPTION = """\
@@ -61,8 +62,9 @@ def _wavelet_list(text: str) -> list[int]:
         values = [int(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(f"wavelets must be integers, got {text!r}") from None
-    if not values or min(values) < 1:
-        raise argparse.ArgumentTypeError(f"wavelets must be integers >= 1, got {text!r}")
+    if not values or min(values) < 1 or max(values) > MAX_WAVELETS:
+        raise argparse.ArgumentTypeError(
+            f"wavelets must be integers in [1, {MAX_WAVELETS}], got {text!r}")
     return values
 
 
@@ -116,17 +118,23 @@ def run_sections(sections: list[str], design: object, quick: bool,
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks; print JSON or a table."""
-    from srwnn.numeric.bench.measure import FLOOR_RTOL, WAVELETS, run_benchmarks
+    from srwnn.numeric.bench.measure import (
+        FLOOR_RTOL,
+        WAVELETS,
+        check_counts,
+        run_benchmarks,
+    )
 
     wavelets = args.wavelets or ([1, 2, 4] if args.quick else list(WAVELETS))
     repeats = args.repeats if args.repeats is not None else (3 if args.quick else 5)
     if repeats < 1:
-        raise ValueError(f"repeats must be >= 1, got {repeats!r}")
+        raise ValueError(f"--repeats must be >= 1, got {repeats!r}")
     mc = args.monte_carlo if args.monte_carlo is not None else (200 if args.quick else 10_000)
     if mc < 0:
-        raise ValueError(f"monte-carlo must be >= 0, got {mc!r}")
+        raise ValueError(f"--monte-carlo must be >= 0, got {mc!r}")
     design = design_from_args(args)
     check_period(design)
+    check_counts(design, repeats, mc, len(wavelets), names=("--repeats", "--monte-carlo"))
     net = design.approximator
     if net.family != "srwnn" or net.recurrent:
         raise CLIError(f"bench times the SRWNN's N_w series with the truncated gradient; the "

@@ -5,10 +5,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from srwnn.numeric.compare.tables import compare_rows, input_map_rows, winner
+from srwnn.numeric.compare.tables import (
+    RANDOM,
+    check_seed_memory,
+    compare_rows,
+    input_map_rows,
+    winner,
+)
 from srwnn.numeric.files import json_text, refuse_overwrite, write_json
-from srwnn.options import add_design_arguments, design_from_args, out_folder
-from srwnn.symbolic.networks.inputs import get_input_map
+from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
+from srwnn.symbolic.networks.inputs import INPUT_MAPS, get_input_map
 from srwnn.symbolic.scenarios.compare import find_scenario
 
 HELP = "compare the SRWNN design with five baselines (PID, ISMC, no network, WNN, RBF)"
@@ -84,12 +90,16 @@ def run(args: argparse.Namespace) -> int:
 
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
+    check_seed_memory(args.seeds, len(RANDOM) + (len(INPUT_MAPS) if args.input_maps else 0))
     design = design_from_args(args)
     get_input_map(args.inputs)
     names = [s.strip() for s in args.scenario.split(",") if s.strip()]
     if not names:
         raise ValueError(f"--scenario must name at least one manoeuvre, got {args.scenario!r}")
     scenarios = [find_scenario(n) for n in names]  # all checked before any run
+    for sc in scenarios:  # one run at a time: its samples and memory
+        check_period(design, sc, f"--period (scenario {sc.name})", seeds=1,
+                     backend=args.backend)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         for name in ["compare.json", *(f"compare_{s.name}.png" for s in scenarios)]:

@@ -77,13 +77,10 @@ def run(args: argparse.Namespace) -> int:
                        "folder)")
     out = Path("results") if args.out is None else args.out
     design = design_from_args(args)
-    check_period(design)
     for opt, n in (("--seeds", args.seeds), ("--sweep-seeds", args.sweep_seeds),
                    ("--compare-seeds", args.compare_seeds)):
-        try:
-            check_seeds(n, design.approximator.n_A)
-        except ValueError as exc:
-            raise ValueError(str(exc).replace("--seeds", opt)) from None
+        check_seeds(n, design.approximator.n_A, opt)
+    check_period(design, option="--period/--seeds", seeds=max(args.seeds, args.sweep_seeds))
     summary = reproduce(
         out, design, seeds=args.seeds, sweep_seeds=args.sweep_seeds, quick=args.quick,
         compare_seeds=args.compare_seeds, force=args.force, progress=sys.stderr.isatty(),

@@ -8,12 +8,8 @@ from dataclasses import replace
 
 from srwnn.cli_errors import CLIError
 from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
-from srwnn.numeric.simulate.run import (
-    MAX_TRAJECTORY_BYTES,
-    initial_state,
-    monte_carlo,
-    simulate,
-)
+from srwnn.numeric.memory import check_memory, memory_estimate
+from srwnn.numeric.simulate.run import initial_state, monte_carlo, simulate
 from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
 from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
 
@@ -78,27 +74,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_design_arguments(parser)
 
 
-#: Bytes one seed of a Monte Carlo costs in the output (per-seed figures and A0 as Python
-#: floats in lists, then JSON text): about 64 per number, measured on CPython 3.11.
-BYTES_PER_NUMBER = 64
-
-
-def check_seeds(n_seeds: int, n_A: int) -> None:
-    """Refuse ``--seeds`` whose per-seed output would not fit the memory bound.
+def check_seeds(n_seeds: int, n_A: int, option: str = "--seeds") -> None:
+    """Refuse ``--seeds`` whose per-seed output (figures and A0, then JSON) would not fit.
 
     Raises
     ------
     ValueError
-        Naming ``--seeds``, if ``n_seeds < 1`` or the output exceeds
-        :data:`srwnn.numeric.simulate.run.MAX_TRAJECTORY_BYTES`.
+        Naming ``option``, if ``n_seeds < 1`` or above the memory bound of
+        :mod:`srwnn.numeric.memory`.
     """
     if n_seeds < 1:
-        raise ValueError(f"--seeds must be >= 1, got {n_seeds!r}")
-    need = n_seeds * (n_A + 4) * BYTES_PER_NUMBER
-    if need > MAX_TRAJECTORY_BYTES:
-        raise ValueError(
-            f"--seeds {n_seeds}: the per-seed results need about {need / 2**30:.3g} GiB; at "
-            f"most {MAX_TRAJECTORY_BYTES / 2**30:.0f} GiB are allowed")
+        raise ValueError(f"{option} must be >= 1, got {n_seeds!r}")
+    check_memory(f"{option} {n_seeds}: the per-seed results",
+                 memory_estimate(numbers=n_seeds * (n_A + 4)))
 
 
 def scenario_from_args(args: argparse.Namespace, design: object) -> object:
@@ -111,7 +99,8 @@ def scenario_from_args(args: argparse.Namespace, design: object) -> object:
         except ValueError as exc:
             raise ValueError(f"--horizon: {exc}") from None
     check_period(design, scenario,
-                 "--period/--horizon" if args.horizon is not None else "--period")
+                 "--period/--horizon" if args.horizon is not None else "--period",
+                 seeds=args.seeds or 1, backend=args.backend)
     return scenario
 
 
@@ -121,10 +110,11 @@ def run(args: argparse.Namespace) -> int:
     if args.force and args.out is None:
         raise CLIError("--force needs --out (it allows overwriting files there)")
     design = design_from_args(args)
+    if args.seeds is not None:
+        check_seeds(args.seeds, design.approximator.n_A)
     scenario = scenario_from_args(args, design)
     hint = "--force"
     if args.seeds is not None:
-        check_seeds(args.seeds, design.approximator.n_A)
         if args.out is not None:
             refuse_overwrite(args.out / "montecarlo.json", args.force, hint=hint)
             args.out.mkdir(parents=True, exist_ok=True)  # an unwritable folder fails first
