@@ -33,8 +33,9 @@ from srwnn.design_parts import (
     with_params,
     with_plant,
 )
-from srwnn.numeric.simulate.run import check_samples
+from srwnn.numeric.simulate.run import check_run_memory, check_samples, simulate
 from srwnn.symbolic.design import Design, paper_design
+from srwnn.symbolic.errors import DivergenceError, SrwnnError
 from srwnn.symbolic.laws.modifications import MODIFICATIONS, setting_names
 from srwnn.symbolic.networks.wavelet import GRADIENT_MODES, MAX_WAVELETS
 from srwnn.symbolic.plants.library import PLANTS
@@ -184,8 +185,11 @@ def design_from_args(args: argparse.Namespace) -> Design:
     return design.replace(name=f"{design.name} {' '.join(given)}") if given else design
 
 
-def check_period(design: Design, scenario: object = None, option: str = "--period") -> None:
-    """Refuse a period outside (0, horizon] or giving more than 10^7 samples, before any work.
+def check_period(design: Design, scenario: object = None, option: str = "--period", *,
+                 seeds: int = 0, backend: str = "casadi") -> int:
+    """Refuse a period outside (0, horizon] or giving more than 10^7 samples, and, with
+    ``seeds``, runs whose memory estimate is too large (:mod:`srwnn.numeric.memory`), before
+    any work; return the number of samples.
 
     Raises
     ------
@@ -193,6 +197,32 @@ def check_period(design: Design, scenario: object = None, option: str = "--perio
         Naming ``option``.
     """
     try:
-        check_samples(paper_scenario() if scenario is None else scenario, design.params.T)
+        n = check_samples(paper_scenario() if scenario is None else scenario, design.params.T)
+        if seeds:
+            check_run_memory(design, n, seeds=seeds, backend=backend,
+                             what=f"{n} samples" + (f" x {seeds} seeds" if seeds > 1 else "")
+                             + (" in the CasADi VM (the c backend holds less)"
+                                if backend == "casadi" else " compiled"))
     except ValueError as exc:
         raise ValueError(f"{option}: {exc}") from None
+    return n
+
+
+def require_finite_run(design: Design, scenario: object, seed: int, product: str) -> None:
+    """Run the design's closed loop once over ``scenario`` (seed ``seed``, CasADi VM) and
+    refuse the design if a signal is not finite or diverges, before anything is written.
+
+    A C package or an FMU carries that scenario (its example, start values and closed-loop
+    sample); a design whose own plant gives NaN (``r sqrt(-1 - psi^2)``) must not become one.
+
+    Raises
+    ------
+    srwnn.symbolic.errors.SrwnnError
+        One line naming the scenario, the seed, the first bad signal and the ``product``
+        not written (exit 1).
+    """
+    try:
+        simulate(design, scenario, seed=seed)
+    except DivergenceError as exc:
+        raise SrwnnError(f"the design's closed loop fails on the {scenario.name} scenario: "
+                         f"{exc}; no {product} written") from None

@@ -8,7 +8,13 @@ from pathlib import Path
 
 from srwnn.numeric.codegen.input_range import INPUT_MAX, check_input_max
 from srwnn.numeric.codegen.package import check_output_dir, check_seed, generate_c_package
-from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
+from srwnn.options import (
+    add_design_arguments,
+    check_period,
+    design_from_args,
+    out_folder,
+    require_finite_run,
+)
 from srwnn.symbolic.scenarios.catalog import paper_scenario
 
 HELP = "write the generated C controller package"
@@ -107,6 +113,7 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     check_period(design)
     scenario = paper_scenario(not args.no_disturbance)
+    require_finite_run(design, scenario, args.seed, "package")
     cert = None
     if not args.no_certificate:
         from srwnn.verification.certificates.package import certificate

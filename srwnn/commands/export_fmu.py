@@ -6,7 +6,12 @@ import argparse
 import json
 from pathlib import Path
 
-from srwnn.options import add_design_arguments, check_period, design_from_args
+from srwnn.options import (
+    add_design_arguments,
+    check_period,
+    design_from_args,
+    require_finite_run,
+)
 
 HELP = "write an FMI 2.0/3.0 co-simulation FMU of the controller (or of the closed loop)"
 DESCRIPTION = """\
@@ -98,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise ValueError(f"--scenario: {exc}") from None
     check_period(design, scenario)
+    require_finite_run(design, scenario, args.seed, "FMU")
     cert = None
     if not args.no_certificate:
         from srwnn.verification.certificates.package import certificate

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 
-from srwnn.options import add_design_arguments, design_from_args
+from srwnn.numeric.files import json_text
+from srwnn.options import add_design_arguments, check_period, design_from_args
 
 HELP = "run every verification check of the design"
 DESCRIPTION = """\
@@ -47,14 +48,14 @@ def run(args: argparse.Namespace) -> int:
     from srwnn.verification.checks import all_passed, run_checks
 
     design = design_from_args(args)
+    check_period(design)  # the sampled checks run the paper scenario: refused before work
     results = run_checks(design, quick=args.quick)
     ok = all_passed(results)
     if args.json:
-        print(json.dumps({"design": design.identity(), "passed": ok,
-                          "checks": [r.to_dict() for r in results],
-                          "skipped": [{"name": n, "reason": why}
-                                      for n, why in results.skipped]},
-                         indent=1, allow_nan=False))
+        sys.stdout.write(json_text({"design": design.identity(), "passed": ok,
+                                    "checks": [r.to_dict() for r in results],
+                                    "skipped": [{"name": n, "reason": why}
+                                                for n, why in results.skipped]}))
         return 0 if ok else 1
     width = max((len(r.name) for r in results), default=5)
     print(f"{'check':<{width}}  verdict  figure")
