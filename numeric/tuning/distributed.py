@@ -10,15 +10,14 @@ seed gives the same design with 1, 2 or 20 workers, local or remote.
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import os
 import statistics
 import time
-from collections.abc import Iterator
 
 import numpy as np
 
+from srwnn.numeric.tuning.cluster import dask_client
 from srwnn.numeric.tuning.gains import CORE_GAINS, gain_value
 from srwnn.numeric.tuning.kernel import KernelSpec, load_kernel, load_stats
 from srwnn.numeric.tuning.search import RunSet, run_set
@@ -45,54 +44,6 @@ def run_batch(spec: KernelSpec, z0: np.ndarray, p: np.ndarray, n_steps: int,
 def worker_stats() -> dict[str, object]:
     """Worker side: :func:`srwnn.numeric.tuning.kernel.load_stats` of this worker process."""
     return load_stats()
-
-
-@contextlib.contextmanager
-def dask_client(scheduler: str | None = None, workers: int = 1) -> Iterator[object]:
-    """A Dask client: a local cluster of ``workers`` processes, or ``scheduler``'s cluster.
-
-    Parameters
-    ----------
-    scheduler : str, optional
-        ``tcp://HOST:PORT`` of a running ``dask scheduler``; ``None`` starts a
-        ``LocalCluster(n_workers=workers, threads_per_worker=1, processes=True)`` whose
-        scheduler, workers and dashboard listen on 127.0.0.1 only.
-    workers : int
-        Worker processes of the local cluster (ignored with ``scheduler``).
-
-    Raises
-    ------
-    ValueError
-        ``workers`` < 1, or a scheduler address that is not ``tcp://HOST:PORT``.
-    """
-    from dask.distributed import Client, LocalCluster  # heavy: only when a cluster is asked
-
-    if scheduler is None:
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-        # a terminal's Ctrl-C reaches the workers too (they print a traceback and stop);
-        # the search keeps its best design and the command uses the cluster no more
-        # every listener on the loopback: ":0" would bind the dashboard to 0.0.0.0, and
-        # None does not turn its HTTP server off (it binds a fixed port, 8787, instead)
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address="127.0.0.1:0", host="127.0.0.1")
-        client = Client(cluster)
-        try:
-            yield client
-        finally:  # after a Ctrl-C the workers may be gone already: close what is left
-            with contextlib.suppress(Exception):
-                client.close()
-            with contextlib.suppress(Exception):
-                cluster.close()
-        return
-    if not isinstance(scheduler, str) or not scheduler.startswith(("tcp://", "tls://")):
-        raise ValueError(f"scheduler must be an address tcp://HOST:PORT, got {scheduler!r}")
-    client = Client(scheduler, timeout="20s")
-    try:
-        yield client
-    finally:
-        with contextlib.suppress(Exception):
-            client.close()
 
 
 class DaskEvaluator:

@@ -17,7 +17,7 @@ import numpy as np
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.networks.approximator import srwnn_approximator, srwnn_parameter_layout
-from srwnn.symbolic.params import FIELDS
+from srwnn.symbolic.params import FIELDS, MAX_GAIN
 
 #: Searched gains and their bounds (low, high); all on a log scale.
 BOUNDS: dict[str, tuple[float, float]] = {
@@ -79,28 +79,54 @@ def wavelet_designs(design: Design, wavelets: Sequence[int]) -> list[Design]:
     return [design.replace(approximator=srwnn_approximator(int(n), gradient)) for n in wavelets]
 
 
-def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
+#: Lowest search bound: the log-scale search spans at most [1/MAX_GAIN, MAX_GAIN] (12
+#: decades). ``--bounds k1=1e-300:1`` spent the budget on gains that are zero in effect and
+#: "verified" K1 = 1.2e-297.
+MIN_BOUND = 1.0 / MAX_GAIN
+
+
+def parse_bounds(text: str | None, design: Design | None = None, where: str = "bounds"
+                 ) -> dict[str, tuple[float, float]]:
     """:data:`BOUNDS` with the overrides of ``"k1=0.01:20,beta=0.1:1"`` applied.
+
+    Each bound must be finite with ``MIN_BOUND <= low < high <= MAX_GAIN`` and, given the
+    ``design``, name one of its searched gains (:func:`searched_gains`) and lie in that
+    gain's valid range (the owner's validation: ControllerParams for K1, K2, lambda1,
+    lambda2, beta; the modification for its settings).
 
     Raises
     ------
     ValueError
-        Naming the entry: an unknown gain, or bounds that are not ``0 < low < high`` finite.
+        Naming ``where`` and the entry: an unknown gain, a gain the design does not search,
+        or bounds out of range.
     """
     bounds = dict(BOUNDS)
+    searched = tuple(BOUNDS) if design is None else searched_gains(design)
     for item in (text or "").split(","):
         if not item.strip():
             continue
         name, _, rng = item.partition("=")
         name = name.strip()
         if name not in BOUNDS:
-            raise ValueError(f"bounds: unknown gain {name!r} (one of {tuple(BOUNDS)})")
+            raise ValueError(f"{where}: unknown gain {name!r} (one of {tuple(BOUNDS)})")
+        if name not in searched:
+            raise ValueError(f"{where}: {name} is not a gain of this design (modification "
+                             f"{design.modification.name!r}; searched: {', '.join(searched)})")
         try:
             lo, hi = (float(v) for v in rng.split(":"))
         except ValueError:
-            raise ValueError(f"bounds: {item.strip()!r} must read NAME=LOW:HIGH") from None
+            raise ValueError(f"{where}: {item.strip()!r} must read NAME=LOW:HIGH") from None
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-            raise ValueError(f"bounds: {name} needs finite 0 < low < high, got {lo!r}:{hi!r}")
+            raise ValueError(f"{where}: {name} needs finite 0 < low < high, got {lo!r}:{hi!r}")
+        if lo < MIN_BOUND or hi > MAX_GAIN:
+            raise ValueError(f"{where}: {name} must lie in [{MIN_BOUND:g}, {MAX_GAIN:g}] (a "
+                             f"log-scale search of at most 12 decades), got {lo!r}:{hi!r}")
+        for value in (lo, hi) if design is not None else ():
+            try:
+                design.replace(**{name: value})
+            except ValueError as exc:
+                raise ValueError(f"{where}: {name}={lo!r}:{hi!r} leaves the valid range "
+                                 f"({exc})") from None
         bounds[name] = (lo, hi)
     return bounds
 

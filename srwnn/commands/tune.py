@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import sys
 import time
 
@@ -12,10 +11,10 @@ from tqdm import tqdm
 
 from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
 from srwnn.numeric.tuning import gains
-from srwnn.numeric.tuning.files import design_tables, write_design
-from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
+from srwnn.numeric.tuning.files import write_design
+from srwnn.options import add_design_arguments, out_folder
 from srwnn.symbolic.design import Design
-from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
+from srwnn.tune_options import checked_options, max_bound_constraint
 from srwnn.tune_report import print_summary, tune_table
 
 HELP = "tune the design's gains by CMA-ES, evaluated in parallel on Dask, then verify"
@@ -38,8 +37,10 @@ Held out: seeds 10000.. on the same manoeuvres, the same manoeuvres started
 0.5 rad off the reference, and any named scenario not searched on; the tuned design and
 the start (keys "table1": the design's own gains) are both scored there.
 
-Evaluation runs on Dask: a LocalCluster of --workers processes, or --scheduler
-tcp://HOST:PORT (a running `dask scheduler` with `dask worker`s). One task is a batch of
+Evaluation runs on Dask: a LocalCluster of --workers processes (on 127.0.0.1), or --scheduler
+tcp://HOST:PORT (a running `dask scheduler` with `dask worker`s; tls://HOST:PORT with Dask's
+TLS configuration), which must answer as a Dask scheduler with a worker within 20 s (else
+exit 1; a malformed address exits 2). One task is a batch of
 --batch-size rollouts of a compiled kernel with the gains as run-time inputs, built once per
 worker. The same --seed gives the same design whatever the workers.
 
@@ -49,8 +50,9 @@ written as OUT/design.toml, a design file (`srwnn design --help`: [params], [pla
 [approximator], [modification] and a [tune] table with the search's settings, which loaders
 ignore), loadable by every subcommand with --design; one that fails goes to
 OUT/rejected-design.toml and the exit status is 1. Ctrl-C stops the search and writes the
-best design so far to OUT/best-so-far.toml (not verified), exit status 130. Existing files
-in OUT are refused unless --force; one run at a time per OUT (a second fails at once).
+best design so far to OUT/best-so-far.toml (not verified), one line on stderr, exit status
+130; the workers ignore the signal and are shut down with the cluster. Existing files in
+OUT are refused unless --force; one run at a time per OUT (a second fails at once).
 
 --json prints one object: "design" (the design given), "tuned_design" (the result; its
 fingerprint is that of the written file), gains, training, held_out, verification, ...
@@ -72,7 +74,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="candidate evaluations, whole generations (default 200)")
     parser.add_argument("--seed", type=int, default=0, help="seed of CMA-ES (default 0)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                        help="tcp://HOST:PORT of a running Dask scheduler")
+                        help="tcp://HOST:PORT of a running Dask scheduler (tls://HOST:PORT "
+                        "with Dask's TLS configuration)")
     parser.add_argument("--workers", type=int, default=2,
                         help="local worker processes without --scheduler (default 2)")
     parser.add_argument("--batch-size", type=int, default=None, metavar="N",
@@ -88,7 +91,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--popsize", type=int, default=None, help="CMA-ES population")
     parser.add_argument("--bounds", default=None, metavar="NAME=LOW:HIGH,...",
                         help="override search bounds, e.g. k1=0.01:20,beta=0.1:1 (defaults: "
-                        "K1, K2 [0.05, 20], lambda1, lambda2 [1e-5, 1], beta [0.01, 10])")
+                        "K1, K2 [0.05, 20], lambda1, lambda2 [1e-5, 1], beta [0.01, 10]); each "
+                        "within [1e-6, 1e6] and the gain's valid range")
     parser.add_argument("--wavelets", default=None, metavar="N[,N...]",
                         help="SRWNN N_w, fixed during a search (default: the design's); a "
                         "list (1,2,4) runs one search of --budget per N_w and keeps the best "
@@ -108,77 +112,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_design_arguments(parser, exclude=("--wavelets",))
-
-
-def _count(name: str, value: int, low: int = 1) -> int:
-    if value < low:
-        raise ValueError(f"{name} must be >= {low}, got {value!r}")
-    return value
-
-
-def _wavelet_list(text: str) -> list[int]:
-    try:
-        values = [int(v) for v in str(text).split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"--wavelets must be integers N or N,N,..., got {text!r}") from None
-    if not values or any(v < 1 for v in values) or len(set(values)) != len(values):
-        raise ValueError(f"--wavelets must be distinct integers >= 1, got {text!r}")
-    return values
-
-
-def _base_designs(args: argparse.Namespace) -> tuple[Design, list[Design]]:
-    """The design (options, ``--design FILE``), and it once per N_w of ``--wavelets``."""
-    design = design_from_args(args)
-    if args.wavelets is None:
-        return design, [design]
-    try:
-        return design, gains.wavelet_designs(design, _wavelet_list(args.wavelets))
-    except ValueError as exc:
-        raise ValueError(f"--wavelets: {exc}") from None
-
-
-def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
-    names = [s.strip() for s in args.scenarios.split(",") if s.strip()]
-    if not names:
-        raise ValueError("--scenarios must name at least one scenario")
-    train = [get_scenario(n) for n in names]
-    held = [get_scenario(n) for n in SCENARIOS if n not in names]
-    if args.horizon is not None:
-        if not args.horizon > 0:
-            raise ValueError(f"--horizon must be positive, got {args.horizon!r}")
-        train = [dataclasses.replace(s, horizon=args.horizon) for s in train]
-        held = [dataclasses.replace(s, horizon=args.horizon) for s in held]
-    return train, held, names
-
-
-def _max_bound_constraint(limit: float | None, reference_bounds: str = "0.2,0.05,0.02"
-                          ) -> tuple[object, dict[str, object]]:
-    """``design -> bool``: the sampled certificate's E1_max (degrees) is at most ``limit``.
-
-    The certificate of the loop as generated (verification/certificates/sampled.py) over the
-    reference class ``reference_bounds``; a design it cannot prove is infeasible.
-    """
-    info: dict[str, object] = {"requested_deg": limit, "status": "checked",
-                               "certificate": "sampled (verification/certificates/sampled.py)",
-                               "reference_bounds": reference_bounds}
-    if limit is None:
-        return None, info
-    if not (math.isfinite(limit) and limit > 0):
-        raise ValueError(f"--max-bound must be a positive number of degrees, got {limit!r}")
-    from srwnn.verification.certificates.sampled import certify
-    from srwnn.verification.certificates.sampled_claim import ReferenceClass
-
-    klass = ReferenceClass.parse(reference_bounds)
-    checked: list[float] = []
-
-    def ok(design: Design) -> bool:
-        cert = certify(design, klass)
-        value = cert.E1_max_deg if cert.proved else math.inf
-        checked.append(value)
-        return value <= limit
-
-    info["bounds_checked_deg"] = checked
-    return ok, info
 
 
 def _run_checks(design: Design) -> list:
@@ -205,47 +138,10 @@ def _held_out_sets(design: Design, train: list, held: list, names: tuple, seeds:
 OUTPUTS = ("design.toml", "rejected-design.toml", "best-so-far.toml", "tune.json")
 
 
-def _checked(args: argparse.Namespace) -> dict[str, object]:
-    """Every option checked, before any work: counts, weights, bounds, designs, scenarios."""
-    from srwnn.numeric.tuning import search as tuning
-    from srwnn.numeric.tuning.distributed import BATCH_SIZE
-
-    budget = _count("--budget", args.budget)
-    _count("--train-seeds", args.train_seeds)
-    _count("--holdout-seeds", args.holdout_seeds)
-    # an explicit 0 is refused, not read as "the default"
-    batch = _count("--batch-size", BATCH_SIZE if args.batch_size is None else args.batch_size)
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed!r}")
-    w = tuning.TV_WEIGHT if args.tv_weight is None else args.tv_weight
-    if not (math.isfinite(w) and w >= 0):
-        raise ValueError(f"--tv-weight must be a finite number >= 0, got {w!r}")
-    if args.popsize is not None:
-        _count("--popsize", args.popsize, 2)
-    if not (math.isfinite(args.long_horizon) and args.long_horizon > 0):
-        raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
-    given, bases = _base_designs(args)
-    if args.out is not None:
-        try:  # a design the file cannot state is refused now, not after the search
-            design_tables(given)
-        except ValueError as exc:
-            raise ValueError(f"--out: {exc}") from None
-    train, held, train_names = _scenarios(args)
-    longs = [dataclasses.replace(s, horizon=args.long_horizon) for s in train]
-    for sc in [*train, *held]:  # the sample counts and memory, before any work
-        check_period(bases[0], sc, "--period/--horizon")
-    for sc in longs:
-        check_period(bases[0], sc, "--long-horizon")
-    return {"budget": budget, "batch": batch, "w": w, "given": given, "bases": bases,
-            "train": train,
-            "held": held, "train_names": train_names, "longs": longs,
-            "bounds": gains.parse_bounds(args.bounds)}
-
-
 def run(args: argparse.Namespace) -> int:
     """Tune, verify, report."""
-    opts = _checked(args)
-    constraint, bound_info = _max_bound_constraint(args.max_bound, args.reference_bounds)
+    opts = checked_options(args)
+    constraint, bound_info = max_bound_constraint(args.max_bound, args.reference_bounds)
     if args.out is None:
         return _tune(args, opts, constraint, bound_info)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -260,7 +156,8 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
           bound_info: dict[str, object]) -> int:
     """The search, its held-out evaluation, the verification and the files."""
     from srwnn.numeric.tuning import search as tuning
-    from srwnn.numeric.tuning.distributed import DaskEvaluator, dask_client
+    from srwnn.numeric.tuning.cluster import dask_client
+    from srwnn.numeric.tuning.distributed import DaskEvaluator
 
     budget, w, bases, bounds = opts["budget"], opts["w"], opts["bases"], opts["bounds"]
     train, held, longs = opts["train"], opts["held"], opts["longs"]
@@ -300,7 +197,7 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
         res.interrupted = searches[-1][2].interrupted
         tuned = base.replace(**res.best_gains).replace(name=f"{given.name} (tuned)")
         # the start point: the given design's gains (Table 1 for the paper's), unless
-        # --bounds excluded them; after Ctrl-C the workers got the signal too: no more work
+        # --bounds excluded them; after Ctrl-C no more work: the user asked to stop
         train_start = (res.start if res.interrupted
                        else tuning.evaluate_design(base, runs, ev, w))
         held_rows = []
@@ -344,6 +241,9 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
         summary["status"] = "interrupted (best so far, not verified)"
         _write(args, "best-so-far.toml", tuned, summary, with_json=False)
         _print(args, summary)
+        where = f"; best design so far in {args.out / 'best-so-far.toml'} (not verified)" \
+            if args.out is not None else ""
+        print(f"srwnn tune: interrupted{where}", file=sys.stderr)
         return 130
     passed = _verify(tuned, train[0], args.long_horizon, bound_theta_u, summary)
     summary["status"] = "verified" if passed else "failed verification"

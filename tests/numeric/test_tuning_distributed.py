@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 from srwnn.numeric.tuning import search as tuning
-from srwnn.numeric.tuning.distributed import DaskEvaluator, dask_client, worker_stats
+from srwnn.numeric.tuning.cluster import dask_client
+from srwnn.numeric.tuning.distributed import DaskEvaluator, worker_stats
 from srwnn.numeric.tuning.gains import CORE_GAINS
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.scenarios.catalog import paper_scenario
