@@ -13,11 +13,14 @@ here are what the steps prove, evaluated at the design's values and the stated
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.laws.modifications.projection import PROJECTION_D_MIN, PROJECTION_EPS
+from srwnn.symbolic.params import MAX_GAIN
+from srwnn.symbolic.validate import require_nonnegative
 
 
 @dataclass(frozen=True)
@@ -38,6 +41,15 @@ class BoundAssumptions:
     psi_d_dot_max: float = 1.3
     A_star_max: float = 2.0
     theta_star_max: float = 1.0
+
+    def __post_init__(self) -> None:
+        # capped like the gains: past MAX_GAIN the closed forms overflow (M = 1e308 was a
+        # traceback), and a bound of a reference or weight that large is a typo
+        for f in dataclasses.fields(self):
+            value = require_nonnegative(f.name, getattr(self, f.name))
+            if value > MAX_GAIN:
+                raise ValueError(f"{f.name} must be at most {MAX_GAIN:g}, got {value!r}")
+            object.__setattr__(self, f.name, value)
 
 
 @dataclass(frozen=True)
@@ -116,7 +128,7 @@ def closed_forms(design: Design, bounds: BoundAssumptions) -> dict[str, object]:
         s1, s2 = mod.sigma1, mod.sigma2
         c = min(k1, k2, l1 * s1, l2 * s2)
         q = max(1 / k1, k1 + 1 / (2 * k2))
-        b = (s1 * M**2 / 2 + s2 * Th**2 / 2 + beta**2 * (1 + P0**2 + P1**2) / s2
+        b = (s1 * M * M / 2 + s2 * Th * Th / 2 + beta * beta * (1 + P0 * P0 + P1 * P1) / s2
              if s2 > 0 else math.inf)
         conds = {"c > 0 (sigma1, sigma2, lambda1, lambda2 > 0)": c > 0,
                  f"sigma2 >= 4 beta^2 max(1/K1, K1 + 1/(2 K2)) = {4 * beta**2 * q:.4g}":
@@ -132,11 +144,11 @@ def closed_forms(design: Design, bounds: BoundAssumptions) -> dict[str, object]:
     tm, MA = mod.theta_u_max, mod.weight_bound
     nd = len(design.approximator.positive)  # entries kept in [d_min, M_A] (1-D balls)
     c = min(k1, k2)
-    b0 = (beta * tm * (1 + P0 + P1) + beta**2 * tm**2 * (1 + k1)**2 / (2 * k1)
-          + beta**2 * tm**2 / (2 * k2))
+    bt2 = (beta * tm) * (beta * tm)
+    b0 = beta * tm * (1 + P0 + P1) + bt2 * (1 + k1) * (1 + k1) / (2 * k1) + bt2 / (2 * k2)
     WA = M + math.sqrt(1 + nd) * MA
     WT = Th + math.sqrt(3) * tm
-    b = b0 + c * WA**2 / (2 * l1) + c * WT**2 / (2 * l2) if l1 > 0 and l2 > 0 else math.inf
+    b = b0 + c * WA * WA / (2 * l1) + c * WT * WT / (2 * l2) if l1 > 0 and l2 > 0 else math.inf
     inner = 1 / math.sqrt(1 + PROJECTION_EPS)
     conds = {"lambda1, lambda2 > 0": l1 > 0 and l2 > 0,
              f"||A*|| <= M_A / sqrt(1 + eps) = {MA * inner:.4g}": M <= MA * inner,

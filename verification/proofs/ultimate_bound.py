@@ -66,13 +66,13 @@ from srwnn.verification.proofs.theorem1 import alpha_lemma
 from srwnn.verification.result import CheckResult, source_of
 
 
-def parse_bounds(text: str | None) -> BoundAssumptions:
+def parse_bounds(text: str | None, where: str = "bounds") -> BoundAssumptions:
     """``"M,THETA,P0,P1"`` (the ``--bounds`` option) as :class:`BoundAssumptions`.
 
     Raises
     ------
     ValueError
-        Naming ``bounds``, unless four finite numbers >= 0.
+        Naming ``where``, unless four finite numbers in ``[0, MAX_GAIN]``.
     """
     if text is None:
         return BoundAssumptions()
@@ -81,9 +81,13 @@ def parse_bounds(text: str | None) -> BoundAssumptions:
     except ValueError:
         vals = []
     if len(vals) != 4 or not all(math.isfinite(v) and v >= 0 for v in vals):
-        raise ValueError(f"bounds must be four numbers >= 0 M,THETA,P0,P1, got {text!r}")
+        raise ValueError(f"{where} must be four numbers >= 0 M,THETA,P0,P1, got {text!r}")
     M, Th, P0, P1 = vals
-    return BoundAssumptions(psi_d_max=P0, psi_d_dot_max=P1, A_star_max=M, theta_star_max=Th)
+    try:
+        return BoundAssumptions(psi_d_max=P0, psi_d_dot_max=P1, A_star_max=M,
+                                theta_star_max=Th)
+    except ValueError as exc:
+        raise ValueError(f"{where} {text!r}: {exc}") from None
 
 
 def counterexample(design: Design, c: float | None = None, b: float = 1e6
@@ -193,13 +197,18 @@ def ultimate_bound(design: Design, bounds: BoundAssumptions | None = None, *,
                          f"depend on A_tilde ({arg.why}), so -c V3 + b falls below it as "
                          "||A_tilde|| grows", counterexample(design))
     cf = closed_forms(design, bounds)
-    proved = all(cf["conditions"].values()) and all(s.passed for s in steps)
     c, b = cf["c"], cf["b"]
-    finite = proved and c > 0 and math.isfinite(b)
+    conditions = {k: bool(v) for k, v in cf["conditions"].items()}
+    if c > 0 and not math.isfinite(b):  # the algebra holds, but b is past a double
+        conditions["b finite in double precision (these values overflow it)"] = False
+    # proved means a bound to state: never "proved" with c = 0 or b = null
+    proved = (all(conditions.values()) and all(s.passed for s in steps) and c > 0
+              and math.isfinite(b))
+    finite = proved
     p = design.params
     out.update(
         c=c if c > 0 else None, b=b if math.isfinite(b) else None, proved=proved,
-        conditions={k: bool(v) for k, v in cf["conditions"].items()},
+        conditions=conditions,
         text=cf["text"], latex=r"\dot V_3 \le -c V_3 + b,\quad " + cf["latex"],
         E1_max=math.sqrt(2 * b / c) if finite else None,
         E2_max=math.sqrt(2 * b / c) if finite else None,
