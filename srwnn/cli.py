@@ -76,10 +76,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args._run(args))
     except (ValueError, CLIError, FileExistsError) as exc:
-        print(f"srwnn {args.command}: error: {exc}", file=sys.stderr)
+        print(f"srwnn {args.command}: error: {_first_line(exc)}", file=sys.stderr)
         return 2
     except SrwnnError as exc:
-        print(f"srwnn {args.command}: error: {exc}", file=sys.stderr)
+        print(f"srwnn {args.command}: error: {_first_line(exc)}", file=sys.stderr)
         return 1
     except OSError as exc:  # after FileExistsError (an OSError too), which is bad input
         print(f"srwnn {args.command}: error: {_os_error(exc)}", file=sys.stderr)
@@ -87,6 +87,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"srwnn {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def _first_line(exc: BaseException) -> str:
+    """The message's first line: the promise is one line, and a message built from a
+    library's text (CasADi lists every overload of a call it refused) may run over several."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    return lines[0] if lines else type(exc).__name__
 
 
 def _os_error(exc: OSError) -> str:

@@ -37,7 +37,10 @@ def rudder_limit(text: object) -> float:
             if not math.isfinite(deg):
                 raise ValueError
             return math.radians(deg)
-        return float(raw.removesuffix("rad"))
+        rad = float(raw.removesuffix("rad"))
+        if not math.isfinite(rad):  # "1e400" overflows to inf: no limit is said as "inf"
+            raise ValueError
+        return rad
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"delta_max must be a number of rad, NUMBERdeg or inf, got {text!r}") from None

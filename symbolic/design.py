@@ -33,6 +33,7 @@ from srwnn.symbolic.params import FIELDS, ControllerParams
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE, evaluate_disturbance
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U, PlantModel
 from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
+from srwnn.symbolic.validate import scalar_of_part
 
 #: Bumped when the fingerprint's recipe changes (old fingerprints then never match).
 FINGERPRINT_VERSION = 1
@@ -154,8 +155,9 @@ class Design:
         E = ca.SX.sym("E", 2)
         At, tt = ca.SX.sym("A_tilde", net.n_A), ca.SX.sym("theta_tilde", N_THETA_U)
         l1, l2 = ca.SX.sym("lambda1"), ca.SX.sym("lambda2")
-        V = self.lyapunov(E[0], E[1], At, tt, lambda1=l1, lambda2=l2)
-        out["lyapunov"] = ca.Function("lyapunov", [E, At, tt, l1, l2], [ca.SX(V)])
+        V = scalar_of_part("lyapunov", self.lyapunov, E[0], E[1], At, tt, lambda1=l1,
+                           lambda2=l2)
+        out["lyapunov"] = ca.Function("lyapunov", [E, At, tt, l1, l2], [V])
         return out
 
     def fingerprint(self) -> str:

@@ -7,6 +7,7 @@ validates its fields with these, so a bad value gets the same one-line message e
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import casadi as ca
 import numpy as np
@@ -90,3 +91,40 @@ def finite_vector(name: str, value: object, size: int | None = None) -> tuple[fl
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite, got {arr.tolist()!r}")
     return tuple(float(v) for v in arr)
+
+
+def first_line(exc: BaseException) -> str:
+    """``Type: message`` of an exception in one line (CasADi's messages run over several)."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    return f"{type(exc).__name__}: {lines[0][:300]}" if lines else type(exc).__name__
+
+
+def scalar_of_part(part: str, fn: Callable[..., object], *args: object,
+                   **kwargs: object) -> ca.SX:
+    """Call ``fn``, a user callable of the design part ``part``, and return its result as a
+    1 x 1 ``casadi.SX``.
+
+    A design's disturbance ``(t, x) -> d`` and Lyapunov candidate ``(E1, E2, A_tilde,
+    theta_u_tilde, lambda1=, lambda2=) -> V`` are the user's code: a wrong signature, an
+    error inside or a result that is not one number or scalar expression (a string, None, a
+    vector) is a ``ValueError`` naming the part, in one line, not a TypeError from deep in
+    a graph build.
+
+    Raises
+    ------
+    ValueError
+        Naming ``part``.
+    """
+    try:
+        out = fn(*args, **kwargs)
+    except Exception as exc:  # the user's code: any failure is a failure of this part
+        raise ValueError(f"{part}: calling it raised {first_line(exc)}") from exc
+    try:
+        expr = out if isinstance(out, ca.SX) else ca.SX(out)
+    except Exception:
+        raise ValueError(f"{part} must return one number or a scalar casadi.SX expression, "
+                         f"got {type(out).__name__} {str(out)[:80]!r}") from None
+    if expr.numel() != 1:
+        raise ValueError(f"{part} must return a scalar, got a {expr.size1()}x{expr.size2()} "
+                         "expression")
+    return expr

@@ -103,7 +103,7 @@ def initial_draw(design: Design, rng: np.random.Generator | int) -> np.ndarray:
         raise ValueError(f"approximator {net.name!r} has no initial weight draw (init): "
                          "benchmarks need one")
     rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
-    return np.asarray(net.init(rng), dtype=float).reshape(-1)
+    return net.draw(rng)
 
 
 def typical_inputs(design: Design, seed: int = 0) -> list[np.ndarray]:

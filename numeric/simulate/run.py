@@ -147,7 +147,7 @@ def initial_state(
         if net.init is None:
             raise ValueError(f"A0 must be given: approximator {net.name!r} has no initial "
                              "weight draw (init)")
-        A = np.asarray(net.init(np.random.default_rng(int(seed))), dtype=float).reshape(-1)
+        A = net.draw(np.random.default_rng(int(seed)))  # checked: the user's code
     else:
         try:
             A = np.asarray(A0, dtype=float).reshape(-1)

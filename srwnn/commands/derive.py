@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 
+from srwnn.numeric.files import json_text
 from srwnn.options import add_design_arguments, design_from_args
 
 HELP = "derive dOmega_hat/dA_hat, V3_dot and the adaptation laws"
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     bound = None
     if design.modification.name != "none":  # issue 9: the modified loop's ultimate bound
-        bound = ub.ultimate_bound(design, ub.parse_bounds(args.bounds))
+        bound = ub.ultimate_bound(design, ub.parse_bounds(args.bounds, "--bounds"))
     elif args.bounds is not None:
         raise ValueError("--bounds: applies to the ultimate bound of a robust modification; "
                          "pass --modification (sigma, e, projection, deadzone) too")
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         out = {"design": design.identity(), **derivation_json(d)}
         if bound:
             out["ultimate_bound"] = ub.ultimate_bound_json(bound)
-        print(json.dumps(out, indent=1, allow_nan=False))
+        sys.stdout.write(json_text(out))  # strict: a non-finite figure is null
     else:
         print(f"design {design.name} ({design.fingerprint()[:12]})")
         print(derivation_text(d) + (ub.ultimate_bound_text(bound) if bound else ""), end="")

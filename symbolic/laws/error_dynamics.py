@@ -30,6 +30,7 @@ from srwnn.symbolic.laws.lyapunov import v1, v2
 from srwnn.symbolic.networks.wavelet import recurrent_sensitivity
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
+from srwnn.symbolic.validate import scalar_of_part
 
 #: Names of the gains that may be given as CasADi symbols.
 GAIN_NAMES = ("k1", "k2", "lambda1", "lambda2", "beta")
@@ -300,9 +301,8 @@ def build_closed_loop(
 
     V1 = v1(law.E1)
     V2 = v2(law.E1, law.E2)
-    V3 = lyapunov(
-        law.E1, law.E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"]
-    )
+    V3 = scalar_of_part("lyapunov", lyapunov, law.E1, law.E2, A_tilde, theta_u_tilde,
+                        lambda1=g["lambda1"], lambda2=g["lambda2"])
     return ClosedLoop(
         symbols=sym, gains=g, design=design, F_bar=F_bar, B_bar=B_bar, law=law,
         omega_hat=omega_hat,

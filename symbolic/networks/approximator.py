@@ -26,7 +26,7 @@ from srwnn.symbolic.networks.wavelet import (
     srwnn_function,
 )
 from srwnn.symbolic.plants.model import N_HEADING, require_function
-from srwnn.symbolic.validate import require_count
+from srwnn.symbolic.validate import first_line, require_count
 
 #: Where the adaptation law takes dOmega_hat/dA_hat from: ``"ad"``, CasADi's Jacobian of
 #: ``y`` (the SRWNN, whose ``dy_dA`` is that Jacobian); ``"own"``, the network's ``dy_dA``
@@ -131,7 +131,7 @@ class Approximator:
             n_probe = ca.SX(probe).numel()
         except Exception as exc:  # a user's callable may fail in any way: name it
             raise ValueError(f"inputs must map (heading[2], ref[3]) to the network input; "
-                             f"calling it raised {type(exc).__name__}: {exc}") from None
+                             f"calling it raised {first_line(exc)}") from None
         if n_probe != n_x:
             raise ValueError(f"inputs must give the network's {n_x} inputs (approximator "
                              f"input x), got {n_probe}")
@@ -177,6 +177,31 @@ class Approximator:
     def recurrent(self) -> bool:
         """Whether the law carries the memory sensitivity ``dmem_dA`` (RTRL gradient)."""
         return self.gradient == "recurrent" and self.n_mem > 0
+
+    def draw(self, rng: np.random.Generator) -> np.ndarray:
+        """The initial weights ``init(rng)``, checked: ``n_A`` finite floats.
+
+        ``init`` is the user's code: a failure, or a result that is not ``n_A`` finite
+        numbers, is a ``ValueError`` naming the approximator, in one line.
+
+        Raises
+        ------
+        ValueError
+            No ``init``, or it failed or returned something else.
+        """
+        if self.init is None:
+            raise ValueError(f"approximator {self.name!r} has no initial weight draw (init)")
+        try:
+            A = np.asarray(self.init(rng), dtype=float).reshape(-1)
+        except Exception as exc:  # the user's draw may fail in any way: name it
+            raise ValueError(f"approximator {self.name!r}: its init (the initial weight "
+                             f"draw) must return {self.n_A} numbers; {first_line(exc)}"
+                             ) from None
+        if A.size != self.n_A or not np.all(np.isfinite(A)):
+            raise ValueError(f"approximator {self.name!r}: its init (the initial weight "
+                             f"draw) must return {self.n_A} finite numbers, got "
+                             f"{A.tolist()!r}")
+        return A
 
     def describe(self) -> dict[str, object]:
         """JSON-friendly description."""

@@ -13,6 +13,7 @@ from collections.abc import Callable
 import casadi as ca
 
 from srwnn.symbolic.plants.remus_yaw import PAPER_DISTURBANCE_OMEGA
+from srwnn.symbolic.validate import scalar_of_part
 
 
 class PaperDisturbance:
@@ -69,7 +70,8 @@ def _call_disturbance(disturbance: object, t: object, x: object,
                       heading: ca.Function | None = None) -> object:
     if isinstance(disturbance, PaperDisturbance):
         return disturbance(t, x, heading)
-    return disturbance(t, x)
+    # the user's (t, x) -> d: a wrong signature or result names the part, in one line
+    return scalar_of_part("disturbance", disturbance, t, x)
 
 
 def evaluate_disturbance(disturbance: object, t: object, x: object,

@@ -97,4 +97,4 @@ def teacher_weights(design: Design, seed: int) -> np.ndarray:
     if net.init is None:
         raise ValueError(f"A_star must be given: approximator {net.name!r} has no initial "
                          "weight draw (init)")
-    return np.asarray(net.init(np.random.default_rng(seed)), dtype=float).reshape(-1)
+    return net.draw(np.random.default_rng(seed))

@@ -37,16 +37,19 @@ def test_your_own_design_runs_end_to_end(tmp_path):
     assert (tmp_path / "c" / "Makefile").exists() and (tmp_path / "c" / "example_main").exists()
 
 
-def test_readme_quick_start_runs_and_refuses_a_nan_heading():
-    """The README's quick start: a Design, the checked step, a NaN heading refused."""
+def test_readme_quick_start_runs_as_printed_and_refuses_a_nan_heading(capsys):
+    """The README's quick start runs as printed, top to bottom (issue 15 item 5): a Design,
+    the checked step, a NaN heading refused with the message its comment shows."""
     import re
 
     readme = (EXAMPLES[0].parents[1] / "README.md").read_text()
     block = re.search(r"## Quick start\n\n```python\n(.*?)```", readme, re.S).group(1)
     assert "paper_design()" in block and "design.approximator" in block and ".init(" in block
     namespace: dict = {}
-    with pytest.raises(ValueError, match="x must be finite"):
-        exec(compile(block, "README.md", "exec"), namespace)  # the NaN line raises
+    exec(compile(block, "README.md", "exec"), namespace)  # no exception escapes it
+    printed = capsys.readouterr().out.splitlines()
+    shown = re.search(r"print\(err\)\s*# (.*)", block).group(1).strip()
+    assert printed == [shown, namespace["design"].fingerprint()]
     assert isinstance(namespace["delta"], float) and len(namespace["A1"]) == 9
 
 

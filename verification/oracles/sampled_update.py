@@ -27,8 +27,7 @@ def controller_points(design: Design, n: int, seed: int = 3) -> list[list[np.nda
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(n):
-        A = (np.asarray(net.init(rng), dtype=float).reshape(-1) if net.init is not None
-             else rng.uniform(-1, 1, net.n_A))
+        A = net.draw(rng) if net.init is not None else rng.uniform(-1, 1, net.n_A)
         pt = [rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 3), A,
               rng.uniform(-0.5, 0.5, net.n_mem), np.abs(rng.uniform(0, 0.5, 3))]
         if net.recurrent:

@@ -192,8 +192,7 @@ def network_weights(design: Design, *, d_min: float = 0.2, theta: float = 0.5,
     if net.family == "srwnn":
         return _weights(srwnn_parameter_layout(net), st.floats(-theta, theta, **_FLOAT), d_min)
     if net.init is not None:
-        return seeds().map(lambda s: np.asarray(net.init(np.random.default_rng(s)),
-                                                dtype=float).reshape(-1))
+        return seeds().map(lambda s: net.draw(np.random.default_rng(s)))
     f = st.floats(-bound, bound, **_FLOAT)
     return st.lists(f, min_size=net.n_A, max_size=net.n_A).map(np.array)
 

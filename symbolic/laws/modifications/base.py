@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from srwnn.symbolic.params import MAX_GAIN
+from srwnn.symbolic.params import FIELDS, MAX_GAIN
 from srwnn.symbolic.validate import require_nonnegative, require_positive
 
 
@@ -99,9 +99,11 @@ class Modification:
         """
         own = set(self.settings())
         for key in changes:
-            if key not in own:
-                raise ValueError(f"{key} is not a setting of the {self.name!r} modification "
-                                 f"(settings: {', '.join(sorted(own)) or 'none'})")
+            if key not in own:  # Design.replace and paper_design send unknown keys here
+                raise ValueError(f"{key} is neither a ControllerParams field ({', '.join(FIELDS)})"
+                                 f" nor a setting of the {self.name!r} modification (settings: "
+                                 f"{', '.join(sorted(own)) or 'none'}), got {key}="
+                                 f"{changes[key]!r}")
         return dataclasses.replace(self, **changes)
 
     def rates(self, A_dot: ca.SX, theta_dot: ca.SX, ctx: RateContext
