@@ -87,7 +87,7 @@ async def _identity(address: str, security: object, timeout: float) -> object:
 
 
 def check_scheduler(address: str, security: object,
-                    timeout: float = SCHEDULER_TIMEOUT) -> dict[str, object]:
+                    timeout: float | None = None) -> dict[str, object]:
     """Ask the service at ``address`` who it is, within ``timeout`` s (connect, handshake and
     reply together: ``Client(timeout=)`` does not bound the handshake, so a listener that
     never answers would hang it).
@@ -103,6 +103,7 @@ def check_scheduler(address: str, security: object,
         One line: nothing listens, the service does not answer in time, or it is not a Dask
         scheduler.
     """
+    timeout = SCHEDULER_TIMEOUT if timeout is None else timeout
     _, host, port = scheduler_address(address)
     try:  # a refused port or an unknown host fails now, not after dask's retries
         socket.create_connection((host, port), timeout=timeout).close()

@@ -67,6 +67,39 @@ def _private_cache(tmp_path_factory: pytest.TempPathFactory,
         (["tune", "--plant", "6dof", "--plant-split", "zero"], "--plant-split"),
         (["simulate", "--modification", "sigma", "--sigma1", "1e308"], "--sigma1"),
         (["simulate", "--weight-bound", "3"], "--weight-bound"),
+        # item 8, second pass: every count and value capped before any work
+        (["simulate", "--modification", "sigma", "--sigma2", "1e308"], "--sigma2"),
+        (["simulate", "--modification", "projection", "--weight-bound", "1e308"],
+         "--weight-bound"),
+        (["simulate", "--modification", "projection", "--theta-u-max", "1e308"],
+         "--theta-u-max"),
+        (["simulate", "--modification", "deadzone", "--deadzone", "1e308"], "--deadzone"),
+        (["simulate", "--horizon", "1e5"], "--period/--horizon"),  # the VM reached 7 GB
+        (["simulate", "--seeds", "25", "--horizon", "2e4", "--no-progress"],
+         "--period/--horizon"),
+        (["simulate", "--delta-max", "1e400"], "--delta-max"),  # overflows to inf
+        (["compare", "--seeds", "100000000"], "--seeds"),
+        (["bench", "--quick", "--repeats", "100000000"], "--repeats"),
+        (["bench", "--quick", "--monte-carlo", "100000000"], "--monte-carlo"),
+        (["bench", "--quick", "--wavelets", "100000"], "--wavelets"),
+        (["verify", "--period", "1e-300"], "--period"),
+        (["derive", "--modification", "sigma", "--bounds", "1e308,1,3,1.3"], "--bounds"),
+        (["tune", "--bounds", "k1=1e-300:1e308", "--out", "unused-folder"], "--bounds"),
+        (["tune", "--bounds", "k1=1e-300:1", "--out", "unused-folder"], "--bounds"),
+        (["tune", "--bounds", "sigma1=0.1:1", "--out", "unused-folder"], "--bounds"),
+        (["tune", "--train-seeds", "100000000", "--out", "unused-folder"], "--train-seeds"),
+        (["tune", "--holdout-seeds", "100000000", "--out", "unused-folder"],
+         "--holdout-seeds"),
+        (["tune", "--popsize", "100000000", "--out", "unused-folder"], "--popsize"),
+        (["tune", "--workers", "1000", "--out", "unused-folder"], "--workers"),
+        (["tune", "--budget", "100000000000000", "--out", "unused-folder"], "--budget"),
+        (["tune", "--long-horizon", "1e6", "--out", "unused-folder"], "--long-horizon"),
+        (["tune", "--scheduler", "tls://127.0.0.1:8786", "--out", "unused-folder"],
+         "--scheduler"),  # a traceback before: TLS without Dask's TLS settings
+        (["tune", "--scheduler", "tcp://127.0.0.1", "--out", "unused-folder"], "--scheduler"),
+        (["tune", "--scheduler", "127.0.0.1:8786", "--out", "unused-folder"], "--scheduler"),
+        (["tune", "--scheduler", "tcp://127.0.0.1:99999", "--out", "unused-folder"],
+         "--scheduler"),
     ],
 )
 def test_bad_bound_is_one_line_exit_2(argv, needle, capsys, tmp_path, monkeypatch) -> None:
@@ -290,3 +323,179 @@ def test_a_folder_being_written_is_not_interleaved(tmp_path, capsys) -> None:
         os.close(fd)
     assert rc == 1 and len(err) == 1 and "another srwnn run" in err[0], err
     assert list(out.iterdir()) == []
+
+
+# ---- item 8, second pass ------------------------------------------------------------------
+
+def test_a_multi_line_message_is_printed_as_one_line(monkeypatch, capsys) -> None:
+    from srwnn.commands import design as design_command
+
+    def refuse(args):
+        raise ValueError("first line\n  Possible prototypes are:\n    SX()")
+
+    monkeypatch.setattr(design_command, "run", refuse)
+    rc, err = _run(["design", "--show"], capsys)
+    assert rc == 2 and err == ["srwnn design: error: first line"]
+
+
+NAN_PLANT = """
+import casadi as ca
+from srwnn.symbolic.plants.model import PlantModel
+
+def plant() -> PlantModel:
+    x, delta, t = ca.SX.sym("x", 2), ca.SX.sym("delta"), ca.SX.sym("t")
+    r_dot = -0.5 * x[1] + 0.5 * delta + x[1] * ca.sqrt(-1 - x[0] ** 2)  # NaN everywhere
+    y = ca.SX.sym("y", 2)
+    return PlantModel(
+        rhs=ca.Function("nan", [x, delta, t], [ca.vertcat(x[1], r_dot)]),
+        heading=ca.Function("heading", [x], [x]),
+        nominal_F=ca.Function("F_bar", [y], [-0.5 * y[1]]),
+        nominal_B=ca.Function("B_bar", [y], [ca.SX(0.5)]),
+        x0=(0.0, 0.0), name="nan plant", heading_index=(0, 1))
+"""
+
+
+@pytest.mark.parametrize("command", [
+    ["simulate"], ["simulate", "--seeds", "2", "--no-progress"],
+    ["simulate", "--out", "{out}"],
+    ["codegen", "--out", "{out}"], ["codegen", "--no-certificate", "--out", "{out}"],
+    ["export-fmu", "--no-certificate", "--out", "{out}.fmu"],
+])
+def test_a_nan_plant_is_one_line_and_no_output(command, tmp_path, capsys) -> None:
+    """A plant with r sqrt(-1 - psi^2) is not simulated, exported or written: one line,
+    exit 1 (the checks that it fails are the checks' own tests)."""
+    (tmp_path / "nanplant.py").write_text(NAN_PLANT)
+    (tmp_path / "nan.toml").write_text('plant = "nanplant:plant"\n')
+    out = tmp_path / "out"
+    argv = [a.replace("{out}", str(out)) for a in command]
+    rc, err = _run([*argv, "--design", str(tmp_path / "nan.toml")], capsys)
+    assert rc == 1 and len(err) == 1 and "nan" in err[0], err
+    assert "Traceback" not in err[0]
+    assert not (tmp_path / "out.fmu").exists()
+    assert not out.exists() or not any(out.iterdir())
+
+
+# ---- tune: scheduler, Ctrl-C ----------------------------------------------------------------
+
+TUNE_SMALL = ["tune", "--budget", "4", "--horizon", "5", "--long-horizon", "5",
+              "--train-seeds", "1", "--holdout-seeds", "1", "--no-progress"]
+
+
+@pytest.fixture
+def short_scheduler_timeout(monkeypatch):
+    from srwnn.numeric.tuning import cluster
+
+    monkeypatch.setattr(cluster, "SCHEDULER_TIMEOUT", 1.0)
+    return cluster
+
+
+def _silent_listener():
+    import socket
+
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    s.listen(8)  # accepts connections (the backlog), never answers
+    return s
+
+
+def test_a_listener_that_never_answers_is_exit_1_in_bounded_time(
+        short_scheduler_timeout, capsys) -> None:
+    """A non-Dask service on the address hung past --scheduler's timeout: the comm
+    handshake is outside distributed's connect timeout (dask/distributed#8071)."""
+    import time
+
+    with _silent_listener() as s:
+        t0 = time.perf_counter()
+        rc, err = _run([*TUNE_SMALL, "--scheduler", f"tcp://127.0.0.1:{s.getsockname()[1]}"],
+                       capsys)
+        took = time.perf_counter() - t0
+    assert rc == 1 and len(err) == 1 and "no Dask scheduler answered within 1 s" in err[0]
+    assert took < 60
+
+
+def test_a_refused_port_and_a_service_of_another_protocol_are_exit_1(
+        short_scheduler_timeout, capsys) -> None:
+    import socket
+    import threading
+
+    with socket.socket() as s:  # a free port: nothing listens once it is closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    rc, err = _run([*TUNE_SMALL, "--scheduler", f"tcp://127.0.0.1:{port}"], capsys)
+    assert rc == 1 and len(err) == 1 and "cannot connect" in err[0], err
+
+    srv = _silent_listener()
+
+    def http_like() -> None:  # answers anything with an HTTP error and hangs up
+        for _ in range(4):
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                return
+            with conn:
+                conn.recv(1024)
+                conn.sendall(b"HTTP/1.0 400 Bad Request\r\n\r\n")
+
+    threading.Thread(target=http_like, daemon=True).start()
+    try:
+        rc, err = _run([*TUNE_SMALL, "--scheduler",
+                        f"tcp://127.0.0.1:{srv.getsockname()[1]}"], capsys)
+    finally:
+        srv.close()
+    assert rc == 1 and len(err) == 1 and "Dask scheduler" in err[0], err
+
+
+def test_a_scheduler_without_workers_and_a_worker_address_are_exit_1(
+        short_scheduler_timeout, capsys) -> None:
+    from dask.distributed import LocalCluster
+
+    kw = {"processes": False, "protocol": "tcp", "host": "127.0.0.1",
+          "dashboard_address": "127.0.0.1:0"}
+    with LocalCluster(n_workers=0, **kw) as empty:
+        rc, err = _run([*TUNE_SMALL, "--scheduler", empty.scheduler_address], capsys)
+    assert rc == 1 and len(err) == 1 and "no worker joined it within 1 s" in err[0], err
+    with LocalCluster(n_workers=1, **kw) as one:
+        worker = next(iter(one.scheduler_info["workers"]))
+        rc, err = _run([*TUNE_SMALL, "--scheduler", worker], capsys)
+    assert rc == 1 and len(err) == 1 and "not a Dask scheduler" in err[0], err
+
+
+def test_ctrl_c_during_tune_is_one_line_exit_130_and_the_workers_stop(tmp_path) -> None:
+    """A terminal's Ctrl-C (SIGINT to the process group) printed ~70 lines of worker
+    tracebacks; now: one line, exit 130, best-so-far.toml, no worker left."""
+    import re
+    import signal
+    import subprocess
+    import sys
+    import threading
+    import time
+
+    psutil = pytest.importorskip("psutil")
+    out = tmp_path / "t"
+    env = dict(os.environ, SRWNN_CACHE_DIR=str(tmp_path / "cache"))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "srwnn", "tune", "--budget", "100000", "--horizon", "20",
+         "--workers", "1", "--out", str(out)], stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE, start_new_session=True, env=env, cwd=tmp_path,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    chunks: list[bytes] = []
+    reader = threading.Thread(target=lambda: chunks.extend(iter(
+        lambda: proc.stderr.read1(4096), b"")), daemon=True)
+    reader.start()
+    deadline = time.monotonic() + 240
+    searching = re.compile(rb"\| *[1-9][0-9]*/100000")  # the bar has counted evaluations
+    while not searching.search(b"".join(chunks)) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    workers = psutil.Process(proc.pid).children(recursive=True)
+    os.killpg(proc.pid, signal.SIGINT)
+    rc = proc.wait(timeout=120)
+    reader.join(timeout=10)
+    text = b"".join(chunks).decode(errors="replace")
+    lines = [ln for ln in text.replace("\r", "\n").splitlines() if ln.strip()
+             and not ln.startswith("tune:")]  # the progress bar's own refreshes
+    assert rc == 130, text[-2000:]
+    assert len(lines) == 1 and lines[0].startswith("srwnn tune: interrupted"), lines[:20]
+    assert (out / "best-so-far.toml").exists() and not (out / "design.toml").exists()
+    time.sleep(1)
+    assert workers and not [w for w in workers if w.is_running()
+                            and w.status() != psutil.STATUS_ZOMBIE]

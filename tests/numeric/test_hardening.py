@@ -5,6 +5,7 @@ Also adaptation switched off (lambda1 = 0, lambda2 = 0) holds the estimates exac
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import casadi as ca
@@ -188,3 +189,131 @@ def test_continuous_rollout_refuses_bad_arguments(kwargs: dict, match: str) -> N
 def test_divergence_message_prints_plain_numbers() -> None:
     err = DivergenceError("A_hat[w_1]", np.float64(2.5), np.float64(np.nan), "seed 3")
     assert str(err) == "simulation diverged: A_hat[w_1] = nan at t = 2.5 s (seed 3)"
+
+
+# ---- item 8, second pass: one memory guard, capped values, user callables named -----------
+
+def test_the_memory_estimate_refuses_before_any_work() -> None:
+    from srwnn.numeric.memory import MAX_BYTES, check_memory, memory_estimate, rollout_copies
+    from srwnn.numeric.simulate.run import check_run_memory
+
+    assert memory_estimate(floats=10, copies=2, numbers=1, processes=0) == 8 * 20 + 64
+    assert check_memory("x", MAX_BYTES) == MAX_BYTES
+    for bad in (MAX_BYTES + 1, float("inf"), float("nan"), memory_estimate(numbers=10**300)):
+        with pytest.raises(ValueError, match="^seeds 7 would need about"):
+            check_memory("seeds 7", bad)
+    assert rollout_copies("casadi", 25) > rollout_copies("casadi") > rollout_copies("c")
+    # 10^6 samples in the VM (7 GB measured) are refused, the compiled rollout holds them
+    with pytest.raises(ValueError, match="1000000 samples"):
+        check_run_memory(PAPER, 10**6)
+    check_run_memory(PAPER, 10**6, backend="c")
+    with pytest.raises(ValueError, match="would need"):
+        simulate(PAPER, replace(SHORT, horizon=1e5))
+    with pytest.raises(ValueError, match="would need"):
+        monte_carlo(PAPER, replace(SHORT, horizon=2e4), seeds=25)
+
+
+def test_comparison_and_bench_counts_are_guarded() -> None:
+    from srwnn.numeric.bench.measure import MAX_REPEATS, check_counts
+    from srwnn.numeric.compare.tables import compare_rows
+
+    with pytest.raises(ValueError, match="seeds 100000000"):
+        compare_rows(PAPER, "paper", 10**8)
+    with pytest.raises(ValueError, match=f"repeats must be at most {MAX_REPEATS}"):
+        check_counts(PAPER, MAX_REPEATS + 1, 0, 3)
+    with pytest.raises(ValueError, match="monte_carlo 100000000"):
+        check_counts(PAPER, 3, 10**8, 3)
+    check_counts(PAPER, 5, 10_000, 7)  # the defaults pass
+
+
+@pytest.mark.parametrize("modification", ["sigma", "projection"])
+def test_no_accepted_value_gives_proved_with_a_null_bound(modification, monkeypatch) -> None:
+    """Every extreme accepted value (0, the smallest double, 1e-300, 1, MAX_GAIN) of each
+    gain, setting and stated bound: "proved" only with c > 0 and finite b, E1_max; never
+    a traceback (1e308 was one; ``--sigma1 1e308`` is refused by the settings' cap)."""
+    from srwnn.symbolic.params import MAX_GAIN
+    from srwnn.verification.proofs import ultimate_bound as ub
+    from srwnn.verification.proofs.bound_forms import BoundAssumptions
+
+    monkeypatch.setattr(ub, "proof_steps", lambda design, variants: ())  # the closed forms
+    extremes = (0.0, 5e-324, 1e-300, 1.0, MAX_GAIN)
+    base = paper_design(modification=modification)
+    names = ["k1", "k2", "lambda1", "lambda2", "beta", *base.modification.settings()]
+    seen = 0
+    for name in names:
+        for value in extremes:
+            try:
+                d = base.replace(**{name: value})
+            except ValueError:
+                continue  # refused: not an accepted value
+            for bounds in (BoundAssumptions(), BoundAssumptions(MAX_GAIN, MAX_GAIN, MAX_GAIN,
+                                                                 MAX_GAIN)):
+                res = ub.ultimate_bound(d, bounds)
+                seen += 1
+                if res["proved"]:
+                    assert res["c"] > 0 and math.isfinite(res["b"]), (name, value, res)
+                    assert math.isfinite(res["E1_max"]), (name, value)
+                else:
+                    assert not all(res["conditions"].values()) or res["c"] is None
+    assert seen > 20
+    with pytest.raises(ValueError, match="A_star_max must be at most"):
+        BoundAssumptions(A_star_max=1e308)
+    with pytest.raises(ValueError, match="sigma1 must be at most"):
+        paper_design(modification="sigma", sigma1=1e308)
+
+
+def test_tune_bounds_lie_in_the_gains_valid_ranges() -> None:
+    from srwnn.numeric.tuning.gains import BOUNDS, MIN_BOUND, parse_bounds
+
+    assert parse_bounds(None, PAPER) == BOUNDS and all(lo >= MIN_BOUND for lo, _ in
+                                                       BOUNDS.values())
+    for text in ("k1=1e-300:1e308", "k1=1e-300:1", "k1=0.1:1e308", "beta=1e-7:1"):
+        with pytest.raises(ValueError, match="^--bounds: .* must lie in"):
+            parse_bounds(text, PAPER, "--bounds")
+    with pytest.raises(ValueError, match="sigma1 is not a gain of this design"):
+        parse_bounds("sigma1=0.1:1", PAPER)
+    assert parse_bounds("sigma1=0.01:0.5", paper_design(modification="sigma"))["sigma1"] == (
+        0.01, 0.5)
+
+
+def _net(**kw) -> Approximator:
+    xin, mem, A = ca.SX.sym("x", 2), ca.SX.sym("mem", 0), ca.SX.sym("A", 1)
+    f = ca.Function("lin", [xin, mem, A], [A[0] * xin[1], mem, xin[1]])
+    return Approximator(f, **{"init": lambda rng: np.array([0.1]), **kw})
+
+
+@pytest.mark.parametrize(("part", "value", "match"), [
+    ("disturbance", lambda t, x: "a string", "disturbance must return one number"),
+    ("disturbance", lambda t, x: None, "disturbance must return one number"),
+    ("disturbance", lambda t, x: np.ones(3), "disturbance must return a scalar"),
+    ("disturbance", lambda t: 0.0, "disturbance: calling it raised TypeError"),
+    ("lyapunov", lambda *a, **k: "V", "lyapunov must return one number"),
+    ("lyapunov", lambda E1, E2: E1, "lyapunov: calling it raised TypeError"),
+    ("approximator", _net(init=lambda rng: "abc"), "its init .* must return 1 numbers"),
+    ("approximator", _net(init=lambda rng: [1.0, 2.0]), "its init .* must return 1 finite"),
+    ("approximator", _net(init=lambda rng: [np.nan]), "its init .* must return 1 finite"),
+])
+def test_a_user_part_of_the_wrong_kind_is_one_line_naming_it(part, value, match) -> None:
+    design = Design(**{part: value}, name="user")
+    with pytest.raises(ValueError, match=match) as err:
+        design.fingerprint()
+        simulate(design, SHORT)
+    assert "\n" not in str(err.value)
+
+
+def test_an_input_map_that_raises_is_one_line() -> None:
+    with pytest.raises(ValueError, match="^inputs must map") as err:
+        _net(inputs=lambda h, r: "ab")
+    assert "\n" not in str(err.value)
+
+
+def test_unknown_keywords_and_named_scenarios_are_value_errors(tmp_path) -> None:
+    from srwnn.numeric.codegen.package import generate_c_package
+
+    with pytest.raises(ValueError, match="bogus is neither a ControllerParams field"):
+        paper_design(bogus=1)
+    with pytest.raises(ValueError, match="bogus is neither"):
+        PAPER.replace(bogus=1)
+    with pytest.raises(ValueError, match="scenario must be a Scenario, got 'paper'"):
+        generate_c_package(PAPER, tmp_path / "c", scenario="paper")
+    assert not (tmp_path / "c").exists()

@@ -199,19 +199,21 @@ def ultimate_bound(design: Design, bounds: BoundAssumptions | None = None, *,
     cf = closed_forms(design, bounds)
     c, b = cf["c"], cf["b"]
     conditions = {k: bool(v) for k, v in cf["conditions"].items()}
-    if c > 0 and not math.isfinite(b):  # the algebra holds, but b is past a double
-        conditions["b finite in double precision (these values overflow it)"] = False
-    # proved means a bound to state: never "proved" with c = 0 or b = null
+    radius = math.sqrt(2 * b / c) if c > 0 else math.inf  # inf where b / c overflows
+    if c > 0 and not math.isfinite(radius):  # the algebra holds, the figures are past a double
+        conditions["b and sqrt(2 b / c) finite in double precision (these values overflow "
+                   "them)"] = False
+    # proved means a bound to state: never "proved" with c = 0, b or E1_max null
     proved = (all(conditions.values()) and all(s.passed for s in steps) and c > 0
-              and math.isfinite(b))
+              and math.isfinite(radius))
     finite = proved
     p = design.params
     out.update(
         c=c if c > 0 else None, b=b if math.isfinite(b) else None, proved=proved,
         conditions=conditions,
         text=cf["text"], latex=r"\dot V_3 \le -c V_3 + b,\quad " + cf["latex"],
-        E1_max=math.sqrt(2 * b / c) if finite else None,
-        E2_max=math.sqrt(2 * b / c) if finite else None,
+        E1_max=radius if finite else None,
+        E2_max=radius if finite else None,
         weight_error_max={
             "A_tilde": math.sqrt(2 * p.lambda1 * b / c) if finite else None,
             "theta_u_tilde": math.sqrt(2 * p.lambda2 * b / c) if finite else None},
