@@ -86,7 +86,7 @@ MAX_DESIGN_FILE_BYTES = 1 << 20
 OBJECT_KEYS = ("design", "plant", "approximator", "disturbance", "lyapunov")
 TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient"),
               "plant": ("name", "split"), "modification": None, "tune": None}
-KNOWN_KEYS = ("name", *OBJECT_KEYS, *TABLE_KEYS)
+KNOWN_KEYS = tuple(dict.fromkeys(("name", *OBJECT_KEYS, *TABLE_KEYS)))  # each once
 
 
 class UserCodeError(SrwnnError):
