@@ -42,9 +42,11 @@ interpolation), n_seeds and diverged.
 
 --out DIR writes run.csv (one row per sample) and run.json (a single run) or montecarlo.json;
 existing files are refused unless --force (which needs --out). Files are written atomically.
-Bad input (a period outside (0, horizon] or giving more than 10^7 samples, more seeds than
-the machine's memory holds) exits 2 naming the option, before any work; a diverging run, or
-a folder that cannot be written, exits 1 with one line.
+Bad input (a period outside (0, horizon] or giving more than 10^7 samples; a horizon or
+--seeds whose runs would need more than 6 GiB, estimated by numeric/memory.py: the CasADi VM
+holds about 50 copies of a trajectory, so long horizons want --backend c) exits 2 naming the
+option, before any work; a diverging run, or a folder that cannot be written, exits 1 with
+one line.
 """
 
 
