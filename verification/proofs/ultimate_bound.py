@@ -69,13 +69,13 @@ from srwnn.verification.proofs.theorem1 import alpha_lemma
 from srwnn.verification.result import CheckResult, source_of
 
 
-def parse_bounds(text: str | None) -> BoundAssumptions:
+def parse_bounds(text: str | None, where: str = "bounds") -> BoundAssumptions:
     """``"M,THETA,P0,P1"`` (the ``--bounds`` option) as :class:`BoundAssumptions`.
 
     Raises
     ------
     ValueError
-        Naming ``bounds``, unless four finite numbers >= 0.
+        Naming ``where``, unless four finite numbers in ``[0, MAX_GAIN]``.
     """
     if text is None:
         return BoundAssumptions()
@@ -84,9 +84,13 @@ def parse_bounds(text: str | None) -> BoundAssumptions:
     except ValueError:
         vals = []
     if len(vals) != 4 or not all(math.isfinite(v) and v >= 0 for v in vals):
-        raise ValueError(f"bounds must be four numbers >= 0 M,THETA,P0,P1, got {text!r}")
+        raise ValueError(f"{where} must be four numbers >= 0 M,THETA,P0,P1, got {text!r}")
     M, Th, P0, P1 = vals
-    return BoundAssumptions(psi_d_max=P0, psi_d_dot_max=P1, A_star_max=M, theta_star_max=Th)
+    try:
+        return BoundAssumptions(psi_d_max=P0, psi_d_dot_max=P1, A_star_max=M,
+                                theta_star_max=Th)
+    except ValueError as exc:
+        raise ValueError(f"{where} {text!r}: {exc}") from None
 
 
 def counterexample(design: Design, c: float | None = None, b: float = 1e6
@@ -204,16 +208,23 @@ def ultimate_bound(design: Design, bounds: BoundAssumptions | None = None, *,
                          f"depend on A_tilde ({arg.why}), so -c V3 + b falls below it as "
                          "||A_tilde|| grows", counterexample(design))
     cf = closed_forms(design, bounds)
-    proved = all(cf["conditions"].values()) and all(s.passed for s in steps)
     c, b = cf["c"], cf["b"]
-    finite = proved and c > 0 and math.isfinite(b)
+    conditions = {k: bool(v) for k, v in cf["conditions"].items()}
+    radius = math.sqrt(2 * b / c) if c > 0 else math.inf  # inf where b / c overflows
+    if c > 0 and not math.isfinite(radius):  # the algebra holds, the figures are past a double
+        conditions["b and sqrt(2 b / c) finite in double precision (these values overflow "
+                   "them)"] = False
+    # proved means a bound to state: never "proved" with c = 0, b or E1_max null
+    proved = (all(conditions.values()) and all(s.passed for s in steps) and c > 0
+              and math.isfinite(radius))
+    finite = proved
     p = design.params
     out.update(
         c=c if c > 0 else None, b=b if math.isfinite(b) else None, proved=proved,
-        conditions={k: bool(v) for k, v in cf["conditions"].items()},
+        conditions=conditions,
         text=cf["text"], latex=r"\dot V_3 \le -c V_3 + b,\quad " + cf["latex"],
-        E1_max=math.sqrt(2 * b / c) if finite else None,
-        E2_max=math.sqrt(2 * b / c) if finite else None,
+        E1_max=radius if finite else None,
+        E2_max=radius if finite else None,
         weight_error_max={
             "A_tilde": math.sqrt(2 * p.lambda1 * b / c) if finite else None,
             "theta_u_tilde": math.sqrt(2 * p.lambda2 * b / c) if finite else None},
