@@ -1,7 +1,10 @@
 """The one layout of the closed-loop state vector ``z`` and the start state of a run.
 
-``z = [x (plant, n), A (n_A), mem (n_mem), theta_u (3), vec(dmem_dA)]``; the last part only in
-the recurrent gradient mode (column-major, as CasADi's ``vec``). Every consumer (the CasADi
+``z = [x (plant, n), A (n_A), mem (n_mem), theta_u (n_theta), vec(dmem_dA)]``; the last part
+only in the recurrent gradient mode (column-major, as CasADi's ``vec``). The sizes are the
+design's: the network's ``n_A`` and ``n_mem`` (for the strict-feedback law, its steps' stack,
+whose memory also holds the DSC filters) and the law's ``n_theta`` (3 for the paper's
+eq. (23), ``i + 1`` per approximated step for the strict-feedback law). Every consumer (the CasADi
 rollout, the compiled C, python-control, the trajectory checks) slices ``z`` through this.
 """
 
@@ -30,12 +33,15 @@ class StateLayout:
         Whether ``vec(dmem_dA)`` is carried.
     n_x : int
         Size of the plant state (2 for the yaw plant ``[psi, r]``).
+    n_theta : int
+        Size of the robust-term weights ``theta_u`` (the law's).
     """
 
     n_A: int
     n_mem: int
     recurrent: bool
     n_x: int = 2
+    n_theta: int = N_THETA_U
 
     @property
     def slices(self) -> dict[str, slice]:
@@ -45,8 +51,8 @@ class StateLayout:
         i += self.n_A
         out["mem"] = slice(i, i + self.n_mem)
         i += self.n_mem
-        out["theta_u"] = slice(i, i + N_THETA_U)
-        i += N_THETA_U
+        out["theta_u"] = slice(i, i + self.n_theta)
+        i += self.n_theta
         if self.recurrent:
             out["dmem_dA"] = slice(i, i + self.n_mem * self.n_A)
             i += self.n_mem * self.n_A
@@ -96,7 +102,8 @@ def state_layout(design: Design) -> StateLayout:
     """The closed-loop state layout of ``design``."""
     design = require_design(design)
     net = design.approximator
-    return StateLayout(net.n_A, net.n_mem, net.recurrent, design.plant.n_states)
+    return StateLayout(net.n_A, net.n_mem, net.recurrent, design.plant.n_states,
+                       design.law.n_theta(design))
 
 
 def start_state(design: Design, scenario: Scenario, A: np.ndarray,
@@ -114,9 +121,11 @@ def weight_names(approximator: Approximator) -> list[str]:
     (:func:`srwnn.symbolic.networks.approximator.srwnn_parameter_layout`), another network
     has none.
     """
-    if approximator.family != "srwnn":
-        return [str(i) for i in range(approximator.n_A)]
-    return srwnn_parameter_layout(approximator).names()
+    if approximator.family == "srwnn":
+        return srwnn_parameter_layout(approximator).names()
+    if approximator.labels:  # a network that names its weights (the strict-feedback steps)
+        return list(approximator.labels)
+    return [str(i) for i in range(approximator.n_A)]
 
 
 def state_names(design: Design) -> list[str]:
@@ -131,7 +140,7 @@ def state_names(design: Design) -> list[str]:
         for i, name in zip(design.plant.heading_index, ("psi", "r"), strict=True):
             xs[i] = name
     names = [*xs, *(f"A_hat[{n}]" for n in weight_names(design.approximator)),
-             *(f"mem[{q}]" for q in range(sl.n_mem)), "theta_u_hat[1]",
-             "theta_u_hat[2]", "theta_u_hat[3]"]
+             *(f"mem[{q}]" for q in range(sl.n_mem)),
+             *(f"theta_u_hat[{k}]" for k in range(1, sl.n_theta + 1))]
     names += [f"dmem_dA[{q}]" for q in range(sl.size - len(names))]
     return names

@@ -1,7 +1,16 @@
-"""The whole SRWNN adaptive backstepping controller: sampled step and continuous rates."""
+"""The whole adaptive backstepping controller: sampled step and continuous rates.
+
+The design's law (:mod:`srwnn.symbolic.laws.law`) says which controller: the paper's
+heading law is built here (eq. 24 and the laws solved from V3), the order-n strict-feedback
+law in its room (:func:`srwnn.symbolic.laws.strict_feedback.controller.controller_parts`);
+:data:`CONTROLLERS` finds them by the law's name. Both give the same
+:class:`ControllerGraph`, whose sizes are the law's (``x``, ``ref``, ``theta_u``), so the
+sampled loop, the state layout and the C export take either.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import casadi as ca
@@ -9,8 +18,8 @@ import casadi as ca
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.adaptation import design_adaptation, sampled_update
 from srwnn.symbolic.laws.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.laws.strict_feedback.controller import controller_parts
 from srwnn.symbolic.networks.wavelet import recurrent_sensitivity
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 
 
 @dataclass(frozen=True)
@@ -46,14 +55,15 @@ class ControllerGraph:
 
 def controller_symbols(design: Design) -> ControllerSymbols:
     """Fresh input symbols for the controller of ``design``."""
-    net = require_design(design).approximator
+    design = require_design(design)
+    net, law = design.approximator, design.law
     recurrent = net.recurrent
     return ControllerSymbols(
-        x=ca.SX.sym("x", N_HEADING),
-        ref=ca.SX.sym("ref", 3),
+        x=ca.SX.sym("x", law.n_measured(design)),
+        ref=ca.SX.sym("ref", law.n_ref(design)),
         A=ca.SX.sym("A", net.n_A),
         mem=ca.SX.sym("mem", net.n_mem),
-        theta_u=ca.SX.sym("theta_u", N_THETA_U),
+        theta_u=ca.SX.sym("theta_u", law.n_theta(design)),
         dmem_dA=ca.SX.sym("dmem_dA", net.n_mem, net.n_A) if recurrent else None,
     )
 
@@ -69,23 +79,9 @@ def network_signals(design: Design, x: ca.SX, ref: ca.SX, mem: ca.SX, A: ca.SX
     return y, mem_next
 
 
-def controller_graph(design: Design, symbols: ControllerSymbols | None = None
-                     ) -> ControllerGraph:
-    """Build the controller's signals: network observer, eq. (24), eqs. (25)-(26).
-
-    Parameters
-    ----------
-    design : Design
-    symbols : ControllerSymbols, optional
-        Input symbols; fresh ones by default.
-
-    Returns
-    -------
-    ControllerGraph
-    """
-    design = require_design(design)
+def heading_parts(design: Design, sym: ControllerSymbols) -> dict[str, object]:
+    """The paper's controller at ``sym``: network observer, eq. (24), eqs. (25)-(26)."""
     params = design.params
-    sym = controller_symbols(design) if symbols is None else symbols
     omega_hat, mem_next = network_signals(design, sym.x, sym.ref, sym.mem, sym.A)
     if sym.dmem_dA is None:
         domega_dA = ca.jacobian(omega_hat, sym.A).T
@@ -103,11 +99,41 @@ def controller_graph(design: Design, symbols: ControllerSymbols | None = None
     A_dot, theta_u_dot = design_adaptation(  # eqs. (25)-(26), derived from V3
         design, sym.x, sym.ref, sym.A, sym.mem, sym.theta_u, sym.dmem_dA
     )
+    return {"law": law, "omega_hat": omega_hat, "domega_dA": domega_dA, "mem_next": mem_next,
+            "dmem_dA_next": dmem_dA_next, "A_dot": A_dot, "theta_u_dot": theta_u_dot}
+
+
+#: The controller of each law, by the law's name: ``(design, symbols) ->`` the fields of
+#: :class:`ControllerGraph` but the sampled updates.
+CONTROLLERS: dict[str, Callable[[Design, ControllerSymbols], dict[str, object]]] = {
+    "heading": heading_parts,
+    "strict-feedback": controller_parts,
+}
+
+
+def controller_graph(design: Design, symbols: ControllerSymbols | None = None
+                     ) -> ControllerGraph:
+    """Build the controller's signals: the design's law, its adaptation laws and one Euler
+    step of them over T (for the paper's: network observer, eq. (24), eqs. (25)-(26)).
+
+    Parameters
+    ----------
+    design : Design
+    symbols : ControllerSymbols, optional
+        Input symbols; fresh ones by default.
+
+    Returns
+    -------
+    ControllerGraph
+    """
+    design = require_design(design)
+    params = design.params
+    sym = controller_symbols(design) if symbols is None else symbols
+    parts = CONTROLLERS[design.law.name](design, sym)
     return ControllerGraph(
-        symbols=sym, law=law, omega_hat=omega_hat, domega_dA=domega_dA, mem_next=mem_next,
-        dmem_dA_next=dmem_dA_next, A_dot=A_dot, theta_u_dot=theta_u_dot,
-        A_next=sampled_update(sym.A, A_dot, params.T),
-        theta_u_next=sampled_update(sym.theta_u, theta_u_dot, params.T),
+        symbols=sym, **parts,
+        A_next=sampled_update(sym.A, parts["A_dot"], params.T),
+        theta_u_next=sampled_update(sym.theta_u, parts["theta_u_dot"], params.T),
     )
 
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
+from srwnn.symbolic.laws.law import HEADING, Law, require_law
 from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import Modification, as_modification
 from srwnn.symbolic.networks.approximator import (
@@ -30,12 +31,13 @@ from srwnn.symbolic.networks.approximator import (
     srwnn_approximator,
 )
 from srwnn.symbolic.params import FIELDS, ControllerParams
-from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE, evaluate_disturbance
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U, PlantModel
+from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
+from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 
-#: Bumped when the fingerprint's recipe changes (old fingerprints then never match).
-FINGERPRINT_VERSION = 1
+#: Bumped when the fingerprint's recipe changes (old fingerprints then never match). 2: the
+#: description names the law (issue 18).
+FINGERPRINT_VERSION = 2
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,11 +63,15 @@ class Design:
         ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; V3 of eq. (27).
     name : str
         Label for reports.
+    law : HeadingBackstepping or StrictFeedbackBackstepping
+        What kind of backstepping the design runs (:mod:`srwnn.symbolic.laws.law`): the
+        paper's heading law by default; ``srwnn.backstepping_design`` builds the order-n
+        strict-feedback one. The law checks that it can run the other parts.
 
     Raises
     ------
     ValueError
-        Naming the field, for a part of the wrong type.
+        Naming the field, for a part of the wrong type or one the law cannot run.
     """
 
     params: ControllerParams = field(default_factory=ControllerParams)
@@ -75,17 +81,18 @@ class Design:
     disturbance: Callable[..., object] | None = PAPER_DISTURBANCE
     lyapunov: Callable[..., ca.SX] = v3
     name: str = "design"
+    law: Law = HEADING
 
     def __post_init__(self) -> None:
         if not isinstance(self.params, ControllerParams):
             raise ValueError(f"params must be a ControllerParams, got {self.params!r}")
-        if not isinstance(self.plant, PlantModel):
-            raise ValueError(f"plant must be a PlantModel, got {type(self.plant).__name__}")
+        require_law(self.law)
         if self.approximator is None:
             raise ValueError("approximator must be an Approximator or a casadi.Function, "
                              "got None (the SRWNN is the default: leave it out)")
         object.__setattr__(self, "approximator", Approximator.of(self.approximator))
         object.__setattr__(self, "modification", as_modification(self.modification))
+        self.law.check(self)  # the plant, network and candidate this law can run
         if self.disturbance is not None:
             if not callable(self.disturbance):
                 raise ValueError(f"disturbance must be callable or None, got "
@@ -121,7 +128,7 @@ class Design:
     def key(self) -> tuple:
         """A cheap hashable identity of the design's content (for in-process caches)."""
         return (self.params, id(self.plant), id(self.approximator), self.modification,
-                id(self.disturbance), id(self.lyapunov))
+                id(self.disturbance), id(self.lyapunov), self.law.key())
 
     def describe(self) -> dict[str, object]:
         """JSON-friendly description (``srwnn design --show``)."""
@@ -133,30 +140,15 @@ class Design:
             "modification": self.modification.describe(),
             "disturbance": callable_label(self.disturbance),
             "lyapunov": getattr(self.lyapunov, "__name__", callable_label(self.lyapunov)),
+            "law": self.law.describe(),
         }
 
     def graphs(self) -> dict[str, ca.Function]:
-        """The design's parts as CasADi Functions (what the fingerprint hashes).
-
-        The plant (``rhs``, ``heading``, ``nominal_F``, ``nominal_B``), the network and its
-        input map, the disturbance (``(t, x) -> d``) and the Lyapunov candidate at symbolic
-        gains.
-        """
-        plant, net = self.plant, self.approximator
-        h, ref = ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3)
-        out = {"rhs": plant.rhs, "heading": plant.heading, "nominal_F": plant.nominal_F,
-               "nominal_B": plant.nominal_B, "network": net.function,
-               "inputs": ca.Function("inputs", [h, ref], [ca.SX(net.inputs(h, ref))])}
-        if self.disturbance is not None:
-            t, x = ca.SX.sym("t"), ca.SX.sym("x", plant.n_states)
-            d = evaluate_disturbance(self.disturbance, t, x, plant.heading)
-            out["disturbance"] = ca.Function("disturbance", [t, x], [ca.SX(d)])
-        E = ca.SX.sym("E", 2)
-        At, tt = ca.SX.sym("A_tilde", net.n_A), ca.SX.sym("theta_tilde", N_THETA_U)
-        l1, l2 = ca.SX.sym("lambda1"), ca.SX.sym("lambda2")
-        V = self.lyapunov(E[0], E[1], At, tt, lambda1=l1, lambda2=l2)
-        out["lyapunov"] = ca.Function("lyapunov", [E, At, tt, l1, l2], [ca.SX(V)])
-        return out
+        """The design's parts as CasADi Functions (what the fingerprint hashes): the law's
+        (:meth:`srwnn.symbolic.laws.law.HeadingBackstepping.graphs` for the paper's: the
+        plant, the network and its input map, the disturbance and the Lyapunov candidate
+        at symbolic gains)."""
+        return self.law.graphs(self)
 
     def fingerprint(self) -> str:
         """A stable hash of the design's description and its CasADi graphs (sha256 hex).

@@ -22,17 +22,13 @@ from dataclasses import dataclass
 import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
-from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.laws.affine import DerivationError, solve_affine
 from srwnn.symbolic.laws.error_dynamics import (
     ClosedLoop,
     LyapunovCandidate,
     build_closed_loop,
     hook_rates,
 )
-
-
-class DerivationError(SrwnnError):
-    """No implementable adaptation law cancels the parameter-error terms."""
 
 
 @dataclass(frozen=True)
@@ -78,24 +74,6 @@ class DerivedLaws:
             "derived_laws", syms + free, [self.A_hat_dot, self.theta_u_hat_dot],
             names + [str(v) for v in free], ["A_hat_dot", "theta_u_hat_dot"],
         )
-
-
-def _solve_affine(coef: ca.SX, unknown: ca.SX, what: str) -> ca.SX:
-    """Solve ``coef(unknown) = 0`` for an affine ``coef``; raise if it has no unique root."""
-    J = ca.jacobian(coef, unknown)
-    if ca.depends_on(J, unknown):
-        raise DerivationError(f"the {what} coefficient is not affine in the unknown rate")
-    c0 = ca.substitute(coef, unknown, ca.DM.zeros(unknown.shape))
-    sp = J.sparsity()
-    if sp.is_diag() and J.nnz() == unknown.numel():
-        # a diagonal system (the usual case, e.g. -I/lambda1): divide, keep the law readable
-        return -c0 / ca.diag(J)
-    if J.nnz() == 0 or ca.sprank(sp) < unknown.numel():
-        raise DerivationError(
-            f"no {what} rate cancels the {what} terms: their coefficient does not depend on it "
-            "(the Lyapunov candidate needs a term in that parameter error)"
-        )
-    return ca.solve(J, -c0)
 
 
 def derive_adaptation_laws(
@@ -144,8 +122,8 @@ def derive_adaptation_laws(
     worst = ca.substitute(cl.vdot3, s.alpha, 0) + ca.fabs(c_alpha) * cl.delta_u
     coef_A = ca.jacobian(worst, s.A_star).T  # d/dA_tilde at fixed A_hat
     coef_theta = -ca.jacobian(worst, s.theta_u_star).T  # d/dtheta_tilde at fixed theta_hat
-    A_dot = _solve_affine(coef_A, U, "A_tilde")
-    th_dot = _solve_affine(coef_theta, W, "theta_u_tilde")
+    A_dot = solve_affine(coef_A, U, "A_tilde")
+    th_dot = solve_affine(coef_theta, W, "theta_u_tilde")
     for name, law in (("A_hat_dot", A_dot), ("theta_u_hat_dot", th_dot)):
         if ca.depends_on(law, ca.vertcat(s.A_star, s.theta_u_star)):
             raise DerivationError(f"the derived {name} needs the unknown A* or theta_u*")

@@ -37,7 +37,6 @@ from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import CompilationError
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 #: Base name of the generated controller source and header.
@@ -197,8 +196,9 @@ def graph_sizes(step: ca.Function, sample: ca.Function) -> dict[str, int]:
              "N_LOG": sample.nnz_out(1)}
     sizes["N_PLANT"] = sizes["N_Z"] - sum(sizes[k] for k in ("N_A", "N_MEM", "N_THETA_U",
                                                               "N_SENS"))
-    if (sizes["N_X"], sizes["N_REF"], sizes["N_THETA_U"]) != (N_HEADING, 3, N_THETA_U) \
-            or sizes["N_PLANT"] < 1:
+    # the law's sizes: [psi, r] and a 3-entry reference for the heading law, x[n] and
+    # [y_d, ..., y_d^(n)] for the order-n strict-feedback law; either way N_REF = N_X + 1
+    if sizes["N_REF"] != sizes["N_X"] + 1 or sizes["N_PLANT"] < 1:
         raise ValueError(f"step and sample sizes do not fit together: {sizes}")
     return sizes
 

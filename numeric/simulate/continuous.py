@@ -39,7 +39,6 @@ from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.disturbance import evaluate_disturbance
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
-from srwnn.symbolic.scenarios.reference import reference_triple
 from srwnn.symbolic.validate import require_count, require_positive
 
 MODES = ("continuous", "sampled")
@@ -83,8 +82,9 @@ def continuous_step_function(
     def evaluate(tau: ca.SX, w: ca.SX, held: list[ca.SX]) -> tuple[ca.SX, dict[str, ca.SX]]:
         # eq. (24) and eqs. (25)-(26) inside the right-hand side, memory held
         x, A, th = w[:n_x], w[n_x:n_x + n_A], w[n_x + n_A:]
-        ref = reference_triple(tau, scenario.heading)
-        sig = dict(zip(names, ctrl(plant.heading(x), ref, A, held[0], th, *held[1:]),
+        ref = design.law.reference(tau, scenario.heading)
+        sig = dict(zip(names, ctrl(design.law.measure(plant, x), ref, A, held[0], th,
+                                   *held[1:]),
                        strict=True))
         d = evaluate_disturbance(disturbance, tau, x, plant.heading)
         rate = ca.vertcat(plant_rate(plant, x, sig["delta"], tau, d), sig["A_dot"],
@@ -96,7 +96,7 @@ def continuous_step_function(
     held = [mem, *S]
     _, sig0 = evaluate(t, w, held)
     d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
-    log = sample_log(t, reference_triple(t, scenario.heading), sig0,
+    log = sample_log(t, design.law.reference(t, scenario.heading), sig0,
                      plant_omega(design, plant, x, sig0["delta"], t, d0), design)
     tau = t
     for _ in range(substeps):

@@ -25,7 +25,6 @@ from srwnn.numeric.simulate.rollout import controller_outputs_function
 from srwnn.symbolic.controller import controller_graph
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 
 #: Signals of :func:`controller_step` that must be finite (the step's outputs and the
 #: intermediate signals of eq. 24, which a saturation could otherwise hide).
@@ -133,13 +132,15 @@ def controller_step(
     ----------
     design : Design
     x : array_like
-        The measured heading ``[psi, r]`` (2 entries, whatever the plant's state size).
+        What the law measures: the heading ``[psi, r]`` (2 entries, whatever the plant's
+        state size) for the paper's law, the state ``x[n]`` for the strict-feedback law.
     ref : array_like
-        ``[psi_d, psi_d_dot, psi_d_ddot]``.
+        ``[psi_d, psi_d_dot, psi_d_ddot]``; ``[y_d, ..., y_d^(n)]`` for the strict-feedback
+        law.
     A, mem : array_like
         Network weights (``design.approximator.n_A``) and memory (``n_mem``).
     theta_u : array_like
-        The error-bound estimate (3).
+        The error-bound estimate (3; the law's ``n_theta``).
     dmem_dA : array_like, optional
         The memory sensitivity (``n_mem x n_A``, or its column-major vec); required in the
         recurrent gradient mode, refused otherwise.
@@ -162,9 +163,11 @@ def controller_step(
     f = signals_function(design)
     net = design.approximator
     recurrent = net.recurrent
-    args = [checked_input("x", x, (N_HEADING,)), checked_input("ref", ref, (3,)),
+    law = design.law
+    args = [checked_input("x", x, (law.n_measured(design),)),
+            checked_input("ref", ref, (law.n_ref(design),)),
             checked_input("A", A, (net.n_A,)), checked_input("mem", mem, (net.n_mem,)),
-            checked_input("theta_u", theta_u, (N_THETA_U,))]
+            checked_input("theta_u", theta_u, (law.n_theta(design),))]
     if recurrent:
         if dmem_dA is None:
             raise ValueError("dmem_dA must be given in the recurrent gradient mode "

@@ -1,6 +1,7 @@
 """The sampled-data closed loop as CasADi graphs: one sample, and N samples by ``mapaccum``.
 
-One sample: the controller reads the plant's heading at ``t_n``, the rudder command is held
+One sample: the controller reads what the design's law measures of the plant (the paper's:
+the heading ``[psi, r]``) at ``t_n``, the rudder command is held
 (zero-order hold) while the design's plant is integrated over ``[t_n, t_n + T]`` by
 ``substeps`` fixed RK4 steps, with the design's disturbance acting along
 ``plant.disturbance_gain()``.
@@ -19,7 +20,6 @@ from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.plants.disturbance import disturbance_stages, evaluate_disturbance
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario
-from srwnn.symbolic.scenarios.reference import reference_triple
 
 #: Rows of the per-sample log, in order.
 LOG_FIELDS = (
@@ -57,13 +57,10 @@ def plant_rate(plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca.SX, d: object) -
 
 def plant_omega(design: Design, plant: PlantModel, x: ca.SX, delta: ca.SX, t: ca.SX,
                 d: object) -> ca.SX:
-    """Omega of eq. (5): the actual yaw acceleration minus ``F_bar + B_bar delta``.
-
-    The actual ``r_dot`` is the chain rule of ``heading(x)[1]`` along the plant, by AD.
-    """
-    y = plant.heading(x)
-    r_dot = ca.mtimes(ca.jacobian(y[1], x), plant_rate(plant, x, delta, t, d))
-    return r_dot - plant.nominal_F(y) - plant.nominal_B(y) * delta
+    """The logged uncertainty, as the design's law defines it: for the paper's, Omega of
+    eq. (5), the actual yaw acceleration minus ``F_bar + B_bar delta`` (the actual ``r_dot``
+    the chain rule of ``heading(x)[1]`` along the plant, by AD)."""
+    return design.law.omega(plant, x, lambda: plant_rate(plant, x, delta, t, d), delta)
 
 
 def rk4_hold(plant: PlantModel, x: ca.SX, delta: ca.SX, t0: ca.SX, T: float, substeps: int,
@@ -179,8 +176,8 @@ def close_the_loop(design: Design, scenario: Scenario, plant: PlantModel, z: ca.
     """
     disturbance = active_disturbance(design, scenario)
     x, *rest = unpack_state(z, design)
-    ref = reference_triple(t, scenario.heading)
-    sig = signals(plant.heading(x), ref, rest)
+    ref = design.law.reference(t, scenario.heading)
+    sig = signals(design.law.measure(plant, x), ref, rest)
     delta = sig["delta"]
     d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
     x_next = rk4_hold(plant, x, delta, t, design.params.T, scenario.substeps, disturbance)

@@ -44,3 +44,14 @@ def v3(
         + ca.dot(A_tilde, A_tilde) / (2 * lambda1)
         + ca.dot(theta_u_tilde, theta_u_tilde) / (2 * lambda2)
     )
+
+
+def vn(E: ca.SX, A_tilde: ca.SX, theta_u_tilde: ca.SX, *, lambda1: object,
+       lambda2: object) -> ca.SX:
+    """``V_n = sum E_i^2 / 2 + A~^T A~ / (2 lambda1) + theta~^T theta~ / (2 lambda2)``.
+
+    The order-n strict-feedback law's candidate (issue 18): eq. (27) with the n errors
+    ``E = [z_1, ..., z_n]`` and every step's weight errors stacked. For n = 2 it is V3.
+    """
+    return (0.5 * ca.dot(E, E) + ca.dot(A_tilde, A_tilde) / (2 * lambda1)
+            + ca.dot(theta_u_tilde, theta_u_tilde) / (2 * lambda2))

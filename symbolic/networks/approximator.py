@@ -71,6 +71,11 @@ class Approximator:
     labels : tuple of str
         A name for each weight (``a_1, m_11, ...`` for the SRWNN); ``A_0, A_1, ...`` if
         none are given (:attr:`weight_names`).
+    feeds : (int, int)
+        The sizes of the two signals ``inputs`` takes: the measurement and the reference.
+        The heading law's ``([psi, r], [psi_d, psi_d_dot, psi_d_ddot])`` by default; a step
+        of the order-n strict-feedback law feeds ``(x[n], [y_d, ..., y_d^(n)])``
+        (:mod:`srwnn.symbolic.laws.strict_feedback.law`).
 
     Raises
     ------
@@ -88,6 +93,7 @@ class Approximator:
     options: Mapping[str, object] = field(default_factory=dict)
     positive: tuple[int, ...] = ()
     labels: tuple[str, ...] = ()
+    feeds: tuple[int, int] = (N_HEADING, 3)
 
     def __post_init__(self) -> None:
         f = require_function("approximator", self.function, 3, 3)
@@ -126,12 +132,20 @@ class Approximator:
             raise ValueError(f"labels must be {n_A} strings (one per weight), got "
                              f"{self.labels!r}")
         object.__setattr__(self, "labels", labels)
+        feeds = tuple(self.feeds)
+        if len(feeds) != 2 or not all(isinstance(k, (int, np.integer)) and k >= 1
+                                      for k in feeds):
+            raise ValueError(f"feeds must be two sizes >= 1 (measurement, reference), got "
+                             f"{self.feeds!r}")
+        feeds = (int(feeds[0]), int(feeds[1]))
+        object.__setattr__(self, "feeds", feeds)
         try:
-            probe = self.inputs(ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3))
+            probe = self.inputs(ca.SX.sym("heading", feeds[0]), ca.SX.sym("ref", feeds[1]))
             n_probe = ca.SX(probe).numel()
         except Exception as exc:  # a user's callable may fail in any way: name it
-            raise ValueError(f"inputs must map (heading[2], ref[3]) to the network input; "
-                             f"calling it raised {type(exc).__name__}: {exc}") from None
+            raise ValueError(f"inputs must map (heading[{feeds[0]}], ref[{feeds[1]}]) to the "
+                             f"network input; calling it raised {type(exc).__name__}: "
+                             f"{exc}") from None
         if n_probe != n_x:
             raise ValueError(f"inputs must give the network's {n_x} inputs (approximator "
                              f"input x), got {n_probe}")

@@ -32,6 +32,28 @@ def reference_triple(t: ca.SX, heading: Callable[[ca.SX], ca.SX] = paper_referen
     return f(t)
 
 
+def reference_derivatives(t: ca.SX, heading: Callable[[ca.SX], ca.SX], order: int) -> ca.SX:
+    """Return ``[y_d, y_d', ..., y_d^(order)]`` at ``t``, each differentiated by CasADi.
+
+    The order-n strict-feedback law needs ``order = n`` (its last virtual control's time
+    derivative reads ``y_d^(n)``); :func:`reference_triple` is ``order = 2``, kept as it is
+    for the paper's law.
+
+    Raises
+    ------
+    ValueError
+        If ``order`` is not an integer >= 1.
+    """
+    if isinstance(order, bool) or not isinstance(order, int) or order < 1:
+        raise ValueError(f"order must be an integer >= 1, got {order!r}")
+    tau = ca.SX.sym("tau")
+    terms = [ca.SX(heading(tau))]
+    for _ in range(order):
+        terms.append(ca.jacobian(terms[-1], tau))
+    f = ca.Function("y_d", [tau], [ca.vertcat(*terms)])
+    return f(t)
+
+
 def reference_function(heading: Callable[[ca.SX], ca.SX] = paper_reference) -> ca.Function:
     """Return ``t -> ref = [psi_d, psi_d_dot, psi_d_ddot]`` as a CasADi Function."""
     t = ca.SX.sym("t")
