@@ -10,7 +10,8 @@ that takes a design (:mod:`srwnn.public`) accepts a Design, a bare :class:`Contr
 (read as ``paper_design(params=...)``) or nothing (the paper's), and turns it into a Design
 once. The contract: ``simulate(design, scenario, A0=...)``, ``simulate(..., backend="c")``,
 ``derive_adaptation_laws(design)``, ``run_checks(design)``, ``generate_c_package(design,
-out_dir)``.
+out_dir)``; ``backstepping_design(StrictFeedbackPlant(f, g, ...), gains, approximators)``
+builds an order-n strict-feedback design that every one of them takes (issue 18).
 
 The symbolic core is imported eagerly (CasADi only); the other names load their module on
 first use, so ``from srwnn import *`` loads neither sympy, python-flint, matplotlib nor
@@ -48,6 +49,7 @@ from srwnn.step import CheckedStep
 from srwnn.symbolic.design import Design, as_design, paper_design
 from srwnn.symbolic.errors import CompilationError, DivergenceError, SrwnnError
 from srwnn.symbolic.laws.modifications import MODIFICATIONS, Modification, as_modification
+from srwnn.symbolic.laws.strict_feedback.design import backstepping_design
 from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
 from srwnn.symbolic.networks.wavelet import ParameterLayout, srwnn_function
 from srwnn.symbolic.params import ControllerParams
@@ -60,6 +62,7 @@ from srwnn.symbolic.plants.remus_yaw import (
     remus_yaw_plant,
     split_plant,
 )
+from srwnn.symbolic.plants.strict_feedback import StrictFeedbackPlant
 from srwnn.symbolic.scenarios.catalog import Scenario, get_scenario, paper_scenario
 
 try:
@@ -105,10 +108,12 @@ __all__ = [
     "PlantModel",
     "Scenario",
     "SrwnnError",
+    "StrictFeedbackPlant",
     "YawModel",
     "__version__",
     "as_design",
     "as_modification",
+    "backstepping_design",
     "build_controller",
     "certify",
     "certify_region",

@@ -16,7 +16,7 @@ candidate it gives that design's laws, or says why there are none.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import casadi as ca
@@ -29,6 +29,7 @@ from srwnn.symbolic.laws.error_dynamics import (
     build_closed_loop,
     hook_rates,
 )
+from srwnn.symbolic.laws.strict_feedback.derivation import derive_strict_feedback_laws
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,19 @@ class DerivedLaws:
         )
 
 
-def derive_adaptation_laws(
+def derive_adaptation_laws(design: Design, **options: object) -> object:
+    """Derive the adaptation laws of ``design`` from its Lyapunov candidate.
+
+    For the paper's law :func:`derive_heading_laws` (``options``: ``lyapunov``, ``gains``),
+    a :class:`DerivedLaws`; for the strict-feedback law, from V_n
+    (:func:`srwnn.symbolic.laws.strict_feedback.derivation.derive_strict_feedback_laws`;
+    ``gains``, ``derivative``). :data:`DERIVATIONS` finds it by the design's law.
+    """
+    design = require_design(design)
+    return DERIVATIONS[design.law.name](design, **options)
+
+
+def derive_heading_laws(
     design: Design,
     *,
     lyapunov: LyapunovCandidate | None = None,
@@ -135,3 +148,10 @@ def derive_adaptation_laws(
         worst_case_vdot=worst, coef_A_tilde=coef_A, coef_theta_tilde=coef_theta,
         residual=residual,
     )
+
+
+#: The derivation of each law, by the law's name.
+DERIVATIONS: dict[str, Callable[..., object]] = {
+    "heading": derive_heading_laws,
+    "strict-feedback": derive_strict_feedback_laws,
+}

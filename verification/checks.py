@@ -34,10 +34,16 @@ from srwnn.verification.proofs.cancellation import (
     rejection_results,
 )
 from srwnn.verification.proofs.derived_laws import derived_law_results
+from srwnn.verification.proofs.strict_feedback import (
+    sf_identity_results,
+    sf_order_sweep,
+    sf_rejection_results,
+)
 from srwnn.verification.proofs.theorem1 import bound_results, verdict_results
 from srwnn.verification.proofs.ultimate_bound import ultimate_bound_checks
 from srwnn.verification.result import CheckResult, source_of
 from srwnn.verification.trajectory.cases import boundary_layer_results, matched_results
+from srwnn.verification.trajectory.strict_feedback import sf_trajectory_results
 
 
 @dataclass(frozen=True, init=False)
@@ -90,6 +96,8 @@ class Scope:
 
     Attributes
     ----------
+    law : OneOf or NoneOf, optional
+        On ``design.law.name`` (``"heading"``, the paper's; ``"strict-feedback"``).
     plant : OneOf or NoneOf, optional
         On ``design.plant.kind`` (``None``: any).
     approximator : OneOf or NoneOf, optional
@@ -104,6 +112,7 @@ class Scope:
     A design out of scope is told which part is out and why (the match's ``why``).
     """
 
+    law: OneOf | NoneOf | None = None
     plant: OneOf | NoneOf | None = None
     approximator: OneOf | NoneOf | None = None
     modification: OneOf | NoneOf | None = None
@@ -112,7 +121,8 @@ class Scope:
 
     def reason(self, design: Design) -> str:
         """``""`` if the check applies to ``design``, else why it does not."""
-        parts = (("plant kind", self.plant, design.plant.kind),
+        parts = (("law", self.law, design.law.name),
+                 ("plant kind", self.plant, design.plant.kind),
                  ("approximator family", self.approximator, design.approximator.family),
                  ("modification", self.modification, design.modification.name),
                  ("gradient mode", self.gradient, design.approximator.gradient))
@@ -159,6 +169,30 @@ def needs_teacher(design: Design) -> str:
             "for the teacher weights A*")
 
 
+#: The paper's law, and the order-n strict-feedback law (issue 18).
+HEADING_LAW = OneOf("heading", why="a check of the paper's heading law (eqs. 12-14, 24-26); "
+                    "the strict-feedback law has its own proofs of V_n")
+SF_LAW = OneOf("strict-feedback", why="a check of the order-n strict-feedback law (V_n)")
+SF_EXACT = OneOf("strict-feedback", why="the strict-feedback law's matched trajectories")
+
+
+def needs_exact(design: Design) -> str:
+    """The continuous trajectory check needs exact derivatives (DSC's filters are sampled)."""
+    return ("" if design.law.derivatives == "exact" else
+            "needs exact derivatives: the DSC filters advance once per sample, which the "
+            "continuous mode does not model")
+
+
+def needs_top_step(design: Design) -> str:
+    """The matched teacher is exact when only the last step is approximated (or with DSC)."""
+    steps = [i for i, _ in design.law.steps]
+    if not steps:
+        return "needs an approximated step (the matched teacher is a network)"
+    if any(net.init is None for _, net in design.law.steps):
+        return "needs an initial-weight draw (init) for the teacher weights A*"
+    return ""
+
+
 #: The paper's checks are about the laws of eqs. (25)-(26).
 PAPER_LAWS = OneOf("none", why="the paper's A_tilde cancellation and Theorem 1 are about the "
                    "laws of eqs. (25)-(26); a robust modification adds its stated term by "
@@ -167,8 +201,10 @@ SRWNN = OneOf("srwnn", why="the SRWNN of eqs. (6)-(9) only; this design has its 
 USER_NETWORK = NoneOf("srwnn", why="the SRWNN has its own oracles, and its law's gradient is "
                       "CasADi's own")
 TRUNCATED = OneOf("truncated", why="the matched case carries no memory sensitivity")
-PAPER = Scope(modification=PAPER_LAWS)
-MATCHED = Scope(modification=PAPER_LAWS, gradient=TRUNCATED, needs=(needs_teacher,))
+PAPER = Scope(law=HEADING_LAW, modification=PAPER_LAWS)
+MATCHED = Scope(law=HEADING_LAW, modification=PAPER_LAWS, gradient=TRUNCATED,
+                needs=(needs_teacher,))
+SF = Scope(law=SF_LAW)
 
 
 def registry() -> list[Check]:
@@ -176,12 +212,12 @@ def registry() -> list[Check]:
     return [
         Check("A_tilde cancellation (design's laws)", cancellation_results, PAPER),
         Check("A_tilde cancellation, N_w in {1, 2} x both gradient modes", cancellation_sweep,
-              Scope(approximator=SRWNN, modification=PAPER_LAWS)),
+              Scope(law=HEADING_LAW, approximator=SRWNN, modification=PAPER_LAWS)),
         Check("eq. (25) with the network's own dy_dA", own_gradient_results,
-              Scope(approximator=USER_NETWORK)),
+              Scope(law=HEADING_LAW, approximator=USER_NETWORK)),
         Check("cancellation check rejects wrong designs", rejection_results, PAPER),
         Check("V3_dot bound and Theorem 1", bound_results, PAPER),
-        Check("derived laws = eq. (25)-(26)", derived_law_results),
+        Check("derived laws = eq. (25)-(26)", derived_law_results, Scope(law=HEADING_LAW)),
         Check("SRWNN vs sympy and finite differences", srwnn_oracle_results,
               Scope(approximator=SRWNN)),
         Check("network dy_dA vs finite differences", network_oracle_results,
@@ -191,17 +227,24 @@ def registry() -> list[Check]:
         Check("attribution of positive V3_dot terms", attribution_results, PAPER),
         Check("Theorem 1 verdict", verdict_results, PAPER),
         Check("modification rates = the typed operator", operator_results,
-              Scope(modification=OneOf(*TYPED_OPERATORS, why="only these modifications have "
+              Scope(law=HEADING_LAW,
+                    modification=OneOf(*TYPED_OPERATORS, why="only these modifications have "
                                        "an operator typed as an oracle"))),
         Check("ultimate bound of the robust modification (issue 9)", ultimate_bound_checks,
-              Scope(modification=NoneOf("none", why="the design adds no robust "
+              Scope(law=HEADING_LAW,
+                    modification=NoneOf("none", why="the design adds no robust "
                                         "modification"), needs=(missing_argument,))),
         Check("V3 along trajectories (matched teacher, cases a and c)", matched_results,
               MATCHED, trajectory=True),
         Check("V3 within the boundary-layer bound (matched teacher, case b)",
               boundary_layer_results,
-              Scope(modification=PAPER_LAWS, gradient=TRUNCATED,
+              Scope(law=HEADING_LAW, modification=PAPER_LAWS, gradient=TRUNCATED,
                     needs=(needs_teacher, needs_beta)), trajectory=True),
+        Check("V_n identity and bound (issue 18, the design itself)", sf_identity_results, SF),
+        Check("V_n identity and bound at n = 2, 3, 4 (proof chain)", sf_order_sweep, SF),
+        Check("V_n identity rejects wrong derivatives and laws", sf_rejection_results, SF),
+        Check("V_n along trajectories (matched teacher, any order)", sf_trajectory_results,
+              Scope(law=SF_EXACT, needs=(needs_exact, needs_top_step)), trajectory=True),
     ]
 
 
@@ -273,6 +316,6 @@ def all_passed(results: list[CheckResult]) -> bool:
     return bool(results) and all(r.passed for r in results)
 
 
-__all__ = ["MATCHED", "PAPER", "PAPER_LAWS", "SRWNN", "TRUNCATED", "USER_NETWORK", "Check",
+__all__ = ["HEADING_LAW", "MATCHED", "PAPER", "PAPER_LAWS", "SF", "SF_LAW", "SRWNN", "TRUNCATED", "USER_NETWORK", "Check",
            "CheckList", "NoneOf", "OneOf", "Scope", "all_passed", "crashed", "needs_beta",
-           "needs_teacher", "registry", "run_checks"]
+           "needs_exact", "needs_teacher", "needs_top_step", "registry", "run_checks"]

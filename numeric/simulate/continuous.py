@@ -217,7 +217,7 @@ def rollout(
     n = int(round(scenario.horizon / dt))
     _, A = initial_state(design, scenario, seed, A0)  # refuses a bad seed or A0
     if theta_u0 is not None:
-        theta_u0 = checked_input("theta_u0", theta_u0, (3,))
+        theta_u0 = checked_input("theta_u0", theta_u0, (design.law.n_theta(design),))
     z0 = start_state(design, scenario, A, theta_u=theta_u0)
     t = np.arange(n) * dt
     Z, LOG = step.mapaccum("roll", n)(z0, t[None, :])

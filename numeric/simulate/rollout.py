@@ -19,6 +19,7 @@ from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.plants.disturbance import disturbance_stages, evaluate_disturbance
 from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.strict_feedback import StrictFeedbackPlant
 from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: Rows of the per-sample log, in order.
@@ -29,8 +30,11 @@ LOG_FIELDS = (
 
 
 def require_plant(plant: object, what: str = "plant") -> PlantModel:
-    """``plant`` if it is a :class:`PlantModel`; else ``ValueError`` naming ``what``."""
-    if not isinstance(plant, PlantModel):
+    """``plant`` if it is a :class:`PlantModel` or a
+    :class:`srwnn.symbolic.plants.strict_feedback.StrictFeedbackPlant` (both give what a
+    sampled loop needs: ``rhs``, ``heading``, ``disturbance_gain``); else ``ValueError``
+    naming ``what``."""
+    if not isinstance(plant, (PlantModel, StrictFeedbackPlant)):
         raise ValueError(f"{what} must be a PlantModel, got {type(plant).__name__}")
     return plant
 

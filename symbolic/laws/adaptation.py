@@ -1,7 +1,7 @@
 """The adaptation laws of the design (Theorem 1), derived, and their sampled update.
 
 The laws are not typed here. :func:`design_adaptation` solves them from the Lyapunov function
-(eq. 27) by :func:`srwnn.symbolic.law_derivation.derive_adaptation_laws`, the same solve that
+(eq. 27) by :func:`srwnn.symbolic.law_derivation.derive_heading_laws`, the same solve that
 `srwnn derive` shows. For the paper's SRWNN they come out as eqs. (25)-(26):
 
     A_hat_dot = lambda1 dOmega_hat/dA_hat E2,   theta_u_hat_dot = lambda2 |E2| Lambda_u.
@@ -22,7 +22,7 @@ from collections.abc import Mapping
 import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
-from srwnn.symbolic.law_derivation import derive_adaptation_laws
+from srwnn.symbolic.law_derivation import derive_heading_laws
 from srwnn.symbolic.laws.control_law import tracking_errors
 from srwnn.symbolic.laws.modifications import RateContext
 
@@ -82,7 +82,7 @@ def design_adaptation(
         if isinstance(value, (int, float)) and value == 0:
             zeroed[name] = ca.SX.sym(name)
             gains[name] = zeroed[name]
-    laws = derive_adaptation_laws(design, gains=gains or None)
+    laws = derive_heading_laws(design, gains=gains or None)
     f = laws.function()
     args = [x, ref, A, mem, theta_u]
     if laws.closed.symbols.dmem_dA is not None:

@@ -1,14 +1,17 @@
 """The design's closed loop: the error dynamics with the design's own laws, and V3_dot.
 
-:func:`closed_loop` is :func:`srwnn.symbolic.laws.error_dynamics.build_closed_loop` given the
-laws the controller runs (solved from V3, eq. 27, plus the design's modification:
+:func:`closed_loop` is, for the paper's heading law,
+:func:`srwnn.symbolic.laws.error_dynamics.build_closed_loop` given the laws the controller
+runs (solved from V3, eq. 27, plus the design's modification:
 :func:`srwnn.symbolic.laws.adaptation.design_adaptation`), or a hook's laws (a wrong law is
-how the checks are made to fail).
+how the checks are made to fail); for the strict-feedback law, its order-n loop with V_n
+(:func:`srwnn.symbolic.laws.strict_feedback.derivation.strict_feedback_closed_loop`).
+:data:`CLOSED_LOOPS` finds the builder by the design's law.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import casadi as ca
 
@@ -23,9 +26,10 @@ from srwnn.symbolic.laws.error_dynamics import (
     build_closed_loop,
     hook_rates,
 )
+from srwnn.symbolic.laws.strict_feedback.derivation import strict_feedback_closed_loop
 
 
-def closed_loop(
+def heading_closed_loop(
     design: Design,
     *,
     gains: Mapping[str, object] | None = None,
@@ -34,7 +38,7 @@ def closed_loop(
     held_delta: ca.SX | None = None,
     lyapunov: LyapunovCandidate | None = None,
 ) -> ClosedLoop:
-    """The continuous closed loop of ``design`` and V1, V2, V3 with their rates.
+    """The paper's continuous closed loop of ``design`` and V1, V2, V3 with their rates.
 
     Parameters
     ----------
@@ -62,6 +66,26 @@ def closed_loop(
                                      sym.theta_u_hat, sym.dmem_dA, gains=gains)
     return build_closed_loop(design, rates, gains=gains, saturated=saturated,
                              held_delta=held_delta, lyapunov=lyapunov)
+
+
+#: The closed loop of each law, by the law's name.
+CLOSED_LOOPS: dict[str, Callable[..., object]] = {
+    "heading": heading_closed_loop,
+    "strict-feedback": strict_feedback_closed_loop,
+}
+
+
+def closed_loop(design: Design, **options: object) -> object:
+    """The continuous closed loop of ``design`` with its own laws (or a hook's).
+
+    For the paper's law a :class:`ClosedLoop` (``options``: ``gains``, ``adaptation``,
+    ``saturated``, ``held_delta``, ``lyapunov``, as :func:`heading_closed_loop`); for the
+    strict-feedback law a :class:`srwnn.symbolic.laws.strict_feedback.derivation.
+    StrictFeedbackClosedLoop` (``gains``, ``adaptation``, ``derivative``, ``saturated``,
+    ``held_delta``).
+    """
+    design = require_design(design)
+    return CLOSED_LOOPS[design.law.name](design, **options)
 
 
 def vdot3_function(design: Design) -> ca.Function:

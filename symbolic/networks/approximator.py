@@ -254,7 +254,8 @@ def _srwnn_approximator(n_wavelets: int, gradient: str, n_inputs: int) -> Approx
                         name=f"SRWNN (N_w = {layout.n_wavelets})", gradient=gradient,
                         law_gradient="ad", family="srwnn",
                         options={"n_wavelets": layout.n_wavelets},
-                        positive=tuple(range(layout.size))[d], labels=tuple(layout.names()))
+                        positive=tuple(range(layout.size))[d], labels=tuple(layout.names()),
+                        feeds=(n_inputs, 3))
 
 
 def srwnn_parameter_layout(approximator: Approximator) -> ParameterLayout:

@@ -218,4 +218,35 @@ class StrictFeedbackPlant:
                 "nominal_f": self.nominal_f_function}
 
 
-__all__ = ["MAX_ORDER", "StateCallable", "StrictFeedbackPlant"]
+
+
+
+def chain_plant(order: int, *, uncertainty: float = 0.5, x0: Sequence[float] | None = None,
+                u_max: float | None = None) -> StrictFeedbackPlant:
+    """A nonlinear strict-feedback chain of any order (the issue-18 benchmark chain).
+
+    ``f_1 = -0.5 sin(x_1)``, ``f_i = -0.5 sin(x_i) + 0.2 x_(i-1) x_i`` (i >= 2),
+    ``g_i = 1`` (i < n), ``g_n = 2 + cos(x_1)``; the law knows all of it but the term
+    ``uncertainty * x_1^2`` of ``f_n`` (what a step-n network learns). Every f_i reads the
+    states up to its own, so each virtual control's derivative carries the earlier ones'.
+
+    Raises
+    ------
+    ValueError
+        For an order outside 2..MAX_ORDER, naming it.
+    """
+    if isinstance(order, bool) or not isinstance(order, int) or not 2 <= order <= MAX_ORDER:
+        raise ValueError(f"order must be an integer in 2..{MAX_ORDER}, got {order!r}")
+
+    def known(i: int) -> StateCallable:
+        if i == 0:
+            return lambda x: -0.5 * ca.sin(x[0])
+        return lambda x: -0.5 * ca.sin(x[i]) + 0.2 * x[i - 1] * x[i]
+
+    nominal = [known(i) for i in range(order)]
+    f = nominal[:-1] + [lambda x: nominal[-1](x) + uncertainty * x[0] ** 2]
+    g = [(lambda x: 1.0) for _ in range(order - 1)] + [lambda x: 2.0 + ca.cos(x[0])]
+    return StrictFeedbackPlant(f, g, nominal_f=nominal, x0=x0, u_max=u_max,
+                               name=f"chain (n = {order})")
+
+__all__ = ["MAX_ORDER", "StateCallable", "StrictFeedbackPlant", "chain_plant"]

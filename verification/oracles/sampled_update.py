@@ -23,14 +23,16 @@ def controller_points(design: Design, n: int, seed: int = 3) -> list[list[np.nda
 
     The weights come from the network's own draw (``init``), or uniform in [-1, 1].
     """
-    net = require_design(design).approximator
+    design = require_design(design)
+    net, law = design.approximator, design.law
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(n):
         A = (np.asarray(net.init(rng), dtype=float).reshape(-1) if net.init is not None
              else rng.uniform(-1, 1, net.n_A))
-        pt = [rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 3), A,
-              rng.uniform(-0.5, 0.5, net.n_mem), np.abs(rng.uniform(0, 0.5, 3))]
+        pt = [rng.uniform(-1, 1, law.n_measured(design)), rng.uniform(-1, 1, law.n_ref(design)),
+              A, rng.uniform(-0.5, 0.5, net.n_mem),
+              np.abs(rng.uniform(0, 0.5, law.n_theta(design)))]
         if net.recurrent:
             pt.append(rng.normal(size=(net.n_mem, net.n_A)))
         out.append(pt)

@@ -14,6 +14,7 @@ import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.control_law import ControlLaw, saturate
+from srwnn.symbolic.laws.strict_feedback.chain import DerivativeHook
 from srwnn.symbolic.laws.strict_feedback.derivation import (
     derive_strict_feedback_laws,
     filter_update,
@@ -21,12 +22,15 @@ from srwnn.symbolic.laws.strict_feedback.derivation import (
 )
 
 
-def controller_parts(design: Design, sym: object) -> dict[str, object]:
+def controller_parts(design: Design, sym: object, *,
+                     derivative: DerivativeHook | None = None) -> dict[str, object]:
     """The fields of :class:`srwnn.symbolic.controller.ControllerGraph` but the sampled
     updates, at the symbols ``sym`` (``x[n]``, ``ref[n + 1]``, ``A``, ``mem``, ``theta_u``).
+
+    ``derivative`` replaces the virtual controls' derivatives (a wrong one, for the tests).
     """
     design = require_design(design)
-    laws = derive_strict_feedback_laws(design)
+    laws = derive_strict_feedback_laws(design, derivative=derivative)
     cl = laws.closed
     s = cl.symbols
     subs, vals = [laws.rate_A, laws.rate_theta], [laws.A_hat_dot, laws.theta_u_hat_dot]
