@@ -173,7 +173,6 @@ def needs_teacher(design: Design) -> str:
 HEADING_LAW = OneOf("heading", why="a check of the paper's heading law (eqs. 12-14, 24-26); "
                     "the strict-feedback law has its own proofs of V_n")
 SF_LAW = OneOf("strict-feedback", why="a check of the order-n strict-feedback law (V_n)")
-SF_EXACT = OneOf("strict-feedback", why="the strict-feedback law's matched trajectories")
 
 
 def needs_exact(design: Design) -> str:
@@ -183,8 +182,8 @@ def needs_exact(design: Design) -> str:
             "continuous mode does not model")
 
 
-def needs_top_step(design: Design) -> str:
-    """The matched teacher is exact when only the last step is approximated (or with DSC)."""
+def needs_teacher_steps(design: Design) -> str:
+    """The matched teacher is the steps' own networks: it needs one, with a weight draw."""
     steps = [i for i, _ in design.law.steps]
     if not steps:
         return "needs an approximated step (the matched teacher is a network)"
@@ -244,7 +243,7 @@ def registry() -> list[Check]:
         Check("V_n identity and bound at n = 2, 3, 4 (proof chain)", sf_order_sweep, SF),
         Check("V_n identity rejects wrong derivatives and laws", sf_rejection_results, SF),
         Check("V_n along trajectories (matched teacher, any order)", sf_trajectory_results,
-              Scope(law=SF_EXACT, needs=(needs_exact, needs_top_step)), trajectory=True),
+              Scope(law=SF_LAW, needs=(needs_exact, needs_teacher_steps)), trajectory=True),
     ]
 
 
@@ -316,6 +315,7 @@ def all_passed(results: list[CheckResult]) -> bool:
     return bool(results) and all(r.passed for r in results)
 
 
-__all__ = ["HEADING_LAW", "MATCHED", "PAPER", "PAPER_LAWS", "SF", "SF_LAW", "SRWNN", "TRUNCATED", "USER_NETWORK", "Check",
+__all__ = ["HEADING_LAW", "MATCHED", "PAPER", "PAPER_LAWS", "SF", "SF_LAW", "SRWNN",
+           "TRUNCATED", "USER_NETWORK", "Check",
            "CheckList", "NoneOf", "OneOf", "Scope", "all_passed", "crashed", "needs_beta",
-           "needs_exact", "needs_teacher", "needs_top_step", "registry", "run_checks"]
+           "needs_exact", "needs_teacher", "needs_teacher_steps", "registry", "run_checks"]

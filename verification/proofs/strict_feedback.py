@@ -254,7 +254,7 @@ def bound_check(design: Design, *, beta_zero: bool = False) -> CheckResult:
           and lemma.passed)
     n = design.law.order
     what = (f"V_n_dot <= -sum_i K_i z_i^2 (i = 1..{n})" if beta_zero else
-            f"V_n_dot <= -sum_i K_i z_i^2 + sum delta_hat_i beta |z_i|/(|z_i|+beta)")
+            "V_n_dot <= -sum_i K_i z_i^2 + sum delta_hat_i beta |z_i|/(|z_i|+beta)")
     dsc = (" + sum g_i z_i (abar_i - alpha_i) (the DSC filter errors)"
            if design.law.derivatives == "dsc" else "")
     return CheckResult(

@@ -25,10 +25,10 @@ from srwnn.numeric.simulate.continuous import Trajectory, rollout
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.adaptation import sampled_update
 from srwnn.symbolic.laws.strict_feedback.chain import DerivativeHook
 from srwnn.symbolic.laws.strict_feedback.controller import controller_parts
 from srwnn.symbolic.laws.strict_feedback.derivation import strict_feedback_closed_loop
-from srwnn.symbolic.laws.adaptation import sampled_update
 from srwnn.symbolic.plants.strict_feedback import StrictFeedbackPlant
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.verification.result import CheckResult, data_sentence, source_of
@@ -90,7 +90,7 @@ def trace(design: Design, traj: Trajectory, A_star: np.ndarray,
     """``V_n``, the derived ``V_n_dot`` and the residuals along ``traj`` (module docstring)."""
     cl = strict_feedback_closed_loop(design)
     s = cl.symbols
-    law, n = design.law, design.law.order
+    law = design.law
     # the lumped uncertainty: the plant's rate beyond the nominal, seen through z_i
     delta = plant.rhs(s.x, cl.delta, 0) - cl.chain.x_dot_nominal
     lumped = ca.mtimes(ca.jacobian(cl.E, s.x), delta)
