@@ -207,8 +207,12 @@ def sf_label(design: Design) -> str:
 
 def identity_check(design: Design, *, beta_zero: bool = False,
                    derivative: DerivativeHook | None = None,
-                   adaptation: StepAdaptationHook | None = None) -> CheckResult:
-    """Prove item 1 (and so the cancellation of every weight-error term) for ``design``."""
+                   adaptation: StepAdaptationHook | None = None,
+                   exact: bool = True) -> CheckResult:
+    """Prove item 1 (and so the cancellation of every weight-error term) for ``design``.
+
+    ``exact=False`` stops after the random points (a check that can fail, not a proof: the
+    quick mode's, for a design whose own expansion is long)."""
     design = require_design(design)
     names = tuple(n for n in symbolic_sf_gains(design) if not (beta_zero and n == "beta"))
     gains: dict[str, object] = dict(symbolic_sf_gains(design, names))
@@ -219,13 +223,16 @@ def identity_check(design: Design, *, beta_zero: bool = False,
     claim = claimed_vdot(cl)
     f = _function(cl, {"D": cl.vdot - claim, "scale": ca.fabs(cl.vdot) + ca.fabs(claim)})
     gap = refuted(f)
-    proved = gap <= REFUTE_TOLERANCE and identically_zero(f)
-    beta_txt = "beta = 0" if beta_zero else "beta symbolic"
+    proved = gap <= REFUTE_TOLERANCE and (not exact or identically_zero(f))
+    beta_txt = ("beta = 0" if beta_zero else "beta symbolic") + ("" if exact else
+                                                                 ", random points only")
     label = sf_label(design)
     detail = (f"{label}, K_1..K_{design.law.order}, lambda1, lambda2"
               f"{'' if beta_zero else ', beta'} symbolic: "
               + ("V_n_dot equals the closed form exactly; no A_tilde term is left"
-                 if proved else
+                 if proved and exact else
+                 "V_n_dot equals the closed form at 4 random points to rounding (not proved: "
+                 "quick mode)" if proved else
                  (f"refuted: V_n_dot - closed form = {gap:.3g} (relative) at a random point"
                   if gap > REFUTE_TOLERANCE else "sympy left a nonzero remainder")))
     return CheckResult(
@@ -289,8 +296,11 @@ def wrong_derivatives() -> dict[str, DerivativeHook]:
 # ---- the registry's checks ---------------------------------------------------------------
 
 def sf_identity_results(design: Design, quick: bool) -> list[CheckResult]:
-    """Items 1 and 2 on the design itself (beta symbolic and beta = 0)."""
-    return [identity_check(design), identity_check(design, beta_zero=True),
+    """Items 1 and 2 on the design itself (beta symbolic and beta = 0); ``quick``: item 1 at
+    random points only (its own networks can make sympy's expansion long: an SRWNN at step
+    3 takes about 40 s)."""
+    return [identity_check(design, exact=not quick),
+            identity_check(design, beta_zero=True, exact=not quick),
             bound_check(design), bound_check(design, beta_zero=True)]
 
 
