@@ -307,16 +307,18 @@ def sf_identity_results(design: Design, quick: bool) -> list[CheckResult]:
 def sf_order_sweep(design: Design, quick: bool) -> list[CheckResult]:
     """Items 1 and 2 on the proof chain at n = 2, 3, 4 (the design's derivative mode).
 
-    The networks sit at step n. With a network at an earlier step too (the laws coupled
-    through ``d alpha / d A_hat``) the identity holds at random points to rounding (the
-    rejection check runs that case), but sympy's expansion of it did not finish in 400 s
-    (docs/strict-feedback.md)."""
+    The networks sit at step n; and at n = 3 with networks at steps 2 and 3 (the laws
+    coupled through ``d alpha_2 / d A_hat_2``), beta = 0: with beta symbolic sympy's
+    expansion of that case did not finish in 400 s (the derivative of the boundary layer
+    ``z / (|z| + beta)`` of step 2; docs/strict-feedback.md)."""
     mode = design.law.derivatives
     out = []
     for n in PROOF_ORDERS:
         d = proof_chain_design(n, derivatives=mode)
         out += [identity_check(d), identity_check(d, beta_zero=True), bound_check(d),
                 bound_check(d, beta_zero=True)]
+    out.append(identity_check(proof_chain_design(3, derivatives=mode, steps=(2, 3)),
+                              beta_zero=True))
     return out
 
 

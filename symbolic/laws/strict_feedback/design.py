@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from srwnn.symbolic.design import Design
+from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.laws.lyapunov import vn
 from srwnn.symbolic.laws.strict_feedback.law import (
     DSC_TAU,
@@ -19,6 +19,8 @@ from srwnn.symbolic.laws.strict_feedback.law import (
     steps_of,
 )
 from srwnn.symbolic.params import MAX_DELTA_MAX, ControllerParams
+from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
+from srwnn.symbolic.plants.remus_yaw import remus_split
 from srwnn.symbolic.plants.strict_feedback import StrictFeedbackPlant
 
 
@@ -80,4 +82,26 @@ def backstepping_design(plant: StrictFeedbackPlant, gains: Sequence[float],
                   lyapunov=vn, name=name, law=law)
 
 
-__all__ = ["backstepping_design", "default_params"]
+def paper_as_strict_feedback(plant_split: str = "linear", psi0: float = 2.0) -> Design:
+    """The paper's design as the n = 2 case of the strict-feedback law.
+
+    ``x = [psi, r]``: ``f_1 = 0``, ``g_1 = 1``, ``f_2 = F(r)``, ``g_2 = B``, the law knowing
+    ``F_bar`` of the REMUS split; the SRWNN at step 2, Table 1's gains, the paper's
+    disturbance, ``x0 = [psi0, 0]`` (the paper scenario's start). Its controller is eq.
+    (24) with the laws of eqs. (25)-(26) (``srwnn.simulate`` gives :func:`paper_design`'s
+    MSE; the tests compare the two).
+    """
+    paper = paper_design(plant_split)
+    split = remus_split(paper.plant)
+    act, nom = split.actual, split.nominal
+    plant = StrictFeedbackPlant(
+        [lambda x: 0.0, lambda x: act.F(x[1])], [lambda x: 1.0, lambda x: act.b],
+        nominal_f=[lambda x: 0.0, lambda x: nom.F(x[1])], x0=[psi0, 0.0],
+        name=f"remus-yaw as strict feedback ({plant_split})")
+    design = backstepping_design(plant, [paper.params.k1, paper.params.k2],
+                                 {2: paper.approximator}, params=paper.params,
+                                 name="paper (n = 2 strict feedback)")
+    return design.replace(disturbance=PAPER_DISTURBANCE)
+
+
+__all__ = ["backstepping_design", "default_params", "paper_as_strict_feedback"]
