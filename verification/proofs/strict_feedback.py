@@ -38,11 +38,10 @@ from srwnn.symbolic.laws.control_law import boundary_layer
 from srwnn.symbolic.laws.strict_feedback.chain import DerivativeHook
 from srwnn.symbolic.laws.strict_feedback.derivation import (
     StepAdaptationHook,
-    StrictFeedbackClosedLoop,
     strict_feedback_closed_loop,
-    symbolic_sf_gains,
 )
 from srwnn.symbolic.laws.strict_feedback.design import backstepping_design
+from srwnn.symbolic.laws.strict_feedback.loop import StrictFeedbackClosedLoop, symbolic_sf_gains
 from srwnn.symbolic.plants.strict_feedback import StrictFeedbackPlant
 from srwnn.verification.proofs.sympy_bridge import function_to_sympy, input_symbols
 from srwnn.verification.proofs.sympy_loop import normalise

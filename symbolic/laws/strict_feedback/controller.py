@@ -15,11 +15,8 @@ import casadi as ca
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.control_law import ControlLaw, saturate
 from srwnn.symbolic.laws.strict_feedback.chain import DerivativeHook
-from srwnn.symbolic.laws.strict_feedback.derivation import (
-    derive_strict_feedback_laws,
-    filter_update,
-    substitute_chain,
-)
+from srwnn.symbolic.laws.strict_feedback.derivation import derive_strict_feedback_laws
+from srwnn.symbolic.laws.strict_feedback.loop import filter_update, substitute_chain
 
 
 def controller_parts(design: Design, sym: object, *,
