@@ -52,6 +52,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Derive and print; return 0."""
+    design = design_from_args(args)
+    return REPORTS[design.law.name](design, args)
+
+
+def strict_feedback_report(design: object, args: argparse.Namespace) -> int:
+    """An order-n design: its laws solved from V_n, and the V_n identity and bound proved on
+    it (verification/proofs/strict_feedback.py; docs/strict-feedback.md)."""
+    from srwnn.verification.proofs.strict_feedback import sf_derivation  # sympy: the run only
+
+    if args.latex or args.bounds is not None:
+        raise ValueError("--latex/--bounds: the derivation document and the ultimate bounds "
+                         "are the heading law's; a strict-feedback design prints its V_n "
+                         "proofs (--json for one object)")
+    out = {"design": design.identity(), **sf_derivation(design)}
+    if args.json:
+        print(json.dumps(out, indent=1, allow_nan=False))
+    else:
+        print(f"design {design.name} ({design.fingerprint()[:12]})")
+        for line in out["text"]:
+            print(line)
+    return 0
+
+
+def heading_report(design: object, args: argparse.Namespace) -> int:
+    """The paper's law: the derivation of V3 and its laws."""
     from srwnn.verification.proofs import ultimate_bound as ub  # sympy: loaded by the run only
     from srwnn.verification.proofs.derivation_doc import (
         derivation_json,
@@ -60,7 +85,6 @@ def run(args: argparse.Namespace) -> int:
         derive,
     )
 
-    design = design_from_args(args)
     bound = None
     if design.modification.name != "none":  # issue 9: the modified loop's ultimate bound
         bound = ub.ultimate_bound(design, ub.parse_bounds(args.bounds))
@@ -84,3 +108,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"design {design.name} ({design.fingerprint()[:12]})")
         print(derivation_text(d) + (ub.ultimate_bound_text(bound) if bound else ""), end="")
     return 0
+
+
+#: The report of each law, by the design's law's name.
+REPORTS = {"heading": heading_report, "strict-feedback": strict_feedback_report}

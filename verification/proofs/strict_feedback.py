@@ -292,6 +292,29 @@ def wrong_derivatives() -> dict[str, DerivativeHook]:
             "dropped_state": drop("state")}
 
 
+def sf_derivation(design: Design) -> dict[str, object]:
+    """What ``srwnn derive`` prints of a strict-feedback design: the law, the laws' form at
+    each step, and items 1 and 2 proved on the design itself (beta symbolic and 0)."""
+    design = require_design(design)
+    law = design.law
+    # the laws' form as stated (tests/symbolic/test_strict_feedback.py checks the solved laws
+    # equal it)
+    steps = {str(i): {"network": net.name, "n_A": net.n_A,
+                      "A_hat_dot": f"lambda1 z_{i} dOmega_hat_{i}/dA_{i}",
+                      "theta_u_hat_dot": f"lambda2 |z_{i}| [1, |x_1|..|x_{i}|]"}
+             for i, net in law.steps}
+    results = sf_identity_results(design, False)
+    text = [f"law: order {law.order} strict-feedback backstepping, gains "
+            f"{list(law.gains)}, {law.derivatives} derivatives",
+            "laws solved from V_n (step by step): " + ("; ".join(
+                f"step {i}: A_hat_dot = {v['A_hat_dot']}, theta_u_hat_dot = "
+                f"{v['theta_u_hat_dot']}" for i, v in steps.items()) or "none (no network)")]
+    text += [f"{'PASS' if r.passed else 'FAIL'} {r.name}: {r.detail}" for r in results]
+    return {"law": law.describe(), "steps": steps,
+            "proofs": [r.to_dict() for r in results], "proved": all(r.passed for r in results),
+            "text": text}
+
+
 # ---- the registry's checks ---------------------------------------------------------------
 
 def sf_identity_results(design: Design, quick: bool) -> list[CheckResult]:
@@ -346,5 +369,6 @@ def sf_rejection_results(design: Design, quick: bool) -> list[CheckResult]:
 
 __all__ = ["PROOF_ORDERS", "REFUTE_TOLERANCE", "bound_check", "claimed_bound", "claimed_vdot",
            "identically_zero", "identity_check", "polynomial_network", "proof_chain_design",
-           "proof_chain_plant", "refuted", "sf_identity_results", "sf_label",
+           "proof_chain_plant", "refuted", "sf_derivation", "sf_identity_results",
+           "sf_label",
            "sf_order_sweep", "sf_rejection_results", "wrong_derivatives"]
