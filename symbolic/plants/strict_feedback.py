@@ -35,6 +35,39 @@ MAX_ORDER = 12
 StateCallable = Callable[[ca.SX], ca.SX]
 
 
+@dataclass(frozen=True)
+class Body:
+    """The plant that runs, when the strict-feedback form is a model of a bigger one.
+
+    Parameters
+    ----------
+    rhs : casadi.Function
+        ``(x_full, u, t) -> x_full_dot``: what is simulated (e.g. the 6-DOF REMUS with the
+        stern plane as ``u``).
+    chain : casadi.Function
+        ``x_full -> x[n]``: the strict-feedback state the controller measures.
+    x0 : sequence of float
+        The full initial state.
+    name : str
+    """
+
+    rhs: ca.Function
+    chain: ca.Function
+    x0: tuple[float, ...]
+    name: str = "body"
+
+    def __post_init__(self) -> None:
+        for key in ("rhs", "chain"):
+            if not isinstance(getattr(self, key), ca.Function):
+                raise ValueError(f"body.{key} must be a casadi.Function, got "
+                                 f"{getattr(self, key)!r}")
+        n = self.rhs.numel_in(0)
+        if self.rhs.n_in() != 3 or self.rhs.numel_out(0) != n or self.chain.numel_in(0) != n:
+            raise ValueError(f"body: rhs must map (x[{n}], u, t) to x_dot[{n}] and chain "
+                             f"take x[{n}]")
+        object.__setattr__(self, "x0", finite_vector("body.x0", self.x0, n))
+
+
 def _scalar(name: str, i: int, fn: object, x: ca.SX) -> ca.SX:
     """``fn(x)`` as a scalar SX, or ``ValueError`` naming ``name[i]`` (1-based)."""
     if not callable(fn):
@@ -92,6 +125,8 @@ class StrictFeedbackPlant:
     g_function: ca.Function
     nominal_f_function: ca.Function
     rhs: ca.Function
+    chain: ca.Function
+    body: Body | None
     heading: ca.Function
     x0: tuple[float, ...]
     u_max: float
@@ -106,7 +141,8 @@ class StrictFeedbackPlant:
                  nominal_f: Sequence[StateCallable] | None = None,
                  x0: Sequence[float] | None = None, u_max: float | None = None, *,
                  name: str = "strict-feedback",
-                 disturbance_input: Sequence[float] | None = None) -> None:
+                 disturbance_input: Sequence[float] | None = None,
+                 body: Body | None = None) -> None:
         parts = {"f": f, "g": g, "nominal_f": f if nominal_f is None else nominal_f}
         for key, val in parts.items():
             if isinstance(val, (str, bytes)) or not isinstance(val, Sequence):
@@ -131,9 +167,17 @@ class StrictFeedbackPlant:
                     raise ValueError(f"{key}[{i}] (step {i}) uses a symbol other than the "
                                      "state x")
                 exprs[key].append(e)
+        if body is not None and not isinstance(body, Body):
+            raise ValueError(f"body must be a Body or None, got {body!r}")
+        if body is not None and body.chain.numel_out(0) != n:
+            raise ValueError(f"body.chain must give the {n} chain states, got "
+                             f"{body.chain.numel_out(0)}")
+        if body is not None and x0 is not None:
+            raise ValueError("x0: a plant with a body starts at body.x0")
         x0 = np.zeros(n) if x0 is None else x0
         x0 = finite_vector("x0", x0, n)
-        g0 = ca.Function("g0", [x], [ca.vertcat(*exprs["g"])])(ca.DM(x0))
+        chain_x0 = x0 if body is None else np.asarray(body.chain(ca.DM(body.x0))).ravel()
+        g0 = ca.Function("g0", [x], [ca.vertcat(*exprs["g"])])(ca.DM(chain_x0))
         for i, val in enumerate(np.asarray(g0, dtype=float).reshape(-1), start=1):
             if not math.isfinite(val) or val == 0.0:
                 raise ValueError(f"g[{i}] (step {i}) must be nonzero (the step's input gain) "
@@ -148,25 +192,33 @@ class StrictFeedbackPlant:
                 raise ValueError(f"u_max must be positive, got {u_max!r}")
         if not isinstance(name, str) or not name:
             raise ValueError(f"name must be a non-empty string, got {name!r}")
+        n_full = n if body is None else body.rhs.numel_in(0)
         gd = (None if disturbance_input is None
-              else finite_vector("disturbance_input", disturbance_input, n))
+              else finite_vector("disturbance_input", disturbance_input, n_full))
         u, t = ca.SX.sym("u"), ca.SX.sym("t")
         u_in = u if math.isinf(limit) else ca.fmin(ca.fmax(u, -limit), limit)
         nxt = [x[i + 1] for i in range(n - 1)] + [u_in]
         xdot = ca.vertcat(*[exprs["f"][i] + exprs["g"][i] * nxt[i] for i in range(n)])
+        rhs = ca.Function("rhs", [x, u, t], [xdot], ["x", "delta", "t"], ["x_dot"])
+        chain = ca.Function("chain", [x], [x], ["x"], ["chain"])
+        if body is not None:
+            rhs, chain, x0 = body.rhs, body.chain, body.x0
+        xf = ca.SX.sym("x", rhs.numel_in(0))
+        xc = chain(xf)
         fields = {
             "f_function": ca.Function("f", [x], [ca.vertcat(*exprs["f"])], ["x"], ["f"]),
             "g_function": ca.Function("g", [x], [ca.vertcat(*exprs["g"])], ["x"], ["g"]),
             "nominal_f_function": ca.Function("nominal_f", [x],
                                               [ca.vertcat(*exprs["nominal_f"])], ["x"],
                                               ["nominal_f"]),
-            "rhs": ca.Function("rhs", [x, u, t], [xdot], ["x", "delta", "t"], ["x_dot"]),
-            "heading": ca.Function("heading", [x], [ca.vertcat(x[0], x[1])], ["x"],
+            "rhs": rhs, "chain": chain, "body": body,
+            "heading": ca.Function("heading", [xf], [ca.vertcat(xc[0], xc[1])], ["x"],
                                    ["heading"]),
             "x0": x0, "u_max": limit, "name": name, "disturbance_input": gd,
             "heading_index": None, "wrap_heading": False, "kind": "strict-feedback",
             "options": MappingProxyType({"order": n, "u_max": limit if math.isfinite(limit)
-                                         else "inf", "known": nominal_f is None}),
+                                         else "inf", "known": nominal_f is None,
+                                         "body": None if body is None else body.name}),
         }
         for key, val in fields.items():
             object.__setattr__(self, key, val)
@@ -178,8 +230,19 @@ class StrictFeedbackPlant:
 
     @property
     def n_states(self) -> int:
-        """Length ``n`` of the state."""
-        return self.order
+        """Length of the simulated state: ``n``, or the body's."""
+        return self.rhs.numel_in(0)
+
+    def chain_only(self) -> StrictFeedbackPlant:
+        """The strict-feedback form itself, without the body (the chain's own rhs)."""
+        n = self.order
+        f, g, nf = self.f_function, self.g_function, self.nominal_f_function
+        x0 = np.asarray(self.chain(ca.DM(self.x0))).ravel()
+        return StrictFeedbackPlant([lambda x, i=i: f(x)[i] for i in range(n)],
+                                   [lambda x, i=i: g(x)[i] for i in range(n)],
+                                   [lambda x, i=i: nf(x)[i] for i in range(n)], x0=x0,
+                                   u_max=None if math.isinf(self.u_max) else self.u_max,
+                                   name=f"{self.name} (chain)")
 
     def f(self, x: ca.SX) -> ca.SX:
         """``[f_1(x), ..., f_n(x)]``."""
@@ -197,6 +260,9 @@ class StrictFeedbackPlant:
         """The column with which a disturbance ``d(t, x)`` enters ``x_dot`` (default e_n)."""
         if self.disturbance_input is not None:
             return np.asarray(self.disturbance_input)
+        if self.body is not None:
+            raise ValueError(f"disturbance_input must be given for plant {self.name!r}: it "
+                             "runs a body")
         g = np.zeros(self.order)
         g[-1] = 1.0
         return g
@@ -215,7 +281,7 @@ class StrictFeedbackPlant:
     def graphs(self) -> dict[str, ca.Function]:
         """The plant's CasADi Functions (for the design's fingerprint)."""
         return {"rhs": self.rhs, "f": self.f_function, "g": self.g_function,
-                "nominal_f": self.nominal_f_function}
+                "nominal_f": self.nominal_f_function, "chain": self.chain}
 
 
 
@@ -249,4 +315,4 @@ def chain_plant(order: int, *, uncertainty: float = 0.5, x0: Sequence[float] | N
     return StrictFeedbackPlant(f, g, nominal_f=nominal, x0=x0, u_max=u_max,
                                name=f"chain (n = {order})")
 
-__all__ = ["MAX_ORDER", "StateCallable", "StrictFeedbackPlant", "chain_plant"]
+__all__ = ["MAX_ORDER", "Body", "StateCallable", "StrictFeedbackPlant", "chain_plant"]

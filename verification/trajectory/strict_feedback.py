@@ -124,6 +124,8 @@ def sf_check_decrease(design: Design, *, seed: int = 0, horizon: float = 5.0,
     """V_n never increases along the matched case (beta = 0, continuous), and the measured
     ``dV_n/dt`` matches the derived ``V_n_dot`` (module docstring)."""
     design = require_design(design).replace(beta=0.0, delta_max=math.inf)
+    if design.plant.body is not None:  # the matched teacher is the chain itself
+        design = design.replace(plant=design.plant.chain_only())
     A_star = teacher_weights_sf(design, seed + 1)
     plant = matched_sf_plant(design, A_star)
     sc = sf_scenario(horizon)

@@ -260,8 +260,8 @@ class StrictFeedbackBackstepping:
         return slice(n_net, n_net + self.n_filters)
 
     def measure(self, plant: object, x: ca.SX) -> ca.SX:
-        """The controller reads the whole state."""
-        return x
+        """The controller reads the chain's state (the whole state, or the body's chain)."""
+        return plant.chain(x)
 
     def reference(self, t: ca.SX, heading: Callable[[ca.SX], ca.SX]) -> ca.SX:
         """``[y_d, ..., y_d^(n)]`` by AD of the scenario's reference."""
@@ -271,9 +271,10 @@ class StrictFeedbackBackstepping:
               delta: ca.SX) -> ca.SX:
         """The logged uncertainty: the actual ``x_n'`` minus the law's model of it
         (``nominal_f_n + g_n u``), the part the step-n approximator learns."""
-        rate = x_dot()
+        xc = plant.chain(x)
+        rate = ca.mtimes(ca.jacobian(xc, x), x_dot())
         n = self.order
-        return rate[n - 1] - plant.nominal_f(x)[n - 1] - plant.g(x)[n - 1] * delta
+        return rate[n - 1] - plant.nominal_f(xc)[n - 1] - plant.g(xc)[n - 1] * delta
 
     def check(self, design: object) -> None:
         """Refuse a design whose parts this law cannot run.
