@@ -35,6 +35,7 @@ from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
 from srwnn.symbolic.baselines.backstepping import no_network_design, rbf_design, wnn_design
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.laws.law import require_heading_law
 from srwnn.symbolic.networks.inputs import INPUT_MAPS, get_input_map, with_input_map
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.symbolic.scenarios.compare import find_scenario
@@ -200,6 +201,7 @@ def compare_rows(design: Design, scenario: str | Scenario,
         ``_p95``, ``n_seeds``, ``n_diverged``, ``settle_s``.
     """
     design = require_design(design)
+    require_heading_law(design, "compare")
     seed_list = _seed_list(seeds)
     scenario = _scenario(scenario)
     ctrls = controllers(design, scenario, input_map)

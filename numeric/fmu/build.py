@@ -40,6 +40,7 @@ from srwnn.numeric.fmu.sources import c_files, fmu_sources, interface_sha256
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import Design
+from srwnn.symbolic.laws.law import require_heading_law
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 #: FMI versions :func:`export_fmu` writes.
@@ -206,6 +207,7 @@ def export_fmu(
     """
     if not isinstance(design, Design):
         raise ValueError(f"design must be a srwnn Design, got {type(design).__name__}")
+    require_heading_law(design, "export_fmu")
     kind = check_kind(kind)
     fmi = check_fmi_version(fmi)
     out = Path(out)

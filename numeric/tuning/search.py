@@ -40,6 +40,7 @@ from srwnn.numeric.state import state_layout
 from srwnn.numeric.tuning.gains import BOUNDS, from_unit, gain_value, to_unit
 from srwnn.numeric.tuning.kernel import KernelSpec, kernel_spec, load_kernel
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.law import require_heading_law
 from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: What CMA-ES sees for an infeasible candidate: above any feasible cost, plus the share of
@@ -92,6 +93,7 @@ def run_set(design: Design, scenarios: Sequence[Scenario], seeds: Sequence[int],
             names: tuple[str, ...], labels: Sequence[str] | None = None) -> RunSet:
     """Kernels and start states of ``scenarios`` x ``seeds`` for ``design``."""
     design = require_design(design)
+    require_heading_law(design, "tune")
     T = design.params.T
     specs, steps, z0s = [], [], []
     for sc in scenarios:

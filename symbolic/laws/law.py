@@ -137,4 +137,20 @@ def require_law(law: object) -> Law:
     return law
 
 
-__all__ = ["HEADING", "LAWS", "HeadingBackstepping", "Law", "require_law"]
+def require_heading_law(design: object, what: str) -> None:
+    """Refuse a design whose law is not the paper's heading law where only it is built.
+
+    Raises
+    ------
+    ValueError
+        Naming ``what`` and the design's law (tuning, the comparison's baselines and the
+        FMU's variable table are built for the heading law's [psi, r] and rudder).
+    """
+    name = design.law.name
+    if name != HEADING.name:
+        raise ValueError(f"{what}: built for the heading law ([psi, r], one rudder), got a "
+                         f"design whose law is {name!r} (docs/strict-feedback.md)")
+
+
+__all__ = ["HEADING", "LAWS", "HeadingBackstepping", "Law", "require_heading_law",
+           "require_law"]
