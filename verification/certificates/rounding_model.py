@@ -65,16 +65,24 @@ class OperatingBox:
         """``{input: (lower, upper)}`` for every input of the design's step."""
         sl = state_layout(design)
         lo_A, hi_A = np.full(sl.n_A, -self.weight), np.full(sl.n_A, self.weight)
+        # the entries a network keeps positive (the SRWNN's dilations, also inside a
+        # strict-feedback stack) start at d_min
+        lo_A[list(design.approximator.positive)] = self.d_min
         if design.approximator.family == "srwnn":
             sls = srwnn_parameter_layout(design.approximator).slices
             lo_A[sls["d"]] = self.d_min
             lo_A[sls["theta"]], hi_A[sls["theta"]] = -self.theta, self.theta
+        law = design.law
+        # what the law measures: [psi, r] for the heading law; a strict-feedback chain's
+        # output within psi and its other states within r
+        n_x, n_ref, n_th = law.n_measured(design), law.n_ref(design), sl.n_theta
+        x_hi = np.r_[self.psi, np.full(n_x - 1, self.r)]
         out = {
-            "x": (np.array([-self.psi, -self.r]), np.array([self.psi, self.r])),
-            "ref": (np.full(3, -self.ref), np.full(3, self.ref)),
+            "x": (-x_hi, x_hi),
+            "ref": (np.full(n_ref, -self.ref), np.full(n_ref, self.ref)),
             "A": (lo_A, hi_A),
             "mem": (np.full(sl.n_mem, -self.mem), np.full(sl.n_mem, self.mem)),
-            "theta_u": (np.zeros(3), np.full(3, self.theta_u)),
+            "theta_u": (np.zeros(n_th), np.full(n_th, self.theta_u)),
         }
         if sl.recurrent:
             n = sl.n_mem * sl.n_A

@@ -226,6 +226,11 @@ def theorem1_verdict(design: Design) -> dict[str, object]:
     """
     design = require_design(design)
     out = {"beta_zero": BETA_ZERO, "beta_positive": BETA_POSITIVE, "bound": THEOREM1_BOUND}
+    if design.law.name != "heading":
+        return {**out, "proved": False,
+                "applies": f"not to this design: Theorem 1 is about the paper's heading law, "
+                f"and this design runs the {design.law.title} (its V_n proofs are in the "
+                "checks, docs/strict-feedback.md)"}
     mod = design.modification
     if mod.name != "none":
         return {**out, "proved": False,
