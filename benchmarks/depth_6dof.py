@@ -6,8 +6,12 @@ A dive profile (0 -> 5 m at 5 s, -> 10 m at 60 s, -> 2 m at 120 s, through Fosse
 third-order reference model, 0.5 m/s and 0.05 m/s^2 limits), 180 s, T = 0.05 s, gains
 K = (0.2, 0.6, 1.0), no network: on the chain model (w = 0), on the 6-DOF with the stern plane
 at +-15 deg (the issue's) and at +-25 deg (the inner depth loop's of srwnn's 6-DOF plant).
-Prints a JSON list: RMS depth error (m), max |pitch| (deg), stern-plane travel (sum of
-|ds(k+1) - ds(k)|, deg), saturated fraction; each row names its design.
+The baseline, on the same 6-DOF body and profile, sampled the same way: srwnn's inner depth
+loop (symbolic/plants/remus6dof.py DepthLoop: a pitch loop under a depth loop, the structure
+of Fossen's remus100 depth autopilot, its stated gains k_theta = 2, k_q = 3, k_z = 0.2,
+theta_d within 20 deg) with the time-varying depth command. Prints a JSON list: RMS depth
+error (m), max |pitch| (deg), stern-plane travel (sum of |ds(k+1) - ds(k)|, deg), saturated
+fraction; each row names its controller.
 """
 
 from __future__ import annotations
@@ -16,11 +20,14 @@ import argparse
 import math
 import sys
 
+import casadi as ca
 import numpy as np
 
 import srwnn
 from srwnn.numeric.files import json_text
-from srwnn.symbolic.plants.remus_depth import remus_depth_plant
+from srwnn.numeric.integrators import rk4
+from srwnn.symbolic.plants.remus6dof import DepthLoop
+from srwnn.symbolic.plants.remus_depth import Q_, THETA_, Z_, remus_depth_plant
 from srwnn.symbolic.scenarios.reference import ReferenceModel, StepSequence
 
 DIVE = StepSequence(0.0, ((5.0, 5.0), (60.0, 5.0), (120.0, -8.0)),
@@ -38,6 +45,31 @@ def run(label: str, plant: srwnn.StrictFeedbackPlant, limit: float) -> tuple[dic
             "stern_travel_deg": float(np.degrees(np.sum(np.abs(np.diff(r.delta))))),
             "saturated_fraction": r.saturated_fraction,
             "max_abs_stern_deg": float(np.degrees(r.max_abs_delta))}, (d, sc, r)
+
+
+def depth_loop_run(limit: float, T: float = 0.05, horizon: float = 180.0,
+                   substeps: int = 10) -> dict[str, object]:
+    """The inner depth loop's law, sampled (ZOH, RK4 substeps) on the same body."""
+    plant = remus_depth_plant(stern_limit=limit)
+    body, loop = plant.body, DepthLoop()
+    x, t = ca.SX.sym("x", 13), ca.SX.sym("t")
+    theta_d = ca.fmin(ca.fmax(loop.k_z * (x[Z_] - DIVE(t)), -loop.theta_max), loop.theta_max)
+    cmd = loop.k_theta * (x[THETA_] - theta_d) + loop.k_q * x[Q_]
+    ds = ca.fmin(ca.fmax(cmd, -limit), limit)
+    h = T / substeps
+    nxt = rk4(lambda j, xs: body.rhs(xs, ds, t), x, h, substeps)
+    step = ca.Function("s", [x, t], [nxt, ca.vertcat(x[Z_] - DIVE(t), x[THETA_], ds,
+                                                    ca.fabs(cmd) > limit)])
+    n = int(round(horizon / T))
+    _, log = step.mapaccum(n)(np.array(body.x0), (np.arange(n) * T)[None, :])
+    log = np.asarray(log)
+    return {"case": f"inner depth loop (pitch under depth), 6-DOF, +-{math.degrees(limit):g} "
+            "deg", "controller": "DepthLoop (k_theta 2, k_q 3, k_z 0.2)",
+            "rms_depth_m": float(np.sqrt(np.mean(log[0] ** 2))),
+            "stern_travel_deg": float(np.degrees(np.sum(np.abs(np.diff(log[2]))))),
+            "saturated_fraction": float(np.mean(log[3] > 0.5)),
+            "max_abs_stern_deg": float(np.degrees(np.max(np.abs(log[2])))),
+            "max_abs_pitch_deg": float(np.degrees(np.max(np.abs(log[1]))))}
 
 
 def main() -> int:
@@ -58,6 +90,10 @@ def main() -> int:
         rows.append(row)
         runs.append((label, r))
         print(label, {k: v for k, v in row.items() if k != "design"}, file=sys.stderr)
+    for lim in (15.0, 25.0):
+        rows.append(depth_loop_run(math.radians(lim)))
+        print(rows[-1]["case"], {k: v for k, v in rows[-1].items() if k != "case"},
+              file=sys.stderr)
     sys.stdout.write(json_text(rows))
     if args.figure:
         import matplotlib
