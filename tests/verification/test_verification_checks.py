@@ -191,7 +191,9 @@ def test_run_checks_refuses_a_wrong_design_type() -> None:
 
 def test_trajectory_checks_can_be_left_to_the_caller() -> None:
     traj = [c for c in registry() if c.trajectory]
-    assert len(traj) == 2
+    # the paper's cases (a, c) and (b), and the strict-feedback law's V_n along trajectories
+    assert len(traj) == 3
+    assert sum(c.scope.law.admits("strict-feedback") for c in traj) == 1
     fake = [Check("t", lambda d, q: 1 / 0, trajectory=True)]
     out = run_checks(PAPER, trajectory=False, checks=fake)
     assert list(out) == [] and out.skipped == [("t", "not requested (trajectory=False)")]
