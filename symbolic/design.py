@@ -22,8 +22,8 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
-from srwnn.symbolic.laws.law import HEADING, Law, require_law
-from srwnn.symbolic.laws.lyapunov import v3
+from srwnn.symbolic.laws.law import HEADING, LAWS, Law, require_law
+from srwnn.symbolic.laws.lyapunov import v3, vn
 from srwnn.symbolic.laws.modifications import Modification, as_modification
 from srwnn.symbolic.networks.approximator import (
     Approximator,
@@ -195,6 +195,7 @@ class Design:
                       "heading_index": (None if plant.heading_index is None
                                         else list(plant.heading_index))},
             "graphs": {k: f.serialize() for k, f in self.graphs().items()},
+            "law": None if self.law is HEADING else self.law.payload(self),
         }, sort_keys=True, default=str)
 
     @classmethod
@@ -221,6 +222,15 @@ class Design:
             params = dict(desc["params"])
             if params.get("delta_max") == "inf":
                 params["delta_max"] = float("inf")
+            law_name = desc.get("law", {}).get("name", HEADING.name)
+            if law_name != HEADING.name:  # a law that carries its own parts
+                plant, law = LAWS[law_name].from_payload(data["law"], init)
+                design = cls(params=ControllerParams(**params), plant=plant,
+                             approximator=law.stack, modification=desc["modification"]["name"],
+                             disturbance=_rebuilt_disturbance(fn, desc["disturbance"]),
+                             lyapunov=_rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
+                             name=desc["name"], law=law)
+                return _checked(design, data["fingerprint"])
             plant = PlantModel(
                 rhs=fn["rhs"], heading=fn["heading"], nominal_F=fn["nominal_F"],
                 nominal_B=fn["nominal_B"], x0=tuple(pl["x0"]), name=pl["name"],
@@ -242,11 +252,16 @@ class Design:
         except (KeyError, TypeError, ValueError, RuntimeError) as exc:
             raise ValueError(f"serialized design: malformed ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:200]})") from None
-        if design.fingerprint() != recorded:
-            raise ValueError(f"serialized design: the rebuilt design's fingerprint "
-                             f"{design.fingerprint()[:16]} differs from the recorded "
-                             f"{str(recorded)[:16]}")
-        return design
+        return _checked(design, recorded)
+
+
+def _checked(design: Design, recorded: object) -> Design:
+    """``design`` if its fingerprint is the recorded one, else ``ValueError``."""
+    if design.fingerprint() != recorded:
+        raise ValueError(f"serialized design: the rebuilt design's fingerprint "
+                         f"{design.fingerprint()[:16]} differs from the recorded "
+                         f"{str(recorded)[:16]}")
+    return design
 
 
 def callable_label(part: object) -> str | None:
@@ -316,7 +331,8 @@ def _rebuilt_disturbance(fn: dict[str, ca.Function], label: str | None) -> objec
 
 
 def _rebuilt_lyapunov(function: ca.Function, label: str) -> Callable[..., ca.SX]:
-    return v3 if label == v3.__name__ else _Lyapunov(function, label)
+    known = {v3.__name__: v3, vn.__name__: vn}
+    return known[label] if label in known else _Lyapunov(function, label)
 
 
 def paper_design(plant_split: str = "linear", *, n_wavelets: int = 1,

@@ -154,3 +154,17 @@ def test_dsc_runs_with_filters_in_memory() -> None:
     sc = srwnn.Scenario(name="sine", disturbance=False, horizon=10.0,
                         heading=lambda t: 0.3 * ca.sin(0.5 * t))
     assert srwnn.simulate(d, sc).mse < 0.05
+
+
+def test_serialize_round_trip_keeps_the_fingerprint() -> None:
+    from srwnn.symbolic.plants.remus_depth import remus_depth_plant
+
+    designs = [_chain(3), paper_as_strict_feedback(),
+               srwnn.backstepping_design(remus_depth_plant(), [0.2, 0.6, 1.0]),
+               _chain(3, derivatives="dsc")]
+    for d in designs:
+        back = srwnn.Design.deserialize(d.serialize())
+        assert back.fingerprint() == d.fingerprint() and back.law.order == d.law.order
+    text = designs[0].serialize().replace('"gains": [1.0, 1.0, 1.0]', '"gains": [2.0, 1.0, 1.0]')
+    with pytest.raises(ValueError, match="fingerprint"):
+        srwnn.Design.deserialize(text)

@@ -13,11 +13,8 @@ from collections.abc import Mapping, Sequence
 
 from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.laws.lyapunov import vn
-from srwnn.symbolic.laws.strict_feedback.law import (
-    DSC_TAU,
-    StrictFeedbackBackstepping,
-    steps_of,
-)
+from srwnn.symbolic.laws.strict_feedback.law import DSC_TAU, StrictFeedbackBackstepping
+from srwnn.symbolic.laws.strict_feedback.steps import steps_of
 from srwnn.symbolic.params import MAX_DELTA_MAX, ControllerParams
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 from srwnn.symbolic.plants.remus_yaw import remus_split

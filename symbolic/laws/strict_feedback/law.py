@@ -5,26 +5,29 @@
 ``design.law``. Like the paper's :class:`srwnn.symbolic.laws.law.HeadingBackstepping` it
 answers what every consumer asks without building a graph: its sizes (measurement x[n],
 reference ``[y_d, ..., y_d^(n)]``, the robust-term weights), what it measures, its reference
-vector, its graphs for the fingerprint. The graph builders are in this room
-(:mod:`.chain`, :mod:`.derivation`).
-
-The step approximators are fed ``(x_1, ..., x_i)`` by default (:class:`StateInputs`); the
-design's ``approximator`` is their *stack* (:func:`stack_approximator`): the weights,
-memories and initial draws of every step, one after the other, which the state layout, the
-C interface and the initial-weight draw read like any network's. With dynamic surface
-control the stack's memory also holds the n - 1 filter states.
+vector, its graphs for the fingerprint, what a serialized design carries of it. The graph
+builders are in this room (:mod:`.chain`, :mod:`.derivation`), the steps' networks and
+their stack in :mod:`.steps`. With dynamic surface control the stack's memory also holds
+the n - 1 filter states.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from srwnn.symbolic.networks.approximator import Approximator, heading_inputs
-from srwnn.symbolic.plants.strict_feedback import StrictFeedbackPlant
+from srwnn.symbolic.laws.strict_feedback.steps import (
+    RebuiltInputs,
+    StateInputs,
+    stack_approximator,
+    steps_of,
+)
+from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
+from srwnn.symbolic.plants.strict_feedback import Body, StrictFeedbackPlant
 from srwnn.symbolic.scenarios.reference import reference_derivatives
 from srwnn.symbolic.validate import require_positive
 
@@ -40,126 +43,6 @@ DSC_TAU = 0.05
 def regressor_size(step: int) -> int:
     """Entries of the robust term's regressor ``Lambda_i = [1, |x_1|, ..., |x_i|]``."""
     return step + 1
-
-
-@dataclass(frozen=True)
-class StateInputs:
-    """The network input of step ``i``: the states ``(x_1, ..., x_i)``."""
-
-    step: int
-
-    @property
-    def __name__(self) -> str:  # the approximator's description names its input map
-        return f"x1..x{self.step}"
-
-    def __call__(self, x: ca.SX, ref: ca.SX) -> ca.SX:
-        return x[: self.step]
-
-
-def step_approximator(step: int, network: object, order: int) -> Approximator:
-    """The approximator of step ``step`` of an order-``order`` chain.
-
-    An Approximator with the default input map, or a bare ``(x, mem, A) -> (y, mem_next,
-    dy_dA)`` Function, is fed ``(x_1, ..., x_step)``; an Approximator with its own input
-    map must take ``(x[order], ref[order + 1])`` (``feeds = (order, order + 1)``).
-
-    Raises
-    ------
-    ValueError
-        Naming the step: not an Approximator or Function, a network whose input count is not
-        ``step`` (default inputs), a recurrent gradient (not supported by this law).
-    """
-    where = f"approximators[{step}]"
-    if isinstance(network, Approximator):
-        net = network
-    elif isinstance(network, ca.Function):
-        n_in = network.numel_in(0) if network.n_in() == 3 else -1
-        if n_in != step:
-            raise ValueError(f"{where}: the network of step {step} is fed x_1..x_{step} "
-                             f"({step} inputs), got a Function with {n_in} inputs")
-        try:
-            net = Approximator(network, inputs=StateInputs(step), feeds=(order, order + 1),
-                               name=network.name())
-        except ValueError as exc:
-            raise ValueError(f"{where}: {exc}") from None
-    else:
-        raise ValueError(f"{where} must be an Approximator or a casadi.Function "
-                         f"(x, mem, A) -> (y, mem_next, dy_dA), got {type(network).__name__}")
-    if net.inputs is heading_inputs:
-        if net.n_inputs != step:
-            raise ValueError(f"{where}: the network of step {step} is fed x_1..x_{step} "
-                             f"({step} inputs), got {net.name!r} with {net.n_inputs}")
-        net = net.replace(inputs=StateInputs(step), feeds=(order, order + 1))
-    elif net.feeds != (order, order + 1):
-        raise ValueError(f"{where}: an input map of step {step} takes (x[{order}], "
-                         f"ref[{order + 1}]) (feeds = {(order, order + 1)}), got feeds "
-                         f"{net.feeds}")
-    if net.gradient != "truncated":
-        raise ValueError(f"{where}: the strict-feedback law supports the truncated gradient "
-                         f"only (memory held between samples), got {net.gradient!r}")
-    return net
-
-
-def stack_approximator(steps: tuple[tuple[int, Approximator], ...], order: int,
-                       n_filters: int = 0) -> Approximator:
-    """The steps' approximators as one: weights, memories and draws one after the other.
-
-    ``y`` is the sum of the steps' outputs and ``dy_dA`` the steps' gradients one after the
-    other (the gradient of that sum, the blocks being disjoint); the law itself evaluates
-    each step on its own. ``n_filters`` memory entries follow the networks' (the DSC filter
-    states; this function passes them through, the law advances them).
-    """
-    x = ca.SX.sym("x", max(sum(net.n_inputs for _, net in steps), 1))
-    n_mem = sum(net.n_mem for _, net in steps) + n_filters
-    n_A = sum(net.n_A for _, net in steps)
-    mem, A = ca.SX.sym("mem", n_mem), ca.SX.sym("A", n_A)
-    y, mem_next, grads = ca.SX(0), [], []
-    ix = im = ia = 0
-    for _, net in steps:
-        yi, mi, gi = net.function(x[ix:ix + net.n_inputs], mem[im:im + net.n_mem],
-                                  A[ia:ia + net.n_A])
-        y = y + yi
-        mem_next.append(mi)
-        grads.append(ca.reshape(gi, net.n_A, 1))
-        ix, im, ia = ix + net.n_inputs, im + net.n_mem, ia + net.n_A
-    mem_next.append(mem[im:])
-    fn = ca.Function("strict_feedback_stack", [x, mem, A],
-                     [y, ca.vertcat(*mem_next), ca.vertcat(*grads) if grads else ca.SX(0, 1)],
-                     ["x", "mem", "A"], ["y", "mem_next", "dy_dA"])
-    inits = [net.init for _, net in steps]
-
-    def init(rng: np.random.Generator) -> np.ndarray:
-        parts = [np.asarray(f(rng), dtype=float).reshape(-1) for f in inits]
-        return np.concatenate(parts) if parts else np.zeros(0)
-
-    positive, labels, offset = [], [], 0
-    for i, net in steps:
-        positive += [offset + k for k in net.positive]
-        labels += [f"x{i}.{w}" for w in net.weight_names]
-        offset += net.n_A
-    names = ", ".join(f"step {i}: {net.name}" for i, net in steps) or "none"
-    return Approximator(
-        fn, inputs=StackInputs(tuple(net.inputs for _, net in steps), x.numel()),
-        init=init if all(f is not None for f in inits) else None,
-        name=f"strict-feedback steps ({names})", family="stack",
-        options={"steps": [i for i, _ in steps], "filters": n_filters},
-        positive=tuple(positive), labels=tuple(labels), feeds=(order, order + 1))
-
-
-@dataclass(frozen=True)
-class StackInputs:
-    """The stack's network input: each step's input map, one after the other."""
-
-    maps: tuple[Callable[[ca.SX, ca.SX], ca.SX], ...]
-    size: int
-
-    @property
-    def __name__(self) -> str:
-        return "steps(" + ", ".join(getattr(m, "__name__", "?") for m in self.maps) + ")"
-
-    def __call__(self, x: ca.SX, ref: ca.SX) -> ca.SX:
-        parts = [ca.SX(m(x, ref)) for m in self.maps]
-        return ca.vertcat(*parts) if parts else ca.SX.zeros(self.size)
 
 
 @dataclass(frozen=True, eq=False)
@@ -322,7 +205,7 @@ class StrictFeedbackBackstepping:
         if design.disturbance is not None:
             t = ca.SX.sym("t")
             d = design.disturbance(t, x)
-            out["disturbance"] = ca.Function("disturbance", [x, t], [ca.SX(d)])
+            out["disturbance"] = ca.Function("disturbance", [t, x], [ca.SX(d)])
         E = ca.SX.sym("E", n)
         At, tt = ca.SX.sym("A_tilde", self.stack.n_A), ca.SX.sym("theta_tilde",
                                                                   self.n_theta(design))
@@ -336,29 +219,76 @@ class StrictFeedbackBackstepping:
         return (self.name, self.gains, tuple((i, id(a)) for i, a in self.steps),
                 self.derivatives, self.filter_tau)
 
+    def payload(self, design: object) -> dict[str, object]:
+        """What ``Design.serialize`` carries of the law and its plant (Functions serialized)."""
+        plant = design.plant
+        body = plant.body
+        x0 = np.asarray(plant.chain(ca.DM(plant.x0))).ravel()
+        steps = []
+        x, ref = ca.SX.sym("x", self.order), ca.SX.sym("ref", self.order + 1)
+        for i, net in self.steps:
+            steps.append({"step": i, "network": net.function.serialize(),
+                          "description": net.describe(),
+                          "inputs": ca.Function("inputs", [x, ref],
+                                                [ca.SX(net.inputs(x, ref))]).serialize()})
+        return {"gains": list(self.gains), "derivatives": self.derivatives,
+                "filter_tau": self.filter_tau, "steps": steps,
+                "plant": {"f": plant.f_function.serialize(), "g": plant.g_function.serialize(),
+                          "nominal_f": plant.nominal_f_function.serialize(),
+                          "known": bool(plant.options.get("known")),
+                          "x0": None if body is not None else [float(v) for v in x0],
+                          "u_max": None if math.isinf(plant.u_max) else plant.u_max,
+                          "name": plant.name,
+                          "disturbance_input": (None if plant.disturbance_input is None
+                                                else list(plant.disturbance_input)),
+                          "body": None if body is None else {
+                              "rhs": body.rhs.serialize(), "chain": body.chain.serialize(),
+                              "x0": list(body.x0), "name": body.name}}}
 
-def steps_of(approximators: Mapping[int, object] | None, order: int
-             ) -> tuple[tuple[int, Approximator], ...]:
-    """``{step: network}`` as the law's sorted steps, each network adapted to its step.
+    @classmethod
+    def from_payload(cls, payload: Mapping[str, object],
+                     init: Callable[[np.random.Generator], np.ndarray] | None = None
+                     ) -> tuple[StrictFeedbackPlant, StrictFeedbackBackstepping]:
+        """The plant and law of :meth:`payload` (the networks' draws: the SRWNN's rebuilt
+        from its options; another network's ``init`` is not carried)."""
+        pl = payload["plant"]
+        F = {k: ca.Function.deserialize(pl[k]) for k in ("f", "g", "nominal_f")}
+        n = F["f"].numel_in(0)
 
-    Raises
-    ------
-    ValueError
-        For a key that is not a step 1..order, naming it.
-    """
-    if approximators is None:
-        return ()
-    if not isinstance(approximators, Mapping):
-        raise ValueError(f"approximators must be a dict {{step: Approximator}}, got "
-                         f"{approximators!r}")
-    out = []
-    for i in sorted(approximators, key=lambda k: (not isinstance(k, int), k)):
-        if isinstance(i, bool) or not isinstance(i, int) or not 1 <= i <= order:
-            raise ValueError(f"approximators keys must be steps 1..{order} (1-based), got "
-                             f"{i!r}")
-        out.append((i, step_approximator(i, approximators[i], order)))
-    return tuple(out)
+        def parts(key: str) -> list[Callable[[ca.SX], ca.SX]]:
+            return [lambda x, i=i, fn=F[key]: fn(x)[i] for i in range(n)]
+
+        body = None
+        if pl["body"] is not None:
+            b = pl["body"]
+            body = Body(rhs=ca.Function.deserialize(b["rhs"]),
+                        chain=ca.Function.deserialize(b["chain"]), x0=tuple(b["x0"]),
+                        name=b["name"])
+        plant = StrictFeedbackPlant(parts("f"), parts("g"),
+                                    None if pl["known"] else parts("nominal_f"),
+                                    x0=pl["x0"], u_max=pl["u_max"], name=pl["name"],
+                                    disturbance_input=pl["disturbance_input"], body=body)
+        nets = {}
+        for st in payload["steps"]:
+            i, desc = int(st["step"]), st["description"]
+            options = dict(desc.get("options") or {})
+            if desc["family"] == "srwnn":
+                net = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"],
+                                         int(desc["n_inputs"]))
+            else:
+                inputs = ca.Function.deserialize(st["inputs"])
+                net = Approximator(
+                    ca.Function.deserialize(st["network"]),
+                    inputs=(StateInputs(i) if desc["inputs"] == StateInputs(i).__name__
+                            else RebuiltInputs(inputs, desc["inputs"])),
+                    init=init, name=desc["name"], gradient=desc["gradient"],
+                    law_gradient=desc["law_gradient"], family=desc["family"],
+                    options=options, positive=tuple(desc.get("positive", ())),
+                    feeds=(n, n + 1))
+            nets[i] = net
+        law = cls(tuple(payload["gains"]), steps_of(nets, n), payload["derivatives"],
+                  payload["filter_tau"])
+        return plant, law
 
 
-__all__ = ["DERIVATIVES", "DSC_TAU", "StackInputs", "StateInputs", "StrictFeedbackBackstepping",
-           "regressor_size", "stack_approximator", "step_approximator", "steps_of"]
+__all__ = ["DERIVATIVES", "DSC_TAU", "StrictFeedbackBackstepping", "regressor_size"]
