@@ -64,9 +64,8 @@ class Design:
     name : str
         Label for reports.
     law : HeadingBackstepping or StrictFeedbackBackstepping
-        What kind of backstepping the design runs (:mod:`srwnn.symbolic.laws.law`): the
-        paper's heading law by default; ``srwnn.backstepping_design`` builds the order-n
-        strict-feedback one. The law checks that it can run the other parts.
+        The backstepping it runs (:mod:`srwnn.symbolic.laws.law`): the paper's by default;
+        ``srwnn.backstepping_design`` builds the order-n one. It checks the other parts.
 
     Raises
     ------
@@ -144,10 +143,7 @@ class Design:
         }
 
     def graphs(self) -> dict[str, ca.Function]:
-        """The design's parts as CasADi Functions (what the fingerprint hashes): the law's
-        (:meth:`srwnn.symbolic.laws.law.HeadingBackstepping.graphs` for the paper's: the
-        plant, the network and its input map, the disturbance and the Lyapunov candidate
-        at symbolic gains)."""
+        """The design's parts as CasADi Functions (what the fingerprint hashes): the law's."""
         return self.law.graphs(self)
 
     def fingerprint(self) -> str:
