@@ -16,23 +16,20 @@ candidate it gives that design's laws, or says why there are none.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
-from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.laws.affine import DerivationError, solve_affine
 from srwnn.symbolic.laws.error_dynamics import (
     ClosedLoop,
     LyapunovCandidate,
     build_closed_loop,
     hook_rates,
 )
-
-
-class DerivationError(SrwnnError):
-    """No implementable adaptation law cancels the parameter-error terms."""
+from srwnn.symbolic.laws.strict_feedback.derivation import derive_strict_feedback_laws
 
 
 @dataclass(frozen=True)
@@ -80,25 +77,19 @@ class DerivedLaws:
         )
 
 
-def _solve_affine(coef: ca.SX, unknown: ca.SX, what: str) -> ca.SX:
-    """Solve ``coef(unknown) = 0`` for an affine ``coef``; raise if it has no unique root."""
-    J = ca.jacobian(coef, unknown)
-    if ca.depends_on(J, unknown):
-        raise DerivationError(f"the {what} coefficient is not affine in the unknown rate")
-    c0 = ca.substitute(coef, unknown, ca.DM.zeros(unknown.shape))
-    sp = J.sparsity()
-    if sp.is_diag() and J.nnz() == unknown.numel():
-        # a diagonal system (the usual case, e.g. -I/lambda1): divide, keep the law readable
-        return -c0 / ca.diag(J)
-    if J.nnz() == 0 or ca.sprank(sp) < unknown.numel():
-        raise DerivationError(
-            f"no {what} rate cancels the {what} terms: their coefficient does not depend on it "
-            "(the Lyapunov candidate needs a term in that parameter error)"
-        )
-    return ca.solve(J, -c0)
+def derive_adaptation_laws(design: Design, **options: object) -> object:
+    """Derive the adaptation laws of ``design`` from its Lyapunov candidate.
+
+    For the paper's law :func:`derive_heading_laws` (``options``: ``lyapunov``, ``gains``),
+    a :class:`DerivedLaws`; for the strict-feedback law, from V_n
+    (:func:`srwnn.symbolic.laws.strict_feedback.derivation.derive_strict_feedback_laws`;
+    ``gains``, ``derivative``). :data:`DERIVATIONS` finds it by the design's law.
+    """
+    design = require_design(design)
+    return DERIVATIONS[design.law.name](design, **options)
 
 
-def derive_adaptation_laws(
+def derive_heading_laws(
     design: Design,
     *,
     lyapunov: LyapunovCandidate | None = None,
@@ -144,8 +135,8 @@ def derive_adaptation_laws(
     worst = ca.substitute(cl.vdot3, s.alpha, 0) + ca.fabs(c_alpha) * cl.delta_u
     coef_A = ca.jacobian(worst, s.A_star).T  # d/dA_tilde at fixed A_hat
     coef_theta = -ca.jacobian(worst, s.theta_u_star).T  # d/dtheta_tilde at fixed theta_hat
-    A_dot = _solve_affine(coef_A, U, "A_tilde")
-    th_dot = _solve_affine(coef_theta, W, "theta_u_tilde")
+    A_dot = solve_affine(coef_A, U, "A_tilde")
+    th_dot = solve_affine(coef_theta, W, "theta_u_tilde")
     for name, law in (("A_hat_dot", A_dot), ("theta_u_hat_dot", th_dot)):
         if ca.depends_on(law, ca.vertcat(s.A_star, s.theta_u_star)):
             raise DerivationError(f"the derived {name} needs the unknown A* or theta_u*")
@@ -157,3 +148,10 @@ def derive_adaptation_laws(
         worst_case_vdot=worst, coef_A_tilde=coef_A, coef_theta_tilde=coef_theta,
         residual=residual,
     )
+
+
+#: The derivation of each law, by the law's name.
+DERIVATIONS: dict[str, Callable[..., object]] = {
+    "heading": derive_heading_laws,
+    "strict-feedback": derive_strict_feedback_laws,
+}

@@ -10,7 +10,6 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-
 #: The checkout: the tests read the source folders, not an installed copy (CI installs the
 #: package non-editable, where ``symbolic/`` sits inside ``srwnn/``).
 ROOT = Path(__file__).resolve().parents[2]
