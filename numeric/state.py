@@ -1,8 +1,13 @@
 """The one layout of the closed-loop state vector ``z`` and the start state of a run.
 
-``z = [x (plant, n), A (n_A), mem (n_mem), theta_u (3), vec(dmem_dA)]``; the last part only in
-the recurrent gradient mode (column-major, as CasADi's ``vec``). Every consumer (the CasADi
-rollout, the compiled C, python-control, the trajectory checks) slices ``z`` through this.
+``z = [x (plant, n), A (n_A), mem (n_mem), theta_u (3), vec(dmem_dA), aux, meas]``:
+``vec(dmem_dA)`` only in the recurrent gradient mode (column-major, as CasADi's ``vec``),
+``aux`` only for a controller with states of its own (the command filter and the
+compensating signals of command-filtered backstepping, the integral of the augmented error,
+the previous rudder command: :func:`srwnn.symbolic.controller.aux_names`), ``meas`` only for a
+run whose measurement is delayed or noisy (:mod:`srwnn.numeric.simulate.measurement`). A
+design without them has the layout it always had. Every consumer (the CasADi rollout, the
+compiled C, python-control, the trajectory checks) slices ``z`` through this.
 """
 
 from __future__ import annotations
@@ -12,10 +17,23 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement
+from srwnn.numeric.simulate.measurement import start as measurement_start
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.signals import (
+    aux_names,
+    aux_start,
+    measured_names,
+    measured_signals,
+    measured_size,
+)
 from srwnn.symbolic.networks.approximator import Approximator, srwnn_parameter_layout
 from srwnn.symbolic.plants.model import N_THETA_U
 from srwnn.symbolic.scenarios.catalog import Scenario
+
+#: Name of the noise generator's state in ``z``: an integer in [1, 2^31 - 2] by design, so
+#: the divergence checks (a magnitude above 1e8) pass it by.
+RNG_STATE = "meas[rng]"
 
 
 @dataclass(frozen=True)
@@ -30,12 +48,18 @@ class StateLayout:
         Whether ``vec(dmem_dA)`` is carried.
     n_x : int
         Size of the plant state (2 for the yaw plant ``[psi, r]``).
+    n_aux : int
+        Size of the controller's own states (0 for the paper's law).
+    n_meas : int
+        Size of the run's measurement state (0 for an exact measurement).
     """
 
     n_A: int
     n_mem: int
     recurrent: bool
     n_x: int = 2
+    n_aux: int = 0
+    n_meas: int = 0
 
     @property
     def slices(self) -> dict[str, slice]:
@@ -50,6 +74,11 @@ class StateLayout:
         if self.recurrent:
             out["dmem_dA"] = slice(i, i + self.n_mem * self.n_A)
             i += self.n_mem * self.n_A
+        if self.n_aux:
+            out["aux"] = slice(i, i + self.n_aux)
+            i += self.n_aux
+        if self.n_meas:
+            out["meas"] = slice(i, i + self.n_meas)
         return out
 
     @property
@@ -59,9 +88,10 @@ class StateLayout:
 
     def pack(
         self, x: np.ndarray, A: np.ndarray, mem: np.ndarray | None = None,
-        theta_u: np.ndarray | None = None,
+        theta_u: np.ndarray | None = None, aux: np.ndarray | None = None,
+        meas: np.ndarray | None = None,
     ) -> np.ndarray:
-        """Assemble ``z`` (zero memory, zero sensitivity and zero theta_u by default).
+        """Assemble ``z`` (zero memory, sensitivity, theta_u, aux and meas by default).
 
         Raises
         ------
@@ -70,8 +100,14 @@ class StateLayout:
         """
         z = np.zeros(self.size)
         sl = self.slices
-        for key, val in (("x", x), ("A", A), ("mem", mem), ("theta_u", theta_u)):
+        for key, val in (("x", x), ("A", A), ("mem", mem), ("theta_u", theta_u), ("aux", aux),
+                         ("meas", meas)):
             if val is None:
+                continue
+            if key not in sl:  # a part this layout does not have: only empty is accepted
+                if np.size(val):
+                    raise ValueError(f"{key} must be empty for this layout, got "
+                                     f"{np.size(val)} entries")
                 continue
             arr = np.asarray(val, dtype=float).reshape(-1)
             if arr.size != sl[key].stop - sl[key].start:
@@ -84,27 +120,61 @@ class StateLayout:
         return z
 
     def unpack(self, z: ca.SX) -> list[ca.SX]:
-        """Split a symbolic ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix)."""
+        """Split a symbolic ``z`` into the controller's parts: ``[x, A, mem, theta_u]``, plus
+        the ``dmem_dA`` matrix (recurrent) and ``aux`` (a controller with states), in the
+        order the controller Functions take them; ``meas`` is the loop's (:meth:`part`)."""
         s = self.slices
         parts = [z[s["x"]], z[s["A"]], z[s["mem"]], z[s["theta_u"]]]
         if self.recurrent:
             parts.append(ca.reshape(z[s["dmem_dA"]], self.n_mem, self.n_A))
+        if self.n_aux:
+            parts.append(z[s["aux"]])
         return parts
 
+    def part(self, z: ca.SX, name: str) -> ca.SX:
+        """The part ``name`` of ``z`` (an empty column if the layout has none)."""
+        sl = self.slices.get(name)
+        return ca.SX(0, 1) if sl is None else z[sl]
 
-def state_layout(design: Design) -> StateLayout:
-    """The closed-loop state layout of ``design``."""
+
+def state_layout(design: Design, measurement: Measurement | None = None) -> StateLayout:
+    """The closed-loop state layout of ``design`` (and of a run's ``measurement``)."""
     design = require_design(design)
     net = design.approximator
-    return StateLayout(net.n_A, net.n_mem, net.recurrent, design.plant.n_states)
+    meas = as_measurement(measurement)
+    return StateLayout(net.n_A, net.n_mem, net.recurrent, design.plant.n_states,
+                       len(aux_names(design)), meas.n_states(measured_size(design)))
 
 
 def start_state(design: Design, scenario: Scenario, A: np.ndarray,
-                theta_u: np.ndarray | None = None) -> np.ndarray:
-    """``z0``: the plant's initial state (with the scenario's heading), ``A``, zero memory."""
+                theta_u: np.ndarray | None = None, *, measurement: Measurement | None = None,
+                noise_seed: float | None = None, x0: np.ndarray | None = None) -> np.ndarray:
+    """``z0``: the plant's initial state (with the scenario's heading), ``A``, zero memory.
+
+    Parameters
+    ----------
+    measurement : Measurement, optional
+        The run's sensor effects; their state starts at the start state's reading and
+        ``noise_seed``.
+    x0 : numpy.ndarray, optional
+        The plant state to start from instead of the plant's own (a member of a plant
+        family, :mod:`srwnn.symbolic.plants.families`); the scenario's heading is written in.
+    """
     design = require_design(design)
-    x0 = design.plant.initial_state(scenario.psi0, scenario.r0)
-    return state_layout(design).pack(x0, A, theta_u=theta_u)
+    plant = design.plant
+    if x0 is None:
+        x = plant.initial_state(scenario.psi0, scenario.r0)
+    else:
+        x = np.array(x0, dtype=float).reshape(-1)
+        if x.size != plant.n_states:
+            raise ValueError(f"x0 must have {plant.n_states} entries, got {x.size}")
+        if plant.heading_index is not None:
+            x[plant.heading_index[0]], x[plant.heading_index[1]] = scenario.psi0, scenario.r0
+    meas = as_measurement(measurement)
+    layout = state_layout(design, meas)
+    y0 = np.asarray(measured_signals(design)(x), dtype=float).reshape(-1)
+    return layout.pack(x, A, theta_u=theta_u, aux=aux_start(design, y0),
+                       meas=measurement_start(meas, y0, noise_seed))
 
 
 def weight_names(approximator: Approximator) -> list[str]:
@@ -119,13 +189,14 @@ def weight_names(approximator: Approximator) -> list[str]:
     return srwnn_parameter_layout(approximator).names()
 
 
-def state_names(design: Design) -> list[str]:
+def state_names(design: Design, measurement: Measurement | None = None) -> list[str]:
     """Name of each entry of ``z`` (:class:`StateLayout` order).
 
     ``x[i]`` (``psi``, ``r`` at the plant's ``heading_index``), ``A_hat[<weight>]``, ``mem[q]``,
-    ``theta_u_hat[1..3]`` and, in the recurrent gradient mode, ``dmem_dA[q]``.
+    ``theta_u_hat[1..3]``, in the recurrent gradient mode ``dmem_dA[q]``, the controller's own
+    states ``aux[<name>]`` and the run's measurement state ``meas[q]``.
     """
-    sl = state_layout(design)
+    sl = state_layout(design, measurement)
     xs = [f"x[{i}]" for i in range(sl.n_x)]
     if design.plant.heading_index is not None:  # where psi and r sit, whatever the plant
         for i, name in zip(design.plant.heading_index, ("psi", "r"), strict=True):
@@ -133,5 +204,12 @@ def state_names(design: Design) -> list[str]:
     names = [*xs, *(f"A_hat[{n}]" for n in weight_names(design.approximator)),
              *(f"mem[{q}]" for q in range(sl.n_mem)), "theta_u_hat[1]",
              "theta_u_hat[2]", "theta_u_hat[3]"]
-    names += [f"dmem_dA[{q}]" for q in range(sl.size - len(names))]
+    if sl.recurrent:
+        names += [f"dmem_dA[{q}]" for q in range(sl.n_mem * sl.n_A)]
+    names += [f"aux[{n}]" for n in aux_names(design)]
+    meas = as_measurement(measurement)
+    if meas.delay:
+        names += [f"meas[{n}]" for n in ("psi", "r", *measured_names(design))]
+    if meas.noise_r > 0:
+        names.append(RNG_STATE)
     return names

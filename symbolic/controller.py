@@ -8,16 +8,25 @@ import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.adaptation import design_adaptation, sampled_update
-from srwnn.symbolic.laws.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.laws.control_law import ControlLaw
+from srwnn.symbolic.laws.signals import (
+    aux_names,
+    aux_next,
+    build_law,
+    measured_size,
+    network_input,
+)
 from srwnn.symbolic.networks.wavelet import recurrent_sensitivity
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
+from srwnn.symbolic.plants.model import N_THETA_U
 
 
 @dataclass(frozen=True)
 class ControllerSymbols:
     """Free symbols of one controller evaluation (the Function inputs).
 
-    ``dmem_dA`` is ``None`` in the truncated gradient mode.
+    ``dmem_dA`` is ``None`` in the truncated gradient mode; ``aux`` is ``None`` for a
+    controller without states of its own (eq. 24 with a network that needs no previous
+    command). ``x`` is the measured vector ``[psi, r(, extras)]``.
     """
 
     x: ca.SX
@@ -26,6 +35,7 @@ class ControllerSymbols:
     mem: ca.SX
     theta_u: ca.SX
     dmem_dA: ca.SX | None
+    aux: ca.SX | None = None
 
 
 @dataclass(frozen=True)
@@ -42,36 +52,43 @@ class ControllerGraph:
     theta_u_dot: ca.SX
     A_next: ca.SX
     theta_u_next: ca.SX
+    aux_next: ca.SX | None = None
 
 
 def controller_symbols(design: Design) -> ControllerSymbols:
     """Fresh input symbols for the controller of ``design``."""
-    net = require_design(design).approximator
+    design = require_design(design)
+    net = design.approximator
     recurrent = net.recurrent
+    n_aux = len(aux_names(design))
     return ControllerSymbols(
-        x=ca.SX.sym("x", N_HEADING),
+        x=ca.SX.sym("x", measured_size(design)),
         ref=ca.SX.sym("ref", 3),
         A=ca.SX.sym("A", net.n_A),
         mem=ca.SX.sym("mem", net.n_mem),
         theta_u=ca.SX.sym("theta_u", N_THETA_U),
         dmem_dA=ca.SX.sym("dmem_dA", net.n_mem, net.n_A) if recurrent else None,
+        aux=ca.SX.sym("aux", n_aux) if n_aux else None,
     )
 
 
-def network_signals(design: Design, x: ca.SX, ref: ca.SX, mem: ca.SX, A: ca.SX
-                    ) -> tuple[ca.SX, ca.SX]:
+def network_signals(design: Design, x: ca.SX, ref: ca.SX, mem: ca.SX, A: ca.SX,
+                    aux: ca.SX | None = None) -> tuple[ca.SX, ca.SX]:
     """The network's output ``Omega_hat`` and next memory at the measured ``x``.
 
     The design's input map chooses what feeds the network (``(psi, r)`` for the paper).
     """
     net = design.approximator
-    y, mem_next, _ = net.function(net.inputs(x, ref), mem, A)
+    y, mem_next, _ = net.function(network_input(design, x, ref, aux), mem, A)
     return y, mem_next
 
 
 def controller_graph(design: Design, symbols: ControllerSymbols | None = None
                      ) -> ControllerGraph:
-    """Build the controller's signals: network observer, eq. (24), eqs. (25)-(26).
+    """Build the controller's signals: network observer, the law, the derived laws.
+
+    The law is the design's structure (eq. 24 by default), the adaptation laws are solved
+    from V3 in the structure's errors (eqs. 25-26 for eq. 24).
 
     Parameters
     ----------
@@ -86,7 +103,7 @@ def controller_graph(design: Design, symbols: ControllerSymbols | None = None
     design = require_design(design)
     params = design.params
     sym = controller_symbols(design) if symbols is None else symbols
-    omega_hat, mem_next = network_signals(design, sym.x, sym.ref, sym.mem, sym.A)
+    omega_hat, mem_next = network_signals(design, sym.x, sym.ref, sym.mem, sym.A, sym.aux)
     if sym.dmem_dA is None:
         domega_dA = ca.jacobian(omega_hat, sym.A).T
         dmem_dA_next = None
@@ -94,20 +111,18 @@ def controller_graph(design: Design, symbols: ControllerSymbols | None = None
         domega_dA, dmem_dA_next = recurrent_sensitivity(
             omega_hat, mem_next, sym.mem, sym.A, sym.dmem_dA
         )
-    law = backstepping_law(
-        sym.x, sym.ref, omega_hat, sym.theta_u,
-        k1=params.k1, k2=params.k2, beta=params.beta,
-        F_bar=design.plant.nominal_F(sym.x), B_bar=design.plant.nominal_B(sym.x),
-        delta_max=params.delta_max, wrap=design.plant.wrap_heading,
-    )
+    signals, ctx = build_law(design, sym.x, sym.ref, omega_hat, sym.theta_u, sym.aux,
+                             gains={"k1": params.k1, "k2": params.k2, "beta": params.beta},
+                             delta_max=params.delta_max)
     A_dot, theta_u_dot = design_adaptation(  # eqs. (25)-(26), derived from V3
-        design, sym.x, sym.ref, sym.A, sym.mem, sym.theta_u, sym.dmem_dA
+        design, sym.x, sym.ref, sym.A, sym.mem, sym.theta_u, sym.dmem_dA, aux=sym.aux
     )
     return ControllerGraph(
-        symbols=sym, law=law, omega_hat=omega_hat, domega_dA=domega_dA, mem_next=mem_next,
-        dmem_dA_next=dmem_dA_next, A_dot=A_dot, theta_u_dot=theta_u_dot,
+        symbols=sym, law=signals.law, omega_hat=omega_hat, domega_dA=domega_dA,
+        mem_next=mem_next, dmem_dA_next=dmem_dA_next, A_dot=A_dot, theta_u_dot=theta_u_dot,
         A_next=sampled_update(sym.A, A_dot, params.T),
         theta_u_next=sampled_update(sym.theta_u, theta_u_dot, params.T),
+        aux_next=None if sym.aux is None else aux_next(design, ctx, signals),
     )
 
 
@@ -118,6 +133,9 @@ def _inputs(g: ControllerGraph) -> tuple[list[ca.SX], list[str]]:
     if s.dmem_dA is not None:
         syms.append(s.dmem_dA)
         names.append("dmem_dA")
+    if s.aux is not None:
+        syms.append(s.aux)
+        names.append("aux")
     return syms, names
 
 
@@ -126,6 +144,8 @@ def _function(name: str, g: ControllerGraph, outputs: dict[str, ca.SX]) -> ca.Fu
     syms, names = _inputs(g)
     if g.dmem_dA_next is not None:
         outputs = {**outputs, "dmem_dA_next": g.dmem_dA_next}
+    if g.aux_next is not None:
+        outputs = {**outputs, "aux_next": g.aux_next}
     # the derived laws re-evaluate the SRWNN inside their own graph: merge the duplicates
     exprs = ca.cse(list(outputs.values()))
     return ca.Function(name, syms, exprs, names, list(outputs))
@@ -148,7 +168,9 @@ def controller_step_function(design: Design) -> ca.Function:
         ``(x, ref, A, mem, theta_u) -> (delta, A_next, mem_next, theta_u_next)`` with
         ``x = [psi, r]``, ``ref = [psi_d, psi_d_dot, psi_d_ddot]``. In the ``"recurrent"``
         gradient mode the memory sensitivity ``dmem_dA`` is a sixth input and
-        ``dmem_dA_next`` a fifth output.
+        ``dmem_dA_next`` a fifth output; a controller with states of its own
+        (:func:`aux_names`) takes ``aux`` last and returns ``aux_next`` last. ``x`` holds
+        the measured extras a network asks for after ``[psi, r]`` (:func:`measured_size`).
     """
     g = controller_graph(design)
     return _function("srwnn_controller_step", g, {
@@ -171,3 +193,8 @@ def controller_rates_function(design: Design) -> ca.Function:
     return _function("srwnn_controller_rates", g, {
         "delta": g.law.delta, "A_dot": g.A_dot, "theta_u_dot": g.theta_u_dot,
         "mem_next": g.mem_next})
+
+
+__all__ = ["ControllerGraph", "ControllerSymbols", "controller_graph",
+           "controller_rates_function", "controller_step_function", "controller_symbols",
+           "network_signals"]

@@ -22,11 +22,17 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
+from srwnn.symbolic.design_rebuild import (
+    callable_label,
+    rebuilt_disturbance,
+    rebuilt_lyapunov,
+    rebuilt_network,
+)
 from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import Modification, as_modification
+from srwnn.symbolic.laws.structures import DEFAULT_LAW, Law, as_law
 from srwnn.symbolic.networks.approximator import (
     Approximator,
-    heading_inputs,
     srwnn_approximator,
 )
 from srwnn.symbolic.params import FIELDS, ControllerParams
@@ -61,6 +67,10 @@ class Design:
         ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; V3 of eq. (27).
     name : str
         Label for reports.
+    law : Law or str
+        How the command is formed from the errors (a name of
+        :data:`srwnn.symbolic.laws.structures.LAWS` gets its defaults): eq. (24) by
+        default, or command-filtered backstepping, or the integral law.
 
     Raises
     ------
@@ -75,6 +85,7 @@ class Design:
     disturbance: Callable[..., object] | None = PAPER_DISTURBANCE
     lyapunov: Callable[..., ca.SX] = v3
     name: str = "design"
+    law: Law = field(default_factory=as_law)
 
     def __post_init__(self) -> None:
         if not isinstance(self.params, ControllerParams):
@@ -86,6 +97,7 @@ class Design:
                              "got None (the SRWNN is the default: leave it out)")
         object.__setattr__(self, "approximator", Approximator.of(self.approximator))
         object.__setattr__(self, "modification", as_modification(self.modification))
+        object.__setattr__(self, "law", as_law(self.law))
         if self.disturbance is not None:
             if not callable(self.disturbance):
                 raise ValueError(f"disturbance must be callable or None, got "
@@ -100,7 +112,8 @@ class Design:
         """Return a copy with ``changes`` applied (and validated).
 
         ``params`` fields may be given directly (``design.replace(k1=2.0)``), and so may the
-        modification's settings (``design.replace(sigma1=0.2)``).
+        law's settings (``design.replace(integral_gain=0.2)``) and the modification's
+        (``design.replace(sigma1=0.2)``).
 
         Raises
         ------
@@ -112,6 +125,11 @@ class Design:
         param_changes = {k: changes.pop(k) for k in list(changes) if k in FIELDS}
         if param_changes:
             changes["params"] = changes.get("params", self.params).replace(**param_changes)
+        law = as_law(changes.get("law", self.law))
+        law_changes = {k: changes.pop(k) for k in list(changes)
+                       if k not in own and k in law.settings()}
+        if law_changes:
+            changes["law"] = law.replace(**law_changes)
         mod = changes.get("modification", self.modification)
         extra = {k: changes.pop(k) for k in list(changes) if k not in own}
         if extra:
@@ -121,11 +139,15 @@ class Design:
     def key(self) -> tuple:
         """A cheap hashable identity of the design's content (for in-process caches)."""
         return (self.params, id(self.plant), id(self.approximator), self.modification,
-                id(self.disturbance), id(self.lyapunov))
+                id(self.disturbance), id(self.lyapunov), self.law)
 
     def describe(self) -> dict[str, object]:
-        """JSON-friendly description (``srwnn design --show``)."""
-        return {
+        """JSON-friendly description (``srwnn design --show``).
+
+        The law is named only when it is not eq. (24) (``"law"``), so the paper's design and
+        every design of eq. (24) keep the description (and the fingerprint) they had.
+        """
+        out = {
             "name": self.name,
             "params": self.params.to_dict(),
             "plant": self.plant.describe(),
@@ -134,6 +156,9 @@ class Design:
             "disturbance": callable_label(self.disturbance),
             "lyapunov": getattr(self.lyapunov, "__name__", callable_label(self.lyapunov)),
         }
+        if self.law.name != DEFAULT_LAW:
+            out["law"] = self.law.describe()
+        return out
 
     def graphs(self) -> dict[str, ca.Function]:
         """The design's parts as CasADi Functions (what the fingerprint hashes).
@@ -201,7 +226,8 @@ class Design:
                       "disturbance_input": (None if plant.disturbance_input is None
                                             else list(plant.disturbance_input)),
                       "heading_index": (None if plant.heading_index is None
-                                        else list(plant.heading_index))},
+                                        else list(plant.heading_index)),
+                      "state_names": list(plant.state_names)},
             "graphs": {k: f.serialize() for k, f in self.graphs().items()},
         }, sort_keys=True, default=str)
 
@@ -236,16 +262,19 @@ class Design:
                                    else tuple(pl["disturbance_input"])),
                 heading_index=(None if pl["heading_index"] is None
                                else tuple(pl["heading_index"])),
-                wrap_heading=bool(pl["wrap_heading"]), kind=pl["kind"], options=pl["options"])
+                wrap_heading=bool(pl["wrap_heading"]), kind=pl["kind"], options=pl["options"],
+                state_names=tuple(pl.get("state_names", ())))
             net_desc = desc["approximator"]
-            approximator = _rebuilt_network(fn, net_desc, init)
+            approximator = rebuilt_network(fn, net_desc, init)
             mod = dict(desc["modification"])
+            law = dict(desc.get("law") or {"name": DEFAULT_LAW})
+            law = as_law(law.pop("name"), **{k: float(v) for k, v in law.items()})
             design = cls(
                 params=ControllerParams(**params), plant=plant, approximator=approximator,
                 modification=as_modification(mod.pop("name"), **mod),
-                disturbance=_rebuilt_disturbance(fn, desc["disturbance"]),
-                lyapunov=_rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
-                name=desc["name"])
+                disturbance=rebuilt_disturbance(fn, desc["disturbance"]),
+                lyapunov=rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
+                name=desc["name"], law=law)
             recorded = data["fingerprint"]
         except (KeyError, TypeError, ValueError, RuntimeError) as exc:
             raise ValueError(f"serialized design: malformed ({type(exc).__name__}: "
@@ -255,76 +284,6 @@ class Design:
                              f"{design.fingerprint()[:16]} differs from the recorded "
                              f"{str(recorded)[:16]}")
         return design
-
-
-def callable_label(part: object) -> str | None:
-    """A stable name of a callable part: its ``repr`` if that is free of memory addresses
-    (the library's parts define one), else ``module.qualname`` (a plain function's
-    ``repr`` holds its address, which would make the fingerprint differ between
-    processes)."""
-    if part is None:
-        return None
-    text = repr(part)
-    if " at 0x" not in text and "object at" not in text:
-        return text
-    target = getattr(part, "func", part)  # a functools.partial names its function
-    mod = getattr(target, "__module__", None) or type(target).__module__
-    name = getattr(target, "__qualname__", None) or type(target).__qualname__
-    return f"{mod}.{name}" + (" (partial)" if target is not part else "")
-
-
-class _Named:
-    """A rebuilt callable part: a CasADi Function with the name the original reported."""
-
-    def __init__(self, function: ca.Function, label: str) -> None:
-        self.function = function
-        self.__name__ = label
-        self.label = label
-
-    def __repr__(self) -> str:
-        return self.label
-
-
-class _Inputs(_Named):
-    def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
-        return self.function(heading, ref)
-
-
-class _Disturbance(_Named):
-    def __call__(self, t: object, x: object) -> object:
-        return self.function(t, x)
-
-
-class _Lyapunov(_Named):
-    def __call__(self, E1: ca.SX, E2: ca.SX, A_tilde: ca.SX, theta_u_tilde: ca.SX, *,
-                 lambda1: object, lambda2: object) -> ca.SX:
-        return self.function(ca.vertcat(E1, E2), A_tilde, theta_u_tilde, lambda1, lambda2)
-
-
-def _rebuilt_network(fn: dict[str, ca.Function], desc: dict,
-                     init: Callable[[object], object] | None) -> Approximator:
-    """The network of a serialized design; the SRWNN's initial draw rebuilt from N_w."""
-    options = dict(desc.get("options") or {})
-    if desc.get("family") == "srwnn" and init is None:
-        init = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"]).init
-    inputs = (heading_inputs if desc["inputs"] == heading_inputs.__name__
-              else _Inputs(fn["inputs"], desc["inputs"]))
-    return Approximator(fn["network"], inputs=inputs, init=init, name=desc["name"],
-                        gradient=desc["gradient"], law_gradient=desc["law_gradient"],
-                        family=desc["family"], options=options,
-                        positive=tuple(desc.get("positive", ())))
-
-
-def _rebuilt_disturbance(fn: dict[str, ca.Function], label: str | None) -> object:
-    if label is None:
-        return None
-    if label == repr(PAPER_DISTURBANCE):  # its rotated sines shape the rollout graph
-        return PAPER_DISTURBANCE
-    return _Disturbance(fn["disturbance"], label)
-
-
-def _rebuilt_lyapunov(function: ca.Function, label: str) -> Callable[..., ca.SX]:
-    return v3 if label == v3.__name__ else _Lyapunov(function, label)
 
 
 def paper_design(plant_split: str = "linear", *, n_wavelets: int = 1,

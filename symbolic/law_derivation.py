@@ -66,13 +66,14 @@ class DerivedLaws:
     residual: ca.SX
 
     def function(self) -> ca.Function:
-        """The laws as a Function of ``(x, ref, A_hat, mem, theta_u_hat[, dmem_dA])``."""
+        """The laws as a Function of ``(x, ref, A_hat, mem, theta_u_hat[, dmem_dA][, aux])``."""
         s = self.closed.symbols
         syms = [s.x, s.ref, s.A_hat, s.mem, s.theta_u_hat]
         names = ["x", "ref", "A_hat", "mem", "theta_u_hat"]
-        if s.dmem_dA is not None:
-            syms.append(s.dmem_dA)
-            names.append("dmem_dA")
+        for name in ("dmem_dA", "aux"):
+            if getattr(s, name) is not None:
+                syms.append(getattr(s, name))
+                names.append(name)
         free = [v for v in self.closed.gains.values() if isinstance(v, ca.SX)]
         return ca.Function(
             "derived_laws", syms + free, [self.A_hat_dot, self.theta_u_hat_dot],
@@ -151,6 +152,9 @@ def derive_adaptation_laws(
             raise DerivationError(f"the derived {name} needs the unknown A* or theta_u*")
         if ca.depends_on(law, ca.vertcat(U, W)):
             raise DerivationError(f"the derived {name} couples the two laws")
+        if s.delta_applied is not None and ca.depends_on(law, s.delta_applied):
+            raise DerivationError(f"the derived {name} needs the applied command, which the "
+                                  "controller does not know before it applies it")
     residual = ca.substitute(worst, ca.vertcat(U, W), ca.vertcat(A_dot, th_dot))
     return DerivedLaws(
         closed=cl, rate_A=U, rate_theta=W, A_hat_dot=A_dot, theta_u_hat_dot=th_dot,

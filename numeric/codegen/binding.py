@@ -114,9 +114,10 @@ class CompiledController:
         self.scenario = scenario
         self.digest = digest
         self.recurrent = sizes["N_SENS"] > 0
+        self.n_aux = int(sizes.get("N_AUX", 0))
         lib = ctypes.CDLL(str(self.library))
         self._lib = lib
-        n_step_args = 9 + (2 if self.recurrent else 0)
+        n_step_args = 9 + (2 if self.recurrent else 0) + (2 if self.n_aux else 0)
         lib.srwnn_step.argtypes = [_DP] * n_step_args
         lib.srwnn_step.restype = ctypes.c_int
         lib.srwnn_sample.argtypes = [_DP, real, _DP, _DP]
@@ -139,14 +140,15 @@ class CompiledController:
         return self.sizes["N_Z"]
 
     def step(self, x: object, ref: object, A: object, mem: object, theta_u: object,
-             dmem_dA: object | None = None) -> tuple[object, ...]:
+             dmem_dA: object | None = None, aux: object | None = None) -> tuple[object, ...]:
         """One controller sample, as ``controller_step_function(design)``.
 
         Returns
         -------
         tuple
             ``(delta, A_next, mem_next, theta_u_next)`` (floats / 1-D arrays); the recurrent
-            mode takes ``dmem_dA`` (``N_mem x N_A``) and adds ``dmem_dA_next``.
+            mode takes ``dmem_dA`` (``N_mem x N_A``) and adds ``dmem_dA_next``; a controller
+            with states of its own takes ``aux`` and adds ``aux_next`` last.
         """
         s, dt = self.sizes, self.dtype
         names = ("x", "ref", "A", "mem", "theta_u")
@@ -161,15 +163,25 @@ class CompiledController:
             ins.append(_vector("dmem_dA", sens.reshape(s["N_MEM"], s["N_A"]).T, s["N_SENS"], dt)
                        if sens.ndim == 2 else _vector("dmem_dA", sens, s["N_SENS"], dt))
             names = (*names, "dmem_dA")
+        if self.n_aux:
+            if aux is None:
+                raise ValueError(f"aux is required: this controller keeps {self.n_aux} "
+                                 "states of its own")
+            ins.append(_vector("aux", aux, self.n_aux, dt))
+            names = (*names, "aux")
         outs = [np.zeros(1, dt), np.zeros(s["N_A"], dt), np.zeros(s["N_MEM"], dt),
                 np.zeros(s["N_THETA_U"], dt)]
         if self.recurrent:
             outs.append(np.zeros(s["N_SENS"], dt))
+        if self.n_aux:
+            outs.append(np.zeros(self.n_aux, dt))
         status = self._lib.srwnn_step(*map(_ptr, ins), *map(_ptr, outs))
         check_status(status, "srwnn_step", list(zip(names, ins, strict=True)), self.input_max)
         result: list[object] = [float(outs[0][0]), *outs[1:4]]
         if self.recurrent:
             result.append(outs[4].reshape(s["N_A"], s["N_MEM"]).T.copy())
+        if self.n_aux:
+            result.append(outs[-1])
         return tuple(result)
 
     def sample(self, z: object, t: float) -> tuple[np.ndarray, np.ndarray]:

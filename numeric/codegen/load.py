@@ -27,21 +27,23 @@ from srwnn.numeric.codegen.sources import (
     n_wavelets_of,
     source_hash,
 )
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 from srwnn.symbolic.validate import require_count
 
 
 def write_sources(design: Design, scenario: Scenario,
-                  precision: str = "double", input_max: float = INPUT_MAX
-                  ) -> tuple[Path, dict, str]:
+                  precision: str = "double", input_max: float = INPUT_MAX,
+                  measurement: Measurement | None = None) -> tuple[Path, dict, str]:
     """Write the controller source and header under the cache, keyed by their hash.
 
     Returns
     -------
     (directory, sizes, digest)
     """
-    source, header, sizes, _ = generate_sources(design, scenario, precision, input_max)
+    source, header, sizes, _ = generate_sources(design, scenario, precision, input_max,
+                                                measurement)
     digest = source_hash(source, header)
     src_dir = cache_dir() / f"src-{digest[:16]}"
     src_dir.mkdir(parents=True, exist_ok=True)
@@ -60,11 +62,13 @@ _BUILT: dict[tuple, tuple[CompiledController, Design, object]] = {}
 
 
 def _build_cached(design: Design, scenario: Scenario, opt: tuple[str, ...],
-                  precision: str = "double", input_max: float = INPUT_MAX
-                  ) -> CompiledController:
-    key = (design.key(), scenario, id(scenario.heading), opt, precision, input_max)
+                  precision: str = "double", input_max: float = INPUT_MAX,
+                  measurement: Measurement | None = None) -> CompiledController:
+    key = (design.key(), scenario, id(scenario.heading), opt, precision, input_max,
+           measurement)
     if key not in _BUILT:
-        src_dir, sizes, digest = write_sources(design, scenario, precision, input_max)
+        src_dir, sizes, digest = write_sources(design, scenario, precision, input_max,
+                                               measurement)
         lib = compile_cached(
             [src_dir / f"{BASENAME}.c", src_dir / f"{BASENAME}.h"], opt=opt,
             name=f"{BASENAME}-nw{n_wavelets_of(design)}-{precision}",
@@ -79,8 +83,8 @@ def _build_cached(design: Design, scenario: Scenario, opt: tuple[str, ...],
 
 def build_controller(design: Design, scenario: Scenario | None = None,
                      *, opt: Sequence[str] = OPT_FLAGS,
-                     precision: str = "double", input_max: float = INPUT_MAX
-                     ) -> CompiledController:
+                     precision: str = "double", input_max: float = INPUT_MAX,
+                     measurement: Measurement | None = None) -> CompiledController:
     """Generate, compile (cached) and load the C controller of ``design`` and ``scenario``.
 
     Parameters
@@ -94,6 +98,8 @@ def build_controller(design: Design, scenario: Scenario | None = None,
         Arithmetic of the C; buffers are ``float32`` in single precision.
     input_max : float
         The input range of the step (:data:`srwnn.numeric.codegen.input_range.INPUT_MAX`).
+    measurement : Measurement, optional
+        The sensor effects of the sample's closed loop (none by default).
 
     Returns
     -------
@@ -108,11 +114,11 @@ def build_controller(design: Design, scenario: Scenario | None = None,
     """
     precision = check_precision(precision)
     return _build_cached(require_design(design), as_scenario(scenario), tuple(opt), precision,
-                         check_input_max(input_max, precision))
+                         check_input_max(input_max, precision), as_measurement(measurement))
 
 
 def compiled_rollout(
-    design: Design, scenario: Scenario, n_steps: int
+    design: Design, scenario: Scenario, n_steps: int, measurement: Measurement | None = None
 ) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
     """The compiled counterpart of ``rollout_function(design, scenario, n_steps)``.
 
@@ -123,7 +129,7 @@ def compiled_rollout(
         ``t`` may also be ``1 x n_steps``.
     """
     n_steps = require_count("n_steps", n_steps)
-    ctrl = build_controller(design, scenario)
+    ctrl = build_controller(design, scenario, measurement=measurement)
 
     def rollout(z0: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         tv = np.asarray(t, dtype=float).reshape(-1)
@@ -135,7 +141,7 @@ def compiled_rollout(
 
 
 def compiled_rollout_batch(
-    design: Design, scenario: Scenario, n_steps: int
+    design: Design, scenario: Scenario, n_steps: int, measurement: Measurement | None = None
 ) -> Callable[..., BatchRollout]:
     """Batched compiled rollouts for a Monte Carlo over initial states.
 
@@ -145,7 +151,7 @@ def compiled_rollout_batch(
         ``(z0[n_batch, n_z], t[n_steps], *, full=False, threads=None) -> BatchRollout``.
     """
     n_steps = require_count("n_steps", n_steps)
-    ctrl = build_controller(design, scenario)
+    ctrl = build_controller(design, scenario, measurement=measurement)
 
     def rollout_batch(z0: np.ndarray, t: np.ndarray, *, full: bool = False,
                       threads: int | None = None) -> BatchRollout:

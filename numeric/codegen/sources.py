@@ -32,11 +32,13 @@ import casadi as ca
 
 from srwnn.numeric.codegen.input_range import INPUT_MAX, check_input_max, range_fields
 from srwnn.numeric.codegen.precision import C_TYPE, check_precision, to_single
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import CompilationError
+from srwnn.symbolic.laws.signals import aux_names, measured_size
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
@@ -78,13 +80,15 @@ def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
     )
 
 
-def sample_function(design: Design, scenario: Scenario) -> tuple[ca.Function, str]:
+def sample_function(design: Design, scenario: Scenario,
+                    measurement: Measurement | None = None) -> tuple[ca.Function, str]:
     """The closed-loop sample the C is generated from (CSE on), and how it is built (``"SX"``).
 
     The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
     is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
     """
-    sample = cse_function(sampled_step_function(design, scenario), "srwnn_casadi_sample")
+    sample = cse_function(sampled_step_function(design, scenario, measurement=measurement),
+                          "srwnn_casadi_sample")
     return sample, "SX"
 
 
@@ -140,10 +144,12 @@ def n_wavelets_of(design: Design) -> int:
     return int(design.approximator.options.get("n_wavelets", 0))
 
 
-def controller_graphs(design: Design, scenario: Scenario) -> tuple[ca.Function, ca.Function]:
+def controller_graphs(design: Design, scenario: Scenario,
+                      measurement: Measurement | None = None
+                      ) -> tuple[ca.Function, ca.Function]:
     """``(step, sample)``: the two CasADi Functions the C is generated from (CSE on)."""
     step = cse_function(controller_step_function(design), "srwnn_casadi_step")
-    return step, sample_function(design, scenario)[0]
+    return step, sample_function(design, scenario, measurement)[0]
 
 
 @dataclass(frozen=True)
@@ -156,13 +162,17 @@ class SourceInfo:
         ``SRWNN_N_W``.
     params, scenario, design : dict
         ``ControllerParams.to_dict()``, :func:`scenario_dict`, :func:`design_parts` (the
-        header's and README's ``Design:`` line).
+        header's and README's ``Design:`` line; ``aux`` names the controller's own states).
+    n_meas : int
+        Entries of ``z`` holding the sample's measurement state (a delayed or noisy run;
+        never in a package).
     """
 
     n_wavelets: int
     params: dict
     scenario: dict
     design: dict
+    n_meas: int = 0
 
     @property
     def delta_max(self) -> float:
@@ -171,33 +181,46 @@ class SourceInfo:
         return math.inf if value == "inf" else float(value)
 
 
-def source_info(design: Design, scenario: Scenario) -> SourceInfo:
-    """The :class:`SourceInfo` of ``design`` in ``scenario``."""
+def source_info(design: Design, scenario: Scenario,
+                measurement: Measurement | None = None) -> SourceInfo:
+    """The :class:`SourceInfo` of ``design`` in ``scenario`` (read through ``measurement``)."""
+    meas = as_measurement(measurement)
     return SourceInfo(n_wavelets=n_wavelets_of(design), params=design.params.to_dict(),
-                      scenario=scenario_dict(scenario), design=design_parts(design))
+                      scenario=scenario_dict(scenario, meas), design=design_parts(design),
+                      n_meas=meas.n_states(measured_size(design)))
 
 
-def graph_sizes(step: ca.Function, sample: ca.Function) -> dict[str, int]:
+def graph_sizes(step: ca.Function, sample: ca.Function, n_meas: int = 0) -> dict[str, int]:
     """The array sizes of the header, read off the step's and the sample's inputs.
+
+    The step's optional inputs are found by name: ``dmem_dA`` (the recurrent gradient) and
+    ``aux`` (a controller with states of its own); ``n_meas`` entries of the sample's ``z``
+    hold a run's measurement state.
 
     Raises
     ------
     ValueError
         If the Functions do not have the step's and the sample's signatures.
     """
-    if step.n_in() not in (5, 6) or step.n_out() != step.n_in() - 1:
-        raise ValueError(f"step: expected 5 or 6 inputs and one output fewer, got "
-                         f"{step.n_in()} -> {step.n_out()}")
+    names = step.name_in()
+    if step.n_in() not in (5, 6, 7) or step.n_out() != step.n_in() - 1 or \
+            set(names[5:]) - {"dmem_dA", "aux"}:
+        raise ValueError(f"step: expected 5 to 7 inputs (dmem_dA, aux after theta_u) and one "
+                         f"output fewer, got {step.n_in()} -> {step.n_out()}")
     if sample.n_in() != 2 or sample.n_out() != 2 or sample.nnz_out(1) != len(LOG_FIELDS):
         raise ValueError("sample: expected (z, t) -> (z_next, log) with a "
                          f"{len(LOG_FIELDS)}-entry log")
+
+    def size(name: str) -> int:
+        return step.nnz_in(names.index(name)) if name in names else 0
+
     sizes = {"N_X": step.nnz_in(0), "N_REF": step.nnz_in(1), "N_A": step.nnz_in(2),
              "N_MEM": step.nnz_in(3), "N_THETA_U": step.nnz_in(4),
-             "N_SENS": step.nnz_in(5) if step.n_in() == 6 else 0, "N_Z": sample.nnz_in(0),
+             "N_SENS": size("dmem_dA"), "N_AUX": size("aux"), "N_Z": sample.nnz_in(0),
              "N_LOG": sample.nnz_out(1)}
-    sizes["N_PLANT"] = sizes["N_Z"] - sum(sizes[k] for k in ("N_A", "N_MEM", "N_THETA_U",
-                                                              "N_SENS"))
-    if (sizes["N_X"], sizes["N_REF"], sizes["N_THETA_U"]) != (N_HEADING, 3, N_THETA_U) \
+    sizes["N_PLANT"] = sizes["N_Z"] - int(n_meas) - sum(
+        sizes[k] for k in ("N_A", "N_MEM", "N_THETA_U", "N_SENS", "N_AUX"))
+    if sizes["N_X"] < N_HEADING or (sizes["N_REF"], sizes["N_THETA_U"]) != (3, N_THETA_U) \
             or sizes["N_PLANT"] < 1:
         raise ValueError(f"step and sample sizes do not fit together: {sizes}")
     return sizes
@@ -205,7 +228,7 @@ def graph_sizes(step: ca.Function, sample: ca.Function) -> dict[str, int]:
 
 def generate_sources(
     design: Design, scenario: Scenario | None = None, precision: str = "double",
-    input_max: float = INPUT_MAX,
+    input_max: float = INPUT_MAX, measurement: Measurement | None = None,
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
@@ -218,6 +241,9 @@ def generate_sources(
         The arithmetic of the C (:mod:`srwnn.numeric.codegen.precision`).
     input_max : float
         The input range of ``srwnn_step`` (:data:`INPUT_MAX`, docs/c-controller.md).
+    measurement : Measurement, optional
+        The sensor effects of the closed loop of the sample and rollout (the step is the
+        controller's and does not depend on them).
 
     Returns
     -------
@@ -228,10 +254,11 @@ def generate_sources(
     """
     design = require_design(design)
     scenario = as_scenario(scenario)
-    step, sample = controller_graphs(design, scenario)
+    meas = as_measurement(measurement)
+    step, sample = controller_graphs(design, scenario, meas)
     source, header, sizes, graph = sources_from_graphs(
-        step, sample, source_info(design, scenario), precision, input_max)
-    sl = state_layout(design)
+        step, sample, source_info(design, scenario, meas), precision, input_max)
+    sl = state_layout(design, meas)
     if (sizes["N_A"], sizes["N_MEM"], sizes["N_PLANT"]) != (sl.n_A, sl.n_mem, sl.n_x):
         raise CompilationError(f"the graphs' sizes {sizes} disagree with the design's state "
                                f"layout (n_A = {sl.n_A}, n_mem = {sl.n_mem}, n_x = {sl.n_x})")
@@ -249,7 +276,7 @@ def sources_from_graphs(step: ca.Function, sample: ca.Function, info: SourceInfo
     precision = check_precision(precision)
     input_max = check_input_max(input_max, precision)
     real = C_TYPE[precision]
-    sizes = graph_sizes(step, sample)
+    sizes = graph_sizes(step, sample, info.n_meas)
     recurrent = sizes["N_SENS"] > 0
     with tempfile.TemporaryDirectory(prefix="srwnn-cg-") as tmp:
         gen = ca.CodeGenerator(f"{BASENAME}.c", {**CODEGEN_OPTIONS, "casadi_real": real})
@@ -278,6 +305,8 @@ def sources_from_graphs(step: ca.Function, sample: ca.Function, info: SourceInfo
     fields["SCENARIO"] = json.dumps(info.scenario)
     fields["DESIGN"] = json.dumps(info.design)
     fields.update(_precision_fields(precision, recurrent))
+    fields.update(_aux_fields(sizes["N_AUX"], 5 + int(recurrent), 4 + int(recurrent)))
+    fields["AUX_NAMES"] = ", ".join(info.design.get("aux", ())) or "none"
     fields.update(range_fields(precision, input_max, info.delta_max))
     api_h = template("api.h.tmpl").substitute(fields)
     api_c = template("api.c.tmpl").substitute(fields)
@@ -317,15 +346,43 @@ def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
     return fields
 
 
-def scenario_dict(scenario: Scenario) -> dict[str, object]:
-    """What the header, README and manifest record of the scenario (names, not code; the
-    heading by its qualified name)."""
-    heading = getattr(scenario.heading, "__qualname__", repr(scenario.heading))
+def _aux_fields(n_aux: int, arg: int, res: int) -> dict[str, object]:
+    """Template fields of a controller with states of its own (``aux``, ``aux_next``)."""
+    keys = ("AUX_IN", "AUX_OUT", "AUX_ARG", "AUX_RES", "AUX_NULL", "AUX_CHECK",
+            "AUX_OUT_CHECK", "AUX_FINITE", "AUX_OUT_FINITE", "AUX_COPY", "AUX_DOC",
+            "AUX_DOC_NEXT")
+    if not n_aux:
+        return dict.fromkeys(keys, "")
     return {
+        "AUX_IN": "\n    const srwnn_real aux[SRWNN_N_AUX],",
+        "AUX_OUT": ",\n    srwnn_real aux_next[SRWNN_N_AUX]",
+        "AUX_ARG": f"\n    arg[{arg}] = aux;",
+        "AUX_RES": f"\n    res[{res}] = aux_next;",
+        "AUX_NULL": " || !aux || !aux_next",
+        "AUX_CHECK": "\n      || !srwnn_within(aux, SRWNN_N_AUX, SRWNN_INPUT_MAX)",
+        "AUX_OUT_CHECK": "\n        || !srwnn_within(aux_next, SRWNN_N_AUX, SRWNN_INPUT_MAX)",
+        "AUX_FINITE": "\n              && srwnn_all_finite(aux, SRWNN_N_AUX)",
+        "AUX_OUT_FINITE": "\n                && srwnn_all_finite(aux_next, SRWNN_N_AUX)",
+        "AUX_COPY": "\n    srwnn_copy(aux_next, aux, SRWNN_N_AUX);",
+        "AUX_DOC": ", aux",
+        "AUX_DOC_NEXT": ", aux_next",
+    }
+
+
+def scenario_dict(scenario: Scenario, measurement: Measurement | None = None
+                  ) -> dict[str, object]:
+    """What the header, README and manifest record of the scenario (names, not code; the
+    heading by its qualified name), and of the run's measurement when it is not exact."""
+    heading = getattr(scenario.heading, "__qualname__", repr(scenario.heading))
+    out = {
         "name": scenario.name, "disturbance": scenario.disturbance,
         "horizon": scenario.horizon, "psi0": scenario.psi0, "r0": scenario.r0,
         "substeps": scenario.substeps, "heading": f"{scenario.heading.__module__}.{heading}",
     }
+    meas = as_measurement(measurement)
+    if meas.active:
+        out["measurement"] = meas.describe()
+    return out
 
 
 def source_hash(source: str, header: str) -> str:
@@ -341,8 +398,14 @@ def source_hash(source: str, header: str) -> str:
 PART_KEYS = ("plant", "approximator", "gradient", "modification")
 
 
+#: Entries a summary has only for a design that needs them (the law structure when it is not
+#: eq. 24, the controller's own states).
+OPTIONAL_PART_KEYS = ("law", "aux")
+
+
 def summary_parts(summary: dict[str, object]) -> dict[str, object]:
-    """The :data:`PART_KEYS` entries of a design summary (a manifest's ``design_summary``).
+    """The :data:`PART_KEYS` entries of a design summary (a manifest's ``design_summary``),
+    and those of :data:`OPTIONAL_PART_KEYS` it has.
 
     Raises
     ------
@@ -352,7 +415,7 @@ def summary_parts(summary: dict[str, object]) -> dict[str, object]:
     missing = [k for k in PART_KEYS if k not in summary]
     if missing:
         raise ValueError(f"manifest field 'design_summary.{missing[0]}' is missing")
-    return {k: summary[k] for k in PART_KEYS}
+    return {k: summary[k] for k in (*PART_KEYS, *OPTIONAL_PART_KEYS) if k in summary}
 
 
 def design_parts(design: Design) -> dict[str, object]:
@@ -366,8 +429,13 @@ def design_summary(design: Design) -> dict[str, object]:
     """What the manifest records of the design (names, not code; the manifest's ``design``
     is :meth:`Design.identity`)."""
     d = design.describe()
-    return {"name": d["name"], "plant": d["plant"]["name"],
-            "approximator": d["approximator"]["name"], "n_wavelets": n_wavelets_of(design),
-            "inputs": d["approximator"]["inputs"],
-            "gradient": d["approximator"]["gradient"], "modification": d["modification"],
-            "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}
+    out = {"name": d["name"], "plant": d["plant"]["name"],
+           "approximator": d["approximator"]["name"], "n_wavelets": n_wavelets_of(design),
+           "inputs": d["approximator"]["inputs"],
+           "gradient": d["approximator"]["gradient"], "modification": d["modification"],
+           "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}
+    if "law" in d:
+        out["law"] = d["law"]
+    if aux_names(design):
+        out["aux"] = list(aux_names(design))
+    return out

@@ -22,10 +22,15 @@ import numpy as np
 
 from srwnn.numeric.codegen.compile import compile_cached
 from srwnn.numeric.codegen.sources import CODEGEN_OPTIONS
+from srwnn.numeric.simulate.divergence import first_divergence
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement, noise_seed, read
+from srwnn.numeric.simulate.measurement import start as measurement_start
 from srwnn.numeric.simulate.rollout import rk4_hold
-from srwnn.numeric.simulate.run import check_samples, first_divergence
+from srwnn.numeric.simulate.run import check_samples
 from srwnn.symbolic.baselines.autopilots import Baseline
 from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.laws.control_law import tracking_errors
+from srwnn.symbolic.plants.model import N_HEADING
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.symbolic.scenarios.reference import reference_triple
 
@@ -33,21 +38,53 @@ from srwnn.symbolic.scenarios.reference import reference_triple
 BASELINE_LOG = ("t", "psi_d", "delta", "delta_unsat", "E1", "saturated")
 
 
-def baseline_sample_function(baseline: Baseline, scenario: Scenario) -> ca.Function:
-    """``(z, t) -> (z_next, log)``: one sample of the baseline and the plant over ``T``."""
+def baseline_sample_function(baseline: Baseline, scenario: Scenario,
+                             measurement: Measurement | None = None) -> ca.Function:
+    """``(z, t) -> (z_next, log)``: one sample of the baseline and the plant over ``T``.
+
+    ``z = [plant x, controller state, measurement state]``; with a ``measurement`` (noise,
+    delay: :mod:`srwnn.numeric.simulate.measurement`) the baseline reads what it delivers,
+    and the log's ``E1`` is the true heading error.
+    """
     plant = baseline.plant
-    n = plant.n_states
-    z = ca.SX.sym("z", n + baseline.n_state)
+    meas = as_measurement(measurement)
+    n, k = plant.n_states, baseline.n_state
+    n_meas = meas.n_states(N_HEADING)
+    z = ca.SX.sym("z", n + k + n_meas)
     t = ca.SX.sym("t")
-    x, st = z[:n], z[n:]
+    x, st, ms = z[:n], z[n:n + k], z[n + k:]
     ref = reference_triple(t, scenario.heading)
-    delta, unsat, E1, _, st_next = baseline.signals(plant.heading(x), ref, st)
+    y = plant.heading(x)
+    reading, ms_next = read(meas, y, ms)
+    delta, unsat, E1, _, st_next = baseline.signals(reading, ref, st)
+    if meas.active:  # score what the vehicle did, not what the sensor said
+        E1 = tracking_errors(y, ref, 0.0, plant.wrap_heading)[0]
     dist = baseline.disturbance if scenario.disturbance else None
     x_next = rk4_hold(plant, x, delta, t, baseline.T, scenario.substeps, dist)
     sat = ca.fabs(unsat) > baseline.delta_max if math.isfinite(baseline.delta_max) else 0
     log = ca.vertcat(t, ref[0], delta, unsat, E1, sat)
-    return ca.Function(f"{baseline.name}_sample", [z, t], [ca.vertcat(x_next, st_next), log],
+    parts = [x_next, st_next] + ([ms_next] if meas.active else [])
+    return ca.Function(f"{baseline.name}_sample", [z, t], [ca.vertcat(*parts), log],
                        ["z", "t"], ["z_next", "log"])
+
+
+def baseline_start(baseline: Baseline, scenario: Scenario, *,
+                   measurement: Measurement | None = None, x0: np.ndarray | None = None,
+                   noise: float | None = None) -> np.ndarray:
+    """``z0`` of a baseline run: the plant's start (or ``x0``, a family member's, with the
+    scenario's heading written in), the controller's, the measurement's."""
+    plant = baseline.plant
+    if x0 is None:
+        x = plant.initial_state(scenario.psi0, scenario.r0)
+    else:
+        x = np.array(x0, dtype=float).reshape(-1)
+        if plant.heading_index is not None:
+            x[plant.heading_index[0]], x[plant.heading_index[1]] = scenario.psi0, scenario.r0
+    meas = as_measurement(measurement)
+    y0 = np.asarray(plant.heading(x), dtype=float).reshape(-1)
+    if meas.noise_r > 0 and noise is None:
+        noise = noise_seed(0)
+    return np.concatenate([x, baseline.state0, measurement_start(meas, y0, noise)])
 
 
 @dataclass(frozen=True)
@@ -72,7 +109,7 @@ def simulate_baseline(baseline: Baseline, scenario: Scenario) -> BaselineRun:
     ------
     DivergenceError
         At the first non-finite or runaway signal (above
-        :data:`srwnn.numeric.simulate.run.DIVERGENCE_BOUND`).
+        :data:`srwnn.numeric.simulate.divergence.DIVERGENCE_BOUND`).
     """
     if not isinstance(baseline, Baseline):
         raise ValueError(f"baseline must be a Baseline, got {baseline!r}")
@@ -123,5 +160,5 @@ def compiled_step(step: ca.Function, build_dir: str | Path) -> ca.Function:
     return ca.external(step.name(), str(lib))
 
 
-__all__ = ["BASELINE_LOG", "BaselineRun", "baseline_sample_function",
+__all__ = ["BASELINE_LOG", "BaselineRun", "baseline_sample_function", "baseline_start",
            "compiled_step", "generate_c_function", "simulate_baseline"]

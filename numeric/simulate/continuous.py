@@ -19,6 +19,7 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.integrators import rk4
+from srwnn.numeric.simulate.divergence import check_rollout
 from srwnn.numeric.simulate.evaluate import checked_input
 from srwnn.numeric.simulate.rollout import (
     LOG_FIELDS,
@@ -31,7 +32,7 @@ from srwnn.numeric.simulate.rollout import (
     sampled_step_function,
     unpack_state,
 )
-from srwnn.numeric.simulate.run import check_rollout, initial_state
+from srwnn.numeric.simulate.run import initial_state
 from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design, require_design

@@ -1,9 +1,13 @@
 """The sampled-data closed loop as CasADi graphs: one sample, and N samples by ``mapaccum``.
 
-One sample: the controller reads the plant's heading at ``t_n``, the rudder command is held
-(zero-order hold) while the design's plant is integrated over ``[t_n, t_n + T]`` by
-``substeps`` fixed RK4 steps, with the design's disturbance acting along
-``plant.disturbance_gain()``.
+One sample: the controller reads the plant's measurement at ``t_n`` (its heading, and any
+state entry the network asks for), the rudder command is held (zero-order hold) while the
+design's plant is integrated over ``[t_n, t_n + T]`` by ``substeps`` fixed RK4 steps, with
+the design's disturbance acting along ``plant.disturbance_gain()``.
+
+A run may state a :class:`srwnn.numeric.simulate.measurement.Measurement`: heading-rate noise
+and one sample of delay between the plant and the controller. The log's ``E1`` is then the
+true heading error (what the vehicle did), not the one the controller read.
 """
 
 from __future__ import annotations
@@ -13,9 +17,12 @@ from collections.abc import Callable
 import casadi as ca
 
 from srwnn.numeric.integrators import rk4
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement, read
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.control_law import tracking_errors
+from srwnn.symbolic.laws.signals import measure, measured_names
 from srwnn.symbolic.plants.disturbance import disturbance_stages, evaluate_disturbance
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario
@@ -104,28 +111,40 @@ def controller_outputs_function(graph: ControllerGraph) -> ca.Function:
         "delta_u_hat": law.delta_u_hat, "A_next": graph.A_next,
         "theta_u_next": graph.theta_u_next,
     }
+    names = ["x", "ref", "A", "mem", "theta_u"]
     if s.dmem_dA is not None:
         ins.append(s.dmem_dA)
+        names.append("dmem_dA")
         outs["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
+    if s.aux is not None:
+        ins.append(s.aux)
+        names.append("aux")
+        outs["aux_next"] = graph.aux_next
     # cse: the derived adaptation laws re-evaluate the network inside their own graph
-    return ca.Function("controller_signals", ins, ca.cse(list(outs.values())),
-                       ["x", "ref", "A", "mem", "theta_u", "dmem_dA"][: len(ins)], list(outs))
+    return ca.Function("controller_signals", ins, ca.cse(list(outs.values())), names,
+                       list(outs))
 
 
-def unpack_state(z: ca.SX, design: Design) -> list[ca.SX]:
-    """Split ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix, recurrent)."""
-    return state_layout(design).unpack(z)
+def unpack_state(z: ca.SX, design: Design, measurement: Measurement | None = None
+                 ) -> list[ca.SX]:
+    """Split ``z`` into ``[x, A, mem, theta_u]`` (plus the ``dmem_dA`` matrix, recurrent,
+    and ``aux``, a controller with states)."""
+    return state_layout(design, measurement).unpack(z)
 
 
 def sample_log(t: ca.SX, ref: ca.SX, signals: dict[str, ca.SX], omega: ca.SX,
-               design: Design) -> ca.SX:
-    """The :data:`LOG_FIELDS` column of one controller evaluation at time ``t``."""
+               design: Design, E1: ca.SX | None = None) -> ca.SX:
+    """The :data:`LOG_FIELDS` column of one controller evaluation at time ``t``.
+
+    ``E1`` replaces the controller's heading error (the true one, when the controller
+    reads a delayed or noisy measurement).
+    """
     params = design.params
     unsat = signals["delta_unsat"]
     saturated = ca.fabs(unsat) > params.delta_max if params.saturated else 0
     return ca.vertcat(
-        t, ref[0], signals["delta"], unsat, signals["E1"], signals["E2"], omega,
-        signals["Omega_hat"], signals["delta_u_hat"], saturated,
+        t, ref[0], signals["delta"], unsat, signals["E1"] if E1 is None else E1,
+        signals["E2"], omega, signals["Omega_hat"], signals["delta_u_hat"], saturated,
     )
 
 
@@ -135,6 +154,7 @@ def sampled_step_function(
     *,
     plant: PlantModel | None = None,
     graph: ControllerGraph | None = None,
+    measurement: Measurement | None = None,
 ) -> ca.Function:
     """One controller sample plus the plant over one period, as a CasADi Function.
 
@@ -148,6 +168,8 @@ def sampled_step_function(
         design's nominal model.
     graph : ControllerGraph, optional
         The controller; the design's by default (tests pass a wrong one).
+    measurement : Measurement, optional
+        The run's sensor effects (none by default).
 
     Returns
     -------
@@ -159,40 +181,51 @@ def sampled_step_function(
     plant = design.plant if plant is None else require_plant(plant)
     graph = controller_graph(design) if graph is None else graph
     ctrl = controller_outputs_function(graph)
-    z = ca.SX.sym("z", state_layout(design).size)
+    z = ca.SX.sym("z", state_layout(design, measurement).size)
     t = ca.SX.sym("t")
     z_next, log = close_the_loop(
         design, scenario, plant, z, t,
-        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest), strict=True)))
+        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest), strict=True)),
+        measurement=measurement)
     return ca.Function("srwnn_sample", [z, t], [z_next, log], ["z", "t"], ["z_next", "log"])
 
 
 def close_the_loop(design: Design, scenario: Scenario, plant: PlantModel, z: ca.SX,
-                   t: ca.SX, signals: Callable[[ca.SX, ca.SX, list[ca.SX]], dict[str, ca.SX]]
-                   ) -> tuple[ca.SX, ca.SX]:
-    """``(z_next, log)`` of one sample: the controller's ``signals`` at the plant's heading,
-    the plant integrated over ``[t, t + T]`` with the command held.
+                   t: ca.SX, signals: Callable[[ca.SX, ca.SX, list[ca.SX]], dict[str, ca.SX]],
+                   *, measurement: Measurement | None = None) -> tuple[ca.SX, ca.SX]:
+    """``(z_next, log)`` of one sample: the controller's ``signals`` at the plant's
+    measurement (as the run's ``measurement`` delivers it), the plant integrated over
+    ``[t, t + T]`` with the command held.
 
-    ``signals(heading, ref, [A, mem, theta_u(, dmem_dA)])`` returns the named outputs of
+    ``signals(y, ref, [A, mem, theta_u(, dmem_dA)(, aux)])`` returns the named outputs of
     :func:`controller_outputs_function` (the compiled tuning kernel passes one whose gains are
     inputs).
     """
+    meas = as_measurement(measurement)
+    layout = state_layout(design, meas)
     disturbance = active_disturbance(design, scenario)
-    x, *rest = unpack_state(z, design)
+    x, *rest = layout.unpack(z)
     ref = reference_triple(t, scenario.heading)
-    sig = signals(plant.heading(x), ref, rest)
+    y = measure(plant, measured_names(design), x)
+    reading, meas_next = read(meas, y, layout.part(z, "meas"))
+    sig = signals(reading, ref, rest)
     delta = sig["delta"]
     d0 = evaluate_disturbance(disturbance, t, x, plant.heading)
     x_next = rk4_hold(plant, x, delta, t, design.params.T, scenario.substeps, disturbance)
     parts = [x_next, sig["A_next"], sig["mem_next"], sig["theta_u_next"]]
-    if "dmem_dA_next" in sig:
-        parts.append(sig["dmem_dA_next"])
-    log = sample_log(t, ref, sig, plant_omega(design, plant, x, delta, t, d0), design)
+    for name in ("dmem_dA_next", "aux_next"):
+        if name in sig:
+            parts.append(sig[name])
+    if meas.active:
+        parts.append(meas_next)
+    # the true heading error when the controller reads another one
+    E1 = tracking_errors(y, ref, 0.0, plant.wrap_heading)[0] if meas.active else None
+    log = sample_log(t, ref, sig, plant_omega(design, plant, x, delta, t, d0), design, E1)
     return ca.vertcat(*parts), log
 
 
-def rollout_function(design: Design, scenario: Scenario, n_steps: int
-                     ) -> ca.Function:
+def rollout_function(design: Design, scenario: Scenario, n_steps: int,
+                     measurement: Measurement | None = None) -> ca.Function:
     """``n_steps`` samples of the closed loop, rolled out with ``mapaccum``.
 
     Returns
@@ -201,7 +234,7 @@ def rollout_function(design: Design, scenario: Scenario, n_steps: int
         ``(z0, t) -> (Z, LOG)``: ``t`` is the ``1 x n_steps`` row of sample times, ``Z`` the
         ``n_z x n_steps`` states after each sample, ``LOG`` the logs at each sample time.
     """
-    step = sampled_step_function(design, scenario)
+    step = sampled_step_function(design, scenario, measurement=measurement)
     return step.mapaccum("srwnn_rollout", n_steps)
 
 

@@ -16,17 +16,16 @@ import numpy as np
 from tqdm import tqdm
 
 from srwnn.numeric.codegen.load import compiled_rollout, compiled_rollout_batch
+from srwnn.numeric.simulate.divergence import check_rollout
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement, noise_seed
 from srwnn.numeric.simulate.results import MonteCarloResult, SimulationResult
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function
-from srwnn.numeric.state import start_state, state_layout, state_names
+from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 BACKENDS = ("casadi", "c")
-
-#: A signal whose magnitude exceeds this is treated as diverged (before it overflows).
-DIVERGENCE_BOUND = 1e8
 
 #: Seeds per ``map`` call of a Monte Carlo: small enough for a live progress bar.
 MC_CHUNK = 25
@@ -79,8 +78,8 @@ _CACHE_SIZE = 32
 
 
 def _cached(kind: str, design: Design, scenario: Scenario, n: int, width: int,
-            build: Callable[[], object]) -> object:
-    key = (kind, design.key(), scenario, id(scenario.heading), n, width)
+            build: Callable[[], object], measurement: Measurement | None = None) -> object:
+    key = (kind, design.key(), scenario, id(scenario.heading), n, width, measurement)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key][0]
@@ -91,33 +90,48 @@ def _cached(kind: str, design: Design, scenario: Scenario, n: int, width: int,
     return value
 
 
-def _rollout(design: Design, scenario: Scenario, n: int) -> ca.Function:
+def _rollout(design: Design, scenario: Scenario, n: int,
+             measurement: Measurement | None = None) -> ca.Function:
     return _cached("rollout", design, scenario, n, 1,
-                   lambda: rollout_function(design, scenario, n))
+                   lambda: rollout_function(design, scenario, n, measurement), measurement)
 
 
-def _mapped(design: Design, scenario: Scenario, n: int, width: int) -> ca.Function:
+def _mapped(design: Design, scenario: Scenario, n: int, width: int,
+            measurement: Measurement | None = None) -> ca.Function:
     return _cached("mapped", design, scenario, n, width,
-                   lambda: _rollout(design, scenario, n).map(width, "thread", 2))
+                   lambda: _rollout(design, scenario, n, measurement).map(width, "thread", 2),
+                   measurement)
 
 
-def _compiled(design: Design, scenario: Scenario, n: int) -> Callable:
-    return compiled_rollout(design, scenario, n)  # compiles on first use (cached)
+def _compiled(design: Design, scenario: Scenario, n: int,
+              measurement: Measurement | None = None) -> Callable:
+    return compiled_rollout(design, scenario, n, measurement)  # compiles on first use
 
 
 def _compiled_batch(design: Design, scenario: Scenario, n: int,
-                    z0s: list[np.ndarray], t: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+                    z0s: list[np.ndarray], t: np.ndarray,
+                    measurement: Measurement | None = None
+                    ) -> list[tuple[np.ndarray, np.ndarray]]:
     """Compiled runs of a chunk, by the threaded batch rollout (2 threads)."""
-    batch = compiled_rollout_batch(design, scenario, n)(np.vstack(z0s), t, full=True,
-                                                        threads=2)
+    batch = compiled_rollout_batch(design, scenario, n, measurement)(
+        np.vstack(z0s), t, full=True, threads=2)
     return [(batch.Z[i], batch.LOG[i]) for i in range(len(z0s))]  # n_batch x rows x samples
 
 
 def initial_state(
     design: Design, scenario: Scenario, seed: int | None = 0,
-    A0: object | None = None,
+    A0: object | None = None, *, measurement: Measurement | None = None,
+    noise: float | None = None, x0: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The closed-loop state ``z0`` (:class:`StateLayout`) :func:`simulate` starts from.
+
+    Parameters
+    ----------
+    measurement : Measurement, optional
+        The run's sensor effects; with noise, the generator starts at ``noise`` (by default
+        :func:`srwnn.numeric.simulate.measurement.noise_seed` of the weight seed).
+    x0 : numpy.ndarray, optional
+        The plant state to start from (a plant family's member); the plant's own by default.
 
     Returns
     -------
@@ -149,56 +163,10 @@ def initial_state(
         raise ValueError(
             f"A0 must be {net.n_A} finite numbers, got {np.asarray(A).tolist()!r}"
         )
-    return start_state(design, scenario, A), A
-
-
-def first_divergence(names: Sequence[str], rows: np.ndarray, t: np.ndarray,
-                     bound: float = DIVERGENCE_BOUND) -> tuple[str, float, float] | None:
-    """Find the first sample at which a signal is non-finite or exceeds ``bound``.
-
-    Parameters
-    ----------
-    names : sequence of str
-        Signal name of each row of ``rows``.
-    rows : numpy.ndarray
-        ``len(names) x n`` signals.
-    t : numpy.ndarray
-        Time of each column.
-    bound : float
-        Magnitude treated as divergence.
-
-    Returns
-    -------
-    tuple or None
-        ``(signal, time, value)`` of the earliest offence (first row on ties), or ``None``.
-    """
-    with np.errstate(invalid="ignore"):
-        bad = ~np.isfinite(rows) | (np.abs(rows) > bound)
-    if not bad.any():
-        return None
-    cols = np.where(bad.any(axis=0))[0]
-    j = int(cols[0])
-    i = int(np.where(bad[:, j])[0][0])
-    return names[i], float(t[j]), float(rows[i, j])
-
-
-def check_rollout(design: Design, z0: np.ndarray, Z: np.ndarray,
-                  LOG: np.ndarray, t: np.ndarray, seed: int | None,
-                  dt: float | None = None) -> None:
-    """Raise :class:`DivergenceError` at the first non-finite or runaway sample of a rollout.
-
-    ``Z`` holds the states after each step, ``LOG`` the :data:`LOG_FIELDS` at the grid
-    times ``t``; ``dt`` is the grid spacing (``design.params.T`` by default).
-    """
-    # The state after sample n belongs to t_{n+1}; check it beside the log of t_n.
-    hit_log = first_divergence(LOG_FIELDS, LOG, t)
-    T = design.params.T if dt is None else dt
-    hit_z = first_divergence(state_names(design), Z, t + T)
-    hits = [h for h in (hit_log, hit_z) if h is not None]
-    if hits:
-        signal, time, value = min(hits, key=lambda h: h[1])
-        raise DivergenceError(signal, time, value,
-                              f"seed {seed}" if seed is not None else "given A0")
+    meas = as_measurement(measurement)
+    if meas.noise_r > 0 and noise is None:
+        noise = noise_seed(0 if seed is None else int(seed))
+    return start_state(design, scenario, A, measurement=meas, noise_seed=noise, x0=x0), A
 
 
 def _heading_rows(design: Design, X: np.ndarray) -> np.ndarray:
@@ -211,8 +179,9 @@ def _heading_rows(design: Design, X: np.ndarray) -> np.ndarray:
 
 
 def _result(design: Design, scenario: Scenario, z0: np.ndarray, A0: np.ndarray,
-            Z: np.ndarray, LOG: np.ndarray, seed: int | None) -> SimulationResult:
-    s = state_layout(design).slices
+            Z: np.ndarray, LOG: np.ndarray, seed: int | None,
+            measurement: Measurement | None = None) -> SimulationResult:
+    s = state_layout(design, measurement).slices
     before = np.hstack([z0[:, None], Z[:, :-1]])  # state read at t_n
     heading = _heading_rows(design, before[s["x"]])
     log = dict(zip(LOG_FIELDS, LOG, strict=True))
@@ -234,6 +203,9 @@ def simulate(
     seed: int | None = 0,
     A0: object | None = None,
     backend: str = "casadi",
+    measurement: Measurement | None = None,
+    noise: float | None = None,
+    x0: np.ndarray | None = None,
 ) -> SimulationResult:
     """Simulate the sampled closed loop over the scenario's horizon.
 
@@ -250,6 +222,11 @@ def simulate(
     backend : {"casadi", "c"}
         ``"casadi"``: the ``mapaccum`` graph in CasADi's virtual machine; ``"c"``: the
         compiled rollout of :mod:`srwnn.numeric.codegen.load`.
+    measurement : Measurement, optional
+        Heading-rate noise and delay between the plant and the controller (none by
+        default); ``noise`` seeds its generator (:func:`initial_state`).
+    x0 : numpy.ndarray, optional
+        The plant state to start from (a plant family's member).
 
     Returns
     -------
@@ -260,24 +237,26 @@ def simulate(
     ValueError
         Not a Design; bad seed, ``A0`` or backend.
     DivergenceError
-        A signal became non-finite or exceeded :data:`DIVERGENCE_BOUND`; the error names the
-        first offending signal and its time.
+        A signal became non-finite or exceeded
+        :data:`srwnn.numeric.simulate.divergence.DIVERGENCE_BOUND`; the error names the first
+        offending signal and its time.
     """
     design = require_design(design)
     scenario = as_scenario(scenario)
     _check_backend(backend)
-    z0, A = initial_state(design, scenario, seed, A0)
+    meas = as_measurement(measurement)
+    z0, A = initial_state(design, scenario, seed, A0, measurement=meas, noise=noise, x0=x0)
     used_seed = None if A0 is not None else int(seed)
     n = check_samples(scenario, design.params.T)
     t = np.arange(n) * design.params.T
     if backend == "casadi":
-        Z, LOG = _rollout(design, scenario, n)(z0, t[None, :])
+        Z, LOG = _rollout(design, scenario, n, meas)(z0, t[None, :])
     else:
-        Z, LOG = _compiled(design, scenario, n)(z0, t)
+        Z, LOG = _compiled(design, scenario, n, meas)(z0, t)
     Z = np.asarray(Z, dtype=float).reshape(z0.size, n)
     LOG = np.asarray(LOG, dtype=float).reshape(len(LOG_FIELDS), n)
-    check_rollout(design, z0, Z, LOG, t, used_seed)
-    return _result(design, scenario, z0, A, Z, LOG, used_seed)
+    check_rollout(design, z0, Z, LOG, t, used_seed, measurement=meas)
+    return _result(design, scenario, z0, A, Z, LOG, used_seed, meas)
 
 
 def _seed_list(seeds: object) -> np.ndarray:
@@ -303,6 +282,7 @@ def monte_carlo(
     backend: str = "casadi",
     progress: bool = False,
     skip_diverged: bool = False,
+    measurement: Measurement | None = None,
 ) -> MonteCarloResult:
     """Run the closed loop for many seeds of the initial weights.
 
@@ -321,6 +301,8 @@ def monte_carlo(
     skip_diverged : bool
         Record diverged seeds in ``MonteCarloResult.diverged`` instead of raising (for
         sensitivity sweeps into unstable regions).
+    measurement : Measurement, optional
+        The runs' sensor effects (noise seeded by each run's seed).
 
     Returns
     -------
@@ -337,9 +319,10 @@ def monte_carlo(
     scenario = as_scenario(scenario)
     _check_backend(backend)
     seed_arr = _seed_list(seeds)
+    meas = as_measurement(measurement)
     n = check_samples(scenario, params.T)
     t = np.arange(n) * params.T
-    nz = state_layout(design).size
+    nz = state_layout(design, meas).size
     check_memory(nz + len(LOG_FIELDS), n, min(seed_arr.size, MC_CHUNK))
     nl = len(LOG_FIELDS)
     rows = {"mse": [], "max_abs_delta": [], "saturated_fraction": []}
@@ -350,20 +333,21 @@ def monte_carlo(
     try:
         for start in range(0, seed_arr.size, MC_CHUNK):
             chunk = seed_arr[start:start + MC_CHUNK]
-            z0s = [initial_state(design, scenario, int(s), None)[0] for s in chunk]
+            z0s = [initial_state(design, scenario, int(s), None, measurement=meas)[0]
+                   for s in chunk]
             if backend == "casadi":
-                f = _mapped(design, scenario, n, chunk.size)
+                f = _mapped(design, scenario, n, chunk.size, meas)
                 Zs, LOGs = f(np.column_stack(z0s), np.tile(t, chunk.size)[None, :])
                 Zs = np.asarray(Zs).reshape(nz, chunk.size, n)
                 LOGs = np.asarray(LOGs).reshape(nl, chunk.size, n)
                 runs = [(Zs[:, i, :], LOGs[:, i, :]) for i in range(chunk.size)]
             else:
-                runs = _compiled_batch(design, scenario, n, z0s, t)
+                runs = _compiled_batch(design, scenario, n, z0s, t, meas)
             for s, z0, (Z, LOG) in zip(chunk, z0s, runs, strict=True):
                 Z = Z.reshape(nz, n)
                 LOG = LOG.reshape(nl, n)
                 try:
-                    check_rollout(design, z0, Z, LOG, t, int(s))
+                    check_rollout(design, z0, Z, LOG, t, int(s), measurement=meas)
                 except DivergenceError as exc:
                     if not skip_diverged:
                         raise
@@ -384,6 +368,6 @@ def monte_carlo(
 
 
 __all__ = [
-    "BACKENDS", "DIVERGENCE_BOUND", "MAX_SAMPLES", "MC_CHUNK", "check_rollout", "check_samples",
-    "first_divergence", "initial_state", "monte_carlo", "simulate",
+    "BACKENDS", "MAX_SAMPLES", "MC_CHUNK", "check_samples", "initial_state", "monte_carlo",
+    "simulate",
 ]

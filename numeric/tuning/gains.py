@@ -1,11 +1,12 @@
 """What ``srwnn tune`` searches: the gains of a design, their bounds, and the N_w outer loop.
 
 The searched gains are the design's own: ControllerParams fields (:data:`CORE_GAINS`) and
-each setting of its robust modification that has search bounds (sigma1, sigma2 of the
-sigma- and e-modification). :func:`gain_value` reads one, ``Design.replace(name=value)`` sets
-one (a params field or a modification setting alike). The outer loop over N_w swaps the
-SRWNN for another size, ``srwnn_approximator(n, gradient)`` (:func:`wavelet_designs`). Every
-gain is searched on a log scale inside stated bounds (:data:`BOUNDS`, :func:`parse_bounds`).
+each setting of its robust modification or its law that has search bounds (sigma1, sigma2 of
+the sigma- and e-modification, the integral law's integral_gain). :func:`gain_value` reads
+one, ``Design.replace(name=value)`` sets one (a params field or a setting alike). The outer
+loop over N_w swaps the SRWNN for another size, ``srwnn_approximator(n, gradient)``
+(:func:`wavelet_designs`). Every gain is searched on a log scale inside stated bounds
+(:data:`BOUNDS`, :func:`parse_bounds`).
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ BOUNDS: dict[str, tuple[float, float]] = {
     # settings of the sigma- and e-modification, searched for a design that has them
     "sigma1": (1e-6, 1.0),
     "sigma2": (1e-6, 1.0),
+    # the integral law's gain k_I
+    "integral_gain": (1e-3, 2.0),
 }
 
 #: Base gains the search always covers.
@@ -39,7 +42,8 @@ def searched_gains(design: Design) -> tuple[str, ...]:
     """The gains searched for ``design``: the core five, plus each setting of its
     modification that has search bounds in :data:`BOUNDS` (sigma1, sigma2 of the sigma- and
     e-modification; the projection's radius and box and the dead-zone width are not gains)."""
-    settings = require_design(design).modification.settings()
+    design = require_design(design)
+    settings = {**design.modification.settings(), **design.law.settings()}
     return CORE_GAINS + tuple(n for n in settings if n in BOUNDS and n not in CORE_GAINS)
 
 
@@ -54,11 +58,12 @@ def gain_value(design: Design, name: str) -> float:
     """
     if name in FIELDS:
         return float(getattr(design.params, name))
-    settings = design.modification.settings()
+    settings = {**design.modification.settings(), **design.law.settings()}
     if name in settings:
         return float(settings[name])
     raise ValueError(f"gain {name!r} is neither a ControllerParams field nor a setting of the "
-                     f"{design.modification.name!r} modification")
+                     f"{design.modification.name!r} modification or the {design.law.name!r} "
+                     "law")
 
 
 def wavelet_designs(design: Design, wavelets: Sequence[int]) -> list[Design]:

@@ -34,9 +34,10 @@ from srwnn.numeric.codegen.sources import (
     cse_function,
     silence_unused_parameters,
 )
+from srwnn.numeric.simulate.divergence import DIVERGENCE_BOUND
+from srwnn.numeric.simulate.measurement import EXACT, Measurement, as_measurement
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, close_the_loop
-from srwnn.numeric.simulate.run import DIVERGENCE_BOUND
-from srwnn.numeric.state import state_layout
+from srwnn.numeric.state import RNG_STATE, state_layout, state_names
 from srwnn.symbolic.controller import controller_graph
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.params import FIELDS
@@ -45,10 +46,12 @@ from srwnn.symbolic.scenarios.catalog import Scenario
 #: Name of the generated parametric sample function.
 SAMPLE_NAME = "srwnn_tune_sample"
 
-#: Columns of the kernel's per-run output.
+#: Columns of the kernel's per-run output; the ``_settled`` ones count only the samples from
+#: the run's settling sample on (the comparison's metrics, :mod:`srwnn.numeric.compare`).
 OUT_FIELDS = ("sum_E1_sq", "rudder_tv", "n_finite", "max_abs_delta", "max_abs_A_first_half",
               "max_abs_A_second_half", "max_abs_theta_u_first_half",
-              "max_abs_theta_u_second_half")
+              "max_abs_theta_u_second_half", "sum_E1_sq_settled", "max_abs_E1_settled",
+              "rudder_tv_settled", "n_saturated_settled")
 
 
 @dataclass(frozen=True)
@@ -65,12 +68,15 @@ class KernelSpec:
         The gains in ``p``, in order.
     n_z : int
         Length of the closed-loop state.
+    measurement : Measurement
+        The runs' sensor effects (part of the graph).
     """
 
     digest: str
     source: str
     names: tuple[str, ...]
     n_z: int
+    measurement: Measurement = EXACT
 
     @property
     def n_p(self) -> int:
@@ -81,8 +87,9 @@ class KernelSpec:
 def symbolic_params_design(design: Design, names: tuple[str, ...]) -> tuple[Design, ca.SX]:
     """``design`` with the gains ``names`` replaced by CasADi symbols; and those symbols.
 
-    A name is a :class:`ControllerParams` field (K1, K2, lambda1, lambda2, beta, ...) or a
-    setting of the design's modification (sigma1, sigma2 of the sigma- and e-modification).
+    A name is a :class:`ControllerParams` field (K1, K2, lambda1, lambda2, beta, ...), a
+    setting of the design's modification (sigma1, sigma2 of the sigma- and e-modification)
+    or a setting of its law (the integral law's integral_gain).
     The controller graph, the law (eq. 24), the derivation of eqs. (25)-(26) and the
     modification's rates take symbolic values (the proofs use them); the params and the
     modification validate numbers, so the symbols are written into validated copies past
@@ -96,6 +103,7 @@ def symbolic_params_design(design: Design, names: tuple[str, ...]) -> tuple[Desi
     design = require_design(design)
     params = dataclasses.replace(design.params)
     modification = dataclasses.replace(design.modification)
+    law = dataclasses.replace(design.law)
     settings = modification.settings()
     syms = []
     for name in names:
@@ -103,19 +111,22 @@ def symbolic_params_design(design: Design, names: tuple[str, ...]) -> tuple[Desi
             owner = params
         elif name in settings:
             owner = modification
+        elif name in law.settings():
+            owner = law
         else:
             raise ValueError(f"names: {name!r} is neither a ControllerParams field nor a "
                              f"setting of the {modification.name!r} modification (settings: "
-                             f"{', '.join(settings) or 'none'})")
+                             f"{', '.join(settings) or 'none'}) or of the {law.name!r} law")
         sym = ca.SX.sym(name)
         object.__setattr__(owner, name, sym)  # a graph-only copy (see the docstring)
         syms.append(sym)
-    return (dataclasses.replace(design, params=params, modification=modification),
+    return (dataclasses.replace(design, params=params, modification=modification, law=law),
             ca.vertcat(*syms))
 
 
 def parametric_sample_function(design: Design, scenario: Scenario,
-                               names: tuple[str, ...]) -> ca.Function:
+                               names: tuple[str, ...],
+                               measurement: Measurement | None = None) -> ca.Function:
     """``(z, t, p) -> (z_next, log)``: one closed-loop sample with the gains ``p`` as input.
 
     The same composition as :func:`srwnn.numeric.simulate.rollout.sampled_step_function` (which
@@ -131,13 +142,17 @@ def parametric_sample_function(design: Design, scenario: Scenario,
     ins = [s.x, s.ref, s.A, s.mem, s.theta_u] + ([s.dmem_dA] if s.dmem_dA is not None else [])
     if s.dmem_dA is not None:
         sig["dmem_dA_next"] = ca.vec(graph.dmem_dA_next)
+    if s.aux is not None:
+        ins.append(s.aux)
+        sig["aux_next"] = graph.aux_next
     ctrl = ca.Function("tune_controller", [*ins, p], list(sig.values()),
                        [f"i{i}" for i in range(len(ins) + 1)], list(sig))
-    z = ca.SX.sym("z", state_layout(design).size)
+    z = ca.SX.sym("z", state_layout(design, measurement).size)
     t = ca.SX.sym("t")
     z_next, log = close_the_loop(
         design, scenario, design.plant, z, t,
-        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest, p), strict=True)))
+        lambda y, ref, rest: dict(zip(ctrl.name_out(), ctrl(y, ref, *rest, p), strict=True)),
+        measurement=measurement)
     f = ca.Function(SAMPLE_NAME, [z, t, p], [z_next, log], ["z", "t", "p"],
                     ["z_next", "log"])
     return cse_function(f)
@@ -149,7 +164,8 @@ def _work_defines(f: ca.Function) -> str:
     return "\n".join(f"#define TUNE_{k} {max(int(v), 1)}" for k, v in sizes.items())
 
 
-def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...]) -> KernelSpec:
+def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...],
+                measurement: Measurement | None = None) -> KernelSpec:
     """Generate the kernel's C source for ``design`` and ``scenario`` (gains ``names`` free).
 
     Returns
@@ -157,15 +173,17 @@ def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...]) -> K
     KernelSpec
     """
     names = tuple(names)
-    f = parametric_sample_function(design, scenario, names)
+    meas = as_measurement(measurement)
+    f = parametric_sample_function(design, scenario, names, meas)
     with tempfile.TemporaryDirectory(prefix="srwnn-tune-") as tmp:
         opts = dict(CODEGEN_OPTIONS, with_header=False)
         gen = ca.CodeGenerator("srwnn_tune.c", opts)
         gen.add(f)
         gen.generate(str(tmp) + "/")
         casadi_c = (Path(tmp) / "srwnn_tune.c").read_text()
-    layout = state_layout(design)
+    layout = state_layout(design, meas)
     n_z, sl = layout.size, layout.slices
+    rng = state_names(design, meas).index(RNG_STATE) if meas.noise_r > 0 else -1
     defines = "\n".join([
         f"#define TUNE_N_OUT {len(OUT_FIELDS)}",
         f"#define TUNE_A_LO {sl['A'].start}", f"#define TUNE_A_HI {sl['A'].stop}",
@@ -173,12 +191,14 @@ def kernel_spec(design: Design, scenario: Scenario, names: tuple[str, ...]) -> K
         f"#define TUNE_N_Z {n_z}", f"#define TUNE_N_LOG {len(LOG_FIELDS)}",
         f"#define TUNE_N_P {len(names)}",
         f"#define TUNE_LOG_E1 {LOG_FIELDS.index('E1')}",
-        f"#define TUNE_LOG_DELTA {LOG_FIELDS.index('delta')}", _work_defines(f)])
+        f"#define TUNE_LOG_DELTA {LOG_FIELDS.index('delta')}",
+        f"#define TUNE_LOG_SAT {LOG_FIELDS.index('saturated')}",
+        f"#define TUNE_RNG {rng}", _work_defines(f)])
     driver = resources.files("srwnn.numeric.codegen").joinpath(
         "csrc", "srwnn_tune_driver.c").read_text()
     source = "\n".join([silence_unused_parameters(casadi_c), defines, driver])
     digest = hashlib.sha256(source.encode()).hexdigest()
-    return KernelSpec(digest=digest, source=source, names=names, n_z=n_z)
+    return KernelSpec(digest=digest, source=source, names=names, n_z=n_z, measurement=meas)
 
 
 class Kernel:
@@ -190,13 +210,16 @@ class Kernel:
         lib = ctypes.CDLL(str(library))
         vp = ctypes.c_void_p
         lib.srwnn_tune_batch.argtypes = [ctypes.c_int, vp, vp, vp, ctypes.c_int,
-                                         ctypes.c_double, vp]
+                                         ctypes.c_double, ctypes.c_int, vp]
         lib.srwnn_tune_batch.restype = ctypes.c_int
         self._lib = lib
 
     def run(self, z0: np.ndarray, p: np.ndarray, t: np.ndarray,
-            bound: float = DIVERGENCE_BOUND) -> np.ndarray:
+            bound: float = DIVERGENCE_BOUND, settle: int = 0) -> np.ndarray:
         """Roll out each row of ``z0`` with the gains of the same row of ``p``.
+
+        ``settle`` is the first sample the ``_settled`` outputs count (the rudder's total
+        variation between settled samples, as the comparison's metrics count it).
 
         Returns
         -------
@@ -212,9 +235,13 @@ class Kernel:
             raise ValueError(f"p must be {Z0.shape[0]} x {self.spec.n_p}, got {P.shape}")
         if not (np.isfinite(P).all() and np.isfinite(Z0).all()):
             raise ValueError("z0 and p must be finite")
+        if isinstance(settle, bool) or not isinstance(settle, (int, np.integer)) or not (
+                0 <= settle <= tv.size):
+            raise ValueError(f"settle must be a sample index in [0, {tv.size}], got {settle!r}")
         out = np.zeros((Z0.shape[0], len(OUT_FIELDS)))
         rc = self._lib.srwnn_tune_batch(Z0.shape[0], Z0.ctypes.data, P.ctypes.data,
-                                        tv.ctypes.data, tv.size, float(bound), out.ctypes.data)
+                                        tv.ctypes.data, tv.size, float(bound), int(settle),
+                                        out.ctypes.data)
         if rc != 0:  # pragma: no cover - the arguments were checked above
             raise RuntimeError(f"srwnn_tune_batch returned {rc}")
         return out

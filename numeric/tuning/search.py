@@ -7,8 +7,8 @@ of the initial weights on a training manoeuvre) scores
 
 the RMS heading error over the horizon plus ``w`` (s) times the rudder's total variation per
 second; the candidate's cost is the median of ``J_i`` over the runs. A run that diverges
-(non-finite, or a signal above :data:`srwnn.numeric.simulate.run.DIVERGENCE_BOUND`) makes the
-candidate infeasible: its cost is ``inf`` and it is recorded as diverged, never dropped;
+(non-finite, or a signal above :data:`srwnn.numeric.simulate.divergence.DIVERGENCE_BOUND`)
+makes the candidate infeasible: its cost is ``inf`` and it is recorded as diverged, never dropped;
 CMA-ES is shown a finite penalty, graded by the share of diverged runs, so it moves back
 into the stable region.
 

@@ -11,20 +11,22 @@ symbolic.
 
 The design's robust modification (``design.modification``, an object of
 :mod:`srwnn.symbolic.laws.modifications`) is a stated term on the solved laws; the solve
-itself is the same. Its E2 is the control law's (:func:`tracking_errors`), the one place the
-heading error is formed and wrapped.
+itself is the same. Its E2 is the law structure's error of V3 (eq. 14's E2 for eq. 24,
+:func:`srwnn.symbolic.laws.control_law.tracking_errors`, the one place the heading error is
+formed and wrapped).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.law_derivation import derive_adaptation_laws
-from srwnn.symbolic.laws.control_law import tracking_errors
 from srwnn.symbolic.laws.modifications import RateContext
+from srwnn.symbolic.laws.signals import build_law, network_input
 
 
 def design_adaptation(
@@ -36,6 +38,7 @@ def design_adaptation(
     theta_u: ca.SX,
     dmem_dA: ca.SX | None = None,
     *,
+    aux: ca.SX | None = None,
     gains: Mapping[str, object] | None = None,
 ) -> tuple[ca.SX, ca.SX]:
     """The design's adaptation laws, derived from V3 (eq. 27), at the given symbols.
@@ -49,6 +52,8 @@ def design_adaptation(
         error-bound weights of the caller's graph.
     dmem_dA : casadi.SX, optional
         Memory sensitivity, in the recurrent gradient mode.
+    aux : casadi.SX, optional
+        The controller's own states (a law structure with states, the previous command).
     gains : mapping, optional
         Gain overrides, possibly SX symbols (as
         :func:`srwnn.symbolic.laws.closed_loop.closed_loop` takes them); the modification's
@@ -87,17 +92,29 @@ def design_adaptation(
     args = [x, ref, A, mem, theta_u]
     if laws.closed.symbols.dmem_dA is not None:
         args.append(dmem_dA)
+    if laws.closed.symbols.aux is not None:
+        args.append(aux)
     free = [v for v in laws.closed.gains.values() if isinstance(v, ca.SX)]
     # a switched-off gain is a free input of the law; 0 goes in there
     free = [ca.SX(0) if any(v is z for z in zeroed.values()) else v for v in free]
     A_dot, theta_u_dot = f(*args, *free)
     lam = {k: given.get(k, getattr(design.params, k)) for k in ("lambda1", "lambda2")}
-    _, E2 = tracking_errors(x, ref, given.get("k1", design.params.k1),
-                            design.plant.wrap_heading)
+    E2 = law_error(design, x, ref, A, mem, theta_u, aux, given)
     ctx = RateContext(A_hat=A, theta_u_hat=theta_u, E2=E2, lambda1=lam["lambda1"],
                       lambda2=lam["lambda2"], positive=design.approximator.positive,
                       overrides=overrides)
     return design.modification.rates(A_dot, theta_u_dot, ctx)
+
+
+def law_error(design: Design, x: ca.SX, ref: ca.SX, A: ca.SX, mem: ca.SX, theta_u: ca.SX,
+              aux: ca.SX | None, gains: Mapping[str, object]) -> ca.SX:
+    """The error ``e2`` the law structure writes V3 in (E2 of eq. 14 for eq. 24), at the
+    given symbols: what a modification's terms are written in."""
+    g = {k: gains.get(k, getattr(design.params, k)) for k in ("k1", "k2", "beta")}
+    omega_hat, _, _ = design.approximator.function(network_input(design, x, ref, aux), mem, A)
+    signals, _ = build_law(design, x, ref, omega_hat, theta_u, aux, gains=g,
+                           delta_max=math.inf)
+    return signals.law.errors[1]
 
 
 def sampled_update(value: ca.SX, rate: ca.SX, T: float) -> ca.SX:

@@ -22,6 +22,10 @@ class ControlLaw:
     robust : the robust term ``delta_u_hat E2 / (|E2| + beta)``.
     delta_unsat : eq. (24) before the rudder limit.
     delta : the rudder command after saturation.
+    e1, e2 : the errors the Lyapunov candidate and the adaptation laws are written in:
+        E1 and E2 for eq. (24); the compensated tracking errors of command-filtered
+        backstepping, the augmented error of the integral law
+        (:mod:`srwnn.symbolic.laws.structures`). ``None`` means E1, E2.
     """
 
     E1: ca.SX
@@ -33,6 +37,14 @@ class ControlLaw:
     robust: ca.SX
     delta_unsat: ca.SX
     delta: ca.SX
+    e1: ca.SX | None = None
+    e2: ca.SX | None = None
+
+    @property
+    def errors(self) -> tuple[ca.SX, ca.SX]:
+        """``(e1, e2)``: the errors of the Lyapunov candidate (E1, E2 unless stated)."""
+        return (self.E1 if self.e1 is None else self.e1,
+                self.E2 if self.e2 is None else self.e2)
 
 
 def regressor(x: ca.SX) -> ca.SX:

@@ -25,8 +25,9 @@ from dataclasses import dataclass
 import casadi as ca
 
 from srwnn.symbolic.design import Design, require_design
-from srwnn.symbolic.laws.control_law import ControlLaw, backstepping_law
+from srwnn.symbolic.laws.control_law import ControlLaw
 from srwnn.symbolic.laws.lyapunov import v1, v2
+from srwnn.symbolic.laws.signals import aux_names, build_law, measured_size, network_input
 from srwnn.symbolic.networks.wavelet import recurrent_sensitivity
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
@@ -62,15 +63,22 @@ class ClosedLoopSymbols:
     theta_u_star: ca.SX
     alpha: ca.SX
     dmem_dA: ca.SX | None = None
+    aux: ca.SX | None = None
+    delta_applied: ca.SX | None = None
 
     def inputs(self) -> tuple[list[ca.SX], list[str]]:
-        """The symbols in the order of :func:`vdot3_function`, with their names."""
+        """The symbols in the order of :func:`vdot3_function`, with their names.
+
+        A law structure with states adds ``aux``; one whose proof takes the applied command
+        as free (command-filtered backstepping) adds ``delta_applied``.
+        """
         syms = [self.x, self.ref, self.A_hat, self.mem, self.theta_u_hat, self.A_star,
                 self.theta_u_star, self.alpha]
         names = ["x", "ref", "A_hat", "mem", "theta_u_hat", "A_star", "theta_u_star", "alpha"]
-        if self.dmem_dA is not None:
-            syms.append(self.dmem_dA)
-            names.append("dmem_dA")
+        for name in ("dmem_dA", "aux", "delta_applied"):
+            if getattr(self, name) is not None:
+                syms.append(getattr(self, name))
+                names.append(name)
         return syms, names
 
 
@@ -185,7 +193,7 @@ def hook_rates(hook: AdaptationHook) -> Rates:
 
     def rates(sym: ClosedLoopSymbols, law: ControlLaw, domega_dA: ca.SX, g: dict
               ) -> tuple[ca.SX, ca.SX]:
-        return hook(domega_dA, law.E2, law.Lambda_u, lambda1=g["lambda1"],
+        return hook(domega_dA, law.errors[1], law.Lambda_u, lambda1=g["lambda1"],
                     lambda2=g["lambda2"])
 
     return rates
@@ -245,12 +253,14 @@ def build_closed_loop(
     """
     design = require_design(design)
     params = design.params
-    g = resolve_gains(params, gains, tuple(design.modification.settings()))
+    law_settings = tuple(design.law.settings())
+    g = resolve_gains(params, gains, tuple(design.modification.settings()) + law_settings)
     net = design.approximator
     recurrent = net.recurrent
     n_mem, n_A = net.n_mem, net.n_A
+    n_aux = len(aux_names(design))
     sym = ClosedLoopSymbols(
-        x=ca.SX.sym("x", N_HEADING),
+        x=ca.SX.sym("x", measured_size(design)),
         ref=ca.SX.sym("ref", 3),
         A_hat=ca.SX.sym("A_hat", n_A),
         mem=ca.SX.sym("mem", n_mem),
@@ -259,9 +269,12 @@ def build_closed_loop(
         theta_u_star=ca.SX.sym("theta_u_star", N_THETA_U),
         alpha=ca.SX.sym("alpha"),
         dmem_dA=ca.SX.sym("dmem_dA", n_mem, n_A) if recurrent else None,
+        aux=ca.SX.sym("aux", n_aux) if n_aux else None,
+        delta_applied=(ca.SX.sym("delta_applied") if design.law.free_command
+                       and held_delta is None else None),
     )
-    omega_hat, mem_next, own_grad = net.function(net.inputs(sym.x, sym.ref), sym.mem,
-                                                 sym.A_hat)
+    omega_hat, mem_next, own_grad = net.function(
+        network_input(design, sym.x, sym.ref, sym.aux), sym.mem, sym.A_hat)
     if recurrent:
         taylor, _ = recurrent_sensitivity(omega_hat, mem_next, sym.mem, sym.A_hat,
                                           sym.dmem_dA)
@@ -273,42 +286,55 @@ def build_closed_loop(
     # the expansion uses the total derivative, docs/paper-notes.md 6)
     domega_dA = (taylor if (net.law_gradient == "ad" or recurrent)
                  else ca.reshape(own_grad, n_A, 1))
-    F_bar = design.plant.nominal_F(sym.x)
-    B_bar = design.plant.nominal_B(sym.x)
+    heading = sym.x[:N_HEADING]
+    F_bar = design.plant.nominal_F(heading)
+    B_bar = design.plant.nominal_B(heading)
     lyapunov = design.lyapunov if lyapunov is None else lyapunov
 
-    law = backstepping_law(
-        sym.x, sym.ref, omega_hat, sym.theta_u_hat, k1=g["k1"], k2=g["k2"], beta=g["beta"],
-        F_bar=F_bar, B_bar=B_bar, delta_max=params.delta_max if saturated else math.inf,
-        wrap=design.plant.wrap_heading,
-    )
-    delta = law.delta if held_delta is None else held_delta
+    signals, _ = build_law(
+        design, sym.x, sym.ref, omega_hat, sym.theta_u_hat, sym.aux,
+        gains={"k1": g["k1"], "k2": g["k2"], "beta": g["beta"]},
+        delta_max=params.delta_max if saturated else math.inf,
+        overrides={k: g[k] for k in law_settings if k in g and isinstance(g[k], ca.SX)})
+    law = signals.law
+    if held_delta is not None:
+        delta = held_delta
+    elif sym.delta_applied is not None:
+        delta = sym.delta_applied  # any command: the structure claims V3_dot ignores it
+    else:
+        delta = law.delta
     A_tilde = sym.A_star - sym.A_hat
     theta_u_tilde = sym.theta_u_hat - sym.theta_u_star
     omega = omega_hat + ca.dot(A_tilde, taylor) + sym.alpha  # eq. (22)
-    x_dot = ca.vertcat(sym.x[1], F_bar + B_bar * delta + omega)  # eq. (11)
+    n_extra = sym.x.numel() - N_HEADING  # measured extras (v): V3 does not depend on them
+    x_dot = ca.vertcat(sym.x[1], F_bar + B_bar * delta + omega,
+                       ca.SX.zeros(n_extra))  # eq. (11)
     A_hat_dot, theta_u_hat_dot = rates(sym, law, domega_dA, g)
     # psi_d's third derivative never matters: no error state depends on ref[2] (= psi_d_ddot),
     # so whatever its rate, it meets a zero Jacobian column.
     ref_dot = ca.vertcat(sym.ref[1], sym.ref[2], 0)
     z = ca.vertcat(sym.x, sym.ref, sym.A_hat, sym.theta_u_hat)
     z_dot = ca.vertcat(x_dot, ref_dot, A_hat_dot, theta_u_hat_dot)
+    if sym.aux is not None:
+        # the law's states at their continuous rates; a kept previous command is held
+        held = n_aux - len(design.law.states)
+        z = ca.vertcat(z, sym.aux)
+        z_dot = ca.vertcat(z_dot, signals.rates(delta), ca.SX.zeros(held))
 
     def rate(expr: ca.SX) -> ca.SX:
         # d/dt along the closed loop; A*, theta_u*, mem (held) have zero rate.
         return ca.mtimes(ca.jacobian(expr, z), z_dot)
 
-    V1 = v1(law.E1)
-    V2 = v2(law.E1, law.E2)
-    V3 = lyapunov(
-        law.E1, law.E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"]
-    )
+    E1, E2 = law.errors  # the errors V3 is written in (E1, E2 for eq. 24)
+    V1 = v1(E1)
+    V2 = v2(E1, E2)
+    V3 = lyapunov(E1, E2, A_tilde, theta_u_tilde, lambda1=g["lambda1"], lambda2=g["lambda2"])
     return ClosedLoop(
         symbols=sym, gains=g, design=design, F_bar=F_bar, B_bar=B_bar, law=law,
         omega_hat=omega_hat,
         domega_dA=domega_dA, omega=omega, delta=delta, x_dot=x_dot, A_hat_dot=A_hat_dot,
-        theta_u_hat_dot=theta_u_hat_dot, E1=law.E1, E2=law.E2, A_tilde=A_tilde,
-        theta_u_tilde=theta_u_tilde, E1_dot=rate(law.E1), E2_dot=rate(law.E2),
+        theta_u_hat_dot=theta_u_hat_dot, E1=E1, E2=E2, A_tilde=A_tilde,
+        theta_u_tilde=theta_u_tilde, E1_dot=rate(E1), E2_dot=rate(E2),
         A_tilde_dot=rate(A_tilde), theta_u_tilde_dot=rate(theta_u_tilde),
         delta_u=ca.dot(sym.theta_u_star, law.Lambda_u), v1=V1, v2=V2, v3=V3,
         vdot1=rate(V1), vdot2=rate(V2), vdot3=rate(V3),

@@ -57,6 +57,9 @@ class PlantModel:
         default). The one test of "is this the paper's plant" is ``kind == "remus-yaw"``.
     options : mapping
         The options it was built with, for reports (``{"split": "linear"}`` for REMUS yaw).
+    state_names : tuple of str
+        A name for each state entry (``("v", "r", "psi")`` for sway-yaw), so that a
+        controller can measure one by name (:meth:`state_index`); empty if unnamed.
 
     Raises
     ------
@@ -76,6 +79,7 @@ class PlantModel:
     wrap_heading: bool = False
     kind: str = "user"
     options: Mapping[str, object] = field(default_factory=dict)
+    state_names: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         rhs = require_function("rhs", self.rhs, 3, 1)
@@ -119,6 +123,25 @@ class PlantModel:
                 raise ValueError(f"heading_index must be two indices into the {n}-state, "
                                  f"got {self.heading_index!r}")
             object.__setattr__(self, "heading_index", tuple(int(i) for i in idx))
+        names = tuple(self.state_names)
+        if names and (len(names) != n or not all(isinstance(v, str) and v for v in names)
+                      or len(set(names)) != n):
+            raise ValueError(f"state_names must be {n} distinct names (one per state entry), "
+                             f"got {self.state_names!r}")
+        object.__setattr__(self, "state_names", names)
+
+    def state_index(self, name: str) -> int:
+        """The entry of ``x`` named ``name``.
+
+        Raises
+        ------
+        ValueError
+            If the plant does not name its states, or has no entry ``name``.
+        """
+        if name not in self.state_names:
+            raise ValueError(f"plant {self.name!r} has no state named {name!r} (state_names: "
+                             f"{', '.join(self.state_names) or 'none given'})")
+        return self.state_names.index(name)
 
     @property
     def n_states(self) -> int:
@@ -174,9 +197,12 @@ class PlantModel:
 
     def describe(self) -> dict[str, object]:
         """JSON-friendly description."""
-        return {"name": self.name, "kind": self.kind, "n_states": self.n_states,
-                "x0": list(self.x0), "wrap_heading": self.wrap_heading,
-                "options": {k: v for k, v in self.options.items()}}
+        out = {"name": self.name, "kind": self.kind, "n_states": self.n_states,
+               "x0": list(self.x0), "wrap_heading": self.wrap_heading,
+               "options": {k: v for k, v in self.options.items()}}
+        if self.state_names:  # named only where given: unnamed plants keep their description
+            out["state_names"] = list(self.state_names)
+        return out
 
 
 def yaw_plant_model(actual: object, nominal: object, *, name: str = "remus-yaw",

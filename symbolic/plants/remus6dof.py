@@ -12,7 +12,8 @@ yaw rate, :mod:`srwnn.symbolic.plants.remus_yaw`).
   ``M_RB nu_dot + C_RB(nu) nu = M_RB nu_r_dot + C_RB(nu_r) nu_r``).
 - Kinematics (Fossen 2021, eqs. 2.18 and 2.29): ``p_dot = R(Theta) v_r + v_c``,
   ``Theta_dot = T(Theta) omega``; the current ``v_c = V_c [cos beta_c, sin beta_c, 0]`` (NED).
-- Rudder: command saturated at +-15 deg, first-order actuator (0.1 s).
+- Rudder: command saturated at +-15 deg, first-order actuator (0.1 s), optionally rate
+  limited (``rudder_rate``, rad/s; none by default).
 - Propeller: Prestero's constant thrust ``X_prop = 3.86 N`` and torque ``K_prop = -0.543 N m``
   (cruise at ``u = sqrt(X_prop / -X_uu) = 1.544 m/s`` on a straight course).
 - Stern plane: an inner depth/pitch loop ``ds = sat(k_theta (theta - theta_d) + k_q q)``,
@@ -155,12 +156,33 @@ def euler_rates(phi: ca.SX, theta: ca.SX, omega: ca.SX) -> ca.SX:
     return ca.vertcat(p + (sf * q + cf * r) * tt, cf * q - sf * r, (sf * q + cf * r) / ct)
 
 
-def kinematics(nu: ca.SX, eta: ca.SX, current_ned: tuple[float, float] = (0.0, 0.0)
+def kinematics(nu: ca.SX, eta: ca.SX, current_ned: tuple[object, object] = (0.0, 0.0)
                ) -> ca.SX:
     """``eta_dot`` from the relative velocity and a constant NED current ``(v_N, v_E)``."""
     R = rotation(eta[3], eta[4], eta[5])
-    pos = ca.mtimes(R, nu[:3]) + ca.DM([current_ned[0], current_ned[1], 0.0])
+    pos = ca.mtimes(R, nu[:3]) + ca.vertcat(current_ned[0], current_ned[1], 0.0)
     return ca.vertcat(pos, euler_rates(eta[3], eta[4], nu[3:]))
+
+
+def actuator_rate(command: ca.SX, angle: ca.SX, rudder_limit: float, tau: object,
+                  rudder_rate: object = math.inf) -> ca.SX:
+    """The rudder's rate: first order towards the clipped command, optionally rate limited."""
+    rate = (_sat(command, rudder_limit) - angle) / tau
+    if isinstance(rudder_rate, (int, float)) and rudder_rate == math.inf:
+        return rate
+    return _sat(rate, rudder_rate)
+
+
+def six_dof_rate(c: Mapping[str, object], Minv: ca.SX, x: ca.SX, delta: ca.SX, *,
+                 current_ned: tuple[object, object], loop: DepthLoop, rudder_limit: float,
+                 tau: object, rudder_rate: object = math.inf) -> ca.SX:
+    """``x_dot`` of the 13-state model (module docstring) with coefficients ``c`` and the
+    inverse mass matrix ``Minv``; both may hold CasADi symbols (a plant family's draws)."""
+    nu, eta, act = x[:6], x[6:12], x[12]
+    ds = loop.stern_plane(eta[2], eta[4], nu[4])
+    nu_dot = ca.mtimes(Minv, forces(c, nu, eta, -act, ds))  # dr = -delta_act
+    act_dot = actuator_rate(delta, act, rudder_limit, tau, rudder_rate)
+    return ca.vertcat(nu_dot, kinematics(nu, eta, current_ned), act_dot)
 
 
 def potential_energy(c: Mapping[str, float], eta: ca.SX) -> ca.SX:
@@ -223,7 +245,7 @@ def remus_6dof_plant(current: tuple[float, float] | None = None,
                      coefficients: Mapping[str, float] | None = None, *,
                      depth_loop: DepthLoop | None = None, rudder_limit: float = RUDDER_LIMIT,
                      actuator_tau: float = ACTUATOR_TAU, nominal: str = "linear",
-                     compass: bool = False) -> PlantModel:
+                     compass: bool = False, rudder_rate: float = math.inf) -> PlantModel:
     """The 6-DOF REMUS 100 as a :class:`PlantModel` (module docstring for the model).
 
     Parameters
@@ -244,6 +266,8 @@ def remus_6dof_plant(current: tuple[float, float] | None = None,
     compass : bool
         Measure the heading wrapped to (-pi, pi] (:func:`srwnn.symbolic.plants.sway_yaw.
         compass_heading`); the continuous heading by default.
+    rudder_rate : float
+        Rate limit of the rudder actuator, rad/s (``inf``: none, the default).
 
     Returns
     -------
@@ -254,25 +278,27 @@ def remus_6dof_plant(current: tuple[float, float] | None = None,
     key = None if coefficients is None else tuple(sorted(dict(coefficients).items()))
     if depth_loop is not None and not isinstance(depth_loop, DepthLoop):
         raise ValueError(f"depth_loop must be a DepthLoop or None, got {depth_loop!r}")
+    rate = rudder_rate if rudder_rate == math.inf else require_positive("rudder_rate",
+                                                                        rudder_rate)
     return _plant(_current_ned(current), key, depth_loop or DepthLoop(),
                   require_positive("rudder_limit", rudder_limit),
-                  require_positive("actuator_tau", actuator_tau), nominal, bool(compass))
+                  require_positive("actuator_tau", actuator_tau), nominal, bool(compass),
+                  rate)
 
 
 @functools.cache
 def _plant(current_ned: tuple[float, float], key: tuple | None, loop: DepthLoop,
-           rudder_limit: float, tau: float, nominal: str, compass: bool) -> PlantModel:
+           rudder_limit: float, tau: float, nominal: str, compass: bool,
+           rudder_rate: float = math.inf) -> PlantModel:
     c = remus_coefficients(dict(key) if key else None)
     Minv = ca.DM(np.linalg.inv(mass_matrix(c)))  # constant: inverted once, numerically
     x = ca.SX.sym("x", 13)
     delta = ca.SX.sym("delta")
     t = ca.SX.sym("t")
-    nu, eta, act = x[:6], x[6:12], x[12]
-    ds = loop.stern_plane(eta[2], eta[4], nu[4])
-    nu_dot = ca.mtimes(Minv, forces(c, nu, eta, -act, ds))  # dr = -delta_act
-    act_dot = (_sat(delta, rudder_limit) - act) / tau
     rhs = ca.Function("rhs", [x, delta, t],
-                      [ca.vertcat(nu_dot, kinematics(nu, eta, current_ned), act_dot)],
+                      [six_dof_rate(c, Minv, x, delta, current_ned=current_ned, loop=loop,
+                                    rudder_limit=rudder_limit, tau=tau,
+                                    rudder_rate=rudder_rate)],
                       ["x", "delta", "t"], ["x_dot"])
     heading = compass_heading(x, PSI_INDEX, R_INDEX, compass)
     F, B = yaw_nominal(c, U0, nominal)
@@ -285,13 +311,15 @@ def _plant(current_ned: tuple[float, float], key: tuple | None, loop: DepthLoop,
     g[R_INDEX] = 1.0
     label = "6dof" if current_ned == (0.0, 0.0) else (
         f"6dof (current {math.hypot(*current_ned):g} m/s)")
+    options = {"current_ned": list(current_ned), "rudder_limit": rudder_limit,
+               "actuator_tau": tau, "nominal": nominal, "compass": compass,
+               "coefficients": dict(key) if key else None, "depth_loop": repr(loop)}
+    if rudder_rate != math.inf:  # stated only when set: the default plant keeps its options
+        options["rudder_rate"] = rudder_rate
     return PlantModel(rhs=rhs, heading=heading, nominal_F=F, nominal_B=B, x0=tuple(x0),
                       name=label, disturbance_input=tuple(g),
                       heading_index=(PSI_INDEX, R_INDEX), wrap_heading=True, kind="remus-6dof",
-                      options={"current_ned": list(current_ned), "rudder_limit": rudder_limit,
-                               "actuator_tau": tau, "nominal": nominal, "compass": compass,
-                               "coefficients": dict(key) if key else None,
-                               "depth_loop": repr(loop)})
+                      options=options, state_names=STATE_NAMES)
 
 
 @functools.cache

@@ -127,7 +127,8 @@ def _sway_yaw_plant(u0: float, key: tuple | None, nominal: str, compass: bool) -
                       name=f"sway-yaw (u0 = {u0:g} m/s)", disturbance_input=(0.0, 1.0, 0.0),
                       heading_index=(2, 1), wrap_heading=True, kind="sway-yaw",
                       options={"u0": u0, "nominal": nominal, "compass": compass,
-                               "coefficients": dict(key) if key else None})
+                               "coefficients": dict(key) if key else None},
+                      state_names=("v", "r", "psi"))
 
 
 def linearisation(plant: PlantModel, x: object = (0.0, 0.0, 0.0), delta: float = 0.0

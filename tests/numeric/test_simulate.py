@@ -9,8 +9,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from srwnn.numeric.simulate.divergence import first_divergence
 from srwnn.numeric.simulate.results import SIGNALS
-from srwnn.numeric.simulate.run import first_divergence, monte_carlo, simulate
+from srwnn.numeric.simulate.run import monte_carlo, simulate
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.errors import DivergenceError
 from srwnn.symbolic.params import ControllerParams
