@@ -21,6 +21,11 @@ part srwnn ships::
     [plant]                          # ... or a plant of the library
     name = "remus-yaw"               # srwnn.symbolic.plants.library.PLANTS
     split = "exact"                  # remus-yaw only: linear, exact, zero
+    actuator_rate = 0.5              # 6dof only: the rudder actuator's rate limit, rad/s
+
+    [law]                            # a law structure of the registry
+    name = "command-filtered"        # srwnn.symbolic.laws.structures.LAWS
+    filter_omega = 5.0               # its settings ("inf" for a limit switched off)
 
     [modification]                   # a robust modification of the registry
     name = "sigma"                   # srwnn.symbolic.laws.modifications.MODIFICATIONS
@@ -29,7 +34,7 @@ part srwnn ships::
     [tune]                           # what `srwnn tune` records; loaders ignore it
 
 The parts apply in this order on the paper's design (or on ``design``'s): params, plant,
-approximator, modification, disturbance, lyapunov, name. ``[approximator]`` sets the SRWNN's
+approximator, modification, law, disturbance, lyapunov, name. ``[approximator]`` sets the SRWNN's
 options, so it needs the SRWNN; ``split`` needs the remus-yaw plant.
 
 **A design file is trusted code**: its modules are imported (with the file's folder on
@@ -63,6 +68,8 @@ import casadi as ca
 
 from srwnn.design_parts import (
     rudder_limit,
+    with_actuator_rate,
+    with_law,
     with_modification,
     with_network,
     with_params,
@@ -85,7 +92,8 @@ MAX_DESIGN_FILE_BYTES = 1 << 20
 #: Keys whose string value names a Python object, and the tables of srwnn's own parts.
 OBJECT_KEYS = ("design", "plant", "approximator", "disturbance", "lyapunov")
 TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient"),
-              "plant": ("name", "split"), "modification": None, "tune": None}
+              "plant": ("name", "split", "actuator_rate"), "modification": None,
+              "law": None, "tune": None}
 KNOWN_KEYS = ("name", *OBJECT_KEYS, *TABLE_KEYS)
 
 
@@ -247,6 +255,15 @@ def callable_of(obj: object, key: str, ref: str) -> Callable[..., object]:
     return obj
 
 
+def _number(value: object, where: str) -> float:
+    """A TOML number, or the string ``"inf"`` (a limit switched off)."""
+    if isinstance(value, str) and value.strip().lower() == "inf":
+        return float("inf")
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{where} must be a number or \"inf\", got {value!r}")
+    return float(value)
+
+
 def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design:
     """Apply the file's keys, in the documented order, to ``design``."""
     params = dict(data.get("params", {}))
@@ -261,6 +278,10 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
     if isinstance(plant, dict):
         design = with_plant(design, plant.get("name"), plant.get("split"),
                             name_where="key 'plant.name'", split_where="key 'plant.split'")
+        if "actuator_rate" in plant:
+            design = with_actuator_rate(design, _number(plant["actuator_rate"],
+                                                        "key 'plant.actuator_rate'"),
+                                        "key 'plant.actuator_rate'")
     elif plant is not None:
         changes["plant"] = instance_of(load_object(plant, "plant", folder), PlantModel,
                                        "plant", plant)
@@ -278,6 +299,11 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
         design = with_modification(design, mod.get("name"), settings,
                                    name_where="key 'modification.name'",
                                    where=lambda k: f"key 'modification.{k}'")
+    law = data.get("law")
+    if law is not None:
+        settings = {k: _number(v, f"key 'law.{k}'") for k, v in law.items() if k != "name"}
+        design = with_law(design, law.get("name"), settings, name_where="key 'law.name'",
+                          where=lambda k: f"key 'law.{k}'")
     if "disturbance" in data:
         ref = data["disturbance"]
         changes["disturbance"] = None if ref is False else callable_of(

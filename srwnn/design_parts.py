@@ -15,8 +15,10 @@ from collections.abc import Callable, Mapping
 
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.laws.modifications import as_modification
+from srwnn.symbolic.laws.structures import as_law
 from srwnn.symbolic.networks.approximator import srwnn_approximator
 from srwnn.symbolic.plants.library import get_plant
+from srwnn.symbolic.plants.remus6dof import remus_6dof_plant
 from srwnn.symbolic.plants.remus_yaw import REMUS_U0, remus_yaw_plant
 
 
@@ -135,4 +137,48 @@ def with_modification(design: Design, name: str | None, settings: Mapping[str, o
     return design.replace(modification=mod)
 
 
-__all__ = ["rudder_limit", "with_modification", "with_network", "with_params", "with_plant"]
+def with_law(design: Design, name: str | None, settings: Mapping[str, object], *,
+             name_where: str, where: Callable[[str], str]) -> Design:
+    """``design`` with the law structure ``name`` (``None``: its own) and ``settings``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name_where`` for an unknown name, ``where(setting)`` for a setting the law
+        does not have or a value out of range.
+    """
+    law = design.law
+    if name is not None:
+        try:
+            law = as_law(name)
+        except ValueError as exc:
+            raise ValueError(f"{name_where}: {exc}") from None
+    for key, value in settings.items():
+        try:
+            law = law.replace(**{key: value})
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where(key)}: {exc}") from None
+    return design.replace(law=law)
+
+
+def with_actuator_rate(design: Design, rate: object, where: str) -> Design:
+    """``design`` on the 6-DOF plant with a rudder rate limit ``rate`` (rad/s, ``inf``: none).
+
+    Raises
+    ------
+    ValueError
+        Naming ``where``, if the design's plant is not the library's 6-DOF plant or the rate
+        is not positive.
+    """
+    plant = design.plant
+    if plant.kind != "remus-6dof":
+        raise ValueError(f"{where}: the rudder rate limit is an option of the 6dof plant, got "
+                         f"plant {plant.name!r} (kind {plant.kind!r})")
+    try:
+        return design.replace(plant=remus_6dof_plant(rudder_rate=float(rate)))
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: {exc}") from None
+
+
+__all__ = ["rudder_limit", "with_actuator_rate", "with_law", "with_modification",
+           "with_network", "with_params", "with_plant"]

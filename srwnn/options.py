@@ -14,6 +14,10 @@ layers, each overriding the one before:
      (``--sigma1 --sigma2 --weight-bound --theta-u-max --deadzone`` today, generated from
      :data:`srwnn.symbolic.laws.modifications.MODIFICATIONS` and each class's ``.help``): the
      design's modification. A setting the modification does not have is refused.
+   - ``--law NAME`` and one option per setting of the registry's law structures
+     (:data:`srwnn.symbolic.laws.structures.LAWS`: ``--filter-omega --yaw-rate-max
+     --yaw-accel-max --rudder-rate`` of command-filtered backstepping, ``--integral-gain``
+     of the integral law); ``--actuator-rate`` the 6-DOF plant's rudder rate limit.
 
 Bad input raises ``ValueError`` naming the option or key, which the CLI prints as one line
 with exit status 2; code of a design file that fails raises
@@ -28,6 +32,8 @@ from pathlib import Path
 from srwnn.design_file import load_design_file
 from srwnn.design_parts import (
     rudder_limit,
+    with_actuator_rate,
+    with_law,
     with_modification,
     with_network,
     with_params,
@@ -36,6 +42,7 @@ from srwnn.design_parts import (
 from srwnn.numeric.simulate.run import check_samples
 from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.laws.modifications import MODIFICATIONS, setting_names
+from srwnn.symbolic.laws.structures import LAWS, law_setting_names
 from srwnn.symbolic.networks.wavelet import GRADIENT_MODES, MAX_WAVELETS
 from srwnn.symbolic.plants.library import PLANTS
 from srwnn.symbolic.plants.remus_yaw import PLANT_SPLITS
@@ -95,6 +102,26 @@ def _dest(setting: str) -> str:
     return f"modification_{setting}"
 
 
+def _law_dest(setting: str) -> str:
+    return f"law_{setting}"
+
+
+def law_setting_help(setting: str) -> str:
+    """The registry's help of the law setting ``setting`` and the laws that have it."""
+    owners = [name for name, cls in LAWS.items() if setting in cls().settings()]
+    text = next((cls.help[setting] for cls in LAWS.values() if setting in cls.help),
+                f"setting {setting} of the law")
+    return f"{text} [{', '.join(owners)}]"
+
+
+def _rate(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of rad/s or inf, got {text!r}"
+                                         ) from None
+
+
 def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True,
                          exclude: tuple[str, ...] = ()) -> None:
     """Add the design options; any left out keeps the ``--design`` file's or the paper's value.
@@ -140,6 +167,18 @@ def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True,
     for setting in setting_names():
         g.add_argument(setting_option(setting), dest=_dest(setting), type=float, default=None,
                        metavar="X", help=setting_help(setting))
+    g.add_argument("--law", choices=tuple(LAWS), default=None,
+                   help="how the command is formed: backstepping (eq. 24, default), "
+                        "command-filtered (Farrell et al. 2009: magnitude- and rate-limited "
+                        "filters, compensated errors drive the adaptation) or integral "
+                        "(augmented error)")
+    for setting in law_setting_names():
+        g.add_argument(setting_option(setting), dest=_law_dest(setting), type=_rate,
+                       default=None, metavar="X", help=law_setting_help(setting))
+    if plant:
+        g.add_argument("--actuator-rate", dest="actuator_rate", type=_rate, default=None,
+                       metavar="RAD_S", help="rudder rate limit of the 6dof plant's actuator, "
+                       "rad/s (default none)")
 
 
 def design_from_args(args: argparse.Namespace) -> Design:
@@ -180,6 +219,17 @@ def design_from_args(args: argparse.Namespace) -> Design:
                                    where=setting_option)
         given += ([f"--modification {mod}"] if mod else []) + [
             f"{setting_option(k)} {v:g}" for k, v in settings.items()]
+    law_settings = {s: getattr(args, _law_dest(s)) for s in law_setting_names()
+                    if getattr(args, _law_dest(s), None) is not None}
+    law = getattr(args, "law", None)
+    if law is not None or law_settings:
+        design = with_law(design, law, law_settings, name_where="--law", where=setting_option)
+        given += ([f"--law {law}"] if law else []) + [
+            f"{setting_option(k)} {v:g}" for k, v in law_settings.items()]
+    rate = getattr(args, "actuator_rate", None)
+    if rate is not None:
+        design = with_actuator_rate(design, rate, "--actuator-rate")
+        given.append(f"--actuator-rate {rate:g}")
     # a label, not the identity (the fingerprint is): a changed design is not named "paper"
     return design.replace(name=f"{design.name} {' '.join(given)}") if given else design
 

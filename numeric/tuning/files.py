@@ -25,6 +25,9 @@ The file names every part of the design in the tables the front door's loader re
     sigma1 = 0.1
     sigma2 = 5.0
 
+    [law]                           # a law structure of the registry, with its settings
+    name = "command-filtered"       # (only when it is not eq. 24)
+
     [tune]                          # what the search recorded; the loader ignores it
     ...
     [tune.design]                   # the written design's identity (fingerprint, name)
@@ -48,10 +51,12 @@ from srwnn.numeric.files import atomic_write_text
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import MODIFICATIONS
+from srwnn.symbolic.laws.structures import DEFAULT_LAW, LAWS
 from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 from srwnn.symbolic.plants.library import PLANTS, get_plant
 from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.remus6dof import remus_6dof_plant
 from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 
 
@@ -141,6 +146,10 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
             split = str(plant.options.get("split"))
             candidate = remus_yaw_plant(split)
             table["split"] = split
+        if candidate.kind == "remus-6dof" and "rudder_rate" in plant.options:
+            rate = float(plant.options["rudder_rate"])
+            candidate = remus_6dof_plant(rudder_rate=rate)
+            table["actuator_rate"] = rate
         if same_plant(plant, candidate):
             return table
     raise ValueError(f"design file: the plant {plant.name!r} (kind {plant.kind!r}) is not a "
@@ -194,6 +203,12 @@ def design_tables(design: Design) -> tuple[dict[str, object], dict[str, dict[str
         "plant": plant_table(design.plant),
         "modification": {"name": mod.name, **mod.settings()},
     }
+    law = design.law
+    if LAWS.get(law.name) is not type(law):
+        raise ValueError(f"design file: the law {law.name!r} ({type(law).__name__}) is not in "
+                         "the registry; it cannot be written")
+    if law.name != DEFAULT_LAW:
+        tables["law"] = {"name": law.name, **law.settings()}
     return top, tables
 
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from srwnn.numeric.compare.tables import compare_rows, input_map_rows, winner
+from srwnn.family_options import add_family_arguments, family_from_args
+from srwnn.numeric.compare.tables import CONTROLLERS, compare_rows, input_map_rows, winner
 from srwnn.numeric.files import json_text, refuse_overwrite, write_json
 from srwnn.options import add_design_arguments, design_from_args, out_folder
 from srwnn.symbolic.networks.inputs import get_input_map
@@ -51,6 +52,20 @@ settle_s, input_map), winners (scenario -> lowest-RMS controller) and, with --in
 input_maps (the design's network with each input map: psi-r, wpsi-r, e1-e2, e1-r).
 --out DIR writes compare.json and one figure per manoeuvre (compare_<scenario>.png: heading
 and rudder of each controller, first seed); existing files are refused unless --force.
+
+Held-out plants (issue 17): --plant-family NAME [--family-size N --family-seed K] runs every
+controller on each member of a family of perturbed plants (hydrodynamic coefficients +-20 %,
+rudder effectiveness +-30 %, actuator 0.05-0.3 s, current up to 0.3 m/s, speed 1-2 m/s) with
+heading-rate noise and one sample of delay (--sensor-noise, --sensor-delay). Every
+controller keeps the gains its rule gives on the nominal plant. The backstepping designs run
+through the compiled tuning kernel, PID and ISMC in the VM. Rows per manoeuvre and pooled
+("all"): median, worst decile (90th percentile) and max of the runs' RMS |E1|, median rudder
+TV, median saturated fraction, diverged count, with the family's size and seed; "goal"
+holds the issue's test (srwnn against ismc). --controllers picks some. --out DIR writes
+compare_family.json (with every member's draw) and compare_family.png.
+
+  srwnn compare --plant-family remus-6dof-perturbed --family-size 20 --scenario \
+      zigzag,steps,sweep,turn --delta-max 15deg --json
 """
 
 
@@ -71,7 +86,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--controllers", default=None, metavar="NAME[,NAME...]",
+                        help="with --plant-family: the controllers to run (default all: "
+                        + ", ".join(CONTROLLERS) + ")")
     add_design_arguments(parser)
+    add_family_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -85,11 +104,16 @@ def run(args: argparse.Namespace) -> int:
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
     design = design_from_args(args)
+    family, meas, design = family_from_args(args, design)
     get_input_map(args.inputs)
     names = [s.strip() for s in args.scenario.split(",") if s.strip()]
     if not names:
         raise ValueError(f"--scenario must name at least one manoeuvre, got {args.scenario!r}")
     scenarios = [find_scenario(n) for n in names]  # all checked before any run
+    if family is not None:
+        return _family(args, design, family, meas, scenarios)
+    if args.controllers is not None:
+        raise ValueError("--controllers needs --plant-family")
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
         for name in ["compare.json", *(f"compare_{s.name}.png" for s in scenarios)]:
@@ -120,5 +144,56 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(json_text(out, indent=None))
     else:
         sys.stdout.write("\n".join(text))
+    sys.stdout.flush()
+    return 0
+
+
+def _family(args: argparse.Namespace, design: object, family: object, meas: object,
+            scenarios: list) -> int:
+    """``--plant-family``: every controller on every member (module help)."""
+    from srwnn.numeric.compare.family import family_rows, ratio_goal
+    from srwnn.numeric.compare.family_report import format_family_table, write_family_figure
+
+    which = None
+    if args.controllers is not None:
+        which = [c.strip() for c in args.controllers.split(",") if c.strip()]
+        bad = [c for c in which if c not in CONTROLLERS]
+        if bad or not which:
+            raise ValueError(f"--controllers must name some of {', '.join(CONTROLLERS)}, got "
+                             f"{args.controllers!r}")
+    if args.input_maps:
+        raise ValueError("--input-maps does not apply with --plant-family")
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        for name in ("compare_family.json", "compare_family.png"):
+            refuse_overwrite(args.out / name, args.force, hint="--force")
+    per_run: dict = {}
+    rows = family_rows(design, family, scenarios, list(range(args.seeds)), meas,
+                       input_map=args.inputs, which=which, progress=not args.no_progress,
+                       per_run=per_run)
+    out = {"design": design.identity(), "params": design.params.to_dict(),
+           "plant_family": family.describe(), "measurement": meas.describe(),
+           "scenarios": [s.name for s in scenarios], "seeds": args.seeds, "rows": rows}
+    keys = {r["controller"] for r in rows}
+    if {"srwnn", "ismc"} <= keys:
+        out["goal"] = ratio_goal(rows)
+    if args.out is not None:
+        write_json(args.out / "compare_family.json", out, overwrite=args.force)
+        write_family_figure(per_run, args.out / "compare_family.png",
+                            f"{design.name} on {family.name} (size {family.size}, seed "
+                            f"{family.seed})", overwrite=args.force)
+    if args.json:
+        sys.stdout.write(json_text(out, indent=None))
+    else:
+        sys.stdout.write(format_family_table(rows))
+        if "goal" in out:
+            g = out["goal"]
+            sys.stdout.write(
+                f"goal (srwnn vs ismc, all manoeuvres): median RMS ratio "
+                f"{g['median_rms_ratio']:.3g} (<= 0.75), worst decile ratio "
+                f"{g['worst_decile_ratio']:.3g} (<= 1), rudder TV ratio "
+                f"{g['rudder_tv_ratio']:.3g} (<= 1.5), diverged {g['diverged']}, network "
+                f"contributes {g.get('network_contributes')}: "
+                f"{'met' if g['met'] else 'NOT met'}\n")
     sys.stdout.flush()
     return 0

@@ -7,6 +7,7 @@ import sys
 from dataclasses import replace
 
 from srwnn.cli_errors import CLIError
+from srwnn.family_options import add_family_arguments, family_from_args
 from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
 from srwnn.numeric.simulate.run import (
     MAX_TRAJECTORY_BYTES,
@@ -49,6 +50,18 @@ existing files are refused unless --force (which needs --out). Files are written
 Bad input (a period outside (0, horizon] or giving more than 10^7 samples, more seeds than
 the machine's memory holds) exits 2 naming the option, before any work; a diverging run, or
 a folder that cannot be written, exits 1 with one line.
+
+Held-out plants (issue 17): --plant-family NAME [--family-size N --family-seed K] runs the
+design on every member of a family of perturbed plants (docs/compare.md), with heading-rate
+noise and one sample of delay (--sensor-noise, --sensor-delay), through the compiled tuning
+kernel; --seed or --seeds give the initial weights. --json prints the family (every
+member's draw and trim), the measurement, one entry per run (member, seed, RMS |E1| and
+max |E1| in deg after the settling time, rudder TV in deg, saturated fraction, diverged)
+and the family statistics (median, worst decile, max). A diverged run is data here, not an
+error. --out DIR writes family.json.
+
+  srwnn simulate --plant-family remus-6dof-perturbed --family-size 5 --scenario zigzag \
+      --delta-max 15deg --json
 """
 
 
@@ -76,6 +89,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr for --seeds")
     add_design_arguments(parser)
+    add_family_arguments(parser)
 
 
 #: Bytes one seed of a Monte Carlo costs in the output (per-seed figures and A0 as Python
@@ -121,7 +135,10 @@ def run(args: argparse.Namespace) -> int:
     if args.force and args.out is None:
         raise CLIError("--force needs --out (it allows overwriting files there)")
     design = design_from_args(args)
+    family, meas, design = family_from_args(args, design)
     scenario = scenario_from_args(args, design)
+    if family is not None:
+        return _family(args, design, family, meas, scenario)
     hint = "--force"
     if args.seeds is not None:
         check_seeds(args.seeds, design.approximator.n_A)
@@ -163,5 +180,43 @@ def run(args: argparse.Namespace) -> int:
         print(f"scenario {scenario.name}, disturbance {'on' if scenario.disturbance else 'off'}"
               f", seed {seed}: MSE(E1) {res.mse:.4g}, max |delta| {res.max_abs_delta:.3g} rad, "
               f"saturated {100 * res.saturated_fraction:.1f} % of samples")
+    sys.stdout.flush()
+    return 0
+
+
+def _family(args: argparse.Namespace, design: object, family: object, meas: object,
+            scenario: object) -> int:
+    """``--plant-family``: the design on every member (module help)."""
+    from srwnn.numeric.compare.family import run_design, summarise
+
+    if args.backend != "casadi":
+        raise ValueError("--backend does not apply with --plant-family (the compiled tuning "
+                         "kernel runs every member)")
+    if args.seeds is not None:
+        check_seeds(args.seeds, design.approximator.n_A)
+    seeds = list(range(args.seeds)) if args.seeds is not None else [
+        0 if args.seed is None else args.seed]
+    if args.out is not None:
+        refuse_overwrite(args.out / "family.json", args.force, hint="--force")
+        args.out.mkdir(parents=True, exist_ok=True)
+    runs = run_design(design, family, scenario, seeds, meas)
+    entries = [{"member": i, "seed": s, "diverged": r is None, **(r or {})}
+               for (i, s), r in zip([(i, s) for i in range(family.size) for s in seeds], runs,
+                                    strict=True)]
+    out = {"design": design.identity(), "plant_family": family.describe(),
+           "measurement": meas.describe(), "scenario": scenario.name,
+           "horizon": scenario.horizon, "seeds": seeds, "runs": entries,
+           "summary": summarise(runs)}
+    if args.out is not None:
+        with folder_lock(args.out):
+            write_json(args.out / "family.json", out, overwrite=args.force, hint="--force")
+    if args.json:
+        sys.stdout.write(json_text(out, indent=None))
+    else:
+        sm = out["summary"]
+        print(f"{family.name} (size {family.size}, seed {family.seed}), scenario "
+              f"{scenario.name}, {len(seeds)} seed(s): RMS |E1| median {sm['rms_deg']:.3g} deg"
+              f", worst decile {sm['rms_deg_worst_decile']:.3g}, max {sm['rms_deg_max']:.3g}; "
+              f"rudder TV median {sm['rudder_tv_deg']:.3g} deg; {sm['n_diverged']} diverged")
     sys.stdout.flush()
     return 0
