@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from srwnn.numeric.compare.family import family_measurement
+from srwnn.numeric.simulate.family import family_measurement
 from srwnn.numeric.simulate.measurement import Measurement
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.plants.families import FAMILIES, PlantFamily, get_family

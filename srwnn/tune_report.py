@@ -25,6 +25,20 @@ def tune_table(summary: dict[str, object]) -> dict[str, object]:
                                   "cost_table1": row["table1"]["cost"],
                                   "diverged": row["tuned"]["diverged"]}
     table["max_bound"] = summary["max_bound"]["status"]
+    table["decile_weight"] = summary.get("decile_weight", 0.0)
+    hf = summary.get("held_out_family")
+    if hf:
+        fam = hf["family"]
+        table["held_out_family"] = {"name": fam["name"], "size": fam["size"],
+                                    "seed": fam["seed"], "scenarios": hf["scenarios"],
+                                    "goal_met": hf["goal"]["met"]}
+        for i, row in enumerate(hf["training_vs_held_out"]):
+            table[f"family_table_{i}"] = {k: row[k] for k in (
+                "design", "set", "rms_deg", "rms_deg_worst_decile", "rms_deg_max",
+                "rudder_tv_deg", "n_runs", "n_diverged")}
+    if summary.get("pareto"):
+        table["pareto_rule"] = summary["pareto"]["rule"]
+        table["pareto_front_size"] = len(summary["pareto"]["front"])
     return table
 
 
@@ -43,6 +57,27 @@ def print_summary(summary: dict[str, object]) -> None:
               f"{row['tuned']['mse_median']:.4g} rad^2 vs Table 1 "
               f"{row['table1']['mse_median']:.4g}; cost {row['tuned']['cost']:.4g} vs "
               f"{row['table1']['cost']:.4g}; diverged {row['tuned']['diverged']}")
+    hf = summary.get("held_out_family")
+    if hf:
+        fam = hf["family"]
+        print(f"held-out family {fam['name']} (size {fam['size']}, seed {fam['seed']}), "
+              f"{', '.join(hf['scenarios'])}; deg after settling:")
+        for r in hf["training_vs_held_out"]:
+            print(f"  {r['design']:<6} {r['set']:<48} median {r['rms_deg']:.3g}, worst "
+                  f"decile {r['rms_deg_worst_decile']:.3g}, max {r['rms_deg_max']:.3g}, "
+                  f"rudder TV {r['rudder_tv_deg']:.3g}, diverged {r['n_diverged']}")
+        g = hf["goal"]
+        print(f"  goal vs ISMC: median ratio {g['median_rms_ratio']:.3g}, worst decile ratio "
+              f"{g['worst_decile_ratio']:.3g}, TV ratio {g['rudder_tv_ratio']:.3g}, network "
+              f"contributes {g.get('network_contributes')}: {'met' if g['met'] else 'NOT met'}")
+    par = summary.get("pareto")
+    if par:
+        print(f"pareto: {len(par['front'])} front points of {par['n_candidates']} feasible "
+              f"candidates; chosen by rule: {par['rule']}")
+        for row in par["front"]:
+            print(f"  {'*' if row['chosen'] else ' '} RMS {row['rms_median_rad']:.4g} rad, "
+                  f"TV {row['tv_rate_median_rad_s']:.4g} rad/s: " + ", ".join(
+                      f"{k} = {v:.3g}" for k, v in row["gains"].items()))
     ver = summary.get("verification")
     if ver:
         print(f"verification: {ver['checks']} checks, failed {ver['failed_checks'] or 'none'};"

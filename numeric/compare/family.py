@@ -38,74 +38,28 @@ from tqdm import tqdm
 from srwnn.numeric.compare.baselines import baseline_sample_function, baseline_start
 from srwnn.numeric.compare.tables import CONTROLLERS, RANDOM, controllers, settling_time
 from srwnn.numeric.simulate.divergence import DIVERGENCE_BOUND
-from srwnn.numeric.simulate.measurement import Measurement, noise_seed
+from srwnn.numeric.simulate.family import (
+    design_starts,
+    family_plant,
+    member_noise,
+    on_family,
+    quantile,
+)
+from srwnn.numeric.simulate.measurement import Measurement
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.tuning.gains import gain_value, searched_gains
 from srwnn.numeric.tuning.kernel import OUT_FIELDS, kernel_spec, load_kernel
 from srwnn.symbolic.baselines.autopilots import Baseline
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.plants.families import PlantFamily
-from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: The quantile the "worst decile" of a family is read at.
 WORST_DECILE = 90.0
 
-#: Family plants with a design's nominal model, per (family plant, nominal): one object per
-#: pair, so that the compiled kernels and rollout graphs are cached by it.
-_PLANTS: dict[tuple[int, int, int], tuple[PlantModel, object]] = {}
-
-
-def family_plant(family: PlantFamily, nominal: PlantModel) -> PlantModel:
-    """The family's parametric plant telling the controller ``nominal``'s model.
-
-    Raises
-    ------
-    ValueError
-        If ``nominal`` is not the kind of plant the family is drawn around.
-    """
-    if nominal.kind != family.nominal.kind:
-        raise ValueError(f"plant family {family.name!r} is drawn around the "
-                         f"{family.nominal.name!r} plant (kind {family.nominal.kind!r}); the "
-                         f"design's plant is {nominal.name!r} (kind {nominal.kind!r})")
-    key = (id(family.plant), id(nominal.nominal_F), id(nominal.nominal_B))
-    if key not in _PLANTS:
-        plant = family.plant.replace(nominal_F=nominal.nominal_F, nominal_B=nominal.nominal_B)
-        _PLANTS[key] = (plant, (family.plant, nominal))  # keep the ids in the key alive
-    return _PLANTS[key][0]
-
-
-def on_family(design: Design, family: PlantFamily) -> Design:
-    """``design`` running on the family's plant (its controller unchanged)."""
-    design = require_design(design)
-    return design.replace(plant=family_plant(family, design.plant))
-
-
-def family_measurement(family: PlantFamily, noise_r: float | None = None,
-                       delay: int | None = None) -> Measurement:
-    """The measurement of a family's runs: the family's stated one unless overridden."""
-    return Measurement(noise_r=family.noise_r if noise_r is None else noise_r,
-                       delay=family.delay if delay is None else delay)
-
-
 def settle_index(scenario: Scenario, T: float) -> int:
     """The first sample at or after the settling time (:func:`settling_time`)."""
     return int(math.ceil(settling_time(scenario) / T - 1e-9))
-
-
-def member_noise(family: PlantFamily, index: int) -> float:
-    """The noise generator's seed of member ``index`` (the same for every controller)."""
-    return noise_seed(family.seed, int(index))
-
-
-def design_starts(design: Design, family: PlantFamily, scenario: Scenario,
-                  seeds: Sequence[int], measurement: Measurement) -> np.ndarray:
-    """``z0`` of every (member, seed) run of ``design`` (member-major rows)."""
-    d = on_family(design, family)
-    return np.vstack([initial_state(d, scenario, int(s), measurement=measurement,
-                                    noise=member_noise(family, i),
-                                    x0=family.member_state(i))[0]
-                      for i in range(family.size) for s in seeds])
 
 
 def _kernel_run(kern: object, Z0: np.ndarray, P: np.ndarray, t: np.ndarray, settle: int,
@@ -137,18 +91,25 @@ def kernel_metrics(out: np.ndarray, n: int, settle: int) -> list[dict[str, float
     return runs
 
 
-def run_design(design: Design, family: PlantFamily, scenario: Scenario,
+def run_design(design: Design, family: PlantFamily | None, scenario: Scenario,
                seeds: Sequence[int], measurement: Measurement, *, threads: int = 2
                ) -> list[dict[str, float] | None]:
-    """``design`` (its own gains) on every member and seed: one compiled kernel."""
+    """``design`` (its own gains) on every member and seed: one compiled kernel.
+
+    ``family = None`` runs the design's own plant (one run per seed), with the same metrics.
+    """
     design = require_design(design)
-    d = on_family(design, family)
+    d = design if family is None else on_family(design, family)
     names = searched_gains(design)
     spec = kernel_spec(d, scenario, names, measurement)
     kern = load_kernel(spec)
     T = design.params.T
     n = check_samples(scenario, T)
-    Z0 = design_starts(design, family, scenario, seeds, measurement)
+    if family is None:
+        Z0 = np.vstack([initial_state(design, scenario, int(s), measurement=measurement)[0]
+                        for s in seeds])
+    else:
+        Z0 = design_starts(design, family, scenario, seeds, measurement)
     P = np.tile([gain_value(design, k) for k in names], (Z0.shape[0], 1))
     settle = settle_index(scenario, T)
     return kernel_metrics(_kernel_run(kern, Z0, P, np.arange(n) * T, settle, threads), n,
@@ -192,22 +153,6 @@ def run_baseline(baseline: Baseline, family: PlantFamily, scenario: Scenario,
                      "rudder_tv_deg": math.degrees(float(np.sum(np.abs(np.diff(d))))),
                      "saturated_fraction": float(np.mean(log[5, settle:] > 0.5))})
     return runs
-
-
-def quantile(values: np.ndarray, q: float) -> float:
-    """The ``q`` % quantile (linear between order statistics), ``inf`` wherever it reaches
-    an infinite (diverged) run; NaN for no values."""
-    v = np.sort(np.asarray(values, dtype=float))
-    if v.size == 0:
-        return math.nan
-    pos = q / 100.0 * (v.size - 1)
-    lo, hi = int(math.floor(pos)), int(math.ceil(pos))
-    w = pos - lo
-    if w == 0.0 or v[lo] == v[hi]:
-        return float(v[lo])
-    if not math.isfinite(v[hi]):
-        return math.inf
-    return float((1 - w) * v[lo] + w * v[hi])
 
 
 def summarise(runs: Sequence[dict[str, float] | None]) -> dict[str, float]:
@@ -340,6 +285,5 @@ def ratio_goal(rows: Sequence[dict[str, object]], subject: str = "srwnn",
     return out
 
 
-__all__ = ["WORST_DECILE", "design_starts", "quantile", "family_measurement", "family_plant",
-           "family_rows", "kernel_metrics", "member_noise", "on_family", "ratio_goal",
-           "run_baseline", "run_design", "settle_index", "summarise"]
+__all__ = ["WORST_DECILE", "family_rows", "kernel_metrics", "ratio_goal", "run_baseline",
+           "run_design", "settle_index", "summarise"]

@@ -130,7 +130,7 @@ class DaskEvaluator:
         P = np.atleast_2d(np.asarray(P, dtype=float))
         futures, shapes = [], []
         n_workers = max(1, len(self.client.scheduler_info().get("workers", {})))
-        rows = P.shape[0] * len(runs.seeds)
+        rows = P.shape[0] * runs.per_manoeuvre
         # at most batch_size rollouts a task, and at least one task per worker; the split
         # changes no result (each rollout is computed alone), only the wall time
         size = max(1, min(self.batch_size, -(-rows // n_workers)))

@@ -6,11 +6,13 @@ of the initial weights on a training manoeuvre) scores
     J_i = RMS(E1)_i [rad] + w * TV(delta)_i / horizon [rad/s],
 
 the RMS heading error over the horizon plus ``w`` (s) times the rudder's total variation per
-second; the candidate's cost is the median of ``J_i`` over the runs. A run that diverges
-(non-finite, or a signal above :data:`srwnn.numeric.simulate.divergence.DIVERGENCE_BOUND`)
-makes the candidate infeasible: its cost is ``inf`` and it is recorded as diverged, never dropped;
-CMA-ES is shown a finite penalty, graded by the share of diverged runs, so it moves back
-into the stable region.
+second; the candidate's cost is the median of ``J_i`` over the runs, or, with a decile
+weight ``rho`` > 0, ``(1 - rho) median(J) + rho worst decile(J)`` (the 90th percentile of the
+runs' ``J``: the robustness over a training family, not only its typical plant). A run
+that diverges (non-finite, or a signal above
+:data:`srwnn.numeric.simulate.divergence.DIVERGENCE_BOUND`) makes the candidate infeasible:
+its cost is ``inf`` and it is recorded as diverged, never dropped; CMA-ES is shown a finite
+penalty, graded by the share of diverged runs, so it moves back into the stable region.
 
 What is searched, within which bounds, and the outer loop over N_w are
 :mod:`srwnn.numeric.tuning.gains`.
@@ -34,12 +36,13 @@ from dataclasses import dataclass, field
 import cma
 import numpy as np
 
-from srwnn.numeric.codegen.load import build_controller
+from srwnn.numeric.simulate.family import design_starts, on_family, quantile
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement
 from srwnn.numeric.simulate.run import initial_state
-from srwnn.numeric.state import state_layout
 from srwnn.numeric.tuning.gains import BOUNDS, from_unit, gain_value, to_unit
 from srwnn.numeric.tuning.kernel import KernelSpec, kernel_spec, load_kernel
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.plants.families import PlantFamily
 from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: What CMA-ES sees for an infeasible candidate: above any feasible cost, plus the share of
@@ -49,14 +52,21 @@ PENALTY = 1e3
 #: Default weight w (s) of the rudder total variation per second in the objective.
 TV_WEIGHT = 0.1
 
+#: The quantile of the runs' J the robust objective weighs (the worst decile).
+WORST_DECILE = 90.0
+
 #: Training seeds start at 0; held-out seeds start here (disjoint by construction).
 HOLDOUT_SEED0 = 10_000
 
 
-def objective_text(tv_weight: float) -> str:
+def objective_text(tv_weight: float, decile_weight: float = 0.0) -> str:
     """The objective in words (written into every output)."""
-    return (f"median over training runs (seeds x manoeuvres) of RMS(E1) [rad] + {tv_weight:g} s"
-            " x rudder total variation / horizon [rad/s]; any diverged run makes the cost inf")
+    runs = "training runs (seeds x manoeuvres)"
+    j = (f"J = RMS(E1) [rad] + {tv_weight:g} s x rudder total variation / horizon [rad/s]")
+    if decile_weight:
+        return (f"{1 - decile_weight:g} x median + {decile_weight:g} x worst decile (90th "
+                f"percentile) over {runs} of {j}; any diverged run makes the cost inf")
+    return f"median over {runs} of {j}; any diverged run makes the cost inf"
 
 
 @dataclass(frozen=True)
@@ -71,8 +81,10 @@ class RunSet:
     n_steps : tuple of int
     T : float
     z0 : tuple of numpy.ndarray
-        ``n_seeds x n_z`` start states per manoeuvre.
+        ``n_members n_seeds x n_z`` start states per manoeuvre (member-major).
     seeds : tuple of int
+    n_members : int
+        Plants per manoeuvre (a family's size; 1 for the design's own plant).
     """
 
     labels: tuple[str, ...]
@@ -81,26 +93,46 @@ class RunSet:
     T: float
     z0: tuple[np.ndarray, ...]
     seeds: tuple[int, ...]
+    n_members: int = 1
+
+    @property
+    def per_manoeuvre(self) -> int:
+        """Runs per manoeuvre (members x seeds)."""
+        return len(self.seeds) * self.n_members
 
     @property
     def n_runs(self) -> int:
         """Runs per candidate."""
-        return len(self.labels) * len(self.seeds)
+        return len(self.labels) * self.per_manoeuvre
+
+    def samples(self) -> np.ndarray:
+        """The sample count of each run, in the kernel's output order."""
+        return np.repeat(np.asarray(self.n_steps, dtype=float), self.per_manoeuvre)
 
 
 def run_set(design: Design, scenarios: Sequence[Scenario], seeds: Sequence[int],
-            names: tuple[str, ...], labels: Sequence[str] | None = None) -> RunSet:
-    """Kernels and start states of ``scenarios`` x ``seeds`` for ``design``."""
+            names: tuple[str, ...], labels: Sequence[str] | None = None, *,
+            family: PlantFamily | None = None,
+            measurement: Measurement | None = None) -> RunSet:
+    """Kernels and start states of ``scenarios`` x (members of ``family``) x ``seeds`` for
+    ``design`` (its own plant without a family), read through ``measurement``."""
     design = require_design(design)
+    meas = as_measurement(measurement)
     T = design.params.T
+    on = design if family is None else on_family(design, family)
     specs, steps, z0s = [], [], []
     for sc in scenarios:
-        specs.append(kernel_spec(design, sc, names))
+        specs.append(kernel_spec(on, sc, names, meas))
         steps.append(sc.n_samples(T))
-        z0s.append(np.vstack([initial_state(design, sc, int(s))[0] for s in seeds]))
+        if family is None:
+            z0s.append(np.vstack([initial_state(design, sc, int(s), measurement=meas)[0]
+                                  for s in seeds]))
+        else:
+            z0s.append(design_starts(design, family, sc, seeds, meas))
     labels = tuple(labels) if labels is not None else tuple(sc.name for sc in scenarios)
     return RunSet(labels=labels, specs=tuple(specs), n_steps=tuple(steps), T=T,
-                  z0=tuple(z0s), seeds=tuple(int(s) for s in seeds))
+                  z0=tuple(z0s), seeds=tuple(int(s) for s in seeds),
+                  n_members=1 if family is None else family.size)
 
 
 #: ``evaluate(runs, P) -> out``: ``P`` is ``n_candidates x n_p``; ``out`` is
@@ -132,6 +164,8 @@ class Score:
     rms_median: float
     tv_rate_median: float
     mse_median: float
+    rms_worst_decile: float = math.nan
+    cost_worst_decile: float = math.nan
     per_run_mse: tuple[float, ...] = field(repr=False, default=())
 
     def to_dict(self) -> dict[str, object]:
@@ -141,9 +175,10 @@ class Score:
         return d
 
 
-def score(runs: RunSet, out: np.ndarray, tv_weight: float) -> Score:
-    """Score one candidate's ``n_runs x 4`` kernel output (see the module docstring)."""
-    n = np.concatenate([np.full(len(runs.seeds), k) for k in runs.n_steps]).astype(float)
+def score(runs: RunSet, out: np.ndarray, tv_weight: float, decile_weight: float = 0.0
+          ) -> Score:
+    """Score one candidate's ``n_runs x len(OUT_FIELDS)`` kernel output (module docstring)."""
+    n = runs.samples()
     good = out[:, 2] >= n
     horizon = n * runs.T
     mse = out[:, 0] / n
@@ -151,12 +186,16 @@ def score(runs: RunSet, out: np.ndarray, tv_weight: float) -> Score:
     tv_rate = out[:, 1] / horizon
     J = rms + tv_weight * tv_rate
     n_div = int(np.count_nonzero(~good))
-    cost = float(np.median(J)) if n_div == 0 else math.inf
+    worst = quantile(J, WORST_DECILE)
+    cost = ((1.0 - decile_weight) * float(np.median(J)) + decile_weight * worst
+            if n_div == 0 else math.inf)
     with np.errstate(invalid="ignore"):
         return Score(cost=cost, diverged=n_div, n_runs=int(out.shape[0]),
                      rms_median=float(np.median(np.where(good, rms, np.inf))),
                      tv_rate_median=float(np.median(np.where(good, tv_rate, np.inf))),
                      mse_median=float(np.median(np.where(good, mse, np.inf))),
+                     rms_worst_decile=quantile(np.where(good, rms, np.inf), WORST_DECILE),
+                     cost_worst_decile=worst if n_div == 0 else math.inf,
                      per_run_mse=tuple(float(v) for v in np.where(good, mse, np.inf)))
 
 
@@ -165,9 +204,10 @@ def bounded(runs: RunSet, out: np.ndarray, tolerance: float = 0.05,
     """Per run of ``out`` (``n_runs x len(OUT_FIELDS)``): finite and weights not growing.
 
     ``max |A_hat|`` over the second half of a run may exceed the first half's by at most
-    ``tolerance``; ``theta_u_hat`` too with ``bound_theta_u`` (see :func:`long_horizon_check`).
+    ``tolerance``; ``theta_u_hat`` too with ``bound_theta_u`` (see
+    :func:`srwnn.numeric.tuning.long_horizon.long_horizon_check`).
     """
-    n = np.concatenate([np.full(len(runs.seeds), k) for k in runs.n_steps])
+    n = runs.samples()
     ok = (out[:, 2] >= n) & (out[:, 5] <= out[:, 4] * (1.0 + tolerance))
     if bound_theta_u:
         ok &= out[:, 7] <= out[:, 6] * (1.0 + tolerance)
@@ -190,10 +230,12 @@ class SearchResult:
     seconds: float
     feasible_found: bool
     rejected_unbounded: int
+    points: list[tuple[dict[str, float], Score]] = field(default_factory=list, repr=False)
 
 
 def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed: int,
-           tv_weight: float = TV_WEIGHT, popsize: int | None = None, sigma0: float = 0.25,
+           tv_weight: float = TV_WEIGHT, decile_weight: float = 0.0,
+           popsize: int | None = None, sigma0: float = 0.25,
            guard: RunSet | None = None, bound_theta_u: bool = False,
            constraint: Callable[[Design], bool] | None = None,
            bounds: dict[str, tuple[float, float]] | None = None,
@@ -224,6 +266,11 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
         ``name -> (low, high)``; :data:`BOUNDS` by default (:func:`parse_bounds`).
     progress : callable, optional
         ``(evaluations_done, best_cost)`` after each generation.
+    decile_weight : float
+        ``rho`` of the objective (module docstring), in [0, 1].
+
+    Every feasible candidate evaluated is kept in ``SearchResult.points`` (its gains and
+    score), for a trade-off front (:mod:`srwnn.numeric.tuning.pareto`).
     """
     names = runs.specs[0].names
     rng = np.random.default_rng(seed)
@@ -240,6 +287,7 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
     n_gen = max(1, budget // es.popsize)
     t0 = time.perf_counter()
     state = {"best_u": None, "best": None, "rejected": 0}
+    points: list[tuple[dict[str, float], Score]] = []
 
     def judge(U: np.ndarray, G: np.ndarray) -> tuple[list[Score], list[float]]:
         outs = evaluate(runs, G)
@@ -248,7 +296,7 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
              for o in evaluate(guard, G)]))
         scores, fit = [], []
         for u, g, o, ok_b in zip(U, G, outs, safe, strict=True):
-            s = score(runs, o, tv_weight)
+            s = score(runs, o, tv_weight, decile_weight)
             best = state["best"]
             ok = math.isfinite(s.cost) and bool(ok_b)
             state["rejected"] += int(math.isfinite(s.cost) and not ok_b)
@@ -257,6 +305,8 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
                 ok = bool(constraint(base.replace(**gains)))
             if ok and (best is None or s.cost < best.cost):
                 state["best_u"], state["best"] = u, s
+            if ok:
+                points.append((dict(zip(names, map(float, g), strict=True)), s))
             scores.append(s)
             fit.append(s.cost if ok else PENALTY * (1.0 + s.diverged / s.n_runs + (not ok_b)))
         return scores, fit
@@ -287,64 +337,12 @@ def search(base: Design, runs: RunSet, evaluate: Evaluate, *, budget: int, seed:
                         start=start, start_feasible=start_feasible, evaluations=evals,
                         generations=gens, interrupted=interrupted, history=history,
                         seconds=time.perf_counter() - t0, feasible_found=best is not None,
-                        rejected_unbounded=state["rejected"])
+                        rejected_unbounded=state["rejected"], points=points)
 
 
 def evaluate_design(design: Design, runs: RunSet, evaluate: Evaluate,
-                    tv_weight: float = TV_WEIGHT) -> Score:
+                    tv_weight: float = TV_WEIGHT, decile_weight: float = 0.0) -> Score:
     """Score ``design``'s gains on ``runs`` (held out, or the paper's on the same runs)."""
     names = runs.specs[0].names
     g = np.array([[gain_value(design, n) for n in names]])
-    return score(runs, evaluate(runs, g)[0], tv_weight)
-
-
-def long_horizon_check(design: Design, scenario: Scenario, horizon: float = 600.0,
-                       seed: int = 0, tolerance: float = 0.05,
-                       bound_theta_u: bool = False) -> dict[str, object]:
-    """Boundedness over a long horizon: no divergence, network weights not growing.
-
-    The compiled rollout of ``scenario`` stretched to ``horizon`` s passes when it stays
-    finite and ``max |A_hat|`` over the second half exceeds that of the first half by at
-    most ``tolerance`` (relative). The error-bound estimate ``theta_u_hat`` is measured the
-    same way; it joins the verdict only with ``bound_theta_u`` (a robust modification): the
-    paper's eq. (26) is monotone (``theta_u_hat_dot >= 0``, proved in
-    :mod:`srwnn.verification.proofs.attribution`), so under any persistent error it grows about
-    linearly whatever the gains, which no search over them can cure.
-
-    Returns
-    -------
-    dict
-        ``passed``, ``detail`` and the figures.
-    """
-    sc = dataclasses.replace(scenario, horizon=float(horizon))
-    n = sc.n_samples(design.params.T)
-    ctrl = build_controller(design, sc)
-    z0 = initial_state(design, sc, seed)[0]
-    batch = ctrl.rollout_batch(z0[None, :], np.arange(n) * design.params.T, full=True,
-                               threads=1)
-    sl = state_layout(design).slices
-    Z = batch.Z[0]
-    out: dict[str, object] = {"horizon_s": float(horizon), "seed": seed,
-                              "tolerance": tolerance, "bound_theta_u": bound_theta_u}
-    if int(batch.n_finite[0]) < n or not np.all(np.abs(Z) < 1e8):
-        out.update(passed=False, detail=f"diverged after {int(batch.n_finite[0])} of {n} "
-                   "samples")
-        return out
-    half = n // 2
-    growth = {}
-    for key in ("A", "theta_u"):
-        first = float(np.max(np.abs(Z[sl[key], :half])))
-        second = float(np.max(np.abs(Z[sl[key], half:])))
-        growth[key] = second / first - 1.0 if first > 0 else (0.0 if second == 0 else math.inf)
-        out[f"max_abs_{key}_first_half"] = first
-        out[f"max_abs_{key}_second_half"] = second
-        out[f"growth_{key}"] = growth[key]
-    judged = ("A", "theta_u") if bound_theta_u else ("A",)
-    ok = all(growth[k] <= tolerance for k in judged)
-    out["passed"] = bool(ok)
-    detail = (f"finite over {horizon:g} s; max |A_hat| grew {100 * growth['A']:.2g} % from "
-              f"the first half to the second (limit {100 * tolerance:g} %)")
-    detail += (f"; theta_u_hat grew {100 * growth['theta_u']:.3g} %"
-               + ("" if bound_theta_u else " (eq. 26 has no leakage: reported, not judged)"))
-    out["detail"] = detail if ok else "NOT bounded: " + detail
-    return out
+    return score(runs, evaluate(runs, g)[0], tv_weight, decile_weight)

@@ -4,20 +4,34 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import importlib.util
 import math
 import sys
 import time
 
 from tqdm import tqdm
 
-from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite, write_json
+from srwnn.family_options import add_family_arguments, family_from_args
+from srwnn.numeric.files import folder_lock, json_text, refuse_overwrite
 from srwnn.numeric.tuning import gains
-from srwnn.numeric.tuning.files import design_tables, write_design
+from srwnn.numeric.tuning.files import design_tables
 from srwnn.options import add_design_arguments, check_period, design_from_args, out_folder
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
-from srwnn.tune_report import print_summary, tune_table
+from srwnn.tune_family import (
+    add_tune_family_arguments,
+    checked_family,
+    held_out_family,
+    pareto_choice,
+    strip_points,
+    write_pareto,
+)
+from srwnn.tune_report import print_summary
+from srwnn.tune_steps import (
+    held_out_sets,
+    max_bound_constraint,
+    verify_tuned,
+    write_outputs,
+)
 
 HELP = "tune the design's gains by CMA-ES, evaluated in parallel on Dask, then verify"
 DESCRIPTION = """\
@@ -54,6 +68,18 @@ in OUT are refused unless --force; one run at a time per OUT (a second fails at 
 
 --json prints one object: "design" (the design given), "tuned_design" (the result; its
 fingerprint is that of the written file), gains, training, held_out, verification, ...
+
+Held-out plants (issue 17): --plant-family NAME [--family-size N --family-seed K] judges the
+tuned design (and the start) on a family of perturbed plants it never saw, over
+--family-scenarios with --family-seeds seeds, with heading-rate noise and one sample of
+delay (--sensor-noise, --sensor-delay; every run of the tune reads them), beside its own
+no-network ablation, PID and ISMC: "held_out_family" (rows, goal, training_vs_held_out).
+Training is on the nominal plant, or on a training family (--train-family-size S
+--train-family-seed K, another seed of the same family). --decile-weight RHO makes the
+objective (1 - RHO) median + RHO worst decile of the runs' cost (robustness over the
+training family). --pareto [W,...] runs one search per rudder-travel weight, reports the
+RMS vs rudder-travel front ("pareto", OUT/pareto.png) and tunes to its knee (the stated
+rule: farthest from the line through the front's ends, training figures only).
 
 examples:
   srwnn tune --budget 300 --out tuned/            tune on the paper scenario, 2 workers
@@ -106,6 +132,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_design_arguments(parser, exclude=("--wavelets",))
+    add_family_arguments(parser, held_out=True)
+    add_tune_family_arguments(parser)
 
 
 def _count(name: str, value: int, low: int = 1) -> int:
@@ -149,60 +177,9 @@ def _scenarios(args: argparse.Namespace) -> tuple[list, list, list[str]]:
     return train, held, names
 
 
-def _max_bound_constraint(limit: float | None) -> tuple[object, dict[str, object]]:
-    available = importlib.util.find_spec("srwnn.verification.proofs.ultimate_bound") is not None
-    info: dict[str, object] = {"requested": limit,
-                               "status": "checked" if available else "not available"}
-    if limit is None:
-        return None, info
-    if not (math.isfinite(limit) and limit > 0):
-        raise ValueError(f"--max-bound must be a positive number, got {limit!r}")
-    if not available:
-        raise ValueError("--max-bound: not available (srwnn.verification.proofs.ultimate_bound is "
-                         "not in this build)")
-    from srwnn.verification.proofs import ultimate_bound as ub
-
-    if not callable(getattr(ub, "ultimate_bound", None)):
-        raise ValueError("--max-bound: srwnn.verification.proofs.ultimate_bound has no "
-                         "ultimate_bound(design)")
-    checked: list[float] = []
-
-    def ok(design: Design) -> bool:
-        # the proved bound E1_max of verification/proofs/ultimate_bound.py at its stated
-        # assumptions; a design it cannot bound (no proof: E1_max None, or "proved" false)
-        # is rejected
-        res = ub.ultimate_bound(design)
-        value = res.get("E1_max") if res.get("proved") else None
-        value = math.inf if value is None else float(value)
-        checked.append(value)
-        return value <= limit
-
-    info["bounds_checked"] = checked
-    return ok, info
-
-
-def _run_checks(design: Design) -> list:
-    from srwnn.verification.checks import run_checks
-
-    return run_checks(design, quick=True)
-
-
-def _held_out_sets(design: Design, train: list, held: list, names: tuple, seeds: list
-                   ) -> list:
-    from srwnn.numeric.tuning.search import run_set
-
-    sets = [("held-out seeds", run_set(design, train, seeds, names))]
-    starts = [dataclasses.replace(s, psi0=s.psi0 + off) for s in train for off in (0.5, -0.5)]
-    labels = [f"{s.name} psi0{off:+g}" for s in train for off in (0.5, -0.5)]
-    sets.append(("held-out starts (psi0 +/- 0.5 rad)",
-                 run_set(design, starts, seeds, names, labels)))
-    if held:
-        sets.append(("held-out manoeuvres", run_set(design, held, seeds, names)))
-    return sets
-
-
 #: Files ``srwnn tune`` writes into ``--out`` (each refused if present, unless ``--force``).
-OUTPUTS = ("design.toml", "rejected-design.toml", "best-so-far.toml", "tune.json")
+OUTPUTS = ("design.toml", "rejected-design.toml", "best-so-far.toml", "tune.json",
+           "pareto.png")
 
 
 def _checked(args: argparse.Namespace) -> dict[str, object]:
@@ -225,6 +202,16 @@ def _checked(args: argparse.Namespace) -> dict[str, object]:
     if not (math.isfinite(args.long_horizon) and args.long_horizon > 0):
         raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
     given, bases = _base_designs(args)
+    family, meas, moved = family_from_args(args, given)
+    if moved is not given:  # the design moved to the family's plant
+        given, bases = moved, [b.replace(plant=moved.plant) for b in bases]
+    train_family, family_scenarios, family_seeds = checked_family(args, family)
+    if args.pareto is not None:
+        from srwnn.numeric.tuning.pareto import parse_weights
+
+        pareto = parse_weights(args.pareto)
+    else:
+        pareto = None
     if args.out is not None:
         try:  # a design the file cannot state is refused now, not after the search
             design_tables(given)
@@ -237,7 +224,9 @@ def _checked(args: argparse.Namespace) -> dict[str, object]:
     for sc in longs:
         check_period(bases[0], sc, "--long-horizon")
     return {"budget": budget, "batch": batch, "w": w, "given": given, "bases": bases,
-            "train": train,
+            "family": family, "meas": meas, "train_family": train_family,
+            "family_scenarios": family_scenarios, "family_seeds": family_seeds,
+            "pareto": pareto, "train": train,
             "held": held, "train_names": train_names, "longs": longs,
             "bounds": gains.parse_bounds(args.bounds)}
 
@@ -245,7 +234,7 @@ def _checked(args: argparse.Namespace) -> dict[str, object]:
 def run(args: argparse.Namespace) -> int:
     """Tune, verify, report."""
     opts = _checked(args)
-    constraint, bound_info = _max_bound_constraint(args.max_bound)
+    constraint, bound_info = max_bound_constraint(args.max_bound)
     if args.out is None:
         return _tune(args, opts, constraint, bound_info)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -269,53 +258,84 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
     bound_theta_u = given.modification.name != "none"
     hold_seeds = list(range(tuning.HOLDOUT_SEED0, tuning.HOLDOUT_SEED0 + args.holdout_seeds))
     t0 = time.perf_counter()
+    fam, meas, tfam = opts["family"], opts["meas"], opts["train_family"]
+    weights = opts["pareto"] or (w,)
+    dw = args.decile_weight
     with dask_client(args.scheduler, args.workers) as client:
         n_workers = len(client.scheduler_info()["workers"])
         ev = DaskEvaluator(client, batch_size=opts["batch"])
-        bar = tqdm(total=budget * len(bases), disable=args.no_progress, unit="eval",
-                   desc="tune", leave=False)
+        bar = tqdm(total=budget * len(bases) * len(weights), disable=args.no_progress,
+                   unit="eval", desc="tune", leave=False)
         searches = []
         try:
             for k, base in enumerate(bases):  # the outer loop over N_w
-                runs = tuning.run_set(base, train, range(args.train_seeds), names)
-                guard = tuning.run_set(base, longs, range(min(2, args.train_seeds)), names)
+                runs = tuning.run_set(base, train, range(args.train_seeds), names,
+                                      family=tfam, measurement=meas)
+                guard = tuning.run_set(base, longs, range(min(2, args.train_seeds)), names,
+                                       measurement=meas)
                 ev.warm(runs)
                 ev.warm(guard)
+                for j, wj in enumerate(weights):  # one search per weight with --pareto
 
-                def progress(done: int, best: float, k: int = k) -> None:
-                    bar.n = k * budget + done
-                    bar.set_postfix(best=f"{best:.5g}")
+                    def progress(done: int, best: float, k: int = k * len(weights) + j
+                                 ) -> None:
+                        bar.n = k * budget + done
+                        bar.set_postfix(best=f"{best:.5g}")
 
-                res = tuning.search(base, runs, ev, budget=budget, seed=args.seed,
-                                    tv_weight=w, popsize=args.popsize, guard=guard,
-                                    bound_theta_u=bound_theta_u, constraint=constraint,
-                                    bounds=bounds, progress=progress)
-                searches.append((base, runs, res))
-                if res.interrupted:
+                    res = tuning.search(base, runs, ev, budget=budget, seed=args.seed,
+                                        tv_weight=wj, decile_weight=dw,
+                                        popsize=args.popsize, guard=guard,
+                                        bound_theta_u=bound_theta_u, constraint=constraint,
+                                        bounds=bounds, progress=progress)
+                    searches.append((base, runs, res))
+                    if res.interrupted:
+                        break
+                if searches[-1][2].interrupted:
                     break
         finally:
             bar.close()
-        feasible = [x for x in searches if x[2].feasible_found]
-        base, runs, res = min(feasible or searches[-1:], key=lambda x: x[2].best.cost)
+        pareto = None
+        if opts["pareto"] is not None and not searches[-1][2].interrupted:
+            points = [(b, rs, g, sc) for b, rs, r in searches for g, sc in r.points]
+            chosen, pareto = pareto_choice(points)
+            base, runs, gains_c, _ = points[chosen]
+            res = next(r for b, rs, r in searches if b is base)
+            # the chosen design's training score at --tv-weight, like the start's below
+            res.best_gains = gains_c
+            res.best = tuning.evaluate_design(base.replace(**gains_c), runs, ev, w, dw)
+        else:
+            feasible = [x for x in searches if x[2].feasible_found]
+            base, runs, res = min(feasible or searches[-1:], key=lambda x: x[2].best.cost)
         res.interrupted = searches[-1][2].interrupted
         tuned = base.replace(**res.best_gains).replace(name=f"{given.name} (tuned)")
         # the start point: the given design's gains (Table 1 for the paper's), unless
         # --bounds excluded them; after Ctrl-C the workers got the signal too: no more work
         train_start = (res.start if res.interrupted
-                       else tuning.evaluate_design(base, runs, ev, w))
+                       else tuning.evaluate_design(base, runs, ev, w, dw))
         held_rows = []
         if not res.interrupted:
-            for label, rs in _held_out_sets(base, train, held, names, hold_seeds):
+            for label, rs in held_out_sets(base, train, held, names, hold_seeds, meas):
                 held_rows.append({"set": label, "manoeuvres": list(rs.labels),
                                   "n_runs": rs.n_runs,
-                                  "tuned": tuning.evaluate_design(tuned, rs, ev, w).to_dict(),
-                                  "table1": tuning.evaluate_design(base, rs, ev, w).to_dict()})
+                                  "tuned": tuning.evaluate_design(tuned, rs, ev, w,
+                                                                  dw).to_dict(),
+                                  "table1": tuning.evaluate_design(base, rs, ev, w,
+                                                                   dw).to_dict()})
+    held_family = None
+    if fam is not None and not res.interrupted:
+        held_family = held_out_family(
+            tuned, base.replace(name=f"{given.name} (start)"), family=fam, train_family=tfam,
+            train=train, train_seeds=range(args.train_seeds), scenarios=opts["family_scenarios"],
+            seeds=[tuning.HOLDOUT_SEED0 + i for i in range(opts["family_seeds"])], meas=meas)
     summary: dict[str, object] = {
         "design": given.identity(), "tuned_design": tuned.identity(),
         "plant": given.plant.name, "scenarios": opts["train_names"],
         "modification": given.modification.name,
-        "objective": tuning.objective_text(w), "units": "RMS(E1) rad, MSE rad^2, TV rad/s",
-        "tv_weight_s": w, "seed": args.seed, "budget": budget,
+        "objective": (tuning.objective_text(w, dw) if pareto is None else
+                      "per search: " + tuning.objective_text(0.0, dw).replace(
+                          "0 s x", "W s x") + f"; W in {list(weights)}"),
+        "units": "RMS(E1) rad, MSE rad^2, TV rad/s",
+        "tv_weight_s": w, "decile_weight": dw, "seed": args.seed, "budget": budget,
         "evaluations": sum(r.evaluations for _, _, r in searches),
         "generations": sum(r.generations for _, _, r in searches),
         "workers": n_workers, "scheduler": args.scheduler or "LocalCluster",
@@ -334,6 +354,10 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
             res.best_gains.values()), bounds), strict=True) if u < 0.01 or u > 0.99],
         "training": {"tuned": res.best.to_dict(), "table1": train_start.to_dict()},
         "held_out": held_rows, "interrupted": res.interrupted,
+        "measurement": None if meas is None else meas.describe(),
+        "training_family": None if tfam is None else tfam.describe(),
+        "held_out_family": held_family,
+        "pareto": None if pareto is None else strip_points(pareto),
         "feasibility": {"long_horizon_s": args.long_horizon, "seeds": list(guard.seeds),
                         "judged": ["A_hat", "theta_u_hat"] if bound_theta_u else ["A_hat"],
                         "tolerance": 0.05, "rejected_unbounded": res.rejected_unbounded,
@@ -342,12 +366,15 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
     }
     if res.interrupted:
         summary["status"] = "interrupted (best so far, not verified)"
-        _write(args, "best-so-far.toml", tuned, summary, with_json=False)
+        write_outputs(args, "best-so-far.toml", tuned, summary, with_json=False)
         _print(args, summary)
         return 130
-    passed = _verify(tuned, train[0], args.long_horizon, bound_theta_u, summary)
+    if pareto is not None and args.out is not None:
+        write_pareto(pareto, args.out / "pareto.png", f"{given.name}: training front over "
+                     f"{len(pareto['rms'])} feasible candidates", overwrite=True)
+    passed = verify_tuned(tuned, train[0], args.long_horizon, bound_theta_u, summary)
     summary["status"] = "verified" if passed else "failed verification"
-    _write(args, "design.toml" if passed else "rejected-design.toml", tuned, summary)
+    write_outputs(args, "design.toml" if passed else "rejected-design.toml", tuned, summary)
     _print(args, summary)
     return 0 if passed else 1
 
@@ -357,37 +384,3 @@ def _print(args: argparse.Namespace, summary: dict[str, object]) -> None:
         sys.stdout.write(json_text(summary, indent=None))
     else:
         print_summary(summary)
-
-
-def _verify(tuned: Design, scenario: object, long_horizon: float, bound_theta_u: bool,
-            summary: dict[str, object]) -> bool:
-    """The checks (quick) and the long-horizon rollout of the tuned design, into ``summary``."""
-    from srwnn.numeric.tuning import search as tuning
-
-    feas = summary["feasibility"]
-    if not feas["feasible_found"]:  # nothing to verify: no candidate met the constraints
-        summary["verification"] = {"checks": 0, "failed_checks": [], "passed": False,
-                                   "long_horizon": {"passed": False, "detail": "not run"},
-                                   "detail": "no feasible candidate (constraints above)"}
-        return False
-    checks = _run_checks(tuned)
-    long = tuning.long_horizon_check(tuned, scenario, long_horizon,
-                                     bound_theta_u=bound_theta_u)
-    failed = [c.name for c in checks if not c.passed]
-    passed = not failed and bool(long["passed"])
-    summary["verification"] = {"checks": len(checks), "failed_checks": failed,
-                               "long_horizon": long, "passed": passed}
-    return passed
-
-
-def _write(args: argparse.Namespace, name: str, tuned: Design, summary: dict[str, object],
-           *, with_json: bool = True) -> None:
-    """The design file (the format of ``--design FILE``) and tune.json, into ``--out``."""
-    if args.out is None:
-        return
-    summary["design_file"] = str(args.out / name)
-    # refused up front unless --force, and the folder is locked since: overwrite is safe
-    write_design(args.out / name, tuned, tune_table(summary),
-                 header="srwnn design file written by `srwnn tune`", overwrite=True)
-    if with_json:
-        write_json(args.out / "tune.json", summary, overwrite=True)

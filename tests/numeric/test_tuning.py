@@ -12,6 +12,7 @@ from srwnn.numeric.simulate.run import initial_state
 from srwnn.numeric.tuning import gains
 from srwnn.numeric.tuning import search as tuning
 from srwnn.numeric.tuning.kernel import OUT_FIELDS, kernel_spec, load_kernel, load_stats
+from srwnn.numeric.tuning.long_horizon import long_horizon_check
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.scenarios.catalog import paper_scenario
@@ -166,12 +167,12 @@ def test_ctrl_c_keeps_the_best_design_so_far():
 
 def test_long_horizon_check_can_fail():
     sc = paper_scenario()
-    grows = tuning.long_horizon_check(paper_design(lambda1=0.5), sc, 200.0)
+    grows = long_horizon_check(paper_design(lambda1=0.5), sc, 200.0)
     assert not grows["passed"] and grows["growth_A"] > 0.05
-    still = tuning.long_horizon_check(paper_design(lambda1=0.0), sc, 200.0)
+    still = long_horizon_check(paper_design(lambda1=0.0), sc, 200.0)
     assert still["passed"] and still["growth_A"] == 0.0
     # eq. (26) is monotone: judged, theta_u_hat's drift fails the check
-    drift = tuning.long_horizon_check(paper_design(lambda1=0.0), sc, 200.0,
+    drift = long_horizon_check(paper_design(lambda1=0.0), sc, 200.0,
                                       bound_theta_u=True)
     assert not drift["passed"] and drift["growth_theta_u"] > 0.05
 
