@@ -34,6 +34,10 @@ from srwnn.verification.proofs.cancellation import (
     rejection_results,
 )
 from srwnn.verification.proofs.derived_laws import derived_law_results
+from srwnn.verification.proofs.law_structures import (
+    law_rejection_results,
+    law_structure_results,
+)
 from srwnn.verification.proofs.theorem1 import bound_results, verdict_results
 from srwnn.verification.proofs.ultimate_bound import ultimate_bound_checks
 from srwnn.verification.result import CheckResult, source_of
@@ -98,6 +102,8 @@ class Scope:
         On ``design.modification.name``.
     gradient : OneOf or NoneOf, optional
         On ``design.approximator.gradient``.
+    law : OneOf or NoneOf, optional
+        On ``design.law.name`` (the law structure).
     needs : tuple of Need
         Further needs, each ``design -> reason`` (``""`` when met).
 
@@ -109,13 +115,15 @@ class Scope:
     modification: OneOf | NoneOf | None = None
     gradient: OneOf | NoneOf | None = None
     needs: tuple[Need, ...] = ()
+    law: OneOf | NoneOf | None = None
 
     def reason(self, design: Design) -> str:
         """``""`` if the check applies to ``design``, else why it does not."""
         parts = (("plant kind", self.plant, design.plant.kind),
                  ("approximator family", self.approximator, design.approximator.family),
                  ("modification", self.modification, design.modification.name),
-                 ("gradient mode", self.gradient, design.approximator.gradient))
+                 ("gradient mode", self.gradient, design.approximator.gradient),
+                 ("law", self.law, design.law.name))
         for what, match, value in parts:
             if match is not None and not match.admits(value):
                 why = f"{what} is {value!r}; the check applies to {match.text()}"
@@ -167,8 +175,12 @@ SRWNN = OneOf("srwnn", why="the SRWNN of eqs. (6)-(9) only; this design has its 
 USER_NETWORK = NoneOf("srwnn", why="the SRWNN has its own oracles, and its law's gradient is "
                       "CasADi's own")
 TRUNCATED = OneOf("truncated", why="the matched case carries no memory sensitivity")
-PAPER = Scope(modification=PAPER_LAWS)
-MATCHED = Scope(modification=PAPER_LAWS, gradient=TRUNCATED, needs=(needs_teacher,))
+EQ24 = OneOf("backstepping", why="the paper's checks are about eq. (24) and its errors E1, "
+             "E2; another law structure has its own proof (V3_dot of the law)")
+OTHER_LAWS = NoneOf("backstepping", why="eq. (24) has the paper's own proofs")
+PAPER = Scope(modification=PAPER_LAWS, law=EQ24)
+MATCHED = Scope(modification=PAPER_LAWS, gradient=TRUNCATED, needs=(needs_teacher,),
+                law=EQ24)
 
 
 def registry() -> list[Check]:
@@ -176,12 +188,17 @@ def registry() -> list[Check]:
     return [
         Check("A_tilde cancellation (design's laws)", cancellation_results, PAPER),
         Check("A_tilde cancellation, N_w in {1, 2} x both gradient modes", cancellation_sweep,
-              Scope(approximator=SRWNN, modification=PAPER_LAWS)),
+              Scope(approximator=SRWNN, modification=PAPER_LAWS, law=EQ24)),
         Check("eq. (25) with the network's own dy_dA", own_gradient_results,
-              Scope(approximator=USER_NETWORK)),
+              Scope(approximator=USER_NETWORK, law=EQ24)),
         Check("cancellation check rejects wrong designs", rejection_results, PAPER),
         Check("V3_dot bound and Theorem 1", bound_results, PAPER),
-        Check("derived laws = eq. (25)-(26)", derived_law_results),
+        Check("derived laws = eq. (25)-(26)", derived_law_results, Scope(law=EQ24)),
+        Check("V3_dot of the law structure (closed form, bound, command-free)",
+              law_structure_results, Scope(modification=PAPER_LAWS, law=OTHER_LAWS)),
+        Check("law structure proof rejects wrong structures", law_rejection_results,
+              Scope(law=OneOf("command-filtered", "integral", why="the wrong structures "
+                              "are written for these laws"))),
         Check("SRWNN vs sympy and finite differences", srwnn_oracle_results,
               Scope(approximator=SRWNN)),
         Check("network dy_dA vs finite differences", network_oracle_results,
@@ -192,16 +209,17 @@ def registry() -> list[Check]:
         Check("Theorem 1 verdict", verdict_results, PAPER),
         Check("modification rates = the typed operator", operator_results,
               Scope(modification=OneOf(*TYPED_OPERATORS, why="only these modifications have "
-                                       "an operator typed as an oracle"))),
+                                       "an operator typed as an oracle"), law=EQ24)),
         Check("ultimate bound of the robust modification (issue 9)", ultimate_bound_checks,
               Scope(modification=NoneOf("none", why="the design adds no robust "
-                                        "modification"), needs=(missing_argument,))),
+                                        "modification"), needs=(missing_argument,),
+                    law=EQ24)),
         Check("V3 along trajectories (matched teacher, cases a and c)", matched_results,
               MATCHED, trajectory=True),
         Check("V3 within the boundary-layer bound (matched teacher, case b)",
               boundary_layer_results,
               Scope(modification=PAPER_LAWS, gradient=TRUNCATED,
-                    needs=(needs_teacher, needs_beta)), trajectory=True),
+                    needs=(needs_teacher, needs_beta), law=EQ24), trajectory=True),
     ]
 
 
@@ -273,6 +291,6 @@ def all_passed(results: list[CheckResult]) -> bool:
     return bool(results) and all(r.passed for r in results)
 
 
-__all__ = ["MATCHED", "PAPER", "PAPER_LAWS", "SRWNN", "TRUNCATED", "USER_NETWORK", "Check",
-           "CheckList", "NoneOf", "OneOf", "Scope", "all_passed", "crashed", "needs_beta",
-           "needs_teacher", "registry", "run_checks"]
+__all__ = ["EQ24", "MATCHED", "OTHER_LAWS", "PAPER", "PAPER_LAWS", "SRWNN", "TRUNCATED",
+           "USER_NETWORK", "Check", "CheckList", "NoneOf", "OneOf", "Scope", "all_passed",
+           "crashed", "needs_beta", "needs_teacher", "registry", "run_checks"]

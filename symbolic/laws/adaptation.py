@@ -111,9 +111,10 @@ def law_error(design: Design, x: ca.SX, ref: ca.SX, A: ca.SX, mem: ca.SX, theta_
     """The error ``e2`` the law structure writes V3 in (E2 of eq. 14 for eq. 24), at the
     given symbols: what a modification's terms are written in."""
     g = {k: gains.get(k, getattr(design.params, k)) for k in ("k1", "k2", "beta")}
+    law_settings = {k: v for k, v in gains.items() if k in design.law.settings()}
     omega_hat, _, _ = design.approximator.function(network_input(design, x, ref, aux), mem, A)
     signals, _ = build_law(design, x, ref, omega_hat, theta_u, aux, gains=g,
-                           delta_max=math.inf)
+                           delta_max=math.inf, overrides=law_settings)
     return signals.law.errors[1]
 
 

@@ -59,7 +59,7 @@ def closed_loop(
         def rates(sym: ClosedLoopSymbols, law: ControlLaw, domega_dA: ca.SX, g: dict
                   ) -> tuple[ca.SX, ca.SX]:
             return design_adaptation(design, sym.x, sym.ref, sym.A_hat, sym.mem,
-                                     sym.theta_u_hat, sym.dmem_dA, gains=gains)
+                                     sym.theta_u_hat, sym.dmem_dA, aux=sym.aux, gains=gains)
     return build_closed_loop(design, rates, gains=gains, saturated=saturated,
                              held_delta=held_delta, lyapunov=lyapunov)
 

@@ -12,6 +12,7 @@ import numpy as np
 
 from srwnn.symbolic.controller import controller_rates_function, controller_step_function
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.signals import aux_names, measured_size
 from srwnn.verification.result import CheckResult, source_of
 
 #: Sampling periods at which the sampled update is checked (the default T is 0.1 s).
@@ -19,20 +20,26 @@ UPDATE_PERIODS = (0.05, 0.2)
 
 
 def controller_points(design: Design, n: int, seed: int = 3) -> list[list[np.ndarray]]:
-    """Random controller inputs ``(x, ref, A, mem, theta_u[, dmem_dA])`` of ``design``.
+    """Random controller inputs ``(x, ref, A, mem, theta_u[, dmem_dA][, aux])`` of ``design``.
 
-    The weights come from the network's own draw (``init``), or uniform in [-1, 1].
+    The weights come from the network's own draw (``init``), or uniform in [-1, 1]; the
+    measured vector has the design's size, the controller's own states (a law structure's,
+    the previous command) are uniform in [-0.2, 0.2].
     """
-    net = require_design(design).approximator
+    design = require_design(design)
+    net = design.approximator
     rng = np.random.default_rng(seed)
+    n_aux = len(aux_names(design))
     out = []
     for _ in range(n):
         A = (np.asarray(net.init(rng), dtype=float).reshape(-1) if net.init is not None
              else rng.uniform(-1, 1, net.n_A))
-        pt = [rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 3), A,
+        pt = [rng.uniform(-1, 1, measured_size(design)), rng.uniform(-1, 1, 3), A,
               rng.uniform(-0.5, 0.5, net.n_mem), np.abs(rng.uniform(0, 0.5, 3))]
         if net.recurrent:
             pt.append(rng.normal(size=(net.n_mem, net.n_A)))
+        if n_aux:
+            pt.append(rng.uniform(-0.2, 0.2, n_aux))
         out.append(pt)
     return out
 
