@@ -91,7 +91,7 @@ MAX_DESIGN_FILE_BYTES = 1 << 20
 
 #: Keys whose string value names a Python object, and the tables of srwnn's own parts.
 OBJECT_KEYS = ("design", "plant", "approximator", "disturbance", "lyapunov")
-TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient"),
+TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient", "inputs"),
               "plant": ("name", "split", "actuator_rate"), "modification": None,
               "law": None, "tune": None}
 KNOWN_KEYS = ("name", *OBJECT_KEYS, *TABLE_KEYS)
@@ -289,7 +289,9 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
     if isinstance(net, dict):
         design = with_network(design, net.get("wavelets"), net.get("gradient"),
                               wavelets_where="key 'approximator.wavelets'",
-                              gradient_where="key 'approximator.gradient'")
+                              gradient_where="key 'approximator.gradient'",
+                              inputs=net.get("inputs"),
+                              inputs_where="key 'approximator.inputs'")
     elif net is not None:
         changes["approximator"] = instance_of(load_object(net, "approximator", folder),
                                               Approximator, "approximator", net)

@@ -17,6 +17,7 @@ from srwnn.symbolic.design import Design
 from srwnn.symbolic.laws.modifications import as_modification
 from srwnn.symbolic.laws.structures import as_law
 from srwnn.symbolic.networks.approximator import srwnn_approximator
+from srwnn.symbolic.networks.inputs import srwnn_on
 from srwnn.symbolic.plants.library import get_plant
 from srwnn.symbolic.plants.remus6dof import remus_6dof_plant
 from srwnn.symbolic.plants.remus_yaw import REMUS_U0, remus_yaw_plant
@@ -86,8 +87,11 @@ def with_plant(design: Design, name: str | None, split: str | None, *, name_wher
 
 
 def with_network(design: Design, wavelets: object, gradient: object, *, wavelets_where: str,
-                 gradient_where: str) -> Design:
-    """``design`` with the SRWNN of ``wavelets`` (N_w) and ``gradient`` (``None``: kept).
+                 gradient_where: str, inputs: object = None,
+                 inputs_where: str = "inputs") -> Design:
+    """``design`` with the SRWNN of ``wavelets`` (N_w) and ``gradient`` (``None``: kept),
+    fed by the input map ``inputs`` (a name of
+    :data:`srwnn.symbolic.networks.inputs.INPUT_MAPS`; ``None``: the network's own).
 
     Raises
     ------
@@ -110,6 +114,14 @@ def with_network(design: Design, wavelets: object, gradient: object, *, wavelets
     except ValueError as exc:
         raise ValueError(f"{gradient_where if 'gradient' in str(exc) else wavelets_where}: "
                          f"{exc}") from None
+    if inputs is not None:
+        try:
+            if not isinstance(inputs, str):
+                raise ValueError(f"inputs must be an input map name, got {inputs!r}")
+            srwnn = srwnn_on(inputs, design.params, design.plant, n).replace(gradient=g)
+            design.replace(approximator=srwnn).fingerprint()  # the plant must provide them
+        except ValueError as exc:
+            raise ValueError(f"{inputs_where}: {exc}") from None
     return design.replace(approximator=srwnn)
 
 

@@ -22,10 +22,11 @@ from srwnn.symbolic.design import Design, require_design
 class CheckedStep:
     """One sample of the discrete controller of a design, its inputs and outputs checked.
 
-    ``step(x, ref, A, mem, theta_u[, dmem_dA]) -> (delta, A_next, mem_next,
-    theta_u_next[, dmem_dA_next])``: the outputs of :attr:`function` in the same order, as
-    a float and NumPy arrays; ``dmem_dA`` (input and output) only in the recurrent gradient
-    mode.
+    ``step(x, ref, A, mem, theta_u[, dmem_dA][, aux]) -> (delta, A_next, mem_next,
+    theta_u_next[, dmem_dA_next][, aux_next])``: the outputs of :attr:`function` in the same
+    order, as a float and NumPy arrays; ``dmem_dA`` (input and output) only in the recurrent
+    gradient mode, ``aux`` only for a controller with states of its own (a law structure's,
+    the previous command).
 
     Parameters
     ----------
@@ -45,7 +46,8 @@ class CheckedStep:
         self._evaluate = import_module("srwnn.numeric.simulate.evaluate").controller_step
 
     def __call__(self, x: object, ref: object, A: object, mem: object, theta_u: object,
-                 dmem_dA: object | None = None) -> tuple[object, ...]:
+                 dmem_dA: object | None = None, aux: object | None = None
+                 ) -> tuple[object, ...]:
         """Run one checked sample.
 
         Raises
@@ -55,9 +57,11 @@ class CheckedStep:
         srwnn.numeric.simulate.evaluate.NonFiniteSignalError
             A signal of the sample is not finite; no command is returned.
         """
-        out = self._evaluate(self.design, x, ref, A, mem, theta_u, dmem_dA)
+        out = self._evaluate(self.design, x, ref, A, mem, theta_u, dmem_dA, aux)
         head: tuple[object, ...] = (out.delta, out.A_next, out.mem_next, out.theta_u_next)
-        return head if out.dmem_dA_next is None else (*head, np.asarray(out.dmem_dA_next))
+        if out.dmem_dA_next is not None:
+            head = (*head, np.asarray(out.dmem_dA_next))
+        return head if out.aux_next is None else (*head, np.asarray(out.aux_next))
 
     def __repr__(self) -> str:
         return f"CheckedStep({self.design.name!r}: {self.function.name()})"

@@ -168,7 +168,8 @@ class Design:
         gains.
         """
         plant, net = self.plant, self.approximator
-        h, ref = ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3)
+        h = ca.SX.sym("heading", N_HEADING + len(net.measures))
+        ref = ca.SX.sym("ref", 3)
         out = {"rhs": plant.rhs, "heading": plant.heading, "nominal_F": plant.nominal_F,
                "nominal_B": plant.nominal_B, "network": net.function,
                "inputs": ca.Function("inputs", [h, ref], [ca.SX(net.inputs(h, ref))])}

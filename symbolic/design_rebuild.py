@@ -49,6 +49,11 @@ class _Named:
 
 
 class _Inputs(_Named):
+    def __init__(self, function: ca.Function, label: str,
+                 measures: tuple[str, ...] = ()) -> None:
+        super().__init__(function, label)
+        self.measures = tuple(measures)
+
     def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
         return self.function(heading, ref)
 
@@ -71,7 +76,7 @@ def rebuilt_network(fn: dict[str, ca.Function], desc: dict,
     if desc.get("family") == "srwnn" and init is None:
         init = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"]).init
     inputs = (heading_inputs if desc["inputs"] == heading_inputs.__name__
-              else _Inputs(fn["inputs"], desc["inputs"]))
+              else _Inputs(fn["inputs"], desc["inputs"], tuple(desc.get("measures", ()))))
     return Approximator(fn["network"], inputs=inputs, init=init, name=desc["name"],
                         gradient=desc["gradient"], law_gradient=desc["law_gradient"],
                         family=desc["family"], options=options,

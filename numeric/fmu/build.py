@@ -40,6 +40,7 @@ from srwnn.numeric.fmu.sources import c_files, fmu_sources, interface_sha256
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import Design
+from srwnn.symbolic.laws.signals import aux_names, measured_size
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 #: FMI versions :func:`export_fmu` writes.
@@ -206,6 +207,11 @@ def export_fmu(
     """
     if not isinstance(design, Design):
         raise ValueError(f"design must be a srwnn Design, got {type(design).__name__}")
+    if aux_names(design) or measured_size(design) != 2:
+        raise ValueError(f"design {design.name!r}: the FMU's interface is the step of "
+                         "[psi, r] without controller states; a law structure with states "
+                         f"({', '.join(aux_names(design)) or 'none'}) or a measured extra "
+                         "(the (v, r) map) is not supported by export-fmu")
     kind = check_kind(kind)
     fmi = check_fmi_version(fmi)
     out = Path(out)

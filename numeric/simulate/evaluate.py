@@ -25,7 +25,8 @@ from srwnn.numeric.simulate.rollout import controller_outputs_function
 from srwnn.symbolic.controller import controller_graph
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import SrwnnError
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
+from srwnn.symbolic.laws.signals import aux_names, measured_size
+from srwnn.symbolic.plants.model import N_THETA_U
 
 #: Signals of :func:`controller_step` that must be finite (the step's outputs and the
 #: intermediate signals of eq. 24, which a saturation could otherwise hide).
@@ -58,6 +59,7 @@ class ControllerStep(NamedTuple):
     mem_next: np.ndarray
     theta_u_next: np.ndarray
     dmem_dA_next: np.ndarray | None
+    aux_next: np.ndarray | None = None
 
 
 #: Signals Functions per design (``Design.key()``); the design is kept in the value so the
@@ -122,7 +124,7 @@ def checked_input(name: str, value: object, shape: tuple[int, ...]) -> np.ndarra
 def controller_step(
     design: Design,
     x: object, ref: object, A: object, mem: object, theta_u: object,
-    dmem_dA: object | None = None,
+    dmem_dA: object | None = None, aux: object | None = None,
 ) -> ControllerStep:
     """One sample of the discrete controller of ``design``, with its inputs and outputs checked.
 
@@ -133,7 +135,8 @@ def controller_step(
     ----------
     design : Design
     x : array_like
-        The measured heading ``[psi, r]`` (2 entries, whatever the plant's state size).
+        The measured heading ``[psi, r]`` (2 entries, whatever the plant's state size), and
+        the measured extras the network asks for (``[psi, r, v]`` for the ``(v, r)`` map).
     ref : array_like
         ``[psi_d, psi_d_dot, psi_d_ddot]``.
     A, mem : array_like
@@ -143,6 +146,9 @@ def controller_step(
     dmem_dA : array_like, optional
         The memory sensitivity (``n_mem x n_A``, or its column-major vec); required in the
         recurrent gradient mode, refused otherwise.
+    aux : array_like, optional
+        The controller's own states (:func:`srwnn.symbolic.laws.signals.aux_names`);
+        required for a controller that has them, refused otherwise.
 
     Returns
     -------
@@ -162,7 +168,7 @@ def controller_step(
     f = signals_function(design)
     net = design.approximator
     recurrent = net.recurrent
-    args = [checked_input("x", x, (N_HEADING,)), checked_input("ref", ref, (3,)),
+    args = [checked_input("x", x, (measured_size(design),)), checked_input("ref", ref, (3,)),
             checked_input("A", A, (net.n_A,)), checked_input("mem", mem, (net.n_mem,)),
             checked_input("theta_u", theta_u, (N_THETA_U,))]
     if recurrent:
@@ -173,6 +179,15 @@ def controller_step(
     elif dmem_dA is not None:
         raise ValueError(f"dmem_dA is only an input in the recurrent gradient mode, got "
                          f"{dmem_dA!r} with gradient = {net.gradient!r}")
+    names = aux_names(design)
+    if names:
+        if aux is None:
+            raise ValueError(f"aux must be given: the controller keeps {', '.join(names)} "
+                             f"({len(names)} entries; aux_start(design, y0) at the start)")
+        args.append(checked_input("aux", aux, (len(names),)))
+    elif aux is not None:
+        raise ValueError(f"aux is only an input of a controller with states of its own, got "
+                         f"{aux!r}")
     out = dict(zip(f.name_out(), (np.asarray(v, dtype=float).reshape(-1, order="F")
                                   for v in f(*args)), strict=True))
     for name in CHECKED_SIGNALS:
@@ -181,7 +196,7 @@ def controller_step(
     dmem_next = (out["dmem_dA_next"].reshape(net.n_mem, net.n_A, order="F")
                  if recurrent else None)
     return ControllerStep(float(out["delta"][0]), out["A_next"], out["mem_next"],
-                          out["theta_u_next"], dmem_next)
+                          out["theta_u_next"], dmem_next, out.get("aux_next"))
 
 
 __all__ = ["CHECKED_SIGNALS", "ControllerStep", "NonFiniteSignalError", "checked_input",

@@ -53,6 +53,7 @@ from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import MODIFICATIONS
 from srwnn.symbolic.laws.structures import DEFAULT_LAW, LAWS
 from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
+from srwnn.symbolic.networks.inputs import INPUT_MAPS, srwnn_on
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 from srwnn.symbolic.plants.library import PLANTS, get_plant
 from srwnn.symbolic.plants.model import PlantModel
@@ -124,7 +125,9 @@ def same_network(a: Approximator, b: Approximator) -> bool:
 
 
 def _same_inputs(a: Approximator, b: Approximator) -> bool:
-    h, ref = ca.SX.sym("heading", 2), ca.SX.sym("ref", 3)
+    if a.measures != b.measures:
+        return False
+    h, ref = ca.SX.sym("heading", 2 + len(a.measures)), ca.SX.sym("ref", 3)
     fa = ca.Function("inputs", [h, ref], [ca.SX(a.inputs(h, ref))])
     fb = ca.Function("inputs", [h, ref], [ca.SX(b.inputs(h, ref))])
     return fa.serialize() == fb.serialize()
@@ -157,8 +160,9 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
                      "states (name, and split for remus-yaw); it cannot be written")
 
 
-def approximator_table(net: Approximator) -> dict[str, object]:
-    """``[approximator]`` of the SRWNN: ``wavelets`` (N_w) and ``gradient``.
+def approximator_table(net: Approximator, design: Design | None = None) -> dict[str, object]:
+    """``[approximator]`` of the SRWNN: ``wavelets`` (N_w), ``gradient`` and, for another
+    input map than the paper's, ``inputs`` (built with ``design``'s params and plant).
 
     Raises
     ------
@@ -170,6 +174,12 @@ def approximator_table(net: Approximator) -> dict[str, object]:
         table = {"wavelets": int(net.options["n_wavelets"]), "gradient": net.gradient}
         if same_network(net, srwnn_approximator(table["wavelets"], net.gradient)):
             return table
+        name = getattr(net.inputs, "__name__", None)
+        if design is not None and name in INPUT_MAPS:
+            built = srwnn_on(name, design.params, design.plant, table["wavelets"]).replace(
+                gradient=net.gradient)
+            if same_network(net, built):
+                return {**table, "inputs": name}
     raise ValueError(f"design file: the network {net.name!r} (family {net.family!r}) is not "
                      "the SRWNN an [approximator] table states (wavelets, gradient); it "
                      "cannot be written")
@@ -199,7 +209,7 @@ def design_tables(design: Design) -> tuple[dict[str, object], dict[str, dict[str
                          f"({type(mod).__name__}) is not in the registry; it cannot be written")
     tables = {
         "params": design.params.to_dict() | {"delta_max": design.params.delta_max},
-        "approximator": approximator_table(design.approximator),
+        "approximator": approximator_table(design.approximator, design),
         "plant": plant_table(design.plant),
         "modification": {"name": mod.name, **mod.settings()},
     }

@@ -126,12 +126,18 @@ class Approximator:
             raise ValueError(f"labels must be {n_A} strings (one per weight), got "
                              f"{self.labels!r}")
         object.__setattr__(self, "labels", labels)
+        measures = getattr(self.inputs, "measures", ())
+        if not isinstance(measures, tuple) or not all(isinstance(m, str) and m
+                                                       for m in measures):
+            raise ValueError(f"inputs.measures must be a tuple of signal names, got "
+                             f"{measures!r}")
+        width = N_HEADING + len(measures)
         try:
-            probe = self.inputs(ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3))
+            probe = self.inputs(ca.SX.sym("heading", width), ca.SX.sym("ref", 3))
             n_probe = ca.SX(probe).numel()
         except Exception as exc:  # a user's callable may fail in any way: name it
-            raise ValueError(f"inputs must map (heading[2], ref[3]) to the network input; "
-                             f"calling it raised {type(exc).__name__}: {exc}") from None
+            raise ValueError(f"inputs must map (heading[{width}], ref[3]) to the network "
+                             f"input; calling it raised {type(exc).__name__}: {exc}") from None
         if n_probe != n_x:
             raise ValueError(f"inputs must give the network's {n_x} inputs (approximator "
                              f"input x), got {n_probe}")
@@ -180,11 +186,19 @@ class Approximator:
 
     def describe(self) -> dict[str, object]:
         """JSON-friendly description."""
-        return {"name": self.name, "family": self.family, "n_inputs": self.n_inputs,
-                "n_mem": self.n_mem, "n_A": self.n_A, "gradient": self.gradient,
-                "law_gradient": self.law_gradient, "options": dict(self.options),
-                "positive": list(self.positive),
-                "inputs": getattr(self.inputs, "__name__", repr(self.inputs))}
+        out = {"name": self.name, "family": self.family, "n_inputs": self.n_inputs,
+               "n_mem": self.n_mem, "n_A": self.n_A, "gradient": self.gradient,
+               "law_gradient": self.law_gradient, "options": dict(self.options),
+               "positive": list(self.positive),
+               "inputs": getattr(self.inputs, "__name__", repr(self.inputs))}
+        if self.measures:  # named only where a map needs more than [psi, r]
+            out["measures"] = list(self.measures)
+        return out
+
+    @property
+    def measures(self) -> tuple[str, ...]:
+        """The signals its input map reads beyond ``[psi, r]`` (in that order)."""
+        return tuple(getattr(self.inputs, "measures", ()))
 
     def replace(self, **changes: object) -> Approximator:
         """Return a copy with ``changes`` applied (and validated)."""

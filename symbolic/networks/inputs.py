@@ -12,8 +12,17 @@ The paper's SRWNN reads the absolute state ``(psi, r)`` (Section III). Once the 
   the design's params (the map is a small callable object built from them).
 * ``e1-r``: ``(E1, r)``: wrap-invariant like the error pair, but keeps the yaw rate on which
   the unknown damping Omega of the yaw plant depends.
+* ``r-delta_prev``: ``(r, delta_prev)``: the yaw rate and the previous rudder command, the
+  signals Omega's unknown rudder gain and actuator lag act on; the controller keeps
+  ``delta_prev`` as a state of its own (``aux``), carried in ``z`` and the C interface.
+* ``v-r``: ``(v, r)``: the sway velocity and the yaw rate, the state of the sway-yaw
+  coupling in Omega; ``v`` is measured (a named entry of the plant state,
+  ``PlantModel.state_names``: a DVL's or a navigation filter's estimate), so the
+  controller's ``x`` becomes ``[psi, r, v]`` (``SRWNN_N_X = 3`` in the C).
 
-Not provided, with the reason (:data:`SKIPPED`): ``(r, delta_prev)`` and ``(v, r)``.
+A map that needs a signal beyond ``[psi, r]`` says so by its ``measures`` attribute (the
+signals after ``psi, r`` in the vector it is called with,
+:mod:`srwnn.symbolic.laws.signals`).
 
 Every map also states the box its inputs live in (:meth:`InputMap.box`), which the Gaussian
 RBF baseline spreads its centres over.
@@ -36,18 +45,8 @@ from srwnn.symbolic.networks.approximator import (
 from srwnn.symbolic.params import ControllerParams
 from srwnn.symbolic.plants.model import PlantModel
 
-#: Input maps considered but not provided, and why.
-SKIPPED: dict[str, str] = {
-    "r-delta_prev": (
-        "the previous rudder command is neither in the network memory nor in the controller "
-        "state: Approximator.function (x, mem, A) never sees delta, so mem_next cannot hold "
-        "it without changing the controller graph, the rollout state layout and the C "
-        "export (symbolic/controller.py, numeric/state.py, numeric/codegen/sources.py)"),
-    "v-r": (
-        "the controller measures only PlantModel.heading = [psi, r] (N_HEADING = 2 in every "
-        "graph, the state layout and the C interface); feeding the sway velocity v needs a "
-        "wider measurement vector, a change of that interface"),
-}
+#: Input maps considered but not provided, and why (none since issue 17).
+SKIPPED: dict[str, str] = {}
 
 
 def wrap_angle(e: ca.SX) -> ca.SX:
@@ -117,6 +116,38 @@ class ErrorRateInputs:
         return ca.vertcat(E1, heading[1])
 
 
+@dataclass(frozen=True)
+class RudderRateInputs:
+    """``(r, delta_prev)``: the yaw rate and the previous rudder command (kept by the
+    controller)."""
+
+    measures = ("delta_prev",)
+    __name__ = "r-delta_prev"
+
+    def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
+        return ca.vertcat(heading[1], heading[2])
+
+
+@dataclass(frozen=True)
+class SwayInputs:
+    """``(v, r)``: the measured sway velocity and the yaw rate."""
+
+    measures = ("v",)
+    __name__ = "v-r"
+
+    def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
+        return ca.vertcat(heading[2], heading[1])
+
+
+#: Sway velocities the design is meant to see (the v extent of the RBF box), m/s.
+V_EXTENT = 0.5
+
+
+def rudder_extent(params: ControllerParams) -> float:
+    """The rudder's range for the RBF box: its limit, or 45 deg without one."""
+    return params.delta_max if math.isfinite(params.delta_max) else math.pi / 4
+
+
 #: The box (lower, upper) of each input, from the reference envelope
 #: ``(psi_lo, psi_hi, rate_max)`` and the design.
 Box = tuple[tuple[float, float], tuple[float, float]]
@@ -172,6 +203,12 @@ INPUT_MAPS: dict[str, InputMap] = {
     "e1-r": InputMap(
         "e1-r", ("E1", "r"), lambda p, pl: ErrorRateInputs(pl.wrap_heading),
         lambda p, pl, lo, hi, rm: ((-E1_EXTENT, E1_EXTENT), (-rm, rm))),
+    "r-delta_prev": InputMap(
+        "r-delta_prev", ("r", "delta_prev"), lambda p, pl: RudderRateInputs(),
+        lambda p, pl, lo, hi, rm: ((-rm, rm), (-rudder_extent(p), rudder_extent(p)))),
+    "v-r": InputMap(
+        "v-r", ("v", "r"), lambda p, pl: SwayInputs(),
+        lambda p, pl, lo, hi, rm: ((-V_EXTENT, V_EXTENT), (-rm, rm))),
 }
 
 

@@ -59,6 +59,7 @@ from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import SrwnnError
+from srwnn.symbolic.laws.signals import measured_size
 from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
 
 #: Allowance, in ulp, for the libm functions exp, sin, cos (module docstring).
@@ -66,7 +67,7 @@ ULP_LIBM = 1.0
 #: Smallest subnormal of each precision: an upper bound of the absolute underflow error.
 ETA = {"single": 2.0 ** -149, "double": 2.0 ** -1074}
 #: Names of the step's inputs, in the Function's order.
-STEP_INPUTS = ("x", "ref", "A", "mem", "theta_u", "dmem_dA")
+STEP_INPUTS = ("x", "ref", "A", "mem", "theta_u", "dmem_dA", "aux")
 _OPS = {getattr(ca, k): k[3:].lower() for k in dir(ca) if k.startswith("OP_")}
 
 
@@ -82,7 +83,9 @@ class OperatingBox:
     SRWNN weights with ``a, m, w`` in ``[-weight, weight]``, dilations ``d`` in
     ``[d_min, weight]``, self-feedback ``theta`` in ``[-theta, theta]``; ``|mem| <= mem``;
     ``theta_u`` in ``[0, theta_u]``; ``|dmem_dA| <= sens``. A user network's weights (not an
-    SRWNN) all lie in ``[-weight, weight]``.
+    SRWNN) all lie in ``[-weight, weight]``. A measured extra (the sway velocity of the
+    ``(v, r)`` map) within ``extra`` and the controller's own states (a law structure's, the
+    previous command) within ``aux``.
     """
 
     psi: float = math.pi
@@ -94,6 +97,8 @@ class OperatingBox:
     mem: float = 1.0
     theta_u: float = 2.0
     sens: float = 1.0
+    extra: float = 0.5
+    aux: float = 0.5
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
@@ -110,8 +115,10 @@ class OperatingBox:
             sls = srwnn_parameter_layout(design.approximator).slices
             lo_A[sls["d"]] = self.d_min
             lo_A[sls["theta"]], hi_A[sls["theta"]] = -self.theta, self.theta
+        n_extra = measured_size(design) - 2
         out = {
-            "x": (np.array([-self.psi, -self.r]), np.array([self.psi, self.r])),
+            "x": (np.r_[-self.psi, -self.r, np.full(n_extra, -self.extra)],
+                  np.r_[self.psi, self.r, np.full(n_extra, self.extra)]),
             "ref": (np.full(3, -self.ref), np.full(3, self.ref)),
             "A": (lo_A, hi_A),
             "mem": (np.full(sl.n_mem, -self.mem), np.full(sl.n_mem, self.mem)),
@@ -120,6 +127,8 @@ class OperatingBox:
         if sl.recurrent:
             n = sl.n_mem * sl.n_A
             out["dmem_dA"] = (np.full(n, -self.sens), np.full(n, self.sens))
+        if sl.n_aux:
+            out["aux"] = (np.full(sl.n_aux, -self.aux), np.full(sl.n_aux, self.aux))
         return out
 
     def sample(self, design: Design, n: int, rng: np.random.Generator
@@ -318,7 +327,7 @@ def rounding_bound(design: Design, precision: str = "single",
     f = step_function(design)
     u, eta = arb(UNIT_ROUNDOFF[precision]), arb(ETA[precision])
     bounds = box.bounds(design)
-    inputs = [bounds[name] for name in STEP_INPUTS[:f.n_in()]]
+    inputs = [bounds[name] for name in f.name_in()]
     work: dict[int, tuple[arb, arb]] = {}
     out = {f.name_out(i): [0.0] * f.nnz_out(i) for i in range(f.n_out())}
     for k in range(f.n_instructions()):
@@ -368,7 +377,7 @@ def measured_error(design: Design, precision: str = "single", n: int = 10_000,
     pts = {k: np.asarray(v, dtype=dt).astype(float) for k, v in pts.items()}
     n = next(iter(pts.values())).shape[0]
     f = step_function(design)
-    names = STEP_INPUTS[:f.n_in()]
+    names = tuple(f.name_in())
     # A matrix input (dmem_dA, N_mem x N_A) maps as N_mem x (n N_A): one block per point;
     # each point's row holds CasADi's column-major vec.
     args = []
@@ -385,7 +394,7 @@ def measured_error(design: Design, precision: str = "single", n: int = 10_000,
         ctrl = build_controller(design, precision=precision)
     err = [np.zeros(f.nnz_out(i)) for i in range(f.n_out())]
     for j in range(n):
-        outs = ctrl.step(*[pts[k][j] for k in names])
+        outs = ctrl.step(**{k: pts[k][j] for k in names})
         for i, o in enumerate(outs[:f.n_out()]):
             c = np.asarray(o, dtype=float).reshape(-1, order="F")
             err[i] = np.maximum(err[i], np.abs(c - vm[i][:, j]))
