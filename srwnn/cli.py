@@ -16,7 +16,8 @@ from srwnn.cli_errors import CLIError
 from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
-SUBCOMMANDS = ("design", "derive", "verify", "simulate", "compare", "tune", "codegen",
+SUBCOMMANDS = ("design", "derive", "verify", "simulate", "compare", "tune", "identify",
+               "codegen",
                "export-fmu", "check-package", "bench", "reproduce")
 
 EPILOG = """\

@@ -23,6 +23,11 @@ part srwnn ships::
     split = "exact"                  # remus-yaw only: linear, exact, zero
     actuator_rate = 0.5              # 6dof only: the rudder actuator's rate limit, rad/s
 
+    [nominal]                        # what the controller is told: Nomoto's model
+    model = "nomoto"                 # T r_dot + r + n2 r|r| + n3 r^3 = K delta + bias
+    K = 4.74                         # written by `srwnn identify`
+    T = 2.70
+
     [law]                            # a law structure of the registry
     name = "command-filtered"        # srwnn.symbolic.laws.structures.LAWS
     filter_omega = 5.0               # its settings ("inf" for a limit switched off)
@@ -34,8 +39,8 @@ part srwnn ships::
     [tune]                           # what `srwnn tune` records; loaders ignore it
 
 The parts apply in this order on the paper's design (or on ``design``'s): params, plant,
-approximator, modification, law, disturbance, lyapunov, name. ``[approximator]`` sets the SRWNN's
-options, so it needs the SRWNN; ``split`` needs the remus-yaw plant.
+nominal, approximator, modification, law, disturbance, lyapunov, name. ``[approximator]``
+sets the SRWNN's options, so it needs the SRWNN; ``split`` needs the remus-yaw plant.
 
 **A design file is trusted code**: its modules are imported (with the file's folder on
 ``sys.path``) and run. Only what the keys document is accepted: an object of the key's type,
@@ -80,6 +85,7 @@ from srwnn.symbolic.errors import SrwnnError
 from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import FIELDS
 from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.nominal import nomoto_from_table, with_nominal
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -93,7 +99,7 @@ MAX_DESIGN_FILE_BYTES = 1 << 20
 OBJECT_KEYS = ("design", "plant", "approximator", "disturbance", "lyapunov")
 TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient", "inputs"),
               "plant": ("name", "split", "actuator_rate"), "modification": None,
-              "law": None, "tune": None}
+              "law": None, "nominal": None, "identify": None, "tune": None}
 KNOWN_KEYS = ("name", *OBJECT_KEYS, *TABLE_KEYS)
 
 
@@ -285,6 +291,13 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
     elif plant is not None:
         changes["plant"] = instance_of(load_object(plant, "plant", folder), PlantModel,
                                        "plant", plant)
+    nominal = data.get("nominal")
+    if nominal is not None:
+        try:
+            design = design.replace(plant=with_nominal(design.plant,
+                                                       nomoto_from_table(nominal)))
+        except ValueError as exc:
+            raise ValueError(f"key 'nominal': {exc}") from None
     net = data.get("approximator")
     if isinstance(net, dict):
         design = with_network(design, net.get("wavelets"), net.get("gradient"),

@@ -57,6 +57,7 @@ from srwnn.symbolic.networks.inputs import INPUT_MAPS, srwnn_on
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 from srwnn.symbolic.plants.library import PLANTS, get_plant
 from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.nominal import identified_nominal, with_nominal
 from srwnn.symbolic.plants.remus6dof import remus_6dof_plant
 from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 
@@ -141,6 +142,7 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
     ValueError
         If no library plant, with the options the table can state, is this plant.
     """
+    model = identified_nominal(plant)
     names = sorted(PLANTS, key=lambda n: n != plant.kind)  # the plant's own kind first
     for name in names:
         candidate = get_plant(name)
@@ -153,6 +155,8 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
             rate = float(plant.options["rudder_rate"])
             candidate = remus_6dof_plant(rudder_rate=rate)
             table["actuator_rate"] = rate
+        if model is not None:  # the [nominal] table states the rest
+            candidate = with_nominal(candidate, model)
         if same_plant(plant, candidate):
             return table
     raise ValueError(f"design file: the plant {plant.name!r} (kind {plant.kind!r}) is not a "
@@ -213,6 +217,9 @@ def design_tables(design: Design) -> tuple[dict[str, object], dict[str, dict[str
         "plant": plant_table(design.plant),
         "modification": {"name": mod.name, **mod.settings()},
     }
+    model = identified_nominal(design.plant)
+    if model is not None:
+        tables["nominal"] = model.describe()
     law = design.law
     if LAWS.get(law.name) is not type(law):
         raise ValueError(f"design file: the law {law.name!r} ({type(law).__name__}) is not in "
@@ -222,13 +229,16 @@ def design_tables(design: Design) -> tuple[dict[str, object], dict[str, dict[str
     return top, tables
 
 
-def design_toml(design: Design, tune: dict[str, object], *, header: str = "") -> str:
+def design_toml(design: Design, tune: dict[str, object], *, header: str = "",
+                record: str = "tune") -> str:
     """The design file's text.
 
     Parameters
     ----------
     design : Design
         Written part by part (module docstring).
+    record : str
+        The name of the record's table (``tune``; ``identify`` for ``srwnn identify``).
     tune : dict
         The ``[tune]`` table; nested dicts become ``[tune.NAME]`` sub-tables. Its
         ``design`` entry is set to the design's identity.
@@ -245,12 +255,12 @@ def design_toml(design: Design, tune: dict[str, object], *, header: str = "") ->
     lines += [f"{key} = {toml_value(value)}" for key, value in top.items()]
     for name, table in tables.items():
         lines += ["", *toml_table(name, table)]
-    lines += ["", *toml_table("tune", {**tune, "design": design.identity()})]
+    lines += ["", *toml_table(record, {**tune, "design": design.identity()})]
     return "\n".join(lines) + "\n"
 
 
 def write_design(path: str | Path, design: Design, tune: dict[str, object], *,
-                 header: str = "", overwrite: bool = False) -> Path:
+                 header: str = "", overwrite: bool = False, record: str = "tune") -> Path:
     """Write the design file atomically (an existing file is refused unless ``overwrite``).
 
     Raises
@@ -260,5 +270,5 @@ def write_design(path: str | Path, design: Design, tune: dict[str, object], *,
     FileExistsError
         ``path`` exists and ``overwrite`` is false.
     """
-    return atomic_write_text(path, design_toml(design, tune, header=header),
+    return atomic_write_text(path, design_toml(design, tune, header=header, record=record),
                              overwrite=overwrite, hint="--force")
