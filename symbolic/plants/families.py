@@ -167,7 +167,9 @@ def _minv_entries(c: Mapping[str, float]) -> np.ndarray:
 
 
 @functools.cache
-def _six_dof_parametric() -> tuple[PlantModel, tuple[str, ...], tuple[tuple[int, int], ...]]:
+def six_dof_parametric() -> tuple[PlantModel, tuple[str, ...], tuple[tuple[int, int], ...]]:
+    """The 6-DOF family's parametric plant, its parameter names and the pattern of the
+    inverse mass matrix's nonzeros."""
     nominal = remus_6dof_plant()
     pattern = tuple((i, j) for i in range(6) for j in range(6)
                     if abs(_minv_entries(remus_coefficients())[i, j]) > 0)
@@ -190,8 +192,10 @@ def _six_dof_parametric() -> tuple[PlantModel, tuple[str, ...], tuple[tuple[int,
     return plant, params, pattern
 
 
-def _six_dof_member(draw: dict[str, object], params: tuple[str, ...],
-                    pattern: tuple[tuple[int, int], ...]) -> np.ndarray:
+def six_dof_member_state(draw: dict[str, object]) -> np.ndarray:
+    """The start state (the member's trim, then its parameters) of a 6-DOF member's draw;
+    the trim's figures are written into ``draw["trim"]``."""
+    _, params, pattern = six_dof_parametric()
     c = member_coefficients(draw)
     minv = _minv_entries({**remus_coefficients(), **c})
     values = {k: c[k] for k in PRESTERO if k not in VEHICLE}
@@ -201,7 +205,7 @@ def _six_dof_member(draw: dict[str, object], params: tuple[str, ...],
                   current_n=speed * math.cos(direction), current_e=speed * math.sin(direction))
     p = np.array([values[k] for k in params])
     # the member's straight, level trim (Newton on its own 13-state model)
-    plant, _, _ = _six_dof_parametric()
+    plant, _, _ = six_dof_parametric()
     x, d, t = ca.SX.sym("x", 13), ca.SX.sym("d"), ca.SX.sym("t")
     member = ca.Function("rhs", [x, d, t], [plant.rhs(ca.vertcat(x, p), d, t)[:13]])
     trim, residual = straight_trim(member, float(draw["speed"]))
@@ -233,11 +237,11 @@ def remus_6dof_family(size: int = 20, seed: int = 0) -> PlantFamily:
         Naming ``family_size`` or ``family_seed``.
     """
     size, seed = _check(size, seed)
-    plant, params, pattern = _six_dof_parametric()
+    plant, params, _ = six_dof_parametric()
     draws, states = [], []
     for i in range(size):
         draw = draw_member(seed, i, INDEPENDENT)
-        states.append(_six_dof_member(draw, params, pattern))
+        states.append(six_dof_member_state(draw))
         draws.append(draw)
     return PlantFamily(name="remus-6dof-perturbed", size=size, seed=seed, plant=plant,
                        nominal=remus_6dof_plant(), n_physical=13, parameters=params,
@@ -245,7 +249,8 @@ def remus_6dof_family(size: int = 20, seed: int = 0) -> PlantFamily:
 
 
 @functools.cache
-def _sway_yaw_parametric() -> tuple[PlantModel, tuple[str, ...]]:
+def sway_yaw_parametric() -> tuple[PlantModel, tuple[str, ...]]:
+    """The sway-yaw family's parametric plant and its parameter names."""
     nominal = sway_yaw_plant()
     params = (*SWAY_YAW_KEYS, "Y_uudr", "N_uudr", "Minv_00", "Minv_01", "Minv_10", "Minv_11",
               "u0", "actuator_tau")
@@ -275,7 +280,7 @@ def sway_yaw_family(size: int = 20, seed: int = 0) -> PlantFamily:
         Naming ``family_size`` or ``family_seed``.
     """
     size, seed = _check(size, seed)
-    plant, params = _sway_yaw_parametric()
+    plant, params = sway_yaw_parametric()
     keys = tuple(k for k in SWAY_YAW_KEYS if k not in DERIVED)
     draws, states = [], []
     for i in range(size):
@@ -317,4 +322,5 @@ def get_family(name: str, size: int = 20, seed: int = 0) -> PlantFamily:
 
 
 __all__ = ["FAMILIES", "FAMILY_DELAY", "FAMILY_NOISE_R", "FAMILY_PLANTS", "MAX_FAMILY_SIZE",
-           "PlantFamily", "get_family", "remus_6dof_family", "sway_yaw_family"]
+           "PlantFamily", "get_family", "remus_6dof_family", "six_dof_member_state",
+           "six_dof_parametric", "sway_yaw_family", "sway_yaw_parametric"]
