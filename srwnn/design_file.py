@@ -17,6 +17,8 @@ part srwnn ships::
     [approximator]                   # ... or the SRWNN: N_w and its gradient mode
     wavelets = 2
     gradient = "truncated"           # or "recurrent"
+    inputs = "v-r"                   # an input map (srwnn.symbolic.networks.inputs)
+    start = "zero-output"            # the weights' start: "paper" or "zero-output"
 
     [plant]                          # ... or a plant of the library
     name = "remus-yaw"               # srwnn.symbolic.plants.library.PLANTS
@@ -97,7 +99,7 @@ MAX_DESIGN_FILE_BYTES = 1 << 20
 
 #: Keys whose string value names a Python object, and the tables of srwnn's own parts.
 OBJECT_KEYS = ("design", "plant", "approximator", "disturbance", "lyapunov")
-TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient", "inputs"),
+TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient", "inputs", "start"),
               "plant": ("name", "split", "actuator_rate"), "modification": None,
               "law": None, "nominal": None, "identify": None, "tune": None}
 KNOWN_KEYS = ("name", *OBJECT_KEYS, *TABLE_KEYS)
@@ -304,7 +306,8 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
                               wavelets_where="key 'approximator.wavelets'",
                               gradient_where="key 'approximator.gradient'",
                               inputs=net.get("inputs"),
-                              inputs_where="key 'approximator.inputs'")
+                              inputs_where="key 'approximator.inputs'",
+                              start=net.get("start"), start_where="key 'approximator.start'")
     elif net is not None:
         changes["approximator"] = instance_of(load_object(net, "approximator", folder),
                                               Approximator, "approximator", net)

@@ -88,7 +88,8 @@ def with_plant(design: Design, name: str | None, split: str | None, *, name_wher
 
 def with_network(design: Design, wavelets: object, gradient: object, *, wavelets_where: str,
                  gradient_where: str, inputs: object = None,
-                 inputs_where: str = "inputs") -> Design:
+                 inputs_where: str = "inputs", start: object = None,
+                 start_where: str = "start") -> Design:
     """``design`` with the SRWNN of ``wavelets`` (N_w) and ``gradient`` (``None``: kept),
     fed by the input map ``inputs`` (a name of
     :data:`srwnn.symbolic.networks.inputs.INPUT_MAPS`; ``None``: the network's own).
@@ -109,16 +110,19 @@ def with_network(design: Design, wavelets: object, gradient: object, *, wavelets
         raise ValueError(f"{gradient_where}: gradient must be a string, got {gradient!r}")
     n = net.options["n_wavelets"] if wavelets is None else wavelets
     g = net.gradient if gradient is None else gradient
+    st = net.options.get("start", "paper") if start is None else start
     try:
-        srwnn = srwnn_approximator(n, g)
+        srwnn = srwnn_approximator(n, g, start=st)
     except ValueError as exc:
-        raise ValueError(f"{gradient_where if 'gradient' in str(exc) else wavelets_where}: "
-                         f"{exc}") from None
+        text = str(exc)
+        where = (gradient_where if "gradient" in text else start_where if "start" in text
+                 else wavelets_where)
+        raise ValueError(f"{where}: {exc}") from None
     if inputs is not None:
         try:
             if not isinstance(inputs, str):
                 raise ValueError(f"inputs must be an input map name, got {inputs!r}")
-            srwnn = srwnn_on(inputs, design.params, design.plant, n).replace(gradient=g)
+            srwnn = srwnn_on(inputs, design.params, design.plant, n, st).replace(gradient=g)
             design.replace(approximator=srwnn).fingerprint()  # the plant must provide them
         except ValueError as exc:
             raise ValueError(f"{inputs_where}: {exc}") from None

@@ -43,6 +43,7 @@ from srwnn.numeric.simulate.run import check_samples
 from srwnn.symbolic.design import Design, paper_design
 from srwnn.symbolic.laws.modifications import MODIFICATIONS, setting_names
 from srwnn.symbolic.laws.structures import LAWS, law_setting_names
+from srwnn.symbolic.networks.approximator import SRWNN_STARTS
 from srwnn.symbolic.networks.wavelet import GRADIENT_MODES, MAX_WAVELETS
 from srwnn.symbolic.plants.library import PLANTS
 from srwnn.symbolic.plants.remus_yaw import PLANT_SPLITS
@@ -154,6 +155,9 @@ def add_design_arguments(parser: argparse.ArgumentParser, *, plant: bool = True,
     if "--wavelets" not in exclude:
         g.add_argument("--wavelets", dest="n_wavelets", type=int, default=None, metavar="N",
                        help=f"SRWNN wavelets N_w (default 1, at most {MAX_WAVELETS})")
+    g.add_argument("--srwnn-start", dest="srwnn_start", choices=SRWNN_STARTS, default=None,
+                   help="SRWNN initial weights: the paper's draw, or zero-output (the same "
+                        "draw with the output weights a, w at 0)")
     g.add_argument("--gradient", choices=GRADIENT_MODES, default=None,
                    help="SRWNN dOmega_hat/dA_hat: the paper's truncated one or the recurrent "
                         "one")
@@ -206,11 +210,13 @@ def design_from_args(args: argparse.Namespace) -> Design:
                             split_where="--plant-split")
         given += [f"{o} {v}" for o, v in (("--plant", name), ("--plant-split", split)) if v]
     wavelets, gradient = getattr(args, "n_wavelets", None), getattr(args, "gradient", None)
-    if wavelets is not None or gradient is not None:
+    start = getattr(args, "srwnn_start", None)
+    if wavelets is not None or gradient is not None or start is not None:
         design = with_network(design, wavelets, gradient, wavelets_where="--wavelets",
-                              gradient_where="--gradient")
-        given += [f"{o} {v}" for o, v in (("--wavelets", wavelets), ("--gradient", gradient))
-                  if v is not None]
+                              gradient_where="--gradient", start=start,
+                              start_where="--srwnn-start")
+        given += [f"{o} {v}" for o, v in (("--wavelets", wavelets), ("--gradient", gradient),
+                                           ("--srwnn-start", start)) if v is not None]
     settings = {s: getattr(args, _dest(s)) for s in setting_names()
                 if getattr(args, _dest(s), None) is not None}
     mod = getattr(args, "modification", None)

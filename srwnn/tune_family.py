@@ -50,6 +50,9 @@ def add_tune_family_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--family-seeds", type=int, default=FAMILY_SEEDS, metavar="N",
                    help=f"seeds of the initial weights per held-out member (default "
                    f"{FAMILY_SEEDS})")
+    g.add_argument("--baseline-nominal", default="design", choices=("design", "plant"),
+                   help="the nominal model PID's and ISMC's rules read on the held-out family: "
+                   "the design's (default) or the plant's own")
     g.add_argument("--decile-weight", type=float, default=0.0, metavar="RHO",
                    help="objective (1 - RHO) median + RHO worst decile of the runs' cost, "
                    "RHO in [0, 1] (default 0: the median)")
@@ -108,11 +111,13 @@ def _pooled(design: Design, family: PlantFamily | None, scenarios: Sequence[Scen
 def held_out_family(tuned: Design, start: Design, *, family: PlantFamily,
                     train_family: PlantFamily | None, train: Sequence[Scenario],
                     train_seeds: Sequence[int], scenarios: Sequence[Scenario],
-                    seeds: Sequence[int], meas: Measurement) -> dict[str, object]:
+                    seeds: Sequence[int], meas: Measurement,
+                    baseline_nominal: str = "design") -> dict[str, object]:
     """The held-out family's rows, the goal test and the training-vs-held-out table."""
+    base = tuned.replace(plant=family.nominal) if baseline_nominal == "plant" else None
     rows = family_rows(tuned, family, scenarios, seeds, meas,
                        which=("srwnn", "backstepping", "pid", "ismc"),
-                       extra={"start": start})
+                       extra={"start": start}, baseline_design=base)
     where = "training family" if train_family is not None else "nominal plant"
     table = []
     for label, design in (("tuned", tuned), ("start", start)):
@@ -126,7 +131,8 @@ def held_out_family(tuned: Design, start: Design, *, family: PlantFamily,
     return {"family": family.describe(), "training_family": (None if train_family is None
                                                               else train_family.describe()),
             "measurement": meas.describe(), "scenarios": [s.name for s in scenarios],
-            "seeds": list(seeds), "rows": rows, "goal": ratio_goal(rows),
+            "seeds": list(seeds), "baseline_nominal": baseline_nominal, "rows": rows,
+            "goal": ratio_goal(rows),
             "training_vs_held_out": table}
 
 

@@ -74,7 +74,8 @@ def rebuilt_network(fn: dict[str, ca.Function], desc: dict,
     """The network of a serialized design; the SRWNN's initial draw rebuilt from N_w."""
     options = dict(desc.get("options") or {})
     if desc.get("family") == "srwnn" and init is None:
-        init = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"]).init
+        init = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"],
+                                  start=str(options.get("start", "paper"))).init
     inputs = (heading_inputs if desc["inputs"] == heading_inputs.__name__
               else _Inputs(fn["inputs"], desc["inputs"], tuple(desc.get("measures", ()))))
     return Approximator(fn["network"], inputs=inputs, init=init, name=desc["name"],

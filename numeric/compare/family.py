@@ -49,7 +49,7 @@ from srwnn.numeric.simulate.measurement import Measurement
 from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.tuning.gains import gain_value, searched_gains
 from srwnn.numeric.tuning.kernel import OUT_FIELDS, kernel_spec, load_kernel
-from srwnn.symbolic.baselines.autopilots import Baseline
+from srwnn.symbolic.baselines.autopilots import Baseline, ismc_baseline, pid_baseline
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.plants.families import PlantFamily
 from srwnn.symbolic.scenarios.catalog import Scenario
@@ -182,7 +182,8 @@ def family_rows(design: Design, family: PlantFamily, scenarios: Sequence[Scenari
                 seeds: Sequence[int], measurement: Measurement, *,
                 input_map: str = "psi-r", which: Sequence[str] | None = None,
                 progress: bool = False, extra: dict[str, Design] | None = None,
-                per_run: dict[tuple[str, str], list] | None = None) -> list[dict[str, object]]:
+                per_run: dict[tuple[str, str], list] | None = None,
+                baseline_design: Design | None = None) -> list[dict[str, object]]:
     """One row per controller and manoeuvre, and per controller an ``all`` row (module
     docstring).
 
@@ -204,6 +205,10 @@ def family_rows(design: Design, family: PlantFamily, scenarios: Sequence[Scenari
         More designs to run, by row name (e.g. a tuned design beside the given one).
     per_run : dict, optional
         Filled with each controller's and manoeuvre's per-run metrics (for figures).
+    baseline_design : Design, optional
+        The design PID's and ISMC's rules read (its nominal model and K1, K2); ``design``
+        by default. ``design.replace(plant=family.nominal)`` gives them the plant's own
+        nominal model when the design was told another (an identified one).
 
     Raises
     ------
@@ -225,6 +230,9 @@ def family_rows(design: Design, family: PlantFamily, scenarios: Sequence[Scenari
               leave=False) as bar:
         for sc in scenarios:
             ctrls = controllers(design, sc, input_map)
+            if baseline_design is not None:
+                ctrls["pid"] = pid_baseline(require_design(baseline_design))
+                ctrls["ismc"] = ismc_baseline(require_design(baseline_design))
             todo: dict[str, object] = {k: ctrls[k] for k in which}
             todo.update(extra or {})
             for key, ctrl in todo.items():

@@ -175,13 +175,18 @@ def approximator_table(net: Approximator, design: Design | None = None) -> dict[
         has no table).
     """
     if net.family == "srwnn":  # the table names the SRWNN's options: it applies to it only
-        table = {"wavelets": int(net.options["n_wavelets"]), "gradient": net.gradient}
-        if same_network(net, srwnn_approximator(table["wavelets"], net.gradient)):
+        table: dict[str, object] = {"wavelets": int(net.options["n_wavelets"]),
+                                    "gradient": net.gradient}
+        start = str(net.options.get("start", "paper"))
+        if start != "paper":
+            table["start"] = start
+        if same_network(net, srwnn_approximator(table["wavelets"], net.gradient,
+                                                start=start)):
             return table
         name = getattr(net.inputs, "__name__", None)
         if design is not None and name in INPUT_MAPS:
-            built = srwnn_on(name, design.params, design.plant, table["wavelets"]).replace(
-                gradient=net.gradient)
+            built = srwnn_on(name, design.params, design.plant, table["wavelets"],
+                             start).replace(gradient=net.gradient)
             if same_network(net, built):
                 return {**table, "inputs": name}
     raise ValueError(f"design file: the network {net.name!r} (family {net.family!r}) is not "

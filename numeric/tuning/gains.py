@@ -80,8 +80,15 @@ def wavelet_designs(design: Design, wavelets: Sequence[int]) -> list[Design]:
     """
     design = require_design(design)
     srwnn_parameter_layout(design.approximator)  # refuses another network
-    gradient = design.approximator.gradient
-    return [design.replace(approximator=srwnn_approximator(int(n), gradient)) for n in wavelets]
+    net = design.approximator
+    start = str(net.options.get("start", "paper"))
+    out = []
+    for n in wavelets:
+        srwnn = srwnn_approximator(int(n), net.gradient, start=start)
+        if net.measures or net.inputs is not srwnn.inputs:  # keep the input map
+            srwnn = srwnn.replace(inputs=net.inputs)
+        out.append(design.replace(approximator=srwnn))
+    return out
 
 
 def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:

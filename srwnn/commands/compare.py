@@ -86,6 +86,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--force", action="store_true", help="overwrite files in --out")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--baseline-nominal", default="design", choices=("design", "plant"),
+                        help="with --plant-family: the nominal model PID's and ISMC's rules "
+                        "read: the design's (default) or the plant's own (when the design "
+                        "was told an identified one)")
     parser.add_argument("--controllers", default=None, metavar="NAME[,NAME...]",
                         help="with --plant-family: the controllers to run (default all: "
                         + ", ".join(CONTROLLERS) + ")")
@@ -168,12 +172,14 @@ def _family(args: argparse.Namespace, design: object, family: object, meas: obje
         for name in ("compare_family.json", "compare_family.png"):
             refuse_overwrite(args.out / name, args.force, hint="--force")
     per_run: dict = {}
+    base = design.replace(plant=family.nominal) if args.baseline_nominal == "plant" else None
     rows = family_rows(design, family, scenarios, list(range(args.seeds)), meas,
                        input_map=args.inputs, which=which, progress=not args.no_progress,
-                       per_run=per_run)
+                       per_run=per_run, baseline_design=base)
     out = {"design": design.identity(), "params": design.params.to_dict(),
            "plant_family": family.describe(), "measurement": meas.describe(),
-           "scenarios": [s.name for s in scenarios], "seeds": args.seeds, "rows": rows}
+           "scenarios": [s.name for s in scenarios], "seeds": args.seeds,
+           "baseline_nominal": args.baseline_nominal, "rows": rows}
     keys = {r["controller"] for r in rows}
     if {"srwnn", "ismc"} <= keys:
         out["goal"] = ratio_goal(rows)

@@ -326,7 +326,8 @@ def _tune(args: argparse.Namespace, opts: dict[str, object], constraint: object,
         held_family = held_out_family(
             tuned, base.replace(name=f"{given.name} (start)"), family=fam, train_family=tfam,
             train=train, train_seeds=range(args.train_seeds), scenarios=opts["family_scenarios"],
-            seeds=[tuning.HOLDOUT_SEED0 + i for i in range(opts["family_seeds"])], meas=meas)
+            seeds=[tuning.HOLDOUT_SEED0 + i for i in range(opts["family_seeds"])], meas=meas,
+            baseline_nominal=args.baseline_nominal)
     summary: dict[str, object] = {
         "design": given.identity(), "tuned_design": tuned.identity(),
         "plant": given.plant.name, "scenarios": opts["train_names"],

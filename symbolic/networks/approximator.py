@@ -219,8 +219,13 @@ def srwnn_layout(n_wavelets: int, n_inputs: int = N_HEADING) -> ParameterLayout:
     return ParameterLayout(n_inputs, n_wavelets)
 
 
+#: How the SRWNN's weights start: the paper's draw, or the same draw with the output weights
+#: ``a`` and ``w`` at 0 (the network starts at zero output and learns from there).
+SRWNN_STARTS = ("paper", "zero-output")
+
+
 def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
-                       n_inputs: int = N_HEADING) -> Approximator:
+                       n_inputs: int = N_HEADING, start: str = "paper") -> Approximator:
     """The SRWNN of eqs. (6)-(9) on ``(psi, r)`` as an :class:`Approximator`.
 
     Parameters
@@ -229,32 +234,47 @@ def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
         N_w, in ``[1, MAX_WAVELETS]`` (Table 1: 1).
     gradient : {"truncated", "recurrent"}
         The paper's truncated dOmega_hat/dA_hat, or the recurrent one.
+    start : {"paper", "zero-output"}
+        The initial-weight draw: the paper's (``a``, ``m``, ``w`` uniform in [-1, 1]), or
+        the same draw with ``a = w = 0``: ``Omega_hat = 0`` at the start, so a network
+        beside a good nominal model does not begin with a bias of order 1 rad/s^2.
 
     Raises
     ------
     ValueError
-        Naming ``n_wavelets`` (not an integer in range) or ``gradient``.
+        Naming ``n_wavelets`` (not an integer in range), ``gradient`` or ``start``.
     """
     # validated before the cache: 2.0 or True must not hit the entry of 2 or 1
     layout = srwnn_layout(n_wavelets, require_count("n_inputs", n_inputs))
     if not isinstance(gradient, str) or gradient not in GRADIENT_MODES:
         raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {gradient!r}")
-    return _srwnn_approximator(layout.n_wavelets, gradient, layout.n_inputs)
+    if not isinstance(start, str) or start not in SRWNN_STARTS:
+        raise ValueError(f"start must be one of {SRWNN_STARTS}, got {start!r}")
+    return _srwnn_approximator(layout.n_wavelets, gradient, layout.n_inputs, start)
 
 
 @functools.cache
-def _srwnn_approximator(n_wavelets: int, gradient: str, n_inputs: int) -> Approximator:
+def _srwnn_approximator(n_wavelets: int, gradient: str, n_inputs: int,
+                        start: str = "paper") -> Approximator:
     layout = ParameterLayout(n_inputs, n_wavelets)
+    zero = (layout.slices["a"], layout.slices["w"]) if start == "zero-output" else ()
 
     def init(rng: np.random.Generator) -> np.ndarray:
-        return draw_initial_weights(layout, rng)
+        A = draw_initial_weights(layout, rng)  # the paper's draw, so m, d, theta are its
+        for sl in zero:
+            A[sl] = 0.0
+        return A
 
     d = layout.slices["d"]
+    options: dict[str, object] = {"n_wavelets": layout.n_wavelets}
+    if start != "paper":  # stated only when set: the paper's SRWNN keeps its description
+        options["start"] = start
     return Approximator(srwnn_function(n_inputs, layout.n_wavelets), init=init,
-                        name=f"SRWNN (N_w = {layout.n_wavelets})", gradient=gradient,
-                        law_gradient="ad", family="srwnn",
-                        options={"n_wavelets": layout.n_wavelets},
-                        positive=tuple(range(layout.size))[d], labels=tuple(layout.names()))
+                        name=f"SRWNN (N_w = {layout.n_wavelets})"
+                        + ("" if start == "paper" else f", {start} start"),
+                        gradient=gradient, law_gradient="ad", family="srwnn",
+                        options=options, positive=tuple(range(layout.size))[d],
+                        labels=tuple(layout.names()))
 
 
 def srwnn_parameter_layout(approximator: Approximator) -> ParameterLayout:

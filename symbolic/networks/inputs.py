@@ -228,7 +228,7 @@ def get_input_map(name: str) -> InputMap:
 
 
 def srwnn_on(input_map: str, params: ControllerParams, plant: PlantModel,
-             n_wavelets: int | None = None) -> Approximator:
+             n_wavelets: int | None = None, start: str = "paper") -> Approximator:
     """The SRWNN of eqs. (6)-(9) fed by ``input_map`` (the paper's initial-weight draw).
 
     Parameters
@@ -243,7 +243,7 @@ def srwnn_on(input_map: str, params: ControllerParams, plant: PlantModel,
         Gives ``wrap_heading``.
     """
     imap = get_input_map(input_map)
-    base = srwnn_approximator(1 if n_wavelets is None else n_wavelets)
+    base = srwnn_approximator(1 if n_wavelets is None else n_wavelets, start=start)
     return base.replace(inputs=imap.inputs(params, plant),
                         name=f"{base.name}, inputs ({', '.join(imap.labels)})")
 
@@ -261,7 +261,8 @@ def with_input_map(design: Design, input_map: str) -> Design:
     if input_map == "psi-r" and net.family == "srwnn" and net.inputs is heading_inputs:
         return design
     n_wavelets = int(net.options.get("n_wavelets", 1)) if net.family == "srwnn" else 1
-    new = srwnn_on(input_map, design.params, design.plant, n_wavelets)
+    start = str(net.options.get("start", "paper")) if net.family == "srwnn" else "paper"
+    new = srwnn_on(input_map, design.params, design.plant, n_wavelets, start)
     return design.replace(approximator=new.replace(gradient=net.gradient if net.family ==
                                                    "srwnn" else new.gradient),
                           name=f"{design.name} [{input_map}]")
