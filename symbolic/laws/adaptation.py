@@ -80,6 +80,9 @@ def design_adaptation(
     settings = tuple(design.modification.settings())
     # the modification's own settings are not part of the solve
     overrides = {k: gains.pop(k) for k in settings if k in gains}
+    for k, v in design.law.settings().items():  # a law setting kept as a symbol (the tuning
+        if isinstance(v, ca.SX) and k not in gains:  # kernel's) is a free input of the solve
+            gains[k] = v
     given = dict(gains)
     zeroed = {}
     for name in ("lambda1", "lambda2"):

@@ -93,3 +93,24 @@ def test_compiled_step_with_states_equals_the_graph(law):
         assert np.allclose(got[-1], want[-1], atol=1e-12)
     with pytest.raises(ValueError, match="aux"):
         ctrl.step(*pt[:5])
+
+
+def test_tuning_kernel_keeps_the_integral_gain_free():
+    import dataclasses
+
+    from srwnn.numeric.simulate.run import initial_state, simulate
+    from srwnn.numeric.tuning.gains import gain_value, searched_gains
+    from srwnn.numeric.tuning.kernel import kernel_spec, load_kernel
+    from srwnn.symbolic.scenarios.catalog import paper_scenario
+
+    d = paper_design().replace(law="integral", integral_gain=0.3)
+    sc = dataclasses.replace(paper_scenario(), horizon=10.0)
+    names = searched_gains(d)
+    assert "integral_gain" in names
+    kern = load_kernel(kernel_spec(d, sc, names))
+    z0 = initial_state(d, sc, 1)[0][None, :]
+    for kI in (0.3, 0.05):
+        p = np.array([[gain_value(d.replace(integral_gain=kI), n) for n in names]])
+        out = kern.run(z0, p, np.arange(100) * 0.1)
+        want = float(np.sum(simulate(d.replace(integral_gain=kI), sc, seed=1).E1 ** 2))
+        assert out[0, 0] == pytest.approx(want, rel=1e-12)
