@@ -180,7 +180,7 @@ def summarise(runs: Sequence[dict[str, float] | None]) -> dict[str, float]:
 
 def family_rows(design: Design, family: PlantFamily, scenarios: Sequence[Scenario],
                 seeds: Sequence[int], measurement: Measurement, *,
-                input_map: str = "psi-r", which: Sequence[str] | None = None,
+                input_map: str | None = None, which: Sequence[str] | None = None,
                 progress: bool = False, extra: dict[str, Design] | None = None,
                 per_run: dict[tuple[str, str], list] | None = None,
                 baseline_design: Design | None = None) -> list[dict[str, object]]:
@@ -197,8 +197,9 @@ def family_rows(design: Design, family: PlantFamily, scenarios: Sequence[Scenari
         Seeds of the random initial weights (``srwnn``, ``wnn``); the other controllers run
         once per member.
     measurement : Measurement
-    input_map : str
-        The network designs' inputs (as ``srwnn compare --inputs``).
+    input_map : str, optional
+        The network designs' inputs (as ``srwnn compare --inputs``); the design's own by
+        default.
     which : sequence of str, optional
         Controllers of :data:`CONTROLLERS` to run (all by default).
     extra : dict, optional

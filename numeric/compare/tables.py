@@ -35,6 +35,8 @@ from srwnn.symbolic.baselines.autopilots import ismc_baseline, pid_baseline
 from srwnn.symbolic.baselines.backstepping import no_network_design, rbf_design, wnn_design
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.laws.signals import measured_names
+from srwnn.symbolic.networks.approximator import heading_inputs
 from srwnn.symbolic.networks.inputs import INPUT_MAPS, get_input_map, with_input_map
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.symbolic.scenarios.compare import find_scenario
@@ -110,16 +112,25 @@ def reference_envelope(scenario: Scenario, T: float) -> tuple[float, float, floa
     return float(ref[0].min()), float(ref[0].max()), max(float(np.abs(ref[1]).max()), 0.1)
 
 
-def controllers(design: Design, scenario: Scenario, input_map: str = "psi-r"
+def design_input_map(design: Design) -> str | None:
+    """The name of the design's input map in :data:`INPUT_MAPS`, or ``None``."""
+    name = getattr(design.approximator.inputs, "__name__", None)
+    if design.approximator.inputs is heading_inputs:
+        return "psi-r"
+    return name if name in INPUT_MAPS else None
+
+
+def controllers(design: Design, scenario: Scenario, input_map: str | None = "psi-r"
                 ) -> dict[str, object]:
     """Each controller of :data:`CONTROLLERS` for ``design``'s plant (a Design or Baseline).
 
-    The network designs read ``input_map``; the RBF box is that map's box over the
-    scenario's reference envelope.
+    The network designs read ``input_map`` (``None``: the design's own map); the RBF box
+    is that map's box over the scenario's reference envelope.
     """
-    net = with_input_map(design, input_map)
+    net = design if input_map is None else with_input_map(design, input_map)
     lo, hi, rate = reference_envelope(scenario, design.params.T)
-    box = get_input_map(input_map).box(design.params, design.plant, lo, hi, rate)
+    name = (input_map if input_map is not None else design_input_map(design)) or "psi-r"
+    box = get_input_map(name).box(design.params, design.plant, lo, hi, rate)
     return {key: c.build(design, net, box) for key, c in CONTROLLER_REGISTRY.items()}
 
 
@@ -174,7 +185,7 @@ def _seed_list(seeds: int | Sequence[int]) -> list[int]:
 
 
 def compare_rows(design: Design, scenario: str | Scenario,
-                 seeds: int | Sequence[int] = 10, *, input_map: str = "psi-r",
+                 seeds: int | Sequence[int] = 10, *, input_map: str | None = None,
                  backend: str = "casadi", progress: bool = False,
                  traces: dict[str, Trace] | None = None) -> list[dict[str, object]]:
     """One row per controller: the metrics on ``design``'s plant and ``scenario``.
@@ -188,8 +199,9 @@ def compare_rows(design: Design, scenario: str | Scenario,
         A name for :func:`srwnn.symbolic.scenarios.compare.find_scenario`, or a Scenario.
     seeds : int or sequence of int
         ``N`` for seeds ``0..N-1`` (initial weights of the random networks).
-    input_map : str
-        Inputs of the network designs (:data:`srwnn.symbolic.networks.inputs.INPUT_MAPS`).
+    input_map : str, optional
+        Inputs of the network designs (:data:`srwnn.symbolic.networks.inputs.INPUT_MAPS`);
+        the design's own by default.
     traces : dict, optional
         Filled with the first seed's :class:`Trace` per controller (for figures).
 
@@ -218,7 +230,8 @@ def compare_rows(design: Design, scenario: str | Scenario,
             rows.append({"controller": key, "label": CONTROLLERS[key],
                          "plant": design.plant.name,
                          "scenario": scenario.name, **aggregate(runs), "n_seeds": len(runs),
-                         "settle_s": settling_time(scenario), "input_map": input_map})
+                         "settle_s": settling_time(scenario),
+                         "input_map": input_map or design_input_map(design)})
     return rows
 
 
@@ -231,13 +244,17 @@ def winner(rows: Sequence[dict[str, object]], metric: str = "rms_deg") -> str | 
 def input_map_rows(design: Design, scenario: str | Scenario,
                    seeds: int | Sequence[int] = 10, *, backend: str = "casadi"
                    ) -> list[dict[str, object]]:
-    """``design`` with each input map of :data:`INPUT_MAPS`: MSE(E1) and RMS bands."""
+    """``design`` with each input map of :data:`INPUT_MAPS` its plant can feed (a map that
+    measures a state the plant does not name, ``(v, r)`` on the yaw-only plant, is left
+    out): MSE(E1) and RMS bands."""
     design = require_design(design)
     seed_list = _seed_list(seeds)
     scenario = _scenario(scenario)
     rows = []
     for name in INPUT_MAPS:
         d = with_input_map(design, name)
+        if any(m not in design.plant.state_names for m in measured_names(d)):
+            continue
         runs, mses = [], []
         for s in seed_list:
             m, _ = run_one(d, scenario, s, backend)

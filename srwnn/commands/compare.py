@@ -9,7 +9,8 @@ from srwnn.family_options import add_family_arguments, family_from_args
 from srwnn.numeric.compare.tables import CONTROLLERS, compare_rows, input_map_rows, winner
 from srwnn.numeric.files import json_text, refuse_overwrite, write_json
 from srwnn.options import add_design_arguments, design_from_args, out_folder
-from srwnn.symbolic.networks.inputs import get_input_map
+from srwnn.symbolic.laws.signals import measured_names
+from srwnn.symbolic.networks.inputs import get_input_map, with_input_map
 from srwnn.symbolic.scenarios.compare import find_scenario
 
 HELP = "compare the SRWNN design with five baselines (PID, ISMC, no network, WNN, RBF)"
@@ -75,9 +76,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="named manoeuvre(s), comma-separated (default paper)")
     parser.add_argument("--seeds", type=int, default=10, metavar="N",
                         help="seeds 0..N-1 of the random initial weights (default 10)")
-    parser.add_argument("--inputs", default="psi-r", metavar="MAP",
+    parser.add_argument("--inputs", default=None, metavar="MAP",
                         help="network input map of the network designs: psi-r (paper), "
-                        "e1-e2, e1-r (default psi-r)")
+                        "wpsi-r, e1-e2, e1-r, r-delta_prev, v-r (default: the design's own)")
     parser.add_argument("--input-maps", action="store_true",
                         help="also tabulate the SRWNN with every input map")
     parser.add_argument("--backend", default="casadi", choices=("casadi", "c"),
@@ -109,7 +110,13 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds!r}")
     design = design_from_args(args)
     family, meas, design = family_from_args(args, design)
-    get_input_map(args.inputs)
+    if args.inputs is not None:
+        get_input_map(args.inputs)
+        missing = [m for m in measured_names(with_input_map(design, args.inputs))
+                   if m not in design.plant.state_names]
+        if missing:
+            raise ValueError(f"--inputs {args.inputs}: the plant {design.plant.name!r} has no "
+                             f"state named {missing[0]!r} to measure")
     names = [s.strip() for s in args.scenario.split(",") if s.strip()]
     if not names:
         raise ValueError(f"--scenario must name at least one manoeuvre, got {args.scenario!r}")

@@ -19,7 +19,8 @@ def test_compare_json_and_out(tmp_path, capsys):
     assert len(data["rows"]) == 6
     for row in data["rows"]:
         assert all(f in row for f in FIELDS)
-    assert [r["input_map"] for r in data["input_maps"]] == ["psi-r", "wpsi-r", "e1-e2", "e1-r"]
+    assert [r["input_map"] for r in data["input_maps"]] == ["psi-r", "wpsi-r", "e1-e2", "e1-r",
+                                                            "r-delta_prev"]
     assert data["winners"]["gentle-sine"] in {r["controller"] for r in data["rows"]}
     assert (out / "compare.json").is_file() and (out / "compare_gentle-sine.png").is_file()
     assert cli.main(args) == 2  # existing output refused without --force

@@ -82,7 +82,8 @@ def test_tiny_compare_has_every_controller_and_strict_json():
 
 def test_input_map_rows_cover_every_map():
     rows = cmp.input_map_rows(PAPER, TINY, [0])
-    assert [r["input_map"] for r in rows] == ["psi-r", "wpsi-r", "e1-e2", "e1-r"]
+    assert [r["input_map"] for r in rows] == ["psi-r", "wpsi-r", "e1-e2", "e1-r",
+                                              "r-delta_prev"]  # v-r: the plant has no v
     assert all(math.isfinite(r["rms_deg"]) for r in rows)
 
 
