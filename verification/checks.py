@@ -167,6 +167,14 @@ def needs_teacher(design: Design) -> str:
             "for the teacher weights A*")
 
 
+def needs_plain_inputs(design: Design) -> str:
+    """The matched teacher is a network of the plant's ``[psi, r]``: an input map that reads
+    more (the previous command, a measured sway velocity) has none."""
+    extra = design.approximator.measures
+    return ("" if not extra else "needs a network of [psi, r] for the matched teacher; the "
+            f"input map also reads {', '.join(extra)}")
+
+
 #: The paper's checks are about the laws of eqs. (25)-(26).
 PAPER_LAWS = OneOf("none", why="the paper's A_tilde cancellation and Theorem 1 are about the "
                    "laws of eqs. (25)-(26); a robust modification adds its stated term by "
@@ -179,8 +187,8 @@ EQ24 = OneOf("backstepping", why="the paper's checks are about eq. (24) and its 
              "E2; another law structure has its own proof (V3_dot of the law)")
 OTHER_LAWS = NoneOf("backstepping", why="eq. (24) has the paper's own proofs")
 PAPER = Scope(modification=PAPER_LAWS, law=EQ24)
-MATCHED = Scope(modification=PAPER_LAWS, gradient=TRUNCATED, needs=(needs_teacher,),
-                law=EQ24)
+MATCHED = Scope(modification=PAPER_LAWS, gradient=TRUNCATED,
+                needs=(needs_teacher, needs_plain_inputs), law=EQ24)
 
 
 def registry() -> list[Check]:
@@ -219,7 +227,8 @@ def registry() -> list[Check]:
         Check("V3 within the boundary-layer bound (matched teacher, case b)",
               boundary_layer_results,
               Scope(modification=PAPER_LAWS, gradient=TRUNCATED,
-                    needs=(needs_teacher, needs_beta), law=EQ24), trajectory=True),
+                    needs=(needs_teacher, needs_beta, needs_plain_inputs), law=EQ24),
+              trajectory=True),
     ]
 
 
@@ -293,4 +302,5 @@ def all_passed(results: list[CheckResult]) -> bool:
 
 __all__ = ["EQ24", "MATCHED", "OTHER_LAWS", "PAPER", "PAPER_LAWS", "SRWNN", "TRUNCATED",
            "USER_NETWORK", "Check", "CheckList", "NoneOf", "OneOf", "Scope", "all_passed",
-           "crashed", "needs_beta", "needs_teacher", "registry", "run_checks"]
+           "crashed", "needs_beta", "needs_plain_inputs", "needs_teacher", "registry",
+           "run_checks"]

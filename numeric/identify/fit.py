@@ -158,10 +158,10 @@ def fit_nomoto(data: IdentData, *, nonlinear: str = "cubic", window: int = WINDO
     theta = np.zeros(4)
     theta[free] = sol.x
     res = residual(sol.x)
-    K, T, n, c = _figures(theta)
+    K, T, n_term, c = _figures(theta)
     var = float(np.var(data.r))
-    fit = NomotoFit(K=K, T=T, n3=n if nonlinear == "cubic" else 0.0, bias=c,
-                    n2=n if nonlinear == "quadratic" else 0.0,
+    fit = NomotoFit(K=K, T=T, n3=n_term if nonlinear == "cubic" else 0.0, bias=c,
+                    n2=n_term if nonlinear == "quadratic" else 0.0,
                     residual_rms=float(np.sqrt(np.mean(res**2))),
                     equation_error_rms=eq_rms, r_rms=float(np.sqrt(np.mean(data.r**2))),
                     r2=1.0 - float(np.mean(res**2)) / var if var > 0 else math.nan,
