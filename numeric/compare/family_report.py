@@ -98,4 +98,66 @@ def write_family_figure(per_run: Mapping[tuple[str, str], Sequence[object]],
     return path
 
 
-__all__ = ["COLUMNS", "family_figure", "format_family_table", "write_family_figure"]
+def member_medians(runs: Sequence[object], size: int) -> np.ndarray:
+    """Each member's median RMS over its runs (member-major order; ``inf`` if one diverged)."""
+    per = len(runs) // size
+    out = []
+    for i in range(size):
+        vals = [math.inf if r is None else r["rms_deg"] for r in runs[i * per:(i + 1) * per]]
+        out.append(float(np.median(vals)))
+    return np.asarray(out)
+
+
+def rudder_gain_ratio(draw: Mapping[str, object], u_nominal: float = 1.54) -> float:
+    """How far a member's rudder gain is from the nominal's: effectiveness x (U / U0)^2."""
+    return float(draw["rudder_scale"]) * (float(draw["speed"]) / u_nominal) ** 2
+
+
+def member_figure(per_run: Mapping[tuple[str, str], Sequence[object]],
+                  draws: Sequence[Mapping[str, object]], title: str,
+                  controllers: Sequence[str] = ("srwnn", "backstepping", "ismc")
+                  ) -> plt.Figure:
+    """Per manoeuvre, each member's median RMS against its rudder-gain ratio (how far the
+    member's ``B`` is from the nominal's): where adaptation should help, and whether it does."""
+    scenarios = list(dict.fromkeys(sc for _, sc in per_run))
+    ratio = np.array([rudder_gain_ratio(d) for d in draws])
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(3.2 * len(scenarios) + 1, 3.4),
+                             squeeze=False, layout="constrained")
+    for j, sc in enumerate(scenarios):
+        ax = axes[0, j]
+        for k, c in enumerate(controllers):
+            runs = per_run.get((c, sc))
+            if runs is None:
+                continue
+            med = member_medians(runs, len(draws))
+            ok = np.isfinite(med)
+            ax.scatter(ratio[ok], med[ok], s=14, c=f"C{k}", label=c)
+            if (~ok).any():
+                ax.scatter(ratio[~ok], np.full((~ok).sum(), ax.get_ylim()[1]), marker="x",
+                           c=f"C{k}")
+        ax.set_yscale("log")
+        ax.set_xlabel("member's B / nominal B")
+        ax.set_title(sc, fontsize=9)
+        if j == 0:
+            ax.set_ylabel("median RMS |E1| (deg)")
+            ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def write_member_figure(per_run: Mapping[tuple[str, str], Sequence[object]],
+                        draws: Sequence[Mapping[str, object]], path: str | Path, title: str,
+                        *, overwrite: bool = False) -> Path:
+    """Write :func:`member_figure` as PNG, atomically; refuse an existing file."""
+    path = Path(path)
+    fig = member_figure(per_run, draws, title)
+    try:
+        with atomic_path(path, overwrite=overwrite, hint="--force") as tmp:
+            fig.savefig(tmp, format="png", dpi=110)
+    finally:
+        plt.close(fig)
+    return path
+
+
+__all__ = ["COLUMNS", "family_figure", "format_family_table", "member_figure",
+           "member_medians", "rudder_gain_ratio", "write_family_figure", "write_member_figure"]

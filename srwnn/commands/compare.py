@@ -63,7 +63,9 @@ through the compiled tuning kernel, PID and ISMC in the VM. Rows per manoeuvre a
 ("all"): median, worst decile (90th percentile) and max of the runs' RMS |E1|, median rudder
 TV, median saturated fraction, diverged count, with the family's size and seed; "goal"
 holds the issue's test (srwnn against ismc). --controllers picks some. --out DIR writes
-compare_family.json (with every member's draw) and compare_family.png.
+compare_family.json (with every member's draw and every run's figures, member-major) and
+compare_family.png, compare_members.png (each member's median RMS against how far its rudder
+gain is from the nominal's).
 
   srwnn compare --plant-family remus-6dof-perturbed --family-size 20 --scenario \
       zigzag,steps,sweep,turn --delta-max 15deg --json
@@ -163,7 +165,11 @@ def _family(args: argparse.Namespace, design: object, family: object, meas: obje
             scenarios: list) -> int:
     """``--plant-family``: every controller on every member (module help)."""
     from srwnn.numeric.compare.family import family_rows, ratio_goal
-    from srwnn.numeric.compare.family_report import format_family_table, write_family_figure
+    from srwnn.numeric.compare.family_report import (
+        format_family_table,
+        write_family_figure,
+        write_member_figure,
+    )
 
     which = None
     if args.controllers is not None:
@@ -176,7 +182,7 @@ def _family(args: argparse.Namespace, design: object, family: object, meas: obje
         raise ValueError("--input-maps does not apply with --plant-family")
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-        for name in ("compare_family.json", "compare_family.png"):
+        for name in ("compare_family.json", "compare_family.png", "compare_members.png"):
             refuse_overwrite(args.out / name, args.force, hint="--force")
     per_run: dict = {}
     base = design.replace(plant=family.nominal) if args.baseline_nominal == "plant" else None
@@ -187,14 +193,19 @@ def _family(args: argparse.Namespace, design: object, family: object, meas: obje
            "plant_family": family.describe(), "measurement": meas.describe(),
            "scenarios": [s.name for s in scenarios], "seeds": args.seeds,
            "baseline_nominal": args.baseline_nominal, "rows": rows}
+    out["per_run"] = {f"{c}/{sc}": [None if r is None else {
+        k: r[k] for k in ("rms_deg", "rudder_tv_deg", "saturated_fraction")} for r in runs]
+        for (c, sc), runs in per_run.items()}
     keys = {r["controller"] for r in rows}
     if {"srwnn", "ismc"} <= keys:
         out["goal"] = ratio_goal(rows)
     if args.out is not None:
         write_json(args.out / "compare_family.json", out, overwrite=args.force)
-        write_family_figure(per_run, args.out / "compare_family.png",
-                            f"{design.name} on {family.name} (size {family.size}, seed "
-                            f"{family.seed})", overwrite=args.force)
+        title = f"{design.name} on {family.name} (size {family.size}, seed {family.seed})"
+        write_family_figure(per_run, args.out / "compare_family.png", title,
+                            overwrite=args.force)
+        write_member_figure(per_run, family.draws, args.out / "compare_members.png", title,
+                            overwrite=args.force)
     if args.json:
         sys.stdout.write(json_text(out, indent=None))
     else:
