@@ -83,9 +83,8 @@ class OperatingBox:
     SRWNN weights with ``a, m, w`` in ``[-weight, weight]``, dilations ``d`` in
     ``[d_min, weight]``, self-feedback ``theta`` in ``[-theta, theta]``; ``|mem| <= mem``;
     ``theta_u`` in ``[0, theta_u]``; ``|dmem_dA| <= sens``. A user network's weights (not an
-    SRWNN) all lie in ``[-weight, weight]``. A measured extra (the sway velocity of the
-    ``(v, r)`` map) within ``extra`` and the controller's own states (a law structure's, the
-    previous command) within ``aux``.
+    SRWNN) all lie in ``[-weight, weight]``. A measured extra (``v`` of the ``(v, r)`` map)
+    within ``extra``, the controller's own states (``aux``) within ``aux``.
     """
 
     psi: float = math.pi
