@@ -261,6 +261,12 @@ def _row(key: str, label: str, family: PlantFamily, scenario: str, runs: list,
             "seeds_per_member": len(seeds) if key in RANDOM else None}
 
 
+#: Least share of the median RMS by which the same law without the network must be worse for
+#: the network to count as contributing: a difference in the fourth digit is not a
+#: contribution (a network whose adaptation gain the search drove to 1e-4 gives one).
+CONTRIBUTION_MIN = 0.01
+
+
 def ratio_goal(rows: Sequence[dict[str, object]], subject: str = "srwnn",
                reference: str = "ismc", ablation: str = "backstepping"
                ) -> dict[str, object]:
@@ -268,7 +274,9 @@ def ratio_goal(rows: Sequence[dict[str, object]], subject: str = "srwnn",
 
     Median RMS at most 0.75x the reference's, worst decile no worse, rudder TV at most 1.5x,
     no divergence, and the ablation (the same law without the network) worse than the
-    subject (median RMS).
+    subject: ``contribution = 1 - subject / ablation`` (median RMS) at least
+    :data:`CONTRIBUTION_MIN` (``network_contributes``; ``ablation_worse`` is the bare
+    inequality), and its worst decile's too (``contribution_worst_decile``, reported).
     """
     pooled = {r["controller"]: r for r in rows if r["scenario"] == "all"}
     if subject not in pooled or reference not in pooled:
@@ -286,13 +294,19 @@ def ratio_goal(rows: Sequence[dict[str, object]], subject: str = "srwnn",
                               "rudder_tv_met": checks["rudder_tv_ratio"] <= 1.5,
                               "no_divergence_met": checks["diverged"] == 0}
     if ablation in pooled:
-        out["ablation_rms_deg"] = pooled[ablation]["rms_deg"]
-        out["network_contributes"] = pooled[ablation]["rms_deg"] > s["rms_deg"]
+        ab = pooled[ablation]
+        out["ablation_rms_deg"] = ab["rms_deg"]
+        out["ablation_rms_deg_worst_decile"] = ab["rms_deg_worst_decile"]
+        out["contribution"] = 1.0 - s["rms_deg"] / ab["rms_deg"]
+        out["contribution_worst_decile"] = (1.0 - s["rms_deg_worst_decile"]
+                                            / ab["rms_deg_worst_decile"])
+        out["ablation_worse"] = ab["rms_deg"] > s["rms_deg"]
+        out["network_contributes"] = out["contribution"] >= CONTRIBUTION_MIN
     out["met"] = all(bool(out[k]) for k in ("median_met", "worst_decile_met",
                                             "rudder_tv_met", "no_divergence_met")) and bool(
         out.get("network_contributes", False))
     return out
 
 
-__all__ = ["WORST_DECILE", "family_rows", "kernel_metrics", "ratio_goal", "run_baseline",
+__all__ = ["CONTRIBUTION_MIN", "WORST_DECILE", "family_rows", "kernel_metrics", "ratio_goal", "run_baseline",
            "run_design", "settle_index", "summarise"]

@@ -216,8 +216,8 @@ def _family(args: argparse.Namespace, design: object, family: object, meas: obje
                 f"goal (srwnn vs ismc, all manoeuvres): median RMS ratio "
                 f"{g['median_rms_ratio']:.3g} (<= 0.75), worst decile ratio "
                 f"{g['worst_decile_ratio']:.3g} (<= 1), rudder TV ratio "
-                f"{g['rudder_tv_ratio']:.3g} (<= 1.5), diverged {g['diverged']}, network "
-                f"contributes {g.get('network_contributes')}: "
+                f"{g['rudder_tv_ratio']:.3g} (<= 1.5), diverged {g['diverged']}, the network's "
+                f"contribution {100 * g.get('contribution', float('nan')):.2g} % (>= 1 %): "
                 f"{'met' if g['met'] else 'NOT met'}\n")
     sys.stdout.flush()
     return 0

@@ -99,6 +99,9 @@ def test_goal_logic_on_stated_rows():
     assert not ratio_goal([*good[:1], row("ismc", 1.0, 0.9, 100), good[2]])["met"]
     assert not ratio_goal([row("srwnn", 0.7, 1.0, 151), *good[1:]])["met"]
     assert not ratio_goal([good[0], good[1], row("backstepping", 0.6, 2, 100)])["met"]
+    # worse by a hair (0.1 %) is not a contribution
+    hair = ratio_goal([good[0], good[1], row("backstepping", 0.7007, 2, 100)])
+    assert hair["ablation_worse"] and not hair["network_contributes"] and not hair["met"]
     assert not ratio_goal([row("srwnn", 0.7, 1.0, 140, 1), *good[1:]])["met"]
 
 
