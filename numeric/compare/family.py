@@ -308,5 +308,5 @@ def ratio_goal(rows: Sequence[dict[str, object]], subject: str = "srwnn",
     return out
 
 
-__all__ = ["CONTRIBUTION_MIN", "WORST_DECILE", "family_rows", "kernel_metrics", "ratio_goal", "run_baseline",
-           "run_design", "settle_index", "summarise"]
+__all__ = ["CONTRIBUTION_MIN", "WORST_DECILE", "family_rows", "kernel_metrics", "ratio_goal",
+           "run_baseline", "run_design", "settle_index", "summarise"]
