@@ -131,7 +131,10 @@ def member_figure(per_run: Mapping[tuple[str, str], Sequence[object]],
                 continue
             med = member_medians(runs, len(draws))
             ok = np.isfinite(med)
-            ax.scatter(ratio[ok], med[ok], s=14, c=f"C{k}", label=c)
+            # the design hollow and larger: it often sits on its own ablation
+            style = ({"s": 46, "facecolors": "none", "edgecolors": f"C{k}"} if k == 0
+                     else {"s": 14, "c": f"C{k}"})
+            ax.scatter(ratio[ok], med[ok], label=c, **style)
             if (~ok).any():
                 ax.scatter(ratio[~ok], np.full((~ok).sum(), ax.get_ylim()[1]), marker="x",
                            c=f"C{k}")
