@@ -17,7 +17,7 @@ from srwnn.symbolic.errors import SrwnnError
 
 #: Subcommands in the order ``--help`` lists them.
 SUBCOMMANDS = ("design", "derive", "verify", "certify", "simulate", "compare", "tune",
-               "codegen", "export-fmu", "check-package", "bench", "reproduce")
+               "identify", "codegen", "export-fmu", "check-package", "bench", "reproduce")
 
 EPILOG = """\
 typical session:

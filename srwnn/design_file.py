@@ -17,10 +17,22 @@ part srwnn ships::
     [approximator]                   # ... or the SRWNN: N_w and its gradient mode
     wavelets = 2
     gradient = "truncated"           # or "recurrent"
+    inputs = "v-r"                   # an input map (srwnn.symbolic.networks.inputs)
+    start = "zero-output"            # the weights' start: "paper" or "zero-output"
 
     [plant]                          # ... or a plant of the library
     name = "remus-yaw"               # srwnn.symbolic.plants.library.PLANTS
     split = "exact"                  # remus-yaw only: linear, exact, zero
+    actuator_rate = 0.5              # 6dof only: the rudder actuator's rate limit, rad/s
+
+    [nominal]                        # what the controller is told: Nomoto's model
+    model = "nomoto"                 # T r_dot + r + n2 r|r| + n3 r^3 = K delta + bias
+    K = 4.74                         # written by `srwnn identify`
+    T = 2.70
+
+    [law]                            # a law structure of the registry
+    name = "command-filtered"        # srwnn.symbolic.laws.structures.LAWS
+    filter_omega = 5.0               # its settings ("inf" for a limit switched off)
 
     [modification]                   # a robust modification of the registry
     name = "sigma"                   # srwnn.symbolic.laws.modifications.MODIFICATIONS
@@ -29,8 +41,8 @@ part srwnn ships::
     [tune]                           # what `srwnn tune` records; loaders ignore it
 
 The parts apply in this order on the paper's design (or on ``design``'s): params, plant,
-approximator, modification, disturbance, lyapunov, name. ``[approximator]`` sets the SRWNN's
-options, so it needs the SRWNN; ``split`` needs the remus-yaw plant.
+nominal, approximator, modification, law, disturbance, lyapunov, name. ``[approximator]``
+sets the SRWNN's options, so it needs the SRWNN; ``split`` needs the remus-yaw plant.
 
 **A design file is trusted code**: its modules are imported (with the file's folder on
 ``sys.path``) and run. Only what the keys document is accepted: an object of the key's type,
@@ -63,6 +75,8 @@ import casadi as ca
 
 from srwnn.design_parts import (
     rudder_limit,
+    with_actuator_rate,
+    with_law,
     with_modification,
     with_network,
     with_params,
@@ -73,6 +87,7 @@ from srwnn.symbolic.errors import SrwnnError
 from srwnn.symbolic.networks.approximator import Approximator
 from srwnn.symbolic.params import FIELDS
 from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.nominal import nomoto_from_table, with_nominal
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -84,8 +99,9 @@ MAX_DESIGN_FILE_BYTES = 1 << 20
 
 #: Keys whose string value names a Python object, and the tables of srwnn's own parts.
 OBJECT_KEYS = ("design", "plant", "approximator", "disturbance", "lyapunov")
-TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient"),
-              "plant": ("name", "split"), "modification": None, "tune": None}
+TABLE_KEYS = {"params": None, "approximator": ("wavelets", "gradient", "inputs", "start"),
+              "plant": ("name", "split", "actuator_rate"), "modification": None,
+              "law": None, "nominal": None, "identify": None, "tune": None}
 KNOWN_KEYS = tuple(dict.fromkeys(("name", *OBJECT_KEYS, *TABLE_KEYS)))  # each once
 
 
@@ -247,6 +263,15 @@ def callable_of(obj: object, key: str, ref: str) -> Callable[..., object]:
     return obj
 
 
+def _number(value: object, where: str) -> float:
+    """A TOML number, or the string ``"inf"`` (a limit switched off)."""
+    if isinstance(value, str) and value.strip().lower() == "inf":
+        return float("inf")
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{where} must be a number or \"inf\", got {value!r}")
+    return float(value)
+
+
 def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design:
     """Apply the file's keys, in the documented order, to ``design``."""
     params = dict(data.get("params", {}))
@@ -261,14 +286,28 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
     if isinstance(plant, dict):
         design = with_plant(design, plant.get("name"), plant.get("split"),
                             name_where="key 'plant.name'", split_where="key 'plant.split'")
+        if "actuator_rate" in plant:
+            design = with_actuator_rate(design, _number(plant["actuator_rate"],
+                                                        "key 'plant.actuator_rate'"),
+                                        "key 'plant.actuator_rate'")
     elif plant is not None:
         changes["plant"] = instance_of(load_object(plant, "plant", folder), PlantModel,
                                        "plant", plant)
+    nominal = data.get("nominal")
+    if nominal is not None:
+        try:
+            design = design.replace(plant=with_nominal(design.plant,
+                                                       nomoto_from_table(nominal)))
+        except ValueError as exc:
+            raise ValueError(f"key 'nominal': {exc}") from None
     net = data.get("approximator")
     if isinstance(net, dict):
         design = with_network(design, net.get("wavelets"), net.get("gradient"),
                               wavelets_where="key 'approximator.wavelets'",
-                              gradient_where="key 'approximator.gradient'")
+                              gradient_where="key 'approximator.gradient'",
+                              inputs=net.get("inputs"),
+                              inputs_where="key 'approximator.inputs'",
+                              start=net.get("start"), start_where="key 'approximator.start'")
     elif net is not None:
         changes["approximator"] = instance_of(load_object(net, "approximator", folder),
                                               Approximator, "approximator", net)
@@ -278,6 +317,11 @@ def _file_parts(design: Design, data: dict[str, object], folder: Path) -> Design
         design = with_modification(design, mod.get("name"), settings,
                                    name_where="key 'modification.name'",
                                    where=lambda k: f"key 'modification.{k}'")
+    law = data.get("law")
+    if law is not None:
+        settings = {k: _number(v, f"key 'law.{k}'") for k, v in law.items() if k != "name"}
+        design = with_law(design, law.get("name"), settings, name_where="key 'law.name'",
+                          where=lambda k: f"key 'law.{k}'")
     if "disturbance" in data:
         ref = data["disturbance"]
         changes["disturbance"] = None if ref is False else callable_of(

@@ -14,15 +14,18 @@ import argparse
 import dataclasses
 import math
 
+from srwnn.family_options import family_from_args
 from srwnn.numeric.memory import check_memory, memory_estimate
 from srwnn.numeric.state import state_layout
 from srwnn.numeric.tuning import gains
 from srwnn.numeric.tuning.cluster import scheduler_security
 from srwnn.numeric.tuning.files import design_tables
 from srwnn.numeric.tuning.kernel import OUT_FIELDS
+from srwnn.numeric.tuning.pareto import parse_weights
 from srwnn.options import check_period, design_from_args
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
+from srwnn.tune_family import checked_family
 
 
 def count(name: str, value: int, low: int = 1) -> int:
@@ -157,6 +160,11 @@ def checked_options(args: argparse.Namespace) -> dict[str, object]:
     if not (math.isfinite(args.long_horizon) and args.long_horizon > 0):
         raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
     given, bases = base_designs(args)
+    family, meas, moved = family_from_args(args, given)
+    if moved is not given:  # the design moved to the family's plant
+        given, bases = moved, [b.replace(plant=moved.plant) for b in bases]
+    train_family, family_scenarios, family_seeds = checked_family(args, family)
+    pareto = parse_weights(args.pareto) if args.pareto is not None else None
     if args.out is not None:
         try:  # a design the file cannot state is refused now, not after the search
             design_tables(given)
@@ -173,8 +181,10 @@ def checked_options(args: argparse.Namespace) -> dict[str, object]:
         check_search_memory(args, base, gains.searched_gains(base), len(train), len(longs),
                             len(held))
     return {"budget": budget, "batch": batch, "w": w, "given": given, "bases": bases,
-            "train": train, "held": held, "train_names": train_names, "longs": longs,
-            "bounds": bounds}
+            "family": family, "meas": meas, "train_family": train_family,
+            "family_scenarios": family_scenarios, "family_seeds": family_seeds,
+            "pareto": pareto, "train": train, "held": held, "train_names": train_names,
+            "longs": longs, "bounds": bounds}
 
 
 __all__ = ["base_designs", "check_search_memory", "checked_options", "count",

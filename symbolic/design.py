@@ -22,12 +22,19 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
-from srwnn.symbolic.laws.law import HEADING, LAWS, Law, require_law
-from srwnn.symbolic.laws.lyapunov import v3, vn
+from srwnn.symbolic.design_rebuild import (
+    callable_label,
+    rebuilt_disturbance,
+    rebuilt_lyapunov,
+    rebuilt_network,
+)
+from srwnn.symbolic.laws.law import Law
+from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import Modification, as_modification
+from srwnn.symbolic.laws.strict_feedback.law import StrictFeedbackBackstepping
+from srwnn.symbolic.laws.structures import DEFAULT_LAW, as_law
 from srwnn.symbolic.networks.approximator import (
     Approximator,
-    heading_inputs,
     srwnn_approximator,
 )
 from srwnn.symbolic.params import FIELDS, ControllerParams
@@ -35,9 +42,10 @@ from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 from srwnn.symbolic.plants.model import PlantModel
 from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 
-#: Bumped when the fingerprint's recipe changes (old fingerprints then never match). 2: the
-#: description names the law (issue 18).
-FINGERPRINT_VERSION = 2
+#: Bumped when the fingerprint's recipe changes (old fingerprints then never match). The
+#: description names the law only when it is not eq. (24), so the designs of eq. (24) keep
+#: their fingerprints.
+FINGERPRINT_VERSION = 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,9 +71,12 @@ class Design:
         ``(E1, E2, A_tilde, theta_u_tilde, lambda1=, lambda2=) -> V``; V3 of eq. (27).
     name : str
         Label for reports.
-    law : HeadingBackstepping or StrictFeedbackBackstepping
-        The backstepping it runs (:mod:`srwnn.symbolic.laws.law`): the paper's by default;
-        ``srwnn.backstepping_design`` builds the order-n one. It checks the other parts.
+    law : Law or str
+        The backstepping it runs and how the command is formed: a heading law (a name of
+        :data:`srwnn.symbolic.laws.structures.LAWS` gets its defaults): eq. (24) by
+        default, or command-filtered backstepping, or the integral law; or the order-n
+        strict-feedback law that ``srwnn.backstepping_design`` builds. It checks the other
+        parts.
 
     Raises
     ------
@@ -80,17 +91,17 @@ class Design:
     disturbance: Callable[..., object] | None = PAPER_DISTURBANCE
     lyapunov: Callable[..., ca.SX] = v3
     name: str = "design"
-    law: Law = HEADING
+    law: Law = field(default_factory=as_law)
 
     def __post_init__(self) -> None:
         if not isinstance(self.params, ControllerParams):
             raise ValueError(f"params must be a ControllerParams, got {self.params!r}")
-        require_law(self.law)
         if self.approximator is None:
             raise ValueError("approximator must be an Approximator or a casadi.Function, "
                              "got None (the SRWNN is the default: leave it out)")
         object.__setattr__(self, "approximator", Approximator.of(self.approximator))
         object.__setattr__(self, "modification", as_modification(self.modification))
+        object.__setattr__(self, "law", as_law(self.law))
         self.law.check(self)  # the plant, network and candidate this law can run
         if self.disturbance is not None:
             if not callable(self.disturbance):
@@ -106,7 +117,8 @@ class Design:
         """Return a copy with ``changes`` applied (and validated).
 
         ``params`` fields may be given directly (``design.replace(k1=2.0)``), and so may the
-        modification's settings (``design.replace(sigma1=0.2)``).
+        law's settings (``design.replace(integral_gain=0.2)``) and the modification's
+        (``design.replace(sigma1=0.2)``).
 
         Raises
         ------
@@ -118,6 +130,11 @@ class Design:
         param_changes = {k: changes.pop(k) for k in list(changes) if k in FIELDS}
         if param_changes:
             changes["params"] = changes.get("params", self.params).replace(**param_changes)
+        law = as_law(changes.get("law", self.law))
+        law_changes = {k: changes.pop(k) for k in list(changes)
+                       if k not in own and k in law.settings()}
+        if law_changes:
+            changes["law"] = law.replace(**law_changes)
         mod = changes.get("modification", self.modification)
         extra = {k: changes.pop(k) for k in list(changes) if k not in own}
         if extra:
@@ -130,8 +147,12 @@ class Design:
                 id(self.disturbance), id(self.lyapunov), self.law.key())
 
     def describe(self) -> dict[str, object]:
-        """JSON-friendly description (``srwnn design --show``)."""
-        return {
+        """JSON-friendly description (``srwnn design --show``).
+
+        The law is named only when it is not eq. (24) (``"law"``), so the paper's design and
+        every design of eq. (24) keep the description (and the fingerprint) they had.
+        """
+        out = {
             "name": self.name,
             "params": self.params.to_dict(),
             "plant": self.plant.describe(),
@@ -139,11 +160,14 @@ class Design:
             "modification": self.modification.describe(),
             "disturbance": callable_label(self.disturbance),
             "lyapunov": getattr(self.lyapunov, "__name__", callable_label(self.lyapunov)),
-            "law": self.law.describe(),
         }
+        if self.law.name != DEFAULT_LAW:
+            out["law"] = self.law.describe()
+        return out
 
     def graphs(self) -> dict[str, ca.Function]:
-        """The design's parts as CasADi Functions (what the fingerprint hashes): the law's."""
+        """The design's parts as CasADi Functions (what the fingerprint hashes): the law's
+        (:meth:`srwnn.symbolic.laws.law.HeadingLaw.graphs`)."""
         return self.law.graphs(self)
 
     def fingerprint(self) -> str:
@@ -189,9 +213,10 @@ class Design:
                       "disturbance_input": (None if plant.disturbance_input is None
                                             else list(plant.disturbance_input)),
                       "heading_index": (None if plant.heading_index is None
-                                        else list(plant.heading_index))},
+                                        else list(plant.heading_index)),
+                      "state_names": list(getattr(plant, "state_names", ()))},
             "graphs": {k: f.serialize() for k, f in self.graphs().items()},
-            "law": None if self.law is HEADING else self.law.payload(self),
+            "law": self.law.payload(self) if self.law.kind == "strict-feedback" else None,
         }, sort_keys=True, default=str)
 
     @classmethod
@@ -218,13 +243,12 @@ class Design:
             params = dict(desc["params"])
             if params.get("delta_max") == "inf":
                 params["delta_max"] = float("inf")
-            law_name = desc.get("law", {}).get("name", HEADING.name)
-            if law_name != HEADING.name:  # a law that carries its own parts
-                plant, law = LAWS[law_name].from_payload(data["law"], init)
+            if data.get("law") is not None:  # a law that carries its own parts
+                plant, law = StrictFeedbackBackstepping.from_payload(data["law"], init)
                 design = cls(params=ControllerParams(**params), plant=plant,
                              approximator=law.stack, modification=desc["modification"]["name"],
-                             disturbance=_rebuilt_disturbance(fn, desc["disturbance"]),
-                             lyapunov=_rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
+                             disturbance=rebuilt_disturbance(fn, desc["disturbance"]),
+                             lyapunov=rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
                              name=desc["name"], law=law)
                 return _checked(design, data["fingerprint"])
             plant = PlantModel(
@@ -234,16 +258,19 @@ class Design:
                                    else tuple(pl["disturbance_input"])),
                 heading_index=(None if pl["heading_index"] is None
                                else tuple(pl["heading_index"])),
-                wrap_heading=bool(pl["wrap_heading"]), kind=pl["kind"], options=pl["options"])
+                wrap_heading=bool(pl["wrap_heading"]), kind=pl["kind"], options=pl["options"],
+                state_names=tuple(pl.get("state_names", ())))
             net_desc = desc["approximator"]
-            approximator = _rebuilt_network(fn, net_desc, init)
+            approximator = rebuilt_network(fn, net_desc, init)
             mod = dict(desc["modification"])
+            law = dict(desc.get("law") or {"name": DEFAULT_LAW})
+            law = as_law(law.pop("name"), **{k: float(v) for k, v in law.items()})
             design = cls(
                 params=ControllerParams(**params), plant=plant, approximator=approximator,
                 modification=as_modification(mod.pop("name"), **mod),
-                disturbance=_rebuilt_disturbance(fn, desc["disturbance"]),
-                lyapunov=_rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
-                name=desc["name"])
+                disturbance=rebuilt_disturbance(fn, desc["disturbance"]),
+                lyapunov=rebuilt_lyapunov(fn["lyapunov"], desc["lyapunov"]),
+                name=desc["name"], law=law)
             recorded = data["fingerprint"]
         except (KeyError, TypeError, ValueError, RuntimeError) as exc:
             raise ValueError(f"serialized design: malformed ({type(exc).__name__}: "
@@ -258,77 +285,6 @@ def _checked(design: Design, recorded: object) -> Design:
                          f"{design.fingerprint()[:16]} differs from the recorded "
                          f"{str(recorded)[:16]}")
     return design
-
-
-def callable_label(part: object) -> str | None:
-    """A stable name of a callable part: its ``repr`` if that is free of memory addresses
-    (the library's parts define one), else ``module.qualname`` (a plain function's
-    ``repr`` holds its address, which would make the fingerprint differ between
-    processes)."""
-    if part is None:
-        return None
-    text = repr(part)
-    if " at 0x" not in text and "object at" not in text:
-        return text
-    target = getattr(part, "func", part)  # a functools.partial names its function
-    mod = getattr(target, "__module__", None) or type(target).__module__
-    name = getattr(target, "__qualname__", None) or type(target).__qualname__
-    return f"{mod}.{name}" + (" (partial)" if target is not part else "")
-
-
-class _Named:
-    """A rebuilt callable part: a CasADi Function with the name the original reported."""
-
-    def __init__(self, function: ca.Function, label: str) -> None:
-        self.function = function
-        self.__name__ = label
-        self.label = label
-
-    def __repr__(self) -> str:
-        return self.label
-
-
-class _Inputs(_Named):
-    def __call__(self, heading: ca.SX, ref: ca.SX) -> ca.SX:
-        return self.function(heading, ref)
-
-
-class _Disturbance(_Named):
-    def __call__(self, t: object, x: object) -> object:
-        return self.function(t, x)
-
-
-class _Lyapunov(_Named):
-    def __call__(self, E1: ca.SX, E2: ca.SX, A_tilde: ca.SX, theta_u_tilde: ca.SX, *,
-                 lambda1: object, lambda2: object) -> ca.SX:
-        return self.function(ca.vertcat(E1, E2), A_tilde, theta_u_tilde, lambda1, lambda2)
-
-
-def _rebuilt_network(fn: dict[str, ca.Function], desc: dict,
-                     init: Callable[[object], object] | None) -> Approximator:
-    """The network of a serialized design; the SRWNN's initial draw rebuilt from N_w."""
-    options = dict(desc.get("options") or {})
-    if desc.get("family") == "srwnn" and init is None:
-        init = srwnn_approximator(int(options["n_wavelets"]), desc["gradient"]).init
-    inputs = (heading_inputs if desc["inputs"] == heading_inputs.__name__
-              else _Inputs(fn["inputs"], desc["inputs"]))
-    return Approximator(fn["network"], inputs=inputs, init=init, name=desc["name"],
-                        gradient=desc["gradient"], law_gradient=desc["law_gradient"],
-                        family=desc["family"], options=options,
-                        positive=tuple(desc.get("positive", ())))
-
-
-def _rebuilt_disturbance(fn: dict[str, ca.Function], label: str | None) -> object:
-    if label is None:
-        return None
-    if label == repr(PAPER_DISTURBANCE):  # its rotated sines shape the rollout graph
-        return PAPER_DISTURBANCE
-    return _Disturbance(fn["disturbance"], label)
-
-
-def _rebuilt_lyapunov(function: ca.Function, label: str) -> Callable[..., ca.SX]:
-    known = {v3.__name__: v3, vn.__name__: vn}
-    return known[label] if label in known else _Lyapunov(function, label)
 
 
 def paper_design(plant_split: str = "linear", *, n_wavelets: int = 1,

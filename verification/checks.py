@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.structures import DEFAULT_LAW, LAWS
 from srwnn.verification.certificates.region import region_results
 from srwnn.verification.oracles.finite_graphs import finite_graphs_results
 from srwnn.verification.oracles.gradient import network_oracle_results, srwnn_oracle_results
@@ -38,6 +39,10 @@ from srwnn.verification.proofs.attribution import attribution_results
 from srwnn.verification.proofs.bound_forms import missing_argument
 from srwnn.verification.proofs.cancellation import own_gradient_results
 from srwnn.verification.proofs.derived_laws import derived_law_results
+from srwnn.verification.proofs.law_structures import (
+    law_rejection_results,
+    law_structure_results,
+)
 from srwnn.verification.proofs.stated_results import (
     stated_rejection_results,
     stated_terms_results,
@@ -107,7 +112,8 @@ class Scope:
     Attributes
     ----------
     law : OneOf or NoneOf, optional
-        On ``design.law.name`` (``"heading"``, the paper's; ``"strict-feedback"``).
+        On ``design.law.name``: a heading law's structure (``"backstepping"``, eq. 24, the
+        paper's; ``"command-filtered"``; ``"integral"``) or ``"strict-feedback"``.
     plant : OneOf or NoneOf, optional
         On ``design.plant.kind`` (``None``: any).
     approximator : OneOf or NoneOf, optional
@@ -179,10 +185,15 @@ def needs_teacher(design: Design) -> str:
             "for the teacher weights A*")
 
 
-#: The paper's law, and the order-n strict-feedback law (issue 18).
-HEADING_LAW = OneOf("heading", why="a check of the paper's heading law (eqs. 12-14, 24-26); "
+#: The heading laws (the structures of eq. 24, command-filtered backstepping, the integral
+#: law), and the order-n strict-feedback law (issue 18).
+HEADING_LAW = OneOf(*LAWS, why="a check of a heading law (eqs. 12-14 on a heading plant); "
                     "the strict-feedback law has its own proofs of V_n")
 SF_LAW = OneOf("strict-feedback", why="a check of the order-n strict-feedback law (V_n)")
+EQ24 = OneOf(DEFAULT_LAW, why="the paper's checks are about eq. (24) and its errors E1, "
+             "E2; another law structure has its own proof (V3_dot of the law)")
+OTHER_LAWS = OneOf(*(n for n in LAWS if n != DEFAULT_LAW),
+                   why="eq. (24) has the paper's own proofs")
 
 
 def needs_exact(design: Design) -> str:
@@ -202,6 +213,14 @@ def needs_teacher_steps(design: Design) -> str:
     return ""
 
 
+def needs_plain_inputs(design: Design) -> str:
+    """The matched teacher is a network of the plant's ``[psi, r]``: an input map that reads
+    more (the previous command, a measured sway velocity) has none."""
+    extra = design.approximator.measures
+    return ("" if not extra else "needs a network of [psi, r] for the matched teacher; the "
+            f"input map also reads {', '.join(extra)}")
+
+
 #: The paper's checks are about the laws of eqs. (25)-(26).
 PAPER_LAWS = OneOf("none", why="Theorem 1, its bound and the terms that make it positive are "
                    "about the laws of eqs. (25)-(26) without a robust term; a modification's "
@@ -211,13 +230,15 @@ SRWNN = OneOf("srwnn", why="the SRWNN of eqs. (6)-(9) only; this design has its 
 USER_NETWORK = NoneOf("srwnn", why="the SRWNN has its own oracles, and its law's gradient is "
                       "CasADi's own")
 TRUNCATED = OneOf("truncated", why="the matched case carries no memory sensitivity")
-PAPER = Scope(law=HEADING_LAW, modification=PAPER_LAWS)
-MATCHED = Scope(law=HEADING_LAW, modification=PAPER_LAWS, gradient=TRUNCATED,
-                needs=(needs_teacher,))
+PAPER = Scope(law=EQ24, modification=PAPER_LAWS)
+MATCHED = Scope(law=EQ24, modification=PAPER_LAWS, gradient=TRUNCATED,
+                needs=(needs_teacher, needs_plain_inputs))
 SF = Scope(law=SF_LAW)
-#: The heading law's own checks, whatever the modification (the graphs, the plant, the
-#: stated terms of V3_dot).
+#: A heading law's own checks, whatever its structure and modification (the graphs, the
+#: plant, the heading wrap).
 HEADING_ONLY = Scope(law=HEADING_LAW)
+#: Eq. (24)'s checks whatever the modification (the stated terms of V3_dot).
+EQ24_ANY = Scope(law=EQ24)
 
 
 def registry() -> list[Check]:
@@ -230,14 +251,19 @@ def registry() -> list[Check]:
                                 "library's REMUS models; a user plant states its own"))),
         Check("plant integration order (RK4)", integration_results, HEADING_ONLY),
         Check("A_tilde and theta_tilde terms = the modification's stated terms",
-              stated_terms_results, HEADING_ONLY),
+              stated_terms_results, EQ24_ANY),
         Check("stated terms, N_w in {1, 2} x both gradient modes", stated_terms_sweep,
-              Scope(law=HEADING_LAW, approximator=SRWNN)),
+              Scope(law=EQ24, approximator=SRWNN)),
         Check("eq. (25) with the network's own dy_dA", own_gradient_results,
-              Scope(law=HEADING_LAW, approximator=USER_NETWORK)),
-        Check("stated-term check rejects wrong laws", stated_rejection_results, HEADING_ONLY),
+              Scope(law=EQ24, approximator=USER_NETWORK)),
+        Check("stated-term check rejects wrong laws", stated_rejection_results, EQ24_ANY),
         Check("V3_dot bound and Theorem 1", bound_results, PAPER),
-        Check("derived laws = eq. (25)-(26)", derived_law_results, Scope(law=HEADING_LAW)),
+        Check("derived laws = eq. (25)-(26)", derived_law_results, EQ24_ANY),
+        Check("V3_dot of the law structure (closed form, bound, command-free)",
+              law_structure_results, Scope(modification=PAPER_LAWS, law=OTHER_LAWS)),
+        Check("law structure proof rejects wrong structures", law_rejection_results,
+              Scope(law=OneOf("command-filtered", "integral", why="the wrong structures "
+                              "are written for these laws"))),
         Check("SRWNN vs sympy and finite differences", srwnn_oracle_results,
               Scope(approximator=SRWNN)),
         Check("network dy_dA vs finite differences", network_oracle_results,
@@ -247,19 +273,19 @@ def registry() -> list[Check]:
         Check("attribution of positive V3_dot terms", attribution_results, PAPER),
         Check("Theorem 1 verdict", verdict_results, PAPER),
         Check("modification rates = the typed operator", operator_results,
-              Scope(law=HEADING_LAW,
+              Scope(law=EQ24,
                     modification=OneOf(*TYPED_OPERATORS, why="only these modifications have "
                                        "an operator typed as an oracle"))),
         Check("ultimate bound of the robust modification (issue 9)", ultimate_bound_checks,
-              Scope(law=HEADING_LAW,
+              Scope(law=EQ24,
                     modification=NoneOf("none", why="the design adds no robust "
                                         "modification"), needs=(missing_argument,))),
         Check("V3 along trajectories (matched teacher, cases a and c)", matched_results,
               MATCHED, trajectory=True),
         Check("V3 within the boundary-layer bound (matched teacher, case b)",
               boundary_layer_results,
-              Scope(law=HEADING_LAW, modification=PAPER_LAWS, gradient=TRUNCATED,
-                    needs=(needs_teacher, needs_beta)), trajectory=True),
+              Scope(law=EQ24, modification=PAPER_LAWS, gradient=TRUNCATED,
+                    needs=(needs_teacher, needs_beta, needs_plain_inputs)), trajectory=True),
         Check("heading wrap across +-pi (the design on its own plant)", wrap_results,
               Scope(law=HEADING_LAW, needs=(wraps,)), trajectory=True),
         Check("V_n identity and bound (issue 18, the design itself)", sf_identity_results, SF),
@@ -338,7 +364,8 @@ def all_passed(results: list[CheckResult]) -> bool:
     return bool(results) and all(r.passed for r in results)
 
 
-__all__ = ["HEADING_LAW", "MATCHED", "PAPER", "PAPER_LAWS", "SF", "SF_LAW", "SRWNN",
-           "TRUNCATED", "USER_NETWORK", "Check",
-           "CheckList", "NoneOf", "OneOf", "Scope", "all_passed", "crashed", "needs_beta",
-           "needs_exact", "needs_teacher", "needs_teacher_steps", "registry", "run_checks"]
+__all__ = ["EQ24", "HEADING_LAW", "MATCHED", "OTHER_LAWS", "PAPER", "PAPER_LAWS", "SF",
+           "SF_LAW", "SRWNN", "TRUNCATED", "USER_NETWORK", "Check", "CheckList", "NoneOf",
+           "OneOf", "Scope", "all_passed", "crashed", "needs_beta", "needs_exact",
+           "needs_plain_inputs", "needs_teacher", "needs_teacher_steps", "registry",
+           "run_checks"]

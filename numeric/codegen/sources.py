@@ -32,11 +32,15 @@ import casadi as ca
 
 from srwnn.numeric.codegen.input_range import INPUT_MAX, check_input_max, range_fields
 from srwnn.numeric.codegen.precision import C_TYPE, check_precision, to_single
+from srwnn.numeric.codegen.template_fields import aux_fields, precision_fields
+from srwnn.numeric.simulate.measurement import Measurement, as_measurement
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, sampled_step_function
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.errors import CompilationError
+from srwnn.symbolic.laws.signals import aux_names
+from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
 from srwnn.symbolic.scenarios.catalog import Scenario, as_scenario
 
 #: Base name of the generated controller source and header.
@@ -77,13 +81,15 @@ def cse_function(f: ca.Function, name: str | None = None) -> ca.Function:
     )
 
 
-def sample_function(design: Design, scenario: Scenario) -> tuple[ca.Function, str]:
+def sample_function(design: Design, scenario: Scenario,
+                    measurement: Measurement | None = None) -> tuple[ca.Function, str]:
     """The closed-loop sample the C is generated from (CSE on), and how it is built (``"SX"``).
 
     The sample inlines the controller once and the plant ``substeps`` times; as flat SX it
     is about 340 kB of C at N_w = 64, which gcc -O3 compiles in ~4 s (measured).
     """
-    sample = cse_function(sampled_step_function(design, scenario), "srwnn_casadi_sample")
+    sample = cse_function(sampled_step_function(design, scenario, measurement=measurement),
+                          "srwnn_casadi_sample")
     return sample, "SX"
 
 
@@ -139,10 +145,12 @@ def n_wavelets_of(design: Design) -> int:
     return int(design.approximator.options.get("n_wavelets", 0))
 
 
-def controller_graphs(design: Design, scenario: Scenario) -> tuple[ca.Function, ca.Function]:
+def controller_graphs(design: Design, scenario: Scenario,
+                      measurement: Measurement | None = None
+                      ) -> tuple[ca.Function, ca.Function]:
     """``(step, sample)``: the two CasADi Functions the C is generated from (CSE on)."""
     step = cse_function(controller_step_function(design), "srwnn_casadi_step")
-    return step, sample_function(design, scenario)[0]
+    return step, sample_function(design, scenario, measurement)[0]
 
 
 @dataclass(frozen=True)
@@ -155,13 +163,17 @@ class SourceInfo:
         ``SRWNN_N_W``.
     params, scenario, design : dict
         ``ControllerParams.to_dict()``, :func:`scenario_dict`, :func:`design_parts` (the
-        header's and README's ``Design:`` line).
+        header's and README's ``Design:`` line; ``aux`` names the controller's own states).
+    n_meas : int
+        Entries of ``z`` holding the sample's measurement state (a delayed or noisy run;
+        never in a package).
     """
 
     n_wavelets: int
     params: dict
     scenario: dict
     design: dict
+    n_meas: int = 0
 
     @property
     def delta_max(self) -> float:
@@ -170,42 +182,57 @@ class SourceInfo:
         return math.inf if value == "inf" else float(value)
 
 
-def source_info(design: Design, scenario: Scenario) -> SourceInfo:
-    """The :class:`SourceInfo` of ``design`` in ``scenario``."""
+def source_info(design: Design, scenario: Scenario,
+                measurement: Measurement | None = None) -> SourceInfo:
+    """The :class:`SourceInfo` of ``design`` in ``scenario`` (read through ``measurement``)."""
+    meas = as_measurement(measurement)
     return SourceInfo(n_wavelets=n_wavelets_of(design), params=design.params.to_dict(),
-                      scenario=scenario_dict(scenario), design=design_parts(design))
+                      scenario=scenario_dict(scenario, meas), design=design_parts(design),
+                      n_meas=meas.n_states(design.law.n_measured(design)))
 
 
-def graph_sizes(step: ca.Function, sample: ca.Function) -> dict[str, int]:
+def graph_sizes(step: ca.Function, sample: ca.Function, n_meas: int = 0) -> dict[str, int]:
     """The array sizes of the header, read off the step's and the sample's inputs.
+
+    The step's optional inputs are found by name: ``dmem_dA`` (the recurrent gradient) and
+    ``aux`` (a controller with states of its own); ``n_meas`` entries of the sample's ``z``
+    hold a run's measurement state.
 
     Raises
     ------
     ValueError
         If the Functions do not have the step's and the sample's signatures.
     """
-    if step.n_in() not in (5, 6) or step.n_out() != step.n_in() - 1:
-        raise ValueError(f"step: expected 5 or 6 inputs and one output fewer, got "
-                         f"{step.n_in()} -> {step.n_out()}")
+    names = step.name_in()
+    if step.n_in() not in (5, 6, 7) or step.n_out() != step.n_in() - 1 or \
+            set(names[5:]) - {"dmem_dA", "aux"}:
+        raise ValueError(f"step: expected 5 to 7 inputs (dmem_dA, aux after theta_u) and one "
+                         f"output fewer, got {step.n_in()} -> {step.n_out()}")
     if sample.n_in() != 2 or sample.n_out() != 2 or sample.nnz_out(1) != len(LOG_FIELDS):
         raise ValueError("sample: expected (z, t) -> (z_next, log) with a "
                          f"{len(LOG_FIELDS)}-entry log")
+
+    def size(name: str) -> int:
+        return step.nnz_in(names.index(name)) if name in names else 0
+
     sizes = {"N_X": step.nnz_in(0), "N_REF": step.nnz_in(1), "N_A": step.nnz_in(2),
              "N_MEM": step.nnz_in(3), "N_THETA_U": step.nnz_in(4),
-             "N_SENS": step.nnz_in(5) if step.n_in() == 6 else 0, "N_Z": sample.nnz_in(0),
+             "N_SENS": size("dmem_dA"), "N_AUX": size("aux"), "N_Z": sample.nnz_in(0),
              "N_LOG": sample.nnz_out(1)}
-    sizes["N_PLANT"] = sizes["N_Z"] - sum(sizes[k] for k in ("N_A", "N_MEM", "N_THETA_U",
-                                                              "N_SENS"))
-    # the law's sizes: [psi, r] and a 3-entry reference for the heading law, x[n] and
-    # [y_d, ..., y_d^(n)] for the order-n strict-feedback law; either way N_REF = N_X + 1
-    if sizes["N_REF"] != sizes["N_X"] + 1 or sizes["N_PLANT"] < 1:
+    sizes["N_PLANT"] = sizes["N_Z"] - int(n_meas) - sum(
+        sizes[k] for k in ("N_A", "N_MEM", "N_THETA_U", "N_SENS", "N_AUX"))
+    # the law's sizes: [psi, r(, extras)] and a 3-entry reference for a heading law, x[n]
+    # and [y_d, ..., y_d^(n)] for the order-n strict-feedback law (N_REF = N_X + 1)
+    heading = (sizes["N_X"] >= N_HEADING
+               and (sizes["N_REF"], sizes["N_THETA_U"]) == (3, N_THETA_U))
+    if not (heading or sizes["N_REF"] == sizes["N_X"] + 1) or sizes["N_PLANT"] < 1:
         raise ValueError(f"step and sample sizes do not fit together: {sizes}")
     return sizes
 
 
 def generate_sources(
     design: Design, scenario: Scenario | None = None, precision: str = "double",
-    input_max: float = INPUT_MAX,
+    input_max: float = INPUT_MAX, measurement: Measurement | None = None,
 ) -> tuple[str, str, dict[str, int], str]:
     """Generate the controller C source and header as strings (no files are left behind).
 
@@ -218,6 +245,9 @@ def generate_sources(
         The arithmetic of the C (:mod:`srwnn.numeric.codegen.precision`).
     input_max : float
         The input range of ``srwnn_step`` (:data:`INPUT_MAX`, docs/c-controller.md).
+    measurement : Measurement, optional
+        The sensor effects of the closed loop of the sample and rollout (the step is the
+        controller's and does not depend on them).
 
     Returns
     -------
@@ -228,10 +258,11 @@ def generate_sources(
     """
     design = require_design(design)
     scenario = as_scenario(scenario)
-    step, sample = controller_graphs(design, scenario)
+    meas = as_measurement(measurement)
+    step, sample = controller_graphs(design, scenario, meas)
     source, header, sizes, graph = sources_from_graphs(
-        step, sample, source_info(design, scenario), precision, input_max)
-    sl = state_layout(design)
+        step, sample, source_info(design, scenario, meas), precision, input_max)
+    sl = state_layout(design, meas)
     if (sizes["N_A"], sizes["N_MEM"], sizes["N_PLANT"]) != (sl.n_A, sl.n_mem, sl.n_x):
         raise CompilationError(f"the graphs' sizes {sizes} disagree with the design's state "
                                f"layout (n_A = {sl.n_A}, n_mem = {sl.n_mem}, n_x = {sl.n_x})")
@@ -249,7 +280,7 @@ def sources_from_graphs(step: ca.Function, sample: ca.Function, info: SourceInfo
     precision = check_precision(precision)
     input_max = check_input_max(input_max, precision)
     real = C_TYPE[precision]
-    sizes = graph_sizes(step, sample)
+    sizes = graph_sizes(step, sample, info.n_meas)
     recurrent = sizes["N_SENS"] > 0
     with tempfile.TemporaryDirectory(prefix="srwnn-cg-") as tmp:
         gen = ca.CodeGenerator(f"{BASENAME}.c", {**CODEGEN_OPTIONS, "casadi_real": real})
@@ -277,7 +308,9 @@ def sources_from_graphs(step: ca.Function, sample: ca.Function, info: SourceInfo
     fields["PARAMS"] = json.dumps(info.params)
     fields["SCENARIO"] = json.dumps(info.scenario)
     fields["DESIGN"] = json.dumps(info.design)
-    fields.update(_precision_fields(precision, recurrent))
+    fields.update(precision_fields(precision, recurrent))
+    fields.update(aux_fields(sizes["N_AUX"], 5 + int(recurrent), 4 + int(recurrent)))
+    fields["AUX_NAMES"] = ", ".join(info.design.get("aux", ())) or "none"
     fields.update(range_fields(precision, input_max, info.delta_max))
     api_h = template("api.h.tmpl").substitute(fields)
     api_c = template("api.c.tmpl").substitute(fields)
@@ -290,42 +323,20 @@ def sources_from_graphs(step: ca.Function, sample: ca.Function, info: SourceInfo
     return source, header, sizes, "SX"
 
 
-def _precision_fields(precision: str, recurrent: bool) -> dict[str, object]:
-    """Template fields of the arithmetic type and of the recurrent mode's extra buffers."""
-    fields: dict[str, object] = {"PRECISION": precision, "REAL": C_TYPE[precision],
-                                 "SINGLE": int(precision == "single")}
-    keys = ("SENS_IN", "SENS_OUT", "SENS_ARG", "SENS_RES", "SENS_NULL", "SENS_CHECK",
-            "SENS_OUT_CHECK", "SENS_COPY", "SENS_FINITE", "SENS_OUT_FINITE", "SENS_DOC",
-            "SENS_DOC_NEXT")
-    if not recurrent:
-        return {**fields, **dict.fromkeys(keys, "")}
-    fields.update({
-        "SENS_IN": "\n    const srwnn_real dmem_dA[SRWNN_N_SENS],",
-        "SENS_OUT": ",\n    srwnn_real dmem_dA_next[SRWNN_N_SENS]",
-        "SENS_ARG": "\n    arg[5] = dmem_dA;",
-        "SENS_RES": "\n    res[4] = dmem_dA_next;",
-        "SENS_NULL": " || !dmem_dA || !dmem_dA_next",
-        "SENS_CHECK": "\n      || !srwnn_within(dmem_dA, SRWNN_N_SENS, SRWNN_INPUT_MAX)",
-        "SENS_OUT_CHECK": "\n        || !srwnn_within(dmem_dA_next, SRWNN_N_SENS, "
-                          "SRWNN_INPUT_MAX)",
-        "SENS_FINITE": "\n              && srwnn_all_finite(dmem_dA, SRWNN_N_SENS)",
-        "SENS_OUT_FINITE": "\n                && srwnn_all_finite(dmem_dA_next, SRWNN_N_SENS)",
-        "SENS_COPY": "\n    srwnn_copy(dmem_dA_next, dmem_dA, SRWNN_N_SENS);",
-        "SENS_DOC": ", dmem_dA",
-        "SENS_DOC_NEXT": ", dmem_dA_next",
-    })
-    return fields
-
-
-def scenario_dict(scenario: Scenario) -> dict[str, object]:
+def scenario_dict(scenario: Scenario, measurement: Measurement | None = None
+                  ) -> dict[str, object]:
     """What the header, README and manifest record of the scenario (names, not code; the
-    heading by its qualified name)."""
+    heading by its qualified name), and of the run's measurement when it is not exact."""
     heading = getattr(scenario.heading, "__qualname__", repr(scenario.heading))
-    return {
+    out = {
         "name": scenario.name, "disturbance": scenario.disturbance,
         "horizon": scenario.horizon, "psi0": scenario.psi0, "r0": scenario.r0,
         "substeps": scenario.substeps, "heading": f"{scenario.heading.__module__}.{heading}",
     }
+    meas = as_measurement(measurement)
+    if meas.active:
+        out["measurement"] = meas.describe()
+    return out
 
 
 def source_hash(source: str, header: str) -> str:
@@ -341,8 +352,14 @@ def source_hash(source: str, header: str) -> str:
 PART_KEYS = ("plant", "approximator", "gradient", "modification")
 
 
+#: Entries a summary has only for a design that needs them (the law structure when it is not
+#: eq. 24, the controller's own states).
+OPTIONAL_PART_KEYS = ("law", "aux")
+
+
 def summary_parts(summary: dict[str, object]) -> dict[str, object]:
-    """The :data:`PART_KEYS` entries of a design summary (a manifest's ``design_summary``).
+    """The :data:`PART_KEYS` entries of a design summary (a manifest's ``design_summary``),
+    and those of :data:`OPTIONAL_PART_KEYS` it has.
 
     Raises
     ------
@@ -352,7 +369,7 @@ def summary_parts(summary: dict[str, object]) -> dict[str, object]:
     missing = [k for k in PART_KEYS if k not in summary]
     if missing:
         raise ValueError(f"manifest field 'design_summary.{missing[0]}' is missing")
-    return {k: summary[k] for k in PART_KEYS}
+    return {k: summary[k] for k in (*PART_KEYS, *OPTIONAL_PART_KEYS) if k in summary}
 
 
 def design_parts(design: Design) -> dict[str, object]:
@@ -366,8 +383,13 @@ def design_summary(design: Design) -> dict[str, object]:
     """What the manifest records of the design (names, not code; the manifest's ``design``
     is :meth:`Design.identity`)."""
     d = design.describe()
-    return {"name": d["name"], "plant": d["plant"]["name"],
-            "approximator": d["approximator"]["name"], "n_wavelets": n_wavelets_of(design),
-            "inputs": d["approximator"]["inputs"],
-            "gradient": d["approximator"]["gradient"], "modification": d["modification"],
-            "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}
+    out = {"name": d["name"], "plant": d["plant"]["name"],
+           "approximator": d["approximator"]["name"], "n_wavelets": n_wavelets_of(design),
+           "inputs": d["approximator"]["inputs"],
+           "gradient": d["approximator"]["gradient"], "modification": d["modification"],
+           "disturbance": d["disturbance"], "lyapunov": d["lyapunov"]}
+    if "law" in d:
+        out["law"] = d["law"]
+    if aux_names(design):
+        out["aux"] = list(aux_names(design))
+    return out

@@ -19,6 +19,7 @@ import casadi as ca
 import numpy as np
 
 from srwnn.numeric.integrators import rk4
+from srwnn.numeric.simulate.divergence import check_rollout
 from srwnn.numeric.simulate.evaluate import checked_input
 from srwnn.numeric.simulate.rollout import (
     LOG_FIELDS,
@@ -31,7 +32,7 @@ from srwnn.numeric.simulate.rollout import (
     sampled_step_function,
     unpack_state,
 )
-from srwnn.numeric.simulate.run import check_rollout, initial_state
+from srwnn.numeric.simulate.run import initial_state
 from srwnn.numeric.state import start_state, state_layout
 from srwnn.symbolic.controller import ControllerGraph, controller_graph
 from srwnn.symbolic.design import Design, require_design
@@ -83,7 +84,7 @@ def continuous_step_function(
         # eq. (24) and eqs. (25)-(26) inside the right-hand side, memory held
         x, A, th = w[:n_x], w[n_x:n_x + n_A], w[n_x + n_A:]
         ref = design.law.reference(tau, scenario.heading)
-        sig = dict(zip(names, ctrl(design.law.measure(plant, x), ref, A, held[0], th,
+        sig = dict(zip(names, ctrl(design.law.measure(design, plant, x), ref, A, held[0], th,
                                    *held[1:]),
                        strict=True))
         d = evaluate_disturbance(disturbance, tau, x, plant.heading)

@@ -25,6 +25,9 @@ The file names every part of the design in the tables the front door's loader re
     sigma1 = 0.1
     sigma2 = 5.0
 
+    [law]                           # a law structure of the registry, with its settings
+    name = "command-filtered"       # (only when it is not eq. 24)
+
     [tune]                          # what the search recorded; the loader ignores it
     ...
     [tune.design]                   # the written design's identity (fingerprint, name)
@@ -48,10 +51,14 @@ from srwnn.numeric.files import atomic_write_text
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.lyapunov import v3
 from srwnn.symbolic.laws.modifications import MODIFICATIONS
+from srwnn.symbolic.laws.structures import DEFAULT_LAW, LAWS
 from srwnn.symbolic.networks.approximator import Approximator, srwnn_approximator
+from srwnn.symbolic.networks.inputs import INPUT_MAPS, srwnn_on
 from srwnn.symbolic.plants.disturbance import PAPER_DISTURBANCE
 from srwnn.symbolic.plants.library import PLANTS, get_plant
 from srwnn.symbolic.plants.model import PlantModel
+from srwnn.symbolic.plants.nominal import identified_nominal, with_nominal
+from srwnn.symbolic.plants.remus6dof import remus_6dof_plant
 from srwnn.symbolic.plants.remus_yaw import remus_yaw_plant
 
 
@@ -119,7 +126,9 @@ def same_network(a: Approximator, b: Approximator) -> bool:
 
 
 def _same_inputs(a: Approximator, b: Approximator) -> bool:
-    h, ref = ca.SX.sym("heading", 2), ca.SX.sym("ref", 3)
+    if a.measures != b.measures:
+        return False
+    h, ref = ca.SX.sym("heading", 2 + len(a.measures)), ca.SX.sym("ref", 3)
     fa = ca.Function("inputs", [h, ref], [ca.SX(a.inputs(h, ref))])
     fb = ca.Function("inputs", [h, ref], [ca.SX(b.inputs(h, ref))])
     return fa.serialize() == fb.serialize()
@@ -133,6 +142,7 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
     ValueError
         If no library plant, with the options the table can state, is this plant.
     """
+    model = identified_nominal(plant)
     names = sorted(PLANTS, key=lambda n: n != plant.kind)  # the plant's own kind first
     for name in names:
         candidate = get_plant(name)
@@ -141,6 +151,12 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
             split = str(plant.options.get("split"))
             candidate = remus_yaw_plant(split)
             table["split"] = split
+        if candidate.kind == "remus-6dof" and "rudder_rate" in plant.options:
+            rate = float(plant.options["rudder_rate"])
+            candidate = remus_6dof_plant(rudder_rate=rate)
+            table["actuator_rate"] = rate
+        if model is not None:  # the [nominal] table states the rest
+            candidate = with_nominal(candidate, model)
         if same_plant(plant, candidate):
             return table
     raise ValueError(f"design file: the plant {plant.name!r} (kind {plant.kind!r}) is not a "
@@ -148,8 +164,9 @@ def plant_table(plant: PlantModel) -> dict[str, object]:
                      "states (name, and split for remus-yaw); it cannot be written")
 
 
-def approximator_table(net: Approximator) -> dict[str, object]:
-    """``[approximator]`` of the SRWNN: ``wavelets`` (N_w) and ``gradient``.
+def approximator_table(net: Approximator, design: Design | None = None) -> dict[str, object]:
+    """``[approximator]`` of the SRWNN: ``wavelets`` (N_w), ``gradient`` and, for another
+    input map than the paper's, ``inputs`` (built with ``design``'s params and plant).
 
     Raises
     ------
@@ -158,9 +175,20 @@ def approximator_table(net: Approximator) -> dict[str, object]:
         has no table).
     """
     if net.family == "srwnn":  # the table names the SRWNN's options: it applies to it only
-        table = {"wavelets": int(net.options["n_wavelets"]), "gradient": net.gradient}
-        if same_network(net, srwnn_approximator(table["wavelets"], net.gradient)):
+        table: dict[str, object] = {"wavelets": int(net.options["n_wavelets"]),
+                                    "gradient": net.gradient}
+        start = str(net.options.get("start", "paper"))
+        if start != "paper":
+            table["start"] = start
+        if same_network(net, srwnn_approximator(table["wavelets"], net.gradient,
+                                                start=start)):
             return table
+        name = getattr(net.inputs, "__name__", None)
+        if design is not None and name in INPUT_MAPS:
+            built = srwnn_on(name, design.params, design.plant, table["wavelets"],
+                             start).replace(gradient=net.gradient)
+            if same_network(net, built):
+                return {**table, "inputs": name}
     raise ValueError(f"design file: the network {net.name!r} (family {net.family!r}) is not "
                      "the SRWNN an [approximator] table states (wavelets, gradient); it "
                      "cannot be written")
@@ -190,20 +218,32 @@ def design_tables(design: Design) -> tuple[dict[str, object], dict[str, dict[str
                          f"({type(mod).__name__}) is not in the registry; it cannot be written")
     tables = {
         "params": design.params.to_dict() | {"delta_max": design.params.delta_max},
-        "approximator": approximator_table(design.approximator),
+        "approximator": approximator_table(design.approximator, design),
         "plant": plant_table(design.plant),
         "modification": {"name": mod.name, **mod.settings()},
     }
+    model = identified_nominal(design.plant)
+    if model is not None:
+        tables["nominal"] = model.describe()
+    law = design.law
+    if LAWS.get(law.name) is not type(law):
+        raise ValueError(f"design file: the law {law.name!r} ({type(law).__name__}) is not in "
+                         "the registry; it cannot be written")
+    if law.name != DEFAULT_LAW:
+        tables["law"] = {"name": law.name, **law.settings()}
     return top, tables
 
 
-def design_toml(design: Design, tune: dict[str, object], *, header: str = "") -> str:
+def design_toml(design: Design, tune: dict[str, object], *, header: str = "",
+                record: str = "tune") -> str:
     """The design file's text.
 
     Parameters
     ----------
     design : Design
         Written part by part (module docstring).
+    record : str
+        The name of the record's table (``tune``; ``identify`` for ``srwnn identify``).
     tune : dict
         The ``[tune]`` table; nested dicts become ``[tune.NAME]`` sub-tables. Its
         ``design`` entry is set to the design's identity.
@@ -220,12 +260,12 @@ def design_toml(design: Design, tune: dict[str, object], *, header: str = "") ->
     lines += [f"{key} = {toml_value(value)}" for key, value in top.items()]
     for name, table in tables.items():
         lines += ["", *toml_table(name, table)]
-    lines += ["", *toml_table("tune", {**tune, "design": design.identity()})]
+    lines += ["", *toml_table(record, {**tune, "design": design.identity()})]
     return "\n".join(lines) + "\n"
 
 
 def write_design(path: str | Path, design: Design, tune: dict[str, object], *,
-                 header: str = "", overwrite: bool = False) -> Path:
+                 header: str = "", overwrite: bool = False, record: str = "tune") -> Path:
     """Write the design file atomically (an existing file is refused unless ``overwrite``).
 
     Raises
@@ -235,5 +275,5 @@ def write_design(path: str | Path, design: Design, tune: dict[str, object], *,
     FileExistsError
         ``path`` exists and ``overwrite`` is false.
     """
-    return atomic_write_text(path, design_toml(design, tune, header=header),
+    return atomic_write_text(path, design_toml(design, tune, header=header, record=record),
                              overwrite=overwrite, hint="--force")

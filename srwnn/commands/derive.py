@@ -54,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Derive and print; return 0."""
     design = design_from_args(args)
-    return REPORTS[design.law.name](design, args)
+    return REPORTS[design.law.kind](design, args)
 
 
 def strict_feedback_report(design: object, args: argparse.Namespace) -> int:

@@ -63,7 +63,7 @@ def heading_closed_loop(
         def rates(sym: ClosedLoopSymbols, law: ControlLaw, domega_dA: ca.SX, g: dict
                   ) -> tuple[ca.SX, ca.SX]:
             return design_adaptation(design, sym.x, sym.ref, sym.A_hat, sym.mem,
-                                     sym.theta_u_hat, sym.dmem_dA, gains=gains)
+                                     sym.theta_u_hat, sym.dmem_dA, aux=sym.aux, gains=gains)
     return build_closed_loop(design, rates, gains=gains, saturated=saturated,
                              held_delta=held_delta, lyapunov=lyapunov)
 
@@ -85,7 +85,7 @@ def closed_loop(design: Design, **options: object) -> object:
     ``held_delta``).
     """
     design = require_design(design)
-    return CLOSED_LOOPS[design.law.name](design, **options)
+    return CLOSED_LOOPS[design.law.kind](design, **options)
 
 
 def vdot3_function(design: Design) -> ca.Function:

@@ -1,11 +1,13 @@
 """The law of a design: what kind of backstepping it runs, as an object on the Design.
 
-Two laws, in the registry :data:`LAWS`:
+Two kinds, each the dispatch key (``law.kind``) of the graph builders:
 
-* ``"heading"``, :class:`HeadingBackstepping`: the paper's (eqs. 12-14, 24-26) on a heading
-  plant (a :class:`srwnn.symbolic.plants.model.PlantModel`: measurement ``[psi, r]``,
-  nominal ``F_bar``, ``B_bar``, reference ``[psi_d, psi_d_dot, psi_d_ddot]``, the robust
-  term's ``theta_u`` of 3). Every design is this one unless built otherwise.
+* ``"heading"``, :class:`HeadingLaw`: the paper's plant and signals (eqs. 12-14) on a
+  heading plant (a :class:`srwnn.symbolic.plants.model.PlantModel`: measurement
+  ``[psi, r(, extras)]``, nominal ``F_bar``, ``B_bar``, reference
+  ``[psi_d, psi_d_dot, psi_d_ddot]``, the robust term's ``theta_u`` of 3). Its laws are the
+  structures of :mod:`srwnn.symbolic.laws.structures` (eq. 24, the default;
+  command-filtered backstepping; the integral law), which say how the command is formed.
 * ``"strict-feedback"``,
   :class:`srwnn.symbolic.laws.strict_feedback.law.StrictFeedbackBackstepping`: order-n
   adaptive backstepping on a :class:`srwnn.symbolic.plants.strict_feedback.
@@ -16,7 +18,7 @@ A law object answers what every consumer asks without building a graph: ``n_meas
 ``measure`` (what the controller reads of the plant state), ``reference`` (the reference
 vector at t), ``omega`` (the logged uncertainty), ``graphs`` (what the fingerprint hashes),
 ``check`` (the parts it can run) and ``describe``. Its graph builders are found by its
-``name`` in the tables of the symbolic consumers (``symbolic/controller.py``,
+``kind`` in the tables of the symbolic consumers (``symbolic/controller.py``,
 ``symbolic/laws/closed_loop.py``, ``symbolic/law_derivation.py``): the paper's builders sit
 above ``design.py``, which holds the law, so they cannot be methods of it without an import
 cycle (docs/architecture.md).
@@ -25,7 +27,6 @@ cycle (docs/architecture.md).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import casadi as ca
 
@@ -35,17 +36,47 @@ from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U, PlantModel
 from srwnn.symbolic.scenarios.reference import reference_triple
 from srwnn.symbolic.validate import scalar_of_part
 
+#: The one extra signal the controller keeps itself rather than measures (the
+#: ``(r, delta_prev)`` input map's previous command, :mod:`srwnn.symbolic.laws.signals`).
+DELTA_PREV = "delta_prev"
 
-@dataclass(frozen=True)
-class HeadingBackstepping:
-    """The paper's heading backstepping law: eqs. (12)-(14), (24), laws from V3 (eq. 27)."""
 
-    name = "heading"
-    title = "the paper's heading backstepping (eqs. 12-14, 24-26)"
+def measured_names(approximator: object) -> tuple[str, ...]:
+    """The plant state entries the network's input map asks for by name, in its order."""
+    return tuple(n for n in getattr(approximator, "measures", ()) if n != DELTA_PREV)
+
+
+def measure(plant: PlantModel, names: tuple[str, ...], x: ca.SX) -> ca.SX:
+    """``y = [psi, r, x[name] for name in names]`` of the plant state ``x``.
+
+    Raises
+    ------
+    ValueError
+        If the plant does not name a state entry the measurement needs.
+    """
+    y = plant.heading(x)
+    if not names:
+        return y
+    return ca.vertcat(y, *[x[plant.state_index(n)] for n in names])
+
+
+class HeadingLaw:
+    """The interface of every heading law: the paper's plant and signals (eqs. 12-14).
+
+    The law structures of :mod:`srwnn.symbolic.laws.structures` (eq. 24, command-filtered
+    backstepping, the integral law) are heading laws: they share the measurement
+    ``[psi, r(, extras)]``, the reference ``[psi_d, psi_d_dot, psi_d_ddot]``, the robust
+    term's ``theta_u`` of 3, Omega of eq. (5) and the parts a fingerprint hashes; they
+    differ in how the command is formed (``build``).
+    """
+
+    #: Which backstepping (the dispatch key of the graph builders): ``"heading"`` here,
+    #: ``"strict-feedback"`` for the order-n law.
+    kind = "heading"
 
     def n_measured(self, design: object) -> int:
-        """``[psi, r]``."""
-        return N_HEADING
+        """``[psi, r]`` and the plant entries the network's input map names."""
+        return N_HEADING + len(measured_names(design.approximator))
 
     def n_ref(self, design: object) -> int:
         """``[psi_d, psi_d_dot, psi_d_ddot]``."""
@@ -55,9 +86,10 @@ class HeadingBackstepping:
         """``theta_u`` of the robust term, eq. (23)."""
         return N_THETA_U
 
-    def measure(self, plant: PlantModel, x: ca.SX) -> ca.SX:
-        """The plant's heading ``[psi, r]``."""
-        return plant.heading(x)
+    def measure(self, design: object, plant: PlantModel, x: ca.SX) -> ca.SX:
+        """The measured vector ``[psi, r(, extras)]`` of ``plant`` (the design's plant, or
+        a member of its family) at ``x``."""
+        return measure(plant, measured_names(design.approximator), x)
 
     def reference(self, t: ca.SX, heading: Callable[[ca.SX], ca.SX]) -> ca.SX:
         """``[psi_d, psi_d_dot, psi_d_ddot]`` (:func:`reference_triple`)."""
@@ -90,16 +122,13 @@ class HeadingBackstepping:
             raise ValueError(f"approximator: the heading law feeds its network ([psi, r], "
                              f"ref[3]), got feeds {design.approximator.feeds}")
 
-    def describe(self) -> dict[str, object]:
-        """JSON-friendly description."""
-        return {"name": self.name}
-
     def graphs(self, design: object) -> dict[str, ca.Function]:
         """The plant (``rhs``, ``heading``, ``nominal_F``, ``nominal_B``), the network and
         its input map, the disturbance (``(t, x) -> d``) and the Lyapunov candidate at
         symbolic gains."""
         plant, net = design.plant, design.approximator
-        h, ref = ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3)
+        h = ca.SX.sym("heading", N_HEADING + len(net.measures))
+        ref = ca.SX.sym("ref", 3)
         out = {"rhs": plant.rhs, "heading": plant.heading, "nominal_F": plant.nominal_F,
                "nominal_B": plant.nominal_B, "network": net.function,
                "inputs": ca.Function("inputs", [h, ref], [ca.SX(net.inputs(h, ref))])}
@@ -115,32 +144,13 @@ class HeadingBackstepping:
         out["lyapunov"] = ca.Function("lyapunov", [E, At, tt, l1, l2], [V])
         return out
 
-    def key(self) -> tuple:
-        """A hashable identity for in-process caches."""
-        return (self.name,)
-
-
-#: The paper's law: one shared instance.
-HEADING = HeadingBackstepping()
-
-#: Laws by name.
-LAWS: dict[str, type] = {"heading": HeadingBackstepping,
-                         "strict-feedback": StrictFeedbackBackstepping}
-
-#: What a law object is (the two of :data:`LAWS`).
-Law = HeadingBackstepping | StrictFeedbackBackstepping
-
-
-def require_law(law: object) -> Law:
-    """``law`` if it is one of :data:`LAWS`'s; else ``ValueError`` naming it."""
-    if type(law) not in LAWS.values():
-        raise ValueError(f"law must be one of the laws {tuple(LAWS)} (srwnn.symbolic.laws.law)"
-                         f", got {law!r}")
-    return law
+#: What a law object is: a heading law (:mod:`srwnn.symbolic.laws.structures`) or the
+#: order-n strict-feedback law.
+Law = HeadingLaw | StrictFeedbackBackstepping
 
 
 def require_heading_law(design: object, what: str) -> None:
-    """Refuse a design whose law is not the paper's heading law where only it is built.
+    """Refuse a design whose law is not a heading law where only those are built.
 
     Raises
     ------
@@ -148,11 +158,10 @@ def require_heading_law(design: object, what: str) -> None:
         Naming ``what`` and the design's law (tuning, the comparison's baselines and the
         FMU's variable table are built for the heading law's [psi, r] and rudder).
     """
-    name = design.law.name
-    if name != HEADING.name:
+    if design.law.kind != HeadingLaw.kind:
         raise ValueError(f"{what}: built for the heading law ([psi, r], one rudder), got a "
-                         f"design whose law is {name!r} (docs/strict-feedback.md)")
+                         f"design whose law is {design.law.name!r} (docs/strict-feedback.md)")
 
 
-__all__ = ["HEADING", "LAWS", "HeadingBackstepping", "Law", "require_heading_law",
-           "require_law"]
+__all__ = ["DELTA_PREV", "HeadingLaw", "Law", "measure", "measured_names",
+           "require_heading_law"]

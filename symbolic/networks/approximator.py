@@ -139,11 +139,17 @@ class Approximator:
                              f"{self.feeds!r}")
         feeds = (int(feeds[0]), int(feeds[1]))
         object.__setattr__(self, "feeds", feeds)
+        measures = getattr(self.inputs, "measures", ())
+        if not isinstance(measures, tuple) or not all(isinstance(m, str) and m
+                                                       for m in measures):
+            raise ValueError(f"inputs.measures must be a tuple of signal names, got "
+                             f"{measures!r}")
+        width = feeds[0] + len(measures)  # the named plant states follow the measurement
         try:
-            probe = self.inputs(ca.SX.sym("heading", feeds[0]), ca.SX.sym("ref", feeds[1]))
+            probe = self.inputs(ca.SX.sym("heading", width), ca.SX.sym("ref", feeds[1]))
             n_probe = ca.SX(probe).numel()
         except Exception as exc:  # a user's callable may fail in any way: name it
-            raise ValueError(f"inputs must map (heading[{feeds[0]}], ref[{feeds[1]}]) to the "
+            raise ValueError(f"inputs must map (heading[{width}], ref[{feeds[1]}]) to the "
                              f"network input; calling it raised {first_line(exc)}") from None
         if n_probe != n_x:
             raise ValueError(f"inputs must give the network's {n_x} inputs (approximator "
@@ -218,11 +224,19 @@ class Approximator:
 
     def describe(self) -> dict[str, object]:
         """JSON-friendly description."""
-        return {"name": self.name, "family": self.family, "n_inputs": self.n_inputs,
-                "n_mem": self.n_mem, "n_A": self.n_A, "gradient": self.gradient,
-                "law_gradient": self.law_gradient, "options": dict(self.options),
-                "positive": list(self.positive),
-                "inputs": getattr(self.inputs, "__name__", repr(self.inputs))}
+        out = {"name": self.name, "family": self.family, "n_inputs": self.n_inputs,
+               "n_mem": self.n_mem, "n_A": self.n_A, "gradient": self.gradient,
+               "law_gradient": self.law_gradient, "options": dict(self.options),
+               "positive": list(self.positive),
+               "inputs": getattr(self.inputs, "__name__", repr(self.inputs))}
+        if self.measures:  # named only where a map needs more than [psi, r]
+            out["measures"] = list(self.measures)
+        return out
+
+    @property
+    def measures(self) -> tuple[str, ...]:
+        """The signals its input map reads beyond ``[psi, r]`` (in that order)."""
+        return tuple(getattr(self.inputs, "measures", ()))
 
     def replace(self, **changes: object) -> Approximator:
         """Return a copy with ``changes`` applied (and validated)."""
@@ -243,8 +257,13 @@ def srwnn_layout(n_wavelets: int, n_inputs: int = N_HEADING) -> ParameterLayout:
     return ParameterLayout(n_inputs, n_wavelets)
 
 
+#: How the SRWNN's weights start: the paper's draw, or the same draw with the output weights
+#: ``a`` and ``w`` at 0 (the network starts at zero output and learns from there).
+SRWNN_STARTS = ("paper", "zero-output")
+
+
 def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
-                       n_inputs: int = N_HEADING) -> Approximator:
+                       n_inputs: int = N_HEADING, start: str = "paper") -> Approximator:
     """The SRWNN of eqs. (6)-(9) on ``(psi, r)`` as an :class:`Approximator`.
 
     Parameters
@@ -253,33 +272,47 @@ def srwnn_approximator(n_wavelets: int = 1, gradient: str = "truncated",
         N_w, in ``[1, MAX_WAVELETS]`` (Table 1: 1).
     gradient : {"truncated", "recurrent"}
         The paper's truncated dOmega_hat/dA_hat, or the recurrent one.
+    start : {"paper", "zero-output"}
+        The initial-weight draw: the paper's (``a``, ``m``, ``w`` uniform in [-1, 1]), or
+        the same draw with ``a = w = 0``: ``Omega_hat = 0`` at the start, so a network
+        beside a good nominal model does not begin with a bias of order 1 rad/s^2.
 
     Raises
     ------
     ValueError
-        Naming ``n_wavelets`` (not an integer in range) or ``gradient``.
+        Naming ``n_wavelets`` (not an integer in range), ``gradient`` or ``start``.
     """
     # validated before the cache: 2.0 or True must not hit the entry of 2 or 1
     layout = srwnn_layout(n_wavelets, require_count("n_inputs", n_inputs))
     if not isinstance(gradient, str) or gradient not in GRADIENT_MODES:
         raise ValueError(f"gradient must be one of {GRADIENT_MODES}, got {gradient!r}")
-    return _srwnn_approximator(layout.n_wavelets, gradient, layout.n_inputs)
+    if not isinstance(start, str) or start not in SRWNN_STARTS:
+        raise ValueError(f"start must be one of {SRWNN_STARTS}, got {start!r}")
+    return _srwnn_approximator(layout.n_wavelets, gradient, layout.n_inputs, start)
 
 
 @functools.cache
-def _srwnn_approximator(n_wavelets: int, gradient: str, n_inputs: int) -> Approximator:
+def _srwnn_approximator(n_wavelets: int, gradient: str, n_inputs: int,
+                        start: str = "paper") -> Approximator:
     layout = ParameterLayout(n_inputs, n_wavelets)
+    zero = (layout.slices["a"], layout.slices["w"]) if start == "zero-output" else ()
 
     def init(rng: np.random.Generator) -> np.ndarray:
-        return draw_initial_weights(layout, rng)
+        A = draw_initial_weights(layout, rng)  # the paper's draw, so m, d, theta are its
+        for sl in zero:
+            A[sl] = 0.0
+        return A
 
     d = layout.slices["d"]
+    options: dict[str, object] = {"n_wavelets": layout.n_wavelets}
+    if start != "paper":  # stated only when set: the paper's SRWNN keeps its description
+        options["start"] = start
     return Approximator(srwnn_function(n_inputs, layout.n_wavelets), init=init,
-                        name=f"SRWNN (N_w = {layout.n_wavelets})", gradient=gradient,
-                        law_gradient="ad", family="srwnn",
-                        options={"n_wavelets": layout.n_wavelets},
-                        positive=tuple(range(layout.size))[d], labels=tuple(layout.names()),
-                        feeds=(n_inputs, 3))
+                        name=f"SRWNN (N_w = {layout.n_wavelets})"
+                        + ("" if start == "paper" else f", {start} start"),
+                        gradient=gradient, law_gradient="ad", family="srwnn",
+                        options=options, positive=tuple(range(layout.size))[d],
+                        labels=tuple(layout.names()), feeds=(n_inputs, 3))
 
 
 def srwnn_parameter_layout(approximator: Approximator) -> ParameterLayout:

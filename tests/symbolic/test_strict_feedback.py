@@ -131,7 +131,9 @@ def test_sizes_reference_and_identity() -> None:
                        [math.sin(0.6), 2 * math.cos(0.6), -4 * math.sin(0.6),
                         -8 * math.cos(0.6), 16 * math.sin(0.6)])
     assert d.describe()["law"]["order"] == 4
-    assert srwnn.paper_design().describe()["law"] == {"name": "heading"}
+    # eq. (24) is not named: the paper's description and fingerprint are what they were
+    assert "law" not in srwnn.paper_design().describe()
+    assert d.law.kind == "strict-feedback" and srwnn.paper_design().law.kind == "heading"
     other = srwnn.backstepping_design(d.plant, [2.0, 1.0, 1.0, 1.0],
                                       {4: srwnn.srwnn_approximator(1, n_inputs=4)})
     assert other.fingerprint() != d.fingerprint()

@@ -275,7 +275,7 @@ def rounding_bound(design: Design, precision: str = "single",
                              "affine")
     u, eta = arb(UNIT_ROUNDOFF[precision]), arb(ETA[precision])
     bounds = box.bounds(design)
-    inputs = [bounds[name] for name in STEP_INPUTS[:f.n_in()]]
+    inputs = [bounds[name] for name in f.name_in()]
     work: dict[int, tuple[arb, arb]] = {}
     out = {f.name_out(i): [0.0] * f.nnz_out(i) for i in range(f.n_out())}
     for k in range(f.n_instructions()):
@@ -326,7 +326,7 @@ def measured_error(design: Design, precision: str = "single", n: int = 10_000,
     pts = {k: np.asarray(v, dtype=dt).astype(float) for k, v in pts.items()}
     n = next(iter(pts.values())).shape[0]
     f = step_function(design)
-    names = STEP_INPUTS[:f.n_in()]
+    names = tuple(f.name_in())
     # A matrix input (dmem_dA, N_mem x N_A) maps as N_mem x (n N_A): one block per point;
     # each point's row holds CasADi's column-major vec.
     args = []
@@ -343,7 +343,7 @@ def measured_error(design: Design, precision: str = "single", n: int = 10_000,
         ctrl = build_controller(design, precision=precision)
     err = [np.zeros(f.nnz_out(i)) for i in range(f.n_out())]
     for j in range(n):
-        outs = ctrl.step(*[pts[k][j] for k in names])
+        outs = ctrl.step(**{k: pts[k][j] for k in names})
         for i, o in enumerate(outs[:f.n_out()]):
             c = np.asarray(o, dtype=float).reshape(-1, order="F")
             err[i] = np.maximum(err[i], np.abs(c - vm[i][:, j]))

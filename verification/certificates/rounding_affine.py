@@ -35,7 +35,6 @@ from srwnn.verification.certificates import affine as aa
 from srwnn.verification.certificates.rounding_hints import range_hints
 from srwnn.verification.certificates.rounding_model import (
     ETA,
-    STEP_INPUTS,
     ULP_LIBM,
     OperatingBox,
     RoundingBoundError,
@@ -216,7 +215,7 @@ def affine_rounding_bound(design: Design | object = None, precision: str = "sing
     f = step_function(design) if f is None else f
     u, eta = UNIT_ROUNDOFF[precision], ETA[precision]
     sub = _split_boxes(design, box, splits)
-    names = STEP_INPUTS[: f.n_in()]
+    names = tuple(f.name_in())  # the step names its inputs (dmem_dA, aux only if present)
     n = next(iter(sub.values()))[0].shape[0]
     K = sum(sub[k][0].shape[1] for k in names)
     inputs, s = [], 0

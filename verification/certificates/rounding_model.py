@@ -26,7 +26,7 @@ ULP_LIBM = 1.0
 #: Smallest subnormal of each precision: an upper bound of the absolute underflow error.
 ETA = {"single": 2.0 ** -149, "double": 2.0 ** -1074}
 #: Names of the step's inputs, in the Function's order.
-STEP_INPUTS = ("x", "ref", "A", "mem", "theta_u", "dmem_dA")
+STEP_INPUTS = ("x", "ref", "A", "mem", "theta_u", "dmem_dA", "aux")
 
 
 class RoundingBoundError(SrwnnError):
@@ -41,7 +41,8 @@ class OperatingBox:
     SRWNN weights with ``a, m, w`` in ``[-weight, weight]``, dilations ``d`` in
     ``[d_min, weight]``, self-feedback ``theta`` in ``[-theta, theta]``; ``|mem| <= mem``;
     ``theta_u`` in ``[0, theta_u]``; ``|dmem_dA| <= sens``. A user network's weights (not an
-    SRWNN) all lie in ``[-weight, weight]``.
+    SRWNN) all lie in ``[-weight, weight]``. A measured extra (``v`` of the ``(v, r)`` map)
+    within ``extra``, the controller's own states (``aux``) within ``aux``.
     """
 
     psi: float = math.pi
@@ -53,6 +54,8 @@ class OperatingBox:
     mem: float = 1.0
     theta_u: float = 2.0
     sens: float = 1.0
+    extra: float = 0.5
+    aux: float = 0.5
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
@@ -73,10 +76,11 @@ class OperatingBox:
             lo_A[sls["d"]] = self.d_min
             lo_A[sls["theta"]], hi_A[sls["theta"]] = -self.theta, self.theta
         law = design.law
-        # what the law measures: [psi, r] for the heading law; a strict-feedback chain's
-        # output within psi and its other states within r
+        # what the law measures: [psi, r(, extras within extra)] for a heading law; a
+        # strict-feedback chain's output within psi and its other states within r
         n_x, n_ref, n_th = law.n_measured(design), law.n_ref(design), sl.n_theta
-        x_hi = np.r_[self.psi, np.full(n_x - 1, self.r)]
+        x_hi = (np.r_[self.psi, self.r, np.full(n_x - 2, self.extra)] if law.kind == "heading"
+                else np.r_[self.psi, np.full(n_x - 1, self.r)])
         out = {
             "x": (-x_hi, x_hi),
             "ref": (np.full(n_ref, -self.ref), np.full(n_ref, self.ref)),
@@ -87,6 +91,8 @@ class OperatingBox:
         if sl.recurrent:
             n = sl.n_mem * sl.n_A
             out["dmem_dA"] = (np.full(n, -self.sens), np.full(n, self.sens))
+        if sl.n_aux:
+            out["aux"] = (np.full(sl.n_aux, -self.aux), np.full(sl.n_aux, self.aux))
         return out
 
     def sample(self, design: Design, n: int, rng: np.random.Generator

@@ -12,6 +12,7 @@ import numpy as np
 
 from srwnn.symbolic.controller import controller_rates_function, controller_step_function
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.signals import aux_names
 from srwnn.verification.result import CheckResult, source_of
 
 #: Sampling periods at which the sampled update is checked (the default T is 0.1 s).
@@ -19,13 +20,16 @@ UPDATE_PERIODS = (0.05, 0.2)
 
 
 def controller_points(design: Design, n: int, seed: int = 3) -> list[list[np.ndarray]]:
-    """Random controller inputs ``(x, ref, A, mem, theta_u[, dmem_dA])`` of ``design``.
+    """Random controller inputs ``(x, ref, A, mem, theta_u[, dmem_dA][, aux])`` of ``design``.
 
-    The weights come from the network's own draw (``init``), or uniform in [-1, 1].
+    The weights come from the network's own draw (``init``), or uniform in [-1, 1]; the
+    measured vector has the design's size, the controller's own states (a law structure's,
+    the previous command) are uniform in [-0.2, 0.2].
     """
     design = require_design(design)
     net, law = design.approximator, design.law
     rng = np.random.default_rng(seed)
+    n_aux = len(aux_names(design))
     out = []
     for _ in range(n):
         A = net.draw(rng) if net.init is not None else rng.uniform(-1, 1, net.n_A)
@@ -34,6 +38,8 @@ def controller_points(design: Design, n: int, seed: int = 3) -> list[list[np.nda
               np.abs(rng.uniform(0, 0.5, law.n_theta(design)))]
         if net.recurrent:
             pt.append(rng.normal(size=(net.n_mem, net.n_A)))
+        if n_aux:
+            pt.append(rng.uniform(-0.2, 0.2, n_aux))
         out.append(pt)
     return out
 

@@ -30,6 +30,7 @@ import casadi as ca
 import sympy as sp
 
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.structures import DEFAULT_LAW
 from srwnn.symbolic.laws.error_dynamics import AdaptationHook, vdot3_bound_function
 from srwnn.verification.proofs.cancellation import (
     a_tilde_left,
@@ -226,11 +227,11 @@ def theorem1_verdict(design: Design) -> dict[str, object]:
     """
     design = require_design(design)
     out = {"beta_zero": BETA_ZERO, "beta_positive": BETA_POSITIVE, "bound": THEOREM1_BOUND}
-    if design.law.name != "heading":
+    if design.law.name != DEFAULT_LAW:
         return {**out, "proved": False,
-                "applies": f"not to this design: Theorem 1 is about the paper's heading law, "
-                f"and this design runs the {design.law.title} (its V_n proofs are in the "
-                "checks, docs/strict-feedback.md)"}
+                "applies": f"not to this design: Theorem 1 is about the paper's law, eq. (24), "
+                f"and this design runs the {design.law.title} (its own proofs are in the "
+                "checks)"}
     mod = design.modification
     if mod.name != "none":
         return {**out, "proved": False,

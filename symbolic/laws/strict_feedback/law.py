@@ -2,7 +2,7 @@
 
 :class:`StrictFeedbackBackstepping` is the law a design built by
 :func:`srwnn.symbolic.laws.strict_feedback.design.backstepping_design` carries on
-``design.law``. Like the paper's :class:`srwnn.symbolic.laws.law.HeadingBackstepping` it
+``design.law``. Like the heading laws (:class:`srwnn.symbolic.laws.law.HeadingLaw`) it
 answers what every consumer asks without building a graph: its sizes (measurement x[n],
 reference ``[y_d, ..., y_d^(n)]``, the robust-term weights), what it measures, its reference
 vector, its graphs for the fingerprint, what a serialized design carries of it. The graph
@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import casadi as ca
 import numpy as np
@@ -77,6 +78,11 @@ class StrictFeedbackBackstepping:
 
     name = "strict-feedback"
     title = "order-n strict-feedback adaptive backstepping"
+    #: The dispatch key of the graph builders (a heading law's is ``"heading"``).
+    kind = "strict-feedback"
+    #: No controller states in ``aux`` (the DSC filters are carried by the law's own
+    #: layout), no free command in the proofs.
+    states: ClassVar[tuple[str, ...]] = ()
 
     def __post_init__(self) -> None:
         gains = tuple(self.gains)
@@ -142,7 +148,15 @@ class StrictFeedbackBackstepping:
         n_net = sum(net.n_mem for _, net in self.steps)
         return slice(n_net, n_net + self.n_filters)
 
-    def measure(self, plant: object, x: ca.SX) -> ca.SX:
+    def settings(self) -> dict[str, float]:
+        """No settings of a heading law's kind (its gains and steps are fields)."""
+        return {}
+
+    def start(self, y0: np.ndarray) -> np.ndarray:
+        """No controller states of its own in ``aux`` (the filters are in the memory)."""
+        return np.zeros(0)
+
+    def measure(self, design: object, plant: object, x: ca.SX) -> ca.SX:
         """The controller reads the chain's state (the whole state, or the body's chain)."""
         return plant.chain(x)
 
