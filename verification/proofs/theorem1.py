@@ -30,8 +30,8 @@ import casadi as ca
 import sympy as sp
 
 from srwnn.symbolic.design import Design, require_design
-from srwnn.symbolic.laws.structures import DEFAULT_LAW
 from srwnn.symbolic.laws.error_dynamics import AdaptationHook, vdot3_bound_function
+from srwnn.symbolic.laws.structures import DEFAULT_LAW
 from srwnn.verification.proofs.cancellation import (
     a_tilde_left,
     cancellation_check,
