@@ -62,6 +62,7 @@ nav:
       - Verification: verification.md
       - Notes on the paper: paper-notes.md
       - Robust modifications: robust-modifications.md
+      - Certificate of the sampled loop: sampled-certificate.md
       - Any order (strict feedback): strict-feedback.md
   - Vehicles and comparison:
       - Plants and manoeuvres: plants.md
