@@ -67,4 +67,4 @@ def test_registry_scopes_by_law() -> None:
     assert any("law is 'strict-feedback'" in why for _, why in res.skipped)
     paper = run_checks(srwnn.paper_design(), quick=True,
                        checks=[c for c in registry() if c.name.startswith("V_n identity")])
-    assert not list(paper) and "law is 'heading'" in paper.skipped[0][1]
+    assert not list(paper) and "law is 'backstepping'" in paper.skipped[0][1]

@@ -3,6 +3,8 @@ turn, and the wrapped error in the law and in the modification's adaptation."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 import srwnn.symbolic.laws.adaptation as adaptation
@@ -45,8 +47,16 @@ def test_a_law_without_the_wrap_takes_the_long_turn(plant: str,
 def test_a_modification_whose_E2_ignores_the_wrap_fails(mod: str,
                                                         monkeypatch: pytest.MonkeyPatch) -> None:
     """The control law is right (the vehicle turns the short way), but the leakage or the
-    dead zone acts on the unwrapped error: only the 2 pi shift shows it."""
-    monkeypatch.setattr(adaptation, "tracking_errors", _unwrapped(adaptation.tracking_errors))
+    dead zone acts on the unwrapped error: only the 2 pi shift shows it. (The modification's
+    E2 is the law's own, built once with eq. (24)'s errors: the planted bug builds it on a
+    plant that does not wrap.)"""
+    original = adaptation.build_law
+
+    def build_law(design, *args, **kwargs):
+        flat = dataclasses.replace(design.plant, wrap_heading=False)
+        return original(dataclasses.replace(design, plant=flat), *args, **kwargs)
+
+    monkeypatch.setattr(adaptation, "build_law", build_law)
     turn, wrapped = wrap_results(_design("sway-yaw", mod), quick=True)
     assert turn.passed, turn.detail
     assert not wrapped.passed and wrapped.data["shift_difference"] > 1e-6, wrapped.detail
