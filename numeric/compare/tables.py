@@ -50,8 +50,11 @@ class Controller:
     """A registry entry of ``srwnn compare``: a label and how to build it for a design.
 
     ``build(design, network_design, rbf_box)`` returns a Design or an autopilot Baseline;
-    ``network_design`` is the design with its SRWNN fed by the chosen input map. ``random``:
-    whether its initial weights are drawn per seed.
+    ``network_design`` is the design with its network fed by the chosen input map (for the
+    ``srwnn`` row, the design's own network; for the WNN and RBF rows, a named input map of
+    :data:`INPUT_MAPS`: the design's own if it is one, else ``(psi, r)``, since a user's
+    map feeds a user's network of its own size). ``random``: whether its initial weights are
+    drawn per seed.
     """
 
     label: str
@@ -129,11 +132,14 @@ def controllers(design: Design, scenario: Scenario, input_map: str | None = "psi
     The network designs read ``input_map`` (``None``: the design's own map); the RBF box
     is that map's box over the scenario's reference envelope.
     """
-    net = design if input_map is None else with_input_map(design, input_map)
+    own = design if input_map is None else with_input_map(design, input_map)
     lo, hi, rate = reference_envelope(scenario, design.params.T)
     name = (input_map if input_map is not None else design_input_map(design)) or "psi-r"
     box = get_input_map(name).box(design.params, design.plant, lo, hi, rate)
-    return {key: c.build(design, net, box) for key, c in CONTROLLER_REGISTRY.items()}
+    # the baselines' networks read a named map: the design's own, or (psi, r) for a user's
+    named = own if design_input_map(own) is not None else with_input_map(design, name)
+    return {key: c.build(design, own if key == "srwnn" else named, box)
+            for key, c in CONTROLLER_REGISTRY.items()}
 
 
 @dataclass(frozen=True)
