@@ -72,8 +72,8 @@ MUTANTS: tuple[Mutant, ...] = (
            verify("--modification", "e", "--plant", "sway-yaw")),
     Mutant("H3 C output finiteness", "numeric/codegen/templates/api.c.tmpl",
            "\n        || !srwnn_within(delta, 1, SRWNN_DELTA_LIMIT)", "",
-           "the C step no longer checks delta for finiteness (nor its range)", PACKAGE, core=False,
-           owner="cpkg (check-package fault injection)"),
+           "the C step no longer checks delta for finiteness (nor its range); since the cpkg "
+           "merge check-package's fault injection exercises that path", PACKAGE),
     Mutant("H4 control law unwrapped", "symbolic/laws/control_law.py",
            "    if wrap:  # the shortest turn", "    if False:  # the shortest turn",
            "the control law ignores the heading wrap (the 6-DOF takes the long turn)",

@@ -64,5 +64,6 @@ def test_the_copy_is_what_runs(tmp_path: Path) -> None:
 
 
 def test_owned_holes_are_listed_not_run(tmp_path: Path) -> None:
-    row = run.run_mutant(mutants.by_name("H3 C output finiteness"), tmp_path)
-    assert row.caught is None and row.owner.startswith("cpkg")
+    owned = dataclasses.replace(mutants.by_name("H3 C output finiteness"), owner="cpkg")
+    row = run.run_mutant(owned, tmp_path)
+    assert row.caught is None and row.owner == "cpkg" and not row.outcomes
