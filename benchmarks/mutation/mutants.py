@@ -156,6 +156,13 @@ MUTANTS: tuple[Mutant, ...] = (
            "if (Z) srwnn_copy(Z + (long)n * SRWNN_N_Z, cur, SRWNN_N_Z);",
            "the C rollout records the state before the sample instead of after", PACKAGE,
            core=False, tests=("tests/numeric/test_compiled_equivalence.py",)),
+    # ---- numeric/simulate: the public edge -----------------------------------------------
+    Mutant("checked step takes NaN", "numeric/simulate/evaluate.py",
+           "    if not np.all(np.isfinite(arr)):\n        flat",
+           "    if False:\n        flat",
+           "the checked step (srwnn.controller_step_function) no longer refuses a non-finite "
+           "input: the unchecked graph's saturation turns a NaN heading into a finite command",
+           core=False, tests=("tests/numeric/test_evaluate.py",)),
     # ---- verification/proofs (a lenient checker) -----------------------------------------
     Mutant("stated-term check always passes", "verification/proofs/stated_results.py",
            "passed=by is not None, figure", "passed=True, figure",

@@ -68,13 +68,34 @@ class Row:
     outcomes: list[Outcome] = field(default_factory=list)
     tests: list[Outcome] = field(default_factory=list)
 
-    def caught_by(self) -> str:
-        """The failing checks (or the failing command) that caught it."""
-        names: list[str] = []
+    def caught_by(self, most: int | None = None) -> str:
+        """The failing command and its failing checks (or its last error line): ``srwnn
+        <command>``: names; ``most`` caps the names shown (the JSON keeps them all)."""
+        cells: list[str] = []
         for o in self.outcomes:
-            if o.returncode != 0:
-                names += o.failed or [f"{o.command}: {o.note or 'exit ' + str(o.returncode)}"]
-        return "; ".join(dict.fromkeys(names)) or "—"
+            if o.returncode == 0:
+                continue
+            head = o.command.split()[0] + ": "  # older runs named the command in each line
+            names = (list(dict.fromkeys(n.removeprefix(head) for n in o.failed))
+                     or [o.note or f"exit {o.returncode}"])
+            more = len(names) - most if most is not None and len(names) > most else 0
+            shown = names[:most] if more else names
+            cells.append(f"`{shown_command(o.command)}`: " + "; ".join(shown)
+                         + (f" (+{more} more)" if more else ""))
+        return "; ".join(cells) or "—"
+
+    @classmethod
+    def from_dict(cls, obj: dict) -> Row:
+        """A row of a ``--json`` file."""
+        return cls(**{**obj, "outcomes": [Outcome(**o) for o in obj["outcomes"]],
+                      "tests": [Outcome(**o) for o in obj["tests"]]})
+
+
+def shown_command(command: str) -> str:
+    """A command as the table shows it: ``srwnn ...`` (or ``python ...``), without
+    ``--json``, which only the run needs."""
+    shown = " ".join(a for a in command.split() if a != "--json")
+    return shown if command.startswith("python ") else f"srwnn {shown}"
 
 
 def scratch_copy(dest: Path, root: Path = ROOT) -> Path:
@@ -125,7 +146,7 @@ def failed_checks(stdout: str, stderr: str) -> tuple[list[str], str]:
         return [c["name"] for c in obj["checks"] if not c.get("passed")], ""
     lines = [ln[len("FAILED: "):] for ln in stderr.splitlines() if ln.startswith("FAILED: ")]
     if lines:
-        return [f"check-package: {ln[:160]}" for ln in lines], ""
+        return [ln[:160] for ln in lines], ""
     tail = (stderr.strip().splitlines() or ["no output"])[-1]
     return [], tail[:200]
 
@@ -204,20 +225,21 @@ def unit_test(path: str) -> tuple[str, ...]:
     return ("python", "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", str(ROOT / path))
 
 
-def markdown(rows: list[Row], base: dict[str, Outcome]) -> str:
-    """The table of the run."""
-    lines = ["| mutant | file | planted bug | caught by | seconds |", "|---|---|---|---|---|"]
+def markdown(rows: list[Row], base: dict[str, Outcome], most: int | None = None) -> str:
+    """The table of the run (``most`` caps the check names per command)."""
+    lines = ["| mutant | file | planted bug | caught by (command: failing checks) | seconds |",
+             "|---|---|---|---|---|"]
     for r in rows:
-        by_test = [Path(o.command.split()[-1]).relative_to(ROOT).as_posix()
-                   for o in r.tests if o.returncode != 0]
-        verdict = (f"theirs: {r.owner}" if r.owner else r.caught_by() if r.caught else
+        by_test = [Path(o.command.split()[-1]).name for o in r.tests if o.returncode != 0]
+        verdict = (f"theirs: {r.owner}" if r.owner else r.caught_by(most) if r.caught else
                    f"**only a unit test**: {', '.join(by_test)}" if by_test else
                    "**NOT CAUGHT**")
         secs = "—" if r.owner else f"{r.seconds:.0f}"
-        lines.append(f"| {r.name} | `{r.file}` | {r.why} | {verdict} | {secs} |")
+        cells = (r.name, f"`{r.file}`", r.why, verdict, secs)
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
     lines.append("Baseline (unmutated copy): " + "; ".join(
-        f"`srwnn {c}` {o.seconds:.0f} s" for c, o in base.items()))
+        f"`{shown_command(c)}` {o.seconds:.0f} s" for c, o in base.items()))
     return "\n".join(lines) + "\n"
 
 
@@ -230,7 +252,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, help="write the rows as JSON here")
     parser.add_argument("--markdown", type=Path, help="write the table here")
     parser.add_argument("--force", action="store_true", help="overwrite --json/--markdown")
+    parser.add_argument("--most", type=int, metavar="N",
+                        help="show at most N failing checks per command (the JSON has all)")
+    parser.add_argument("--render", type=Path, metavar="JSON",
+                        help="print the table of a saved --json run (runs nothing)")
     args = parser.parse_args(argv)
+    if args.render:
+        saved = json.loads(args.render.read_text())
+        print(markdown([Row.from_dict(r) for r in saved["rows"]],
+                       {c: Outcome(**o) for c, o in saved["baseline"].items()}, args.most)
+              + f"\nTotal {saved['seconds']:.0f} s.")
+        return 0
     chosen = [m for m in MUTANTS if (args.all or m.core or m.owner)
               and (not args.only or m.name in args.only)]
     t0 = time.perf_counter()
@@ -245,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
                      "only a unit test" if any(o.returncode for o in r.tests) else
                      "NOT CAUGHT")
             print(f"{m.name}: {state} ({r.seconds:.0f} s)", file=sys.stderr, flush=True)
-    table = markdown(rows, base)
+    table = markdown(rows, base, args.most)
     print(table)
     print(f"total {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     if args.markdown:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib.util
+import json
 import sys
 from pathlib import Path
 
@@ -50,6 +51,10 @@ def test_a_mutant_is_planted_in_a_copy_and_caught(tmp_path: Path) -> None:
     assert row.caught and row.outcomes[0].returncode == 1, row
     table = run.markdown([row], base)
     assert "| H1 sigma side condition |" in table and "NOT CAUGHT" not in table
+    assert "`python -c import sys;" in table  # the cell names the command that caught it
+    # --render: a saved --json run gives the same table
+    again = run.Row.from_dict(json.loads(json.dumps(dataclasses.asdict(row))))
+    assert run.markdown([again], base) == table
 
 
 def test_the_copy_is_what_runs(tmp_path: Path) -> None:
