@@ -13,6 +13,7 @@ Each row says which checks failed (from ``--json``), the exit status and the sec
     python benchmarks/mutation/run.py                # the core set
     python benchmarks/mutation/run.py --all          # also the non-core mutants
     python benchmarks/mutation/run.py --only "RK4 stage" --json out.json --markdown out.md
+    python benchmarks/mutation/run.py --render out.json --most 2   # the table again, no run
 """
 
 from __future__ import annotations
