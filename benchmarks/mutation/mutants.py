@@ -72,8 +72,8 @@ MUTANTS: tuple[Mutant, ...] = (
            verify("--modification", "e", "--plant", "sway-yaw")),
     Mutant("H3 C output finiteness", "numeric/codegen/templates/api.c.tmpl",
            "\n        || !srwnn_within(delta, 1, SRWNN_DELTA_LIMIT)", "",
-           "the C step no longer checks delta for finiteness (nor its range)", PACKAGE, core=False,
-           owner="cpkg (check-package fault injection)"),
+           "the C step no longer checks delta for finiteness (nor its range); since the cpkg "
+           "merge check-package's fault injection exercises that path", PACKAGE),
     Mutant("H4 control law unwrapped", "symbolic/laws/control_law.py",
            "    if wrap:  # the shortest turn", "    if False:  # the shortest turn",
            "the control law ignores the heading wrap (the 6-DOF takes the long turn)",
@@ -156,6 +156,13 @@ MUTANTS: tuple[Mutant, ...] = (
            "if (Z) srwnn_copy(Z + (long)n * SRWNN_N_Z, cur, SRWNN_N_Z);",
            "the C rollout records the state before the sample instead of after", PACKAGE,
            core=False, tests=("tests/numeric/test_compiled_equivalence.py",)),
+    # ---- numeric/simulate: the public edge -----------------------------------------------
+    Mutant("checked step takes NaN", "numeric/simulate/evaluate.py",
+           "    if not np.all(np.isfinite(arr)):\n        flat",
+           "    if False:\n        flat",
+           "the checked step (srwnn.controller_step_function) no longer refuses a non-finite "
+           "input: the unchecked graph's saturation turns a NaN heading into a finite command",
+           core=False, tests=("tests/numeric/test_evaluate.py",)),
     # ---- verification/proofs (a lenient checker) -----------------------------------------
     Mutant("stated-term check always passes", "verification/proofs/stated_results.py",
            "passed=by is not None, figure", "passed=True, figure",
