@@ -132,6 +132,24 @@ def with_network(design: Design, wavelets: object, gradient: object, *, wavelets
     return design.replace(approximator=srwnn)
 
 
+def _registered(part: object, factory: Callable[[str], object], name: str | None,
+                settings: Mapping[str, object], name_where: str,
+                where: Callable[[str], str]) -> object:
+    """``part`` (or ``factory(name)``) with ``settings`` applied one by one, each error
+    named where the user gave it: a modification or a law structure, both registries."""
+    if name is not None:
+        try:
+            part = factory(name)
+        except ValueError as exc:
+            raise ValueError(f"{name_where}: {exc}") from None
+    for key, value in settings.items():
+        try:
+            part = part.replace(**{key: value})
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where(key)}: {exc}") from None
+    return part
+
+
 def with_modification(design: Design, name: str | None, settings: Mapping[str, object], *,
                       name_where: str, where: Callable[[str], str]) -> Design:
     """``design`` with the modification ``name`` (``None``: its own) and ``settings``.
@@ -142,18 +160,8 @@ def with_modification(design: Design, name: str | None, settings: Mapping[str, o
         Naming ``name_where`` for an unknown name, ``where(setting)`` for a setting the
         modification does not have or a value out of range.
     """
-    mod = design.modification
-    if name is not None:
-        try:
-            mod = as_modification(name)
-        except ValueError as exc:
-            raise ValueError(f"{name_where}: {exc}") from None
-    for key, value in settings.items():
-        try:
-            mod = mod.replace(**{key: value})
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"{where(key)}: {exc}") from None
-    return design.replace(modification=mod)
+    return design.replace(modification=_registered(
+        design.modification, as_modification, name, settings, name_where, where))
 
 
 def with_law(design: Design, name: str | None, settings: Mapping[str, object], *,
@@ -166,18 +174,8 @@ def with_law(design: Design, name: str | None, settings: Mapping[str, object], *
         Naming ``name_where`` for an unknown name, ``where(setting)`` for a setting the law
         does not have or a value out of range.
     """
-    law = design.law
-    if name is not None:
-        try:
-            law = as_law(name)
-        except ValueError as exc:
-            raise ValueError(f"{name_where}: {exc}") from None
-    for key, value in settings.items():
-        try:
-            law = law.replace(**{key: value})
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"{where(key)}: {exc}") from None
-    return design.replace(law=law)
+    return design.replace(law=_registered(design.law, as_law, name, settings, name_where,
+                                          where))
 
 
 def with_actuator_rate(design: Design, rate: object, where: str) -> Design:
