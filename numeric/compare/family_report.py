@@ -13,7 +13,7 @@ matplotlib.use("Agg")  # files only, never a window; must precede pyplot
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from srwnn.numeric.files import atomic_path  # noqa: E402
+from srwnn.numeric.plots.save import save_png  # noqa: E402
 
 #: Columns of the text table: row key -> header.
 COLUMNS = {"rms_deg": "median RMS", "rms_deg_worst_decile": "worst decile",
@@ -87,15 +87,7 @@ def family_figure(per_run: Mapping[tuple[str, str], Sequence[object]], title: st
 def write_family_figure(per_run: Mapping[tuple[str, str], Sequence[object]],
                         path: str | Path, title: str, *, overwrite: bool = False) -> Path:
     """Write :func:`family_figure` as PNG, atomically; refuse an existing file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig = family_figure(per_run, title)
-    try:
-        with atomic_path(path, overwrite=overwrite, hint="--force") as tmp:
-            fig.savefig(tmp, format="png", dpi=110)
-    finally:
-        plt.close(fig)
-    return path
+    return save_png(family_figure(per_run, title), path, overwrite=overwrite, hint="--force")
 
 
 def member_medians(runs: Sequence[object], size: int) -> np.ndarray:
@@ -152,14 +144,8 @@ def write_member_figure(per_run: Mapping[tuple[str, str], Sequence[object]],
                         draws: Sequence[Mapping[str, object]], path: str | Path, title: str,
                         *, overwrite: bool = False) -> Path:
     """Write :func:`member_figure` as PNG, atomically; refuse an existing file."""
-    path = Path(path)
-    fig = member_figure(per_run, draws, title)
-    try:
-        with atomic_path(path, overwrite=overwrite, hint="--force") as tmp:
-            fig.savefig(tmp, format="png", dpi=110)
-    finally:
-        plt.close(fig)
-    return path
+    return save_png(member_figure(per_run, draws, title), path, overwrite=overwrite,
+                    hint="--force")
 
 
 __all__ = ["COLUMNS", "family_figure", "format_family_table", "member_figure",

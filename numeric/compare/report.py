@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from srwnn.numeric.compare.tables import METRICS, Trace, winner  # noqa: E402
-from srwnn.numeric.files import atomic_path  # noqa: E402
+from srwnn.numeric.plots.save import save_png  # noqa: E402
 from srwnn.symbolic.design import Design, require_design  # noqa: E402
 
 
@@ -125,12 +125,5 @@ def compare_figure(traces: Mapping[str, Trace], title: str) -> plt.Figure:
 def write_figure(traces: Mapping[str, Trace], path: str | Path, title: str, *,
                  overwrite: bool = False) -> Path:
     """Write :func:`compare_figure` as PNG, atomically; refuse an existing file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig = compare_figure(traces, title)
-    try:
-        with atomic_path(path, overwrite=overwrite, hint="--force") as tmp:
-            fig.savefig(tmp, format="png", dpi=120)
-    finally:
-        plt.close(fig)
-    return path
+    return save_png(compare_figure(traces, title), path, overwrite=overwrite, dpi=120,
+                    hint="--force")

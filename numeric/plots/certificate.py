@@ -18,7 +18,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from srwnn.numeric.files import atomic_path, refuse_overwrite  # noqa: E402
+from srwnn.numeric.files import refuse_overwrite  # noqa: E402
+from srwnn.numeric.plots.save import save_png  # noqa: E402
 
 
 def certificate_figure(cert: Mapping[str, object]) -> Figure:
@@ -54,10 +55,5 @@ def certificate_figure(cert: Mapping[str, object]) -> Figure:
 def save_certificate_figure(cert: Mapping[str, object], path: str | Path, *,
                             overwrite: bool = False) -> Path:
     """Write :func:`certificate_figure` to ``path`` (PNG), atomically; refuse to overwrite."""
-    path = Path(path)
-    refuse_overwrite(path, overwrite)
-    fig = certificate_figure(cert)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return path
+    refuse_overwrite(Path(path), overwrite)  # before drawing
+    return save_png(certificate_figure(cert), path, overwrite=overwrite)

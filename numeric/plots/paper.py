@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from srwnn.numeric.files import atomic_path  # noqa: E402
+from srwnn.numeric.plots.save import save_png  # noqa: E402
 from srwnn.numeric.simulate.results import SimulationResult  # noqa: E402
 
 #: Figure number -> (title, y label) as the paper captions them.
@@ -75,14 +75,7 @@ def save(fig: Figure, path: str | Path, *, overwrite: bool = False) -> Path:
     The PNG is drawn into a temporary file beside ``path`` and renamed over it, so an
     interrupted or failed write never leaves a truncated figure.
     """
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_path(path, overwrite=overwrite) as tmp:
-            fig.savefig(tmp, dpi=110, format="png")
-    finally:
-        plt.close(fig)
-    return path
+    return save_png(fig, path, overwrite=overwrite)
 
 
 def plot_section_iv(

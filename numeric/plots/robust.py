@@ -13,7 +13,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from srwnn.numeric.files import atomic_path, refuse_overwrite  # noqa: E402
+from srwnn.numeric.files import refuse_overwrite  # noqa: E402
+from srwnn.numeric.plots.save import save_png  # noqa: E402
 
 
 def drift_figure(curves: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Figure:
@@ -40,10 +41,5 @@ def drift_figure(curves: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
 def save_drift_figure(curves: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
                       path: str | Path, *, overwrite: bool = False) -> Path:
     """Write :func:`drift_figure` to ``path`` (PNG), atomically; refuse to overwrite."""
-    path = Path(path)
-    refuse_overwrite(path, overwrite)
-    fig = drift_figure(curves)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return path
+    refuse_overwrite(Path(path), overwrite)  # before drawing
+    return save_png(drift_figure(curves), path, overwrite=overwrite)

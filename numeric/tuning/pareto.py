@@ -26,7 +26,7 @@ matplotlib.use("Agg")  # files only, never a window; must precede pyplot
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from srwnn.numeric.files import atomic_path  # noqa: E402
+from srwnn.numeric.plots.save import save_png  # noqa: E402
 
 #: The rudder-travel weights (s) of the searches when ``--pareto`` names none.
 PARETO_WEIGHTS = (0.0, 0.03, 0.1, 0.3, 1.0)
@@ -99,14 +99,8 @@ def write_pareto_figure(rms: Sequence[float], tv: Sequence[float], front: Sequen
                         chosen: int, path: str | Path, title: str, *,
                         overwrite: bool = False) -> Path:
     """Write :func:`pareto_figure` as PNG, atomically; refuse an existing file."""
-    path = Path(path)
-    fig = pareto_figure(rms, tv, front, chosen, title)
-    try:
-        with atomic_path(path, overwrite=overwrite, hint="--force") as tmp:
-            fig.savefig(tmp, format="png", dpi=120)
-    finally:
-        plt.close(fig)
-    return path
+    return save_png(pareto_figure(rms, tv, front, chosen, title), path, overwrite=overwrite,
+                    dpi=120, hint="--force")
 
 
 def parse_weights(text: str | None) -> tuple[float, ...]:
