@@ -56,7 +56,11 @@ from srwnn.verification.proofs.strict_feedback import (
 from srwnn.verification.proofs.theorem1 import bound_results, verdict_results
 from srwnn.verification.proofs.ultimate_bound import ultimate_bound_checks
 from srwnn.verification.result import CheckResult, source_of
-from srwnn.verification.trajectory.cases import boundary_layer_results, matched_results
+from srwnn.verification.trajectory.cases import (
+    boundary_layer_results,
+    matched_results,
+    rejection_results,
+)
 from srwnn.verification.trajectory.strict_feedback import sf_trajectory_results
 from srwnn.verification.trajectory.wrap import wrap_results, wraps
 
@@ -286,6 +290,8 @@ def registry() -> list[Check]:
               boundary_layer_results,
               Scope(law=EQ24, modification=PAPER_LAWS, gradient=TRUNCATED,
                     needs=(needs_teacher, needs_beta, needs_plain_inputs)), trajectory=True),
+        Check("V3 trajectory checks reject a flipped adaptation sign", rejection_results,
+              MATCHED, trajectory=True),
         Check("heading wrap across +-pi (the design on its own plant)", wrap_results,
               Scope(law=HEADING_LAW, needs=(wraps,)), trajectory=True),
         Check("V_n identity and bound (issue 18, the design itself)", sf_identity_results, SF),

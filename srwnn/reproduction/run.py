@@ -126,7 +126,7 @@ def reproduce(
                             f"Not applicable to this design: {exc}.\n", {"skipped": str(exc)})
             summary["certified_set"] = {"markdown": md, **data}
             summary["timings"]["certified set (srwnn certify)"] = time.perf_counter() - t0
-            say(f"srwnn reproduce: certified set: {time.perf_counter() - t0:.1f} s")
+            say(f"certified set: {time.perf_counter() - t0:.1f} s")
             summary["elapsed"] = time.perf_counter() - t_start
             atomic_write_text(out / "report.md", render_report(summary), overwrite=True)
             write_json(out / "summary.json", summary, overwrite=True)

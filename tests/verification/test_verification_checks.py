@@ -199,9 +199,9 @@ def test_run_checks_refuses_a_wrong_design_type() -> None:
 
 def test_trajectory_checks_can_be_left_to_the_caller() -> None:
     traj = [c for c in registry() if c.trajectory]
-    # the paper's cases (a, c) and (b), the heading wrap, and the strict-feedback law's V_n
-    # along trajectories
-    assert len(traj) == 4
+    # the paper's cases (a, c) and (b), their rejection of a flipped law, the heading wrap,
+    # and the strict-feedback law's V_n along trajectories
+    assert len(traj) == 5
     assert sum(c.scope.law.admits("strict-feedback") for c in traj) == 1
     fake = [Check("t", lambda d, q: 1 / 0, trajectory=True)]
     out = run_checks(PAPER, trajectory=False, checks=fake)

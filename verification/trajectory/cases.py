@@ -4,15 +4,22 @@
 :func:`srwnn.verification.trajectory.lyapunov.check_boundary_layer_bound` and (c)
 :func:`srwnn.verification.trajectory.sampled.check_sampling_remainder`, all on the design's
 matched case; ``quick`` shortens the continuous runs to 5 s (20 s otherwise).
+
+:func:`rejection_results` runs the same checks on the design with the sign of eq. (25)
+flipped (:func:`srwnn.verification.trajectory.lyapunov.flipped_adaptation_graph`): each must
+fail there, or the trajectory checks could not tell a wrong law from a right one.
 """
 
 from __future__ import annotations
 
+import math
+
 from srwnn.symbolic.design import Design, require_design
-from srwnn.verification.result import CheckResult
+from srwnn.verification.result import CheckResult, source_of
 from srwnn.verification.trajectory.lyapunov import (
     check_boundary_layer_bound,
     check_continuous_decrease,
+    flipped_adaptation_graph,
 )
 from srwnn.verification.trajectory.sampled import check_sampling_remainder
 
@@ -39,4 +46,27 @@ def run_trajectory_checks(design: Design, *, quick: bool = False) -> list[CheckR
     return [a, *boundary_layer_results(design, quick), c]
 
 
-__all__ = ["boundary_layer_results", "matched_results", "run_trajectory_checks"]
+def rejection_results(design: Design, quick: bool) -> list[CheckResult]:
+    """Cases (a), (c) and, with beta > 0, (b) on the design with eq. (25)'s sign flipped:
+    each result passes when its check fails on that wrong controller."""
+    design = require_design(design)
+    wrong = flipped_adaptation_graph
+    runs = [check_continuous_decrease(design, horizon=_horizon(quick), controller=wrong),
+            check_sampling_remainder(design, controller=wrong)]
+    if design.params.beta > 0:
+        runs.insert(1, check_boundary_layer_bound(design, horizon=_horizon(quick),
+                                                  controller=wrong))
+    out = []
+    for r in runs:
+        # the wrong run's figure may be unbounded: it is the evidence, not this row's figure
+        fig = r.figure if r.figure is not None and math.isfinite(r.figure) else None
+        verdict = "fails" if not r.passed else "PASSES (the check cannot tell)"
+        out.append(CheckResult(
+            name=f"{r.name} rejects a flipped adaptation sign", passed=not r.passed,
+            figure=fig, detail=f"with eq. (25)'s sign flipped the check {verdict}: {r.detail}",
+            source=source_of(rejection_results)))
+    return out
+
+
+__all__ = ["boundary_layer_results", "matched_results", "rejection_results",
+           "run_trajectory_checks"]
