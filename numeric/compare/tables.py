@@ -65,7 +65,8 @@ class Controller:
 #: The controllers of ``srwnn compare``, in table order. A baseline is one module in
 #: symbolic/baselines/ plus one line here (each gets its gains from its own stated rule).
 CONTROLLER_REGISTRY: dict[str, Controller] = {
-    "srwnn": Controller("SRWNN backstepping (paper, Table 1)", lambda d, net, box: net, True),
+    # the design given (Table 1's by default; a tuned or identified one when --design says)
+    "srwnn": Controller("SRWNN backstepping (the design given)", lambda d, net, box: net, True),
     "backstepping": Controller("backstepping, no network",
                                lambda d, net, box: no_network_design(d)),
     "wnn": Controller("WNN backstepping (theta = 0)", lambda d, net, box: wnn_design(net),

@@ -1,8 +1,10 @@
-"""The command line of issue 17: identify, --plant-family on simulate, compare and tune, the
-law options, the refusals (one line, exit 2)."""
+"""The command line of issue 17: identify (a simulated manoeuvre and a CSV), --plant-family on
+simulate, compare and tune, --law and its settings, --pareto, the refusals (one line, exit 2)."""
 
+import csv
 import json
 
+import numpy as np
 import pytest
 
 from srwnn.cli import main
@@ -38,6 +40,10 @@ def test_identify_writes_a_nominal_design(tmp_path, capsys):
     (["compare", "--plant-family", "sway-yaw-perturbed", "--controllers", "nope"],
      "--controllers"),
     (["simulate", "--law", "integral", "--integral-gain", "-1"], "integral"),
+    (["simulate", "--filter-omega", "4"], "--filter-omega"),  # not a setting of eq. (24)
+    (["simulate", "--law", "integral", "--rudder-rate", "1"], "--rudder-rate"),
+    (["simulate", "--law", "command-filtered", "--filter-zeta", "-1"], "--filter-zeta"),
+    (["simulate", "--law", "command-filtered", "--filter-omega", "30"], "filter_omega"),
     (["simulate", "--actuator-rate", "1"], "--actuator-rate"),
     (["tune", "--plant-family", "sway-yaw-perturbed", "--train-family-seed", "0"],
      "--train-family-seed"),
@@ -83,3 +89,65 @@ def test_tune_on_a_training_family_with_a_front(tmp_path, capsys):
     assert out["gains"] == next(r["gains"] for r in par["front"] if r["chosen"])
     assert (tmp_path / "pareto.png").is_file()
     assert "worst decile" in out["objective"]
+
+
+def _zigzag_csv(path, rows=None):
+    """A logged zigzag of the sway-yaw plant as a CSV in degrees (or ``rows`` as given)."""
+    from srwnn.numeric.identify.data import zigzag_data
+    from srwnn.symbolic.plants.library import get_plant
+
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["time", "heading", "yaw_rate", "rudder"])
+        if rows is None:
+            data = zigzag_data(get_plant("sway-yaw"), horizon=30.0)
+            rows = zip(data.t, *(np.degrees(v) for v in (data.psi, data.r, data.delta)),
+                       strict=True)
+            rows = [[repr(float(v)) for v in row] for row in rows]
+        w.writerows(rows)
+    return path
+
+
+def test_identify_a_logged_csv(tmp_path, capsys):
+    path = _zigzag_csv(tmp_path / "log.csv")
+    rc = main(["identify", "--plant", "sway-yaw", "--csv", str(path), "--degrees",
+               "--out", str(tmp_path / "ident"), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    assert str(path) in out["data"]["source"] and out["data"]["samples"] == 300
+    fit = out["fit"]
+    assert fit["T"] < 0 and fit["r2"] > 0.99  # the directionally unstable vehicle, fitted
+    d = load_design_file(tmp_path / "ident" / "design.toml")
+    assert d.identity() == out["identified_design"]
+    assert d.plant.nominal_B([0.0, 0.0]) == pytest.approx(fit["K"] / fit["T"])
+
+
+@pytest.mark.parametrize("rows,needle", [
+    ([["0", "0", "0"]], "delta"),  # a row short of the header
+    ([[str(0.1 * i), "0", "0", "x" if i == 5 else "0"] for i in range(30)], "line 7"),
+    ([[str(0.1 * i), "0", "nan", "0"] for i in range(30)], "finite"),
+    ([["0", "0", "0", "0"]] * 30, "increasing"),
+    ([[str(0.1 * i), "0", "0", "0"] for i in range(5)], "samples"),
+])
+def test_a_bad_csv_is_one_line_exit_2(tmp_path, rows, needle, capsys):
+    path = _zigzag_csv(tmp_path / "bad.csv", rows)
+    assert main(["identify", "--csv", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "--csv" in err and needle in err and err.count("\n") == 1, err
+
+
+def test_law_and_its_settings_reach_the_design(tmp_path, capsys):
+    argv = ["--law", "command-filtered", "--filter-omega", "4", "--rudder-rate", "0.5"]
+    assert main(["simulate", *argv, "--horizon", "10", "--json"]) == 0
+    cfb = json.loads(capsys.readouterr().out)
+    assert main(["simulate", "--horizon", "10", "--json"]) == 0
+    paper = json.loads(capsys.readouterr().out)
+    assert cfb["design"]["fingerprint"] != paper["design"]["fingerprint"]
+    assert cfb["mse"] != paper["mse"] and "--law command-filtered" in cfb["design"]["name"]
+    # the settings are written into, and read back from, the design file
+    assert main(["identify", "--plant", "remus-yaw", "--nonlinear", "quadratic", "--horizon",
+                 "60", "--law", "integral", "--integral-gain", "0.2", "--out",
+                 str(tmp_path)]) == 0
+    capsys.readouterr()
+    law = load_design_file(tmp_path / "design.toml").law
+    assert law.name == "integral" and law.settings() == {"integral_gain": 0.2}
