@@ -174,8 +174,12 @@ def with_law(design: Design, name: str | None, settings: Mapping[str, object], *
         Naming ``name_where`` for an unknown name, ``where(setting)`` for a setting the law
         does not have or a value out of range.
     """
-    return design.replace(law=_registered(design.law, as_law, name, settings, name_where,
-                                          where))
+    law = _registered(design.law, as_law, name, settings, name_where, where)
+    try:  # the design checks the law against the rest (a filter's step against T)
+        return design.replace(law=law)
+    except ValueError as exc:
+        key = next((k for k in settings if k in str(exc)), None)
+        raise ValueError(f"{where(key) if key else name_where}: {exc}") from None
 
 
 def with_actuator_rate(design: Design, rate: object, where: str) -> Design:

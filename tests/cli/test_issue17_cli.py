@@ -43,7 +43,7 @@ def test_identify_writes_a_nominal_design(tmp_path, capsys):
     (["simulate", "--filter-omega", "4"], "--filter-omega"),  # not a setting of eq. (24)
     (["simulate", "--law", "integral", "--rudder-rate", "1"], "--rudder-rate"),
     (["simulate", "--law", "command-filtered", "--filter-zeta", "-1"], "--filter-zeta"),
-    (["simulate", "--law", "command-filtered", "--filter-omega", "30"], "filter_omega"),
+    (["simulate", "--law", "command-filtered", "--filter-omega", "30"], "--filter-omega"),
     (["simulate", "--actuator-rate", "1"], "--actuator-rate"),
     (["tune", "--plant-family", "sway-yaw-perturbed", "--train-family-seed", "0"],
      "--train-family-seed"),

@@ -104,6 +104,15 @@ class CommandFiltered(Law):
     unbounded_settings = ("yaw_rate_max", "yaw_accel_max", "rudder_rate")
     free_command = True
 
+    def check(self, design: object) -> None:
+        """The heading law's parts, and the filter's Euler step at the design's T (so the
+        design is refused when it is made, not when its graph is built)."""
+        super().check(design)
+        if not self.filter_omega * design.params.T < 2.0:
+            raise ValueError(f"filter_omega must satisfy filter_omega T < 2 (the filter's "
+                             f"Euler step), got {self.filter_omega!r} at T = "
+                             f"{design.params.T!r}")
+
     def build(self, ctx: LawContext) -> LawSignals:
         w = self.setting("filter_omega", ctx)
         if isinstance(w, float) and not w * ctx.T < 2.0:
