@@ -13,8 +13,10 @@ The certificate is :func:`srwnn.verification.certificates.c_certificate.certific
    (:func:`design_from_manifest`, ``Design.deserialize``): its identity, summary, graphs,
    initial state and description equal to the manifest's, the rounding bound, the measured
    error (re-measured on the package's own compiled C), ``bound_holds``, the checks (rerun),
-   the Theorem 1 verdict and the robust bound recomputed, and the compiled C run against the
-   VM within the bound. A design the caller gives (its own objects, with the network's
+   the Theorem 1 verdict and the robust bound recomputed, the compiled C step run against the
+   VM within the bound, and the package's closed-loop rollout run over its scenario against
+   its own sample chained (bit for bit) and the design's CasADi rollout
+   (:mod:`.rollout_check`). A design the caller gives (its own objects, with the network's
    initial-weight draw the manifest does not carry) must have the manifest's fingerprint; its
    draw then re-derives ``example_main``'s initial weights too.
 
@@ -76,6 +78,7 @@ from srwnn.verification.certificates.rebuild import (
     design_from_manifest,
     scenario_from_manifest,
 )
+from srwnn.verification.certificates.rollout_check import check_rollout
 from srwnn.verification.certificates.rounding import (
     OperatingBox,
     measured_error,
@@ -175,8 +178,8 @@ def check_package(directory: str | Path, *, checks: bool = True,
         scenario = scenario_from_manifest(man) if scenario is None else scenario
     except DesignUnavailableError as exc:
         rep.failures.append(f"the design was not re-derived: {exc}; so its graphs, checks, "
-                            "rounding bound, measured error, Theorem 1 verdict and robust "
-                            "bound are not re-checked")
+                            "rounding bound, measured error, Theorem 1 verdict, robust "
+                            "bound and closed-loop rollout are not re-checked")
     else:
         rep.design = rebuilt.identity()
         if given is not None:
@@ -255,6 +258,9 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
     rep.compare("params", man["params"], fresh.info.params)
     rep.compare("scenario", man["scenario"], fresh.info.scenario)
     rep.compare("the header's design parts", spec.info.design, fresh.info.design)
+    ctrl = _package_controller(directory, man, design, scenario)
+    check_rollout(ctrl, man["z0"], man["n_steps"], scenario, rep.failures, rep.passed,
+                  rep.skipped)
     cert = man["certificate"]
     if cert is None:
         rep.failures.append("the manifest carries no certificate (generated with "
@@ -276,7 +282,6 @@ def _with_design(directory: Path, man: dict, spec: PackageSpec, design: Design,
     else:
         rep.skipped.append("certificate.checks: the design's checks were not rerun "
                            "(checks=False)")
-    ctrl = _package_controller(directory, man, design, scenario)
     meas = measured_error(design, precision, cert["measured_n"], ctrl=ctrl)
     rep.compare(f"certificate.measured_error (re-measured on the package's C, "
                 f"{cert['measured_n']} points)", cert["measured_error"], meas)
