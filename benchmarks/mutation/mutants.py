@@ -154,8 +154,9 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("C rollout logs the old state", "numeric/codegen/templates/api.c.tmpl",
            "if (Z) srwnn_copy(Z + (long)n * SRWNN_N_Z, nxt, SRWNN_N_Z);",
            "if (Z) srwnn_copy(Z + (long)n * SRWNN_N_Z, cur, SRWNN_N_Z);",
-           "the C rollout records the state before the sample instead of after", PACKAGE,
-           core=False, tests=("tests/numeric/test_compiled_equivalence.py",)),
+           "the C rollout records the state before the sample instead of after; since the "
+           "rollchk merge check-package runs the rollout against its chained sample and the VM",
+           PACKAGE, tests=("tests/numeric/test_compiled_equivalence.py",)),
     # ---- numeric/simulate: the public edge -----------------------------------------------
     Mutant("checked step takes NaN", "numeric/simulate/evaluate.py",
            "    if not np.all(np.isfinite(arr)):\n        flat",

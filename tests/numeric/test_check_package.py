@@ -84,7 +84,7 @@ def test_a_fresh_package_passes(pkg: Path, m4_pkg: Path) -> None:
         assert rep.ok, rep.failures
         assert any("C step contract" in line for line in rep.passed)
         assert any("byte-identical" in line for line in rep.passed)
-        assert rep.skipped and "checks" in rep.skipped[0]
+        assert any(s.startswith("certificate.checks: ") for s in rep.skipped), rep.skipped
         assert rep.design == DESIGN.identity()
         assert any("design (fingerprint and name): equals" in line for line in rep.passed)
 

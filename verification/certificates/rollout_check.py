@@ -199,7 +199,7 @@ def _against_vm(ctrl: CompiledController, Z: np.ndarray, LOG: np.ndarray, k: int
     prev = np.hstack([z0[:, None], Z[:, :k - 1]]).astype(float)
     one = sampled_step_function(design, scenario).map(k)(prev, tf[:, :k])
     line = _within(design, Z, LOG, one, k, states, SAMPLE_RTOL[ctrl.precision])
-    (passed if line.startswith("max") else failures).append(
+    (passed if _holds(line) else failures).append(
         f"C rollout vs the design's CasADi sample (VM) from each of its own states, {k} "
         f"samples ({ctrl.precision}): {line}")
     if ctrl.precision != "double":
@@ -209,29 +209,40 @@ def _against_vm(ctrl: CompiledController, Z: np.ndarray, LOG: np.ndarray, k: int
         return
     whole = rollout_function(design, scenario, t.size)(z0.astype(float), tf)
     line = _within(design, Z, LOG, whole, k, states, ROLLOUT_RTOL)
-    (passed if line.startswith("max") else failures).append(
+    (passed if _holds(line) else failures).append(
         f"C rollout vs the design's CasADi rollout (VM) from z0, {k} samples: {line}")
 
 
 def _within(design: object, Z: np.ndarray, LOG: np.ndarray, vm: tuple, k: int,
             states: list[str], rtol: float) -> str:
-    """``"max |C - VM| / (1 + |VM|) = e within rtol"``, or (a failure) where it exceeds."""
-    worst, where = 0.0, ""
+    """``"max |C - VM| / (1 + |VM|) = e within rtol"``, or (a failure) where it exceeds and
+    at how many samples the 0/1 ``saturated`` flag differs."""
+    worst, where, flag = 0.0, "", np.zeros(0, dtype=int)
     for what, got, want, rows in (("Z", Z, vm[0], states), ("LOG", LOG, vm[1], LOG_FIELDS)):
         want = np.asarray(want, dtype=float)[:, :k]
         with np.errstate(invalid="ignore"):
             err = np.abs(got[:, :k].astype(float) - want) / (1 + np.abs(want))
-        if what == "LOG" and design.params.saturated:
-            # the 0/1 flag of a command within rounding of the limit may go either way
-            lim = design.params.delta_max
-            edge = np.abs(np.abs(want[LOG_FIELDS.index("delta_unsat")]) - lim) <= rtol * (1 + lim)
-            err[LOG_FIELDS.index("saturated"), edge] = 0.0
         err[np.isnan(err)] = np.inf  # one side not finite where the other is
+        if what == "LOG":
+            s = LOG_FIELDS.index("saturated")
+            if design.params.saturated:
+                # the flag of a command within rounding of the limit may go either way
+                lim = design.params.delta_max
+                unsat = np.abs(want[LOG_FIELDS.index("delta_unsat")])
+                err[s, np.abs(unsat - lim) <= rtol * (1 + lim)] = 0.0
+            flag, err[s] = np.flatnonzero(err[s] > rtol), 0.0
         if err.max() > worst:
             i, n = np.unravel_index(int(np.argmax(err)), err.shape)
             worst = float(err[i, n])
             where = (f" at {what}[{rows[i]}], sample {n}: {float(got[i, n])!r} vs VM "
                      f"{float(want[i, n])!r}")
-    if worst <= rtol:
-        return f"max |C - VM| / (1 + |VM|) = {worst:.3g} within {rtol:g}"
-    return f"|C - VM| / (1 + |VM|) = {worst:.3g}{where} EXCEEDS {rtol:g}"
+    line = (f"max |C - VM| / (1 + |VM|) = {worst:.3g}"
+            + (f" within {rtol:g}" if worst <= rtol else f"{where} EXCEEDS {rtol:g}"))
+    if flag.size:
+        line += (f"; the saturated flag disagrees with the VM's at {flag.size} samples (first: "
+                 f"sample {int(flag[0])})")
+    return line
+
+
+def _holds(line: str) -> bool:
+    return "EXCEEDS" not in line and "flag disagrees" not in line
