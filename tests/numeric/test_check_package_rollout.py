@@ -105,6 +105,10 @@ LOOP_BUGS = {
                                "srwnn_rollout_batch run 1 LOG"),
     "sums the log, not its squares": ("log_sumsq[i] += lg[i] * lg[i];", "log_sumsq[i] += lg[i];",
                                       "srwnn_rollout_batch run 0 mean square of"),
+    # a status where there should be none is a named failure, not check-package's bad input
+    "rollout refuses its arguments": ("if (!z0 || !t || n_steps < 0) return",
+                                      "if (!z0 || !t || n_steps >= 0) return",
+                                      "srwnn_rollout refused (srwnn_rollout: the C refused"),
 }
 
 

@@ -41,7 +41,7 @@ from srwnn.numeric.codegen.binding import BatchRollout, CompiledController
 from srwnn.numeric.codegen.status import ControllerFaultError
 from srwnn.numeric.simulate.rollout import LOG_FIELDS, rollout_function, sampled_step_function
 from srwnn.numeric.state import state_names
-from srwnn.symbolic.errors import DivergenceError
+from srwnn.symbolic.errors import DivergenceError, SrwnnError
 from srwnn.symbolic.scenarios.catalog import Scenario
 
 #: Tolerance of a double package's whole rollout from ``z0`` against the VM's, entrywise
@@ -121,7 +121,11 @@ def check_rollout(ctrl: CompiledController, z0: object, n_steps: int, scenario: 
     t = sample_times(n_steps, design.params.T, dt)
     z0 = np.asarray(z0, dtype=float).astype(dt)
     states, logs = state_names(design), list(LOG_FIELDS)
-    Zc, Lc, k = chained(ctrl, z0, t)
+    try:
+        Zc, Lc, k = chained(ctrl, z0, t)
+    except ValueError as exc:  # a status the sample of a finite state never returns
+        failures.append(f"C rollout not run: its srwnn_sample refused a finite state ({exc})")
+        return
     diffs: list[str | None] = []
     Z = LOG = None
     try:
@@ -132,6 +136,8 @@ def check_rollout(ctrl: CompiledController, z0: object, n_steps: int, scenario: 
         elif exc.time != float(t[k]) + design.params.T:
             diffs.append(f"srwnn_rollout diverged at t = {exc.time!r} s, its chained sample "
                          f"at sample {k} (t = {float(t[k]) + design.params.T!r} s)")
+    except (ValueError, SrwnnError) as exc:  # any other status: the rollout refused
+        diffs.append(f"srwnn_rollout refused ({exc})")
     else:
         if k < n_steps:
             diffs.append(f"srwnn_rollout ran all {n_steps} samples, the chained sample "
@@ -149,14 +155,16 @@ def check_rollout(ctrl: CompiledController, z0: object, n_steps: int, scenario: 
         passed.append(f"C rollout vs its own srwnn_sample chained from z0: srwnn_rollout and "
                       f"srwnn_rollout_batch equal it bit for bit ({ran}, states and logs, "
                       f"{ctrl.precision})")
-    if Z is None:  # srwnn_rollout diverged: the binding raised, the batch kept the run
+    if Z is None:  # srwnn_rollout raised: the batch kept the run
+        if res is None:
+            return  # both refused (the line above says so): nothing to hold against the VM
         Z, LOG = res.Z[0], res.LOG[0]
     _against_vm(ctrl, Z, LOG, k, z0, t, scenario, states, (failures, passed, skipped))
 
 
 def _batch(ctrl: CompiledController, z0: np.ndarray, chain: tuple[np.ndarray, np.ndarray, int],
            t: np.ndarray, states: list[str], logs: list[str]
-           ) -> tuple[list[str | None], BatchRollout]:
+           ) -> tuple[list[str | None], BatchRollout | None]:
     """``srwnn_rollout_batch`` in one call on ``z0`` and (a second, different run) the state
     after the first sample, each against its own chained sample."""
     n = t.size
@@ -164,7 +172,10 @@ def _batch(ctrl: CompiledController, z0: np.ndarray, chain: tuple[np.ndarray, np
     if chain[2]:
         rows.append(chained(ctrl, chain[0][:, 0], t))
         starts.append(chain[0][:, 0])
-    res = ctrl.rollout_batch(np.stack(starts), t, full=True, threads=1)
+    try:
+        res = ctrl.rollout_batch(np.stack(starts), t, full=True, threads=1)
+    except (ValueError, SrwnnError) as exc:  # a divergence is data (n_finite), not a status
+        return [f"srwnn_rollout_batch refused ({exc})"], None
     out: list[str | None] = []
     u = float(np.finfo(ctrl.dtype).eps) / 2
     for b, (Zr, Lr, kr) in enumerate(rows):
