@@ -248,7 +248,7 @@ EQ24_ANY = Scope(law=EQ24)
 def registry() -> list[Check]:
     """The check registry, in run order."""
     return [
-        Check("the design's graphs are finite", finite_graphs_results, HEADING_ONLY),
+        Check("the design's graphs are finite", finite_graphs_results),
         Check("plant physics (dissipation, reference eigenvalues)", plant_physics_results,
               Scope(law=HEADING_LAW,
                     plant=OneOf(*PHYSICS_KINDS, why="a physics reference exists for the "

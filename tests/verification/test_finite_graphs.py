@@ -78,3 +78,58 @@ def test_every_check_of_the_nan_design_that_has_a_figure_is_finite_or_failed() -
     for r in run_checks(_nan_design(), quick=True, trajectory=False):
         if r.figure is not None and r.figure != r.figure:
             assert not r.passed, r.name
+
+
+# ---- every law's graphs (the unified law object: law states, measured extras, order n) --
+
+def _with_input_map(name: str) -> Design:
+    from srwnn.symbolic.networks.inputs import with_input_map
+
+    return with_input_map(paper_design().replace(plant=get_plant("sway-yaw")), name)
+
+
+@pytest.mark.parametrize("build", [
+    lambda: paper_design().replace(law="command-filtered"),  # five controller states
+    lambda: paper_design().replace(law="integral"),  # the integral state
+    lambda: _with_input_map("r-delta_prev"),  # the kept previous command
+    lambda: _with_input_map("v-r"),  # a measured extra (the sway velocity)
+], ids=["command-filtered", "integral", "r-delta_prev", "v-r"])
+def test_designs_with_controller_states_or_extras_are_checked(build) -> None:
+    """These raised (the box fed [psi, r] and no aux), which failed verify and every tune."""
+    design = build()
+    r = finite_graphs_check(design, quick=True)
+    assert r.passed and "controller sample" in r.data["graphs"], r.detail
+    [res] = [c for c in run_checks(design, quick=True, trajectory=False,
+                                   checks=[_registry_entry()])]
+    assert res.passed, res.detail
+
+
+def _registry_entry():
+    from srwnn.verification.checks import registry
+
+    [entry] = [c for c in registry() if c.name == "the design's graphs are finite"]
+    return entry
+
+
+def _chain_design(f3):
+    import srwnn
+    from srwnn.symbolic.networks.approximator import srwnn_approximator
+
+    f = [lambda x: -0.5 * ca.sin(x[0]), lambda x: 0.0, f3]
+    g = [lambda x: 1.0, lambda x: 1.0, lambda x: 2.0]
+    nominal = [f[0], f[1], lambda x: -x[2]]
+    plant = srwnn.StrictFeedbackPlant(f, g, nominal_f=nominal, x0=[0.4, 0.0, 0.0], u_max=1.5)
+    return srwnn.backstepping_design(plant, [2.0, 2.0, 2.0],
+                                     {3: srwnn_approximator(1, n_inputs=3)})
+
+
+def test_a_strict_feedback_design_is_checked_and_its_nan_plant_fails() -> None:
+    """The check was scoped to the heading law: a strict-feedback plant with a NaN f_3 passed
+    verify --quick 22/22."""
+    good = _chain_design(lambda x: -x[2] + 0.8 * x[0] * x[1])
+    r = finite_graphs_check(good, quick=True)
+    assert r.passed and "plant f" in r.data["graphs"], r.detail
+    bad = _chain_design(lambda x: -x[2] + x[0] * ca.sqrt(-1 - x[1] ** 2))
+    r = finite_graphs_check(bad, quick=True)
+    assert not r.passed and r.data["first"]["graph"] == "plant rhs", r.detail
+    assert _registry_entry().scope.reason(bad) == ""

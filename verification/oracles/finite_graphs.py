@@ -4,17 +4,22 @@ passes").
 The proofs are about the nominal model and the error dynamics, and the trajectory checks
 run the matched teacher plant, so a plant whose right-hand side is NaN everywhere (``r
 sqrt(-1 - psi^2)``) once passed ``srwnn verify --quick`` 20/20. This check evaluates every
-graph of the design (the plant's right-hand side and heading, the nominal ``F_bar``,
-``B_bar``, the disturbance, the network and every signal of the controller sample) at
-points of its operating box and fails at the first non-finite value, naming the graph and
-the point.
+graph of the design (the plant's right-hand side, the nominal model, the disturbance, the
+network and every signal of the controller sample) at points of its operating box and fails
+at the first non-finite value, naming the graph and the point. It applies to every law: a
+heading law's graphs are the plant's heading, ``F_bar``, ``B_bar`` and the network at its
+input map (measured extras and the kept previous command included); a strict-feedback
+law's are the plant's ``f``, ``g``, ``nominal_f`` and the steps' networks.
 
 The box: headings in [-pi, pi] (written where the plant holds them, ``heading_index``; the
 other states at ``x0``, or ``x0`` moved by up to 10 % where the plant does not say),
-yaw rates in [-1, 1] rad/s, rudder commands across the limit (``delta_max``, 0.5 rad if
-none), ``t`` in [0, 60] s, references with ``|psi_d| <= 3``, ``|psi_d_dot| <= 1.3``, the
-network's own initial-weight draws (three seeds; zero weights without a draw), memories in
-[-0.5, 0.5] and ``theta_u_hat`` in [0, 1].
+yaw rates in [-1, 1] rad/s, the measurement the law reads of those states (``law.measure``),
+rudder commands across the limit (``delta_max``, 0.5 rad if none), ``t`` in [0, 60] s,
+references with ``|psi_d| <= 3``, ``|psi_d_dot| <= 1.3``, ``|psi_d_ddot| <= 1`` (a
+strict-feedback reference's higher derivatives in [-1, 1]), the network's own
+initial-weight draws (three seeds; zero weights without a draw), memories in [-0.5, 0.5],
+``theta_u_hat`` in [0, 1] and the controller's own states (``aux``) in [-1, 1] (a held
+rudder command across the limit).
 """
 
 from __future__ import annotations
@@ -26,8 +31,10 @@ import numpy as np
 
 from srwnn.numeric.simulate.evaluate import signals_function
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.law import DELTA_PREV, HeadingLaw
+from srwnn.symbolic.laws.signals import aux_names, network_input
 from srwnn.symbolic.plants.disturbance import evaluate_disturbance
-from srwnn.symbolic.plants.model import N_HEADING, N_THETA_U
+from srwnn.symbolic.plants.model import N_HEADING
 from srwnn.verification.result import CheckResult, source_of
 
 #: Points of the box (``quick``: a quarter).
@@ -40,12 +47,14 @@ def operating_box(design: Design, n: int, seed: int = 0) -> dict[str, np.ndarray
     Returns
     -------
     dict
-        ``x`` (plant states), ``heading``, ``delta``, ``t``, ``ref``, ``A``, ``mem``,
-        ``theta_u`` (and ``dmem_dA``, stacked horizontally, in the recurrent mode).
+        ``x`` (plant states), ``measured`` (what the law reads of them), ``heading``
+        (``[psi, r]``), ``delta``, ``t``, ``ref``, ``A``, ``mem``, ``theta_u`` (and
+        ``dmem_dA``, stacked horizontally, in the recurrent mode; ``aux`` for a controller
+        with states of its own).
     """
     design = require_design(design)
     rng = np.random.default_rng(seed)
-    plant, net = design.plant, design.approximator
+    plant, net, law = design.plant, design.approximator, design.law
     X = np.repeat(np.asarray(plant.x0, dtype=float)[:, None], n, axis=1)
     psi, r = rng.uniform(-math.pi, math.pi, n), rng.uniform(-1.0, 1.0, n)
     if plant.heading_index is not None:
@@ -61,30 +70,64 @@ def operating_box(design: Design, n: int, seed: int = 0) -> dict[str, np.ndarray
            "ref": np.vstack([rng.uniform(-3, 3, n), rng.uniform(-1.3, 1.3, n),
                              rng.uniform(-1, 1, n)]),
            "A": A, "mem": rng.uniform(-0.5, 0.5, (net.n_mem, n)),
-           "theta_u": rng.uniform(0.0, 1.0, (N_THETA_U, n))}
+           "theta_u": rng.uniform(0.0, 1.0, (law.n_theta(design), n))}
     if net.recurrent:
         box["dmem_dA"] = rng.normal(size=(net.n_mem, net.n_A * n))
+    # drawn after the paper's entries, so that its box (and its figures) stay as they were
+    n_ref = law.n_ref(design)
+    if n_ref > 3:  # a strict-feedback reference: [y_d, y_d', ..., y_d^(n)]
+        box["ref"] = np.vstack([box["ref"], rng.uniform(-1, 1, (n_ref - 3, n))])
+    names = aux_names(design)
+    if names:
+        box["aux"] = np.vstack([rng.uniform(-1.2, 1.2, n) * limit
+                                if name in ("delta", DELTA_PREV) else rng.uniform(-1, 1, n)
+                                for name in names])
+    x = ca.SX.sym("x", plant.n_states)
+    measured = ca.Function("measured", [x], [law.measure(design, plant, x)])
+    box["measured"] = np.asarray(measured.map(n)(X), dtype=float)
+    if law.kind == HeadingLaw.kind:
+        box["heading"] = box["measured"][:N_HEADING]
     return box
+
+
+def _network(design: Design) -> tuple[ca.Function, tuple[str, ...]]:
+    """The network at the law's input: a heading law's input map (its measured extras and
+    kept command included), a strict-feedback law's steps."""
+    net, law = design.approximator, design.law
+    y = ca.SX.sym("y", law.n_measured(design))
+    ref = ca.SX.sym("ref", law.n_ref(design))
+    mem, A = ca.SX.sym("mem", net.n_mem), ca.SX.sym("A", net.n_A)
+    n_aux = len(aux_names(design))
+    aux = ca.SX.sym("aux", n_aux) if n_aux else None
+    x_in = (network_input(design, y, ref, aux) if law.kind == HeadingLaw.kind
+            else net.inputs(y, ref))
+    out, mem_next, dy = net.function(x_in, mem, A)
+    ins, feeds = [y, ref, mem, A], ("measured", "ref", "mem", "A")
+    if aux is not None:
+        ins, feeds = [*ins, aux], (*feeds, "aux")
+    return ca.Function("network", ins, [out, mem_next, dy]), feeds
 
 
 def _graphs(design: Design) -> dict[str, tuple[ca.Function, tuple[str, ...]]]:
     """Each graph checked, with the box entries it is fed."""
-    plant, net = design.plant, design.approximator
-    h, ref = ca.SX.sym("heading", N_HEADING), ca.SX.sym("ref", 3)
-    mem, A = ca.SX.sym("mem", net.n_mem), ca.SX.sym("A", net.n_A)
-    y, mem_next, dy = net.function(net.inputs(h, ref), mem, A)
-    out = {"plant rhs": (plant.rhs, ("x", "delta", "t")),
-           "plant heading": (plant.heading, ("x",)),
-           "nominal F_bar": (plant.nominal_F, ("heading",)),
-           "nominal B_bar": (plant.nominal_B, ("heading",)),
-           "network": (ca.Function("network", [h, ref, mem, A], [y, mem_next, dy]),
-                       ("heading", "ref", "mem", "A")),
-           "controller sample": (signals_function(design),
-                                 ("heading", "ref", "A", "mem", "theta_u")
-                                 + (("dmem_dA",) if net.recurrent else ()))}
+    plant = design.plant
+    out = {"plant rhs": (plant.rhs, ("x", "delta", "t"))}
+    if design.law.kind == HeadingLaw.kind:
+        out.update({"plant heading": (plant.heading, ("x",)),
+                    "nominal F_bar": (plant.nominal_F, ("heading",)),
+                    "nominal B_bar": (plant.nominal_B, ("heading",))})
+    else:  # the chain's own parts, x_i' = f_i + g_i x_(i+1), and what the law knows of f
+        parts = plant.graphs()
+        out.update({f"plant {k}": (parts[k], ("x",)) for k in ("f", "g", "nominal_f")})
+    out["network"] = _network(design)
+    sample = signals_function(design)
+    # the sample reads the measurement as its "x"; every other input by its own name
+    out["controller sample"] = (sample, tuple("measured" if k == "x" else k
+                                              for k in sample.name_in()))
     if design.disturbance is not None:
         t, x = ca.SX.sym("t"), ca.SX.sym("x", plant.n_states)
-        d = evaluate_disturbance(design.disturbance, t, x, plant.heading)
+        d = (evaluate_disturbance(design.disturbance, t, x, plant.heading)
+             if design.law.kind == HeadingLaw.kind else design.disturbance(t, x))
         out["disturbance"] = (ca.Function("disturbance", [t, x], [ca.SX(d)]), ("t", "x"))
     return out
 
