@@ -238,9 +238,6 @@ PAPER = Scope(law=EQ24, modification=PAPER_LAWS)
 MATCHED = Scope(law=EQ24, modification=PAPER_LAWS, gradient=TRUNCATED,
                 needs=(needs_teacher, needs_plain_inputs))
 SF = Scope(law=SF_LAW)
-#: A heading law's own checks, whatever its structure and modification (the graphs, the
-#: plant, the heading wrap).
-HEADING_ONLY = Scope(law=HEADING_LAW)
 #: Eq. (24)'s checks whatever the modification (the stated terms of V3_dot).
 EQ24_ANY = Scope(law=EQ24)
 
@@ -253,7 +250,7 @@ def registry() -> list[Check]:
               Scope(law=HEADING_LAW,
                     plant=OneOf(*PHYSICS_KINDS, why="a physics reference exists for the "
                                 "library's REMUS models; a user plant states its own"))),
-        Check("plant integration order (RK4)", integration_results, HEADING_ONLY),
+        Check("plant integration order (RK4)", integration_results),
         Check("A_tilde and theta_tilde terms = the modification's stated terms",
               stated_terms_results, EQ24_ANY),
         Check("stated terms, N_w in {1, 2} x both gradient modes", stated_terms_sweep,

@@ -39,17 +39,35 @@ def test_a_flipped_sway_drag_coefficient_fails() -> None:
     assert not all(r.passed for r in results)
 
 
-def test_a_wrong_rk4_stage_fails(monkeypatch: pytest.MonkeyPatch) -> None:
-    def wrong(rate, x, h, steps):
-        for i in range(steps):
-            k1 = rate(2 * i, x)
-            k2 = rate(2 * i + 1, x + h * k1)  # the planted bug: a full step
-            k3 = rate(2 * i + 1, x + h / 2 * k2)
-            k4 = rate(2 * i + 2, x + h * k3)
-            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        return x
+def _wrong_rk4(rate, x, h, steps):
+    for i in range(steps):
+        k1 = rate(2 * i, x)
+        k2 = rate(2 * i + 1, x + h * k1)  # the planted bug: a full step
+        k3 = rate(2 * i + 1, x + h / 2 * k2)
+        k4 = rate(2 * i + 2, x + h * k3)
+        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return x
 
-    monkeypatch.setattr(rollout, "rk4", wrong)
+
+def test_the_integration_order_applies_to_a_strict_feedback_design(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """It was scoped to the heading law; a strict-feedback design's rollout integrates its
+    plant with the same RK4 (docs/verification.md: every design)."""
+    import srwnn
+    from srwnn.symbolic.plants.strict_feedback import chain_plant
+
+    design = srwnn.backstepping_design(chain_plant(3, x0=[0.3, 0.2, -0.1]), [1.0] * 3)
+    [check] = [c for c in registry() if c.name == "plant integration order (RK4)"]
+    assert check.scope.reason(design) == ""
+    r = integration_order_check(design, quick=True)
+    assert r.passed and 3.5 <= r.figure <= 5, r.detail
+    monkeypatch.setattr(rollout, "rk4", _wrong_rk4)
+    r = integration_order_check(design, quick=True)
+    assert not r.passed, r.detail
+
+
+def test_a_wrong_rk4_stage_fails(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(rollout, "rk4", _wrong_rk4)
     r = integration_order_check(paper_design(), quick=True)
     assert not r.passed and r.figure < 2, r.detail
 
