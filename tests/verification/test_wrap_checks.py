@@ -66,3 +66,35 @@ def test_it_applies_to_wrapping_plants_only() -> None:
     [check] = [c for c in registry() if c.name.startswith("heading wrap")]
     assert check.scope.reason(paper_design()).startswith("the plant does not wrap")
     assert check.scope.reason(_design("6dof")) == ""
+
+
+# ---- every heading law and input map (the unified law object) ----------------------------
+
+def _law_design(case: str) -> Design:
+    from srwnn.symbolic.networks.inputs import with_input_map
+
+    base = _design("sway-yaw")
+    if case in ("command-filtered", "integral"):
+        return base.replace(law=case)
+    return with_input_map(base, case)
+
+
+@pytest.mark.parametrize("case", ["command-filtered", "integral", "r-delta_prev", "v-r"])
+def test_laws_with_states_and_input_maps_with_extras_are_checked(case: str) -> None:
+    """These raised (the rates were fed no aux and a [psi, r] measurement); eq. (14)'s E2 is
+    compared only for eq. (24), another structure's E2 being its own."""
+    turn, wrapped = wrap_results(_law_design(case), quick=True)
+    assert turn.passed, turn.detail
+    assert wrapped.passed and wrapped.data["samples"] > 0, wrapped.detail
+
+
+@pytest.mark.parametrize("law", ["command-filtered", "integral"])
+def test_a_law_structure_without_the_wrap_fails(law: str,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    import srwnn.symbolic.laws.structures.command_filtered as cf
+    import srwnn.symbolic.laws.structures.integral as integral
+
+    module = cf if law == "command-filtered" else integral
+    monkeypatch.setattr(module, "tracking_errors", _unwrapped(module.tracking_errors))
+    turn, wrapped = wrap_results(_law_design(law), quick=True)
+    assert not (turn.passed and wrapped.passed), (turn.detail, wrapped.detail)

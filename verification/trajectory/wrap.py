@@ -11,11 +11,16 @@ on the design's own closed loop, simulated on its own plant:
   +-170 deg to -+170 deg); the vehicle's heading must never move by pi or more from where it
   started (the long turn moves it by about 2 pi - 20 deg);
 - :func:`wrap_invariance_check`: at every sample of those runs the heading error the law
-  uses is the wrapped one (the logged E1, E2 against ``atan2(sin, cos)`` computed here), and
+  uses is the wrapped one (the logged E1 against ``atan2(sin, cos)`` computed here, and for
+  eq. (24) E2 too; another law structure's E2 is its own, checked by the shift), and
   every output of the controller (the command and both adaptation rates, so the robust
   modification's own E2 too) is unchanged when the reference is moved by +-2 pi, at the
   samples and at the samples with E2 moved to small values (where a dead zone acts): a law
-  or a modification that forms an unwrapped error sees a 2 pi jump there.
+  or a modification that forms an unwrapped error sees a 2 pi jump there. The controller's
+  own states (``aux``) are read at the law's start for each sample's measurement, the kept
+  rudder command at the previous sample's, and measured extras (the (v, r) map's sway
+  velocity, not logged) at 0: the invariance holds at every point, so these are points of
+  it.
 """
 
 from __future__ import annotations
@@ -29,6 +34,9 @@ from srwnn.numeric.simulate.results import SimulationResult
 from srwnn.numeric.simulate.run import simulate
 from srwnn.symbolic.controller import controller_rates_function
 from srwnn.symbolic.design import Design, require_design
+from srwnn.symbolic.laws.law import DELTA_PREV
+from srwnn.symbolic.laws.signals import aux_names, network_input
+from srwnn.symbolic.laws.structures import DEFAULT_LAW
 from srwnn.symbolic.scenarios.catalog import Scenario
 from srwnn.symbolic.scenarios.reference import StepSequence, reference_function
 from srwnn.verification.result import CheckResult, source_of
@@ -88,13 +96,34 @@ def short_turn_check(design: Design, runs: list[SimulationResult]) -> CheckResul
         data={"largest_turn": worst, "turns": turns, "final_error_deg": ends})
 
 
+def _aux_points(design: Design, run: SimulationResult) -> np.ndarray | None:
+    """The controller's own states at each sample (module docstring), or None."""
+    names = aux_names(design)
+    if not names:
+        return None
+    law, n_law = design.law, len(design.law.states)
+    cols = [np.concatenate([law.start(np.array([p, r])), np.zeros(len(names) - n_law)])
+            for p, r in zip(run.psi, run.r, strict=True)]
+    aux = np.stack(cols, axis=1) if cols else np.zeros((len(names), 0))
+    previous = np.concatenate([[0.0], run.delta[:-1]])
+    for i, name in enumerate(names):
+        if name in ("delta", DELTA_PREV):  # a held command: the previous sample's
+            aux[i] = previous
+    return aux
+
+
 def wrap_invariance_check(design: Design, runs: list[SimulationResult]) -> CheckResult:
     """The law's error is the wrapped one, and its outputs ignore a 2 pi shift of psi_d."""
     design = require_design(design)
-    net, k1 = design.approximator, design.params.k1
+    net, k1, law = design.approximator, design.params.k1, design.law
     f = controller_rates_function(design)
-    h, r_sym = ca.SX.sym("h", 2), ca.SX.sym("ref", 3)
-    reads_psi_d = bool(ca.depends_on(ca.SX(net.inputs(h, r_sym)), r_sym[0]))
+    n_meas = law.n_measured(design)
+    h, r_sym = ca.SX.sym("h", n_meas), ca.SX.sym("ref", 3)
+    n_aux = len(aux_names(design))
+    a_sym = ca.SX.sym("aux", n_aux) if n_aux else None
+    reads_psi_d = bool(ca.depends_on(ca.SX(network_input(design, h, r_sym, a_sym)),
+                                     r_sym[0]))
+    eq24 = law.name == DEFAULT_LAW  # E2 = r + K1 E1 - psi_d_dot is eq. (14)'s
     worst_error, worst_shift, n = 0.0, 0.0, 0
     rng = np.random.default_rng(0)
     for run in runs:
@@ -103,18 +132,24 @@ def wrap_invariance_check(design: Design, runs: list[SimulationResult]) -> Check
         E1 = np.arctan2(np.sin(run.psi - ref[0]), np.cos(run.psi - ref[0]))
         E2 = run.r - (-k1 * E1 + ref[1])
         worst_error = max(worst_error, float(np.max(np.abs(run.E1 - E1))),
-                          float(np.max(np.abs(run.E2 - E2))))
+                          float(np.max(np.abs(run.E2 - E2))) if eq24 else 0.0)
         if reads_psi_d:
             continue  # the network reads psi_d itself: a 2 pi shift may change its output
         # the samples as visited, and again with E2 moved to +-[1e-4, 1] rad/s, where a
         # dead zone acts (a run rarely settles inside one)
         m = run.t.size
         small = rng.choice([-1.0, 1.0], m) * 10 ** rng.uniform(-4, 0, m)
-        X = np.hstack([np.vstack([run.psi, run.r]), np.vstack([run.psi, run.r - E2 + small])])
+        extras = np.zeros((n_meas - 2, m))
+        X = np.hstack([np.vstack([run.psi, run.r, extras]),
+                       np.vstack([run.psi, run.r - (E2 if eq24 else run.E2) + small,
+                                  extras])])
         refs = np.hstack([ref, ref])
         A, th = np.hstack([run.A_hat.T] * 2), np.hstack([run.theta_u_hat.T] * 2)
         mem = np.zeros((net.n_mem, 2 * m))
         extra = [np.zeros((net.n_mem, net.n_A * 2 * m))] if net.recurrent else []
+        aux = _aux_points(design, run)
+        if aux is not None:
+            extra.append(np.hstack([aux, aux]))
         fm = f.map(2 * m)
         base = [np.asarray(v, dtype=float) for v in fm(X, refs, A, mem, th, *extra)[:3]]
         for shift in (2 * math.pi, -2 * math.pi):
@@ -130,8 +165,8 @@ def wrap_invariance_check(design: Design, runs: list[SimulationResult]) -> Check
     return CheckResult(
         name="wrapped heading error in the law and the adaptation (psi_d + 2 pi k)",
         passed=passed, figure=worst,
-        detail=f"along both runs across +-pi: E1, E2 of the law against atan2(sin, cos) "
-        f"of the error, largest difference {worst_error:.2g}; "
+        detail=f"along both runs across +-pi: {'E1, E2' if eq24 else 'E1'} of the law "
+        f"against atan2(sin, cos) of the error, largest difference {worst_error:.2g}; "
         + (f"delta, A_hat_dot and theta_u_hat_dot with psi_d moved by +-2 pi at {n} points "
            f"(the samples, and the samples with E2 moved into [1e-4, 1] rad/s), largest "
            f"relative difference {worst_shift:.2g}" if not reads_psi_d else
