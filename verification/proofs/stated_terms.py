@@ -52,6 +52,7 @@ from srwnn.symbolic.laws.adaptation import design_adaptation
 from srwnn.symbolic.laws.closed_loop import closed_loop
 from srwnn.symbolic.laws.error_dynamics import AdaptationHook, ClosedLoop
 from srwnn.symbolic.laws.modifications import Modification, RateContext
+from srwnn.symbolic.laws.signals import aux_names, measured_size
 
 #: Random points of the numeric evaluation.
 NUMERIC_POINTS = 200
@@ -116,7 +117,8 @@ def stated_terms(design: Design, *, gains: dict[str, object] | None = None,
     s = cl.symbols
     law_gains = {k: v for k, v in gains.items() if k not in mod.settings()}
     solved = design_adaptation(design.replace(modification="none"), s.x, s.ref, s.A_hat,
-                               s.mem, s.theta_u_hat, s.dmem_dA, gains=law_gains or None)
+                               s.mem, s.theta_u_hat, s.dmem_dA, aux=s.aux,
+                               gains=law_gains or None)
     ctx = RateContext(A_hat=s.A_hat, theta_u_hat=s.theta_u_hat, E2=cl.E2,
                       lambda1=cl.gains["lambda1"], lambda2=cl.gains["lambda2"],
                       positive=design.approximator.positive,
@@ -162,6 +164,16 @@ def sample_point(design: Design, rng: np.random.Generator) -> list[np.ndarray]:
            A + rng.normal(size=net.n_A), th + rng.normal(size=3), np.zeros(1)]
     if net.recurrent:
         pts.append(rng.normal(size=(net.n_mem, net.n_A)))
+    # drawn last, so that the paper's points stay as they were: the measured extras (the
+    # (v, r) map's sway velocity), the controller's own states (a kept rudder command) and
+    # a free applied command (a law that claims V3_dot ignores it)
+    n_extra, n_aux = measured_size(design) - len(x), len(aux_names(design))
+    if n_extra:
+        pts[0] = np.concatenate([x, rng.uniform(-1, 1, n_extra)])
+    if n_aux:
+        pts.append(rng.uniform(-0.5, 0.5, n_aux))
+    if design.law.free_command:
+        pts.append(rng.uniform(-0.5, 0.5, 1))
     return pts
 
 

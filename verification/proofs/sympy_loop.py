@@ -19,6 +19,7 @@ import sympy as sp
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.closed_loop import closed_loop
 from srwnn.symbolic.laws.error_dynamics import AdaptationHook, ClosedLoop, symbolic_gains
+from srwnn.symbolic.laws.signals import measured_names
 from srwnn.verification.proofs.piecewise import is_zero_polynomial
 from srwnn.verification.proofs.sympy_bridge import function_to_sympy
 
@@ -32,7 +33,8 @@ class SympyClosedLoop:
 
     ``sym`` maps names to sympy symbols (``E1``, ``E2``, ``psi_d``, ``psi_d_dot``,
     ``psi_d_ddot``, ``alpha``, gains, and lists ``A_hat``, ``A_star``, ``theta_u_hat``,
-    ``theta_u_star``, ``mem``, ``dmem_dA``); ``expr`` maps output names to sympy
+    ``theta_u_star``, ``mem``, ``dmem_dA``, ``aux``, and ``extras``: the measured extras,
+    named as the plant names them, ``v``); ``expr`` maps output names to sympy
     expressions in those symbols: ``coef_A_tilde`` (CasADi's coefficient of A_tilde in
     V3_dot) and ``vdot3_any`` (V3_dot) for any A*, and ``vdot3``, ``E2``,
     ``delta_u_hat``, ``delta_u``, ``Lambda_u``, ``A_hat_dot``, ``theta_u_hat_dot``,
@@ -161,6 +163,7 @@ def sympy_closed_loop(
         cl = closed
         gains_sx = {n: v for n, v in cl.gains.items() if isinstance(v, ca.SX)}
     syms, names = cl.symbols.inputs()
+    extra_names = measured_names(cl.design)
     gain_names = list(gains_sx)
     outs = dict(extra or {}) if only_extra else {
         "vdot3": cl.vdot3,
@@ -194,6 +197,8 @@ def sympy_closed_loop(
             if name == "x":  # error coordinates: E1 = x1 - psi_d, E2 = x2 + K1 E1 - psi_d_dot
                 v = [sym["E1"] + sym["psi_d"],
                      sym["E2"] - sym["k1"] * sym["E1"] + sym["psi_d_dot"]]
+                # measured extras (the (v, r) map's sway velocity) stay free, by name
+                v += sym.setdefault("extras", [real_symbol(m) for m in extra_names])
             elif name == "ref":
                 v = [sym["psi_d"], sym["psi_d_dot"], sym["psi_d_ddot"]]
             elif name == "alpha":
