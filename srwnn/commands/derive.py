@@ -7,6 +7,7 @@ import sys
 
 from srwnn.numeric.files import json_text
 from srwnn.options import add_design_arguments, design_from_args
+from srwnn.symbolic.laws.structures import DEFAULT_LAW
 
 HELP = "derive dOmega_hat/dA_hat, V3_dot and the adaptation laws"
 DESCRIPTION = """\
@@ -30,10 +31,13 @@ JSON keys:
   vdot3            V3_dot (sympy srepr string)
   residual         worst-case V3_dot with the derived laws (srepr)
   adaptation_laws  {"A_hat_dot", "theta_u_hat_dot"}: the derived laws (srepr of matrices)
-  theorem1         {"beta_zero", "beta_positive", "bound"}: what is proved
+  theorem1         {"beta_zero", "beta_positive", "bound", "proved", "applies"}: what is
+                   proved, and what of it applies to this design
   symbols          each symbol's name and meaning
-  ultimate_bound   with --modification: {"c", "b", "E1_max", "E2_max", "weight_error_max",
-                   "proved", "conditions", "assumptions", ...}
+  law              a law structure other than eq. (24) (--law): its name and settings; V3
+                   is then written in its errors e1, e2 (--latex and --bounds refused)
+  ultimate_bound   with --modification on eq. (24): {"c", "b", "E1_max", "E2_max",
+                   "weight_error_max", "proved", "conditions", "assumptions", ...}
                    (verification/proofs/ultimate_bound.py)
 Parse an expression back with sympy.sympify(obj["vdot3"]).
 """
@@ -86,8 +90,14 @@ def heading_report(design: object, args: argparse.Namespace) -> int:
         derive,
     )
 
+    eq24 = design.law.name == DEFAULT_LAW
+    if not eq24 and (args.latex or args.bounds is not None):
+        raise ValueError(f"--latex/--bounds: the derivation document (with its region "
+                         f"certificates) and the ultimate bound are eq. (24)'s; this design "
+                         f"runs the {design.law.title} (--json, or srwnn verify for its own "
+                         "proof)")
     bound = None
-    if design.modification.name != "none":  # issue 9: the modified loop's ultimate bound
+    if design.modification.name != "none" and eq24:  # issue 9: the modified loop's bound
         bound = ub.ultimate_bound(design, ub.parse_bounds(args.bounds, "--bounds"))
     elif args.bounds is not None:
         raise ValueError("--bounds: applies to the ultimate bound of a robust modification; "
@@ -108,6 +118,10 @@ def heading_report(design: object, args: argparse.Namespace) -> int:
     else:
         print(f"design {design.name} ({design.fingerprint()[:12]})")
         print(derivation_text(d) + (ub.ultimate_bound_text(bound) if bound else ""), end="")
+        if not eq24 and design.modification.name != "none":
+            print(f"\nUltimate bound: not derived (the argument of issue 9 is eq. (24)'s; "
+                  f"the {design.modification.title}'s stated terms on this law are checked "
+                  "by srwnn verify)")
     return 0
 
 

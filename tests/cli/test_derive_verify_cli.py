@@ -21,7 +21,10 @@ def test_derive_json_parses(capsys: pytest.CaptureFixture[str]) -> None:
                         "symbols"}
     assert obj["design"] == paper_design().identity()
     assert set(obj["adaptation_laws"]) == {"A_hat_dot", "theta_u_hat_dot"}
-    assert set(obj["theorem1"]) == {"beta_zero", "beta_positive", "bound"}
+    assert set(obj["theorem1"]) == {"beta_zero", "beta_positive", "bound", "proved",
+                                    "applies"}
+    assert obj["theorem1"]["proved"] is True and obj["theorem1"]["applies"].startswith(
+        "beta = 0.7 > 0")
     vdot = sp.sympify(obj["vdot3"])
     assert sp.Symbol("alpha", real=True) in vdot.free_symbols
     assert sp.sympify(obj["adaptation_laws"]["A_hat_dot"]).shape == (9, 1)
@@ -91,3 +94,51 @@ def test_bad_input_exits_2(argv, capsys: pytest.CaptureFixture[str]) -> None:
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1
     assert "n_wavelets" in err or "beta" in err
+
+
+# ---- a design of another law, and networks that read more than [psi, r] -----------------
+
+def test_derive_names_a_law_structure_and_says_theorem1_is_not_about_it(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """derive --json printed Theorem 1's statements for a command-filtered design without
+    saying they are eq. (24)'s, and the laws against eq. (14)'s E2 ('NOT equal')."""
+    argv = ["derive", "--law", "command-filtered", "--filter-omega", "4"]
+    assert main([*argv, "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["law"]["name"] == "command-filtered" and obj["law"]["filter_omega"] == 4.0
+    assert obj["theorem1"]["proved"] is False
+    assert obj["theorem1"]["applies"].startswith("not to this design")
+    assert "aux_0" in obj["symbols"] and "x2c" in obj["symbols"]["aux_0"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "law: command-filtered backstepping" in out
+    assert "A_hat_dot = lambda1 e2 (the law's error) dOmega_hat/dA_hat  (entrywise: equal" in out
+
+
+@pytest.mark.parametrize("extra", [["--latex"], ["--modification", "sigma", "--bounds",
+                                                 "2,1,3,1.3"]])
+def test_derive_refuses_eq24s_document_and_bound_for_another_law(
+        extra: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["derive", "--law", "integral", *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "eq. (24)'s" in err, err
+
+
+def test_derive_prints_no_eq24_bound_for_a_modified_law_structure(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """It printed eq. (24)'s sigma bound (c = 1e-4, b = 3.85) for an integral design."""
+    assert main(["derive", "--json", "--law", "integral", "--modification", "sigma"]) == 0
+    assert "ultimate_bound" not in json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("inputs", ["r-delta_prev", "v-r"])
+def test_derive_a_network_that_reads_more_than_psi_r(
+        inputs: str, tmp_path, capsys: pytest.CaptureFixture[str]) -> None:
+    """It raised (a traceback for the kept command, 'inputs[0] must have 3 values' for v)."""
+    path = tmp_path / "d.toml"
+    path.write_text(f'[plant]\nname = "sway-yaw"\n[approximator]\ninputs = "{inputs}"\n')
+    assert main(["derive", "--json", "--design", str(path)]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    key = "aux_0" if inputs == "r-delta_prev" else "v"
+    assert key in obj["symbols"], sorted(obj["symbols"])
+    assert obj["theorem1"]["proved"] is True

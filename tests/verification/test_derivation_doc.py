@@ -35,7 +35,7 @@ def test_derivation_contents() -> None:
     j = derivation_json(d)
     assert set(j) == {"vdot3", "residual", "adaptation_laws", "theorem1", "symbols"}
     assert set(j["adaptation_laws"]) == {"A_hat_dot", "theta_u_hat_dot"}
-    assert set(j["theorem1"]) == {"beta_zero", "beta_positive", "bound"}
+    assert set(j["theorem1"]) == {"beta_zero", "beta_positive", "bound", "proved", "applies"}
     assert sp.sympify(j["residual"]) == d.residual  # srepr round-trips
 
 

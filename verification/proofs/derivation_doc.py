@@ -20,6 +20,9 @@ from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.law_derivation import derive_adaptation_laws
 from srwnn.symbolic.laws.closed_loop import closed_loop
 from srwnn.symbolic.laws.error_dynamics import symbolic_gains
+from srwnn.symbolic.laws.law import DELTA_PREV
+from srwnn.symbolic.laws.signals import aux_names, measured_names
+from srwnn.symbolic.laws.structures import DEFAULT_LAW
 from srwnn.symbolic.networks.approximator import srwnn_parameter_layout
 from srwnn.verification.certificates.region import DEFAULT_BOX, certify_region
 from srwnn.verification.proofs.designs import is_paper_srwnn
@@ -50,7 +53,8 @@ class Derivation:
     A_hat_dot, theta_u_hat_dot : list of sympy.Expr
         The laws solved from V3 alone, in error coordinates.
     law_is_lambda1_E2_gradient : bool
-        Whether each derived ``A_hat_dot`` entry equals ``lambda1 E2 dOmega_hat/dA_hat``.
+        Whether each derived ``A_hat_dot`` entry equals ``lambda1 E2 dOmega_hat/dA_hat`` (the
+        law's error ``e2`` for E2 when the law is not eq. 24).
     residual : sympy.Expr
         Worst-case V3_dot with the derived laws inserted (nan if its A* coefficients
         did not vanish, which would make the slice A* = A_hat unrepresentative).
@@ -83,10 +87,24 @@ def _srwnn_parts(design: Design, nw: str = "N_w = {}") -> str:
 
 
 def _heading(design: Design) -> str:
-    """The first line of :func:`derivation_text`."""
+    """The first line of :func:`derivation_text` (the law named when it is not eq. 24)."""
+    law = ("" if design.law.name == DEFAULT_LAW else
+           f"; law: {design.law.title}, V3 written in its errors e1, e2")
     if _is_paper_design(design):
-        return f"SRWNN backstepping design: {_srwnn_parts(design)}"
-    return f"Backstepping design with {design.approximator.name} on {design.plant.name}"
+        return f"SRWNN backstepping design: {_srwnn_parts(design)}{law}"
+    return f"Backstepping design with {design.approximator.name} on {design.plant.name}{law}"
+
+
+def _state_meanings(design: Design) -> dict[str, str]:
+    """What the controller's own states (``aux_k``) and the measured extras stand for."""
+    out = {}
+    for k, name in enumerate(aux_names(design)):
+        what = ("the previous rudder command the input map reads" if name == DELTA_PREV
+                else f"state {name} of the {design.law.title}")
+        out[f"aux_{k}"] = f"{what} (aux[{k}], a controller state)"
+    for name in measured_names(design):
+        out[name] = f"measured {name}, a plant state the network's input map reads"
+    return out
 
 
 def _weight_and_memory_names(design: Design) -> tuple[list[str], list[tuple[str, str]]]:
@@ -162,7 +180,7 @@ def derive(design: Design) -> Derivation:
     real = sympy_closed_loop(quotient, closed=closed_loop(quotient, gains=gains))
     mapping = _rename(design)
     sub = {}
-    symbols = dict(BASE_MEANINGS)
+    symbols = {**BASE_MEANINGS, **_state_meanings(design)}
     for vals in real.sym.values():
         if isinstance(vals, list):
             for v in vals:
@@ -180,17 +198,22 @@ def derive(design: Design) -> Derivation:
     # gradient in plant coordinates
     psi, r = sp.Symbol("psi", real=True), sp.Symbol("r", real=True)
     sx_in = [cl.symbols.x, cl.symbols.A_hat, cl.symbols.mem]
-    values = [[psi, r], [sp.Symbol(mapping[f"A_hat_{k}"][0], real=True)
-                         for k in range(len(names))],
+    values = [[psi, r, *real.sym.get("extras", [])],
+              [sp.Symbol(mapping[f"A_hat_{k}"][0], real=True) for k in range(len(names))],
               [sp.Symbol(mapping[f"mem_{q}"][0], real=True) for q in range(len(mems))]]
     if cl.symbols.dmem_dA is not None:
         sx_in.append(cl.symbols.dmem_dA)
         values.append(list(real.sym["dmem_dA"]))
+    if cl.symbols.aux is not None:  # a network fed the kept rudder command
+        sx_in.append(cl.symbols.aux)
+        values.append(list(real.sym["aux"]))
     [grad] = sx_to_sympy([cl.domega_dA], sx_in, values)
     law_A = list(s.expr["law_A"])
     residual_free_of_A_star = all(vanishes(c, E2) for c in s.expr["coef_residual"])
+    # eq. (25) with the error V3 is written in: E2 for eq. (24), the law's e2 for another
+    e2 = E2 if design.law.name == DEFAULT_LAW else s.expr["E2"]
     ratio_ok = all(
-        vanishes(la - s.sym["lambda1"] * E2 * g, E2)
+        vanishes(la - s.sym["lambda1"] * e2 * g, E2)
         for la, g in zip(law_A, s.expr["domega_dA"], strict=True)
     )
     return Derivation(
@@ -215,14 +238,17 @@ def derivation_json(d: Derivation) -> dict[str, object]:
             "A_hat_dot": sp.srepr(sp.ImmutableMatrix(d.A_hat_dot)),
             "theta_u_hat_dot": sp.srepr(sp.ImmutableMatrix(d.theta_u_hat_dot)),
         },
-        "theorem1": {k: verdict[k] for k in ("beta_zero", "beta_positive", "bound")},
+        "theorem1": {k: verdict[k] for k in ("beta_zero", "beta_positive", "bound", "proved",
+                                             "applies")},
         "symbols": dict(sorted(d.symbols.items())),
+        **({} if d.design.law.name == DEFAULT_LAW else {"law": d.design.law.describe()}),
     }
 
 
 def derivation_text(d: Derivation) -> str:
     """Plain-text report of the derivation (what ``srwnn derive`` prints)."""
     head = _heading(d.design)
+    e2 = "E2" if d.design.law.name == DEFAULT_LAW else "e2 (the law's error)"
     lines = [f"{head}; K1, K2, lambda1, lambda2, beta kept symbolic", ""]
     lines.append("dOmega_hat/dA_hat (CasADi AD, eq. 9 order), in psi, r:")
     lines += [f"  d/d{n} = {sp.sstr(g)}" for n, g in zip(d.weight_names, d.gradient,
@@ -232,7 +258,7 @@ def derivation_text(d: Derivation) -> str:
               "identically 0", "",
               "V3_dot (AD along the closed loop, error coordinates):", f"  {sp.sstr(d.vdot3)}",
               "", "Adaptation laws solved from V3 alone:",
-              "  A_hat_dot = lambda1 E2 dOmega_hat/dA_hat  (entrywise: "
+              f"  A_hat_dot = lambda1 {e2} dOmega_hat/dA_hat  (entrywise: "
               f"{'equal' if d.law_is_lambda1_E2_gradient else 'NOT equal'}, sympy)"]
     lines += [f"  theta_u{i + 1}_hat_dot = {sp.sstr(e)}"
               for i, e in enumerate(d.theta_u_hat_dot)]
@@ -240,7 +266,8 @@ def derivation_text(d: Derivation) -> str:
               f"  {sp.sstr(d.residual)}"]
     verdict = theorem1_verdict(d.design)
     lines += ["", "Theorem 1:", f"  beta = 0: {verdict['beta_zero']}",
-              f"  beta > 0: {verdict['beta_positive']}", f"  proved: {verdict['proved']}"]
+              f"  beta > 0: {verdict['beta_positive']}", f"  proved: {verdict['proved']}",
+              f"  verdict: {verdict['applies']}"]
     return "\n".join(lines) + "\n"
 
 
