@@ -238,8 +238,22 @@ PAPER = Scope(law=EQ24, modification=PAPER_LAWS)
 MATCHED = Scope(law=EQ24, modification=PAPER_LAWS, gradient=TRUNCATED,
                 needs=(needs_teacher, needs_plain_inputs))
 SF = Scope(law=SF_LAW)
-#: Eq. (24)'s checks whatever the modification (the stated terms of V3_dot).
+#: Eq. (24)'s checks whatever the modification.
 EQ24_ANY = Scope(law=EQ24)
+
+
+def needs_stated_terms(design: Design) -> str:
+    """The stated terms of a law structure other than eq. (24) are checked with a robust
+    modification; without one its own proof (V3_dot of the law structure) shows the
+    cancellation."""
+    return ("" if design.law.name == DEFAULT_LAW or design.modification.name != "none" else
+            "the law structure's own proof (V3_dot of the law structure) shows the "
+            "cancellation; the stated terms are checked when it adds a robust modification")
+
+
+#: The stated terms of V3_dot: eq. (24) with any modification, and any heading law with one
+#: (the modification's rates are solved and stated in the law's own errors).
+STATED = Scope(law=HEADING_LAW, needs=(needs_stated_terms,))
 
 
 def registry() -> list[Check]:
@@ -252,12 +266,12 @@ def registry() -> list[Check]:
                                 "library's REMUS models; a user plant states its own"))),
         Check("plant integration order (RK4)", integration_results),
         Check("A_tilde and theta_tilde terms = the modification's stated terms",
-              stated_terms_results, EQ24_ANY),
+              stated_terms_results, STATED),
         Check("stated terms, N_w in {1, 2} x both gradient modes", stated_terms_sweep,
               Scope(law=EQ24, approximator=SRWNN)),
         Check("eq. (25) with the network's own dy_dA", own_gradient_results,
               Scope(law=EQ24, approximator=USER_NETWORK)),
-        Check("stated-term check rejects wrong laws", stated_rejection_results, EQ24_ANY),
+        Check("stated-term check rejects wrong laws", stated_rejection_results, STATED),
         Check("V3_dot bound and Theorem 1", bound_results, PAPER),
         Check("derived laws = eq. (25)-(26)", derived_law_results, EQ24_ANY),
         Check("V3_dot of the law structure (closed form, bound, command-free)",
@@ -370,5 +384,6 @@ def all_passed(results: list[CheckResult]) -> bool:
 __all__ = ["EQ24", "HEADING_LAW", "MATCHED", "OTHER_LAWS", "PAPER", "PAPER_LAWS", "SF",
            "SF_LAW", "SRWNN", "TRUNCATED", "USER_NETWORK", "Check", "CheckList", "NoneOf",
            "OneOf", "Scope", "all_passed", "crashed", "needs_beta", "needs_exact",
-           "needs_plain_inputs", "needs_teacher", "needs_teacher_steps", "registry",
+           "needs_plain_inputs", "needs_stated_terms", "needs_teacher",
+           "needs_teacher_steps", "registry",
            "run_checks"]

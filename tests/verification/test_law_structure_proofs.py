@@ -4,7 +4,7 @@ import pytest
 
 from srwnn.symbolic.design import paper_design
 from srwnn.symbolic.plants.library import get_plant
-from srwnn.verification.checks import registry
+from srwnn.verification.checks import registry, run_checks
 from srwnn.verification.proofs.law_structures import (
     law_proof,
     law_rejection_results,
@@ -50,3 +50,21 @@ def test_registry_scopes_the_paper_checks_to_eq24():
     paper = {c.name for c in registry() if not c.scope.reason(paper_design())}
     assert "V3_dot bound and Theorem 1" in paper
     assert "V3_dot of the law structure (closed form, bound, command-free)" not in paper
+
+
+# ---- a robust modification on a law structure: its stated terms are checked ----------------
+
+@pytest.mark.parametrize("law", ["command-filtered", "integral"])
+def test_a_modified_law_structure_gets_the_stated_term_checks(law: str) -> None:
+    """Without them a modification on a structure had no proof at all (the structure's own
+    proof is of the laws without one, the stated terms and the bound were eq. 24's)."""
+    names = ("A_tilde and theta_tilde terms = the modification's stated terms",
+             "stated-term check rejects wrong laws")
+    checks = [c for c in registry() if c.name in names]
+    design = paper_design(modification="sigma").replace(law=law)
+    results = run_checks(design, quick=True, checks=checks)
+    assert not results.skipped and len(results) >= 2
+    assert all(r.passed for r in results), [(r.name, r.detail[:200]) for r in results]
+    plain = paper_design().replace(law=law)  # its own proof covers the cancellation
+    assert all(c.scope.reason(plain).startswith("the law structure's own proof")
+               for c in checks)
