@@ -94,11 +94,15 @@ class _Harness:
         self.dtype = np.float32 if spec.precision == "single" else np.float64
         self.lib = ctypes.CDLL(str(library))
         s = self.sizes
-        self.in_names = ["x", "ref", "A", "mem", "theta_u"] + (["dmem_dA"] if s["N_SENS"] else [])
-        self.in_sizes = [s["N_X"], s["N_REF"], s["N_A"], s["N_MEM"], s["N_THETA_U"],
-                         s["N_SENS"]][:len(self.in_names)]
-        self.out_names = ["delta", "A_next", "mem_next", "theta_u_next"] + (
-            ["dmem_dA_next"] if s["N_SENS"] else [])
+        # srwnn_step's buffers in the header's order: the recurrent gradient's sensitivity
+        # and the controller's own states (a law structure's, a kept rudder command) are
+        # there only when the design has them (a call with fewer pointers reads garbage)
+        optional = [(k, n) for k, n in (("dmem_dA", s["N_SENS"]), ("aux", s["N_AUX"])) if n]
+        self.in_names = ["x", "ref", "A", "mem", "theta_u"] + [k for k, _ in optional]
+        self.in_sizes = [s["N_X"], s["N_REF"], s["N_A"], s["N_MEM"], s["N_THETA_U"]] + [
+            n for _, n in optional]
+        self.out_names = ["delta", "A_next", "mem_next", "theta_u_next"] + [
+            f"{k}_next" for k, _ in optional]
         self.out_sizes = [1, *self.in_sizes[2:]]
         self.lib.srwnn_step.restype = ctypes.c_int
         self.lib.srwnn_step.argtypes = [ctypes.c_void_p] * (len(self.in_names) * 2 - 1)
