@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import json
 
+#: How the README writes an output without a finite rounding bound (the manifest's null).
+NO_BOUND = "none"
 
-def _fmt(value: float) -> str:
-    return f"{value:.3g}"
+
+def _fmt(value: float | None) -> str:
+    return NO_BOUND if value is None else f"{value:.3g}"
 
 
 def readme_sections(extra: dict[str, object]) -> str:
@@ -55,6 +58,13 @@ def readme_sections(extra: dict[str, object]) -> str:
             meas = cert.get("measured_error", {})
             for k, v in rb["max_per_output"].items():
                 lines.append(f"| {k} | {_fmt(v)} | {_fmt(max(meas.get(k, [0.0]), default=0))} |")
+            unbounded = [k for k, v in rb["max_per_output"].items() if v is None]
+            if unbounded:  # e.g. the integral law's conditional integration: a comparison
+                lines += ["", f"No finite bound for {', '.join(unbounded)}: an entry depends "
+                          "on a value the analysis cannot bound over the box (a comparison "
+                          "the rounding can flip, as in conditional integration, or a "
+                          "divisor whose range reaches 0); only its measured error is "
+                          "given."]
             lines.append("")
         verdict = cert.get("theorem1")
         if isinstance(verdict, dict):

@@ -29,6 +29,16 @@ def _numbers(v: object) -> bool:
     return isinstance(v, dict) and all(_number(x) for x in v.values())
 
 
+def _bounds(v: object) -> bool:
+    # a rounding bound's entry is null where no finite bound exists (RoundingBound.to_dict)
+    return isinstance(v, dict) and all(x is None or _number(x) for x in v.values())
+
+
+def _lists_of_bounds(v: object) -> bool:
+    return isinstance(v, dict) and all(
+        isinstance(x, list) and all(y is None or _number(y) for y in x) for x in v.values())
+
+
 #: Every field :func:`~srwnn.verification.certificates.package.certificate` writes.
 CERTIFICATE_KEYS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "design": ("an object", lambda v: isinstance(v, dict)),
@@ -61,8 +71,8 @@ ROUNDING_KEYS: dict[str, tuple[str, Callable[[object], bool]]] = {
     "ulp_libm": ("a number", _number),
     "method": ("a string", lambda v: isinstance(v, str)),
     "box": ("an object of numbers", _numbers),
-    "outputs": ("an object of lists of numbers", _lists_of_numbers),
-    "max_per_output": ("an object of numbers", _numbers),
+    "outputs": ("an object of lists of numbers or null (no bound)", _lists_of_bounds),
+    "max_per_output": ("an object of numbers or null (no bound)", _bounds),
     "flops": ("an object of numbers", _numbers),
 }
 

@@ -335,6 +335,8 @@ def _equivalence(design: Design, ctrl: CompiledController, precision: str,
     ok = bound_holds(bound, meas, vm if precision == "single" else None)
     worst = {k: max(v, default=0.0) for k, v in meas.items()}
     worst = {k: float(f"{v:.3g}") if math.isfinite(v) else v for k, v in worst.items()}
+    unbounded = [k for k, v in bound.items() if not all(math.isfinite(b) for b in v)]
     (rep.passed if ok else rep.failures).append(
         f"compiled package vs CasADi VM on {n} box points: max error {worst} "
-        f"{'within' if ok else 'EXCEEDS'} the rounding bound")
+        f"{'within' if ok else 'EXCEEDS'} the rounding bound"
+        + (f" ({', '.join(unbounded)}: no finite bound, measured only)" if unbounded else ""))
