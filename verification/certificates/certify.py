@@ -15,6 +15,7 @@ import math
 from srwnn.symbolic.design import require_design
 from srwnn.verification.certificates.falsify import falsify
 from srwnn.verification.certificates.sampled import certify as prove
+from srwnn.verification.certificates.sampled import not_covered
 from srwnn.verification.certificates.sampled_claim import DEFAULT_HORIZON, SampledCertificate
 
 
@@ -49,6 +50,8 @@ def certify(design: object = None, reference_class: object = "0.2,0.05,0.02", *,
     cert = prove(design, reference_class, precision=precision, quick=quick, horizon=horizon)
     runs = (1200 if quick else 10_000) if falsify_runs is None else falsify_runs
     budget = (64 if quick else 320) if cma_budget is None else cma_budget
+    if not_covered(design):  # a loop the map is not of (the falsifier's starts are eq. 24's)
+        runs = 0
     if runs > 0:
         f = falsify(design, cert.reference, runs=runs, cma_budget=budget, precision=precision,
                     horizon=falsify_horizon, seed=seed)

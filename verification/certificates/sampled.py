@@ -40,6 +40,8 @@ from srwnn.numeric.codegen.precision import UNIT_ROUNDOFF, check_precision
 from srwnn.symbolic.controller import controller_step_function
 from srwnn.symbolic.design import Design, require_design
 from srwnn.symbolic.laws.control_law import backstepping_law
+from srwnn.symbolic.laws.law import require_heading_law
+from srwnn.symbolic.laws.structures import DEFAULT_LAW
 from srwnn.symbolic.networks.wavelet import ParameterLayout
 from srwnn.symbolic.plants.disturbance import PaperDisturbance
 from srwnn.verification.certificates import affine as aa
@@ -78,6 +80,25 @@ def law_function(design: Design) -> ca.Function:
                            delta_max=p.delta_max, wrap=design.plant.wrap_heading)
     return ca.Function("law", [x, ref, om, th], [law.delta, law.E1, law.E2],
                        ["x", "ref", "omega_hat", "theta_u"], ["delta", "E1", "E2"])
+
+
+def not_covered(design: Design) -> str:
+    """``""`` if the one-sample map is the design's loop, else why it is not.
+
+    The map is eq. (24) on ``(E1, E2)`` with the network a function of ``[psi, r]`` and the
+    reference: a law structure of its own (its command filter or integral is a state the
+    map does not carry) or a controller state or measured extra the network reads (the
+    kept rudder command, the sway velocity) is outside it.
+    """
+    if design.law.name != DEFAULT_LAW:
+        return (f"the sampled certificate is of eq. (24)'s loop on (E1, E2); this design "
+                f"runs the {design.law.title}, whose states {', '.join(design.law.states)} "
+                "the one-sample map does not carry")
+    extra = design.approximator.measures
+    if extra:
+        return (f"the sampled certificate's network is a function of [psi, r] and the "
+                f"reference; this design's input map also reads {', '.join(extra)}")
+    return ""
 
 
 def check_law_is_step(design: Design, n: int = 200, seed: int = 0) -> float:
@@ -243,15 +264,13 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
     """
     t0 = time.perf_counter()
     design = require_design(design)
+    require_heading_law(design, "certify")
     precision = check_precision(precision)
     ref = ReferenceClass.parse(reference_class)
     if not (isinstance(horizon, (int, float)) and math.isfinite(horizon) and horizon > 0):
         raise ValueError(f"horizon must be a positive number of seconds, got {horizon!r}")
     dist = disturbance_bound(design, disturbance_limits)
-    flow = yaw_flow(design.plant)
     p = design.params
-    n = cells or (64 if quick else 192)
-    mp = _Map(design, ref, law_function(design), flow, dist, substeps or (6 if quick else 8))
     desc = {"fingerprint": _fingerprint(design), "name": design.name,
             "modification": modification_of(design)[0], "delta_max": p.delta_max}
 
@@ -262,6 +281,12 @@ def certify(design: Design | object = None, reference_class: object = "0.2,0.05,
         return SampledCertificate(desc, ref, precision, proved, seconds=time.perf_counter()
                                   - t0, reason=reason, disturbance=dist, **base)
 
+    uncovered = not_covered(design)
+    if uncovered:
+        return result(False, uncovered)
+    flow = yaw_flow(design.plant)
+    n = cells or (64 if quick else 192)
+    mp = _Map(design, ref, law_function(design), flow, dist, substeps or (6 if quick else 8))
     if (srwnn_wavelets(design) is None or gradient_mode(design) != "truncated"
             or not check_linear_output(design)):
         return result(False, "the sampled certificate covers the SRWNN with the truncated "

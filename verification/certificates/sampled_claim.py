@@ -118,9 +118,16 @@ class SampledCertificate:
             "worst_observed_deg": worst, "tightness": tight,
             "claim": self.claim(), "reason": self.reason,
             "disturbance_bound": list(self.disturbance),
-            "delta_rounding_bound": self.delta_rounding, "law_equals_step": self.law_check,
+            # NaN until the proof reached them (a design outside the certificate): null
+            "delta_rounding_bound": _finite(self.delta_rounding),
+            "law_equals_step": _finite(self.law_check),
             "grid": self.grid, "falsification": self.falsification,
         }
+
+
+def _finite(value: float) -> float | None:
+    """``value``, or None where it is not a finite number (strict JSON)."""
+    return value if isinstance(value, (int, float)) and math.isfinite(value) else None
 
 
 METHOD = ("cell-mapping reachability on (E1, E2) at the samples with affine arithmetic; "
