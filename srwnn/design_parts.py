@@ -49,9 +49,25 @@ def rudder_limit(text: object) -> float:
             f"delta_max must be a number of rad, NUMBERdeg or inf, got {text!r}") from None
 
 
+#: ControllerParams fields the strict-feedback law does not read (its gains are law.gains).
+UNREAD_BY_STRICT_FEEDBACK = ("k1", "k2")
+
+
 def with_params(design: Design, changes: Mapping[str, object],
                 where: Callable[[str], str]) -> Design:
-    """``design`` with ControllerParams ``changes``; an error names ``where(field)``."""
+    """``design`` with ControllerParams ``changes``; an error names ``where(field)``.
+
+    Raises
+    ------
+    ValueError
+        A value out of range, or K1, K2 for a strict-feedback design (its law reads its own
+        gains K_1..K_n: the change would alter the fingerprint and nothing else).
+    """
+    for key in changes:
+        if design.law.kind == "strict-feedback" and key in UNREAD_BY_STRICT_FEEDBACK:
+            raise ValueError(f"{where(key)}: the strict-feedback law does not read params."
+                             f"{key}; its gains are K_1..K_n = {list(design.law.gains)} "
+                             "(srwnn.backstepping_design's gains)")
     for key, value in changes.items():
         try:
             design = design.replace(params=design.params.replace(**{key: value}))

@@ -24,6 +24,7 @@ from srwnn.numeric.tuning.kernel import OUT_FIELDS
 from srwnn.numeric.tuning.pareto import parse_weights
 from srwnn.options import check_period, design_from_args
 from srwnn.symbolic.design import Design
+from srwnn.symbolic.laws.law import require_heading_law
 from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
 from srwnn.tune_family import checked_family
 
@@ -49,6 +50,7 @@ def wavelet_list(text: str) -> list[int]:
 def base_designs(args: argparse.Namespace) -> tuple[Design, list[Design]]:
     """The design (options, ``--design FILE``), and it once per N_w of ``--wavelets``."""
     design = design_from_args(args)
+    require_heading_law(design, "tune")  # by its law, before what follows asks of it
     if args.wavelets is None:
         return design, [design]
     try:

@@ -41,7 +41,7 @@ from srwnn.numeric.simulate.run import check_samples, initial_state
 from srwnn.numeric.state import state_layout
 from srwnn.symbolic.design import Design
 from srwnn.symbolic.laws.law import require_heading_law
-from srwnn.symbolic.laws.signals import aux_names, measured_size
+from srwnn.symbolic.laws.signals import aux_names, measured_names
 from srwnn.symbolic.scenarios.catalog import Scenario, paper_scenario
 
 #: FMI versions :func:`export_fmu` writes.
@@ -155,6 +155,33 @@ def _write_zip(path: Path, entries: dict[str, bytes], overwrite: bool) -> None:
                 zf.writestr(info, data)
 
 
+def check_exportable(design: Design) -> None:
+    """Refuse a design the FMU's interface cannot carry, naming what it has.
+
+    The FMU's variables are the step of a heading law on ``[psi, r]``: inputs psi, r and the
+    reference, output delta, the weights as its state. Controller states of a law structure
+    (its command filter, its integral), the kept rudder command of the (r, delta_prev) map
+    and a measured extra of the (v, r) map have no variables in it.
+
+    Raises
+    ------
+    ValueError
+        Naming the design and what the FMU cannot carry (a strict-feedback law by its name).
+    """
+    require_heading_law(design, "export-fmu")
+    law_states = tuple(design.law.states)
+    kept = tuple(n for n in aux_names(design) if n not in law_states)
+    extras = measured_names(design)
+    parts = ([f"the states of the {design.law.title} ({', '.join(law_states)})"] if law_states
+             else []) + (["the input map's kept rudder command (delta_prev)"] if kept else []) \
+        + ([f"the input map's measured {', '.join(extras)}"] if extras else [])
+    if parts:
+        raise ValueError(f"design {design.name!r}: the FMU's interface is the step of "
+                         f"[psi, r] without controller states or measured extras; it cannot "
+                         f"carry {' and '.join(parts)} (export-fmu; srwnn codegen writes "
+                         "the C step with them)")
+
+
 def export_fmu(
     design: Design,
     out: str | Path,
@@ -208,12 +235,7 @@ def export_fmu(
     """
     if not isinstance(design, Design):
         raise ValueError(f"design must be a srwnn Design, got {type(design).__name__}")
-    require_heading_law(design, "export_fmu")
-    if aux_names(design) or measured_size(design) != 2:
-        raise ValueError(f"design {design.name!r}: the FMU's interface is the step of "
-                         "[psi, r] without controller states; a law structure with states "
-                         f"({', '.join(aux_names(design)) or 'none'}) or a measured extra "
-                         "(the (v, r) map) is not supported by export-fmu")
+    check_exportable(design)
     kind = check_kind(kind)
     fmi = check_fmi_version(fmi)
     out = Path(out)

@@ -84,7 +84,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Export the FMU; print what was written."""
     from srwnn.numeric.files import refuse_overwrite
-    from srwnn.numeric.fmu.build import check_fmi_version, export_fmu
+    from srwnn.numeric.fmu.build import check_exportable, check_fmi_version, export_fmu
     from srwnn.symbolic.scenarios.catalog import get_scenario
 
     try:
@@ -97,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
     design = design_from_args(args)
+    check_exportable(design)  # before the run and the certificate ask what it cannot carry
     try:
         scenario = get_scenario(args.scenario,
                                 disturbance=False if args.no_disturbance else None)

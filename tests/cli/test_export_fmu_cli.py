@@ -109,3 +109,33 @@ def test_the_refusal_names_the_option_that_changes_a_gain() -> None:
 
     for field, option, _, _ in GAINS:
         assert option == option_of(field), field
+
+
+@pytest.mark.parametrize("design_text, argv, needle", [
+    ("", ["--law", "command-filtered"],
+     "the states of the command-filtered backstepping (x2c, x2c_dot, xi1, xi2, delta)"),
+    ("", ["--law", "integral"], "the states of the backstepping with integral action"),
+    ('[plant]\nname = "sway-yaw"\n[approximator]\ninputs = "r-delta_prev"\n', [],
+     "the input map's kept rudder command (delta_prev)"),
+    ('[plant]\nname = "sway-yaw"\n[approximator]\ninputs = "v-r"\n', [],
+     "the input map's measured v"),
+])
+def test_what_the_fmu_cannot_carry_is_refused_by_name_first(
+        tmp_path: Path, capsys: pytest.CaptureFixture, monkeypatch: pytest.MonkeyPatch,
+        design_text: str, argv: list[str], needle: str) -> None:
+    """Before the closed-loop run and the certificate: the (v, r) design exited 2 with the
+    certificate's 'inputs[0] (x) must have 3 values, got 2'; delta_prev was called a law
+    structure's state."""
+    import srwnn.verification.certificates.package as package
+
+    def no_certificate(*args, **kwargs):
+        raise AssertionError("the certificate is computed before the refusal")
+
+    monkeypatch.setattr(package, "certificate", no_certificate)
+    path = tmp_path / "d.toml"
+    path.write_text(design_text)
+    code = cli.main(["export-fmu", "--out", str(tmp_path / "x.fmu"), "--design", str(path),
+                     *argv])
+    err = _one_line_error(capsys)
+    assert code == 2 and needle in err, err
+    assert not (tmp_path / "x.fmu").exists()

@@ -54,3 +54,36 @@ def test_simulate_runs_it(design_file, capsys) -> None:
     assert cli.main(["simulate", "--design", str(run), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["design"]["name"] == "sf run" and out["mse"] >= 0
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["tune", "--budget", "4", "--workers", "1"], "tune: built for the heading law"),
+    (["compare", "--seeds", "2"], "compare: built for the heading law"),
+    (["export-fmu", "--out", "x.fmu"], "export-fmu: built for the heading law"),
+    (["certify", "--quick"], "certify: built for the heading law"),
+])
+def test_the_heading_law_tools_refuse_it_by_its_law(design_file, tmp_path, monkeypatch,
+                                                    capsys, argv, needle) -> None:
+    """tune said 'the Lyapunov candidate <function vn at 0x...> is not V3 of eq. (27)';
+    certify raised an AttributeError (nominal_F); export-fmu ran the loop first."""
+    monkeypatch.chdir(tmp_path)
+    run = design_file.parent / "run.toml"
+    assert cli.main([*argv, "--design", str(run)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0] and "'strict-feedback'" in err[0], err
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--k1", "3"], "--k1: the strict-feedback law does not read params.k1"),
+    (["--k2", "3"], "--k2: the strict-feedback law does not read params.k2"),
+    (["--filter-omega", "3"], "--filter-omega: filter_omega is not a setting of the "
+                              "'strict-feedback' law"),
+    (["--integral-gain", "0.2"], "--integral-gain: integral_gain is not a setting"),
+])
+def test_heading_gains_and_law_settings_are_refused_not_ignored(design_file, capsys, argv,
+                                                                needle) -> None:
+    """--k1 changed the fingerprint and nothing else (the law reads K_1..K_n); a law
+    setting was an AttributeError traceback."""
+    assert cli.main(["design", "--show", "--design", str(design_file), *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0], err

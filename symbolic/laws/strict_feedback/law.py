@@ -152,6 +152,20 @@ class StrictFeedbackBackstepping:
         """No settings of a heading law's kind (its gains and steps are fields)."""
         return {}
 
+    def replace(self, **changes: object) -> StrictFeedbackBackstepping:
+        """The law itself: it has no settings to change (as :meth:`settings` says).
+
+        Raises
+        ------
+        ValueError
+            For any change: naming it, and where the law's gains and steps are set.
+        """
+        for key in changes:
+            raise ValueError(f"{key} is not a setting of the {self.name!r} law (settings: "
+                             "none; its gains K_1..K_n and steps are srwnn."
+                             "backstepping_design's)")
+        return self
+
     def start(self, y0: np.ndarray) -> np.ndarray:
         """No controller states of its own in ``aux`` (the filters are in the memory)."""
         return np.zeros(0)
