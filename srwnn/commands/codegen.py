@@ -15,7 +15,7 @@ from srwnn.options import (
     out_folder,
     require_finite_run,
 )
-from srwnn.symbolic.scenarios.catalog import paper_scenario
+from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
 
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
@@ -27,8 +27,9 @@ eliminated, double precision, no malloc, no CasADi runtime):
   srwnn_controller.c/.h  srwnn_step (x, reference, A_hat, mem, theta_u_hat -> rudder delta
                          and the next A_hat, mem, theta_u_hat), srwnn_sample (controller plus
                          RK4 plant over one period), srwnn_rollout, srwnn_rollout_batch
-  example_main.c         runs the paper scenario and prints {"mse": ...}; the same number
-                         as `srwnn simulate --json` with the same --seed
+  example_main.c         runs the scenario (--scenario, the paper's by default) and prints
+                         {"mse": ...}; the same number as `srwnn simulate --json` with the
+                         same --scenario and --seed
   Makefile, README.md    build rules; the C API (argument order, sizes, units, rudder sign)
   srwnn_manifest.json    what was generated (sizes, params, source hash, the serialized
                          step and sample Functions and the serialized design), the design
@@ -56,6 +57,7 @@ examples:
   srwnn codegen --out c4/ --wavelets 4 --k2 0.6 --delta-max 25deg
   srwnn codegen --precision single --target cortex-m4 --out m4/ && make -C m4 all cortex-m4
   srwnn codegen --k1 5 --k2 2 --lambda1 0 --lambda2 0 --certify 0.2,0.05,0.02 --out c/
+  srwnn codegen --design chain.toml --scenario zigzag --out c/   a strict-feedback design
 
 --certify P0,P1,P2 records the sampled certificate (`srwnn certify`: reference class, E1_max,
 E2_max, weight set, precision, method, claim) under certificate.sampled; check-package proves
@@ -74,8 +76,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="target directory")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the initial weights example_main starts from (default 0)")
+    parser.add_argument("--scenario", default="paper",
+                        metavar="{" + ",".join(SCENARIOS) + "}",
+                        help="the scenario of srwnn_sample, example_main and the closed-loop "
+                             "check before writing (default paper; a strict-feedback design "
+                             "takes its reference y_d from it)")
     parser.add_argument("--no-disturbance", action="store_true",
-                        help="simulate without the paper's d_r = r sin(5 t)")
+                        help="simulate without the scenario's disturbance (the paper's "
+                             "d_r = r sin(5 t))")
     parser.add_argument("--force", action="store_true",
                         help="write into a non-empty directory srwnn did not write")
     parser.add_argument("--precision", choices=("double", "single"), default="double",
@@ -111,8 +119,12 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise ValueError(f"--input-max: {exc}") from None
     design = design_from_args(args)
-    check_period(design)
-    scenario = paper_scenario(not args.no_disturbance)
+    try:
+        scenario = get_scenario(args.scenario,
+                                disturbance=False if args.no_disturbance else None)
+    except ValueError as exc:
+        raise ValueError(f"--scenario: {exc}") from None
+    check_period(design, scenario)
     require_finite_run(design, scenario, args.seed, "package")
     cert = None
     if not args.no_certificate:

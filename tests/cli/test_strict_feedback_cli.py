@@ -87,3 +87,21 @@ def test_heading_gains_and_law_settings_are_refused_not_ignored(design_file, cap
     assert cli.main(["design", "--show", "--design", str(design_file), *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and needle in err[0], err
+
+
+def test_codegen_on_a_named_scenario_then_check_package(design_file, tmp_path,
+                                                        capsys) -> None:
+    """codegen ran the paper's heading scenario only: a chain whose loop diverges on it (the
+    worked example's) could not be exported from the command line."""
+    run, out = design_file.parent / "run.toml", tmp_path / "c"
+    assert cli.main(["codegen", "--design", str(run), "--scenario", "zigzag", "--out",
+                     str(out)]) == 0
+    manifest = json.loads((out / "srwnn_manifest.json").read_text())
+    assert manifest["scenario"]["name"] == "zigzag"
+    capsys.readouterr()
+    assert cli.main(["check-package", str(out)]) == 0
+    assert "check-package: all hold" in capsys.readouterr().out
+    assert cli.main(["codegen", "--design", str(run), "--scenario", "nope", "--out",
+                     str(tmp_path / "d")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("srwnn codegen: error: --scenario:"), err
