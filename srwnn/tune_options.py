@@ -85,7 +85,7 @@ def max_bound_constraint(limit: float | None, reference_bounds: str = "0.2,0.05,
                                "certificate": "sampled (verification/certificates/sampled.py)",
                                "reference_bounds": reference_bounds}
     if limit is None:
-        return None, info
+        return None, {**info, "status": "not requested"}
     if not (math.isfinite(limit) and limit > 0):
         raise ValueError(f"--max-bound must be a positive number of degrees, got {limit!r}")
     from srwnn.verification.certificates.sampled import certify
@@ -162,6 +162,12 @@ def checked_options(args: argparse.Namespace) -> dict[str, object]:
     if not (math.isfinite(args.long_horizon) and args.long_horizon > 0):
         raise ValueError(f"--long-horizon must be positive, got {args.long_horizon!r}")
     given, bases = base_designs(args)
+    if args.max_bound is not None:  # every candidate would be infeasible: said now
+        from srwnn.verification.certificates.sampled import not_covered
+
+        why = not_covered(given)
+        if why:
+            raise ValueError(f"--max-bound: {why}")
     family, meas, moved = family_from_args(args, given)
     if moved is not given:  # the design moved to the family's plant
         given, bases = moved, [b.replace(plant=moved.plant) for b in bases]

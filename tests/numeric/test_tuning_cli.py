@@ -25,7 +25,7 @@ def test_tune_writes_a_verified_design_or_says_why(tmp_path, capsys):
     assert out["n_wavelets"] == best["n_wavelets"] and out["gains"] == best["gains"]
     assert out["status"] == ("verified" if rc == 0 else "failed verification")
     assert "RMS(E1) [rad]" in out["objective"]
-    assert out["max_bound"]["status"] in ("checked", "not available")
+    assert out["max_bound"]["status"] == "not requested"  # no --max-bound
     assert [r["set"] for r in out["held_out"]][:2] == [
         "held-out seeds", "held-out starts (psi0 +/- 0.5 rad)"]
     for row in out["held_out"]:
@@ -113,3 +113,12 @@ def test_max_bound_rejects_through_the_proof_machinery(capsys, tmp_path):
     assert not out["feasibility"]["feasible_found"]
     assert (tmp_path / "rejected-design.toml").exists()
     assert not (tmp_path / "design.toml").exists()
+
+
+def test_max_bound_on_a_design_the_certificate_is_not_of_is_refused_first(capsys):
+    """A command-filtered design: every candidate would be 'not proved' (the certificate is
+    of eq. 24's loop), so --max-bound made every candidate infeasible after the search."""
+    rc = main([*TINY, "--law", "command-filtered", "--max-bound", "30"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and err[0].startswith("srwnn tune: error: --max-bound:")
+    assert "command-filtered backstepping" in err[0]
