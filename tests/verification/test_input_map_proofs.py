@@ -41,3 +41,15 @@ def test_the_stated_terms_of_a_modification_are_checked(input_map: str) -> None:
     [check] = [c for c in registry() if c.name == PROOFS[0]]
     results = run_checks(_design(input_map, "sigma"), quick=True, checks=[check])
     assert results and all(r.passed for r in results), [r.detail[:200] for r in results]
+
+
+@pytest.mark.parametrize("plant", ["remus-yaw", "sway-yaw"])
+def test_every_result_names_the_input_map_it_was_proved_on(plant: str) -> None:
+    """The N_w x gradient variants dropped the map from the name ('derived laws = eqs.
+    (25)-(26) (SRWNN (N_w = 1), truncated gradient ...)' for an (r, delta_prev) design),
+    and on the REMUS yaw plant the design's own results did too."""
+    design = with_input_map(paper_design().replace(plant=get_plant(plant)), "r-delta_prev")
+    [check] = [c for c in registry() if c.name == "derived laws = eq. (25)-(26)"]
+    results = run_checks(design, quick=True, checks=[check])
+    assert len(results) == 4 and all(r.passed for r in results)
+    assert all("inputs (r, delta_prev)" in r.name for r in results), [r.name for r in results]

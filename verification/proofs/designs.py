@@ -31,11 +31,19 @@ def design_label(design: Design) -> str:
     net, plant = design.approximator, design.plant
     if is_paper_srwnn(design) and plant.kind == "remus-yaw":
         return (f"N_w = {srwnn_parameter_layout(net).n_wavelets}, {net.gradient} gradient, "
-                f"{plant.options['split']} split")
+                f"{plant.options['split']} split{_map_suffix(net)}")
     chart = (" (on |E1| < pi, where the wrapped heading error is E1)"
              if plant.wrap_heading else "")
     mode = f", {net.gradient} gradient" if is_paper_srwnn(design) else ""
     return f"{net.name}{mode} on {plant.name}{chart}"
+
+
+def _map_suffix(net: object) -> str:
+    """``", inputs (r, delta_prev)"`` of an SRWNN fed another input map, else ``""``."""
+    if net.inputs is heading_inputs:
+        return ""
+    own = srwnn_approximator(srwnn_parameter_layout(net).n_wavelets).name
+    return net.name[len(own):] if net.name.startswith(own) else f" ({net.name})"
 
 
 def weight_names(design: Design) -> list[str]:
@@ -51,7 +59,8 @@ def srwnn_variant(design: Design, n_wavelets: int, gradient: str) -> Design:
     net = design.approximator
     variant = srwnn_approximator(n_wavelets, gradient, net.n_inputs)
     if net.inputs is not heading_inputs:
-        variant = variant.replace(inputs=net.inputs)
+        # the map's part of the name goes along: a result names the network it proved
+        variant = variant.replace(inputs=net.inputs, name=variant.name + _map_suffix(net))
     return design.replace(approximator=variant)
 
 
