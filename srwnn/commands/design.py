@@ -24,10 +24,21 @@ A --design FILE is TOML; every key is optional. A string names a Python object
   [plant]                        a plant of the library
   name = "sway-yaw"                remus-yaw, sway-yaw, 6dof
   split = "exact"                  remus-yaw only: linear, exact, zero
+  actuator_rate = 0.5              6dof only: the rudder actuator's rate limit, rad/s
   approximator = "mymod:net"     an Approximator or casadi.Function (or -> Approximator), or:
   [approximator]                 the SRWNN
   wavelets = 2                     N_w
   gradient = "truncated"           or recurrent
+  inputs = "v-r"                   its input map: psi-r, wpsi-r, e1-e2, e1-r, r-delta_prev
+                                   (the previous command, a controller state), v-r (the
+                                   sway velocity, a measured plant state)
+  start = "zero-output"            its initial weights: paper or zero-output
+  [nominal]                      what the law is told: Nomoto's model (`srwnn identify`)
+  model = "nomoto"                 K, T (and n2, n3, bias) as identify writes them
+  [law]                          a heading law structure of the registry
+  name = "command-filtered"        backstepping (eq. 24, default), command-filtered,
+                                   integral; a strict-feedback design is a `design = ...`
+  filter_omega = 4.0               its settings ("inf" for a limit switched off)
   [modification]                 a robust modification of the registry
   name = "sigma"                   none, sigma, e, projection, deadzone
   sigma1 = 0.2                     its settings
@@ -52,7 +63,8 @@ examples:
   srwnn design --show --design examples/sway_yaw.toml --modification sigma
 
 --json prints {"design": {"fingerprint", "name"}, "name", "params", "plant",
-"approximator", "modification", "disturbance", "lyapunov"}.
+"approximator", "modification", "disturbance", "lyapunov"} and "law" when it is not eq. (24)
+(so the paper's description, and its fingerprint, are what they were).
 """
 
 

@@ -362,3 +362,20 @@ def test_tunes_output_loads_in_every_subcommand(tmp_path) -> None:
             continue
         args = parser.parse_args([command, *extra, "--design", str(path)])
         assert design_from_args(args).identity() == tuned.identity(), command
+
+
+def test_design_help_documents_every_table_and_key_the_loader_reads(capsys) -> None:
+    """`srwnn design --help` did not name [law], [nominal] nor the SRWNN's inputs and
+    start, which the loader reads (the only place a user finds the input maps)."""
+    from srwnn.cli import main
+    from srwnn.design_file import TABLE_KEYS
+
+    with pytest.raises(SystemExit):
+        main(["design", "--help"])
+    text = capsys.readouterr().out
+    for table, keys in TABLE_KEYS.items():
+        if table == "identify":  # written by srwnn identify beside [nominal], ignored
+            continue
+        assert f"[{table}]" in text, table
+        for key in keys or ():
+            assert f"  {key} = " in text, (table, key)
