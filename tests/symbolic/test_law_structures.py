@@ -1,6 +1,7 @@
 """Law structures as a Design part (issue 17, item 2): registry, descriptions, the sampled
 controller's limits and states, the C step with states."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -114,3 +115,44 @@ def test_tuning_kernel_keeps_the_integral_gain_free():
         out = kern.run(z0, p, np.arange(100) * 0.1)
         want = float(np.sum(simulate(d.replace(integral_gain=kI), sc, seed=1).E1 ** 2))
         assert out[0, 0] == pytest.approx(want, rel=1e-12)
+
+
+def _round_trip_cases():
+    from srwnn.symbolic.networks.inputs import with_input_map
+    from srwnn.symbolic.plants.library import get_plant
+
+    sway = paper_design().replace(plant=get_plant("sway-yaw"))
+    return {
+        "command-filtered, sigma, limits off": paper_design(modification="sigma").replace(
+            law="command-filtered", yaw_rate_max=float("inf"), rudder_rate=float("inf")),
+        "integral on a wrapping plant": sway.replace(law="integral", integral_gain=0.2),
+        "(r, delta_prev)": with_input_map(sway, "r-delta_prev"),
+        "(v, r)": with_input_map(sway, "v-r"),
+        "command-filtered, (r, delta_prev)": with_input_map(
+            paper_design().replace(law="command-filtered"), "r-delta_prev"),
+    }
+
+
+@pytest.mark.parametrize("name", list(_round_trip_cases()))
+def test_serialize_round_trips_every_law_and_input_map(name: str) -> None:
+    """The same fingerprint and description, and the rebuilt design runs the same loop."""
+    import srwnn
+    from srwnn.symbolic.scenarios.catalog import get_scenario
+
+    d = _round_trip_cases()[name]
+    r = Design.deserialize(d.serialize(), init=d.approximator.init)
+    assert r.fingerprint() == d.fingerprint() and r.describe() == d.describe()
+    sc = dataclasses.replace(get_scenario("zigzag"), horizon=20.0)
+    assert srwnn.simulate(r, sc, seed=0).mse == srwnn.simulate(d, sc, seed=0).mse
+
+
+def test_a_law_setting_is_in_the_fingerprint() -> None:
+    d = paper_design().replace(law="command-filtered")
+    prints = {d.fingerprint(), d.replace(rudder_rate=1.0).fingerprint(),
+              d.replace(yaw_rate_max=float("inf")).fingerprint(),
+              d.replace(filter_zeta=0.9).fingerprint(),
+              paper_design().replace(law="integral").fingerprint(),
+              paper_design().replace(law="integral", integral_gain=0.2).fingerprint()}
+    assert len(prints) == 6
+    assert d.fingerprint() == paper_design().replace(law="command-filtered",
+                                                     filter_omega=5.0).fingerprint()
