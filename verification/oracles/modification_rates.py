@@ -63,6 +63,7 @@ def rate_operator_check(design: Design, n: int = 30, seed: int = 0) -> CheckResu
                          f"operator, got {mod.name!r}")
     f_mod = controller_rates_function(design)
     f_none = controller_rates_function(design.replace(modification="none"))
+    names = f_mod.name_in()
     net = design.approximator
     n_A, n_mem = net.n_A, net.n_mem
     pos = list(net.positive)
@@ -85,9 +86,13 @@ def rate_operator_check(design: Design, n: int = 30, seed: int = 0) -> CheckResu
         elif rng.random() < 0.7:  # E2 inside / across the dead zone
             x[1] += rng.uniform(-2.5, 2.5) * mod.deadzone - _tracking_error(design, x, ref)
         mem = rng.uniform(-0.5, 0.5, n_mem)
-        extra = [rng.normal(size=(n_mem, n_A))] if f_mod.n_in() > 5 else []
-        got = [np.asarray(v).ravel() for v in f_mod(x, ref, A, mem, th, *extra)[1:3]]
-        yA, yt = (np.asarray(v).ravel() for v in f_none(x, ref, A, mem, th, *extra)[1:3])
+        extra = [rng.normal(size=(n_mem, n_A))] if "dmem_dA" in names else []
+        if "aux" in names:  # the controller's own states (a kept rudder command)
+            extra.append(rng.uniform(-0.5, 0.5, f_mod.nnz_in(names.index("aux"))))
+        # measured extras (the (v, r) map's sway velocity) after [psi, r]
+        xm = np.concatenate([x, rng.uniform(-1, 1, f_mod.nnz_in(0) - x.size)])
+        got = [np.asarray(v).ravel() for v in f_mod(xm, ref, A, mem, th, *extra)[1:3]]
+        yA, yt = (np.asarray(v).ravel() for v in f_none(xm, ref, A, mem, th, *extra)[1:3])
         if mod.name == "projection":
             wA = yA.copy()
             if rest:

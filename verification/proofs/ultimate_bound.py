@@ -107,12 +107,16 @@ def counterexample(design: Design, c: float | None = None, b: float = 1e6
     c = min(p.k1, p.k2) if c is None else c
     f = closed_loop(design).function(("v3", "vdot3"))
     psi_d, E1, dpsi = 0.5, 0.25, 0.25
-    x = [psi_d + E1, -p.k1 * E1 + dpsi]
+    # measured extras (the (v, r) map's v) and the controller's own states (a kept rudder
+    # command) at 0: V3 depends on neither
+    x = np.concatenate([[psi_d + E1, -p.k1 * E1 + dpsi], np.zeros(f.nnz_in(0) - 2)])
     ref = [psi_d, dpsi, 0.1]
     A = np.full(net.n_A, 0.3)
     th = np.array([0.2, 0.1, 0.1])
     mem = np.zeros(net.n_mem)
     extra = [np.zeros((net.n_mem, net.n_A))] if net.recurrent else []
+    if "aux" in f.name_in():
+        extra.append(np.zeros(f.nnz_in(f.name_in().index("aux"))))
 
     def at(R: float) -> tuple[float, float]:
         A_star = A.copy()
