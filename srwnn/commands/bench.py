@@ -10,6 +10,7 @@ from srwnn.numeric.bench.modifications import modification_step_ratios
 from srwnn.numeric.bench.plants import bench_plants
 from srwnn.numeric.files import json_text
 from srwnn.options import add_design_arguments, check_period, design_from_args
+from srwnn.symbolic.laws.signals import aux_names
 from srwnn.symbolic.networks.wavelet import MAX_WAVELETS
 
 HELP = "benchmark the compiled controller"
@@ -139,6 +140,11 @@ def run(args: argparse.Namespace) -> int:
     if net.family != "srwnn" or net.recurrent:
         raise CLIError(f"bench times the SRWNN's N_w series with the truncated gradient; the "
                        f"design's network is {net.name!r} (gradient {net.gradient})")
+    states = aux_names(design)
+    if states:  # its C loop and CasADi calls pass the step's five inputs
+        raise CLIError(f"bench times the step without controller states of its own; the "
+                       f"design's controller keeps {', '.join(states)} (its law "
+                       f"{design.law.name!r} or its input map)")
     res = {"design": design.identity(), **run_benchmarks(
         wavelets, design=design, repeats=repeats,
         step_iters=50_000 if args.quick else 200_000, monte_carlo=mc,

@@ -379,3 +379,10 @@ def test_design_help_documents_every_table_and_key_the_loader_reads(capsys) -> N
         assert f"[{table}]" in text, table
         for key in keys or ():
             assert f"  {key} = " in text, (table, key)
+
+
+@pytest.mark.parametrize("argv", [["--law", "command-filtered"], ["--law", "integral"]])
+def test_bench_refuses_a_controller_with_states_of_its_own_in_one_line(argv, capsys) -> None:
+    """It exited 1 with a C compiler error (its timing loop calls the five-input step)."""
+    rc, err = _err(["bench", "--quick", *argv], capsys)
+    assert rc == 2 and len(err) == 1 and "controller states of its own" in err[0], err
