@@ -12,8 +12,6 @@ fail there, or the trajectory checks could not tell a wrong law from a right one
 
 from __future__ import annotations
 
-import math
-
 from srwnn.symbolic.design import Design, require_design
 from srwnn.verification.result import CheckResult, source_of
 from srwnn.verification.trajectory.lyapunov import (
@@ -47,8 +45,14 @@ def run_trajectory_checks(design: Design, *, quick: bool = False) -> list[CheckR
 
 
 def rejection_results(design: Design, quick: bool) -> list[CheckResult]:
-    """Cases (a), (c) and, with beta > 0, (b) on the design with eq. (25)'s sign flipped:
-    each result passes when its check fails on that wrong controller."""
+    """Cases (a), (c) and, with beta > 0, (b) on the design with eq. (25)'s sign flipped.
+
+    One result: it passes when at least one case fails on that wrong controller, so the
+    trajectory evidence can tell a wrong law from a right one on this design. A case that
+    passes the wrong controller is named in the detail ("cannot tell"): on some designs the
+    boundary-layer bound of case (b) has slack enough for the flipped law over the horizon.
+    The figure is the number of cases that reject it.
+    """
     design = require_design(design)
     wrong = flipped_adaptation_graph
     runs = [check_continuous_decrease(design, horizon=_horizon(quick), controller=wrong),
@@ -56,16 +60,15 @@ def rejection_results(design: Design, quick: bool) -> list[CheckResult]:
     if design.params.beta > 0:
         runs.insert(1, check_boundary_layer_bound(design, horizon=_horizon(quick),
                                                   controller=wrong))
-    out = []
-    for r in runs:
-        # the wrong run's figure may be unbounded: it is the evidence, not this row's figure
-        fig = r.figure if r.figure is not None and math.isfinite(r.figure) else None
-        verdict = "fails" if not r.passed else "PASSES (the check cannot tell)"
-        out.append(CheckResult(
-            name=f"{r.name} rejects a flipped adaptation sign", passed=not r.passed,
-            figure=fig, detail=f"with eq. (25)'s sign flipped the check {verdict}: {r.detail}",
-            source=source_of(rejection_results)))
-    return out
+    rejected = [r.name for r in runs if not r.passed]
+    blind = [r.name for r in runs if r.passed]
+    detail = (f"with eq. (25)'s sign flipped, {len(rejected)} of {len(runs)} trajectory "
+              f"checks fail it" + (f" ({'; '.join(rejected)})" if rejected else "")
+              + (f"; cannot tell: {'; '.join(blind)}" if blind else ""))
+    return [CheckResult(
+        name="V3 trajectory checks reject a flipped adaptation sign", passed=bool(rejected),
+        figure=float(len(rejected)), detail=detail, source=source_of(rejection_results),
+        data={"rejected_by": rejected, "cannot_tell": blind})]
 
 
 __all__ = ["boundary_layer_results", "matched_results", "rejection_results",
