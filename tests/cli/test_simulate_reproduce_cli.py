@@ -133,8 +133,13 @@ def _small_reproduction_failing(tmp_path, monkeypatch) -> str:
     return (out / "report.md").read_text()
 
 
-def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, capsys) -> None:
+def test_reproduce_reports_a_failed_check_and_a_crashing_module(tmp_path, monkeypatch,
+                                                                capsys) -> None:
+    """One small reproduction with two faults planted (a failed check, a proof module that
+    raises): each is reported in the report and the run exits 1. (One run for both: a
+    reproduction is the suite's slowest step.)"""
     from srwnn.verification import checks
+    from srwnn.verification.proofs import theorem1 as proofs
 
     real = checks.run_checks
 
@@ -145,21 +150,15 @@ def test_reproduce_reports_a_failed_check_and_exits_1(tmp_path, monkeypatch, cap
             "V3 decreases along a flipped eq. (25)", False, 1.0, "it does not", "test")],
             [])
 
-    monkeypatch.setattr(checks, "run_checks", wrong)
-    text = _small_reproduction_failing(tmp_path, monkeypatch)
-    assert "FAILED" in text and "flipped eq. (25)" in text
-    assert "failed checks" in capsys.readouterr().err
-
-
-def test_reproduce_reports_a_crashing_proof_module(tmp_path, monkeypatch, capsys) -> None:
-    from srwnn.verification.proofs import theorem1 as proofs
-
     def crash(design):
         raise RuntimeError("boom in the proofs")
 
+    monkeypatch.setattr(checks, "run_checks", wrong)
     monkeypatch.setattr(proofs, "theorem1_verdict", crash)
     text = _small_reproduction_failing(tmp_path, monkeypatch)
+    assert "FAILED" in text and "flipped eq. (25)" in text
     assert "FAILED to run" in text and "boom in the proofs" in text
+    assert "failed checks" in capsys.readouterr().err
 
 
 def test_report_table_rows_have_their_columns(reproduced) -> None:
