@@ -48,7 +48,7 @@ from srwnn.symbolic.networks.approximator import SRWNN_STARTS
 from srwnn.symbolic.networks.wavelet import GRADIENT_MODES, MAX_WAVELETS
 from srwnn.symbolic.plants.library import PLANTS
 from srwnn.symbolic.plants.remus_yaw import PLANT_SPLITS
-from srwnn.symbolic.scenarios.catalog import paper_scenario
+from srwnn.symbolic.scenarios.catalog import get_scenario, paper_scenario
 
 #: (option, ControllerParams field, help) of the numeric params options (type float).
 PARAM_OPTIONS = (
@@ -239,6 +239,15 @@ def design_from_args(args: argparse.Namespace) -> Design:
         given.append(f"--actuator-rate {rate:g}")
     # a label, not the identity (the fingerprint is): a changed design is not named "paper"
     return design.replace(name=f"{design.name} {' '.join(given)}") if given else design
+
+
+def scenario_from_args(args: argparse.Namespace) -> object:
+    """The catalog scenario of ``--scenario`` (with ``--no-disturbance``), the error naming
+    the option: what codegen and export-fmu run the design's closed loop over."""
+    try:
+        return get_scenario(args.scenario, disturbance=False if args.no_disturbance else None)
+    except ValueError as exc:
+        raise ValueError(f"--scenario: {exc}") from None
 
 
 def check_period(design: Design, scenario: object = None, option: str = "--period", *,

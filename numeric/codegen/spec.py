@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import base64
 import binascii
-import hashlib
 import json
 import zlib
 from dataclasses import dataclass
@@ -104,12 +103,9 @@ def decode_graph(encoded: object, what: str) -> ca.Function:
 
 
 def graph_digest(step_text: str, sample_text: str) -> str:
-    """SHA-256 of the ``serialize()`` texts of the step and the sample (``graph_sha256``)."""
-    h = hashlib.sha256()
-    h.update(step_text.encode())
-    h.update(b"\0")
-    h.update(sample_text.encode())
-    return h.hexdigest()
+    """SHA-256 of the ``serialize()`` texts of the step and the sample (``graph_sha256``):
+    the same two-text digest as the sources' (:func:`source_hash`)."""
+    return source_hash(step_text, sample_text)
 
 
 @dataclass(frozen=True)

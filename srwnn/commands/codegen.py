@@ -14,8 +14,9 @@ from srwnn.options import (
     design_from_args,
     out_folder,
     require_finite_run,
+    scenario_from_args,
 )
-from srwnn.symbolic.scenarios.catalog import SCENARIOS, get_scenario
+from srwnn.symbolic.scenarios.catalog import SCENARIOS
 
 HELP = "write the generated C controller package"
 DESCRIPTION = """\
@@ -119,11 +120,7 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise ValueError(f"--input-max: {exc}") from None
     design = design_from_args(args)
-    try:
-        scenario = get_scenario(args.scenario,
-                                disturbance=False if args.no_disturbance else None)
-    except ValueError as exc:
-        raise ValueError(f"--scenario: {exc}") from None
+    scenario = scenario_from_args(args)
     check_period(design, scenario)
     require_finite_run(design, scenario, args.seed, "package")
     cert = None

@@ -11,6 +11,7 @@ from srwnn.options import (
     check_period,
     design_from_args,
     require_finite_run,
+    scenario_from_args,
 )
 
 HELP = "write an FMI 2.0/3.0 co-simulation FMU of the controller (or of the closed loop)"
@@ -85,7 +86,6 @@ def run(args: argparse.Namespace) -> int:
     """Export the FMU; print what was written."""
     from srwnn.numeric.files import refuse_overwrite
     from srwnn.numeric.fmu.build import check_exportable, check_fmi_version, export_fmu
-    from srwnn.symbolic.scenarios.catalog import get_scenario
 
     try:
         fmi = check_fmi_version(args.fmi)
@@ -98,11 +98,7 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
     design = design_from_args(args)
     check_exportable(design)  # before the run and the certificate ask what it cannot carry
-    try:
-        scenario = get_scenario(args.scenario,
-                                disturbance=False if args.no_disturbance else None)
-    except ValueError as exc:
-        raise ValueError(f"--scenario: {exc}") from None
+    scenario = scenario_from_args(args)
     check_period(design, scenario)
     require_finite_run(design, scenario, args.seed, "FMU")
     cert = None
